@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.25)
+project(rths VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Monte Carlo robustness studies of controllers for real-time hybrid simulation")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RTHS_BUILD_TESTS "Build the test suite" ON)
+option(RTHS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Warnings as errors on project code only.
+set(RTHS_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+
+# Git commit, recorded in results files and printed by --version.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE RTHS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RTHS_GIT_COMMIT)
+  set(RTHS_GIT_COMMIT "unknown")
+endif()
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.hpp @ONLY)
+
+add_library(rths_core
+  src/io/data_paths.cpp
+  src/io/motion_files.cpp
+  src/io/hdf5_file.cpp
+  src/io/history_writer.cpp
+  src/model/structure_case.cpp
+  src/model/numerical_substructure.cpp
+  src/model/ground_motion.cpp
+  src/model/reference_response.cpp
+  src/plant/plant_parameters.cpp
+  src/control/tustin_filter.cpp
+  src/control/kalman_gain.cpp
+  src/control/pi_p_controller.cpp
+  src/control/smc_controller.cpp
+  src/control/controller_factory.cpp
+  src/simulation/scenario.cpp
+  src/simulation/simulation.cpp
+  src/simulation/criteria.cpp
+)
+add_library(rths::core ALIAS rths_core)
+target_include_directories(rths_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+         $<INSTALL_INTERFACE:include>)
+target_include_directories(rths_core SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
+target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(rths_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO)
+target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS})
+
+add_executable(rths
+  src/cli/main.cpp
+  src/cli/simulate_command.cpp
+  src/cli/reproduce_command.cpp
+)
+target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(rths PRIVATE ${RTHS_WARNINGS})
+
+if(RTHS_BUILD_BENCHMARKS)
+  add_executable(rths_bench_simulation bench/bench_simulation.cpp)
+  target_link_libraries(rths_bench_simulation PRIVATE rths_core fmt::fmt)
+  target_compile_options(rths_bench_simulation PRIVATE ${RTHS_WARNINGS})
+endif()
+
+if(RTHS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(TARGETS rths RUNTIME DESTINATION bin)
+install(DIRECTORY data/ DESTINATION share/rths/data)

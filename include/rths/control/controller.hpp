@@ -1,0 +1,100 @@
+// The controller abstraction: how a tracking controller of the transfer system plugs into the
+// virtual RTHS loop (BENCHMARK.md §4). PI-P and SMC are built on exactly this interface.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rths/plant/plant_parameters.hpp"
+
+namespace rths {
+
+/// What a controller sees at one evaluation (a tick, or an RK4 stage inside a step).
+/// Targets come from the numerical substructure at the evaluation time; measurements carry the
+/// noise of the current tick k, held over the step. So at an RK4 stage, x_m = x(stage) + n_x,k.
+struct ControllerInputs {
+  double t_s;       ///< evaluation time, s (t_k, t_k + dt/2 or t_k + dt)
+  double x_d_m;     ///< target displacement: numerical substructure x1, m
+  double v_d_mps;   ///< target velocity x1', m/s
+  double a_d_mps2;  ///< target acceleration x1'' relative to the ground, m/s²
+  double x_m_m;     ///< measured specimen displacement, m
+  double f_m_N;     ///< measured specimen force (after the actuator's limit), N
+};
+
+/// What a controller knows when it is built: the loop step and the nominal plant.
+/// A controller must not use the sampled (perturbed) plant: in a real test it is unknown.
+struct ControllerContext {
+  double dt_s;                    ///< loop step, s (1/4096 for the benchmark)
+  PlantParameters nominal_plant;  ///< the benchmark's nominal transfer system
+};
+
+/// One signal a controller reports for the time histories (logged once per tick).
+struct SignalInfo {
+  std::string name;         ///< HDF5 dataset name: lowercase, digits, '_' (e.g. "x_hat1")
+  std::string unit;         ///< e.g. "m", "m/s", "1"
+  std::string description;  ///< one line
+};
+
+/// A tracking controller: produces the actuator command y_gc (m).
+///
+/// State lives outside the object: the loop owns a continuous-state vector xc (integrated with
+/// the structure and the plant by the same RK4) and a discrete-state vector xd (changed only by
+/// update_discrete). All methods are const, so one controller object may serve many runs on
+/// many threads at once.
+///
+/// Timing contract, per tick k (t_k = k·dt):
+///  1. update_discrete(inputs at t_k, xc(t_k), xd): a discrete controller computes its new
+///     discrete state, including any held output, from the samples at t_k.
+///  2. evaluate(...) at the four RK4 stages of [t_k, t_k+1] (times t_k, t_k + dt/2 twice,
+///     t_k + dt): returns y_gc at that stage and writes dxc/dt. A purely discrete controller
+///     returns its held output from xd and has no continuous states.
+///  3. signals(inputs at t_k, xc(t_k), xd) fills the logged signals for tick k.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  /// Short identifier, e.g. "pi-p" or "smc".
+  virtual std::string name() const = 0;
+
+  /// Sizes of xc and xd; constant over the object's life.
+  virtual int num_continuous_states() const { return 0; }
+  virtual int num_discrete_states() const { return 0; }
+
+  /// Initial states at t = 0; the loop passes spans of the sizes above, zero-filled.
+  virtual void initialize(std::span<double> xc, std::span<double> xd) const {
+    (void)xc;
+    (void)xd;
+  }
+
+  /// Step 1 of the timing contract. Default: no discrete part.
+  virtual void update_discrete(const ControllerInputs& in, std::span<const double> xc,
+                               std::span<double> xd) const {
+    (void)in;
+    (void)xc;
+    (void)xd;
+  }
+
+  /// Step 2: the command y_gc (m) at this evaluation; writes the derivative of xc into dxc
+  /// (same size as xc).
+  virtual double evaluate(const ControllerInputs& in, std::span<const double> xc,
+                          std::span<const double> xd, std::span<double> dxc) const = 0;
+
+  /// The extra signals this controller logs (default none).
+  virtual std::vector<SignalInfo> signal_info() const { return {}; }
+
+  /// Step 3: values of signal_info()'s signals at tick k, into `out` (same size).
+  virtual void signals(const ControllerInputs& in, std::span<const double> xc,
+                       std::span<const double> xd, std::span<double> out) const {
+    (void)in;
+    (void)xc;
+    (void)xd;
+    (void)out;
+  }
+
+  /// Index into signal_info() of the controller's estimate of the specimen displacement (m),
+  /// which J1–J5 may use instead of x_m when the study asks; -1 when there is none.
+  virtual int tracking_estimate_signal() const { return -1; }
+};
+
+}  // namespace rths

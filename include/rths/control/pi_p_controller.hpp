@@ -1,0 +1,58 @@
+// The benchmark's demo controller PI-P (BENCHMARK.md §5): a discrete phase-lead compensator on
+// the target and a discrete PI tracking controller, with A/D and D/A converters.
+#pragma once
+
+#include <string>
+
+#include "rths/control/controller.hpp"
+#include "rths/control/converters.hpp"
+#include "rths/control/tustin_filter.hpp"
+
+namespace rths {
+
+/// Control law, at each tick k (all discrete, Tustin at the loop's dt):
+///   y_p  = DA( G_T( AD(x_d) ) ),      G_T(s) = (lead_b1 s + lead_b0)/(s + lead_a0)
+///   y_gc = DA( PI( AD(y_p − x_m) ) ), PI(s) = Kp + Ki/s
+/// y_gc is held over the step. No continuous states; discrete states: the lead filter's state,
+/// the PI's state, y_p and the held command y_gc. Logged signal: y_p (the compensated target).
+class PiPController final : public Controller {
+ public:
+  struct Options {
+    double kp = 2.0;                          ///< proportional gain, dimensionless
+    double ki_per_s = 95.0;                   ///< integral gain, s⁻¹
+    double lead_b1_s = 50.83163360273612;     ///< G_T numerator s-coefficient, s
+    double lead_b0 = 8570.397339444286;       ///< G_T numerator constant, s⁻¹·(unit gain·a0)
+    double lead_a0_per_s = 8570.397339444286; ///< G_T pole, s⁻¹ (> 0)
+    ConverterOptions converters;              ///< A/D and D/A range and resolution
+
+    /// False (with `why` naming the field) for non-finite values, a0 ≤ 0, range ≤ 0 or
+    /// resolution ≤ 0.
+    bool IsValid(std::string* why) const;
+  };
+
+  /// Throws std::invalid_argument with IsValid's message for invalid options.
+  PiPController(const ControllerContext& context, const Options& options);
+
+  std::string name() const override { return "pi-p"; }
+  int num_discrete_states() const override { return 4; }
+  void update_discrete(const ControllerInputs& in, std::span<const double> xc,
+                       std::span<double> xd) const override;
+  double evaluate(const ControllerInputs& in, std::span<const double> xc,
+                  std::span<const double> xd, std::span<double> dxc) const override;
+  std::vector<SignalInfo> signal_info() const override;
+  void signals(const ControllerInputs& in, std::span<const double> xc,
+               std::span<const double> xd, std::span<double> out) const override;
+
+  const Options& options() const { return options_; }
+
+ private:
+  static constexpr int kLeadState = 0;
+  static constexpr int kPiState = 1;
+  static constexpr int kCompensatedTarget = 2;
+  static constexpr int kCommand = 3;
+  Options options_;
+  TustinFilter lead_;
+  TustinFilter pi_;
+};
+
+}  // namespace rths

@@ -1,0 +1,79 @@
+// The sliding mode controller of Li et al. for the RTHS benchmark, as implemented in its
+// authors' model (BENCHMARK.md §6). Every block is continuous and integrated with the plant.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "rths/control/controller.hpp"
+
+namespace rths {
+
+/// Reduced plant G_pr(s) = a/(s² + b̄ s + c̄) · (1 + d s)/(1 + e s). Law, with τ = dt:
+///   targets:   x1d, x2d, dx2d = G_pl(x_d), G_pl(v_d), G_pl(a_d),  G_pl(s) = (1 + 2τs)/(1 + τs)
+///   estimator: x̂' = A x̂ + B u + L (x_m − x̂1),  A = [[0, 1], [−c̄, −b̄]], B = [0, 1]ᵀ
+///   law:       ū = b̄ x̂2 + c̄ x̂1 + dx2d − λ(x̂2 − x2d),  k = b̃|x̂2| + c̃|x̂1| + η
+///              Φ' = b̃|x2d| + c̃|x1d| + η − λΦ,  k̄ = k − Φ',  E = x̂2 − x2d + λ(x̂1 − x1d)
+///              sat = sign(E) if |E| ≥ Φ else E/Φ,  u = ū − k̄·sat
+///              (no boundary layer: sat = sign(E), Φ' = 0, k̄ = k)
+///   command:   y_gc = (1 + e s)/(a (1 + d s)) · u
+/// L is the steady-state Kalman gain for process noise Q on u and measurement noise R
+/// (L = 0 at Q = 0, the paper's choice).
+/// Continuous states (7): the three lead-filter states, x̂1 (m), x̂2 (m/s), Φ (m/s) and the
+/// command filter's state. No discrete states. Logged: x̂1, x̂2, u, Φ, E, x1d; x̂1 is the
+/// tracking estimate.
+class SmcController final : public Controller {
+ public:
+  struct Options {
+    double a = 53354.0;             ///< reduced-plant gain a, s⁻² (DC gain a/c̄ = 0.98 m/m)
+    double b_bar_per_s = 221.64;    ///< b̄, s⁻¹
+    double c_bar_per_s2 = 54290.0;  ///< c̄, s⁻²
+    double d_s = 1.0595e-4;         ///< zero time constant d, s (> 0)
+    double e_s = 2.1072e-2;         ///< pole time constant e, s (> 0)
+    double b_uncertainty = 0.36;    ///< b̃ = b_uncertainty · b̄, dimensionless (≥ 0)
+    double c_uncertainty = 0.1;     ///< c̃ = c_uncertainty · c̄, dimensionless (≥ 0)
+    double lambda_per_s = 188.0;    ///< sliding-surface slope λ, s⁻¹ (> 0)
+    double eta = 0.1;               ///< reaching gain η, m/s² (≥ 0)
+    bool boundary_layer = true;     ///< false: sat = sign(E)
+    double kalman_q = 0.0;          ///< process noise intensity Q on u (≥ 0); 0 → L = 0
+    double kalman_r_m2 = 2.56e-10;  ///< measurement noise R, m² (> 0)
+    double lead_tau_s = 0.0;        ///< τ of G_pl, s; 0 means the loop's dt
+
+    /// False (with `why` naming the field and value) for invalid values.
+    bool IsValid(std::string* why) const;
+  };
+
+  /// Throws std::invalid_argument with IsValid's message for invalid options.
+  SmcController(const ControllerContext& context, const Options& options);
+
+  std::string name() const override { return "smc"; }
+  int num_continuous_states() const override { return 7; }
+  double evaluate(const ControllerInputs& in, std::span<const double> xc,
+                  std::span<const double> xd, std::span<double> dxc) const override;
+  std::vector<SignalInfo> signal_info() const override;
+  void signals(const ControllerInputs& in, std::span<const double> xc,
+               std::span<const double> xd, std::span<double> out) const override;
+  int tracking_estimate_signal() const override { return 0; }
+
+  const Options& options() const { return options_; }
+  const Eigen::Vector2d& estimator_gain() const { return l_; }
+
+  /// The law's intermediate values at one evaluation (for signals and tests).
+  struct LawTerms {
+    double x1d, x2d, dx2d;  // compensated targets (m, m/s, m/s²)
+    double u;               // adjusted command to the reduced plant, m/s²
+    double phi_rate;        // Φ'
+    double e;               // compact error E, m/s
+  };
+  LawTerms law(const ControllerInputs& in, std::span<const double> xc) const;
+
+ private:
+  static constexpr int kLeadX = 0, kLeadV = 1, kLeadA = 2, kXhat1 = 3, kXhat2 = 4, kPhi = 5,
+                       kCommandFilter = 6;
+  Options options_;
+  double tau_s_;
+  double b_tilde_, c_tilde_;
+  Eigen::Vector2d l_;
+};
+
+}  // namespace rths

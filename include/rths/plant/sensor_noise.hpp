@@ -1,0 +1,66 @@
+// Sensor noise of the benchmark (BENCHMARK.md §3): Gaussian white noise on the displacement and
+// force sensors, a new value each sample, held over the sample.
+#pragma once
+
+#include <Random123/boxmuller.hpp>
+#include <Random123/philox.h>
+#include <cmath>
+#include <cstdint>
+
+#include "rths/types.hpp"
+
+namespace rths {
+
+/// Identifies one noise realisation. The noise at tick k is a pure function of
+/// (seed, stream, k): counter-based (Philox 2×64 keyed by the seed, counter (k, stream), then
+/// Box–Muller), so a run's noise never
+/// depends on thread scheduling, and any tick's noise can be computed without the ones before.
+struct NoiseKey {
+  std::uint64_t seed = 0;    ///< the study's (or `--seed`'s) seed
+  std::uint64_t stream = 0;  ///< which realisation: campaigns derive it from (sample, case, motion)
+};
+
+struct SensorNoiseOptions {
+  /// Displacement noise power spectral level, m²·s: variance = level/dt (2.56e-10 m² at 4096 Hz).
+  double displacement_level_m2s = 6.25e-14;
+  /// Force noise level, N²·s: variance = level/dt (σ ≈ 2.18 N at 4096 Hz).
+  double force_level_N2s = 1.16e-3;
+  /// False disables both noises (for tests and noise-free studies).
+  bool enabled = true;
+};
+
+class SensorNoise {
+ public:
+  struct Sample {
+    double displacement_m;
+    double force_N;
+  };
+
+  SensorNoise(const NoiseKey& key, const SensorNoiseOptions& options, double dt_s)
+      : key_{{key.seed}},
+        stream_(key.stream),
+        sigma_x_m_(options.enabled ? std::sqrt(options.displacement_level_m2s / dt_s) : 0.0),
+        sigma_f_N_(options.enabled ? std::sqrt(options.force_level_N2s / dt_s) : 0.0),
+        enabled_(options.enabled) {}
+
+  double displacement_sigma_m() const { return sigma_x_m_; }
+  double force_sigma_N() const { return sigma_f_N_; }
+
+  /// Noise values for tick k.
+  Sample at_tick(std::uint64_t k) const {
+    if (!enabled_) return {0.0, 0.0};
+    const r123::Philox2x64::ctr_type counter = {{k, stream_}};
+    const auto bits = r123::Philox2x64{}(counter, key_);
+    const auto normal = r123::boxmuller(bits[0], bits[1]);
+    return {sigma_x_m_ * normal.x, sigma_f_N_ * normal.y};
+  }
+
+ private:
+  r123::Philox2x64::key_type key_;  // the seed
+  std::uint64_t stream_;            // second counter word
+  double sigma_x_m_;
+  double sigma_f_N_;
+  bool enabled_;
+};
+
+}  // namespace rths

@@ -1,0 +1,90 @@
+// One virtual RTHS run (BENCHMARK.md §4): numerical substructure, transfer system and controller
+// integrated together by RK4 at the loop rate, then J1–J9.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rths/control/controller.hpp"
+#include "rths/plant/plant_parameters.hpp"
+#include "rths/plant/sensor_noise.hpp"
+#include "rths/simulation/criteria.hpp"
+#include "rths/simulation/scenario.hpp"
+
+namespace rths {
+
+/// How the actuator's a2·x' term is formed.
+enum class Fidelity {
+  kExact,     ///< from the specimen velocity state (default)
+  kSimulink,  ///< as the reference Simulink model's Derivative block (needed for published numbers)
+};
+
+/// Which signal J1–J5 compare with the target.
+enum class TrackingSignal {
+  kMeasured,  ///< x_m (default)
+  kEstimate,  ///< the controller's tracking estimate (Controller::tracking_estimate_signal)
+};
+
+/// Outcome of a run. Only kOk and kForceLimit runs have criteria.
+enum class RunStatus {
+  kOk,          ///< finished within the force limit
+  kForceLimit,  ///< finished, but the actuator force reached its limit at least once
+  kDiverged,    ///< stopped early: a state became non-finite or ran away
+  kError,       ///< stopped: the controller threw or the setup was invalid (see message)
+};
+
+std::string_view to_string(Fidelity f);
+std::string_view to_string(TrackingSignal s);
+std::string_view to_string(RunStatus s);
+/// Parse "exact"/"simulink" and "measured"/"estimate"; std::nullopt otherwise.
+std::optional<Fidelity> parse_fidelity(std::string_view s);
+std::optional<TrackingSignal> parse_tracking_signal(std::string_view s);
+
+struct SimulationOptions {
+  Fidelity fidelity = Fidelity::kExact;
+  TrackingSignal tracking_signal = TrackingSignal::kMeasured;
+  SensorNoiseOptions noise;   ///< noise levels (the benchmark's by default)
+  NoiseKey noise_key;         ///< which noise realisation
+  /// A run whose floor or specimen displacement exceeds this is stopped as diverged, m (> 0).
+  double divergence_limit_m = 1.0;
+  /// Keep the time histories in the result (costs memory: ~8 doubles per tick).
+  bool record_history = false;
+
+  /// False, with `why` naming the field, when a value is out of range.
+  bool IsValid(std::string* why) const;
+};
+
+/// Per-tick time histories of one run (only when SimulationOptions::record_history).
+struct TimeHistory {
+  std::vector<double> t_s;
+  std::vector<double> x1_m, x2_m, x3_m;  ///< numerical substructure floors
+  std::vector<double> x_m_m;             ///< measured specimen displacement
+  std::vector<double> f_m_N;             ///< measured specimen force
+  std::vector<double> y_gc_m;            ///< actuator command
+  std::vector<SignalInfo> signal_info;   ///< the controller's logged signals ...
+  std::vector<std::vector<double>> signals;  ///< ... and their values, signal-major
+};
+
+struct SimulationResult {
+  RunStatus status = RunStatus::kOk;
+  std::string message;          ///< why a run stopped (empty when it finished)
+  double stop_time_s = 0.0;     ///< time of the last tick simulated, s
+  int ticks = 0;                ///< ticks simulated
+  bool force_saturated = false; ///< the actuator force reached ±force_limit_N at some evaluation
+  double peak_force_N = 0.0;    ///< max |f| of the actuator state at the ticks, N
+  Criteria criteria;            ///< J1–J9; NaN unless status is kOk or kForceLimit
+  std::optional<TimeHistory> history;
+
+  bool finished() const { return status == RunStatus::kOk || status == RunStatus::kForceLimit; }
+};
+
+/// Runs the loop of BENCHMARK.md §4 for `scenario` on the transfer system `plant` with
+/// `controller`. Never throws for numerical trouble or controller exceptions: they come back as
+/// kDiverged / kError with a message. Throws InputError for invalid plant or options (checked
+/// before running).
+SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant,
+                          const Controller& controller, const SimulationOptions& options);
+
+}  // namespace rths

@@ -1,0 +1,18 @@
+// The rths command-line subcommands. Each add_* registers its options on the app and returns
+// the function to run once parsing succeeded.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace rths::cli {
+
+using Command = std::function<int()>;
+
+Command add_simulate_command(CLI::App& app);
+Command add_reproduce_command(CLI::App& app);
+
+/// Validator: the option's value must parse as a finite number.
+const CLI::Validator& finite_number();
+
+}  // namespace rths::cli

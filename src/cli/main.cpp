@@ -1,0 +1,39 @@
+// rths: Monte Carlo robustness studies of controllers for real-time hybrid simulation.
+#include <exception>
+#include <fmt/core.h>
+#include <map>
+#include <string>
+
+#include "commands.hpp"
+#include "rths/error.hpp"
+#include "rths/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rths: virtual real-time hybrid simulation (RTHS) benchmark engine.\n"
+               "Simulates the RTHS benchmark of Silva et al. (2020) with the PI-P and sliding mode "
+               "controllers, and reports the benchmark's criteria J1-J9."};
+  app.set_version_flag("--version", std::string(rths::kVersion) + " (" + rths::kGitCommit + ")");
+  app.require_subcommand(1);
+  std::map<CLI::App*, rths::cli::Command> commands;
+  for (auto add : {rths::cli::add_simulate_command, rths::cli::add_reproduce_command}) {
+    auto command = add(app);
+    commands[app.get_subcommands({}).back()] = std::move(command);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, command] : commands) {
+      if (sub->parsed()) return command();
+    }
+  } catch (const rths::InputError& e) {
+    fmt::print(stderr, "rths: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "rths: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

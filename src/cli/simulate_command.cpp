@@ -1,0 +1,195 @@
+// `rths simulate`: one virtual RTHS run, its J1–J9, and optionally its time histories.
+#include <cmath>
+#include <cstdint>
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "rths/control/controller_factory.hpp"
+#include "rths/error.hpp"
+#include "rths/io/history_writer.hpp"
+#include "rths/simulation/simulation.hpp"
+
+namespace rths::cli {
+
+const CLI::Validator& finite_number() {
+  static const CLI::Validator v(
+      [](std::string& s) -> std::string {
+        std::size_t used = 0;
+        double x = 0.0;
+        try {
+          x = std::stod(s, &used);
+        } catch (const std::exception&) {
+          return "expected a number, got '" + s + "'";
+        }
+        if (used != s.size()) return "expected a number, got '" + s + "'";
+        if (!std::isfinite(x)) return "expected a finite number, got '" + s + "'";
+        return {};
+      },
+      "FINITE");
+  return v;
+}
+
+namespace {
+
+struct SimulateArgs {
+  std::string controller;
+  std::string case_name = "1";
+  std::string motion = "el-centro";
+  double intensity = 0.4;
+  std::optional<double> a3, beta1, beta2, ke, plant_gain;
+  std::string fidelity = "exact";
+  std::string tracking = "measured";
+  std::uint64_t seed = 1;
+  bool no_noise = false;
+  double kalman_q = 0.0;
+  bool no_boundary_layer = false;
+  std::optional<double> lambda, eta, kp, ki;
+  std::string history;
+  std::string format = "text";
+};
+
+void print_text(const SimulationResult& r, const RunMetadata& m) {
+  fmt::print("controller {}  case {}  motion {} (intensity {})  fidelity {}  tracking {}\n",
+             m.controller, m.case_name, m.motion, m.intensity, to_string(m.fidelity),
+             to_string(m.tracking_signal));
+  fmt::print("plant: a3 = {} 1/s, beta1 = {} 1/s, beta2 = {} 1/s^2, ke = {} N/m, gain = {}\n",
+             m.plant.a3_per_s, m.plant.beta1_per_s, m.plant.beta2_per_s2,
+             m.plant.specimen_stiffness_N_per_m, m.plant.command_gain);
+  fmt::print("status: {}{}{}\n", to_string(r.status), r.message.empty() ? "" : ": ", r.message);
+  fmt::print("force saturated: {}  (peak actuator force {:.1f} N)\n", r.force_saturated ? "yes" : "no",
+             r.peak_force_N);
+  fmt::print("{:>8}", "J1 ms");
+  for (int j = 2; j <= kNumCriteria; ++j) fmt::print("{:>8}", fmt::format("J{} %", j));
+  fmt::print("\n{:>8.1f}", r.criteria[0]);
+  for (int j = 1; j < kNumCriteria; ++j) fmt::print("{:>8.2f}", r.criteria[j]);
+  fmt::print("\n");
+}
+
+void print_json(const SimulationResult& r, const RunMetadata& m) {
+  nlohmann::ordered_json out;
+  for (int j = 0; j < kNumCriteria; ++j) {
+    const double v = r.criteria[j];
+    out["J" + std::to_string(j + 1)] = std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr;
+  }
+  out["status"] = to_string(r.status);
+  out["message"] = r.message;
+  out["force_saturated"] = r.force_saturated;
+  out["peak_force_N"] = r.peak_force_N;
+  out["stop_time_s"] = r.stop_time_s;
+  out["ticks"] = r.ticks;
+  out["controller"] = m.controller;
+  out["case"] = m.case_name;
+  out["motion"] = m.motion;
+  out["intensity"] = m.intensity;
+  out["fidelity"] = to_string(m.fidelity);
+  out["tracking_signal"] = to_string(m.tracking_signal);
+  out["seed"] = m.noise_key.seed;
+  out["a3"] = m.plant.a3_per_s;
+  out["beta1"] = m.plant.beta1_per_s;
+  out["beta2"] = m.plant.beta2_per_s2;
+  out["ke"] = m.plant.specimen_stiffness_N_per_m;
+  out["plant_gain"] = m.plant.command_gain;
+  fmt::print("{}\n", out.dump(2));
+}
+
+int run_simulate(const SimulateArgs& a) {
+  const auto fidelity = parse_fidelity(a.fidelity);
+  if (!fidelity) throw InputError("--fidelity '" + a.fidelity + "': expected exact or simulink");
+  const auto tracking = parse_tracking_signal(a.tracking);
+  if (!tracking) throw InputError("--tracking-signal '" + a.tracking + "': expected measured or estimate");
+
+  PlantParameters plant;
+  if (a.a3) plant.a3_per_s = *a.a3;
+  if (a.beta1) plant.beta1_per_s = *a.beta1;
+  if (a.beta2) plant.beta2_per_s2 = *a.beta2;
+  if (a.ke) plant.specimen_stiffness_N_per_m = *a.ke;
+  if (a.plant_gain) plant.command_gain = *a.plant_gain;
+  std::string why;
+  if (!plant.IsValid(&why)) throw InputError(why);
+
+  ControllerSpec spec;
+  spec.type = a.controller;
+  if (a.kp) spec.pi_p.kp = *a.kp;
+  if (a.ki) spec.pi_p.ki_per_s = *a.ki;
+  spec.smc.kalman_q = a.kalman_q;
+  spec.smc.boundary_layer = !a.no_boundary_layer;
+  if (a.lambda) spec.smc.lambda_per_s = *a.lambda;
+  if (a.eta) spec.smc.eta = *a.eta;
+  const ControllerContext context{kDt_s, PlantParameters{}};
+  const auto controller = make_controller(spec, context);
+
+  const Scenario scenario = Scenario::make(StructureCase::from_name_or_file(a.case_name),
+                                           GroundMotion::from_name_or_file(a.motion), a.intensity);
+  SimulationOptions options;
+  options.fidelity = *fidelity;
+  options.tracking_signal = *tracking;
+  options.noise.enabled = !a.no_noise;
+  options.noise_key = {a.seed, 0};
+  options.record_history = !a.history.empty();
+  const SimulationResult result = simulate(scenario, plant, *controller, options);
+
+  RunMetadata meta{controller->name(), scenario.structure.name, scenario.motion_name, a.intensity,
+                   *fidelity, *tracking, options.noise_key, plant};
+  if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
+  if (a.format == "json") {
+    print_json(result, meta);
+  } else {
+    print_text(result, meta);
+  }
+  return result.finished() ? 0 : 3;
+}
+
+}  // namespace
+
+Command add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Run one virtual RTHS simulation and print J1-J9 (J1 in ms, J2-J9 in %).\n"
+      "Exit status: 0 finished, 3 the run diverged or failed, 2 bad input.");
+  sub->add_option("--controller", args->controller, "Controller: pi-p or smc")
+      ->required()->check(CLI::IsMember({"pi-p", "smc"}));
+  sub->add_option("--case", args->case_name,
+                  "Partitioning case 1-4, or a JSON case file (mass_kg, stiffness_N_per_m, "
+                  "modal_damping_ratios)")->capture_default_str();
+  sub->add_option("--motion", args->motion,
+                  "Ground motion: el-centro, kobe, morgan-hill, chirp, or a file (.csv/.txt "
+                  "two columns time s, accel m/s^2; .AT2 PEER NGA in g; .mat 2xN)")->capture_default_str();
+  sub->add_option("--intensity", args->intensity, "Scale factor on the record (dimensionless)")
+      ->capture_default_str()->check(finite_number());
+  sub->add_option("--a3", args->a3, "Actuator pole a3, 1/s (nominal 3.3)")->check(finite_number());
+  sub->add_option("--beta1", args->beta1, "Servo-valve beta1, 1/s (nominal 425)")->check(finite_number());
+  sub->add_option("--beta2", args->beta2, "Servo-valve beta2, 1/s^2 (nominal 9.9976e4)")->check(finite_number());
+  sub->add_option("--ke", args->ke, "Specimen stiffness k_e, N/m (nominal 1.19e6)")->check(finite_number());
+  sub->add_option("--plant-gain", args->plant_gain, "Command gain of the plant (nominal 1.0261)")
+      ->check(finite_number());
+  sub->add_option("--fidelity", args->fidelity,
+                  "a2*x' term: exact (velocity state) or simulink (the reference model's Derivative "
+                  "block; needed for published numbers)")
+      ->capture_default_str()->check(CLI::IsMember({"exact", "simulink"}));
+  sub->add_option("--tracking-signal", args->tracking,
+                  "Signal J1-J5 use: measured (x_m) or estimate (the controller's, e.g. SMC's x_hat1)")
+      ->capture_default_str()->check(CLI::IsMember({"measured", "estimate"}));
+  sub->add_option("--seed", args->seed, "Sensor-noise seed (non-negative integer)")->capture_default_str();
+  sub->add_flag("--no-noise", args->no_noise, "Turn the sensor noise off");
+  sub->add_option("--kp", args->kp, "PI-P proportional gain (default 2)")->check(finite_number());
+  sub->add_option("--ki", args->ki, "PI-P integral gain, 1/s (default 95)")->check(finite_number());
+  sub->add_option("--kalman-q", args->kalman_q,
+                  "SMC estimator process noise Q on u (>= 0; 0 gives L = 0, the paper's choice)")
+      ->capture_default_str()->check(finite_number());
+  sub->add_flag("--no-boundary-layer", args->no_boundary_layer, "SMC: sat = sign(E), no boundary layer");
+  sub->add_option("--lambda", args->lambda, "SMC sliding-surface slope lambda, 1/s (default 188)")
+      ->check(finite_number());
+  sub->add_option("--eta", args->eta, "SMC reaching gain eta (default 0.1)")->check(finite_number());
+  sub->add_option("--history", args->history,
+                  "Write the time histories to this HDF5 file (t, x1-x3 and reference, x_m, f_m, "
+                  "y_gc, controller signals)");
+  sub->add_option("--format", args->format, "Output: text or json")
+      ->capture_default_str()->check(CLI::IsMember({"text", "json"}));
+  return [args] { return run_simulate(*args); };
+}
+
+}  // namespace rths::cli

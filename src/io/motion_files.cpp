@@ -1,0 +1,208 @@
+#include "rths/io/motion_files.hpp"
+
+#include <matio.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "rths/error.hpp"
+#include "rths/types.hpp"
+
+namespace rths {
+namespace {
+
+std::string where(const std::filesystem::path& path, std::size_t line) {
+  return "motion file '" + path.string() + "', line " + std::to_string(line);
+}
+
+bool is_separator(char c) { return c == ',' || c == ';' || c == ' ' || c == '\t' || c == '\r'; }
+
+/// Splits a line into fields on separators (runs of blanks count once; commas do not merge).
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    if (i >= line.size()) break;
+    std::size_t j = i;
+    while (j < line.size() && !is_separator(line[j])) ++j;
+    out.push_back(line.substr(i, j - i));
+    while (j < line.size() && (line[j] == ' ' || line[j] == '\t' || line[j] == '\r')) ++j;
+    if (j < line.size() && (line[j] == ',' || line[j] == ';')) ++j;
+    i = j;
+  }
+  return out;
+}
+
+/// Parses a whole field as a finite double; false otherwise.
+bool parse_double(std::string_view field, double& out) {
+  if (field.empty()) return false;
+  if (field.front() == '+') field.remove_prefix(1);
+  const auto* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, out);
+  return ec == std::errc{} && ptr == end && std::isfinite(out);
+}
+
+std::ifstream open(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open motion file '" + path.string() + "'");
+  return in;
+}
+
+}  // namespace
+
+MotionColumns read_motion_text(const std::filesystem::path& path) {
+  auto in = open(path);
+  MotionColumns out;
+  std::string line;
+  std::size_t number = 0;
+  bool seen_data_or_header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    std::string_view view(line);
+    const auto first = view.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos || view[first] == '#') continue;
+    const auto fields = split_fields(view);
+    double t = 0.0;
+    double a = 0.0;
+    const bool numeric = fields.size() == 2 && parse_double(fields[0], t) && parse_double(fields[1], a);
+    if (!numeric) {
+      if (!seen_data_or_header) {  // one header line is allowed before the data
+        seen_data_or_header = true;
+        continue;
+      }
+      throw InputError(where(path, number) + ": expected two finite numbers (time s, "
+                       "acceleration m/s²), got '" + line + "'");
+    }
+    seen_data_or_header = true;
+    out.time_s.push_back(t);
+    out.accel_mps2.push_back(a);
+  }
+  if (in.bad()) throw InputError("error reading motion file '" + path.string() + "'");
+  return out;
+}
+
+MotionColumns read_motion_at2(const std::filesystem::path& path) {
+  auto in = open(path);
+  std::string line;
+  std::size_t number = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::getline(in, line)) {
+      throw InputError("motion file '" + path.string() + "': AT2 header ends at line " +
+                       std::to_string(number) + ", expected 4 header lines");
+    }
+    ++number;
+  }
+  if (!std::getline(in, line)) {
+    throw InputError("motion file '" + path.string() + "': AT2 header has no NPTS/DT line 4");
+  }
+  ++number;
+  // Either "NPTS=  3930, DT=   .0100 SEC" (NGA) or "3930   .0100   NPTS, DT" (older files).
+  long npts = -1;
+  double dt = 0.0;
+  {
+    std::string upper = line;
+    for (auto& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    auto number_after = [&](const std::string& key, double& value) {
+      const auto pos = upper.find(key);
+      if (pos == std::string::npos) return false;
+      auto p = upper.find_first_of("0123456789.+-", pos + key.size());
+      if (p == std::string::npos) return false;
+      auto e = upper.find_first_not_of("0123456789.+-E", p);
+      return parse_double(std::string_view(upper).substr(p, e == std::string::npos ? e : e - p),
+                          value);
+    };
+    double n = 0.0;
+    if (upper.find('=') != std::string::npos) {
+      if (!number_after("NPTS", n) || !number_after("DT", dt)) npts = -1;
+      else npts = static_cast<long>(n);
+    } else {
+      const auto fields = split_fields(line);
+      if (fields.size() >= 2 && parse_double(fields[0], n) && parse_double(fields[1], dt)) {
+        npts = static_cast<long>(n);
+      }
+    }
+    if (npts <= 1 || !(dt > 0.0) || static_cast<double>(npts) != n) {
+      throw InputError(where(path, number) + ": expected 'NPTS= <count>, DT= <step> SEC' with "
+                       "count >= 2 and step > 0, got '" + line + "'");
+    }
+  }
+  MotionColumns out;
+  out.accel_mps2.reserve(static_cast<std::size_t>(std::min(npts, 10'000'000L)));
+  while (std::getline(in, line)) {
+    ++number;
+    for (const auto field : split_fields(line)) {
+      double a_g = 0.0;
+      if (!parse_double(field, a_g)) {
+        throw InputError(where(path, number) + ": expected accelerations in g, got '" +
+                         std::string(field) + "'");
+      }
+      if (static_cast<long>(out.accel_mps2.size()) == npts) {
+        throw InputError(where(path, number) + ": more values than NPTS = " + std::to_string(npts));
+      }
+      out.accel_mps2.push_back(a_g * kGravity_mps2);
+    }
+  }
+  if (static_cast<long>(out.accel_mps2.size()) != npts) {
+    throw InputError("motion file '" + path.string() + "': NPTS = " + std::to_string(npts) +
+                     " but " + std::to_string(out.accel_mps2.size()) + " values follow");
+  }
+  out.time_s.resize(out.accel_mps2.size());
+  for (std::size_t i = 0; i < out.time_s.size(); ++i) out.time_s[i] = static_cast<double>(i) * dt;
+  return out;
+}
+
+MotionColumns read_motion_mat(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::unique_ptr<mat_t, decltype(&Mat_Close)> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY),
+                                                   &Mat_Close);
+  if (!mat) throw InputError("motion file '" + file + "' is not a readable MATLAB .mat file");
+  using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
+  VarPtr chosen(nullptr, &Mat_VarFree);
+  std::string names;
+  while (true) {
+    VarPtr info(Mat_VarReadNextInfo(mat.get()), &Mat_VarFree);
+    if (!info) break;
+    const std::string name = info->name ? info->name : "";
+    names += (names.empty() ? "" : ", ") + name;
+    const bool two_d = info->rank == 2 && (info->dims[0] == 2 || info->dims[1] == 2) &&
+                       info->dims[0] * info->dims[1] >= 4;
+    if (info->class_type != MAT_C_DOUBLE || info->isComplex || !two_d) continue;
+    const bool preferred = name.size() >= 5 && name.compare(name.size() - 5, 5, "Accel") == 0;
+    if (!chosen || preferred) {
+      VarPtr full(Mat_VarRead(mat.get(), name.c_str()), &Mat_VarFree);
+      if (full && full->data != nullptr) chosen = std::move(full);
+      if (preferred && chosen) break;
+    }
+  }
+  if (!chosen) {
+    throw InputError("motion file '" + file + "': no real double 2×N or N×2 matrix found (variables: " +
+                     (names.empty() ? std::string("none") : names) + ")");
+  }
+  const std::size_t rows = chosen->dims[0];
+  const std::size_t cols = chosen->dims[1];
+  const auto* data = static_cast<const double*>(chosen->data);  // column-major
+  MotionColumns out;
+  const bool by_rows = rows == 2;  // 2×N: row 1 time, row 2 acceleration
+  const std::size_t n = by_rows ? cols : rows;
+  out.time_s.resize(n);
+  out.accel_mps2.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.time_s[i] = by_rows ? data[2 * i] : data[i];
+    out.accel_mps2[i] = by_rows ? data[2 * i + 1] : data[rows + i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(out.time_s[i]) || !std::isfinite(out.accel_mps2[i])) {
+      throw InputError("motion file '" + file + "', variable '" + chosen->name + "': sample " +
+                       std::to_string(i + 1) + " is not finite");
+    }
+  }
+  return out;
+}
+
+}  // namespace rths
