@@ -22,8 +22,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
-# Warnings as errors on project code only.
+# Warnings as errors on project code only. g++ 12 reports false -Wrestrict errors inside
+# libstdc++ for `"literal" + std::string` at -O2/-O3 (GCC bug 105329); that one is turned off.
 set(RTHS_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND RTHS_WARNINGS -Wno-restrict)
+endif()
 
 # Git commit, recorded in results files and printed by --version.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

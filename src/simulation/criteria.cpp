@@ -10,17 +10,18 @@
 namespace rths {
 namespace {
 
-/// Σ a[i]·b[i] with four accumulators (keeps the loop pipelined without -ffast-math).
-double dot(const double* a, const double* b, std::size_t n) {
+/// Σ (a[i] − ma)(b[i] − mb) with four accumulators (keeps the loop pipelined without
+/// -ffast-math).
+double centred_dot(const double* a, double ma, const double* b, double mb, std::size_t n) {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
+    s0 += (a[i] - ma) * (b[i] - mb);
+    s1 += (a[i + 1] - ma) * (b[i + 1] - mb);
+    s2 += (a[i + 2] - ma) * (b[i + 2] - mb);
+    s3 += (a[i + 3] - ma) * (b[i + 3] - mb);
   }
-  for (; i < n; ++i) s0 += a[i] * b[i];
+  for (; i < n; ++i) s0 += (a[i] - ma) * (b[i] - mb);
   return (s0 + s1) + (s2 + s3);
 }
 
@@ -49,32 +50,37 @@ int best_correlation_lag(std::span<const double> target, std::span<const double>
     throw std::invalid_argument("criteria: J1: " + std::to_string(n) +
                                 " samples are too few for lags up to " + std::to_string(max_lag));
   }
-  // Centre both signals once (the correlation is invariant to it; it limits cancellation),
-  // then window sums come from prefix sums and only Σxy costs O(N) per lag.
+  // Work with both signals centred on their whole-run means (the correlation is invariant to
+  // the shift; it limits cancellation). The window sums of lag ℓ differ from the whole-run sums
+  // by at most max_lag terms, so only the cross term costs O(N) per lag, and nothing allocates.
   const double mx = mean(tracking);
   const double my = mean(target);
-  std::vector<double> x(n), y(n);
+  const double* x = tracking.data();
+  const double* y = target.data();
+  double sx_all = 0.0, sxx_all = 0.0, sy_all = 0.0, syy_all = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    x[i] = tracking[i] - mx;
-    y[i] = target[i] - my;
-  }
-  std::vector<double> px(n + 1, 0.0), pxx(n + 1, 0.0), py(n + 1, 0.0), pyy(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    px[i + 1] = px[i] + x[i];
-    pxx[i + 1] = pxx[i] + x[i] * x[i];
-    py[i + 1] = py[i] + y[i];
-    pyy[i + 1] = pyy[i] + y[i] * y[i];
+    const double dx = x[i] - mx;
+    const double dy = y[i] - my;
+    sx_all += dx;
+    sxx_all += dx * dx;
+    sy_all += dy;
+    syy_all += dy * dy;
   }
   int best = 0;
   double best_r = -std::numeric_limits<double>::infinity();
   for (int lag = 0; lag <= max_lag; ++lag) {
     const std::size_t l = static_cast<std::size_t>(lag);
     const std::size_t m = n - l;  // x[l..n), y[0..m)
-    const double sx = px[n] - px[l];
-    const double sxx = pxx[n] - pxx[l];
-    const double sy = py[m];
-    const double syy = pyy[m];
-    const double sxy = dot(x.data() + l, y.data(), m);
+    double sx = sx_all, sxx = sxx_all, sy = sy_all, syy = syy_all;
+    for (std::size_t i = 0; i < l; ++i) {  // x[0..l) and y[m..n) fall out of the window
+      const double dx = x[i] - mx;
+      const double dy = y[m + i] - my;
+      sx -= dx;
+      sxx -= dx * dx;
+      sy -= dy;
+      syy -= dy * dy;
+    }
+    const double sxy = centred_dot(x + l, mx, y, my, m);
     const double dm = static_cast<double>(m);
     const double cov = sxy - sx * sy / dm;
     const double var = (sxx - sx * sx / dm) * (syy - sy * sy / dm);

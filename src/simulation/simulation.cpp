@@ -105,9 +105,12 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
   controller.initialize(std::span<double>(y).subspan(kControllerOffset), xd);
   Rk4Workspace workspace(y.size());
 
-  // Signals every run keeps for the criteria.
+  // Signals every run keeps for the criteria. The buffers are reused by the runs of a thread:
+  // fresh multi-megabyte allocations per run cost more in page faults than the run itself.
+  // Every element is written before it is read, so nothing carries over between runs.
   const auto n = static_cast<std::size_t>(n_ticks);
-  std::vector<double> x1(n), x2(n), x3(n), tracking(n);
+  thread_local std::vector<double> x1, x2, x3, tracking;
+  for (auto* v : {&x1, &x2, &x3, &tracking}) v->resize(n);
   const bool need_signals = options.record_history || options.tracking_signal == TrackingSignal::kEstimate;
 
   SimulationResult result;
@@ -240,7 +243,10 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
   result.force_saturated = saturated;
   result.status = saturated ? RunStatus::kForceLimit : RunStatus::kOk;
   const auto& ref = scenario.reference.floor_displacement_m;
-  result.criteria = compute_criteria({x1, tracking, x2, x3, ref[0], ref[1], ref[2]}, dt);
+  result.criteria = compute_criteria({std::span<const double>(x1).first(n), std::span<const double>(tracking).first(n),
+                                      std::span<const double>(x2).first(n), std::span<const double>(x3).first(n),
+                                      ref[0], ref[1], ref[2]},
+                                     dt);
   for (double c : result.criteria.j) {
     if (!std::isfinite(c)) {
       stop(RunStatus::kDiverged, "criteria are not finite");

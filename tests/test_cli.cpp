@@ -1,0 +1,99 @@
+// The rths executable, run as a user would: output formats, help, and bad input.
+#include <catch2/catch.hpp>
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+
+#include "test_util.hpp"
+
+namespace {
+
+struct Output {
+  int exit_code;
+  std::string text;  // stdout and stderr
+};
+
+Output run(const std::string& args) {
+  const std::string cmd = std::string(RTHS_EXECUTABLE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::string text;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) text.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+}  // namespace
+
+TEST_CASE("simulate --format json prints J1-J9, status and force_saturated") {
+  const auto out = run("simulate --controller pi-p --case 1 --motion el-centro --fidelity simulink --format json");
+  REQUIRE(out.exit_code == 0);
+  const auto j = nlohmann::json::parse(out.text);
+  for (int i = 1; i <= 9; ++i) REQUIRE(j.at("J" + std::to_string(i)).is_number());
+  CHECK(j.at("J1").get<double>() == 4.6);
+  CHECK(j.at("J2").get<double>() == Approx(10.38).epsilon(0.02));
+  CHECK(j.at("status") == "ok");
+  CHECK(j.at("force_saturated") == false);
+}
+
+TEST_CASE("simulate --history writes the time histories") {
+  rths::test::TempDir dir;
+  const auto h5 = dir.path() / "run.h5";
+  const auto out = run("simulate --controller smc --case 2 --motion el-centro --history " + h5.string());
+  REQUIRE(out.exit_code == 0);
+  CHECK_THAT(out.text, Catch::Contains("J2 %"));
+  CHECK(std::filesystem::file_size(h5) > 100000);
+}
+
+TEST_CASE("help documents every option with units and defaults") {
+  const auto top = run("--help");
+  CHECK(top.exit_code == 0);
+  CHECK_THAT(top.text, Catch::Contains("simulate") && Catch::Contains("reproduce"));
+  const auto sim = run("simulate --help");
+  CHECK(sim.exit_code == 0);
+  for (const char* opt : {"--controller", "--case", "--motion", "--intensity", "--a3", "--beta1", "--beta2",
+                          "--ke", "--plant-gain", "--fidelity", "--tracking-signal", "--seed", "--kalman-q",
+                          "--no-boundary-layer", "--lambda", "--eta", "--history", "--format"}) {
+    CHECK_THAT(sim.text, Catch::Contains(opt));
+  }
+  CHECK_THAT(sim.text, Catch::Contains("N/m") && Catch::Contains("1/s^2") && Catch::Contains("1/s"));
+}
+
+TEST_CASE("bad input gives a message naming the problem and a non-zero exit") {
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"simulate --controller lqg", "lqg"},
+      {"simulate --controller pi-p --case 9", "unknown benchmark case 9"},
+      {"simulate --controller pi-p --motion loma-prieta", "unknown motion 'loma-prieta'"},
+      {"simulate --controller pi-p --a3 fast", "--a3"},
+      {"simulate --controller pi-p --ke inf", "finite"},
+      {"simulate --controller pi-p --beta2 nan", "finite"},
+      {"simulate --controller pi-p --intensity 1e999", "--intensity"},
+      {"simulate --controller pi-p --ke -5", "specimen_stiffness_N_per_m"},
+      {"simulate --controller pi-p --fidelity best", "--fidelity"},
+      {"simulate --controller pi-p --tracking-signal estimate", "reports no tracking estimate"},
+      {"simulate --controller smc --kalman-q -1", "kalman_q"},
+  };
+  for (const auto& c : cases) {
+    const auto out = run(c.args);
+    INFO(c.args << "\n" << out.text);
+    CHECK(out.exit_code != 0);
+    CHECK_THAT(out.text, Catch::Contains(c.message));
+  }
+}
+
+TEST_CASE("a malformed motion file is named, and no history file is left behind") {
+  rths::test::TempDir dir;
+  const auto motion = dir.file("quake.csv", "time,accel\n0,0\n0.01,0.5\n0.02,oops\n");
+  const auto h5 = dir.path() / "out.h5";
+  const auto out = run("simulate --controller pi-p --motion " + motion.string() + " --history " + h5.string());
+  CHECK(out.exit_code == 2);
+  CHECK_THAT(out.text, Catch::Contains("quake.csv") && Catch::Contains("line 4"));
+  CHECK_FALSE(std::filesystem::exists(h5));
+}

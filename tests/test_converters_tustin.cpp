@@ -1,0 +1,61 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+
+#include "rths/control/converters.hpp"
+#include "rths/control/tustin_filter.hpp"
+#include "rths/types.hpp"
+
+using namespace rths;
+
+TEST_CASE("A/D clips to ±3.8 then quantizes to 2⁻¹⁸; D/A quantizes then clips") {
+  const ConverterOptions o;
+  const double q = std::ldexp(1.0, -18);
+  CHECK(analog_to_digital(0.0, o) == 0.0);
+  CHECK(analog_to_digital(1.4 * q, o) == q);
+  CHECK(analog_to_digital(1.6 * q, o) == 2 * q);
+  CHECK(analog_to_digital(2.5 * q, o) == 3 * q);    // halves away from zero
+  CHECK(analog_to_digital(-2.5 * q, o) == -3 * q);
+  CHECK(analog_to_digital(12.0, o) == std::round(3.8 / q) * q);
+  CHECK(analog_to_digital(-12.0, o) == -std::round(3.8 / q) * q);
+  CHECK(digital_to_analog(12.0, o) == 3.8);          // clipped after quantizing
+  CHECK(digital_to_analog(-3.8000001, o) == -3.8);
+  CHECK(digital_to_analog(0.123456789, o) == std::round(0.123456789 / q) * q);
+}
+
+TEST_CASE("Tustin's discretisation equals the continuous response at the pre-warped frequency") {
+  // G(e^{jωT}) of Tustin = G_c(j (2/T) tan(ωT/2)), exactly.
+  const double dt = kDt_s;
+  const double b1 = 50.83163360273612, b0 = 8570.397339444286, a0 = 8570.397339444286;
+  const TustinFilter lead(b1, b0, 1.0, a0, dt);
+  for (double f_Hz : {0.5, 10.0, 100.0, 800.0, 1900.0}) {
+    const double w = 2 * M_PI * f_Hz;
+    const std::complex<double> zinv = std::exp(std::complex<double>(0.0, -w * dt));
+    const auto discrete = (lead.n0() + lead.n1() * zinv) / (1.0 + lead.d1() * zinv);
+    const std::complex<double> s(0.0, 2.0 / dt * std::tan(w * dt / 2.0));
+    const auto continuous = (b1 * s + b0) / (s + a0);
+    INFO(f_Hz << " Hz");
+    CHECK(std::abs(discrete - continuous) < 1e-12 * std::abs(continuous));
+  }
+}
+
+TEST_CASE("the Tustin PI's step response is Kp + Ki·dt·(k + 1/2)") {
+  const double dt = kDt_s;
+  const TustinFilter pi(2.0, 95.0, 1.0, 0.0, dt);
+  double state = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const double y = pi.step(1.0, state);
+    REQUIRE(y == Approx(2.0 + 95.0 * dt * (k + 0.5)).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("the Tustin lead filter's step response settles at its DC gain") {
+  const TustinFilter lead(50.83163360273612, 8570.397339444286, 1.0, 8570.397339444286, kDt_s);
+  double state = 0.0;
+  const double first = lead.step(1.0, state);
+  CHECK(first == Approx(lead.n0()));
+  CHECK(first > 1.0);  // phase lead: overshoots at once
+  double y = first;
+  for (int k = 0; k < 200; ++k) y = lead.step(1.0, state);
+  CHECK(y == Approx(1.0).epsilon(1e-12));
+}

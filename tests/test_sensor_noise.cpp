@@ -1,0 +1,46 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "rths/plant/sensor_noise.hpp"
+
+using namespace rths;
+
+TEST_CASE("sensor noise has the benchmark's variances and is white") {
+  const SensorNoise noise({7, 3}, {}, kDt_s);
+  CHECK(noise.displacement_sigma_m() == Approx(1.6e-5));
+  CHECK(noise.force_sigma_N() == Approx(std::sqrt(1.16e-3 * 4096.0)));
+  const int n = 200000;
+  double sx = 0, sxx = 0, sf = 0, sff = 0, sxf = 0, lag1 = 0, prev = 0;
+  for (int k = 0; k < n; ++k) {
+    const auto v = noise.at_tick(static_cast<std::uint64_t>(k));
+    const double x = v.displacement_m / 1.6e-5;
+    const double f = v.force_N / noise.force_sigma_N();
+    sx += x; sxx += x * x; sf += f; sff += f * f; sxf += x * f; lag1 += x * prev;
+    prev = x;
+  }
+  // Standard errors: mean ~ 1/√n = 0.0022, variance ~ √(2/n) = 0.0032.
+  CHECK(std::abs(sx / n) < 0.01);
+  CHECK(std::abs(sf / n) < 0.01);
+  CHECK(sxx / n == Approx(1.0).epsilon(0.015));
+  CHECK(sff / n == Approx(1.0).epsilon(0.015));
+  CHECK(std::abs(sxf / n) < 0.01);
+  CHECK(std::abs(lag1 / n) < 0.01);
+}
+
+TEST_CASE("noise is a pure function of (seed, stream, tick)") {
+  const SensorNoise a({11, 5}, {}, kDt_s);
+  const SensorNoise b({11, 5}, {}, kDt_s);
+  const SensorNoise other_stream({11, 6}, {}, kDt_s);
+  const SensorNoise other_seed({12, 5}, {}, kDt_s);
+  for (std::uint64_t k : {0ull, 1ull, 99999ull}) {
+    CHECK(a.at_tick(k).displacement_m == b.at_tick(k).displacement_m);
+    CHECK(a.at_tick(k).force_N == b.at_tick(k).force_N);
+    CHECK(a.at_tick(k).displacement_m != other_stream.at_tick(k).displacement_m);
+    CHECK(a.at_tick(k).displacement_m != other_seed.at_tick(k).displacement_m);
+  }
+  SensorNoiseOptions off;
+  off.enabled = false;
+  const SensorNoise silent({11, 5}, off, kDt_s);
+  CHECK(silent.at_tick(3).displacement_m == 0.0);
+  CHECK(silent.at_tick(3).force_N == 0.0);
+}

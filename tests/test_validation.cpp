@@ -1,0 +1,63 @@
+// Validation against the published benchmark results (BENCHMARK.md §5).
+#include <catch2/catch.hpp>
+
+#include "rths/control/controller_factory.hpp"
+#include "rths/simulation/published_results.hpp"
+#include "rths/simulation/simulation.hpp"
+
+using namespace rths;
+
+namespace {
+
+const Scenario& el_centro(int c) {
+  static const std::vector<Scenario> all = [] {
+    std::vector<Scenario> v;
+    const auto motion = GroundMotion::benchmark("el-centro");
+    for (int i = 1; i <= 4; ++i) v.push_back(Scenario::make(StructureCase::benchmark(i), motion, 0.4));
+    return v;
+  }();
+  return all[static_cast<std::size_t>(c - 1)];
+}
+
+SimulationResult run(const std::string& type, int c, Fidelity fidelity) {
+  ControllerSpec spec;
+  spec.type = type;
+  const auto controller = make_controller(spec, {kDt_s, {}});
+  SimulationOptions o;
+  o.fidelity = fidelity;
+  o.noise_key = {1, static_cast<std::uint64_t>(c)};
+  return simulate(el_centro(c), {}, *controller, o);
+}
+
+}  // namespace
+
+TEST_CASE("PI-P reproduces the published Table 4 (El Centro, nominal plant, cases 1-4)") {
+  for (int c = 1; c <= 4; ++c) {
+    const auto r = run("pi-p", c, Fidelity::kSimulink);
+    REQUIRE(r.status == RunStatus::kOk);
+    const auto& pub = kPublishedPiPElCentro[static_cast<std::size_t>(c - 1)];
+    INFO("case " << c);
+    CHECK(r.criteria[0] == pub[0]);  // J1 equal
+    for (int j : {1, 3, 5, 6, 7, 8}) {  // J2, J4, J6–J9: within 2 %
+      INFO("J" << j + 1 << " = " << r.criteria[j] << ", published " << pub[j]);
+      CHECK(r.criteria[j] == Approx(pub[j]).epsilon(0.02));
+    }
+    for (int j : {2, 4}) {  // J3, J5 (peaks move with the noise realisation): within 5 %
+      INFO("J" << j + 1 << " = " << r.criteria[j] << ", published " << pub[j]);
+      CHECK(r.criteria[j] == Approx(pub[j]).epsilon(0.05));
+    }
+  }
+}
+
+TEST_CASE("SMC beats PI-P on J2-J9 in all four cases (nominal plant, El Centro)") {
+  for (int c = 1; c <= 4; ++c) {
+    const auto pip = run("pi-p", c, Fidelity::kExact);
+    const auto smc = run("smc", c, Fidelity::kExact);
+    REQUIRE(pip.finished());
+    REQUIRE(smc.finished());
+    for (int j = 1; j < kNumCriteria; ++j) {
+      INFO("case " << c << " J" << j + 1 << ": SMC " << smc.criteria[j] << ", PI-P " << pip.criteria[j]);
+      CHECK(smc.criteria[j] < pip.criteria[j]);
+    }
+  }
+}
