@@ -18,6 +18,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
+find_package(toml11 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
@@ -55,6 +58,16 @@ add_library(rths_core
   src/simulation/scenario.cpp
   src/simulation/simulation.cpp
   src/simulation/criteria.cpp
+  src/io/run_journal.cpp
+  src/io/results_file.cpp
+  src/io/table.cpp
+  src/study/distribution.cpp
+  src/study/sampler.cpp
+  src/study/study.cpp
+  src/study/campaign.cpp
+  src/study/campaign_runner.cpp
+  src/study/statistics.cpp
+  src/study/summary.cpp
 )
 add_library(rths::core ALIAS rths_core)
 target_include_directories(rths_core
@@ -65,7 +78,8 @@ target_include_directories(rths_core SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
 target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen
-  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO)
+  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11
+          fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS})
 
@@ -73,6 +87,8 @@ add_executable(rths
   src/cli/main.cpp
   src/cli/simulate_command.cpp
   src/cli/reproduce_command.cpp
+  src/cli/run_command.cpp
+  src/cli/results_commands.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(rths PRIVATE ${RTHS_WARNINGS})

@@ -11,6 +11,9 @@ using Command = std::function<int()>;
 
 Command add_simulate_command(CLI::App& app);
 Command add_reproduce_command(CLI::App& app);
+Command add_run_command(CLI::App& app);
+Command add_summary_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 /// Validator: the option's value must parse as a finite number.
 const CLI::Validator& finite_number();

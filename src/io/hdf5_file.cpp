@@ -72,27 +72,84 @@ Handle create_group(Id parent, const std::string& name) {
                       "creating group '" + name + "'"));
 }
 
-void write_vector(Id parent, const std::string& name, std::span<const double> values,
-                  const std::string& units, const std::string& description) {
-  const hsize_t n = values.size();
-  Handle space(check(H5Screate_simple(1, &n, nullptr), "dataspace for '" + name + "'"));
+namespace {
+
+/// Creates a chunked, shuffled, deflated, Fletcher32-checksummed dataset of `file_type` with
+/// dimensions `dims` (1 or 2) and writes `data` (memory type `mem_type`) into it.
+Handle write_dataset(Id parent, const std::string& name, Id file_type, Id mem_type, const void* data,
+                     std::initializer_list<hsize_t> dims_list) {
+  const std::vector<hsize_t> dims(dims_list);
+  const int rank = static_cast<int>(dims.size());
+  Handle space(check(H5Screate_simple(rank, dims.data(), nullptr), "dataspace for '" + name + "'"));
   Handle props(check(H5Pcreate(H5P_DATASET_CREATE), "properties for '" + name + "'"));
-  if (n > 0) {
-    const hsize_t chunk = std::min<hsize_t>(n, 16384);
-    check_status(H5Pset_chunk(props.id(), 1, &chunk), "chunking '" + name + "'");
+  hsize_t total = 1;
+  for (auto d : dims) total *= d;
+  if (total > 0) {
+    std::vector<hsize_t> chunk(dims);
+    chunk[0] = std::min<hsize_t>(dims[0], rank == 1 ? 16384 : 4096);
+    check_status(H5Pset_chunk(props.id(), rank, chunk.data()), "chunking '" + name + "'");
     check_status(H5Pset_fletcher32(props.id()), "checksum on '" + name + "'");
     check_status(H5Pset_shuffle(props.id()), "shuffle on '" + name + "'");
     check_status(H5Pset_deflate(props.id(), 4), "compression on '" + name + "'");
   }
-  Handle set(check(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT,
-                              props.id(), H5P_DEFAULT),
+  Handle set(check(H5Dcreate2(parent, name.c_str(), file_type, space.id(), H5P_DEFAULT, props.id(), H5P_DEFAULT),
                    "creating dataset '" + name + "'"));
-  if (n > 0) {
-    check_status(H5Dwrite(set.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-                 "writing dataset '" + name + "'");
+  if (total > 0) {
+    check_status(H5Dwrite(set.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing dataset '" + name + "'");
   }
+  return set;
+}
+
+Handle vl_string_type() {
+  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
+  check_status(H5Tset_size(type.id(), H5T_VARIABLE), "string size");
+  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
+  return type;
+}
+
+}  // namespace
+
+void write_vector(Id parent, const std::string& name, std::span<const double> values,
+                  const std::string& units, const std::string& description) {
+  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), {values.size()});
   write_attribute(set.id(), "units", units);
   write_attribute(set.id(), "description", description);
+}
+
+void write_matrix(Id parent, const std::string& name, std::span<const double> values, std::size_t rows,
+                  std::size_t cols, const std::string& units, const std::string& description) {
+  if (values.size() != rows * cols) throw std::invalid_argument("write_matrix: size mismatch for " + name);
+  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), {rows, cols});
+  write_attribute(set.id(), "units", units);
+  write_attribute(set.id(), "description", description);
+}
+
+void write_int8_vector(Id parent, const std::string& name, std::span<const std::int8_t> values,
+                       const std::string& description) {
+  Handle set = write_dataset(parent, name, H5T_STD_I8LE, H5T_NATIVE_INT8, values.data(), {values.size()});
+  write_attribute(set.id(), "description", description);
+}
+
+void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
+                         const std::string& description) {
+  std::vector<const char*> ptrs;
+  for (const auto& v : values) ptrs.push_back(v.c_str());
+  Handle type = vl_string_type();
+  const hsize_t n = values.size();
+  Handle space(check(H5Screate_simple(1, &n, nullptr), "dataspace for '" + name + "'"));
+  Handle set(check(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "creating dataset '" + name + "'"));
+  if (n > 0) check_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "writing '" + name + "'");
+  write_attribute(set.id(), "description", description);
+}
+
+void write_string(Id parent, const std::string& name, const std::string& value) {
+  Handle type = vl_string_type();
+  Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
+  Handle set(check(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   "creating dataset '" + name + "'"));
+  const char* p = value.c_str();
+  check_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing '" + name + "'");
 }
 
 void write_attribute(Id object, const std::string& name, const std::string& value) {
@@ -119,6 +176,111 @@ void write_attribute(Id object, const std::string& name, std::int64_t value) {
   Handle attr(check(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
                     "creating attribute '" + name + "'"));
   check_status(H5Awrite(attr.id(), H5T_NATIVE_INT64, &value), "writing attribute '" + name + "'");
+}
+
+Handle open_file_rw(const std::filesystem::path& path) {
+  silence_hdf5();
+  const Id id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file for writing");
+  return Handle(id);
+}
+
+Handle open_group(Id parent, const std::string& name) {
+  const Id id = H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
+  if (id < 0) throw InputError("HDF5: no group '" + name + "'");
+  return Handle(id);
+}
+
+bool exists(Id parent, const std::string& path) {
+  // Check each component, as H5Lexists requires.
+  std::size_t pos = 0;
+  while (true) {
+    const auto next = path.find('/', pos);
+    const std::string prefix = path.substr(0, next);
+    if (H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (next == std::string::npos) return true;
+    pos = next + 1;
+  }
+}
+
+namespace {
+
+/// Opens dataset `name`, checks its rank, returns its dimensions.
+Handle open_dataset(Id parent, const std::string& name, int rank, std::vector<hsize_t>& dims) {
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (!set.valid()) throw InputError("HDF5: no dataset '" + name + "'");
+  Handle space(check(H5Dget_space(set.id()), "dataspace of '" + name + "'"));
+  if (H5Sget_simple_extent_ndims(space.id()) != rank) {
+    throw InputError("HDF5: dataset '" + name + "' has rank " + std::to_string(H5Sget_simple_extent_ndims(space.id())) +
+                     ", expected " + std::to_string(rank));
+  }
+  dims.assign(static_cast<std::size_t>(rank), 0);
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  hsize_t total = 1;
+  for (auto d : dims) total *= d;
+  if (total > (hsize_t{1} << 31)) throw InputError("HDF5: dataset '" + name + "' is implausibly large");
+  return set;
+}
+
+}  // namespace
+
+std::vector<double> read_matrix(Id parent, const std::string& name, std::size_t& rows, std::size_t& cols) {
+  std::vector<hsize_t> dims;
+  Handle set = open_dataset(parent, name, 2, dims);
+  rows = dims[0];
+  cols = dims[1];
+  std::vector<double> out(rows * cols);
+  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
+  }
+  return out;
+}
+
+std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
+  std::vector<hsize_t> dims;
+  Handle set = open_dataset(parent, name, 1, dims);
+  std::vector<std::int8_t> out(dims[0]);
+  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
+  }
+  return out;
+}
+
+std::vector<std::string> read_string_vector(Id parent, const std::string& name) {
+  std::vector<hsize_t> dims;
+  Handle set = open_dataset(parent, name, 1, dims);
+  Handle type = vl_string_type();
+  std::vector<char*> ptrs(dims[0], nullptr);
+  if (!ptrs.empty() && H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
+    throw InputError("HDF5: cannot read strings '" + name + "'");
+  }
+  std::vector<std::string> out;
+  for (char* p : ptrs) {
+    out.emplace_back(p ? p : "");
+    H5free_memory(p);
+  }
+  return out;
+}
+
+std::string read_string(Id parent, const std::string& name) {
+  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (!set.valid()) throw InputError("HDF5: no dataset '" + name + "'");
+  Handle type = vl_string_type();
+  char* p = nullptr;
+  if (H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) {
+    throw InputError("HDF5: cannot read string '" + name + "'");
+  }
+  std::string out = p ? p : "";
+  H5free_memory(p);
+  return out;
+}
+
+std::int64_t read_int_attribute(Id object, const std::string& name) {
+  Handle attr(H5Aopen(object, name.c_str(), H5P_DEFAULT));
+  if (!attr.valid()) throw InputError("HDF5: no attribute '" + name + "'");
+  std::int64_t v = 0;
+  check_status(H5Aread(attr.id(), H5T_NATIVE_INT64, &v), "reading attribute '" + name + "'");
+  return v;
 }
 
 std::vector<double> read_vector(Id parent, const std::string& name) {

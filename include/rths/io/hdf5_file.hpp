@@ -41,12 +41,34 @@ Handle create_group(Id parent, const std::string& name);
 void write_vector(Id parent, const std::string& name, std::span<const double> values,
                   const std::string& units, const std::string& description);
 
+/// Row-major rows × cols double matrix, chunked and compressed like write_vector.
+void write_matrix(Id parent, const std::string& name, std::span<const double> values, std::size_t rows,
+                  std::size_t cols, const std::string& units, const std::string& description);
+void write_int8_vector(Id parent, const std::string& name, std::span<const std::int8_t> values,
+                       const std::string& description);
+/// Variable-length UTF-8 strings (h5py reads them as str/bytes, MATLAB's h5read as cell).
+void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
+                         const std::string& description);
+/// One scalar variable-length string dataset (for texts longer than an attribute may hold).
+void write_string(Id parent, const std::string& name, const std::string& value);
+
 void write_attribute(Id object, const std::string& name, const std::string& value);
 void write_attribute(Id object, const std::string& name, double value);
 void write_attribute(Id object, const std::string& name, std::int64_t value);
 
+/// Opens an existing file for reading and writing. Throws InputError naming the path.
+Handle open_file_rw(const std::filesystem::path& path);
+Handle open_group(Id parent, const std::string& name);
+bool exists(Id parent, const std::string& path);
+
 /// Reads a 1-D double dataset (for tests and post-processing).
 std::vector<double> read_vector(Id parent, const std::string& name);
+/// Reads a 2-D double dataset row-major; rows and cols are returned.
+std::vector<double> read_matrix(Id parent, const std::string& name, std::size_t& rows, std::size_t& cols);
+std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name);
+std::vector<std::string> read_string_vector(Id parent, const std::string& name);
+std::string read_string(Id parent, const std::string& name);
+std::int64_t read_int_attribute(Id object, const std::string& name);
 std::string read_string_attribute(Id object, const std::string& name);
 double read_double_attribute(Id object, const std::string& name);
 

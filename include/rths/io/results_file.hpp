@@ -1,0 +1,91 @@
+// The HDF5 results file of a study (schema: docs/results-format.md). Held in memory as
+// ResultsFile; written whole to a temporary file and renamed into place, so the file at the
+// path is always complete and readable.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rths/io/run_journal.hpp"
+#include "rths/simulation/simulation.hpp"
+
+namespace rths {
+
+/// Status codes stored per run: RunStatus as an integer, or kPendingStatus for a run not done.
+inline constexpr std::int8_t kPendingStatus = -1;
+
+struct ResultsFile {
+  // Identity and provenance (root attributes, /study).
+  std::string study_name;
+  std::string study_hash;
+  std::string study_text;
+  std::string method;
+  std::uint64_t seed = 0;
+  std::string rths_version;
+  std::string git_commit;
+  std::string started_at;   ///< ISO 8601 UTC
+  std::string finished_at;  ///< ISO 8601 UTC; empty while incomplete
+  bool complete = false;
+
+  // What was run (/index).
+  std::vector<std::string> parameter_names;   ///< a3, beta1, beta2, ke
+  std::vector<std::string> parameter_units;
+  std::vector<std::string> parameter_distributions;
+  std::vector<std::string> controllers;       ///< labels, study order
+  std::vector<std::string> controller_types;  ///< "pi-p", "smc", ...
+  std::vector<std::string> cases;             ///< labels
+  std::vector<std::string> motions;           ///< labels
+  std::vector<double> motion_intensities;
+
+  // Samples (/samples).
+  std::uint64_t num_samples = 0;
+  std::vector<double> sample_values;    ///< num_samples × 4, row-major (a3, beta1, beta2, ke)
+  std::vector<std::int8_t> nominal;     ///< 1 for the nominal sample
+
+  /// Per (controller, case, motion), per sample (/runs/<controller>/case<c>/<motion>/).
+  struct Combination {
+    std::vector<std::int8_t> status;          ///< RunStatus code or kPendingStatus
+    std::vector<double> criteria;             ///< num_samples × 9 (J1 ms, J2–J9 %), NaN if none
+    std::vector<double> stop_time_s;
+    std::vector<double> peak_force_N;
+    std::vector<std::int8_t> force_saturated;
+    std::vector<std::string> message;
+  };
+  std::vector<Combination> combinations;  ///< index (controller · K + case) · M + motion
+
+  /// A kept time history (/histories/<controller>/case<c>/<motion>/sample_<i>).
+  struct KeptHistory {
+    std::uint64_t sample = 0;
+    std::size_t combination = 0;
+    std::string reason;  ///< "nominal" or "worst J4 #1" etc.
+    TimeHistory history;
+    std::array<std::vector<double>, 3> reference_m;
+  };
+  std::vector<KeptHistory> histories;
+
+  std::size_t num_combinations() const { return controllers.size() * cases.size() * motions.size(); }
+  std::size_t combination_index(std::size_t controller, std::size_t case_index, std::size_t motion) const {
+    return (controller * cases.size() + case_index) * motions.size() + motion;
+  }
+  /// Sizes every per-combination array for num_samples, all runs pending.
+  void allocate_runs();
+  /// Stores a run record given its campaign run index (sample-major numbering).
+  void store(const RunRecord& r);
+  /// Runs done, over all combinations.
+  std::uint64_t runs_done() const;
+
+  /// Atomic write (temporary file + rename). Throws std::runtime_error naming the path.
+  void write(const std::filesystem::path& path) const;
+  /// Reads and validates; corrupted data (checksums) or a foreign file give InputError.
+  static ResultsFile read(const std::filesystem::path& path);
+  /// Reads only the study hash and name (cheap), or throws InputError.
+  static std::pair<std::string, std::string> read_identity(const std::filesystem::path& path);
+};
+
+/// "case1" for case label "1", otherwise the label: the group name of a case.
+std::string case_group_name(const std::string& label);
+
+}  // namespace rths

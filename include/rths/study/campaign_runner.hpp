@@ -1,0 +1,45 @@
+// Runs a campaign in parallel (oneTBB), commits results in batches to the run journal, shows
+// progress, and finally writes the HDF5 results file. Re-running the same study resumes.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "rths/study/campaign.hpp"
+
+namespace rths {
+
+struct CampaignRunOptions {
+  int threads = 0;                       ///< worker threads; 0 = all cores
+  std::filesystem::path output;          ///< results file; empty = the study's `output`
+  bool overwrite = false;                ///< discard results of another study at `output`
+  std::uint64_t batch_runs = 64;         ///< commit after this many results ...
+  double batch_seconds = 2.0;            ///< ... or this long since the last commit, s
+  enum class Progress { kAuto, kBar, kLog, kNone };
+  Progress progress = Progress::kAuto;   ///< kAuto: a bar on a terminal, log lines otherwise
+  double log_interval_s = 10.0;          ///< seconds between plain log lines
+  /// Test hook: stop (as if killed, without finishing) after this many committed results; 0 = never.
+  std::uint64_t stop_after_runs = 0;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct CampaignRunSummary {
+  std::uint64_t runs_total = 0;
+  std::uint64_t runs_already_done = 0;  ///< found in the journal or results file at start
+  std::uint64_t runs_done_now = 0;
+  std::uint64_t runs_not_ok = 0;        ///< over all runs: force limit, diverged or error
+  double seconds = 0.0;
+  bool complete = false;
+  std::filesystem::path output;
+};
+
+/// Throws InputError when `output` holds another study's results and overwrite is off.
+CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options);
+
+/// The journal that goes with a results file: "<output>.journal".
+std::filesystem::path journal_path(const std::filesystem::path& output);
+
+}  // namespace rths

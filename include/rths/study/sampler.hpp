@@ -1,0 +1,49 @@
+// Points of the unit cube (0, 1)^d for the plant samples. Every point is a pure function of
+// (seed, method, design size n, sample index, dimension): never of thread or rank scheduling.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace rths {
+
+enum class SamplingMethod {
+  kMonteCarlo,      ///< independent uniforms; point i depends on (seed, i) only
+  kLatinHypercube,  ///< each dimension's n strata hit once (random permutation per dimension)
+  kSobol,           ///< Sobol points (Boost.Random) with a random digital shift (XOR)
+};
+
+std::string_view to_string(SamplingMethod m);
+std::optional<SamplingMethod> parse_sampling_method(std::string_view s);
+
+/// A uniform in (0, 1) from (seed, a, b): Philox 2×64 keyed by the seed, counter (a, b), 53 bits.
+double counter_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
+
+/// FNV-1a 64-bit hash: stable identifiers for streams (parameter, case and motion names).
+std::uint64_t stable_hash(std::string_view text);
+
+class UnitCubeSampler {
+ public:
+  /// `dimension_ids` identify each dimension (e.g. stable_hash of the parameter name): Monte
+  /// Carlo draws of a dimension then do not change when other dimensions are added.
+  UnitCubeSampler(SamplingMethod method, std::uint64_t seed, std::uint64_t n,
+                  std::vector<std::uint64_t> dimension_ids);
+
+  /// Point i (0 ≤ i < n) of the design, one value in (0, 1) per dimension.
+  std::vector<double> point(std::uint64_t i) const;
+
+  std::uint64_t size() const { return n_; }
+  std::size_t dimensions() const { return ids_.size(); }
+
+ private:
+  SamplingMethod method_;
+  std::uint64_t seed_;
+  std::uint64_t n_;
+  std::vector<std::uint64_t> ids_;
+  std::vector<std::vector<std::uint64_t>> permutations_;  // LHS: stratum of point i, per dimension
+  std::vector<std::uint64_t> shifts_;                     // Sobol: digital shift per dimension
+};
+
+}  // namespace rths

@@ -1,0 +1,36 @@
+// Descriptive statistics of J over a campaign's samples, and paired comparisons of controllers.
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace rths {
+
+struct SampleStatistics {
+  std::size_t count = 0;  ///< finite values used
+  double mean = 0.0, std = 0.0, min = 0.0, p5 = 0.0, p50 = 0.0, p95 = 0.0, max = 0.0;
+  double ci95_low = 0.0, ci95_high = 0.0;  ///< 95 % confidence interval of the mean (Student t)
+};
+
+/// Percentile p in [0, 100] of sorted values, linear interpolation between order statistics
+/// (the "linear" / type-7 definition, numpy's default).
+double percentile_sorted(std::span<const double> sorted, double p);
+
+/// Statistics of the finite values (NaN entries are skipped). std uses N − 1. With fewer than
+/// two values, std and the interval are NaN.
+SampleStatistics describe(std::span<const double> values);
+
+struct PairedComparison {
+  std::size_t count = 0;          ///< samples where both are finite
+  double share_a_better = 0.0;    ///< fraction with a < b (lower J is better), ties count half
+  double mean_difference = 0.0;   ///< mean of a − b
+  double ci95_low = 0.0, ci95_high = 0.0;  ///< paired-t 95 % interval of the mean difference
+};
+
+/// a[i] and b[i] belong to the same sample; pairs with a NaN are skipped.
+PairedComparison compare_paired(std::span<const double> a, std::span<const double> b);
+
+/// Two-sided 95 % Student-t quantile for `dof` degrees of freedom (Boost.Math).
+double t_quantile_975(double dof);
+
+}  // namespace rths

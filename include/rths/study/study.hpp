@@ -1,0 +1,81 @@
+// A robustness study as read from its TOML file (docs/study-format.md): which controllers,
+// cases and motions, how many perturbed plants and how they are drawn.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rths/control/controller_factory.hpp"
+#include "rths/plant/plant_parameters.hpp"
+#include "rths/simulation/simulation.hpp"
+#include "rths/study/distribution.hpp"
+#include "rths/study/sampler.hpp"
+
+namespace rths {
+
+/// One uncertain plant parameter. The four are, in this order: a3 (1/s), beta1 (1/s),
+/// beta2 (1/s^2), ke (N/m); by default each has the benchmark's normal distribution.
+struct ParameterSpec {
+  std::string name;  ///< "a3", "beta1", "beta2", "ke"
+  std::string unit;  ///< "1/s", "1/s^2", "N/m"
+  Distribution distribution;
+};
+
+/// A [controllers.LABEL] entry: a controller with its settings, and per-entry overrides.
+struct ControllerEntry {
+  std::string label;  ///< as in the study; letters, digits, '-', '_', '.', '+'
+  ControllerSpec spec;
+  std::optional<double> plant_gain;              ///< overrides the plant's command gain
+  std::optional<Fidelity> fidelity;              ///< overrides the study's fidelity
+  std::optional<TrackingSignal> tracking_signal; ///< overrides the study's tracking signal
+};
+
+struct CaseEntry {
+  std::string label;   ///< "1".."4" or the case file's stem
+  std::string source;  ///< "1".."4" or the file path (resolved against the study's folder)
+};
+
+struct MotionEntry {
+  std::string label;   ///< benchmark name or the file's stem
+  std::string source;  ///< benchmark name or the file path (resolved against the study's folder)
+  double intensity = 0.4;
+};
+
+struct HistoryPolicy {
+  enum class Keep { kNone, kNominal, kWorst };
+  Keep keep = Keep::kNone;
+  int count = 1;      ///< kWorst: how many samples per (controller, case, motion)
+  int criterion = 1;  ///< kWorst: index of J (0 = J1 … 8 = J9) ranking the samples, higher = worse
+};
+
+struct Study {
+  std::filesystem::path path;  ///< the file it was read from (empty for text)
+  std::string text;            ///< the file's exact text (stored in results; hashed)
+  std::string name;
+  std::uint64_t seed = 1;
+  std::uint64_t perturbed_samples = 0;  ///< key `samples`
+  bool nominal_sample = true;           ///< sample 0 is the nominal plant
+  SamplingMethod method = SamplingMethod::kMonteCarlo;
+  std::vector<ParameterSpec> parameters;
+  std::vector<ControllerEntry> controllers;
+  std::vector<CaseEntry> cases;
+  std::vector<MotionEntry> motions;
+  Fidelity fidelity = Fidelity::kExact;
+  TrackingSignal tracking_signal = TrackingSignal::kMeasured;
+  std::filesystem::path output;  ///< results file (relative to the working directory)
+  HistoryPolicy histories;
+
+  std::uint64_t num_samples() const { return perturbed_samples + (nominal_sample ? 1 : 0); }
+  /// FNV-1a 64 of the text, as 16 hex digits: any edit makes a different study.
+  std::string hash() const;
+
+  /// Parses and validates. Throws InputError "FILE:LINE: key 'K': what was expected".
+  static Study from_file(const std::filesystem::path& path);
+  static Study from_text(const std::string& text, const std::string& source_name,
+                         const std::filesystem::path& base_dir = {});
+};
+
+}  // namespace rths

@@ -1,0 +1,82 @@
+// `rths summary` and `rths export`: statistics tables and per-run CSV from a results file.
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "rths/error.hpp"
+#include "rths/study/summary.hpp"
+
+namespace rths::cli {
+namespace {
+
+struct SummaryArgs {
+  std::string results;
+  std::string format = "text";
+  std::string compare;
+};
+
+int run_summary(const SummaryArgs& a) {
+  const ResultsFile r = ResultsFile::read(a.results);
+  const auto format = *parse_table_format(a.format);
+  std::vector<Table> tables = summary_tables(r, format);
+  if (!a.compare.empty()) {
+    const auto comma = a.compare.find(',');
+    if (comma == std::string::npos || comma == 0 || comma + 1 == a.compare.size()) {
+      throw InputError("--compare '" + a.compare + "': expected two controller labels, A,B");
+    }
+    auto more = comparison_tables(r, a.compare.substr(0, comma), a.compare.substr(comma + 1));
+    tables.insert(tables.end(), more.begin(), more.end());
+  }
+  fmt::print("{}", render(tables, format));
+  return 0;
+}
+
+struct ExportArgs {
+  std::string results;
+  std::string format = "csv";
+  std::string output;
+};
+
+int run_export(const ExportArgs& a) {
+  const ResultsFile r = ResultsFile::read(a.results);
+  const std::string csv = export_csv(r);
+  if (a.output.empty()) {
+    fmt::print("{}", csv);
+  } else {
+    std::FILE* f = std::fopen(a.output.c_str(), "w");
+    if (!f) throw InputError("cannot write '" + a.output + "'");
+    const bool ok = std::fwrite(csv.data(), 1, csv.size(), f) == csv.size();
+    if (std::fclose(f) != 0 || !ok) throw InputError("cannot write '" + a.output + "'");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_summary_command(CLI::App& app) {
+  auto args = std::make_shared<SummaryArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "summary",
+      "Statistics of J1-J9 per controller x case x motion: mean, std, min, 5/50/95th percentiles, max, "
+      "non-ok runs, 95 % CI of the mean. LaTeX adds the paper-layout tables (booktabs).");
+  sub->add_option("results", args->results, "Results file (.h5) written by rths run")->required();
+  sub->add_option("--format", args->format, "text, md, csv, latex or json")->capture_default_str()
+      ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
+  sub->add_option("--compare", args->compare,
+                  "A,B: paired comparison of controllers A and B (share of samples where A has the lower J, "
+                  "mean difference with 95 % CI)");
+  return [args] { return run_summary(*args); };
+}
+
+Command add_export_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "export",
+      "One row per run: sample,controller,case,motion,a3,beta1,beta2,ke,J1..J9,status, sorted by sample, "
+      "controller, case, motion; numbers round-trip exactly.");
+  sub->add_option("results", args->results, "Results file (.h5)")->required();
+  sub->add_option("--format", args->format, "csv")->capture_default_str()->check(CLI::IsMember({"csv"}));
+  sub->add_option("--output,-o", args->output, "Write to this file instead of standard output");
+  return [args] { return run_export(*args); };
+}
+
+}  // namespace rths::cli

@@ -1,0 +1,260 @@
+#include "rths/io/results_file.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+#include "rths/error.hpp"
+#include "rths/io/hdf5_file.hpp"
+
+namespace rths {
+namespace {
+
+constexpr const char* kFormat = "rths-results";
+constexpr std::int64_t kFormatVersion = 1;
+constexpr const char* kStatusMeaning = "-1 pending, 0 ok, 1 force_limit, 2 diverged, 3 error";
+
+std::string combination_path(const ResultsFile& f, std::size_t c) {
+  const std::size_t m = f.motions.size(), k = f.cases.size();
+  const std::size_t motion = c % m, case_index = (c / m) % k, controller = c / (m * k);
+  return "runs/" + f.controllers[controller] + "/" + case_group_name(f.cases[case_index]) + "/" + f.motions[motion];
+}
+
+h5::Handle ensure_groups(h5::Id root, const std::string& path) {
+  std::size_t pos = 0;
+  while (true) {
+    const auto next = path.find('/', pos);
+    const std::string prefix = path.substr(0, next);
+    if (!h5::exists(root, prefix)) h5::create_group(root, prefix);
+    if (next == std::string::npos) return h5::open_group(root, path);
+    pos = next + 1;
+  }
+}
+
+void write_contents(const std::filesystem::path& path, const ResultsFile& f) {
+  h5::Handle file = h5::create_file(path);
+  const h5::Id root = file.id();
+  h5::write_attribute(root, "format", std::string(kFormat));
+  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "study_name", f.study_name);
+  h5::write_attribute(root, "study_hash", f.study_hash);
+  h5::write_attribute(root, "method", f.method);
+  h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
+  h5::write_attribute(root, "rths_version", f.rths_version);
+  h5::write_attribute(root, "git_commit", f.git_commit);
+  h5::write_attribute(root, "started_at", f.started_at);
+  h5::write_attribute(root, "finished_at", f.finished_at);
+  h5::write_attribute(root, "complete", std::int64_t{f.complete ? 1 : 0});
+  h5::write_attribute(root, "num_samples", static_cast<std::int64_t>(f.num_samples));
+  h5::write_attribute(root, "runs_total", static_cast<std::int64_t>(f.num_samples * f.num_combinations()));
+  h5::write_attribute(root, "runs_done", static_cast<std::int64_t>(f.runs_done()));
+  h5::write_string(root, "study", f.study_text);
+
+  {
+    h5::Handle index = h5::create_group(root, "index");
+    h5::write_string_vector(index.id(), "parameters", f.parameter_names, "uncertain plant parameters");
+    h5::write_string_vector(index.id(), "parameter_units", f.parameter_units, "units of the parameters");
+    h5::write_string_vector(index.id(), "parameter_distributions", f.parameter_distributions, "how each was drawn");
+    h5::write_string_vector(index.id(), "controllers", f.controllers, "controller labels, study order");
+    h5::write_string_vector(index.id(), "controller_types", f.controller_types, "controller types");
+    h5::write_string_vector(index.id(), "cases", f.cases, "case labels");
+    h5::write_string_vector(index.id(), "motions", f.motions, "motion labels");
+    h5::write_vector(index.id(), "motion_intensities", f.motion_intensities, "1", "scale on each motion");
+  }
+  {
+    h5::Handle samples = h5::create_group(root, "samples");
+    const std::size_t n = f.num_samples;
+    for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
+      std::vector<double> column(n);
+      for (std::size_t i = 0; i < n; ++i) column[i] = f.sample_values[i * f.parameter_names.size() + p];
+      h5::write_vector(samples.id(), f.parameter_names[p], column, f.parameter_units[p],
+                       "sampled " + f.parameter_names[p] + ": " + f.parameter_distributions[p]);
+    }
+    h5::write_int8_vector(samples.id(), "nominal", f.nominal, "1 for the nominal plant (sample 0)");
+  }
+  h5::create_group(root, "runs");
+  for (std::size_t c = 0; c < f.combinations.size(); ++c) {
+    const auto& r = f.combinations[c];
+    h5::Handle g = ensure_groups(root, combination_path(f, c));
+    h5::write_matrix(g.id(), "J", r.criteria, f.num_samples, 9, "J1 ms, J2-J9 %",
+                     "criteria J1-J9 per sample (rows), NaN where the run has none");
+    h5::write_int8_vector(g.id(), "status", r.status, kStatusMeaning);
+    h5::write_vector(g.id(), "stop_time", r.stop_time_s, "s", "time of the last tick simulated");
+    h5::write_vector(g.id(), "peak_force", r.peak_force_N, "N", "peak actuator force");
+    h5::write_int8_vector(g.id(), "force_saturated", r.force_saturated, "1 if the force limit was reached");
+    h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
+  }
+  h5::create_group(root, "histories");
+  for (const auto& k : f.histories) {
+    const std::string p = "histories" + combination_path(f, k.combination).substr(4) + "/sample_" + std::to_string(k.sample);
+    h5::Handle g = ensure_groups(root, p);
+    h5::write_attribute(g.id(), "sample", static_cast<std::int64_t>(k.sample));
+    h5::write_attribute(g.id(), "reason", k.reason);
+    const TimeHistory& h = k.history;
+    h5::write_vector(g.id(), "t", h.t_s, "s", "tick time");
+    h5::write_vector(g.id(), "x1", h.x1_m, "m", "numerical floor 1 (target x_d)");
+    h5::write_vector(g.id(), "x2", h.x2_m, "m", "numerical floor 2");
+    h5::write_vector(g.id(), "x3", h.x3_m, "m", "numerical floor 3");
+    for (int fl = 0; fl < 3; ++fl) {
+      h5::write_vector(g.id(), "x" + std::to_string(fl + 1) + "_ref", k.reference_m[fl], "m", "reference structure");
+    }
+    h5::write_vector(g.id(), "x_m", h.x_m_m, "m", "measured specimen displacement");
+    h5::write_vector(g.id(), "f_m", h.f_m_N, "N", "measured specimen force");
+    h5::write_vector(g.id(), "y_gc", h.y_gc_m, "m", "actuator command");
+    h5::Handle cg = h5::create_group(g.id(), "controller");
+    for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
+      h5::write_vector(cg.id(), h.signal_info[s].name, h.signals[s], h.signal_info[s].unit, h.signal_info[s].description);
+    }
+  }
+}
+
+h5::Handle open_results(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("results file '" + path.string() + "' does not exist");
+  h5::Handle file = h5::open_file_read(path);
+  std::string format;
+  try {
+    format = h5::read_string_attribute(file.id(), "format");
+  } catch (const InputError&) {
+  }
+  if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths results file");
+  const auto version = h5::read_int_attribute(file.id(), "format_version");
+  if (version != kFormatVersion) {
+    throw InputError("'" + path.string() + "' has results format version " + std::to_string(version) +
+                     "; this rths reads version " + std::to_string(kFormatVersion));
+  }
+  return file;
+}
+
+}  // namespace
+
+std::string case_group_name(const std::string& label) {
+  return label.size() == 1 && label[0] >= '1' && label[0] <= '9' ? "case" + label : label;
+}
+
+void ResultsFile::allocate_runs() {
+  combinations.assign(num_combinations(), {});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (auto& c : combinations) {
+    c.status.assign(num_samples, kPendingStatus);
+    c.criteria.assign(num_samples * 9, nan);
+    c.stop_time_s.assign(num_samples, nan);
+    c.peak_force_N.assign(num_samples, nan);
+    c.force_saturated.assign(num_samples, 0);
+    c.message.assign(num_samples, "");
+  }
+}
+
+void ResultsFile::store(const RunRecord& r) {
+  const std::size_t per_sample = num_combinations();
+  const std::uint64_t sample = r.run_index / per_sample;
+  const std::size_t c = r.run_index % per_sample;
+  if (sample >= num_samples) throw std::out_of_range("run index beyond the study");
+  auto& comb = combinations[c];
+  comb.status[sample] = static_cast<std::int8_t>(r.status);
+  for (int j = 0; j < 9; ++j) comb.criteria[sample * 9 + j] = r.criteria[j];
+  comb.stop_time_s[sample] = r.stop_time_s;
+  comb.peak_force_N[sample] = r.peak_force_N;
+  comb.force_saturated[sample] = r.force_saturated ? 1 : 0;
+  comb.message[sample] = r.message;
+}
+
+std::uint64_t ResultsFile::runs_done() const {
+  std::uint64_t n = 0;
+  for (const auto& c : combinations) {
+    for (auto s : c.status) n += s != kPendingStatus;
+  }
+  return n;
+}
+
+void ResultsFile::write(const std::filesystem::path& path) const {
+  auto tmp = path;
+  tmp += ".tmp-";
+  tmp += std::to_string(::getpid());
+  try {
+    write_contents(tmp, *this);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write results file '" + path.string() + "': " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write results file '" + path.string() + "': " + ec.message());
+  }
+}
+
+std::pair<std::string, std::string> ResultsFile::read_identity(const std::filesystem::path& path) {
+  h5::Handle file = open_results(path);
+  return {h5::read_string_attribute(file.id(), "study_hash"), h5::read_string_attribute(file.id(), "study_name")};
+}
+
+ResultsFile ResultsFile::read(const std::filesystem::path& path) {
+  h5::Handle file = open_results(path);
+  const h5::Id root = file.id();
+  ResultsFile f;
+  try {
+    f.study_name = h5::read_string_attribute(root, "study_name");
+    f.study_hash = h5::read_string_attribute(root, "study_hash");
+    f.method = h5::read_string_attribute(root, "method");
+    f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
+    f.rths_version = h5::read_string_attribute(root, "rths_version");
+    f.git_commit = h5::read_string_attribute(root, "git_commit");
+    f.started_at = h5::read_string_attribute(root, "started_at");
+    f.finished_at = h5::read_string_attribute(root, "finished_at");
+    f.complete = h5::read_int_attribute(root, "complete") != 0;
+    const auto n = h5::read_int_attribute(root, "num_samples");
+    if (n < 0 || n > 100'000'000) throw InputError("num_samples out of range");
+    f.num_samples = static_cast<std::uint64_t>(n);
+    f.study_text = h5::read_string(root, "study");
+    f.parameter_names = h5::read_string_vector(root, "index/parameters");
+    f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
+    f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
+    f.controllers = h5::read_string_vector(root, "index/controllers");
+    f.controller_types = h5::read_string_vector(root, "index/controller_types");
+    f.cases = h5::read_string_vector(root, "index/cases");
+    f.motions = h5::read_string_vector(root, "index/motions");
+    f.motion_intensities = h5::read_vector(root, "index/motion_intensities");
+    if (f.parameter_units.size() != f.parameter_names.size() || f.controller_types.size() != f.controllers.size() ||
+        f.motion_intensities.size() != f.motions.size() || f.controllers.empty() || f.cases.empty() || f.motions.empty()) {
+      throw InputError("inconsistent /index");
+    }
+    f.sample_values.assign(f.num_samples * f.parameter_names.size(), 0.0);
+    for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
+      const auto column = h5::read_vector(root, "samples/" + f.parameter_names[p]);
+      if (column.size() != f.num_samples) throw InputError("samples/" + f.parameter_names[p] + " has the wrong length");
+      for (std::size_t i = 0; i < f.num_samples; ++i) f.sample_values[i * f.parameter_names.size() + p] = column[i];
+    }
+    f.nominal = h5::read_int8_vector(root, "samples/nominal");
+    if (f.nominal.size() != f.num_samples) throw InputError("samples/nominal has the wrong length");
+    f.combinations.resize(f.num_combinations());
+    for (std::size_t c = 0; c < f.combinations.size(); ++c) {
+      const std::string p = combination_path(f, c);
+      auto& comb = f.combinations[c];
+      std::size_t rows = 0, cols = 0;
+      comb.criteria = h5::read_matrix(root, p + "/J", rows, cols);
+      comb.status = h5::read_int8_vector(root, p + "/status");
+      comb.stop_time_s = h5::read_vector(root, p + "/stop_time");
+      comb.peak_force_N = h5::read_vector(root, p + "/peak_force");
+      comb.force_saturated = h5::read_int8_vector(root, p + "/force_saturated");
+      comb.message = h5::read_string_vector(root, p + "/message");
+      if (rows != f.num_samples || cols != 9 || comb.status.size() != f.num_samples ||
+          comb.stop_time_s.size() != f.num_samples || comb.peak_force_N.size() != f.num_samples ||
+          comb.force_saturated.size() != f.num_samples || comb.message.size() != f.num_samples) {
+        throw InputError(p + ": datasets do not have num_samples rows");
+      }
+      for (auto s : comb.status) {
+        if (s < kPendingStatus || s > static_cast<std::int8_t>(RunStatus::kError)) throw InputError(p + "/status: invalid code");
+      }
+    }
+  } catch (const InputError& e) {
+    throw InputError("results file '" + path.string() + "': " + e.what());
+  }
+  return f;
+}
+
+}  // namespace rths

@@ -1,0 +1,123 @@
+#include "rths/study/campaign.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <stdexcept>
+
+#include "rths/control/controller_factory.hpp"
+#include "rths/error.hpp"
+
+namespace rths {
+namespace {
+
+void set_parameter(PlantParameters& p, const std::string& name, double v) {
+  if (name == "a3") p.a3_per_s = v;
+  else if (name == "beta1") p.beta1_per_s = v;
+  else if (name == "beta2") p.beta2_per_s2 = v;
+  else if (name == "ke") p.specimen_stiffness_N_per_m = v;
+  else throw std::logic_error("unknown plant parameter " + name);
+}
+
+}  // namespace
+
+Campaign::Campaign(Study study) : study_(std::move(study)) {
+  const ControllerContext context{kDt_s, PlantParameters{}};
+  for (const auto& e : study_.controllers) controllers_.push_back(make_controller(e.spec, context));
+
+  // Plants: one unit-cube point per perturbed sample, mapped by each parameter's inverse CDF.
+  std::vector<std::uint64_t> ids;
+  for (const auto& p : study_.parameters) ids.push_back(stable_hash("parameter:" + p.name));
+  const UnitCubeSampler sampler(study_.method, study_.seed, study_.perturbed_samples, ids);
+  plants_.resize(study_.num_samples());
+  for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {
+    if (is_nominal(i)) continue;
+    const std::uint64_t design_index = study_.nominal_sample ? i - 1 : i;
+    const auto u = sampler.point(design_index);
+    for (std::size_t d = 0; d < study_.parameters.size(); ++d) {
+      set_parameter(plants_[i], study_.parameters[d].name, study_.parameters[d].distribution.quantile(u[d]));
+    }
+  }
+
+  // Scenarios: the records and exact reference responses, shared read-only by all runs.
+  std::vector<StructureCase> cases;
+  for (const auto& c : study_.cases) {
+    cases.push_back(StructureCase::from_name_or_file(c.source));
+    cases.back().name = c.label;
+  }
+  std::vector<GroundMotion> motions;
+  for (const auto& m : study_.motions) motions.push_back(GroundMotion::from_name_or_file(m.source));
+  const std::size_t m_count = motions.size();
+  scenarios_.resize(cases.size() * m_count);
+  tbb::parallel_for(std::size_t{0}, scenarios_.size(), [&](std::size_t i) {
+    scenarios_[i] = Scenario::make(cases[i / m_count], motions[i % m_count], study_.motions[i % m_count].intensity);
+    scenarios_[i].motion_name = study_.motions[i % m_count].label;
+  });
+}
+
+std::uint64_t Campaign::num_runs() const {
+  return num_samples() * study_.controllers.size() * study_.cases.size() * study_.motions.size();
+}
+
+std::uint64_t Campaign::run_index(const RunKey& k) const {
+  const std::uint64_t c = study_.controllers.size(), n = study_.cases.size(), m = study_.motions.size();
+  return ((k.sample * c + k.controller) * n + k.case_index) * m + k.motion;
+}
+
+RunKey Campaign::run_key(std::uint64_t index) const {
+  const std::uint64_t c = study_.controllers.size(), n = study_.cases.size(), m = study_.motions.size();
+  RunKey k;
+  k.motion = static_cast<std::uint32_t>(index % m);
+  index /= m;
+  k.case_index = static_cast<std::uint32_t>(index % n);
+  index /= n;
+  k.controller = static_cast<std::uint32_t>(index % c);
+  k.sample = index / c;
+  return k;
+}
+
+std::array<double, kNumUncertainParameters> Campaign::parameter_values(std::uint64_t sample) const {
+  const auto& p = plant(sample);
+  return {p.a3_per_s, p.beta1_per_s, p.beta2_per_s2, p.specimen_stiffness_N_per_m};
+}
+
+NoiseKey Campaign::noise_key(const RunKey& k) const {
+  std::uint64_t stream = stable_hash("case:" + study_.cases.at(k.case_index).label);
+  stream ^= stable_hash("motion:" + study_.motions.at(k.motion).label) * 0x9e3779b97f4a7c15ull;
+  stream ^= k.sample * 0xbf58476d1ce4e5b9ull;
+  return {study_.seed, stream};
+}
+
+SimulationOptions Campaign::options(const RunKey& k, bool record_history) const {
+  const auto& entry = study_.controllers.at(k.controller);
+  SimulationOptions o;
+  o.fidelity = entry.fidelity.value_or(study_.fidelity);
+  o.tracking_signal = entry.tracking_signal.value_or(study_.tracking_signal);
+  o.noise_key = noise_key(k);
+  o.record_history = record_history;
+  return o;
+}
+
+PlantParameters Campaign::run_plant(const RunKey& k) const {
+  PlantParameters p = plant(k.sample);
+  if (const auto& g = study_.controllers.at(k.controller).plant_gain) p.command_gain = *g;
+  return p;
+}
+
+const Scenario& Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {
+  return scenarios_.at(static_cast<std::size_t>(case_index) * study_.motions.size() + motion);
+}
+
+SimulationResult Campaign::run(const RunKey& k, bool record_history) const {
+  try {
+    return simulate(scenario(k.case_index, k.motion), run_plant(k), controller(k.controller),
+                    options(k, record_history));
+  } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
+    SimulationResult r;
+    r.status = RunStatus::kError;
+    r.message = e.what();
+    for (auto& c : r.criteria.j) c = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
+}
+
+}  // namespace rths

@@ -1,0 +1,335 @@
+#include "rths/study/campaign_runner.hpp"
+
+#include <tbb/concurrent_queue.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for_each.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fmt/core.h>
+#include <optional>
+#include <thread>
+
+#include "rths/error.hpp"
+#include "rths/io/results_file.hpp"
+#include "rths/io/run_journal.hpp"
+#include "rths/version.hpp"
+
+namespace rths {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--";
+  const auto total = static_cast<long>(std::lround(s));
+  if (total >= 3600) return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
+  if (total >= 60) return fmt::format("{}m{:02}s", total / 60, total % 60);
+  return fmt::format("{}s", total);
+}
+
+/// Done/total, runs/s and ETA: a redrawn bar on a terminal, else a log line now and then.
+class ProgressReporter {
+ public:
+  ProgressReporter(CampaignRunOptions::Progress mode, double log_interval_s, std::uint64_t total,
+                   std::uint64_t already)
+      : total_(total), already_(already), log_interval_s_(log_interval_s), start_(Clock::now()), last_(start_) {
+    if (mode == CampaignRunOptions::Progress::kAuto) {
+      mode = ::isatty(STDERR_FILENO) ? CampaignRunOptions::Progress::kBar : CampaignRunOptions::Progress::kLog;
+    }
+    mode_ = mode;
+  }
+
+  void update(std::uint64_t done_now, bool force = false) {
+    if (mode_ == CampaignRunOptions::Progress::kNone) return;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const double interval = mode_ == CampaignRunOptions::Progress::kBar ? 0.2 : log_interval_s_;
+    if (!force && since < interval) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::uint64_t done = already_ + done_now;
+    const double rate = elapsed > 0 ? static_cast<double>(done_now) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : NAN;
+    const double frac = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+    if (mode_ == CampaignRunOptions::Progress::kBar) {
+      const int width = 30;
+      const int filled = static_cast<int>(frac * width);
+      fmt::print(stderr, "\r[{}{}] {}/{} runs  {:.1f} runs/s  ETA {}   ", std::string(filled, '#'),
+                 std::string(width - filled, '.'), done, total_, rate, format_duration(eta));
+    } else {
+      fmt::print(stderr, "rths: {}/{} runs ({:.1f} %), {:.1f} runs/s, elapsed {}, ETA {}\n", done, total_,
+                 100.0 * frac, rate, format_duration(elapsed), format_duration(eta));
+    }
+  }
+
+  void finish(std::uint64_t done_now) {
+    update(done_now, true);
+    if (mode_ == CampaignRunOptions::Progress::kBar) fmt::print(stderr, "\n");
+  }
+
+ private:
+  CampaignRunOptions::Progress mode_;
+  std::uint64_t total_, already_;
+  double log_interval_s_;
+  Clock::time_point start_, last_;
+};
+
+ResultsFile skeleton(const Campaign& campaign) {
+  const Study& s = campaign.study();
+  ResultsFile f;
+  f.study_name = s.name;
+  f.study_hash = s.hash();
+  f.study_text = s.text;
+  f.method = std::string(to_string(s.method));
+  f.seed = s.seed;
+  f.rths_version = kVersion;
+  f.git_commit = kGitCommit;
+  for (const auto& p : s.parameters) {
+    f.parameter_names.push_back(p.name);
+    f.parameter_units.push_back(p.unit);
+    f.parameter_distributions.push_back(p.distribution.describe());
+  }
+  for (const auto& c : s.controllers) {
+    f.controllers.push_back(c.label);
+    f.controller_types.push_back(c.spec.type);
+  }
+  for (const auto& c : s.cases) f.cases.push_back(c.label);
+  for (const auto& m : s.motions) {
+    f.motions.push_back(m.label);
+    f.motion_intensities.push_back(m.intensity);
+  }
+  f.num_samples = campaign.num_samples();
+  for (std::uint64_t i = 0; i < f.num_samples; ++i) {
+    const auto v = campaign.parameter_values(i);
+    f.sample_values.insert(f.sample_values.end(), v.begin(), v.end());
+    f.nominal.push_back(campaign.is_nominal(i) ? 1 : 0);
+  }
+  f.allocate_runs();
+  return f;
+}
+
+/// Replays the runs whose histories the study keeps, recording them.
+void keep_histories(const Campaign& campaign, ResultsFile& f) {
+  const HistoryPolicy& policy = campaign.study().histories;
+  if (policy.keep == HistoryPolicy::Keep::kNone) return;
+  const std::uint64_t per_sample = f.num_combinations();
+  for (std::size_t c = 0; c < f.combinations.size(); ++c) {
+    std::vector<std::pair<std::uint64_t, std::string>> chosen;
+    if (policy.keep == HistoryPolicy::Keep::kNominal) {
+      chosen.emplace_back(0, "nominal");
+    } else {
+      std::vector<std::uint64_t> order;
+      const auto& comb = f.combinations[c];
+      for (std::uint64_t i = 0; i < f.num_samples; ++i) {
+        if (std::isfinite(comb.criteria[i * 9 + static_cast<std::size_t>(policy.criterion)])) order.push_back(i);
+      }
+      std::sort(order.begin(), order.end(), [&](std::uint64_t a, std::uint64_t b) {
+        const double ja = comb.criteria[a * 9 + static_cast<std::size_t>(policy.criterion)];
+        const double jb = comb.criteria[b * 9 + static_cast<std::size_t>(policy.criterion)];
+        return ja != jb ? ja > jb : a < b;
+      });
+      for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
+        chosen.emplace_back(order[r], fmt::format("worst J{} #{}", policy.criterion + 1, r + 1));
+      }
+    }
+    for (const auto& [sample, reason] : chosen) {
+      const RunKey key = campaign.run_key(sample * per_sample + c);
+      auto result = campaign.run(key, true);
+      if (!result.history) continue;
+      ResultsFile::KeptHistory k;
+      k.sample = sample;
+      k.combination = c;
+      k.reason = reason;
+      const auto& ref = campaign.scenario(key.case_index, key.motion).reference.floor_displacement_m;
+      const std::size_t n = result.history->t_s.size();
+      for (int fl = 0; fl < 3; ++fl) k.reference_m[fl].assign(ref[fl].begin(), ref[fl].begin() + static_cast<long>(n));
+      k.history = std::move(*result.history);
+      f.histories.push_back(std::move(k));
+    }
+  }
+}
+
+}  // namespace
+
+bool CampaignRunOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (threads < 0) return fail("threads must be >= 0");
+  if (batch_runs == 0) return fail("batch_runs must be >= 1");
+  if (!(batch_seconds > 0.0)) return fail("batch_seconds must be > 0");
+  return true;
+}
+
+std::filesystem::path journal_path(const std::filesystem::path& output) {
+  auto p = output;
+  p += ".journal";
+  return p;
+}
+
+CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("run option " + why);
+  const Study& study = campaign.study();
+  CampaignRunSummary summary;
+  summary.output = options.output.empty() ? study.output : options.output;
+  summary.runs_total = campaign.num_runs();
+  const auto journal_file = journal_path(summary.output);
+  const auto start = Clock::now();
+
+  // Never touch another study's results without --overwrite.
+  std::error_code ec;
+  std::optional<ResultsFile> previous;
+  if (std::filesystem::exists(summary.output, ec)) {
+    const auto [hash, name] = ResultsFile::read_identity(summary.output);
+    if (hash != study.hash()) {
+      if (!options.overwrite) {
+        throw InputError("'" + summary.output.string() + "' holds results of study '" + name + "' (hash " + hash +
+                         "), not of this study file (hash " + study.hash() + "); use --overwrite to replace it");
+      }
+    } else if (!options.overwrite) {
+      previous = ResultsFile::read(summary.output);
+    }
+  }
+  if (options.overwrite) {
+    std::filesystem::remove(journal_file, ec);
+  }
+  if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
+
+  ResultsFile results = skeleton(campaign);
+  results.started_at = utc_now();
+  std::vector<char> done(campaign.num_runs(), 0);
+  auto mark = [&](const RunRecord& r) {
+    if (r.run_index < done.size() && !done[r.run_index]) {
+      done[r.run_index] = 1;
+      results.store(r);
+      ++summary.runs_already_done;
+    }
+  };
+  if (previous) {
+    results.started_at = previous->started_at;
+    const std::uint64_t per_sample = results.num_combinations();
+    for (std::size_t c = 0; c < previous->combinations.size(); ++c) {
+      const auto& comb = previous->combinations[c];
+      for (std::uint64_t i = 0; i < previous->num_samples; ++i) {
+        if (comb.status[i] == kPendingStatus) continue;
+        RunRecord r;
+        r.run_index = i * per_sample + c;
+        r.status = static_cast<RunStatus>(comb.status[i]);
+        for (int j = 0; j < 9; ++j) r.criteria[j] = comb.criteria[i * 9 + j];
+        r.stop_time_s = comb.stop_time_s[i];
+        r.peak_force_N = comb.peak_force_N[i];
+        r.force_saturated = comb.force_saturated[i] != 0;
+        r.message = comb.message[i];
+        mark(r);
+      }
+    }
+  }
+  std::vector<RunRecord> journaled;
+  RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled);
+  for (const auto& r : journaled) mark(r);
+
+  std::vector<std::uint64_t> pending;
+  for (std::uint64_t i = 0; i < done.size(); ++i) {
+    if (!done[i]) pending.push_back(i);
+  }
+
+  if (pending.empty() && previous && previous->complete) {  // nothing to do: leave the file as it is
+    summary.complete = true;
+    summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    for (const auto& c : previous->combinations) {
+      for (auto s : c.status) summary.runs_not_ok += s > 0;
+    }
+    std::filesystem::remove(journal_file, ec);
+    return summary;
+  }
+
+  // Workers simulate; this thread alone commits (journal) and reports.
+  ProgressReporter progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done);
+  tbb::concurrent_bounded_queue<RunRecord> queue;
+  queue.set_capacity(4096);
+  std::atomic<bool> cancel{false};
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  std::thread workers([&] {
+    tbb::task_arena arena(std::max(1, threads));
+    arena.execute([&] {
+      tbb::parallel_for_each(pending.begin(), pending.end(), [&](std::uint64_t index) {
+        if (cancel.load(std::memory_order_relaxed)) return;
+        queue.push(RunRecord::from(index, campaign.run(campaign.run_key(index))));
+      });
+    });
+    RunRecord end_marker;
+    end_marker.run_index = std::numeric_limits<std::uint64_t>::max();
+    queue.push(end_marker);
+  });
+
+  std::vector<RunRecord> batch;
+  auto last_commit = Clock::now();
+  std::exception_ptr failure;
+  bool stopped_early = false;
+  auto commit = [&] {
+    if (batch.empty()) return;
+    journal.append(batch);
+    for (const auto& r : batch) results.store(r);
+    summary.runs_done_now += batch.size();
+    batch.clear();
+    last_commit = Clock::now();
+  };
+  while (true) {
+    RunRecord r;
+    queue.pop(r);
+    if (r.run_index == std::numeric_limits<std::uint64_t>::max()) break;
+    if (cancel) continue;  // drain after a failure or an early stop
+    batch.push_back(std::move(r));
+    try {
+      if (batch.size() >= options.batch_runs ||
+          std::chrono::duration<double>(Clock::now() - last_commit).count() >= options.batch_seconds) {
+        commit();
+      }
+      if (options.stop_after_runs && summary.runs_done_now >= options.stop_after_runs) {
+        stopped_early = true;
+        cancel = true;
+      }
+    } catch (...) {
+      failure = std::current_exception();
+      cancel = true;
+    }
+    progress.update(summary.runs_done_now + batch.size());
+  }
+  workers.join();
+  if (failure) std::rethrow_exception(failure);
+  if (!stopped_early) commit();
+  progress.finish(summary.runs_done_now);
+
+  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  for (const auto& c : results.combinations) {
+    for (auto s : c.status) summary.runs_not_ok += s > 0;
+  }
+  if (stopped_early) return summary;
+
+  results.complete = results.runs_done() == summary.runs_total;
+  summary.complete = results.complete;
+  results.finished_at = results.complete ? utc_now() : "";
+  keep_histories(campaign, results);
+  results.write(summary.output);
+  std::filesystem::remove(journal_file, ec);
+  return summary;
+}
+
+}  // namespace rths

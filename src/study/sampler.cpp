@@ -1,0 +1,106 @@
+#include "rths/study/sampler.hpp"
+
+#include <Random123/philox.h>
+#include <boost/random/sobol.hpp>
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+namespace rths {
+namespace {
+
+constexpr std::uint64_t kPermutationTag = 0x9e3779b97f4a7c15ull;
+constexpr std::uint64_t kJitterTag = 0xbf58476d1ce4e5b9ull;
+constexpr std::uint64_t kShiftTag = 0x94d049bb133111ebull;
+
+std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
+  const r123::Philox2x64::key_type key = {{seed}};
+  const r123::Philox2x64::ctr_type ctr = {{a, b}};
+  return r123::Philox2x64{}(ctr, key)[0];
+}
+
+/// Uniform integer in [0, m) from 64 random bits: floor(u·m) with a 53-bit u in [0, 1)
+/// (exact in double arithmetic for the design sizes rths allows; bias below m·2⁻⁵³).
+std::uint64_t below(std::uint64_t bits, std::uint64_t m) {
+  const double u = static_cast<double>(bits >> 11) * 0x1p-53;
+  return std::min(m - 1, static_cast<std::uint64_t>(u * static_cast<double>(m)));
+}
+
+}  // namespace
+
+std::string_view to_string(SamplingMethod m) {
+  switch (m) {
+    case SamplingMethod::kMonteCarlo: return "monte-carlo";
+    case SamplingMethod::kLatinHypercube: return "latin-hypercube";
+    case SamplingMethod::kSobol: return "sobol";
+  }
+  return "monte-carlo";
+}
+
+std::optional<SamplingMethod> parse_sampling_method(std::string_view s) {
+  if (s == "monte-carlo") return SamplingMethod::kMonteCarlo;
+  if (s == "latin-hypercube") return SamplingMethod::kLatinHypercube;
+  if (s == "sobol") return SamplingMethod::kSobol;
+  return std::nullopt;
+}
+
+double counter_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
+  return (static_cast<double>(counter_bits(seed, a, b) >> 11) + 0.5) * 0x1p-53;
+}
+
+std::uint64_t stable_hash(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+UnitCubeSampler::UnitCubeSampler(SamplingMethod method, std::uint64_t seed, std::uint64_t n,
+                                 std::vector<std::uint64_t> dimension_ids)
+    : method_(method), seed_(seed), n_(n), ids_(std::move(dimension_ids)) {
+  if (method_ == SamplingMethod::kLatinHypercube) {
+    for (const std::uint64_t id : ids_) {
+      std::vector<std::uint64_t> perm(n_);
+      std::iota(perm.begin(), perm.end(), std::uint64_t{0});
+      for (std::uint64_t j = n_; j > 1; --j) {  // Fisher–Yates, one counter draw per swap
+        const std::uint64_t r = below(counter_bits(seed_ ^ kPermutationTag, j, id), j);
+        std::swap(perm[j - 1], perm[r]);
+      }
+      permutations_.push_back(std::move(perm));
+    }
+  }
+  if (method_ == SamplingMethod::kSobol) {
+    for (const std::uint64_t id : ids_) shifts_.push_back(counter_bits(seed_ ^ kShiftTag, 0, id));
+  }
+}
+
+std::vector<double> UnitCubeSampler::point(std::uint64_t i) const {
+  if (i >= n_) throw std::out_of_range("UnitCubeSampler: point index beyond the design size");
+  std::vector<double> u(ids_.size());
+  if (ids_.empty()) return u;
+  switch (method_) {
+    case SamplingMethod::kMonteCarlo:
+      for (std::size_t d = 0; d < ids_.size(); ++d) u[d] = counter_uniform(seed_, i, ids_[d]);
+      break;
+    case SamplingMethod::kLatinHypercube:
+      for (std::size_t d = 0; d < ids_.size(); ++d) {
+        const double jitter = counter_uniform(seed_ ^ kJitterTag, i, ids_[d]);
+        u[d] = (static_cast<double>(permutations_[d][i]) + jitter) / static_cast<double>(n_);
+      }
+      break;
+    case SamplingMethod::kSobol: {
+      boost::random::sobol engine(ids_.size());
+      engine.seed(i);
+      for (std::size_t d = 0; d < ids_.size(); ++d) {
+        const std::uint64_t x = engine() ^ shifts_[d];
+        u[d] = (static_cast<double>(x >> 11) + 0.5) * 0x1p-53;
+      }
+      break;
+    }
+  }
+  return u;
+}
+
+}  // namespace rths

@@ -1,0 +1,379 @@
+#include "rths/study/study.hpp"
+
+#include <algorithm>
+#include <fmt/core.h>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+#include "rths/error.hpp"
+#include "rths/model/ground_motion.hpp"
+
+namespace rths {
+namespace {
+
+/// Reads one study's TOML tree, producing messages "SOURCE:LINE: key 'K': ...".
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::value& v, const std::string& key, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: key '{}': {}", source_, v.location().line(), key, what));
+  }
+  [[noreturn]] void fail_at(std::size_t line, const std::string& key, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: key '{}': {}", source_, line, key, what));
+  }
+
+  void check_keys(const toml::value& table, const std::set<std::string>& allowed, const std::string& where) const {
+    for (const auto& [k, v] : table.as_table()) {
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(v, where.empty() ? k : where + "." + k, "unknown key; expected one of: " + list);
+      }
+    }
+  }
+
+  const toml::value* find(const toml::value& table, const std::string& key) const {
+    const auto& t = table.as_table();
+    const auto it = t.find(key);
+    return it == t.end() ? nullptr : &it->second;
+  }
+
+  double number(const toml::value& v, const std::string& key) const {
+    double x = 0.0;
+    if (v.is_integer()) x = static_cast<double>(v.as_integer());
+    else if (v.is_floating()) x = v.as_floating();
+    else fail(v, key, "expected a number");
+    if (!std::isfinite(x)) fail(v, key, "expected a finite number");
+    return x;
+  }
+  std::uint64_t count(const toml::value& v, const std::string& key) const {
+    if (!v.is_integer() || v.as_integer() < 0) fail(v, key, "expected a non-negative integer");
+    return static_cast<std::uint64_t>(v.as_integer());
+  }
+  bool boolean(const toml::value& v, const std::string& key) const {
+    if (!v.is_boolean()) fail(v, key, "expected true or false");
+    return v.as_boolean();
+  }
+  std::string string(const toml::value& v, const std::string& key) const {
+    if (!v.is_string()) fail(v, key, "expected a string");
+    return v.as_string().str;
+  }
+  const toml::value& table(const toml::value& v, const std::string& key) const {
+    if (!v.is_table()) fail(v, key, "expected a table");
+    return v;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+bool valid_label(const std::string& s) {
+  return !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '+';
+  });
+}
+
+std::vector<ParameterSpec> default_parameters() {
+  return {{"a3", "1/s", Distribution::normal(3.3, 1.3)},
+          {"beta1", "1/s", Distribution::normal(425.0, 3.3)},
+          {"beta2", "1/s^2", Distribution::normal(9.9976e4, 3.3e3)},
+          {"ke", "N/m", Distribution::normal(1.19e6, 5e4)}};
+}
+
+Distribution read_distribution(const Reader& r, const toml::value& t, const std::string& where) {
+  const toml::value* kind_v = r.find(t, "distribution");
+  if (!kind_v) r.fail(t, where, "missing key 'distribution' (fixed, normal, uniform, truncated-normal, lognormal)");
+  const std::string kind = r.string(*kind_v, where + ".distribution");
+  Distribution d;
+  std::set<std::string> keys;
+  if (kind == "fixed") {
+    d.kind = Distribution::Kind::kFixed;
+    keys = {"value"};
+  } else if (kind == "normal") {
+    d.kind = Distribution::Kind::kNormal;
+    keys = {"mean", "std"};
+  } else if (kind == "uniform") {
+    d.kind = Distribution::Kind::kUniform;
+    keys = {"lower", "upper"};
+  } else if (kind == "truncated-normal") {
+    d.kind = Distribution::Kind::kTruncatedNormal;
+    keys = {"mean", "std", "lower", "upper"};
+  } else if (kind == "lognormal") {
+    d.kind = Distribution::Kind::kLognormal;
+    keys = {"mu", "sigma"};
+  } else {
+    r.fail(*kind_v, where + ".distribution",
+           "unknown distribution '" + kind + "'; expected fixed, normal, uniform, truncated-normal or lognormal");
+  }
+  std::set<std::string> allowed = keys;
+  allowed.insert("distribution");
+  r.check_keys(t, allowed, where);
+  for (const auto& k : keys) {
+    const toml::value* v = r.find(t, k);
+    if (!v) r.fail(t, where, "distribution '" + kind + "' needs key '" + k + "'");
+    const double x = r.number(*v, where + "." + k);
+    if (k == "value") d.value = x;
+    if (k == "mean") d.mean = x;
+    if (k == "std") d.std = x;
+    if (k == "lower") d.lower = x;
+    if (k == "upper") d.upper = x;
+    if (k == "mu") d.mu = x;
+    if (k == "sigma") d.sigma = x;
+  }
+  std::string why;
+  if (!d.IsValid(&why)) r.fail(t, where, why);
+  return d;
+}
+
+std::string resolve(const std::filesystem::path& base, const std::string& p) {
+  const std::filesystem::path path(p);
+  return (path.is_absolute() || base.empty() ? path : base / path).string();
+}
+
+ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t) {
+  const std::string where = "controllers." + label;
+  if (!valid_label(label)) {
+    r.fail(t, where, "labels may hold letters, digits, '-', '_', '.', '+' (at most 64)");
+  }
+  r.table(t, where);
+  ControllerEntry e;
+  e.label = label;
+  const toml::value* type_v = r.find(t, "type");
+  if (!type_v) r.fail(t, where, "missing key 'type' (pi-p or smc)");
+  e.spec.type = r.string(*type_v, where + ".type");
+  std::set<std::string> allowed = {"type", "plant_gain", "fidelity", "tracking_signal"};
+  if (e.spec.type == "pi-p") {
+    allowed.insert({"kp", "ki"});
+  } else if (e.spec.type == "smc") {
+    allowed.insert({"lambda", "eta", "kalman_q", "boundary_layer", "b_uncertainty", "c_uncertainty"});
+  } else {
+    r.fail(*type_v, where + ".type", "unknown controller type '" + e.spec.type + "'; expected pi-p or smc");
+  }
+  r.check_keys(t, allowed, where);
+  for (const auto& [k, v] : t.as_table()) {
+    const std::string key = where + "." + k;
+    if (k == "plant_gain") e.plant_gain = r.number(v, key);
+    if (k == "fidelity") {
+      const auto f = parse_fidelity(r.string(v, key));
+      if (!f) r.fail(v, key, "expected exact or simulink");
+      e.fidelity = f;
+    }
+    if (k == "tracking_signal") {
+      const auto s = parse_tracking_signal(r.string(v, key));
+      if (!s) r.fail(v, key, "expected measured or estimate");
+      if (*s == TrackingSignal::kEstimate && e.spec.type != "smc") {
+        r.fail(v, key, "'estimate' needs a controller that reports one (smc)");
+      }
+      e.tracking_signal = s;
+    }
+    if (k == "kp") e.spec.pi_p.kp = r.number(v, key);
+    if (k == "ki") e.spec.pi_p.ki_per_s = r.number(v, key);
+    if (k == "lambda") e.spec.smc.lambda_per_s = r.number(v, key);
+    if (k == "eta") e.spec.smc.eta = r.number(v, key);
+    if (k == "kalman_q") e.spec.smc.kalman_q = r.number(v, key);
+    if (k == "boundary_layer") e.spec.smc.boundary_layer = r.boolean(v, key);
+    if (k == "b_uncertainty") e.spec.smc.b_uncertainty = r.number(v, key);
+    if (k == "c_uncertainty") e.spec.smc.c_uncertainty = r.number(v, key);
+  }
+  std::string why;
+  if (e.spec.type == "pi-p" && !e.spec.pi_p.IsValid(&why)) r.fail(t, where, why);
+  if (e.spec.type == "smc" && !e.spec.smc.IsValid(&why)) r.fail(t, where, why);
+  if (e.plant_gain && !(*e.plant_gain > 0.0)) r.fail(t, where + ".plant_gain", "expected > 0");
+  return e;
+}
+
+}  // namespace
+
+std::string Study::hash() const { return fmt::format("{:016x}", stable_hash(text)); }
+
+Study Study::from_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open study file '" + path.string() + "'");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  Study s = from_text(buf.str(), path.string(), path.parent_path());
+  s.path = path;
+  return s;
+}
+
+Study Study::from_text(const std::string& text, const std::string& source_name,
+                       const std::filesystem::path& base_dir) {
+  const Reader r(source_name);
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, source_name);
+  } catch (const toml::syntax_error& e) {
+    throw InputError("study file '" + source_name + "' is not valid TOML:\n" + e.what());
+  } catch (const std::exception& e) {
+    throw InputError("study file '" + source_name + "': " + e.what());
+  }
+  r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "cases", "motions", "intensity",
+                      "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories"},
+               "");
+  Study s;
+  s.text = text;
+  const toml::value* v = nullptr;
+  if ((v = r.find(root, "name"))) s.name = r.string(*v, "name");
+  if (!valid_label(s.name)) {
+    throw InputError(fmt::format("{}: key 'name': required; letters, digits, '-', '_', '.', '+'", source_name));
+  }
+  if ((v = r.find(root, "seed"))) s.seed = r.count(*v, "seed");
+  if ((v = r.find(root, "samples"))) s.perturbed_samples = r.count(*v, "samples");
+  if ((v = r.find(root, "nominal_sample"))) s.nominal_sample = r.boolean(*v, "nominal_sample");
+  if (s.num_samples() == 0) {
+    throw InputError(fmt::format("{}: key 'samples': the study has no samples (samples = 0 and nominal_sample = false)", source_name));
+  }
+  if (s.perturbed_samples > 10'000'000) r.fail(*r.find(root, "samples"), "samples", "at most 10000000");
+  if ((v = r.find(root, "method"))) {
+    const auto m = parse_sampling_method(r.string(*v, "method"));
+    if (!m) r.fail(*v, "method", "expected monte-carlo, latin-hypercube or sobol");
+    s.method = *m;
+  }
+  if ((v = r.find(root, "fidelity"))) {
+    const auto f = parse_fidelity(r.string(*v, "fidelity"));
+    if (!f) r.fail(*v, "fidelity", "expected exact or simulink");
+    s.fidelity = *f;
+  }
+  if ((v = r.find(root, "tracking_signal"))) {
+    const auto t = parse_tracking_signal(r.string(*v, "tracking_signal"));
+    if (!t) r.fail(*v, "tracking_signal", "expected measured or estimate");
+    s.tracking_signal = *t;
+  }
+  double intensity = 0.4;
+  if ((v = r.find(root, "intensity"))) intensity = r.number(*v, "intensity");
+  s.output = s.name + ".h5";
+  if ((v = r.find(root, "output"))) s.output = r.string(*v, "output");
+
+  // Parameters: the benchmark's normals unless the study says otherwise.
+  s.parameters = default_parameters();
+  if ((v = r.find(root, "parameters"))) {
+    r.table(*v, "parameters");
+    r.check_keys(*v, {"a3", "beta1", "beta2", "ke"}, "parameters");
+    for (auto& p : s.parameters) {
+      if (const toml::value* t = r.find(*v, p.name)) {
+        r.table(*t, "parameters." + p.name);
+        p.distribution = read_distribution(r, *t, "parameters." + p.name);
+      }
+    }
+  }
+
+  // Controllers, in the order they appear in the file.
+  if (!(v = r.find(root, "controllers"))) {
+    throw InputError(fmt::format("{}: key 'controllers': required, e.g. [controllers.PI-P] with type = \"pi-p\"", source_name));
+  }
+  r.table(*v, "controllers");
+  std::vector<std::pair<std::size_t, ControllerEntry>> ordered;
+  for (const auto& [label, t] : v->as_table()) ordered.emplace_back(t.location().line(), read_controller(r, label, t));
+  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [line, e] : ordered) s.controllers.push_back(std::move(e));
+  if (s.controllers.empty()) r.fail(*v, "controllers", "at least one controller is needed");
+
+  // Cases.
+  if ((v = r.find(root, "cases"))) {
+    if (!v->is_array() || v->as_array().empty()) r.fail(*v, "cases", "expected a non-empty array of 1-4 or case-file paths");
+    for (const auto& c : v->as_array()) {
+      if (c.is_integer()) {
+        const auto n = c.as_integer();
+        if (n < 1 || n > 4) r.fail(c, "cases", fmt::format("unknown benchmark case {}; expected 1, 2, 3 or 4", n));
+        s.cases.push_back({std::to_string(n), std::to_string(n)});
+      } else if (c.is_string()) {
+        const std::string p = c.as_string().str;
+        const std::string label = std::filesystem::path(p).stem().string();
+        if (!valid_label(label)) r.fail(c, "cases", "case file names may hold letters, digits, '-', '_', '.', '+'");
+        s.cases.push_back({label, resolve(base_dir, p)});
+      } else {
+        r.fail(c, "cases", "expected 1-4 or a case-file path");
+      }
+    }
+  } else {
+    for (int c = 1; c <= 4; ++c) s.cases.push_back({std::to_string(c), std::to_string(c)});
+  }
+
+  // Motions.
+  if (!(v = r.find(root, "motions"))) {
+    s.motions.push_back({"el-centro", "el-centro", intensity});
+  } else {
+    if (!v->is_array() || v->as_array().empty()) r.fail(*v, "motions", "expected a non-empty array");
+    for (const auto& m : v->as_array()) {
+      MotionEntry e;
+      e.intensity = intensity;
+      std::string name;
+      if (m.is_string()) {
+        name = m.as_string().str;
+      } else if (m.is_table()) {
+        r.check_keys(m, {"name", "intensity"}, "motions");
+        const toml::value* n = r.find(m, "name");
+        if (!n) r.fail(m, "motions", "a motion table needs 'name'");
+        name = r.string(*n, "motions.name");
+        if (const toml::value* i = r.find(m, "intensity")) e.intensity = r.number(*i, "motions.intensity");
+      } else {
+        r.fail(m, "motions", "expected a motion name, a file path or { name = ..., intensity = ... }");
+      }
+      if (GroundMotion::is_benchmark_name(name)) {
+        e.label = name;
+        e.source = name;
+      } else {
+        e.source = resolve(base_dir, name);
+        e.label = std::filesystem::path(name).stem().string();
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(e.source, ec)) {
+          r.fail(m, "motions", "unknown motion '" + name + "': expected el-centro, kobe, morgan-hill, chirp or an existing file");
+        }
+        if (!valid_label(e.label)) r.fail(m, "motions", "motion file names may hold letters, digits, '-', '_', '.', '+'");
+      }
+      s.motions.push_back(e);
+    }
+  }
+  auto unique = [&](auto& list, const char* key) {
+    std::set<std::string> seen;
+    for (const auto& e : list) {
+      if (!seen.insert(e.label).second) {
+        throw InputError(fmt::format("{}: key '{}': '{}' appears twice", source_name, key, e.label));
+      }
+    }
+  };
+  unique(s.cases, "cases");
+  unique(s.motions, "motions");
+
+  // Histories.
+  if ((v = r.find(root, "histories"))) {
+    r.table(*v, "histories");
+    r.check_keys(*v, {"keep", "count", "criterion"}, "histories");
+    if (const toml::value* k = r.find(*v, "keep")) {
+      const std::string keep = r.string(*k, "histories.keep");
+      if (keep == "none") s.histories.keep = HistoryPolicy::Keep::kNone;
+      else if (keep == "nominal") s.histories.keep = HistoryPolicy::Keep::kNominal;
+      else if (keep == "worst") s.histories.keep = HistoryPolicy::Keep::kWorst;
+      else r.fail(*k, "histories.keep", "expected none, nominal or worst");
+    }
+    if (const toml::value* c = r.find(*v, "count")) {
+      const auto n = r.count(*c, "histories.count");
+      if (n < 1 || n > 100) r.fail(*c, "histories.count", "expected 1..100");
+      s.histories.count = static_cast<int>(n);
+    }
+    if (const toml::value* c = r.find(*v, "criterion")) {
+      const std::string j = r.string(*c, "histories.criterion");
+      if (j.size() != 2 || j[0] != 'J' || j[1] < '1' || j[1] > '9') r.fail(*c, "histories.criterion", "expected J1 ... J9");
+      s.histories.criterion = j[1] - '1';
+    }
+    if (s.histories.keep == HistoryPolicy::Keep::kNominal && !s.nominal_sample) {
+      r.fail(*v, "histories.keep", "'nominal' needs nominal_sample = true");
+    }
+  }
+  for (const auto& c : s.controllers) {
+    const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
+    if (tracking == TrackingSignal::kEstimate && c.spec.type != "smc") {
+      throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which reports none",
+                                   source_name, c.label, c.spec.type));
+    }
+  }
+  return s;
+}
+
+}  // namespace rths
