@@ -11,6 +11,7 @@
 #include "rths/error.hpp"
 #include "rths/io/history_writer.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/study/campaign.hpp"
 
 namespace rths::cli {
 
@@ -49,6 +50,8 @@ struct SimulateArgs {
   std::optional<double> lambda, eta, kp, ki;
   std::string history;
   std::string format = "text";
+  std::string study;
+  std::uint64_t sample = 0;
 };
 
 void print_text(const SimulationResult& r, const RunMetadata& m) {
@@ -95,7 +98,47 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
   fmt::print("{}\n", out.dump(2));
 }
 
+/// Replays one run of a study exactly as the campaign ran it.
+int replay_study_run(const SimulateArgs& a) {
+  Campaign campaign(Study::from_file(a.study));
+  const Study& st = campaign.study();
+  auto find = [&](const auto& list, const std::string& label, const char* what) {
+    std::string known;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (list[i].label == label) return static_cast<std::uint32_t>(i);
+      known += (known.empty() ? "" : ", ") + list[i].label;
+    }
+    throw InputError(std::string("--") + what + " '" + label + "' is not in study '" + st.name + "' (it has " + known + ")");
+  };
+  RunKey key;
+  key.controller = find(st.controllers, a.controller, "controller");
+  key.case_index = find(st.cases, a.case_name, "case");
+  key.motion = find(st.motions, a.motion, "motion");
+  if (a.sample >= campaign.num_samples()) {
+    throw InputError("--sample " + std::to_string(a.sample) + ": study '" + st.name + "' has samples 0.." +
+                     std::to_string(campaign.num_samples() - 1));
+  }
+  key.sample = a.sample;
+  const auto options = campaign.options(key, !a.history.empty());
+  const auto result = campaign.run(key, !a.history.empty());
+  const Scenario& scenario = campaign.scenario(key.case_index, key.motion);
+  RunMetadata meta{st.controllers[key.controller].label, scenario.structure.name, scenario.motion_name,
+                   scenario.intensity, options.fidelity, options.tracking_signal, options.noise_key,
+                   campaign.run_plant(key)};
+  if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
+  if (a.format == "json") {
+    print_json(result, meta);
+  } else {
+    print_text(result, meta);
+  }
+  return result.finished() ? 0 : 3;
+}
+
 int run_simulate(const SimulateArgs& a) {
+  if (!a.study.empty()) return replay_study_run(a);
+  if (a.controller != "pi-p" && a.controller != "smc") {
+    throw InputError("unknown controller '" + a.controller + "': expected pi-p or smc");
+  }
   const auto fidelity = parse_fidelity(a.fidelity);
   if (!fidelity) throw InputError("--fidelity '" + a.fidelity + "': expected exact or simulink");
   const auto tracking = parse_tracking_signal(a.tracking);
@@ -150,8 +193,8 @@ Command add_simulate_command(CLI::App& app) {
       "simulate",
       "Run one virtual RTHS simulation and print J1-J9 (J1 in ms, J2-J9 in %).\n"
       "Exit status: 0 finished, 3 the run diverged or failed, 2 bad input.");
-  sub->add_option("--controller", args->controller, "Controller: pi-p or smc")
-      ->required()->check(CLI::IsMember({"pi-p", "smc"}));
+  sub->add_option("--controller", args->controller, "Controller: pi-p or smc (with --study: a controller label)")
+      ->required();
   sub->add_option("--case", args->case_name,
                   "Partitioning case 1-4, or a JSON case file (mass_kg, stiffness_N_per_m, "
                   "modal_damping_ratios)")->capture_default_str();
@@ -187,6 +230,12 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--history", args->history,
                   "Write the time histories to this HDF5 file (t, x1-x3 and reference, x_m, f_m, "
                   "y_gc, controller signals)");
+  sub->add_option("--study", args->study,
+                  "Replay one run of this study exactly (--controller, --case and --motion are then the "
+                  "study's labels; plant, noise and settings come from the study)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--sample", args->sample, "With --study: the sample index (0 = nominal when the study has one)")
+      ->capture_default_str();
   sub->add_option("--format", args->format, "Output: text or json")
       ->capture_default_str()->check(CLI::IsMember({"text", "json"}));
   return [args] { return run_simulate(*args); };

@@ -91,10 +91,12 @@ std::vector<double> UnitCubeSampler::point(std::uint64_t i) const {
       }
       break;
     case SamplingMethod::kSobol: {
+      // Boost's engine starts after the all-zero point; point 0 of the sequence is that point,
+      // so the first 2^k points of the design form a (t, k, s)-net as Sobol's do.
       boost::random::sobol engine(ids_.size());
-      engine.seed(i);
+      if (i > 0) engine.seed(i - 1);
       for (std::size_t d = 0; d < ids_.size(); ++d) {
-        const std::uint64_t x = engine() ^ shifts_[d];
+        const std::uint64_t x = (i > 0 ? engine() : std::uint64_t{0}) ^ shifts_[d];
         u[d] = (static_cast<double>(x >> 11) + 0.5) * 0x1p-53;
       }
       break;

@@ -160,12 +160,12 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
     if (k == "plant_gain") e.plant_gain = r.number(v, key);
     if (k == "fidelity") {
       const auto f = parse_fidelity(r.string(v, key));
-      if (!f) r.fail(v, key, "expected exact or simulink");
+      if (!f) r.fail(v, key, "got '" + v.as_string().str + "', expected exact or simulink");
       e.fidelity = f;
     }
     if (k == "tracking_signal") {
       const auto s = parse_tracking_signal(r.string(v, key));
-      if (!s) r.fail(v, key, "expected measured or estimate");
+      if (!s) r.fail(v, key, "got '" + v.as_string().str + "', expected measured or estimate");
       if (*s == TrackingSignal::kEstimate && e.spec.type != "smc") {
         r.fail(v, key, "'estimate' needs a controller that reports one (smc)");
       }
@@ -232,17 +232,17 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   if (s.perturbed_samples > 10'000'000) r.fail(*r.find(root, "samples"), "samples", "at most 10000000");
   if ((v = r.find(root, "method"))) {
     const auto m = parse_sampling_method(r.string(*v, "method"));
-    if (!m) r.fail(*v, "method", "expected monte-carlo, latin-hypercube or sobol");
+    if (!m) r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube or sobol");
     s.method = *m;
   }
   if ((v = r.find(root, "fidelity"))) {
     const auto f = parse_fidelity(r.string(*v, "fidelity"));
-    if (!f) r.fail(*v, "fidelity", "expected exact or simulink");
+    if (!f) r.fail(*v, "fidelity", "got '" + v->as_string().str + "', expected exact or simulink");
     s.fidelity = *f;
   }
   if ((v = r.find(root, "tracking_signal"))) {
     const auto t = parse_tracking_signal(r.string(*v, "tracking_signal"));
-    if (!t) r.fail(*v, "tracking_signal", "expected measured or estimate");
+    if (!t) r.fail(*v, "tracking_signal", "got '" + v->as_string().str + "', expected measured or estimate");
     s.tracking_signal = *t;
   }
   double intensity = 0.4;
@@ -350,7 +350,7 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
       if (keep == "none") s.histories.keep = HistoryPolicy::Keep::kNone;
       else if (keep == "nominal") s.histories.keep = HistoryPolicy::Keep::kNominal;
       else if (keep == "worst") s.histories.keep = HistoryPolicy::Keep::kWorst;
-      else r.fail(*k, "histories.keep", "expected none, nominal or worst");
+      else r.fail(*k, "histories.keep", "got '" + keep + "', expected none, nominal or worst");
     }
     if (const toml::value* c = r.find(*v, "count")) {
       const auto n = r.count(*c, "histories.count");

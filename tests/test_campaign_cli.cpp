@@ -1,0 +1,104 @@
+// Campaigns through the rths executable: a real SIGKILL, then resume.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "campaign_fixture.hpp"
+
+namespace {
+
+int run_cli(const std::string& args) {
+  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("kill -9 during a campaign loses nothing committed; re-running resumes to identical results") {
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
+  const std::string study = (dir.path() / "study.toml").string();
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
+  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+
+  const auto out = dir.path() / "killed.h5";
+  const auto journal = dir.path() / "killed.h5.journal";
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const std::string o = out.string();
+    execl(RTHS_EXECUTABLE, RTHS_EXECUTABLE, "run", study.c_str(), "--threads", "2", "--progress", "none",
+          "--output", o.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill once some batches are committed (the journal has grown past its header).
+  bool grew = false;
+  for (int i = 0; i < 2000 && !grew; ++i) {
+    std::error_code ec;
+    grew = std::filesystem::exists(journal, ec) && std::filesystem::file_size(journal, ec) > 200;
+    if (!grew) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(grew);
+  CHECK(WIFSIGNALED(status));
+  CHECK_FALSE(std::filesystem::exists(out));  // the results file appears only when written whole
+  CHECK(std::filesystem::exists(journal));
+
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + out.string()) == 0);
+  CHECK_FALSE(std::filesystem::exists(journal));
+  REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "resumed.csv").string()) == 0);
+  CHECK(slurp(dir.path() / "resumed.csv") == slurp(dir.path() / "ref.csv"));
+}
+
+TEST_CASE("rths simulate --study replays a campaign run exactly") {
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 3);
+  const std::string study = (dir.path() / "study.toml").string();
+  REQUIRE(run_cli("run " + study + " --progress none --output " + (dir.path() / "r.h5").string()) == 0);
+  REQUIRE(run_cli("export " + (dir.path() / "r.h5").string() + " -o " + (dir.path() / "r.csv").string()) == 0);
+  const std::string cmd = std::string(RTHS_EXECUTABLE) + " simulate --study " + study +
+                          " --sample 2 --controller SMC --case 3 --motion quake --format json > " +
+                          (dir.path() / "one.json").string();
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string json = slurp(dir.path() / "one.json");
+  const std::string csv = slurp(dir.path() / "r.csv");
+  const auto row_start = csv.find("\n2,SMC,3,quake,");
+  REQUIRE(row_start != std::string::npos);
+  std::string row = csv.substr(row_start + 1, csv.find('\n', row_start + 1) - row_start - 1);
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  REQUIRE(cells.size() == 18);
+  for (int j = 0; j < 9; ++j) {
+    // The JSON holds the same double (printed with round-trip precision).
+    const std::string key = "\"J" + std::to_string(j + 1) + "\": ";
+    const auto p = json.find(key);
+    REQUIRE(p != std::string::npos);
+    const double from_json = std::stod(json.substr(p + key.size()));
+    CHECK(from_json == std::stod(cells[8 + static_cast<std::size_t>(j)]));
+  }
+  CHECK(run_cli("simulate --study " + study + " --sample 99 --controller SMC --case 3 --motion quake") == 2);
+  CHECK(run_cli("simulate --study " + study + " --controller LQR --case 3 --motion quake") == 2);
+}
+
+TEST_CASE("summary and export reject files that are not rths results") {
+  rths::test::TempDir dir;
+  const auto junk = dir.file("junk.h5", "not hdf5 at all");
+  CHECK(run_cli("summary " + junk.string()) == 2);
+  CHECK(run_cli("export " + junk.string()) == 2);
+  CHECK(run_cli("summary " + (dir.path() / "missing.h5").string()) == 2);
+}

@@ -1,0 +1,151 @@
+#include <catch2/catch.hpp>
+
+#include "rths/error.hpp"
+#include "rths/study/study.hpp"
+
+using namespace rths;
+
+namespace {
+
+const char* kMinimal = R"(name = "t"
+samples = 3
+[controllers.A]
+type = "pi-p"
+)";
+
+/// Parses `text`; expects InputError whose message contains every fragment.
+void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
+  try {
+    Study::from_text(text, "s.toml");
+    FAIL("expected an error for:\n" << text);
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* f : fragments) {
+      INFO("message: " << m);
+      CHECK(m.find(f) != std::string::npos);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a minimal study gets the documented defaults") {
+  const Study s = Study::from_text(kMinimal, "s.toml");
+  CHECK(s.name == "t");
+  CHECK(s.seed == 1);
+  CHECK(s.num_samples() == 4);
+  CHECK(s.nominal_sample);
+  CHECK(s.method == SamplingMethod::kMonteCarlo);
+  REQUIRE(s.cases.size() == 4);
+  REQUIRE(s.motions.size() == 1);
+  CHECK(s.motions[0].label == "el-centro");
+  CHECK(s.motions[0].intensity == 0.4);
+  CHECK(s.fidelity == Fidelity::kExact);
+  CHECK(s.output == "t.h5");
+  REQUIRE(s.parameters.size() == 4);
+  CHECK(s.parameters[0].distribution.kind == Distribution::Kind::kNormal);
+  CHECK(s.parameters[0].distribution.std == 1.3);
+  CHECK(s.parameters[3].distribution.mean == 1.19e6);
+  CHECK(s.histories.keep == HistoryPolicy::Keep::kNone);
+}
+
+TEST_CASE("a full study: controllers in file order, per-entry overrides, motions with intensities") {
+  const Study s = Study::from_text(R"(name = "full"
+seed = 9
+samples = 10
+method = "sobol"
+cases = [2, 4]
+motions = ["kobe", { name = "chirp", intensity = 0.2 }]
+fidelity = "simulink"
+[parameters.a3]
+distribution = "truncated-normal"
+mean = 3.3
+std = 1.3
+lower = 0.5
+upper = 8
+[parameters.ke]
+distribution = "fixed"
+value = 1.2e6
+[controllers.Zeta]
+type = "smc"
+plant_gain = 1.0
+tracking_signal = "estimate"
+lambda = 150
+boundary_layer = false
+[controllers.Alpha]
+type = "pi-p"
+kp = 2.5
+fidelity = "exact"
+[histories]
+keep = "worst"
+count = 2
+criterion = "J3"
+)", "s.toml");
+  REQUIRE(s.controllers.size() == 2);
+  CHECK(s.controllers[0].label == "Zeta");  // file order, not alphabetical
+  CHECK(s.controllers[0].plant_gain == 1.0);
+  CHECK(s.controllers[0].tracking_signal == TrackingSignal::kEstimate);
+  CHECK(s.controllers[0].spec.smc.lambda_per_s == 150.0);
+  CHECK_FALSE(s.controllers[0].spec.smc.boundary_layer);
+  CHECK(s.controllers[1].spec.pi_p.kp == 2.5);
+  CHECK(s.controllers[1].fidelity == Fidelity::kExact);
+  CHECK(s.motions[1].intensity == 0.2);
+  CHECK(s.motions[0].intensity == 0.4);
+  CHECK(s.parameters[0].distribution.kind == Distribution::Kind::kTruncatedNormal);
+  CHECK(s.parameters[3].distribution.value == 1.2e6);
+  CHECK(s.histories.criterion == 2);
+  CHECK(s.method == SamplingMethod::kSobol);
+}
+
+TEST_CASE("study errors name the key and the line") {
+  expect_error(std::string(kMinimal) + "colour = 1\n", {"s.toml:5", "colour", "unknown key"});
+  expect_error("name = \"t\"\nsamples = -2\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "samples", "non-negative"});
+  expect_error("name = \"t\"\nmethod = \"grid\"\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "method", "grid"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"lqr\"\n", {"s.toml:3", "controllers.A.type", "lqr"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\nlambda = 3\n", {"s.toml:4", "controllers.A.lambda", "unknown key"});
+  expect_error("name = \"t\"\ncases = [1, 7]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "cases", "7"});
+  expect_error("name = \"t\"\nmotions = [\"loma\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "motions", "loma"});
+  expect_error(std::string(kMinimal) + "[parameters.a3]\ndistribution = \"normal\"\nmean = 3.3\nstd = 0\n",
+               {"parameters.a3", "std = 0 must be > 0"});
+  expect_error(std::string(kMinimal) + "[parameters.ke]\ndistribution = \"uniform\"\nlower = 2e6\nupper = 1e6\n",
+               {"parameters.ke", "inverted"});
+  expect_error(std::string(kMinimal) + "[parameters.beta1]\ndistribution = \"weibull\"\n", {"s.toml:6", "weibull"});
+  expect_error(std::string(kMinimal) + "[parameters.beta1]\ndistribution = \"normal\"\nmean = 1\n", {"needs key 'std'"});
+  expect_error(std::string(kMinimal) + "[parameters.gain]\ndistribution = \"fixed\"\nvalue = 1\n", {"parameters.gain", "unknown key"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\ntracking_signal = \"estimate\"\n", {"s.toml:4", "estimate"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"smc\"\neta = \"big\"\n", {"s.toml:4", "controllers.A.eta", "number"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"smc\"\nlambda = -1\n", {"lambda"});
+  expect_error("samples = 3\n[controllers.A]\ntype = \"pi-p\"\n", {"name"});
+  expect_error("name = \"t\"\nsamples = 3\n", {"controllers", "required"});
+  expect_error("name = \"t\"\nsamples = 0\nnominal_sample = false\n[controllers.A]\ntype = \"pi-p\"\n", {"no samples"});
+  expect_error(std::string(kMinimal) + "[histories]\nkeep = \"all\"\n", {"histories.keep"});
+  expect_error(std::string(kMinimal) + "[histories]\nkeep = \"worst\"\ncriterion = \"J10\"\n", {"histories.criterion"});
+  expect_error("name = \"t\"\nmotions = [\"kobe\", \"kobe\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"twice"});
+  expect_error("name = \"t\"\nsamples = = 3\n", {"s.toml", "not valid TOML"});
+  expect_error("name = \"t/x\"\n[controllers.A]\ntype = \"pi-p\"\n", {"name"});
+}
+
+TEST_CASE("the study hash changes with any edit") {
+  const Study a = Study::from_text(kMinimal, "s.toml");
+  const Study b = Study::from_text(std::string(kMinimal) + "# comment\n", "s.toml");
+  CHECK(a.hash().size() == 16);
+  CHECK(a.hash() != b.hash());
+  CHECK(a.hash() == Study::from_text(kMinimal, "other.toml").hash());
+}
+
+TEST_CASE("the shipped studies parse") {
+  for (const char* f : {"quickstart.toml", "paper-table5.toml", "robustness-full.toml"}) {
+    INFO(f);
+    const Study s = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "studies" / f);
+    CHECK(s.controllers.size() == 2);
+  }
+  const Study q = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "studies" / "quickstart.toml");
+  CHECK(q.num_samples() == 64);
+  const Study full = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "studies" / "robustness-full.toml");
+  CHECK(full.num_samples() * full.controllers.size() * full.cases.size() * full.motions.size() == 32000);
+  const Study p5 = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "studies" / "paper-table5.toml");
+  CHECK(p5.num_samples() == 6);
+  CHECK(p5.fidelity == Fidelity::kSimulink);
+  CHECK(p5.controllers[1].plant_gain == 1.0);
+  CHECK(p5.controllers[1].tracking_signal == TrackingSignal::kEstimate);
+}
