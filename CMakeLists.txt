@@ -55,6 +55,8 @@ add_library(rths_core
   src/control/pi_p_controller.cpp
   src/control/smc_controller.cpp
   src/control/controller_factory.cpp
+  src/control/controller_parameters.cpp
+  src/control/plugin_loader.cpp
   src/simulation/scenario.cpp
   src/simulation/simulation.cpp
   src/simulation/criteria.cpp

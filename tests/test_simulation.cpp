@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "rths/control/controller_factory.hpp"
+#include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/simulation.hpp"
 
@@ -24,7 +25,7 @@ const Scenario& short_scenario() {
   return s;
 }
 
-std::unique_ptr<Controller> controller(const std::string& type) {
+std::shared_ptr<Controller> controller(const std::string& type) {
   ControllerSpec spec;
   spec.type = type;
   return make_controller(spec, {kDt_s, {}});
@@ -90,7 +91,7 @@ TEST_CASE("continuous controller states are integrated with the loop at every st
 TEST_CASE("a diverging run is a recorded status with its stop time, not a crash") {
   ControllerSpec spec;
   spec.type = "pi-p";
-  spec.pi_p.kp = 400.0;  // far beyond the stability margin
+  spec.parameters.set("kp", 400.0);  // far beyond the stability margin
   const auto unstable = make_controller(spec, {kDt_s, {}});
   PlantParameters p;
   p.force_limit_N = 1e12;  // nothing bounds the growth
@@ -149,7 +150,7 @@ TEST_CASE("fidelity simulink differs from exact only slightly") {
 TEST_CASE("the SMC runs with a Kalman-filtered estimator (Q > 0)") {
   ControllerSpec spec;
   spec.type = "smc";
-  spec.smc.kalman_q = 1e4;
+  spec.parameters.set("kalman_q", 1e4);
   const auto smc = make_controller(spec, {kDt_s, {}});
   CHECK(static_cast<const SmcController&>(*smc).estimator_gain().norm() > 0.0);
   SimulationOptions o;

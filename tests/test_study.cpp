@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include "rths/error.hpp"
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/smc_controller.hpp"
 #include "rths/study/study.hpp"
 
 using namespace rths;
@@ -85,9 +87,11 @@ criterion = "J3"
   CHECK(s.controllers[0].label == "Zeta");  // file order, not alphabetical
   CHECK(s.controllers[0].plant_gain == 1.0);
   CHECK(s.controllers[0].tracking_signal == TrackingSignal::kEstimate);
-  CHECK(s.controllers[0].spec.smc.lambda_per_s == 150.0);
-  CHECK_FALSE(s.controllers[0].spec.smc.boundary_layer);
-  CHECK(s.controllers[1].spec.pi_p.kp == 2.5);
+  const auto smc = make_controller(s.controllers[0].spec, {kDt_s, {}});
+  CHECK(dynamic_cast<const SmcController&>(*smc).options().lambda_per_s == 150.0);
+  CHECK_FALSE(dynamic_cast<const SmcController&>(*smc).options().boundary_layer);
+  const auto pip = make_controller(s.controllers[1].spec, {kDt_s, {}});
+  CHECK(dynamic_cast<const PiPController&>(*pip).options().kp == 2.5);
   CHECK(s.controllers[1].fidelity == Fidelity::kExact);
   CHECK(s.motions[1].intensity == 0.2);
   CHECK(s.motions[0].intensity == 0.4);
@@ -98,11 +102,12 @@ criterion = "J3"
 }
 
 TEST_CASE("study errors name the key and the line") {
-  expect_error(std::string(kMinimal) + "colour = 1\n", {"s.toml:5", "colour", "unknown key"});
+  expect_error("colour = 1\n" + std::string(kMinimal), {"s.toml:1", "colour", "unknown key"});
+  expect_error(std::string(kMinimal) + "colour = 1\n", {"s.toml:5", "controller 'A'", "unknown parameter 'colour'"});
   expect_error("name = \"t\"\nsamples = -2\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "samples", "non-negative"});
   expect_error("name = \"t\"\nmethod = \"grid\"\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "method", "grid"});
   expect_error("name = \"t\"\n[controllers.A]\ntype = \"lqr\"\n", {"s.toml:3", "controllers.A.type", "lqr"});
-  expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\nlambda = 3\n", {"s.toml:4", "controllers.A.lambda", "unknown key"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\nlambda = 3\n", {"s.toml:4", "controller 'A'", "unknown parameter 'lambda'"});
   expect_error("name = \"t\"\ncases = [1, 7]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "cases", "7"});
   expect_error("name = \"t\"\nmotions = [\"loma\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "motions", "loma"});
   expect_error(std::string(kMinimal) + "[parameters.a3]\ndistribution = \"normal\"\nmean = 3.3\nstd = 0\n",
@@ -113,7 +118,7 @@ TEST_CASE("study errors name the key and the line") {
   expect_error(std::string(kMinimal) + "[parameters.beta1]\ndistribution = \"normal\"\nmean = 1\n", {"needs key 'std'"});
   expect_error(std::string(kMinimal) + "[parameters.gain]\ndistribution = \"fixed\"\nvalue = 1\n", {"parameters.gain", "unknown key"});
   expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\ntracking_signal = \"estimate\"\n", {"s.toml:4", "estimate"});
-  expect_error("name = \"t\"\n[controllers.A]\ntype = \"smc\"\neta = \"big\"\n", {"s.toml:4", "controllers.A.eta", "number"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"smc\"\neta = \"big\"\n", {"s.toml:4", "parameter 'eta'", "number"});
   expect_error("name = \"t\"\n[controllers.A]\ntype = \"smc\"\nlambda = -1\n", {"lambda"});
   expect_error("samples = 3\n[controllers.A]\ntype = \"pi-p\"\n", {"name"});
   expect_error("name = \"t\"\nsamples = 3\n", {"controllers", "required"});

@@ -40,12 +40,12 @@ struct SimulateArgs {
   std::string case_name = "1";
   std::string motion = "el-centro";
   double intensity = 0.4;
-  std::optional<double> a3, beta1, beta2, ke, plant_gain;
+  std::optional<double> a3, beta1, beta2, ke, plant_gain, kalman_q;
+  std::vector<std::string> params;
   std::string fidelity = "exact";
   std::string tracking = "measured";
   std::uint64_t seed = 1;
   bool no_noise = false;
-  double kalman_q = 0.0;
   bool no_boundary_layer = false;
   std::optional<double> lambda, eta, kp, ki;
   std::string history;
@@ -136,9 +136,6 @@ int replay_study_run(const SimulateArgs& a) {
 
 int run_simulate(const SimulateArgs& a) {
   if (!a.study.empty()) return replay_study_run(a);
-  if (a.controller != "pi-p" && a.controller != "smc") {
-    throw InputError("unknown controller '" + a.controller + "': expected pi-p or smc");
-  }
   const auto fidelity = parse_fidelity(a.fidelity);
   if (!fidelity) throw InputError("--fidelity '" + a.fidelity + "': expected exact or simulink");
   const auto tracking = parse_tracking_signal(a.tracking);
@@ -154,13 +151,36 @@ int run_simulate(const SimulateArgs& a) {
   if (!plant.IsValid(&why)) throw InputError(why);
 
   ControllerSpec spec;
-  spec.type = a.controller;
-  if (a.kp) spec.pi_p.kp = *a.kp;
-  if (a.ki) spec.pi_p.ki_per_s = *a.ki;
-  spec.smc.kalman_q = a.kalman_q;
-  spec.smc.boundary_layer = !a.no_boundary_layer;
-  if (a.lambda) spec.smc.lambda_per_s = *a.lambda;
-  if (a.eta) spec.smc.eta = *a.eta;
+  const bool is_plugin = a.controller.find(".so") != std::string::npos || a.controller.find('/') != std::string::npos;
+  if (is_plugin) spec.plugin = a.controller;
+  else spec.type = a.controller;
+  spec.parameters = ControllerParameters("controller '" + a.controller + "'");
+  // Options given on the command line become the controller's parameters (checked by it).
+  if (a.kp) spec.parameters.set("kp", *a.kp, "--kp");
+  if (a.ki) spec.parameters.set("ki", *a.ki, "--ki");
+  if (a.kalman_q) spec.parameters.set("kalman_q", *a.kalman_q, "--kalman-q");
+  if (a.no_boundary_layer) spec.parameters.set("boundary_layer", false, "--no-boundary-layer");
+  if (a.lambda) spec.parameters.set("lambda", *a.lambda, "--lambda");
+  if (a.eta) spec.parameters.set("eta", *a.eta, "--eta");
+  for (const auto& kv : a.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--param '" + kv + "': expected NAME=VALUE");
+    const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
+    if (value == "true" || value == "false") {
+      spec.parameters.set(name, value == "true", "--param");
+      continue;
+    }
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(value, &used);
+      if (used == value.size()) {
+        spec.parameters.set(name, x, "--param");
+        continue;
+      }
+    } catch (const std::exception&) {
+    }
+    spec.parameters.set(name, value, "--param");
+  }
   const ControllerContext context{kDt_s, PlantParameters{}};
   const auto controller = make_controller(spec, context);
 
@@ -193,7 +213,9 @@ Command add_simulate_command(CLI::App& app) {
       "simulate",
       "Run one virtual RTHS simulation and print J1-J9 (J1 in ms, J2-J9 in %).\n"
       "Exit status: 0 finished, 3 the run diverged or failed, 2 bad input.");
-  sub->add_option("--controller", args->controller, "Controller: pi-p or smc (with --study: a controller label)")
+  sub->add_option("--controller", args->controller,
+                  "Controller: pi-p, smc, or a plug-in shared library (path/to/libname.so); with --study: a "
+                  "controller label of the study")
       ->required();
   sub->add_option("--case", args->case_name,
                   "Partitioning case 1-4, or a JSON case file (mass_kg, stiffness_N_per_m, "
@@ -222,11 +244,14 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--ki", args->ki, "PI-P integral gain, 1/s (default 95)")->check(finite_number());
   sub->add_option("--kalman-q", args->kalman_q,
                   "SMC estimator process noise Q on u (>= 0; 0 gives L = 0, the paper's choice)")
-      ->capture_default_str()->check(finite_number());
+      ->check(finite_number());
   sub->add_flag("--no-boundary-layer", args->no_boundary_layer, "SMC: sat = sign(E), no boundary layer");
   sub->add_option("--lambda", args->lambda, "SMC sliding-surface slope lambda, 1/s (default 188)")
       ->check(finite_number());
   sub->add_option("--eta", args->eta, "SMC reaching gain eta (default 0.1)")->check(finite_number());
+  sub->add_option("--param", args->params,
+                  "NAME=VALUE: a controller parameter (repeatable), e.g. --param kp=2.5; for plug-ins")
+      ->take_all();
   sub->add_option("--history", args->history,
                   "Write the time histories to this HDF5 file (t, x1-x3 and reference, x_m, f_m, "
                   "y_gc, controller signals)");

@@ -30,6 +30,19 @@ bool PiPController::Options::IsValid(std::string* why) const {
   return true;
 }
 
+PiPController::Options PiPController::options_from(const ControllerParameters& p) {
+  Options o;
+  o.kp = p.number("kp", o.kp);
+  o.ki_per_s = p.number("ki", o.ki_per_s);
+  o.lead_b1_s = p.number("lead_b1", o.lead_b1_s);
+  o.lead_b0 = p.number("lead_b0", o.lead_b0);
+  o.lead_a0_per_s = p.number("lead_a0", o.lead_a0_per_s, ParameterBounds::positive());
+  o.converters.range = p.number("converter_range", o.converters.range, ParameterBounds::positive());
+  o.converters.resolution =
+      p.number("converter_resolution", o.converters.resolution, ParameterBounds::positive());
+  return o;
+}
+
 PiPController::PiPController(const ControllerContext& context, const Options& options)
     : options_(options) {
   std::string why;

@@ -46,6 +46,26 @@ bool SmcController::Options::IsValid(std::string* why) const {
   return true;
 }
 
+SmcController::Options SmcController::options_from(const ControllerParameters& p) {
+  const auto positive = ParameterBounds::positive();
+  const auto non_negative = ParameterBounds::non_negative();
+  Options o;
+  o.a = p.number("a", o.a, positive);
+  o.b_bar_per_s = p.number("b_bar", o.b_bar_per_s, non_negative);
+  o.c_bar_per_s2 = p.number("c_bar", o.c_bar_per_s2, non_negative);
+  o.d_s = p.number("d", o.d_s, positive);
+  o.e_s = p.number("e", o.e_s, positive);
+  o.b_uncertainty = p.number("b_uncertainty", o.b_uncertainty, non_negative);
+  o.c_uncertainty = p.number("c_uncertainty", o.c_uncertainty, non_negative);
+  o.lambda_per_s = p.number("lambda", o.lambda_per_s, positive);
+  o.eta = p.number("eta", o.eta, non_negative);
+  o.boundary_layer = p.flag("boundary_layer", o.boundary_layer);
+  o.kalman_q = p.number("kalman_q", o.kalman_q, non_negative);
+  o.kalman_r_m2 = p.number("kalman_r", o.kalman_r_m2, positive);
+  o.lead_tau_s = p.number("lead_tau", o.lead_tau_s, non_negative);
+  return o;
+}
+
 SmcController::SmcController(const ControllerContext& context, const Options& options)
     : options_(options) {
   std::string why;

@@ -135,7 +135,8 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
   return (path.is_absolute() || base.empty() ? path : base / path).string();
 }
 
-ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t) {
+ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t,
+                                const std::filesystem::path& base_dir) {
   const std::string where = "controllers." + label;
   if (!valid_label(label)) {
     r.fail(t, where, "labels may hold letters, digits, '-', '_', '.', '+' (at most 64)");
@@ -143,47 +144,46 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
   r.table(t, where);
   ControllerEntry e;
   e.label = label;
+  e.where = fmt::format("{}:{}", r.source(), t.location().line());
   const toml::value* type_v = r.find(t, "type");
-  if (!type_v) r.fail(t, where, "missing key 'type' (pi-p or smc)");
-  e.spec.type = r.string(*type_v, where + ".type");
-  std::set<std::string> allowed = {"type", "plant_gain", "fidelity", "tracking_signal"};
-  if (e.spec.type == "pi-p") {
-    allowed.insert({"kp", "ki"});
-  } else if (e.spec.type == "smc") {
-    allowed.insert({"lambda", "eta", "kalman_q", "boundary_layer", "b_uncertainty", "c_uncertainty"});
+  const toml::value* plugin_v = r.find(t, "plugin");
+  if (plugin_v) {
+    e.spec.plugin = resolve(base_dir, r.string(*plugin_v, where + ".plugin"));
+    e.spec.type = type_v ? r.string(*type_v, where + ".type") : "plugin";
   } else {
-    r.fail(*type_v, where + ".type", "unknown controller type '" + e.spec.type + "'; expected pi-p or smc");
+    if (!type_v) r.fail(t, where, "missing key 'type' (pi-p or smc) or 'plugin' (path of a plug-in .so)");
+    e.spec.type = r.string(*type_v, where + ".type");
+    const auto known = builtin_controller_names();
+    if (std::find(known.begin(), known.end(), e.spec.type) == known.end()) {
+      r.fail(*type_v, where + ".type", "unknown controller type '" + e.spec.type + "'; expected pi-p, smc or a plugin");
+    }
   }
-  r.check_keys(t, allowed, where);
+  e.spec.parameters = ControllerParameters(fmt::format("controller '{}' ({})", label, e.spec.type));
   for (const auto& [k, v] : t.as_table()) {
     const std::string key = where + "." + k;
-    if (k == "plant_gain") e.plant_gain = r.number(v, key);
-    if (k == "fidelity") {
+    if (k == "type" || k == "plugin") continue;
+    if (k == "plant_gain") {
+      e.plant_gain = r.number(v, key);
+      if (!(*e.plant_gain > 0.0)) r.fail(v, key, "expected > 0");
+    } else if (k == "fidelity") {
       const auto f = parse_fidelity(r.string(v, key));
       if (!f) r.fail(v, key, "got '" + v.as_string().str + "', expected exact or simulink");
       e.fidelity = f;
-    }
-    if (k == "tracking_signal") {
+    } else if (k == "tracking_signal") {
       const auto s = parse_tracking_signal(r.string(v, key));
       if (!s) r.fail(v, key, "got '" + v.as_string().str + "', expected measured or estimate");
-      if (*s == TrackingSignal::kEstimate && e.spec.type != "smc") {
-        r.fail(v, key, "'estimate' needs a controller that reports one (smc)");
-      }
       e.tracking_signal = s;
+      e.where = fmt::format("{}:{}", r.source(), v.location().line());
+    } else {
+      // Everything else is the controller's own parameter, checked by the controller itself.
+      const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
+      if (v.is_floating()) e.spec.parameters.set(k, v.as_floating(), at);
+      else if (v.is_integer()) e.spec.parameters.set(k, static_cast<long long>(v.as_integer()), at);
+      else if (v.is_boolean()) e.spec.parameters.set(k, v.as_boolean(), at);
+      else if (v.is_string()) e.spec.parameters.set(k, v.as_string().str, at);
+      else r.fail(v, key, "controller parameters are numbers, booleans or strings");
     }
-    if (k == "kp") e.spec.pi_p.kp = r.number(v, key);
-    if (k == "ki") e.spec.pi_p.ki_per_s = r.number(v, key);
-    if (k == "lambda") e.spec.smc.lambda_per_s = r.number(v, key);
-    if (k == "eta") e.spec.smc.eta = r.number(v, key);
-    if (k == "kalman_q") e.spec.smc.kalman_q = r.number(v, key);
-    if (k == "boundary_layer") e.spec.smc.boundary_layer = r.boolean(v, key);
-    if (k == "b_uncertainty") e.spec.smc.b_uncertainty = r.number(v, key);
-    if (k == "c_uncertainty") e.spec.smc.c_uncertainty = r.number(v, key);
   }
-  std::string why;
-  if (e.spec.type == "pi-p" && !e.spec.pi_p.IsValid(&why)) r.fail(t, where, why);
-  if (e.spec.type == "smc" && !e.spec.smc.IsValid(&why)) r.fail(t, where, why);
-  if (e.plant_gain && !(*e.plant_gain > 0.0)) r.fail(t, where + ".plant_gain", "expected > 0");
   return e;
 }
 
@@ -269,7 +269,9 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   }
   r.table(*v, "controllers");
   std::vector<std::pair<std::size_t, ControllerEntry>> ordered;
-  for (const auto& [label, t] : v->as_table()) ordered.emplace_back(t.location().line(), read_controller(r, label, t));
+  for (const auto& [label, t] : v->as_table()) {
+    ordered.emplace_back(t.location().line(), read_controller(r, label, t, base_dir));
+  }
   std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [line, e] : ordered) s.controllers.push_back(std::move(e));
   if (s.controllers.empty()) r.fail(*v, "controllers", "at least one controller is needed");
@@ -366,11 +368,16 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
       r.fail(*v, "histories.keep", "'nominal' needs nominal_sample = true");
     }
   }
+  // Build each controller once: its parameters (and a plug-in's handshake) are checked now, with
+  // the file and line in any message, rather than when the campaign starts.
+  const ControllerContext context{kDt_s, PlantParameters{}};
   for (const auto& c : s.controllers) {
+    const auto controller = make_controller(c.spec, context);
     const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
-    if (tracking == TrackingSignal::kEstimate && c.spec.type != "smc") {
-      throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which reports none",
-                                   source_name, c.label, c.spec.type));
+    if (tracking == TrackingSignal::kEstimate && controller->tracking_estimate_signal() < 0) {
+      throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which "
+                                   "reports no tracking estimate",
+                                   c.where, c.label, c.spec.type));
     }
   }
   return s;

@@ -1,27 +1,28 @@
-// Builds the built-in controllers by name. Campaigns and the CLI describe a controller as a
-// ControllerSpec; plug-ins will extend this with their own entries.
+// Builds controllers by type name or from a plug-in. Campaigns and the CLI describe a
+// controller as a ControllerSpec: the type (or plug-in path) and its parameters.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "rths/control/controller.hpp"
-#include "rths/control/pi_p_controller.hpp"
-#include "rths/control/smc_controller.hpp"
+#include "rths/control/controller_parameters.hpp"
 
 namespace rths {
 
 struct ControllerSpec {
-  std::string type = "pi-p";          ///< "pi-p" or "smc"
-  PiPController::Options pi_p;        ///< used when type == "pi-p"
-  SmcController::Options smc;         ///< used when type == "smc"
+  std::string type = "pi-p";        ///< "pi-p" or "smc"; ignored when `plugin` is set
+  std::filesystem::path plugin;     ///< shared library of a plug-in controller (see rths/plugin.hpp)
+  ControllerParameters parameters;  ///< e.g. kp, ki (pi-p); lambda, eta, kalman_q … (smc)
 };
 
-/// Names make_controller accepts.
+/// Names of the built-in controller types.
 std::vector<std::string> builtin_controller_names();
 
-/// Throws InputError for an unknown type (listing the known ones) or invalid options.
-std::unique_ptr<Controller> make_controller(const ControllerSpec& spec, const ControllerContext& context);
+/// Builds the controller; every parameter given must be read by it. Throws InputError for an
+/// unknown type (listing the known ones), invalid or unknown parameters, or plug-in failures.
+std::shared_ptr<Controller> make_controller(const ControllerSpec& spec, const ControllerContext& context);
 
 }  // namespace rths

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rths/control/controller.hpp"
+#include "rths/control/controller_parameters.hpp"
 #include "rths/control/converters.hpp"
 #include "rths/control/tustin_filter.hpp"
 
@@ -29,6 +30,10 @@ class PiPController final : public Controller {
     /// resolution ≤ 0.
     bool IsValid(std::string* why) const;
   };
+
+  /// Options from study parameters: kp, ki (1/s), lead_b1 (s), lead_b0, lead_a0 (1/s),
+  /// converter_range, converter_resolution; absent ones keep the benchmark's values.
+  static Options options_from(const ControllerParameters& p);
 
   /// Throws std::invalid_argument with IsValid's message for invalid options.
   PiPController(const ControllerContext& context, const Options& options);

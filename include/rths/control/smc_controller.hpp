@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rths/control/controller.hpp"
+#include "rths/control/controller_parameters.hpp"
 
 namespace rths {
 
@@ -42,6 +43,10 @@ class SmcController final : public Controller {
     /// False (with `why` naming the field and value) for invalid values.
     bool IsValid(std::string* why) const;
   };
+
+  /// Options from study parameters: a, b_bar, c_bar, d, e, b_uncertainty, c_uncertainty,
+  /// lambda, eta, boundary_layer, kalman_q, kalman_r, lead_tau; absent ones keep the defaults.
+  static Options options_from(const ControllerParameters& p);
 
   /// Throws std::invalid_argument with IsValid's message for invalid options.
   SmcController(const ControllerContext& context, const Options& options);

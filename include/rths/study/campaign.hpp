@@ -59,7 +59,7 @@ class Campaign {
 
  private:
   Study study_;
-  std::vector<std::unique_ptr<Controller>> controllers_;
+  std::vector<std::shared_ptr<Controller>> controllers_;
   std::vector<PlantParameters> plants_;
   std::vector<Scenario> scenarios_;  // case-major: case · M + motion
 };

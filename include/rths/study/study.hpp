@@ -27,6 +27,7 @@ struct ParameterSpec {
 /// A [controllers.LABEL] entry: a controller with its settings, and per-entry overrides.
 struct ControllerEntry {
   std::string label;  ///< as in the study; letters, digits, '-', '_', '.', '+'
+  std::string where;  ///< "FILE:LINE" of its table, for messages
   ControllerSpec spec;
   std::optional<double> plant_gain;              ///< overrides the plant's command gain
   std::optional<Fidelity> fidelity;              ///< overrides the study's fidelity

@@ -1,0 +1,19 @@
+// Loads controllers from plug-in shared libraries (dlopen) with an ABI handshake.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "rths/control/controller.hpp"
+#include "rths/control/controller_parameters.hpp"
+
+namespace rths {
+
+/// Opens `path`, checks the entry symbols and the ABI version, and builds the controller. The
+/// library stays loaded as long as the returned controller lives. Throws InputError naming the
+/// file: it does not exist, is not a shared library, has no rths entry symbol, was built for
+/// another plug-in ABI, or its constructor failed (with the plug-in's message).
+std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& path, const ControllerContext& context,
+                                                   const ControllerParameters& parameters);
+
+}  // namespace rths
