@@ -40,7 +40,7 @@ if(NOT RTHS_GIT_COMMIT)
 endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.hpp @ONLY)
 
-add_library(rths_core
+add_library(rths_core SHARED
   src/io/data_paths.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp
@@ -71,15 +71,18 @@ add_library(rths_core
   src/study/statistics.cpp
   src/study/summary.cpp
 )
-add_library(rths::core ALIAS rths_core)
+add_library(rths::rths ALIAS rths_core)
+# librths.so: the engine, shared by the rths executable and by controller plug-ins.
+set_target_properties(rths_core PROPERTIES OUTPUT_NAME rths EXPORT_NAME rths
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(rths_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
          $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
          $<INSTALL_INTERFACE:include>)
-target_include_directories(rths_core SYSTEM PUBLIC ${RANDOM123_INCLUDE_DIR})
+target_include_directories(rths_core SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
 target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
   PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11
           fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
@@ -109,5 +112,22 @@ if(RTHS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(TARGETS rths RUNTIME DESTINATION bin)
-install(DIRECTORY data/ DESTINATION share/rths/data)
+# Installation: the executable, librths, the public headers, the data and a CMake package, so
+# that a plug-in's CMakeLists needs only find_package(rths) and target_link_libraries(... rths::rths).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(rths PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS rths RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS rths_core EXPORT rthsTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/rths DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/generated/rths/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rths)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/data)
+install(EXPORT rthsTargets NAMESPACE rths:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)
+configure_package_config_file(cmake/rthsConfig.cmake.in ${CMAKE_BINARY_DIR}/rthsConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/rthsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/rthsConfig.cmake ${CMAKE_BINARY_DIR}/rthsConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)

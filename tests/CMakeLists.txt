@@ -22,6 +22,7 @@ add_executable(rths_tests
   test_statistics.cpp
   test_campaign.cpp
   test_campaign_cli.cpp
+  test_plugins.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -31,4 +32,22 @@ target_compile_definitions(rths_tests PRIVATE
   RTHS_EXECUTABLE="$<TARGET_FILE:rths>"
   RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(rths_tests rths)
+
+# Plug-ins for the loader tests, built as the loader will meet them: MODULE libraries.
+foreach(p no_symbol wrong_version faulty)
+  add_library(test_plugin_${p} MODULE plugins/${p}.cpp)
+  target_link_libraries(test_plugin_${p} PRIVATE rths_core)
+  target_compile_options(test_plugin_${p} PRIVATE ${RTHS_WARNINGS})
+  add_dependencies(rths_tests test_plugin_${p})
+endforeach()
+target_compile_definitions(rths_tests PRIVATE
+  RTHS_PLUGIN_NO_SYMBOL="$<TARGET_FILE:test_plugin_no_symbol>"
+  RTHS_PLUGIN_WRONG_VERSION="$<TARGET_FILE:test_plugin_wrong_version>"
+  RTHS_PLUGIN_FAULTY="$<TARGET_FILE:test_plugin_faulty>")
+
+# The example plug-ins, built as separate CMake projects against rths installed in a temporary
+# prefix, then used in a small campaign.
+add_test(NAME "example plug-ins build against an installed rths and run in a campaign"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_example_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600)
 catch_discover_tests(rths_tests)

@@ -173,3 +173,11 @@ TEST_CASE("invalid plant or options are rejected before running") {
   o.divergence_limit_m = -1.0;
   CHECK_THROWS_WITH(simulate(short_scenario(), {}, *pip, o), Catch::Contains("divergence_limit_m"));
 }
+
+TEST_CASE("a run without excitation has undefined criteria and says so") {
+  const auto quiet = Scenario::make(StructureCase::benchmark(1),
+                                    GroundMotion::from_record("silence", {0.0, 1.0}, {0.0, 0.0}, "test"), 0.4);
+  const auto r = simulate(quiet, {}, *controller("pi-p"), {});
+  CHECK(r.status == RunStatus::kError);
+  CHECK_THAT(r.message, Catch::Contains("zero variance"));
+}

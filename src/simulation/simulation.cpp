@@ -248,8 +248,9 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
                                       ref[0], ref[1], ref[2]},
                                      dt);
   for (double c : result.criteria.j) {
-    if (!std::isfinite(c)) {
-      stop(RunStatus::kDiverged, "criteria are not finite");
+    if (!std::isfinite(c)) {  // the states were finite: a signal without variance or peak
+      stop(RunStatus::kError, "criteria undefined: the target, a reference floor or the tracking signal has zero "
+                              "variance or peak (is there any excitation?)");
       break;
     }
   }

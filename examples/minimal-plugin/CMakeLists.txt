@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.25)
+project(rths_minimal_plugin LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(rths REQUIRED)
+add_library(minimal MODULE minimal_controller.cpp)
+target_link_libraries(minimal PRIVATE rths::rths)
