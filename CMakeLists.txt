@@ -12,6 +12,7 @@ endif()
 
 option(RTHS_BUILD_TESTS "Build the test suite" ON)
 option(RTHS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(RTHS_WITH_MPI "Distribute `rths run` over MPI ranks when MPI is found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -70,6 +71,7 @@ add_library(rths_core SHARED
   src/study/campaign_runner.cpp
   src/study/statistics.cpp
   src/study/summary.cpp
+  src/study/shard_merge.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.
@@ -94,8 +96,19 @@ add_executable(rths
   src/cli/reproduce_command.cpp
   src/cli/run_command.cpp
   src/cli/results_commands.cpp
+  src/cli/merge_command.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+if(RTHS_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "rths: MPI found (${MPI_C_LIBRARY_VERSION_STRING}); rths run distributes over ranks")
+  target_link_libraries(rths PRIVATE MPI::MPI_C)
+  target_compile_definitions(rths PRIVATE RTHS_HAVE_MPI)
+else()
+  message(STATUS "rths: built without MPI")
+endif()
 target_compile_options(rths PRIVATE ${RTHS_WARNINGS})
 
 if(RTHS_BUILD_BENCHMARKS)

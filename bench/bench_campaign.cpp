@@ -1,6 +1,6 @@
 // Campaign throughput: runs/s of a small study (PI-P and SMC, case 1, El Centro) on 1 and 2
 // threads, and the speed-up. Target on the 2-core CI machine: speed-up >= 1.8.
-// Usage: rths_bench_campaign [samples (default 24)]
+// Usage: rths_bench_campaign [samples (default 64)]
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "rths/study/campaign_runner.hpp"
 
 int main(int argc, char** argv) {
-  const int samples = argc > 1 ? std::max(1, std::atoi(argv[1])) : 24;
+  const int samples = argc > 1 ? std::max(1, std::atoi(argv[1])) : 64;
   const std::string text = fmt::format(
       "name = \"bench\"\nseed = 3\nsamples = {}\ncases = [1]\nmotions = [\"el-centro\"]\n"
       "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.SMC]\ntype = \"smc\"\n",

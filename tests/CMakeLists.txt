@@ -23,6 +23,7 @@ add_executable(rths_tests
   test_campaign.cpp
   test_campaign_cli.cpp
   test_plugins.cpp
+  test_shards.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -51,3 +52,9 @@ add_test(NAME "example plug-ins build against an installed rths and run in a cam
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_example_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600)
 catch_discover_tests(rths_tests)
+
+if(MPI_C_FOUND)
+  add_test(NAME "mpirun -np 1, 2 and 3 equal the threaded run"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:rths> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties("mpirun -np 1, 2 and 3 equal the threaded run" PROPERTIES TIMEOUT 600)
+endif()

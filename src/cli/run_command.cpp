@@ -1,9 +1,19 @@
 // `rths run STUDY.toml`: the campaign, in parallel, resumable.
 #include <fmt/core.h>
 
+#include <cstdlib>
+#include <thread>
+
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/study/campaign_runner.hpp"
+#include "rths/study/shard_merge.hpp"
+
+#ifdef RTHS_HAVE_MPI
+#define OMPI_SKIP_MPICXX 1  // the C API only (the deprecated C++ bindings need another library)
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
 
 namespace rths::cli {
 namespace {
@@ -15,7 +25,99 @@ struct RunArgs {
   bool overwrite = false;
   std::string progress = "auto";
   std::uint64_t stop_after = 0;
+  std::string shard;
 };
+
+/// "K/N" → (K, N) with 0 ≤ K < N.
+std::pair<std::uint32_t, std::uint32_t> parse_shard(const std::string& s) {
+  const auto slash = s.find('/');
+  try {
+    if (slash != std::string::npos) {
+      std::size_t u1 = 0, u2 = 0;
+      const auto k = std::stoul(s.substr(0, slash), &u1);
+      const auto n = std::stoul(s.substr(slash + 1), &u2);
+      if (u1 == slash && u2 == s.size() - slash - 1 && n >= 1 && k < n && n <= 1'000'000) {
+        return {static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(n)};
+      }
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError("--shard '" + s + "': expected K/N with 0 <= K < N, e.g. 0/4");
+}
+
+void print_summary(const CampaignRunSummary& s, const std::string& who) {
+  fmt::print(stderr, "rths{}: {} runs: {} done before, {} now in {:.1f} s ({:.1f} runs/s); {} not ok{}\n", who,
+             s.runs_total, s.runs_already_done, s.runs_done_now, s.seconds,
+             s.seconds > 0 ? static_cast<double>(s.runs_done_now) / s.seconds : 0.0, s.runs_not_ok,
+             s.complete ? "" : "; stopped early (re-run to resume)");
+}
+
+#ifdef RTHS_HAVE_MPI
+/// True when started by mpirun/srun (so that MPI_Init will find its peers).
+bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
+    if (std::getenv(v)) return true;
+  }
+  return false;
+}
+
+/// Every rank runs one shard (shard = rank) into its own file, with serial HDF5; rank 0 then
+/// merges them into the study's results file and removes them.
+int run_under_mpi(Study study, CampaignRunOptions o) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::filesystem::path final_output = o.output.empty() ? study.output : o.output;
+  int code = 0;
+  std::string error;
+  std::optional<Campaign> campaign;
+  CampaignRunSummary summary;
+  try {
+    if (o.threads == 0) {  // share the node's cores among the ranks on it
+      const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+      const int per_node = local ? std::max(1, std::atoi(local)) : 1;
+      o.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
+    }
+    o.shard_index = static_cast<std::uint32_t>(rank);
+    o.shard_count = static_cast<std::uint32_t>(size);
+    o.output = shard_path(final_output, o.shard_index, o.shard_count);
+    if (rank != 0) o.progress = CampaignRunOptions::Progress::kNone;
+    campaign.emplace(std::move(study));
+    summary = run_campaign(*campaign, o);
+    if (!summary.complete) code = 4;
+  } catch (const InputError& e) {
+    error = e.what();
+    code = 2;
+  } catch (const std::exception& e) {
+    error = e.what();
+    code = 1;
+  }
+  if (!error.empty()) fmt::print(stderr, "rths: error (rank {}): {}\n", rank, error);
+  else print_summary(summary, fmt::format(" (rank {} of {})", rank, size));
+  int worst = 0;
+  MPI_Allreduce(&code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (rank == 0 && worst == 0) {
+    try {
+      std::vector<std::filesystem::path> shards;
+      for (int r = 0; r < size; ++r) shards.push_back(shard_path(final_output, static_cast<std::uint32_t>(r), size));
+      ResultsFile merged = merge_shards(shards);
+      keep_histories(*campaign, merged);
+      merged.write(final_output);
+      std::error_code ec;
+      for (const auto& p : shards) std::filesystem::remove(p, ec);
+      fmt::print(stderr, "rths: merged {} ranks into {}\n", size, final_output.string());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "rths: error: merging the ranks' shards: {}\n", e.what());
+      worst = 1;
+    }
+  }
+  MPI_Bcast(&worst, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+}
+#endif
 
 int run_run(const RunArgs& a) {
   Study study = Study::from_file(a.study);
@@ -28,14 +130,18 @@ int run_run(const RunArgs& a) {
                : a.progress == "log"  ? CampaignRunOptions::Progress::kLog
                : a.progress == "none" ? CampaignRunOptions::Progress::kNone
                                       : CampaignRunOptions::Progress::kAuto;
+  if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = parse_shard(a.shard);
+#ifdef RTHS_HAVE_MPI
+  if (launched_by_mpi()) {
+    if (!a.shard.empty()) throw InputError("--shard cannot be combined with mpirun: each rank runs its own shard");
+    return run_under_mpi(std::move(study), o);
+  }
+#endif
   fmt::print(stderr, "rths: study '{}' ({} samples x {} controllers x {} cases x {} motions); preparing...\n",
              study.name, study.num_samples(), study.controllers.size(), study.cases.size(), study.motions.size());
   const Campaign campaign(std::move(study));
   const auto s = run_campaign(campaign, o);
-  fmt::print(stderr, "rths: {} runs: {} done before, {} now in {:.1f} s ({:.1f} runs/s); {} not ok{}\n",
-             s.runs_total, s.runs_already_done, s.runs_done_now, s.seconds,
-             s.seconds > 0 ? static_cast<double>(s.runs_done_now) / s.seconds : 0.0, s.runs_not_ok,
-             s.complete ? "" : "; stopped early (re-run to resume)");
+  print_summary(s, o.shard_count > 1 ? fmt::format(" (shard {}/{})", o.shard_index, o.shard_count) : "");
   fmt::print(stderr, "rths: results in {}\n", s.complete ? s.output.string() : journal_path(s.output).string());
   return s.complete ? 0 : 4;
 }
@@ -47,7 +153,8 @@ Command add_run_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "run",
       "Run a robustness study (TOML, see docs/study-format.md) on all cores; write every run's J1-J9 to "
-      "one HDF5 file. Re-running the same command resumes an interrupted study.\n"
+      "one HDF5 file. Re-running the same command resumes an interrupted study. Under mpirun, each rank "
+      "runs a shard and rank 0 merges them.\n"
       "Exit status: 0 complete, 2 bad input, 4 stopped early.");
   sub->add_option("study", args->study, "Study file (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
@@ -56,6 +163,9 @@ Command add_run_command(CLI::App& app) {
   sub->add_flag("--overwrite", args->overwrite, "Replace results of a different study at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (bar on a terminal), bar, log, none")
       ->capture_default_str()->check(CLI::IsMember({"auto", "bar", "log", "none"}));
+  sub->add_option("--shard", args->shard,
+                  "K/N: run only shard K of N (runs whose index is K mod N) into its own file "
+                  "(default <output>.shard-K-of-N.h5); combine the shards with rths merge");
   sub->add_option("--stop-after", args->stop_after,
                   "Stop after committing this many runs, as if interrupted (for testing resume)")
       ->group("");

@@ -47,6 +47,8 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f) {
   h5::write_attribute(root, "started_at", f.started_at);
   h5::write_attribute(root, "finished_at", f.finished_at);
   h5::write_attribute(root, "complete", std::int64_t{f.complete ? 1 : 0});
+  h5::write_attribute(root, "shard_index", static_cast<std::int64_t>(f.shard_index));
+  h5::write_attribute(root, "shard_count", static_cast<std::int64_t>(f.shard_count));
   h5::write_attribute(root, "num_samples", static_cast<std::int64_t>(f.num_samples));
   h5::write_attribute(root, "runs_total", static_cast<std::int64_t>(f.num_samples * f.num_combinations()));
   h5::write_attribute(root, "runs_done", static_cast<std::int64_t>(f.runs_done()));
@@ -188,6 +190,16 @@ void ResultsFile::write(const std::filesystem::path& path) const {
   }
 }
 
+std::pair<std::uint32_t, std::uint32_t> ResultsFile::read_shard(const std::filesystem::path& path) {
+  h5::Handle file = open_results(path);
+  const auto index = h5::read_int_attribute(file.id(), "shard_index");
+  const auto count = h5::read_int_attribute(file.id(), "shard_count");
+  if (count < 1 || count > 1'000'000 || index < 0 || index >= count) {
+    throw InputError("results file '" + path.string() + "': invalid shard attributes");
+  }
+  return {static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(count)};
+}
+
 std::pair<std::string, std::string> ResultsFile::read_identity(const std::filesystem::path& path) {
   h5::Handle file = open_results(path);
   return {h5::read_string_attribute(file.id(), "study_hash"), h5::read_string_attribute(file.id(), "study_name")};
@@ -207,6 +219,13 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.started_at = h5::read_string_attribute(root, "started_at");
     f.finished_at = h5::read_string_attribute(root, "finished_at");
     f.complete = h5::read_int_attribute(root, "complete") != 0;
+    const auto shard_index = h5::read_int_attribute(root, "shard_index");
+    const auto shard_count = h5::read_int_attribute(root, "shard_count");
+    if (shard_count < 1 || shard_count > 1'000'000 || shard_index < 0 || shard_index >= shard_count) {
+      throw InputError("invalid shard attributes");
+    }
+    f.shard_index = static_cast<std::uint32_t>(shard_index);
+    f.shard_count = static_cast<std::uint32_t>(shard_count);
     const auto n = h5::read_int_attribute(root, "num_samples");
     if (n < 0 || n > 100'000'000) throw InputError("num_samples out of range");
     f.num_samples = static_cast<std::uint64_t>(n);

@@ -89,7 +89,9 @@ class ProgressReporter {
   Clock::time_point start_, last_;
 };
 
-ResultsFile skeleton(const Campaign& campaign) {
+}  // namespace
+
+ResultsFile results_skeleton(const Campaign& campaign) {
   const Study& s = campaign.study();
   ResultsFile f;
   f.study_name = s.name;
@@ -123,7 +125,6 @@ ResultsFile skeleton(const Campaign& campaign) {
   return f;
 }
 
-/// Replays the runs whose histories the study keeps, recording them.
 void keep_histories(const Campaign& campaign, ResultsFile& f) {
   const HistoryPolicy& policy = campaign.study().histories;
   if (policy.keep == HistoryPolicy::Keep::kNone) return;
@@ -164,8 +165,6 @@ void keep_histories(const Campaign& campaign, ResultsFile& f) {
   }
 }
 
-}  // namespace
-
 bool CampaignRunOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -174,6 +173,10 @@ bool CampaignRunOptions::IsValid(std::string* why) const {
   if (threads < 0) return fail("threads must be >= 0");
   if (batch_runs == 0) return fail("batch_runs must be >= 1");
   if (!(batch_seconds > 0.0)) return fail("batch_seconds must be > 0");
+  if (shard_count == 0 || shard_index >= shard_count) {
+    return fail("shard " + std::to_string(shard_index) + "/" + std::to_string(shard_count) +
+                ": expected 0 <= K < N");
+  }
   return true;
 }
 
@@ -183,13 +186,24 @@ std::filesystem::path journal_path(const std::filesystem::path& output) {
   return p;
 }
 
+std::filesystem::path shard_path(const std::filesystem::path& output, std::uint32_t index, std::uint32_t count) {
+  auto p = output;
+  p.replace_extension();
+  p += fmt::format(".shard-{}-of-{}", index, count);
+  p += output.extension();
+  return p;
+}
+
 CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("run option " + why);
   const Study& study = campaign.study();
   CampaignRunSummary summary;
   summary.output = options.output.empty() ? study.output : options.output;
-  summary.runs_total = campaign.num_runs();
+  const bool sharded = options.shard_count > 1;
+  if (sharded && options.output.empty()) summary.output = shard_path(study.output, options.shard_index, options.shard_count);
+  auto in_shard = [&](std::uint64_t run) { return run % options.shard_count == options.shard_index; };
+  for (std::uint64_t i = 0; i < campaign.num_runs(); ++i) summary.runs_total += in_shard(i);
   const auto journal_file = journal_path(summary.output);
   const auto start = Clock::now();
 
@@ -198,6 +212,14 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   std::optional<ResultsFile> previous;
   if (std::filesystem::exists(summary.output, ec)) {
     const auto [hash, name] = ResultsFile::read_identity(summary.output);
+    const auto [shard_index, shard_count] = ResultsFile::read_shard(summary.output);
+    if (hash == study.hash() && (shard_index != options.shard_index || shard_count != options.shard_count) &&
+        !options.overwrite) {
+      throw InputError(fmt::format("'{}' holds shard {} of {} of this study, not shard {} of {}; use --overwrite to "
+                                   "replace it",
+                                   summary.output.string(), shard_index, shard_count, options.shard_index,
+                                   options.shard_count));
+    }
     if (hash != study.hash()) {
       if (!options.overwrite) {
         throw InputError("'" + summary.output.string() + "' holds results of study '" + name + "' (hash " + hash +
@@ -212,11 +234,14 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   }
   if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
 
-  ResultsFile results = skeleton(campaign);
+  ResultsFile results = results_skeleton(campaign);
+  results.shard_index = options.shard_index;
+  results.shard_count = options.shard_count;
   results.started_at = utc_now();
   std::vector<char> done(campaign.num_runs(), 0);
   auto mark = [&](const RunRecord& r) {
     if (r.run_index < done.size() && !done[r.run_index]) {
+      if (!in_shard(r.run_index)) return;
       done[r.run_index] = 1;
       results.store(r);
       ++summary.runs_already_done;
@@ -247,7 +272,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
 
   std::vector<std::uint64_t> pending;
   for (std::uint64_t i = 0; i < done.size(); ++i) {
-    if (!done[i]) pending.push_back(i);
+    if (!done[i] && in_shard(i)) pending.push_back(i);
   }
 
   if (pending.empty() && previous && previous->complete) {  // nothing to do: leave the file as it is
@@ -326,7 +351,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   results.complete = results.runs_done() == summary.runs_total;
   summary.complete = results.complete;
   results.finished_at = results.complete ? utc_now() : "";
-  keep_histories(campaign, results);
+  if (!sharded) keep_histories(campaign, results);  // merge_shards keeps them for sharded runs
   results.write(summary.output);
   std::filesystem::remove(journal_file, ec);
   return summary;

@@ -28,7 +28,9 @@ struct ResultsFile {
   std::string git_commit;
   std::string started_at;   ///< ISO 8601 UTC
   std::string finished_at;  ///< ISO 8601 UTC; empty while incomplete
-  bool complete = false;
+  bool complete = false;      ///< every run (of this shard) is done
+  std::uint32_t shard_index = 0;  ///< a shard file holds the runs ≡ shard_index (mod shard_count)
+  std::uint32_t shard_count = 1;  ///< 1 for a whole study
 
   // What was run (/index).
   std::vector<std::string> parameter_names;   ///< a3, beta1, beta2, ke
@@ -83,6 +85,8 @@ struct ResultsFile {
   static ResultsFile read(const std::filesystem::path& path);
   /// Reads only the study hash and name (cheap), or throws InputError.
   static std::pair<std::string, std::string> read_identity(const std::filesystem::path& path);
+  /// Reads only (shard_index, shard_count).
+  static std::pair<std::uint32_t, std::uint32_t> read_shard(const std::filesystem::path& path);
 };
 
 /// "case1" for case label "1", otherwise the label: the group name of a case.

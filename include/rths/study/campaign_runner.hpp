@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "rths/io/results_file.hpp"
 #include "rths/study/campaign.hpp"
 
 namespace rths {
@@ -22,6 +23,10 @@ struct CampaignRunOptions {
   double log_interval_s = 10.0;          ///< seconds between plain log lines
   /// Test hook: stop (as if killed, without finishing) after this many committed results; 0 = never.
   std::uint64_t stop_after_runs = 0;
+  /// Run only shard `shard_index` of `shard_count`: the runs whose index ≡ shard_index (mod
+  /// shard_count). The output is then a shard file, to be combined by merge_shards.
+  std::uint32_t shard_index = 0;
+  std::uint32_t shard_count = 1;
 
   bool IsValid(std::string* why) const;
 };
@@ -41,5 +46,14 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
 
 /// The journal that goes with a results file: "<output>.journal".
 std::filesystem::path journal_path(const std::filesystem::path& output);
+
+/// "results/x.h5" → "results/x.shard-2-of-4.h5".
+std::filesystem::path shard_path(const std::filesystem::path& output, std::uint32_t index, std::uint32_t count);
+
+/// The empty results of a campaign (identity, index, samples; every run pending).
+ResultsFile results_skeleton(const Campaign& campaign);
+
+/// Replays and stores the time histories the study asks to keep (needs every run's results).
+void keep_histories(const Campaign& campaign, ResultsFile& results);
 
 }  // namespace rths
