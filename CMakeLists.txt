@@ -72,6 +72,7 @@ add_library(rths_core SHARED
   src/study/statistics.cpp
   src/study/summary.cpp
   src/study/shard_merge.cpp
+  src/study/sensitivity.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.

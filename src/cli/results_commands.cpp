@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
 
 namespace rths::cli {
@@ -50,7 +51,34 @@ int run_export(const ExportArgs& a) {
   return 0;
 }
 
+struct SensitivityArgs {
+  std::string results;
+  std::string format = "text";
+  int bootstrap = 1000;
+};
+
+int run_sensitivity(const SensitivityArgs& a) {
+  const ResultsFile r = ResultsFile::read(a.results);
+  fmt::print("{}", render(sensitivity_tables(r, a.bootstrap), *parse_table_format(a.format)));
+  return 0;
+}
+
 }  // namespace
+
+Command add_sensitivity_command(CLI::App& app) {
+  auto args = std::make_shared<SensitivityArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "sensitivity",
+      "Which plant parameter drives each J: per controller x case x motion x J, Spearman rank correlation and "
+      "partial rank correlation (PRCC) of every varying parameter, with p-values; for studies with "
+      "method = \"saltelli\", first-order and total Sobol indices with bootstrap 95 % intervals.");
+  sub->add_option("results", args->results, "Results file (.h5)")->required();
+  sub->add_option("--format", args->format, "text, md, csv, latex or json")->capture_default_str()
+      ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
+  sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for the Sobol intervals")
+      ->capture_default_str()->check(CLI::Range(10, 100000));
+  return [args] { return run_sensitivity(*args); };
+}
 
 Command add_summary_command(CLI::App& app) {
   auto args = std::make_shared<SummaryArgs>();

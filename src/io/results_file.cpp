@@ -64,6 +64,9 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f) {
     h5::write_string_vector(index.id(), "cases", f.cases, "case labels");
     h5::write_string_vector(index.id(), "motions", f.motions, "motion labels");
     h5::write_vector(index.id(), "motion_intensities", f.motion_intensities, "1", "scale on each motion");
+    h5::write_string_vector(index.id(), "design_parameters", f.design_parameters,
+                            "saltelli: the design's dimensions (blocks A, B, AB_1..AB_d of saltelli_base samples)");
+    h5::write_attribute(index.id(), "saltelli_base", static_cast<std::int64_t>(f.saltelli_base));
   }
   {
     h5::Handle samples = h5::create_group(root, "samples");
@@ -238,6 +241,15 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.cases = h5::read_string_vector(root, "index/cases");
     f.motions = h5::read_string_vector(root, "index/motions");
     f.motion_intensities = h5::read_vector(root, "index/motion_intensities");
+    f.design_parameters = h5::read_string_vector(root, "index/design_parameters");
+    {
+      h5::Handle index = h5::open_group(root, "index");
+      const auto base = h5::read_int_attribute(index.id(), "saltelli_base");
+      if (base < 0 || static_cast<std::uint64_t>(base) * (f.design_parameters.size() + 2) > f.num_samples) {
+        throw InputError("index: saltelli_base does not fit the samples");
+      }
+      f.saltelli_base = static_cast<std::uint64_t>(base);
+    }
     if (f.parameter_units.size() != f.parameter_names.size() || f.controller_types.size() != f.controllers.size() ||
         f.motion_intensities.size() != f.motions.size() || f.controllers.empty() || f.cases.empty() || f.motions.empty()) {
       throw InputError("inconsistent /index");

@@ -25,16 +25,28 @@ Campaign::Campaign(Study study) : study_(std::move(study)) {
   for (const auto& e : study_.controllers) controllers_.push_back(make_controller(e.spec, context));
 
   // Plants: one unit-cube point per perturbed sample, mapped by each parameter's inverse CDF.
-  std::vector<std::uint64_t> ids;
-  for (const auto& p : study_.parameters) ids.push_back(stable_hash("parameter:" + p.name));
-  const UnitCubeSampler sampler(study_.method, study_.seed, study_.perturbed_samples, ids);
   plants_.resize(study_.num_samples());
-  for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {
-    if (is_nominal(i)) continue;
-    const std::uint64_t design_index = study_.nominal_sample ? i - 1 : i;
-    const auto u = sampler.point(design_index);
-    for (std::size_t d = 0; d < study_.parameters.size(); ++d) {
-      set_parameter(plants_[i], study_.parameters[d].name, study_.parameters[d].distribution.quantile(u[d]));
+  if (study_.method == SamplingMethod::kSaltelli) {
+    // The design spans the varying parameters only; fixed ones keep their value.
+    const SaltelliDesign design(study_.seed, study_.saltelli_base, study_.varying_parameters().size());
+    for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {
+      if (is_nominal(i)) continue;
+      const auto u = design.point(study_.nominal_sample ? i - 1 : i);
+      std::size_t d = 0;
+      for (const auto& p : study_.parameters) {
+        set_parameter(plants_[i], p.name, p.distribution.quantile(p.distribution.varies() ? u[d++] : 0.5));
+      }
+    }
+  } else {
+    std::vector<std::uint64_t> ids;
+    for (const auto& p : study_.parameters) ids.push_back(stable_hash("parameter:" + p.name));
+    const UnitCubeSampler sampler(study_.method, study_.seed, study_.perturbed_samples, ids);
+    for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {
+      if (is_nominal(i)) continue;
+      const auto u = sampler.point(study_.nominal_sample ? i - 1 : i);
+      for (std::size_t d = 0; d < study_.parameters.size(); ++d) {
+        set_parameter(plants_[i], study_.parameters[d].name, study_.parameters[d].distribution.quantile(u[d]));
+      }
     }
   }
 

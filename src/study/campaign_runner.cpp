@@ -116,6 +116,10 @@ ResultsFile results_skeleton(const Campaign& campaign) {
     f.motion_intensities.push_back(m.intensity);
   }
   f.num_samples = campaign.num_samples();
+  if (s.method == SamplingMethod::kSaltelli) {
+    f.saltelli_base = s.saltelli_base;
+    f.design_parameters = s.varying_parameters();
+  }
   for (std::uint64_t i = 0; i < f.num_samples; ++i) {
     const auto v = campaign.parameter_values(i);
     f.sample_values.insert(f.sample_values.end(), v.begin(), v.end());

@@ -33,6 +33,7 @@ std::string_view to_string(SamplingMethod m) {
     case SamplingMethod::kMonteCarlo: return "monte-carlo";
     case SamplingMethod::kLatinHypercube: return "latin-hypercube";
     case SamplingMethod::kSobol: return "sobol";
+    case SamplingMethod::kSaltelli: return "saltelli";
   }
   return "monte-carlo";
 }
@@ -41,6 +42,7 @@ std::optional<SamplingMethod> parse_sampling_method(std::string_view s) {
   if (s == "monte-carlo") return SamplingMethod::kMonteCarlo;
   if (s == "latin-hypercube") return SamplingMethod::kLatinHypercube;
   if (s == "sobol") return SamplingMethod::kSobol;
+  if (s == "saltelli") return SamplingMethod::kSaltelli;
   return std::nullopt;
 }
 
@@ -90,6 +92,8 @@ std::vector<double> UnitCubeSampler::point(std::uint64_t i) const {
         u[d] = (static_cast<double>(permutations_[d][i]) + jitter) / static_cast<double>(n_);
       }
       break;
+    case SamplingMethod::kSaltelli:
+      throw std::logic_error("UnitCubeSampler: use SaltelliDesign for the Saltelli method");
     case SamplingMethod::kSobol: {
       // Boost's engine starts after the all-zero point; point 0 of the sequence is that point,
       // so the first 2^k points of the design form a (t, k, s)-net as Sobol's do.
@@ -101,6 +105,34 @@ std::vector<double> UnitCubeSampler::point(std::uint64_t i) const {
       }
       break;
     }
+  }
+  return u;
+}
+
+namespace {
+
+std::vector<std::uint64_t> sequential_ids(std::size_t n) {
+  std::vector<std::uint64_t> ids(n);
+  std::iota(ids.begin(), ids.end(), std::uint64_t{1});
+  return ids;
+}
+
+}  // namespace
+
+SaltelliDesign::SaltelliDesign(std::uint64_t seed, std::uint64_t base_n, std::size_t dimensions)
+    : base_n_(base_n), dimensions_(dimensions),
+      sobol_(SamplingMethod::kSobol, seed, base_n, sequential_ids(2 * dimensions)) {}
+
+std::vector<double> SaltelliDesign::point(std::uint64_t j) const {
+  if (j >= size()) throw std::out_of_range("SaltelliDesign: point index beyond the design");
+  const std::uint64_t block = j / base_n_;
+  const auto row = sobol_.point(j % base_n_);
+  std::vector<double> u(row.begin(), row.begin() + static_cast<long>(dimensions_));  // A
+  if (block == 1) {
+    std::copy(row.begin() + static_cast<long>(dimensions_), row.end(), u.begin());  // B
+  } else if (block >= 2) {
+    const std::size_t i = static_cast<std::size_t>(block - 2);
+    u[i] = row[dimensions_ + i];  // AB_i
   }
   return u;
 }

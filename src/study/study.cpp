@@ -189,6 +189,14 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
 
 }  // namespace
 
+std::vector<std::string> Study::varying_parameters() const {
+  std::vector<std::string> out;
+  for (const auto& p : parameters) {
+    if (p.distribution.varies()) out.push_back(p.name);
+  }
+  return out;
+}
+
 std::string Study::hash() const { return fmt::format("{:016x}", stable_hash(text)); }
 
 Study Study::from_file(const std::filesystem::path& path) {
@@ -232,7 +240,7 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   if (s.perturbed_samples > 10'000'000) r.fail(*r.find(root, "samples"), "samples", "at most 10000000");
   if ((v = r.find(root, "method"))) {
     const auto m = parse_sampling_method(r.string(*v, "method"));
-    if (!m) r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube or sobol");
+    if (!m) r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube, sobol or saltelli");
     s.method = *m;
   }
   if ((v = r.find(root, "fidelity"))) {
@@ -261,6 +269,14 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
         p.distribution = read_distribution(r, *t, "parameters." + p.name);
       }
     }
+  }
+
+  if (s.method == SamplingMethod::kSaltelli) {
+    const std::size_t d = s.varying_parameters().size();
+    if (d == 0) throw InputError(fmt::format("{}: key 'method': saltelli needs at least one varying parameter", source_name));
+    if (s.perturbed_samples < 2) r.fail(*r.find(root, "samples"), "samples", "saltelli needs a base size of at least 2");
+    s.saltelli_base = s.perturbed_samples;
+    s.perturbed_samples = s.saltelli_base * (d + 2);
   }
 
   // Controllers, in the order they appear in the file.

@@ -41,6 +41,8 @@ struct ResultsFile {
   std::vector<std::string> cases;             ///< labels
   std::vector<std::string> motions;           ///< labels
   std::vector<double> motion_intensities;
+  std::uint64_t saltelli_base = 0;               ///< saltelli design: base size N (0 otherwise)
+  std::vector<std::string> design_parameters;    ///< saltelli design: its dimensions, in order
 
   // Samples (/samples).
   std::uint64_t num_samples = 0;

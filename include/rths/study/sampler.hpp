@@ -13,6 +13,7 @@ enum class SamplingMethod {
   kMonteCarlo,      ///< independent uniforms; point i depends on (seed, i) only
   kLatinHypercube,  ///< each dimension's n strata hit once (random permutation per dimension)
   kSobol,           ///< Sobol points (Boost.Random) with a random digital shift (XOR)
+  kSaltelli,        ///< Saltelli's design for Sobol indices: A, B and the d matrices AB_i
 };
 
 std::string_view to_string(SamplingMethod m);
@@ -44,6 +45,22 @@ class UnitCubeSampler {
   std::vector<std::uint64_t> ids_;
   std::vector<std::vector<std::uint64_t>> permutations_;  // LHS: stratum of point i, per dimension
   std::vector<std::uint64_t> shifts_;                     // Sobol: digital shift per dimension
+};
+
+/// Saltelli's design for first-order and total Sobol indices over d dimensions with base size N:
+/// a 2d-dimensional shifted Sobol sequence gives N rows [A | B]; the design has N·(d + 2)
+/// points, in blocks of N: A, B, then AB_1 … AB_d (A with column i taken from B).
+class SaltelliDesign {
+ public:
+  SaltelliDesign(std::uint64_t seed, std::uint64_t base_n, std::size_t dimensions);
+  std::uint64_t size() const { return base_n_ * (dimensions_ + 2); }
+  std::uint64_t base_size() const { return base_n_; }
+  std::vector<double> point(std::uint64_t j) const;
+
+ private:
+  std::uint64_t base_n_;
+  std::size_t dimensions_;
+  UnitCubeSampler sobol_;
 };
 
 }  // namespace rths

@@ -57,7 +57,8 @@ struct Study {
   std::string text;            ///< the file's exact text (stored in results; hashed)
   std::string name;
   std::uint64_t seed = 1;
-  std::uint64_t perturbed_samples = 0;  ///< key `samples`
+  std::uint64_t perturbed_samples = 0;  ///< key `samples` (saltelli: samples · (d + 2))
+  std::uint64_t saltelli_base = 0;      ///< saltelli: the base size N (key `samples`)
   bool nominal_sample = true;           ///< sample 0 is the nominal plant
   SamplingMethod method = SamplingMethod::kMonteCarlo;
   std::vector<ParameterSpec> parameters;
@@ -70,6 +71,8 @@ struct Study {
   HistoryPolicy histories;
 
   std::uint64_t num_samples() const { return perturbed_samples + (nominal_sample ? 1 : 0); }
+  /// Names of the parameters that vary (the design's dimensions, in order).
+  std::vector<std::string> varying_parameters() const;
   /// FNV-1a 64 of the text, as 16 hex digits: any edit makes a different study.
   std::string hash() const;
 
