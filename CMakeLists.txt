@@ -98,6 +98,7 @@ add_executable(rths
   src/cli/run_command.cpp
   src/cli/results_commands.cpp
   src/cli/merge_command.cpp
+  src/cli/report_command.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 if(RTHS_WITH_MPI)
@@ -111,6 +112,7 @@ else()
   message(STATUS "rths: built without MPI")
 endif()
 target_compile_options(rths PRIVATE ${RTHS_WARNINGS})
+target_compile_definitions(rths PRIVATE RTHS_SOURCE_ANALYSIS_DIR="${CMAKE_SOURCE_DIR}/analysis")
 
 if(RTHS_BUILD_BENCHMARKS)
   add_executable(rths_bench_simulation bench/bench_simulation.cpp)
@@ -139,6 +141,9 @@ install(TARGETS rths_core EXPORT rthsTargets
 install(DIRECTORY include/rths DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_BINARY_DIR}/generated/rths/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rths)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/data)
+install(DIRECTORY analysis/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/analysis
+        FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE
+        PATTERN "__pycache__" EXCLUDE)
 install(EXPORT rthsTargets NAMESPACE rths:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)
 configure_package_config_file(cmake/rthsConfig.cmake.in ${CMAKE_BINARY_DIR}/rthsConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)

@@ -9,6 +9,7 @@ packages=(
   libtoml11-dev libcli11-dev libfmt-dev libmatio-dev librandom123-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   catch2
+  python3-h5py python3-numpy python3-matplotlib
 )
 
 missing=()

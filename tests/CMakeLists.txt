@@ -59,3 +59,16 @@ if(MPI_C_FOUND)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:rths> ${MPIEXEC_EXECUTABLE})
   set_tests_properties("mpirun -np 1, 2 and 3 equal the threaded run" PROPERTIES TIMEOUT 600)
 endif()
+
+# The analysis scripts, with Debian's Python 3 (python3-h5py, python3-numpy, python3-matplotlib).
+set(RTHS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with h5py, numpy and matplotlib")
+execute_process(COMMAND ${RTHS_PYTHON} -c "import h5py, numpy, matplotlib" RESULT_VARIABLE RTHS_PYTHON_MISSING
+                OUTPUT_QUIET ERROR_QUIET)
+if(RTHS_PYTHON_MISSING EQUAL 0)
+  add_test(NAME "analysis scripts plot the data of a results file"
+           COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
+  set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
+                       ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600)
+else()
+  message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
+endif()

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<CLI::App*, rths::cli::Command> commands;
   for (auto add : {rths::cli::add_run_command, rths::cli::add_summary_command, rths::cli::add_export_command, rths::cli::add_merge_command,
-                   rths::cli::add_sensitivity_command,
+                   rths::cli::add_sensitivity_command, rths::cli::add_report_command,
                    rths::cli::add_simulate_command, rths::cli::add_reproduce_command}) {
     auto command = add(app);
     commands[app.get_subcommands({}).back()] = std::move(command);

@@ -1,0 +1,98 @@
+"""Reading rths files with h5py: results files (rths run) and time-history files (rths simulate
+--history, or the histories kept inside a results file). Layouts: docs/results-format.md and
+docs/history-format.md."""
+
+import h5py
+import numpy as np
+
+CRITERIA = ["J%d" % j for j in range(1, 10)]
+UNITS = {"J1": "ms"}
+PARAMETER_LABELS = {
+    "a3": r"$a_3$ (1/s)",
+    "beta1": r"$\beta_1$ (1/s)",
+    "beta2": r"$\beta_2$ (1/s$^2$)",
+    "ke": r"$k_e$ (N/m)",
+}
+
+
+def criterion_label(name):
+    """'J4' -> 'J4 (%)', 'J1' -> 'J1 (ms)'."""
+    return "%s (%s)" % (name, UNITS.get(name, "%"))
+
+
+def _strings(dataset):
+    return [s.decode() if isinstance(s, bytes) else str(s) for s in dataset[()]]
+
+
+def case_group(label):
+    return "case" + label if label.isdigit() else label
+
+
+class Results:
+    """An rths results file in memory: runs[(controller, case, motion)] = dict(J=(N, 9), status=(N,))."""
+
+    def __init__(self, path):
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("format") not in (b"rths-results", "rths-results"):
+                raise ValueError("%s is not an rths results file" % path)
+            self.path = path
+            self.study_name = _attr(f, "study_name")
+            self.controllers = _strings(f["index/controllers"])
+            self.cases = _strings(f["index/cases"])
+            self.motions = _strings(f["index/motions"])
+            self.parameter_names = _strings(f["index/parameters"])
+            self.parameters = {p: f["samples/" + p][()] for p in self.parameter_names}
+            self.nominal = f["samples/nominal"][()].astype(bool)
+            self.runs = {}
+            for c in self.controllers:
+                for k in self.cases:
+                    for m in self.motions:
+                        g = f["runs/%s/%s/%s" % (c, case_group(k), m)]
+                        self.runs[(c, k, m)] = {"J": g["J"][()], "status": g["status"][()]}
+            self.histories = []
+            if "histories" in f:
+                f["histories"].visititems(lambda name, obj: self._collect(name, obj))
+
+    def _collect(self, name, obj):
+        if isinstance(obj, h5py.Group) and name.split("/")[-1].startswith("sample_"):
+            self.histories.append("histories/" + name)
+
+    def values(self, controller, case, motion, criterion):
+        """J values of the finished runs (NaN dropped) and the nominal run's value (or None)."""
+        j = CRITERIA.index(criterion)
+        run = self.runs[(controller, case, motion)]
+        col = run["J"][:, j]
+        finite = np.isfinite(col)
+        nominal = None
+        if self.nominal.any() and finite[self.nominal].all():
+            nominal = float(col[self.nominal][0])
+        return col[finite], nominal
+
+
+def _attr(f, name):
+    v = f.attrs.get(name)
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+class History:
+    """One run's time histories: from a history file, or a results file and a group path."""
+
+    def __init__(self, path, group=None):
+        with h5py.File(path, "r") as f:
+            g = f[group] if group else f
+            self.t = g["t"][()]
+            self.x = [g["x%d" % i][()] for i in (1, 2, 3)]
+            self.x_ref = [g["x%d_ref" % i][()] for i in (1, 2, 3)]
+            self.x_m = g["x_m"][()]
+            self.f_m = g["f_m"][()]
+            self.y_gc = g["y_gc"][()]
+            self.signals = {}
+            if "controller" in g:
+                for name, ds in g["controller"].items():
+                    self.signals[name] = ds[()]
+            if group:  # histories/<controller>/<case>/<motion>/sample_<i>
+                parts = group.strip("/").split("/")[-4:]
+                self.title = "%s, %s, %s, sample %s" % (parts[0], parts[1].replace("case", "case "), parts[2],
+                                                         parts[3].replace("sample_", ""))
+            else:
+                self.title = "%s, case %s, %s" % (_attr(f, "controller"), _attr(f, "case"), _attr(f, "motion"))

@@ -1,0 +1,115 @@
+// `rths report RESULTS.h5 --out DIR`: the summary and sensitivity tables (Markdown and LaTeX) and
+// every figure of analysis/ in one folder, ready for a paper draft.
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
+
+#include "commands.hpp"
+#include "rths/error.hpp"
+#include "rths/study/sensitivity.hpp"
+#include "rths/study/summary.hpp"
+
+namespace rths::cli {
+namespace {
+
+struct ReportArgs {
+  std::string results;
+  std::string out;
+  int bootstrap = 1000;
+  bool no_figures = false;
+};
+
+std::filesystem::path analysis_directory() {
+  std::vector<std::filesystem::path> candidates;
+  if (const char* env = std::getenv("RTHS_ANALYSIS_DIR")) candidates.emplace_back(env);
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path() / ".." / "share" / "rths" / "analysis");
+#ifdef RTHS_SOURCE_ANALYSIS_DIR
+  candidates.emplace_back(RTHS_SOURCE_ANALYSIS_DIR);
+#endif
+  for (const auto& c : candidates) {
+    if (std::filesystem::is_regular_file(c / "plot_distributions.py", ec)) return c;
+  }
+  throw InputError("cannot find rths's analysis scripts (plot_distributions.py); set RTHS_ANALYSIS_DIR");
+}
+
+std::string python() {
+  if (const char* env = std::getenv("RTHS_PYTHON")) return env;
+  std::error_code ec;
+  return std::filesystem::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p);
+  out << text;
+  if (!out) throw InputError("cannot write '" + p.string() + "'");
+}
+
+void run_script(const std::filesystem::path& dir, const std::string& script, const std::string& args) {
+  const std::string cmd = quote(python()) + " " + quote((dir / script).string()) + " " + args;
+  const int status = std::system(cmd.c_str());
+  if (status != 0) {
+    throw InputError(fmt::format("{} failed (exit status {}). The figures need Python 3 with h5py, numpy and "
+                                 "matplotlib: apt-get install python3-h5py python3-numpy python3-matplotlib "
+                                 "(or set RTHS_PYTHON); use --no-figures for the tables alone",
+                                 script, status));
+  }
+}
+
+int run_report(const ReportArgs& a) {
+  const ResultsFile r = ResultsFile::read(a.results);
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  write_file(out / "summary.md", render(summary_tables(r, TableFormat::kMarkdown), TableFormat::kMarkdown));
+  write_file(out / "summary.tex", render(summary_tables(r, TableFormat::kLatex), TableFormat::kLatex));
+  write_file(out / "summary.csv", render(summary_tables(r, TableFormat::kCsv), TableFormat::kCsv));
+  const auto sensitivity = sensitivity_tables(r, a.bootstrap);
+  write_file(out / "sensitivity.md", render(sensitivity, TableFormat::kMarkdown));
+  write_file(out / "sensitivity.tex", render(sensitivity, TableFormat::kLatex));
+  std::string index = fmt::format(
+      "# Report: study {}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}).\n\n"
+      "- `summary.md`, `summary.tex`, `summary.csv`: statistics of J1-J9 per controller, case and motion "
+      "(the .tex adds the paper-layout tables; booktabs)\n"
+      "- `sensitivity.md`, `sensitivity.tex`: Spearman and partial rank correlations{}\n",
+      r.study_name, a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit,
+      r.saltelli_base ? ", Sobol indices" : "");
+  if (!a.no_figures) {
+    const auto dir = analysis_directory();
+    const auto figures = (out / "figures").string();
+    run_script(dir, "plot_distributions.py", quote(a.results) + " --out " + quote(figures));
+    run_script(dir, "plot_parameters.py", quote(a.results) + " --out " + quote(figures));
+    if (r.study_text.find("[histories]") != std::string::npos && r.study_text.find("keep = \"none\"") == std::string::npos) {
+      run_script(dir, "plot_history.py", quote(a.results) + " --all --out " + quote(figures));
+    }
+    index += "- `figures/box_J*.{png,pdf}`, `figures/ecdf_J*`: distributions of each criterion, nominal plant marked\n"
+             "- `figures/parameters_J*`: each criterion against a3, beta1, beta2, k_e\n"
+             "- `figures/<controller>_<case>_<motion>_sample_<i>_*`: kept time histories (floors, tracking, SMC)\n";
+  }
+  write_file(out / "README.md", index);
+  fmt::print(stderr, "rths: report of study '{}' in {}\n", r.study_name, out.string());
+  return 0;
+}
+
+}  // namespace
+
+Command add_report_command(CLI::App& app) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "report", "Summary and sensitivity tables (Markdown, LaTeX) and all figures of a results file in one folder");
+  sub->add_option("results", args->results, "Results file (.h5)")->required();
+  sub->add_option("--out", args->out, "Output folder (created)")->required();
+  sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for Sobol intervals")->capture_default_str()
+      ->check(CLI::Range(10, 100000));
+  sub->add_flag("--no-figures", args->no_figures, "Tables only (no Python needed)");
+  return [args] { return run_report(*args); };
+}
+
+}  // namespace rths::cli

@@ -1,0 +1,153 @@
+#!/usr/bin/python3
+"""Tests of the analysis scripts on a small results file made here with rths: every figure is
+written, and its artists hold the data of the file (not only a file on disk).
+
+    RTHS_EXECUTABLE=build/rths /usr/bin/python3 tests/python/test_analysis.py
+"""
+
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ANALYSIS = os.path.join(HERE, "..", "..", "analysis")
+sys.path.insert(0, ANALYSIS)
+
+import plot_distributions  # noqa: E402
+import plot_history  # noqa: E402
+import plot_parameters  # noqa: E402
+from rths_io import History, Results  # noqa: E402
+
+RTHS = os.environ.get("RTHS_EXECUTABLE", os.path.join(HERE, "..", "..", "build", "rths"))
+DATA = os.path.join(HERE, "..", "..", "data", "benchmark", "el_centro_1940.csv")
+
+
+def setUpModule():
+    global TMP, RESULTS, HISTORY
+    TMP = tempfile.TemporaryDirectory()
+    rows = [line for line in open(DATA).read().splitlines()[1:] if float(line.split(",")[0]) <= 8.0]
+    with open(os.path.join(TMP.name, "quake.csv"), "w") as f:
+        f.write("time_s,accel\n" + "\n".join(rows) + "\n")
+    with open(os.path.join(TMP.name, "study.toml"), "w") as f:
+        f.write('name = "analysis-test"\nseed = 5\nsamples = 7\ncases = [1, 2]\nmotions = ["quake.csv"]\n'
+                'output = "%s"\n[controllers.PI-P]\ntype = "pi-p"\n[controllers.SMC]\ntype = "smc"\n'
+                '[histories]\nkeep = "nominal"\n' % os.path.join(TMP.name, "r.h5"))
+    subprocess.run([RTHS, "run", os.path.join(TMP.name, "study.toml"), "--progress", "none"], check=True)
+    RESULTS = os.path.join(TMP.name, "r.h5")
+    HISTORY = os.path.join(TMP.name, "h.h5")
+    subprocess.run([RTHS, "simulate", "--controller", "smc", "--case", "2", "--motion",
+                    os.path.join(TMP.name, "quake.csv"), "--history", HISTORY], check=True, stdout=subprocess.DEVNULL)
+
+
+def tearDownModule():
+    TMP.cleanup()
+
+
+def lines_by_gid(fig):
+    return {l.get_gid(): l for ax in fig.axes for l in ax.get_lines() if l.get_gid()}
+
+
+class Distributions(unittest.TestCase):
+    def test_box_plot_medians_and_nominal_marks(self):
+        r = Results(RESULTS)
+        fig = plot_distributions.box_figure(r, "J4")
+        with h5py.File(RESULTS) as f:
+            j = f["runs/SMC/case2/quake/J"][:, 3]
+        nominal = lines_by_gid(fig)["nominal:SMC"]
+        self.assertAlmostEqual(nominal.get_ydata()[1], j[0])  # second group = case 2
+        # Medians: boxplot draws one median line per box; find SMC's for case 2 by value.
+        medians = [l.get_ydata()[0] for l in fig.axes[0].get_lines() if len(l.get_ydata()) == 2
+                   and l.get_ydata()[0] == l.get_ydata()[1]]
+        self.assertTrue(any(abs(m - np.median(j)) < 1e-12 for m in medians))
+
+    def test_ecdf_lines_hold_the_sorted_values(self):
+        r = Results(RESULTS)
+        fig = plot_distributions.ecdf_figure(r, "J2")
+        line = lines_by_gid(fig)["ecdf:PI-P:1:quake"]
+        with h5py.File(RESULTS) as f:
+            j2 = f["runs/PI-P/case1/quake/J"][:, 1]
+        np.testing.assert_array_equal(line.get_xdata(), np.sort(j2))
+        np.testing.assert_allclose(line.get_ydata(), np.arange(1, 9) / 8)
+        self.assertEqual(lines_by_gid(fig)["nominal:PI-P:1:quake"].get_xdata()[0], j2[0])  # sample 0 is nominal
+
+    def test_main_writes_png_and_pdf(self):
+        out = os.path.join(TMP.name, "dist")
+        self.assertEqual(plot_distributions.main([RESULTS, "--out", out, "--criteria", "J1,J9"]), 0)
+        for name in ("box_J1.png", "box_J9.pdf", "ecdf_J1.png", "ecdf_J9.pdf"):
+            self.assertGreater(os.path.getsize(os.path.join(out, name)), 1000, name)
+
+
+class Parameters(unittest.TestCase):
+    def test_scatter_points_are_the_samples(self):
+        r = Results(RESULTS)
+        fig = plot_parameters.scatter_figure(r, "J4")
+        coll = [c for ax in fig.axes for c in ax.collections if c.get_gid() == "scatter:SMC:1:quake:ke"]
+        self.assertEqual(len(coll), 1)
+        with h5py.File(RESULTS) as f:
+            ke = f["samples/ke"][1:]
+            j = f["runs/SMC/case1/quake/J"][1:, 3]
+        np.testing.assert_allclose(coll[0].get_offsets(), np.column_stack([ke, j]))
+        nominal = lines_by_gid(fig)["nominal:SMC:1:quake:ke"]
+        self.assertEqual(nominal.get_xdata()[0], 1.19e6)
+
+    def test_main_writes_files(self):
+        out = os.path.join(TMP.name, "par")
+        self.assertEqual(plot_parameters.main([RESULTS, "--out", out, "--criteria", "J2"]), 0)
+        self.assertTrue(os.path.exists(os.path.join(out, "parameters_J2.pdf")))
+
+
+class Histories(unittest.TestCase):
+    def test_history_file_figures(self):
+        h = History(HISTORY)
+        figs = plot_history.figures(h)
+        self.assertEqual(set(figs), {"floors", "tracking", "smc"})
+        with h5py.File(HISTORY) as f:
+            np.testing.assert_allclose(lines_by_gid(figs["floors"])["reference:2"].get_ydata(), 1e3 * f["x2_ref"][()])
+            np.testing.assert_allclose(lines_by_gid(figs["floors"])["rths:3"].get_ydata(), 1e3 * f["x3"][()])
+            np.testing.assert_allclose(lines_by_gid(figs["tracking"])["measured"].get_ydata(), 1e3 * f["x_m"][()])
+            np.testing.assert_allclose(lines_by_gid(figs["tracking"])["error"].get_ydata(),
+                                       1e3 * (f["x_m"][()] - f["x1"][()]))
+            t0, t1 = plot_history.strongest_window(h)
+            sel = (f["t"][()] >= t0) & (f["t"][()] <= t1)
+            smc = lines_by_gid(figs["smc"])
+            np.testing.assert_allclose(smc["E"].get_ydata(), f["controller/e"][()][sel])
+            np.testing.assert_allclose(smc["-phi"].get_ydata(), -f["controller/phi"][()][sel])
+            np.testing.assert_allclose(smc["u"].get_ydata(), f["controller/u"][()][sel])
+            np.testing.assert_allclose(smc["y_gc"].get_ydata(), 1e3 * f["y_gc"][()][sel])
+
+    def test_kept_histories_of_a_results_file(self):
+        out = os.path.join(TMP.name, "hist")
+        self.assertEqual(plot_history.main([RESULTS, "--all", "--out", out, "--formats", "png"]), 0)
+        names = sorted(os.listdir(out))
+        self.assertIn("PI-P_case1_quake_sample_0_floors.png", names)
+        self.assertIn("SMC_case2_quake_sample_0_smc.png", names)
+        self.assertNotIn("PI-P_case1_quake_sample_0_smc.png", names)  # PI-P logs no u, E, Phi
+
+
+class CommandLine(unittest.TestCase):
+    def test_every_script_has_help(self):
+        for script in ("plot_distributions.py", "plot_parameters.py", "plot_history.py"):
+            p = subprocess.run([sys.executable, os.path.join(ANALYSIS, script), "--help"], capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, script)
+            self.assertIn("--out", p.stdout)
+
+    def test_rths_report_writes_tables_and_figures(self):
+        out = os.path.join(TMP.name, "report")
+        subprocess.run([RTHS, "report", RESULTS, "--out", out, "--bootstrap", "50"], check=True,
+                       env=dict(os.environ, RTHS_PYTHON=sys.executable))
+        for name in ("summary.md", "summary.tex", "sensitivity.md", "sensitivity.tex", "README.md",
+                     "figures/box_J2.png", "figures/parameters_J4.pdf", "figures/SMC_case1_quake_sample_0_smc.pdf"):
+            self.assertTrue(os.path.exists(os.path.join(out, name)), name)
+        self.assertIn("\\toprule", open(os.path.join(out, "summary.tex")).read())
+
+
+if __name__ == "__main__":
+    result = unittest.main(exit=False, verbosity=1).result
+    failed = len(result.failures) + len(result.errors)
+    print("%d passed, %d failed" % (result.testsRun - failed, failed))
+    sys.exit(1 if failed else 0)
