@@ -1,5 +1,6 @@
 // `rths merge OUT.h5 SHARD.h5...`: one results file from the shards of a study.
 #include <fmt/core.h>
+#include <optional>
 
 #include "commands.hpp"
 #include "rths/error.hpp"
@@ -26,17 +27,17 @@ int run_merge(const MergeArgs& a) {
       throw InputError("'" + a.output + "' holds results of study '" + name + "'; use --overwrite to replace it");
     }
   }
+  std::optional<Campaign> campaign;
   if (!a.study.empty()) {
-    const Campaign campaign(Study::from_file(a.study));
-    if (campaign.study().hash() != merged.study_hash) {
-      throw InputError("--study '" + a.study + "' is not the study the shards ran (hash " + campaign.study().hash() +
+    campaign.emplace(Study::from_file(a.study));
+    if (campaign->study().hash() != merged.study_hash) {
+      throw InputError("--study '" + a.study + "' is not the study the shards ran (hash " + campaign->study().hash() +
                        " vs " + merged.study_hash + ")");
     }
-    keep_histories(campaign, merged);
   } else if (merged.study_text.find("[histories]") != std::string::npos) {
     fmt::print(stderr, "rths: note: give --study STUDY.toml to keep the time histories the study asks for\n");
   }
-  merged.write(a.output);
+  merged.write(a.output, campaign ? history_source(*campaign, merged) : ResultsFile::HistorySource{});
   fmt::print(stderr, "rths: merged {} shards of study '{}' ({} runs) into {}\n", paths.size(), merged.study_name,
              merged.runs_done(), a.output);
   return 0;

@@ -103,8 +103,7 @@ int run_under_mpi(Study study, CampaignRunOptions o) {
       std::vector<std::filesystem::path> shards;
       for (int r = 0; r < size; ++r) shards.push_back(shard_path(final_output, static_cast<std::uint32_t>(r), size));
       ResultsFile merged = merge_shards(shards);
-      keep_histories(*campaign, merged);
-      merged.write(final_output);
+      merged.write(final_output, history_source(*campaign, merged));
       std::error_code ec;
       for (const auto& p : shards) std::filesystem::remove(p, ec);
       fmt::print(stderr, "rths: merged {} ranks into {}\n", size, final_output.string());

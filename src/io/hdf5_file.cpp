@@ -55,7 +55,11 @@ Handle::~Handle() {
 
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5();
-  const Id id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // The 1.8+ file format checksums its metadata too (object headers, B-trees); 1.10 tools,
+  // h5py and MATLAB read it.
+  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
+  check_status(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V110), "format bounds");
+  const Id id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
   if (id < 0) throw std::runtime_error("cannot create HDF5 file '" + path.string() + "'");
   return Handle(id);
 }
@@ -100,12 +104,6 @@ Handle write_dataset(Id parent, const std::string& name, Id file_type, Id mem_ty
   return set;
 }
 
-Handle vl_string_type() {
-  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
-  check_status(H5Tset_size(type.id(), H5T_VARIABLE), "string size");
-  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
-  return type;
-}
 
 }  // namespace
 
@@ -130,26 +128,29 @@ void write_int8_vector(Id parent, const std::string& name, std::span<const std::
   write_attribute(set.id(), "description", description);
 }
 
+/// Fixed-length string type of `size` bytes (NUL-padded UTF-8).
+static Handle fixed_string_type(std::size_t size) {
+  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
+  check_status(H5Tset_size(type.id(), std::max<std::size_t>(size, 1)), "string size");
+  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
+  check_status(H5Tset_strpad(type.id(), H5T_STR_NULLPAD), "string padding");
+  return type;
+}
+
 void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
                          const std::string& description) {
-  std::vector<const char*> ptrs;
-  for (const auto& v : values) ptrs.push_back(v.c_str());
-  Handle type = vl_string_type();
-  const hsize_t n = values.size();
-  Handle space(check(H5Screate_simple(1, &n, nullptr), "dataspace for '" + name + "'"));
-  Handle set(check(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   "creating dataset '" + name + "'"));
-  if (n > 0) check_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), "writing '" + name + "'");
+  // Fixed-length strings, so that the dataset is chunked and checksummed like the numbers.
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
+  std::string packed(values.size() * width, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) packed.replace(i * width, values[i].size(), values[i]);
+  Handle type = fixed_string_type(width);
+  Handle set = write_dataset(parent, name, type.id(), type.id(), packed.data(), {values.size()});
   write_attribute(set.id(), "description", description);
 }
 
 void write_string(Id parent, const std::string& name, const std::string& value) {
-  Handle type = vl_string_type();
-  Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
-  Handle set(check(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                   "creating dataset '" + name + "'"));
-  const char* p = value.c_str();
-  check_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing '" + name + "'");
+  write_string_vector(parent, name, {value}, "text");
 }
 
 void write_attribute(Id object, const std::string& name, const std::string& value) {
@@ -249,30 +250,32 @@ std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
 std::vector<std::string> read_string_vector(Id parent, const std::string& name) {
   std::vector<hsize_t> dims;
   Handle set = open_dataset(parent, name, 1, dims);
-  Handle type = vl_string_type();
-  std::vector<char*> ptrs(dims[0], nullptr);
-  if (!ptrs.empty() && H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
-    throw InputError("HDF5: cannot read strings '" + name + "'");
+  Handle type(check(H5Dget_type(set.id()), "type of '" + name + "'"));
+  if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) > 0) {
+    throw InputError("HDF5: dataset '" + name + "' is not of fixed-length strings");
+  }
+  const std::size_t width = H5Tget_size(type.id());
+  if (width == 0 || width > (1u << 24) || dims[0] * width > (std::size_t{1} << 30)) {
+    throw InputError("HDF5: dataset '" + name + "' has implausible string sizes");
+  }
+  Handle mem = fixed_string_type(width);
+  std::string packed(dims[0] * width, '\0');
+  if (!packed.empty() && H5Dread(set.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0) {
+    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
   }
   std::vector<std::string> out;
-  for (char* p : ptrs) {
-    out.emplace_back(p ? p : "");
-    H5free_memory(p);
+  for (std::size_t i = 0; i < dims[0]; ++i) {
+    std::string v = packed.substr(i * width, width);
+    v.erase(std::find(v.begin(), v.end(), '\0'), v.end());
+    out.push_back(std::move(v));
   }
   return out;
 }
 
 std::string read_string(Id parent, const std::string& name) {
-  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
-  if (!set.valid()) throw InputError("HDF5: no dataset '" + name + "'");
-  Handle type = vl_string_type();
-  char* p = nullptr;
-  if (H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) {
-    throw InputError("HDF5: cannot read string '" + name + "'");
-  }
-  std::string out = p ? p : "";
-  H5free_memory(p);
-  return out;
+  const auto v = read_string_vector(parent, name);
+  if (v.size() != 1) throw InputError("HDF5: '" + name + "' should hold one string");
+  return v[0];
 }
 
 std::int64_t read_int_attribute(Id object, const std::string& name) {

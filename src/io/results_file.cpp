@@ -33,7 +33,9 @@ h5::Handle ensure_groups(h5::Id root, const std::string& path) {
   }
 }
 
-void write_contents(const std::filesystem::path& path, const ResultsFile& f) {
+void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k);
+
+void write_contents(const std::filesystem::path& path, const ResultsFile& f, const ResultsFile::HistorySource& more) {
   h5::Handle file = h5::create_file(path);
   const h5::Id root = file.id();
   h5::write_attribute(root, "format", std::string(kFormat));
@@ -92,26 +94,32 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f) {
     h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
   }
   h5::create_group(root, "histories");
-  for (const auto& k : f.histories) {
-    const std::string p = "histories" + combination_path(f, k.combination).substr(4) + "/sample_" + std::to_string(k.sample);
-    h5::Handle g = ensure_groups(root, p);
-    h5::write_attribute(g.id(), "sample", static_cast<std::int64_t>(k.sample));
-    h5::write_attribute(g.id(), "reason", k.reason);
-    const TimeHistory& h = k.history;
-    h5::write_vector(g.id(), "t", h.t_s, "s", "tick time");
-    h5::write_vector(g.id(), "x1", h.x1_m, "m", "numerical floor 1 (target x_d)");
-    h5::write_vector(g.id(), "x2", h.x2_m, "m", "numerical floor 2");
-    h5::write_vector(g.id(), "x3", h.x3_m, "m", "numerical floor 3");
-    for (int fl = 0; fl < 3; ++fl) {
-      h5::write_vector(g.id(), "x" + std::to_string(fl + 1) + "_ref", k.reference_m[fl], "m", "reference structure");
-    }
-    h5::write_vector(g.id(), "x_m", h.x_m_m, "m", "measured specimen displacement");
-    h5::write_vector(g.id(), "f_m", h.f_m_N, "N", "measured specimen force");
-    h5::write_vector(g.id(), "y_gc", h.y_gc_m, "m", "actuator command");
-    h5::Handle cg = h5::create_group(g.id(), "controller");
-    for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
-      h5::write_vector(cg.id(), h.signal_info[s].name, h.signals[s], h.signal_info[s].unit, h.signal_info[s].description);
-    }
+  for (const auto& k : f.histories) write_history(root, f, k);
+  if (more) {
+    ResultsFile::KeptHistory k;
+    while (more(k)) write_history(root, f, k);
+  }
+}
+
+void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k) {
+  const std::string p = "histories" + combination_path(f, k.combination).substr(4) + "/sample_" + std::to_string(k.sample);
+  h5::Handle g = ensure_groups(root, p);
+  h5::write_attribute(g.id(), "sample", static_cast<std::int64_t>(k.sample));
+  h5::write_attribute(g.id(), "reason", k.reason);
+  const TimeHistory& h = k.history;
+  h5::write_vector(g.id(), "t", h.t_s, "s", "tick time");
+  h5::write_vector(g.id(), "x1", h.x1_m, "m", "numerical floor 1 (target x_d)");
+  h5::write_vector(g.id(), "x2", h.x2_m, "m", "numerical floor 2");
+  h5::write_vector(g.id(), "x3", h.x3_m, "m", "numerical floor 3");
+  for (int fl = 0; fl < 3; ++fl) {
+    h5::write_vector(g.id(), "x" + std::to_string(fl + 1) + "_ref", k.reference_m[fl], "m", "reference structure");
+  }
+  h5::write_vector(g.id(), "x_m", h.x_m_m, "m", "measured specimen displacement");
+  h5::write_vector(g.id(), "f_m", h.f_m_N, "N", "measured specimen force");
+  h5::write_vector(g.id(), "y_gc", h.y_gc_m, "m", "actuator command");
+  h5::Handle cg = h5::create_group(g.id(), "controller");
+  for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
+    h5::write_vector(cg.id(), h.signal_info[s].name, h.signals[s], h.signal_info[s].unit, h.signal_info[s].description);
   }
 }
 
@@ -174,12 +182,12 @@ std::uint64_t ResultsFile::runs_done() const {
   return n;
 }
 
-void ResultsFile::write(const std::filesystem::path& path) const {
+void ResultsFile::write(const std::filesystem::path& path, const HistorySource& more) const {
   auto tmp = path;
   tmp += ".tmp-";
   tmp += std::to_string(::getpid());
   try {
-    write_contents(tmp, *this);
+    write_contents(tmp, *this, more);
   } catch (const std::exception& e) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

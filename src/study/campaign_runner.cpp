@@ -129,44 +129,59 @@ ResultsFile results_skeleton(const Campaign& campaign) {
   return f;
 }
 
-void keep_histories(const Campaign& campaign, ResultsFile& f) {
+ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& f) {
   const HistoryPolicy& policy = campaign.study().histories;
-  if (policy.keep == HistoryPolicy::Keep::kNone) return;
-  const std::uint64_t per_sample = f.num_combinations();
+  if (policy.keep == HistoryPolicy::Keep::kNone) return {};
+  struct Request {
+    std::uint64_t sample;
+    std::size_t combination;
+    std::string reason;
+  };
+  auto requests = std::make_shared<std::vector<Request>>();
   for (std::size_t c = 0; c < f.combinations.size(); ++c) {
-    std::vector<std::pair<std::uint64_t, std::string>> chosen;
     if (policy.keep == HistoryPolicy::Keep::kNominal) {
-      chosen.emplace_back(0, "nominal");
-    } else {
-      std::vector<std::uint64_t> order;
-      const auto& comb = f.combinations[c];
-      for (std::uint64_t i = 0; i < f.num_samples; ++i) {
-        if (std::isfinite(comb.criteria[i * 9 + static_cast<std::size_t>(policy.criterion)])) order.push_back(i);
-      }
-      std::sort(order.begin(), order.end(), [&](std::uint64_t a, std::uint64_t b) {
-        const double ja = comb.criteria[a * 9 + static_cast<std::size_t>(policy.criterion)];
-        const double jb = comb.criteria[b * 9 + static_cast<std::size_t>(policy.criterion)];
-        return ja != jb ? ja > jb : a < b;
-      });
-      for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
-        chosen.emplace_back(order[r], fmt::format("worst J{} #{}", policy.criterion + 1, r + 1));
-      }
+      requests->push_back({0, c, "nominal"});
+      continue;
     }
-    for (const auto& [sample, reason] : chosen) {
-      const RunKey key = campaign.run_key(sample * per_sample + c);
+    std::vector<std::uint64_t> order;
+    const auto& comb = f.combinations[c];
+    const auto j = static_cast<std::size_t>(policy.criterion);
+    for (std::uint64_t i = 0; i < f.num_samples; ++i) {
+      if (std::isfinite(comb.criteria[i * 9 + j])) order.push_back(i);
+    }
+    std::sort(order.begin(), order.end(), [&](std::uint64_t a, std::uint64_t b) {
+      const double ja = comb.criteria[a * 9 + j], jb = comb.criteria[b * 9 + j];
+      return ja != jb ? ja > jb : a < b;
+    });
+    for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
+      requests->push_back({order[r], c, fmt::format("worst J{} #{}", policy.criterion + 1, r + 1)});
+    }
+  }
+  if (requests->size() > policy.max_total) {
+    fmt::print(stderr, "rths: note: keeping {} of the {} time histories the study asks for (histories.max_total)\n",
+               policy.max_total, requests->size());
+    requests->resize(policy.max_total);
+  }
+  // Replays one run per call, so that only one history is in memory at a time.
+  auto next = std::make_shared<std::size_t>(0);
+  const std::uint64_t per_sample = f.num_combinations();
+  return [&campaign, requests, next, per_sample](ResultsFile::KeptHistory& k) {
+    while (*next < requests->size()) {
+      const Request& q = (*requests)[(*next)++];
+      const RunKey key = campaign.run_key(q.sample * per_sample + q.combination);
       auto result = campaign.run(key, true);
       if (!result.history) continue;
-      ResultsFile::KeptHistory k;
-      k.sample = sample;
-      k.combination = c;
-      k.reason = reason;
+      k.sample = q.sample;
+      k.combination = q.combination;
+      k.reason = q.reason;
       const auto& ref = campaign.scenario(key.case_index, key.motion).reference.floor_displacement_m;
       const std::size_t n = result.history->t_s.size();
       for (int fl = 0; fl < 3; ++fl) k.reference_m[fl].assign(ref[fl].begin(), ref[fl].begin() + static_cast<long>(n));
       k.history = std::move(*result.history);
-      f.histories.push_back(std::move(k));
+      return true;
     }
-  }
+    return false;
+  };
 }
 
 bool CampaignRunOptions::IsValid(std::string* why) const {
@@ -355,8 +370,8 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   results.complete = results.runs_done() == summary.runs_total;
   summary.complete = results.complete;
   results.finished_at = results.complete ? utc_now() : "";
-  if (!sharded) keep_histories(campaign, results);  // merge_shards keeps them for sharded runs
-  results.write(summary.output);
+  // Shards keep no histories: the merge replays them over the whole study.
+  results.write(summary.output, sharded ? ResultsFile::HistorySource{} : history_source(campaign, results));
   std::filesystem::remove(journal_file, ec);
   return summary;
 }

@@ -362,7 +362,12 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   // Histories.
   if ((v = r.find(root, "histories"))) {
     r.table(*v, "histories");
-    r.check_keys(*v, {"keep", "count", "criterion"}, "histories");
+    r.check_keys(*v, {"keep", "count", "criterion", "max_total"}, "histories");
+    if (const toml::value* c = r.find(*v, "max_total")) {
+      const auto n = r.count(*c, "histories.max_total");
+      if (n > 10000) r.fail(*c, "histories.max_total", "expected 0..10000");
+      s.histories.max_total = static_cast<std::size_t>(n);
+    }
     if (const toml::value* k = r.find(*v, "keep")) {
       const std::string keep = r.string(*k, "histories.keep");
       if (keep == "none") s.histories.keep = HistoryPolicy::Keep::kNone;

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -81,8 +82,13 @@ struct ResultsFile {
   /// Runs done, over all combinations.
   std::uint64_t runs_done() const;
 
-  /// Atomic write (temporary file + rename). Throws std::runtime_error naming the path.
-  void write(const std::filesystem::path& path) const;
+  /// Produces the next history to store (returns false when there are no more). Histories are
+  /// written one at a time, so only one needs to be in memory.
+  using HistorySource = std::function<bool(KeptHistory&)>;
+
+  /// Atomic write (temporary file + rename), with `histories` and then those of `more`.
+  /// Throws std::runtime_error naming the path; the file at `path`, if any, is then untouched.
+  void write(const std::filesystem::path& path, const HistorySource& more = {}) const;
   /// Reads and validates; corrupted data (checksums) or a foreign file give InputError.
   static ResultsFile read(const std::filesystem::path& path);
   /// Reads only the study hash and name (cheap), or throws InputError.

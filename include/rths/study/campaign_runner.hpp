@@ -53,7 +53,9 @@ std::filesystem::path shard_path(const std::filesystem::path& output, std::uint3
 /// The empty results of a campaign (identity, index, samples; every run pending).
 ResultsFile results_skeleton(const Campaign& campaign);
 
-/// Replays and stores the time histories the study asks to keep (needs every run's results).
-void keep_histories(const Campaign& campaign, ResultsFile& results);
+/// The time histories the study asks to keep (needs every run's results), at most
+/// histories.max_total, each replayed when the results file asks for it. Empty for keep = none.
+/// `campaign` must outlive the source.
+ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& results);
 
 }  // namespace rths

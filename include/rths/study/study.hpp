@@ -50,6 +50,8 @@ struct HistoryPolicy {
   Keep keep = Keep::kNone;
   int count = 1;      ///< kWorst: how many samples per (controller, case, motion)
   int criterion = 1;  ///< kWorst: index of J (0 = J1 … 8 = J9) ranking the samples, higher = worse
+  /// At most this many histories in all (each costs about 10 doubles per tick on disk).
+  std::size_t max_total = 64;
 };
 
 struct Study {
