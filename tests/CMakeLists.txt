@@ -25,6 +25,7 @@ add_executable(rths_tests
   test_plugins.cpp
   test_shards.cpp
   test_sensitivity.cpp
+  test_reliability.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include <cstdlib>
+#include <sys/resource.h>
 #include <thread>
 
 #include "commands.hpp"
@@ -26,7 +27,15 @@ struct RunArgs {
   std::string progress = "auto";
   std::uint64_t stop_after = 0;
   std::string shard;
+  std::uint64_t batch_runs = 64;
 };
+
+/// Peak resident memory of this process, MB.
+double peak_memory_MB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
 
 /// "K/N" → (K, N) with 0 ≤ K < N.
 std::pair<std::uint32_t, std::uint32_t> parse_shard(const std::string& s) {
@@ -46,9 +55,9 @@ std::pair<std::uint32_t, std::uint32_t> parse_shard(const std::string& s) {
 }
 
 void print_summary(const CampaignRunSummary& s, const std::string& who) {
-  fmt::print(stderr, "rths{}: {} runs: {} done before, {} now in {:.1f} s ({:.1f} runs/s); {} not ok{}\n", who,
-             s.runs_total, s.runs_already_done, s.runs_done_now, s.seconds,
-             s.seconds > 0 ? static_cast<double>(s.runs_done_now) / s.seconds : 0.0, s.runs_not_ok,
+  fmt::print(stderr, "rths{}: {} runs: {} done before, {} now in {:.1f} s ({:.1f} runs/s); {} not ok; peak memory {:.0f} MB{}\n",
+             who, s.runs_total, s.runs_already_done, s.runs_done_now, s.seconds,
+             s.seconds > 0 ? static_cast<double>(s.runs_done_now) / s.seconds : 0.0, s.runs_not_ok, peak_memory_MB(),
              s.complete ? "" : "; stopped early (re-run to resume)");
 }
 
@@ -125,6 +134,7 @@ int run_run(const RunArgs& a) {
   o.output = a.output;
   o.overwrite = a.overwrite;
   o.stop_after_runs = a.stop_after;
+  o.batch_runs = a.batch_runs;
   o.progress = a.progress == "bar"    ? CampaignRunOptions::Progress::kBar
                : a.progress == "log"  ? CampaignRunOptions::Progress::kLog
                : a.progress == "none" ? CampaignRunOptions::Progress::kNone
@@ -165,6 +175,8 @@ Command add_run_command(CLI::App& app) {
   sub->add_option("--shard", args->shard,
                   "K/N: run only shard K of N (runs whose index is K mod N) into its own file "
                   "(default <output>.shard-K-of-N.h5); combine the shards with rths merge");
+  sub->add_option("--batch-runs", args->batch_runs, "Commit results to the journal after this many runs (or 2 s)")
+      ->capture_default_str()->check(CLI::Range(1, 1000000));
   sub->add_option("--stop-after", args->stop_after,
                   "Stop after committing this many runs, as if interrupted (for testing resume)")
       ->group("");

@@ -1,6 +1,8 @@
 #include "rths/io/hdf5_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -39,26 +41,42 @@ Handle& Handle::operator=(Handle&& o) noexcept {
   return *this;
 }
 
-Handle::~Handle() {
-  if (id_ < 0) return;
+bool Handle::close() {
+  if (id_ < 0) return true;
+  herr_t status = 0;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    case H5I_DATASPACE: H5Sclose(id_); break;
-    case H5I_DATATYPE: H5Tclose(id_); break;
-    case H5I_ATTR: H5Aclose(id_); break;
-    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    case H5I_FILE: status = H5Fclose(id_); break;
+    case H5I_GROUP: status = H5Gclose(id_); break;
+    case H5I_DATASET: status = H5Dclose(id_); break;
+    case H5I_DATASPACE: status = H5Sclose(id_); break;
+    case H5I_DATATYPE: status = H5Tclose(id_); break;
+    case H5I_ATTR: status = H5Aclose(id_); break;
+    case H5I_GENPROP_LST: status = H5Pclose(id_); break;
     default: break;
   }
+  id_ = -1;
+  return status >= 0;
+}
+
+Handle::~Handle() { close(); }
+
+void close_file(Handle& file, const std::filesystem::path& path) {
+  if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0 || !file.close()) {
+    throw std::runtime_error("HDF5: writing '" + path.string() + "' failed (disk full or not writable?)");
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw std::runtime_error("cannot flush '" + path.string() + "' to disk");
 }
 
 Handle create_file(const std::filesystem::path& path) {
   silence_hdf5();
-  // The 1.8+ file format checksums its metadata too (object headers, B-trees); 1.10 tools,
-  // h5py and MATLAB read it.
+  // The 1.10 file format checksums its metadata too (object headers and the chunk indexes), so
+  // that a corrupted address cannot make one dataset read another's checksummed chunks.
+  // HDF5 1.10 tools, h5py and MATLAB R2019b or later read it.
   Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
-  check_status(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V110), "format bounds");
+  check_status(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), "format bounds");
   const Id id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
   if (id < 0) throw std::runtime_error("cannot create HDF5 file '" + path.string() + "'");
   return Handle(id);

@@ -56,11 +56,14 @@ void write_contents(const std::filesystem::path& path, const Scenario& scenario,
   h5::write_vector(root, "x_m", h.x_m_m, "m", "measured specimen displacement");
   h5::write_vector(root, "f_m", h.f_m_N, "N", "measured specimen force");
   h5::write_vector(root, "y_gc", h.y_gc_m, "m", "actuator command");
-  h5::Handle group = h5::create_group(root, "controller");
-  for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
-    const auto& info = h.signal_info[s];
-    h5::write_vector(group.id(), info.name, h.signals[s], info.unit, info.description);
+  {
+    h5::Handle group = h5::create_group(root, "controller");
+    for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
+      const auto& info = h.signal_info[s];
+      h5::write_vector(group.id(), info.name, h.signals[s], info.unit, info.description);
+    }
   }
+  h5::close_file(file, path);
 }
 
 }  // namespace

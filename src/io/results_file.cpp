@@ -99,6 +99,7 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f, con
     ResultsFile::KeptHistory k;
     while (more(k)) write_history(root, f, k);
   }
+  h5::close_file(file, path);
 }
 
 void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k) {

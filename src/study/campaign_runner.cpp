@@ -89,6 +89,22 @@ class ProgressReporter {
   Clock::time_point start_, last_;
 };
 
+/// Removes "<output>.tmp-<pid>" files left by a process killed while writing the results file,
+/// when that process is gone.
+void remove_stale_temporaries(const std::filesystem::path& output) {
+  std::error_code ec;
+  const auto dir = output.parent_path().empty() ? std::filesystem::path(".") : output.parent_path();
+  const std::string prefix = output.filename().string() + ".tmp-";
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const bool alive = std::filesystem::exists("/proc/" + pid, ec);
+    if (!alive) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
 ResultsFile results_skeleton(const Campaign& campaign) {
@@ -251,6 +267,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   if (options.overwrite) {
     std::filesystem::remove(journal_file, ec);
   }
+  remove_stale_temporaries(summary.output);
   if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
 
   ResultsFile results = results_skeleton(campaign);

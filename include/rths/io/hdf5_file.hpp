@@ -25,6 +25,9 @@ class Handle {
   ~Handle();
   Id id() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  /// Closes now and reports failure (the destructor cannot): for files, this is when cached
+  /// data reaches the disk, so a full disk shows up here.
+  bool close();
 
  private:
   Id id_ = -1;
@@ -32,6 +35,9 @@ class Handle {
 
 /// Creates (truncating) a file for writing. Throws std::runtime_error naming the path.
 Handle create_file(const std::filesystem::path& path);
+/// Closes the file, flushing everything, and fsyncs it; throws std::runtime_error naming the path.
+void close_file(Handle& file, const std::filesystem::path& path);
+
 /// Opens an existing file read-only. Throws InputError naming the path.
 Handle open_file_read(const std::filesystem::path& path);
 

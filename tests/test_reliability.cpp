@@ -1,0 +1,229 @@
+// Reliability: kill -9 at random moments, corrupted and truncated files, a full disk and a
+// read-only output path.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "campaign_fixture.hpp"
+#include "rths/error.hpp"
+#include "rths/io/results_file.hpp"
+#include "rths/io/run_journal.hpp"
+#include "rths/study/campaign_runner.hpp"
+
+using namespace rths;
+
+namespace {
+
+/// Starts `rths ARGS...` as a child with the given environment additions; returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+            rlim_t file_size_limit = RLIM_INFINITY) {
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
+  if (file_size_limit != RLIM_INFINITY) {
+    signal(SIGXFSZ, SIG_IGN);  // writes past the limit then fail with EFBIG, as on a full disk
+    const rlimit lim{file_size_limit, file_size_limit};
+    setrlimit(RLIMIT_FSIZE, &lim);
+  }
+  const int devnull = open("/dev/null", O_WRONLY);
+  dup2(devnull, STDOUT_FILENO);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(RTHS_EXECUTABLE));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  execv(RTHS_EXECUTABLE, argv.data());
+  _exit(127);
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string export_csv_of(const std::filesystem::path& results, const std::filesystem::path& csv) {
+  REQUIRE(wait_exit(spawn({"export", results.string(), "-o", csv.string()})) == 0);
+  return slurp(csv);
+}
+
+}  // namespace
+
+TEST_CASE("20 kills at random moments, some inside a commit: resume ends with the uninterrupted results") {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << test::small_study(dir, 40, 8.0, "[histories]\nkeep = \"nominal\"\n");
+  const std::string study = (dir.path() / "study.toml").string();
+  const auto ref = dir.path() / "ref.h5";
+  REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--output", ref.string()})) == 0);
+  const std::string ref_csv = export_csv_of(ref, dir.path() / "ref.csv");
+
+  const auto out = dir.path() / "killed.h5";
+  const auto journal = journal_path(out);
+  const std::vector<std::string> args = {"run", study, "--progress", "none", "--threads", "2", "--batch-runs", "3",
+                                         "--output", out.string()};
+  // Commits pause halfway for 15 ms, so that many kills land inside one.
+  const std::vector<std::string> env = {"RTHS_TEST_COMMIT_PAUSE_MS=15"};
+  std::mt19937 rng(20261213);  // the test's own schedule: fixed, so a failure can be replayed
+  std::uniform_int_distribution<int> delay_ms(30, 400);
+  int killed = 0;
+  const std::string study_hash = Study::from_file(study).hash();
+  const Campaign campaign(Study::from_file(study));
+  for (int i = 0; i < 20; ++i) {
+    const pid_t pid = spawn(args, env);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    kill(pid, SIGKILL);
+    const int code = wait_exit(pid);
+    killed += code == -SIGKILL;
+    // After every kill: the journal (if any) reads back, and a results file (if any) is whole.
+    if (std::filesystem::exists(journal)) {
+      CHECK_NOTHROW(RunJournal::read(journal, study_hash, campaign.num_runs()));
+    }
+    if (std::filesystem::exists(out)) CHECK_NOTHROW(ResultsFile::read(out));
+  }
+  INFO("runs killed: " << killed);
+  CHECK(killed >= 10);  // most kills hit a running campaign
+  REQUIRE(wait_exit(spawn(args)) == 0);
+  CHECK_FALSE(std::filesystem::exists(journal));
+  CHECK(export_csv_of(out, dir.path() / "killed.csv") == ref_csv);
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);  // no stale temporaries
+  }
+}
+
+TEST_CASE("a corrupted or truncated results file is reported, never read as other numbers") {
+  test::TempDir dir;
+  const Campaign campaign(Study::from_text(test::small_study(dir, 3), "small.toml", dir.path()));
+  CampaignRunOptions o;
+  o.output = dir.path() / "r.h5";
+  o.progress = CampaignRunOptions::Progress::kNone;
+  run_campaign(campaign, o);
+  const std::string original = slurp(o.output);
+  const ResultsFile good = ResultsFile::read(o.output);
+  std::mt19937 rng(51);
+  int reported = 0, unaffected = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::string bytes = original;
+    const bool truncate = trial % 4 == 0;
+    if (truncate) {
+      bytes.resize(std::uniform_int_distribution<std::size_t>(0, bytes.size() - 1)(rng));
+    } else {
+      const std::size_t at = std::uniform_int_distribution<std::size_t>(0, bytes.size() - 1)(rng);
+      bytes[at] = static_cast<char>(bytes[at] ^ (1 << (trial % 8)));
+    }
+    const auto bad = dir.path() / "bad.h5";
+    std::ofstream(bad, std::ios::binary) << bytes;
+    try {
+      const ResultsFile r = ResultsFile::read(bad);
+      // The flipped bit was in unused space: everything must read back unchanged.
+      REQUIRE(r.sample_values == good.sample_values);
+      for (std::size_t c = 0; c < r.combinations.size(); ++c) {
+        REQUIRE(r.combinations[c].status == good.combinations[c].status);
+        for (std::size_t i = 0; i < r.combinations[c].criteria.size(); ++i) {
+          const double a = r.combinations[c].criteria[i], b = good.combinations[c].criteria[i];
+          REQUIRE(((std::isnan(a) && std::isnan(b)) || a == b));
+        }
+        REQUIRE(r.combinations[c].message == good.combinations[c].message);
+      }
+      ++unaffected;
+    } catch (const InputError& e) {
+      CHECK_THAT(std::string(e.what()), Catch::Contains("bad.h5") || Catch::Contains("HDF5"));
+      ++reported;
+    }
+  }
+  INFO(reported << " reported, " << unaffected << " unaffected");
+  CHECK(reported > 60);
+}
+
+TEST_CASE("a full disk gives a clear error and leaves the existing results file intact") {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << test::small_study(dir, 3, 6.0, "[histories]\nkeep = \"nominal\"\n");
+  const std::string study = (dir.path() / "study.toml").string();
+  const auto out = dir.path() / "r.h5";
+  REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--output", out.string()})) == 0);
+  const std::string before = slurp(out);
+  REQUIRE(before.size() > 300'000);  // the kept histories make the file large
+  // Again, from scratch, with files limited to 200 kB: the journal fits, the results file not.
+  const auto err = dir.path() / "err.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDERR_FILENO);
+    signal(SIGXFSZ, SIG_IGN);
+    const rlimit lim{200'000, 200'000};
+    setrlimit(RLIMIT_FSIZE, &lim);
+    execl(RTHS_EXECUTABLE, RTHS_EXECUTABLE, "run", study.c_str(), "--progress", "none", "--overwrite", "--output",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const int code = wait_exit(pid);
+  CHECK(code != 0);
+  CHECK_THAT(slurp(err), Catch::Contains("cannot write results file") && Catch::Contains("r.h5"));
+  CHECK(slurp(out) == before);  // untouched
+  CHECK_NOTHROW(ResultsFile::read(out));
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+  }
+  CHECK(std::filesystem::exists(journal_path(out)));  // the runs are kept for the next attempt
+}
+
+TEST_CASE("a read-only output path gives a clear error") {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << test::small_study(dir, 1);
+  const auto err = dir.path() / "err.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDERR_FILENO);
+    const std::string study = (dir.path() / "study.toml").string();
+    execl(RTHS_EXECUTABLE, RTHS_EXECUTABLE, "run", study.c_str(), "--progress", "none", "--output",
+          "/proc/rths-results.h5", static_cast<char*>(nullptr));  // /proc refuses new files, even to root
+    _exit(127);
+  }
+  CHECK(wait_exit(pid) != 0);
+  CHECK_THAT(slurp(err), Catch::Contains("/proc/rths-results.h5"));
+}
+
+TEST_CASE("a journal corrupted in the middle keeps the records before it and redoes the rest") {
+  test::TempDir dir;
+  const Campaign campaign(Study::from_text(test::small_study(dir, 5), "small.toml", dir.path()));
+  CampaignRunOptions o;
+  o.output = dir.path() / "ref.h5";
+  o.progress = CampaignRunOptions::Progress::kNone;
+  run_campaign(campaign, o);
+  o.output = dir.path() / "c.h5";
+  o.batch_runs = 1;
+  o.stop_after_runs = 12;
+  run_campaign(campaign, o);
+  const auto j = journal_path(o.output);
+  std::string bytes = slurp(j);
+  const auto all = RunJournal::read(j, campaign.study().hash(), campaign.num_runs());
+  REQUIRE(all.size() >= 12);
+  bytes[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(j, std::ios::binary | std::ios::trunc) << bytes;
+  const auto kept = RunJournal::read(j, campaign.study().hash(), campaign.num_runs());
+  CHECK(kept.size() < all.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) CHECK(kept[i].run_index == all[i].run_index);
+  o.stop_after_runs = 0;
+  CHECK(run_campaign(campaign, o).complete);
+  const auto a = ResultsFile::read(dir.path() / "ref.h5"), b = ResultsFile::read(o.output);
+  for (std::size_t c = 0; c < a.combinations.size(); ++c) {
+    CHECK(a.combinations[c].status == b.combinations[c].status);
+    for (std::size_t i = 0; i < a.combinations[c].criteria.size(); ++i) {
+      CHECK(a.combinations[c].criteria[i] == b.combinations[c].criteria[i]);
+    }
+  }
+}
