@@ -13,6 +13,19 @@ endif()
 option(RTHS_BUILD_TESTS "Build the test suite" ON)
 option(RTHS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(RTHS_WITH_MPI "Distribute `rths run` over MPI ranks when MPI is found" ON)
+option(RTHS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RTHS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+
+if(RTHS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RTHS_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RTHS_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -127,6 +140,7 @@ if(RTHS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 
 # Installation: the executable, librths, the public headers, the data and a CMake package, so
 # that a plug-in's CMakeLists needs only find_package(rths) and target_link_libraries(... rths::rths).

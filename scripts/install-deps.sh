@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   catch2
   python3-h5py python3-numpy python3-matplotlib
+  clang libclang-rt-14-dev
 )
 
 missing=()

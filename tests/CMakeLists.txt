@@ -52,13 +52,14 @@ target_compile_definitions(rths_tests PRIVATE
 # prefix, then used in a small campaign.
 add_test(NAME "example plug-ins build against an installed rths and run in a campaign"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_example_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600)
+set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600
+                     LABELS no-sanitizer)
 catch_discover_tests(rths_tests)
 
 if(MPI_C_FOUND)
   add_test(NAME "mpirun -np 1, 2 and 3 equal the threaded run"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:rths> ${MPIEXEC_EXECUTABLE})
-  set_tests_properties("mpirun -np 1, 2 and 3 equal the threaded run" PROPERTIES TIMEOUT 600)
+  set_tests_properties("mpirun -np 1, 2 and 3 equal the threaded run" PROPERTIES TIMEOUT 600 LABELS no-sanitizer)
 endif()
 
 # The analysis scripts, with Debian's Python 3 (python3-h5py, python3-numpy, python3-matplotlib).
@@ -69,7 +70,8 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
   add_test(NAME "analysis scripts plot the data of a results file"
            COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
   set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
-                       ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600)
+                       ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
+                       LABELS no-sanitizer)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
 endif()

@@ -41,7 +41,7 @@ void require_same_runs(const ResultsFile& a, const ResultsFile& b) {
 TEST_CASE("campaign results are bitwise identical on 1 and 2 threads") {
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 7), "small.toml", dir.path()));
-  REQUIRE(campaign.num_runs() == 8 * 2 * 2);
+  REQUIRE(campaign.num_runs() == 8 * 2 * 2);  // 32 runs
   const auto s1 = run_campaign(campaign, quiet(dir.path() / "one.h5", 1));
   const auto s2 = run_campaign(campaign, quiet(dir.path() / "two.h5", 2));
   CHECK(s1.complete);

@@ -65,7 +65,8 @@ std::string export_csv_of(const std::filesystem::path& results, const std::files
 
 TEST_CASE("20 kills at random moments, some inside a commit: resume ends with the uninterrupted results") {
   test::TempDir dir;
-  std::ofstream(dir.path() / "study.toml") << test::small_study(dir, 40, 8.0, "[histories]\nkeep = \"nominal\"\n");
+  std::ofstream(dir.path() / "study.toml")
+      << test::small_study(dir, test::kSanitized ? 12 : 40, 8.0, "[histories]\nkeep = \"nominal\"\n");
   const std::string study = (dir.path() / "study.toml").string();
   const auto ref = dir.path() / "ref.h5";
   REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--output", ref.string()})) == 0);
@@ -78,7 +79,7 @@ TEST_CASE("20 kills at random moments, some inside a commit: resume ends with th
   // Commits pause halfway for 15 ms, so that many kills land inside one.
   const std::vector<std::string> env = {"RTHS_TEST_COMMIT_PAUSE_MS=15"};
   std::mt19937 rng(20261213);  // the test's own schedule: fixed, so a failure can be replayed
-  std::uniform_int_distribution<int> delay_ms(30, 400);
+  std::uniform_int_distribution<int> delay_ms(30, test::kSanitized ? 900 : 400);
   int killed = 0;
   const std::string study_hash = Study::from_file(study).hash();
   const Campaign campaign(Study::from_file(study));

@@ -9,6 +9,20 @@
 
 namespace rths::test {
 
+/// True in the AddressSanitizer build, where runs are several times slower: heavy tests then
+/// use smaller studies (the same code paths, less work).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// A fresh folder under the system temp dir, removed with everything in it on destruction.
 class TempDir {
  public:

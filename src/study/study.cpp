@@ -209,9 +209,34 @@ Study Study::from_file(const std::filesystem::path& path) {
   return s;
 }
 
+namespace {
+
+/// Offset of the first byte that is not part of valid UTF-8 (or NUL), or npos.
+std::size_t invalid_utf8_at(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (c == 0 || len == 0 || (len == 2 && c < 0xc2) || i + len > s.size()) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 Study Study::from_text(const std::string& text, const std::string& source_name,
                        const std::filesystem::path& base_dir) {
   const Reader r(source_name);
+  // TOML is UTF-8; checking first also keeps malformed bytes away from the parser.
+  if (const auto at = invalid_utf8_at(text); at != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    throw InputError(fmt::format("{}:{}: not valid UTF-8 text (byte {}); study files are UTF-8 TOML", source_name,
+                                 line, at + 1));
+  }
   toml::value root;
   try {
     std::istringstream in(text);

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of build-asan/ (scripts/sanitize.sh builds them) for a bounded
+# time each, starting from the seed corpus in fuzz/corpus/. A crash, leak, hang or sanitizer
+# report fails the run; the input that caused it is saved under build-asan/fuzz-artifacts/ and
+# should be added to fuzz/regressions/<target>/ (it then runs in every build's test suite).
+# Usage: scripts/fuzz.sh [seconds per target (default 60)]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizers.supp:print_suppressions=0
+passed=0
+failed=0
+for target in study motion_text motion_at2 motion_mat; do
+  bin=build-asan/fuzz/fuzz_$target
+  [ -x "$bin" ] || { echo "fuzz: $bin missing (run scripts/sanitize.sh first)" >&2; exit 1; }
+  work=build-asan/fuzz-corpus/$target
+  artifacts=build-asan/fuzz-artifacts/$target/
+  mkdir -p "$work" "$artifacts"
+  if "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+       -artifact_prefix="$artifacts" "$work" "fuzz/corpus/$target" > "build-asan/fuzz-$target.log" 2>&1; then
+    echo "fuzz $target: ok ($(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "build-asan/fuzz-$target.log" | grep -o '[0-9]*$') inputs in ${seconds} s)"
+    passed=$((passed + 1))
+  else
+    echo "fuzz $target: FAILED; see build-asan/fuzz-$target.log and $artifacts" >&2
+    tail -n 40 "build-asan/fuzz-$target.log" >&2
+    failed=$((failed + 1))
+  fi
+done
+echo "fuzz: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
