@@ -3,7 +3,8 @@
 # time each, starting from the seed corpus in fuzz/corpus/. A crash, leak, hang or sanitizer
 # report fails the run; the input that caused it is saved under build-asan/fuzz-artifacts/ and
 # should be added to fuzz/regressions/<target>/ (it then runs in every build's test suite).
-# Usage: scripts/fuzz.sh [seconds per target (default 60)]
+# Usage: scripts/fuzz.sh [seconds per target (default 60)]; FUZZ_SEED (default 1) fixes the
+# mutation sequence so that a CI run can be repeated; set another seed to explore further.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -18,7 +19,7 @@ for target in study motion_text motion_at2 motion_mat; do
   work=build-asan/fuzz-corpus/$target
   artifacts=build-asan/fuzz-artifacts/$target/
   mkdir -p "$work" "$artifacts"
-  if "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+  if "$bin" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
        -artifact_prefix="$artifacts" "$work" "fuzz/corpus/$target" > "build-asan/fuzz-$target.log" 2>&1; then
     echo "fuzz $target: ok ($(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "build-asan/fuzz-$target.log" | grep -o '[0-9]*$') inputs in ${seconds} s)"
     passed=$((passed + 1))

@@ -100,6 +100,14 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
 
 /// Replays one run of a study exactly as the campaign ran it.
 int replay_study_run(const SimulateArgs& a) {
+  // Everything but the labels comes from the study: refuse options that would be ignored.
+  const bool overridden = a.a3 || a.beta1 || a.beta2 || a.ke || a.plant_gain || a.kalman_q || a.lambda || a.eta ||
+                          a.kp || a.ki || !a.params.empty() || a.no_boundary_layer || a.no_noise ||
+                          a.fidelity != "exact" || a.tracking != "measured" || a.intensity != 0.4 || a.seed != 1;
+  if (overridden) {
+    throw InputError("--study replays a run exactly as the study ran it: plant, controller, fidelity, tracking, "
+                     "intensity and noise options cannot be combined with it (edit the study instead)");
+  }
   Campaign campaign(Study::from_file(a.study));
   const Study& st = campaign.study();
   auto find = [&](const auto& list, const std::string& label, const char* what) {

@@ -299,9 +299,16 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   if (s.method == SamplingMethod::kSaltelli) {
     const std::size_t d = s.varying_parameters().size();
     if (d == 0) throw InputError(fmt::format("{}: key 'method': saltelli needs at least one varying parameter", source_name));
-    if (s.perturbed_samples < 2) r.fail(*r.find(root, "samples"), "samples", "saltelli needs a base size of at least 2");
+    if (s.perturbed_samples < 2) {
+      throw InputError(fmt::format("{}: key 'samples': method saltelli needs a base size of at least 2 (got {})",
+                                   source_name, s.perturbed_samples));
+    }
     s.saltelli_base = s.perturbed_samples;
     s.perturbed_samples = s.saltelli_base * (d + 2);
+    if (s.perturbed_samples > 10'000'000) {
+      throw InputError(fmt::format("{}: key 'samples': a saltelli design of {} plants is over the limit of 10000000",
+                                   source_name, s.perturbed_samples));
+    }
   }
 
   // Controllers, in the order they appear in the file.
