@@ -34,3 +34,25 @@ def save(fig, out_dir, name, formats=("png", "pdf")):
         paths.append(path)
     plt.close(fig)
     return paths
+
+
+def per_criterion_main(argv, doc, figures):
+    """The command line shared by the per-criterion scripts: RESULTS.h5 --out DIR [--criteria]
+    [--formats]; `figures(results, criterion)` returns {file stem: figure}."""
+    import argparse
+
+    from rths_io import CRITERIA, Results
+
+    parser = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("results", help="results file written by rths run")
+    parser.add_argument("--out", required=True, help="output folder")
+    parser.add_argument("--criteria", default=",".join(CRITERIA), help="comma-separated, e.g. J2,J4 (default all)")
+    parser.add_argument("--formats", default="png,pdf", help="figure formats (default png,pdf)")
+    args = parser.parse_args(argv)
+    results = Results(args.results)
+    for criterion in args.criteria.split(","):
+        if criterion not in CRITERIA:
+            parser.error("unknown criterion %r; expected J1..J9" % criterion)
+        for stem, fig in figures(results, criterion).items():
+            save(fig, args.out, stem, args.formats.split(","))
+    return 0

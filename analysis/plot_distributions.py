@@ -6,13 +6,12 @@ boxes, dashed line on the CDFs).
     plot_distributions.py RESULTS.h5 --out DIR [--criteria J2,J4] [--formats png,pdf]
 """
 
-import argparse
 import sys
 
 import numpy as np
 
 import figure_style as style
-from rths_io import CRITERIA, Results, criterion_label
+from rths_io import criterion_label
 
 
 def box_figure(results, criterion):
@@ -75,20 +74,8 @@ def ecdf_figure(results, criterion):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("results", help="results file written by rths run")
-    parser.add_argument("--out", required=True, help="output folder")
-    parser.add_argument("--criteria", default=",".join(CRITERIA), help="comma-separated, e.g. J2,J4 (default all)")
-    parser.add_argument("--formats", default="png,pdf", help="figure formats (default png,pdf)")
-    args = parser.parse_args(argv)
-    results = Results(args.results)
-    formats = args.formats.split(",")
-    for criterion in args.criteria.split(","):
-        if criterion not in CRITERIA:
-            parser.error("unknown criterion %r; expected J1..J9" % criterion)
-        style.save(box_figure(results, criterion), args.out, "box_%s" % criterion, formats)
-        style.save(ecdf_figure(results, criterion), args.out, "ecdf_%s" % criterion, formats)
-    return 0
+    return style.per_criterion_main(argv, __doc__, lambda r, c: {"box_" + c: box_figure(r, c),
+                                                                  "ecdf_" + c: ecdf_figure(r, c)})
 
 
 if __name__ == "__main__":

@@ -6,13 +6,12 @@ coloured by case), the nominal plant is a black cross.
     plot_parameters.py RESULTS.h5 --out DIR [--criteria J2,J4] [--formats png,pdf]
 """
 
-import argparse
 import sys
 
 import numpy as np
 
 import figure_style as style
-from rths_io import CRITERIA, PARAMETER_LABELS, Results, criterion_label
+from rths_io import CRITERIA, PARAMETER_LABELS, criterion_label
 
 
 def scatter_figure(results, criterion):
@@ -47,18 +46,7 @@ def scatter_figure(results, criterion):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("results", help="results file written by rths run")
-    parser.add_argument("--out", required=True, help="output folder")
-    parser.add_argument("--criteria", default=",".join(CRITERIA), help="comma-separated (default all)")
-    parser.add_argument("--formats", default="png,pdf", help="figure formats (default png,pdf)")
-    args = parser.parse_args(argv)
-    results = Results(args.results)
-    for criterion in args.criteria.split(","):
-        if criterion not in CRITERIA:
-            parser.error("unknown criterion %r; expected J1..J9" % criterion)
-        style.save(scatter_figure(results, criterion), args.out, "parameters_%s" % criterion, args.formats.split(","))
-    return 0
+    return style.per_criterion_main(argv, __doc__, lambda r, c: {"parameters_" + c: scatter_figure(r, c)})
 
 
 if __name__ == "__main__":

@@ -98,6 +98,17 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
   fmt::print("{}\n", out.dump(2));
 }
 
+/// Writes the history file if asked, prints the result; the exit status of `rths simulate`.
+int report_run(const SimulateArgs& a, const Scenario& scenario, const SimulationResult& result, const RunMetadata& meta) {
+  if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
+  if (a.format == "json") {
+    print_json(result, meta);
+  } else {
+    print_text(result, meta);
+  }
+  return result.finished() ? 0 : 3;
+}
+
 /// Replays one run of a study exactly as the campaign ran it.
 int replay_study_run(const SimulateArgs& a) {
   // Everything but the labels comes from the study: refuse options that would be ignored.
@@ -133,13 +144,7 @@ int replay_study_run(const SimulateArgs& a) {
   RunMetadata meta{st.controllers[key.controller].label, scenario.structure.name, scenario.motion_name,
                    scenario.intensity, options.fidelity, options.tracking_signal, options.noise_key,
                    campaign.run_plant(key)};
-  if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
-  if (a.format == "json") {
-    print_json(result, meta);
-  } else {
-    print_text(result, meta);
-  }
-  return result.finished() ? 0 : 3;
+  return report_run(a, scenario, result, meta);
 }
 
 int run_simulate(const SimulateArgs& a) {
@@ -204,13 +209,7 @@ int run_simulate(const SimulateArgs& a) {
 
   RunMetadata meta{controller->name(), scenario.structure.name, scenario.motion_name, a.intensity,
                    *fidelity, *tracking, options.noise_key, plant};
-  if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
-  if (a.format == "json") {
-    print_json(result, meta);
-  } else {
-    print_text(result, meta);
-  }
-  return result.finished() ? 0 : 3;
+  return report_run(a, scenario, result, meta);
 }
 
 }  // namespace
