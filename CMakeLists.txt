@@ -55,6 +55,7 @@ endif()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.hpp @ONLY)
 
 add_library(rths_core SHARED
+  src/util/test_hooks.cpp
   src/io/data_paths.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp
@@ -96,6 +97,7 @@ target_include_directories(rths_core
          $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
          $<INSTALL_INTERFACE:include>)
 target_include_directories(rths_core SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
+target_include_directories(rths_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}

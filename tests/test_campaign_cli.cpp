@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "campaign_fixture.hpp"
+#include "child_process.hpp"
 
 namespace {
 
@@ -35,26 +36,15 @@ TEST_CASE("kill -9 during a campaign loses nothing committed; re-running resumes
 
   const auto out = dir.path() / "killed.h5";
   const auto journal = dir.path() / "killed.h5.journal";
-  const pid_t child = fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    const std::string o = out.string();
-    execl(RTHS_EXECUTABLE, RTHS_EXECUTABLE, "run", study.c_str(), "--threads", "2", "--progress", "none",
-          "--output", o.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Kill once some batches are committed (the journal has grown past its header).
-  bool grew = false;
-  for (int i = 0; i < 2000 && !grew; ++i) {
-    std::error_code ec;
-    grew = std::filesystem::exists(journal, ec) && std::filesystem::file_size(journal, ec) > 200;
-    if (!grew) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  // Kill once a batch is committed: the child holds right after its first commit.
+  const auto notify = dir.path() / "held";
+  const pid_t child = rths::test::spawn({"run", study, "--threads", "2", "--progress", "none", "--batch-runs", "8",
+                                         "--output", out.string()},
+                                        rths::test::hold_env("commit-1", notify));
+  int code = 0;
+  REQUIRE(rths::test::wait_for_hold(child, notify, &code));
   kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  REQUIRE(grew);
-  CHECK(WIFSIGNALED(status));
+  CHECK(rths::test::wait_exit(child) == -SIGKILL);
   CHECK_FALSE(std::filesystem::exists(out));  // the results file appears only when written whole
   CHECK(std::filesystem::exists(journal));
 

@@ -1,18 +1,16 @@
 // Reliability: kill -9 at random moments, corrupted and truncated files, a full disk and a
 // read-only output path.
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <csignal>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <thread>
 #include <fcntl.h>
 #include <unistd.h>
 
 #include "campaign_fixture.hpp"
+#include "child_process.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
@@ -22,39 +20,9 @@ using namespace rths;
 
 namespace {
 
-/// Starts `rths ARGS...` as a child with the given environment additions; returns its pid.
-pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-            rlim_t file_size_limit = RLIM_INFINITY) {
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
-  if (file_size_limit != RLIM_INFINITY) {
-    signal(SIGXFSZ, SIG_IGN);  // writes past the limit then fail with EFBIG, as on a full disk
-    const rlimit lim{file_size_limit, file_size_limit};
-    setrlimit(RLIMIT_FSIZE, &lim);
-  }
-  const int devnull = open("/dev/null", O_WRONLY);
-  dup2(devnull, STDOUT_FILENO);
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(RTHS_EXECUTABLE));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  execv(RTHS_EXECUTABLE, argv.data());
-  _exit(127);
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
+using test::spawn;
+using test::wait_exit;
 
 std::string export_csv_of(const std::filesystem::path& results, const std::filesystem::path& csv) {
   REQUIRE(wait_exit(spawn({"export", results.string(), "-o", csv.string()})) == 0);
@@ -63,7 +31,7 @@ std::string export_csv_of(const std::filesystem::path& results, const std::files
 
 }  // namespace
 
-TEST_CASE("20 kills at random moments, some inside a commit: resume ends with the uninterrupted results") {
+TEST_CASE("20 kills aimed by progress, some inside a commit: resume ends with the uninterrupted results") {
   test::TempDir dir;
   std::ofstream(dir.path() / "study.toml")
       << test::small_study(dir, test::kSanitized ? 12 : 40, 8.0, "[histories]\nkeep = \"nominal\"\n");
@@ -74,34 +42,82 @@ TEST_CASE("20 kills at random moments, some inside a commit: resume ends with th
 
   const auto out = dir.path() / "killed.h5";
   const auto journal = journal_path(out);
-  const std::vector<std::string> args = {"run", study, "--progress", "none", "--threads", "2", "--batch-runs", "3",
-                                         "--output", out.string()};
-  // Commits pause halfway for 15 ms, so that many kills land inside one.
-  const std::vector<std::string> env = {"RTHS_TEST_COMMIT_PAUSE_MS=15"};
-  std::mt19937 rng(20261213);  // the test's own schedule: fixed, so a failure can be replayed
-  std::uniform_int_distribution<int> delay_ms(30, test::kSanitized ? 900 : 400);
-  int killed = 0;
+  const auto notify = dir.path() / "held";
+  constexpr std::uint64_t kBatchRuns = 3;
+  const std::vector<std::string> args = {"run", study, "--progress", "none", "--threads", "2", "--batch-runs",
+                                         std::to_string(kBatchRuns), "--output", out.string()};
   const std::string study_hash = Study::from_file(study).hash();
   const Campaign campaign(Study::from_file(study));
+  // Where each child is killed is a function of its progress alone: it holds at its K-th commit
+  // (half written, or whole while the workers go on simulating), or, once every run is in the
+  // journal, with the results file written as a temporary but not yet renamed. The schedule is
+  // the test's own, fixed, so that a failure can be replayed.
+  std::mt19937 rng(20261213);
+  int killed = 0, inside_commit = 0, before_rename = 0;
   for (int i = 0; i < 20; ++i) {
-    const pid_t pid = spawn(args, env);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    std::uint64_t done = 0;
+    if (std::filesystem::exists(journal)) done = RunJournal::read(journal, study_hash, campaign.num_runs()).size();
+    const std::uint64_t remaining = campaign.num_runs() - done;
+    // Every commit holds at least one run and at most kBatchRuns, so the process reaches commit K
+    // when K <= ceil(remaining / kBatchRuns).
+    const std::uint64_t commits_left = (remaining + kBatchRuns - 1) / kBatchRuns;
+    std::string point = "results-tmp";
+    if (commits_left > 0) {
+      const auto k = std::min<std::uint64_t>(commits_left, 1 + rng() % 2);
+      point = "commit-" + std::to_string(k) + (rng() % 2 ? "-half" : "");
+    }
+    std::filesystem::remove(notify);
+    const pid_t pid = spawn(args, test::hold_env(point, notify));
+    int code = 0;
+    const bool held = test::wait_for_hold(pid, notify, &code);
+    INFO("kill " << i << " at " << point << ", " << remaining << " runs left; exit code " << code);
+    REQUIRE(held);
     kill(pid, SIGKILL);
-    const int code = wait_exit(pid);
-    killed += code == -SIGKILL;
+    REQUIRE(wait_exit(pid) == -SIGKILL);
+    ++killed;
+    inside_commit += point.ends_with("-half");
+    before_rename += point == "results-tmp";
     // After every kill: the journal (if any) reads back, and a results file (if any) is whole.
     if (std::filesystem::exists(journal)) {
       CHECK_NOTHROW(RunJournal::read(journal, study_hash, campaign.num_runs()));
     }
     if (std::filesystem::exists(out)) CHECK_NOTHROW(ResultsFile::read(out));
   }
-  INFO("runs killed: " << killed);
-  CHECK(killed >= 10);  // most kills hit a running campaign
+  INFO("kills: " << killed << ", inside a commit: " << inside_commit << ", before the rename: " << before_rename);
+  CHECK(killed == 20);
+  CHECK(inside_commit >= 5);
+  CHECK(std::filesystem::exists(journal));
   REQUIRE(wait_exit(spawn(args)) == 0);
   CHECK_FALSE(std::filesystem::exists(journal));
   CHECK(export_csv_of(out, dir.path() / "killed.csv") == ref_csv);
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);  // no stale temporaries
+  }
+}
+
+TEST_CASE("a kill with the results file written but not renamed leaves a temporary that the next run removes") {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << test::small_study(dir, 2);
+  const std::string study = (dir.path() / "study.toml").string();
+  const auto out = dir.path() / "r.h5";
+  const auto notify = dir.path() / "held";
+  const std::vector<std::string> args = {"run", study, "--progress", "none", "--output", out.string()};
+  const pid_t pid = spawn(args, test::hold_env("results-tmp", notify));
+  int code = 0;
+  REQUIRE(test::wait_for_hold(pid, notify, &code));
+  kill(pid, SIGKILL);
+  REQUIRE(wait_exit(pid) == -SIGKILL);
+  int temporaries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    temporaries += e.path().filename().string().find(".tmp-") != std::string::npos;
+  }
+  CHECK(temporaries == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+  CHECK(std::filesystem::exists(journal_path(out)));  // every run is still in the journal
+  REQUIRE(wait_exit(spawn(args)) == 0);
+  CHECK_NOTHROW(ResultsFile::read(out));
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
   }
 }
 

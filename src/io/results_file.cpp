@@ -8,6 +8,7 @@
 
 #include "rths/error.hpp"
 #include "rths/io/hdf5_file.hpp"
+#include "util/test_hooks.hpp"
 
 namespace rths {
 namespace {
@@ -194,6 +195,7 @@ void ResultsFile::write(const std::filesystem::path& path, const HistorySource& 
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error("cannot write results file '" + path.string() + "': " + e.what());
   }
+  test_hooks::hold_point("results-tmp");
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {

@@ -5,14 +5,12 @@
 #include <zlib.h>
 
 #include <cerrno>
-#include <chrono>
-#include <cstdlib>
-#include <thread>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 
 #include "rths/error.hpp"
+#include "util/test_hooks.hpp"
 
 namespace rths {
 namespace {
@@ -157,21 +155,20 @@ RunJournal::~RunJournal() {
 void RunJournal::append(std::span<const RunRecord> records) {
   std::string data;
   for (const auto& r : records) data += encode(r);
-  // Test hook (RTHS_TEST_COMMIT_PAUSE_MS): pause halfway through the write, so that a test can
-  // kill the process in the middle of a commit and check that the torn record is dropped.
-  static const int pause_ms = [] {
-    const char* v = std::getenv("RTHS_TEST_COMMIT_PAUSE_MS");
-    return v ? std::atoi(v) : 0;
-  }();
-  if (pause_ms > 0 && data.size() > 1) {
+  ++commits_;
+  // Test hooks: hold with half of this commit written, or once it is on disk (util/test_hooks.hpp).
+  const bool hooks = test_hooks::active();
+  if (hooks && data.size() > 1) {
+    const std::string point = "commit-" + std::to_string(commits_) + "-half";
     write_all(fd_, data.substr(0, data.size() / 2), path_);
-    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+    test_hooks::hold_point(point);
     data = data.substr(data.size() / 2);
   }
   write_all(fd_, data, path_);
   if (::fdatasync(fd_) != 0) {
     throw std::runtime_error("cannot flush journal '" + path_.string() + "': " + std::strerror(errno));
   }
+  if (hooks) test_hooks::hold_point("commit-" + std::to_string(commits_));
 }
 
 }  // namespace rths

@@ -50,6 +50,7 @@ class RunJournal {
  private:
   std::filesystem::path path_;
   int fd_ = -1;
+  std::uint64_t commits_ = 0;  ///< appends by this process, for the test hooks
 };
 
 }  // namespace rths

@@ -1,0 +1,46 @@
+#include "util/test_hooks.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace rths::test_hooks {
+namespace {
+
+const char* env(const char* name) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : nullptr;
+}
+
+const char* hold_env() {
+  static const char* v = env("RTHS_TEST_HOLD");
+  return v;
+}
+
+const char* fault_env() {
+  static const char* v = env("RTHS_TEST_FAULT");
+  return v;
+}
+
+}  // namespace
+
+bool active() { return hold_env() || fault_env(); }
+
+void hold_point(std::string_view point) {
+  const char* want = hold_env();
+  if (!want || point != want) return;
+  if (const char* notify = env("RTHS_TEST_HOLD_NOTIFY")) {
+    std::ofstream(notify) << ::getpid() << ' ' << point << '\n';
+  }
+  for (;;) ::pause();  // until a signal ends the process
+}
+
+void fault_point(std::string_view point) {
+  const char* want = fault_env();
+  if (want && point == want) throw std::runtime_error("test fault at " + std::string(point));
+}
+
+}  // namespace rths::test_hooks
