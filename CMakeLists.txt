@@ -59,6 +59,7 @@ add_library(rths_core SHARED
   src/io/data_paths.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp
+  src/io/history_datasets.cpp
   src/io/history_writer.cpp
   src/model/structure_case.cpp
   src/model/numerical_substructure.cpp
@@ -69,6 +70,8 @@ add_library(rths_core SHARED
   src/control/kalman_gain.cpp
   src/control/pi_p_controller.cpp
   src/control/smc_controller.cpp
+  src/control/parameter_schema.cpp
+  src/control/controller_registry.cpp
   src/control/controller_factory.cpp
   src/control/controller_parameters.cpp
   src/control/plugin_loader.cpp

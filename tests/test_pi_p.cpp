@@ -35,6 +35,8 @@ TEST_CASE("PI-P options are validated") {
   o.lead_a0_per_s = 0.0;
   std::string why;
   CHECK_FALSE(o.IsValid(&why));
-  CHECK_THAT(why, Catch::Contains("lead_a0_per_s"));
+  // The message names the study key (lead_a0), its unit and the range, not the C++ field.
+  CHECK_THAT(why, Catch::Contains("'lead_a0' = 0 1/s, expected > 0"));
+  CHECK_THAT(why, !Catch::Contains("_per_s"));
   CHECK_THROWS_AS(PiPController(ControllerContext{kDt_s, {}}, o), std::invalid_argument);
 }

@@ -88,6 +88,11 @@ std::vector<std::string> ControllerParameters::names() const {
   return out;
 }
 
+std::string ControllerParameters::where(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? std::string() : it->second.where;
+}
+
 void ControllerParameters::require_all_read() const {
   const auto names = unread();
   if (names.empty()) return;

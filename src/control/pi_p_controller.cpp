@@ -2,45 +2,36 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <utility>
 
 namespace rths {
 
-bool PiPController::Options::IsValid(std::string* why) const {
-  const std::pair<const char*, double> finite[] = {
-      {"kp", kp}, {"ki_per_s", ki_per_s}, {"lead_b1_s", lead_b1_s}, {"lead_b0", lead_b0},
-      {"lead_a0_per_s", lead_a0_per_s}, {"converters.range", converters.range},
-      {"converters.resolution", converters.resolution}};
-  for (const auto& [name, value] : finite) {
-    if (!std::isfinite(value)) {
-      if (why) *why = std::string("pi-p option ") + name + " is not finite";
-      return false;
-    }
-  }
-  const std::pair<const char*, double> positive[] = {{"lead_a0_per_s", lead_a0_per_s},
-                                                     {"converters.range", converters.range},
-                                                     {"converters.resolution", converters.resolution}};
-  for (const auto& [name, value] : positive) {
-    if (!(value > 0.0)) {
-      if (why) *why = std::string("pi-p option ") + name + " = " + std::to_string(value) +
-                      ", expected > 0";
-      return false;
-    }
-  }
-  return true;
+const OptionsSchema<PiPController::Options>& PiPController::schema() {
+  static const auto s = [] {
+    const auto positive = ParameterBounds::positive();
+    OptionsSchema<Options> o("pi-p");
+    o.number("kp", &Options::kp, {}, "1", "proportional gain Kp of the PI tracking controller")
+        .number("ki", &Options::ki_per_s, {}, "1/s", "integral gain Ki of the PI tracking controller")
+        .number("lead_b1", &Options::lead_b1_s, {}, "s", "phase lead G_T = (b1 s + b0)/(s + a0): b1")
+        .number("lead_b0", &Options::lead_b0, {}, "1/s", "phase lead G_T: b0")
+        .number("lead_a0", &Options::lead_a0_per_s, positive, "1/s", "phase lead G_T: pole a0")
+        .number("converter_range", [](Options& x) -> double& { return x.converters.range; }, positive, "m",
+                "A/D and D/A range: signals clip at +-range")
+        .number("converter_resolution", [](Options& x) -> double& { return x.converters.resolution; }, positive,
+                "m", "A/D and D/A quantization step (2^-18 m)");
+    return o;
+  }();
+  return s;
 }
 
-PiPController::Options PiPController::options_from(const ControllerParameters& p) {
-  Options o;
-  o.kp = p.number("kp", o.kp);
-  o.ki_per_s = p.number("ki", o.ki_per_s);
-  o.lead_b1_s = p.number("lead_b1", o.lead_b1_s);
-  o.lead_b0 = p.number("lead_b0", o.lead_b0);
-  o.lead_a0_per_s = p.number("lead_a0", o.lead_a0_per_s, ParameterBounds::positive());
-  o.converters.range = p.number("converter_range", o.converters.range, ParameterBounds::positive());
-  o.converters.resolution =
-      p.number("converter_resolution", o.converters.resolution, ParameterBounds::positive());
-  return o;
+bool PiPController::Options::IsValid(std::string* why) const { return schema().IsValid(*this, why); }
+
+ControllerType PiPController::type() {
+  return {"pi-p", "the benchmark's PI-P: discrete phase lead on the target and PI tracking (BENCHMARK.md 5)",
+          schema().schema(), [](const ControllerContext& context, const ControllerParameters& given) {
+            return std::make_shared<PiPController>(context, schema().read(given));
+          }};
 }
 
 PiPController::PiPController(const ControllerContext& context, const Options& options)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <utility>
 
 #include "rths/control/kalman_gain.hpp"
@@ -13,57 +14,38 @@ double sign(double x) { return (x > 0.0) - (x < 0.0); }
 
 }  // namespace
 
-bool SmcController::Options::IsValid(std::string* why) const {
-  const std::pair<const char*, double> finite[] = {
-      {"a", a}, {"b_bar", b_bar_per_s}, {"c_bar", c_bar_per_s2}, {"d", d_s}, {"e", e_s},
-      {"b_uncertainty", b_uncertainty}, {"c_uncertainty", c_uncertainty},
-      {"lambda", lambda_per_s}, {"eta", eta}, {"kalman_q", kalman_q}, {"kalman_r", kalman_r_m2},
-      {"lead_tau", lead_tau_s}};
-  for (const auto& [name, value] : finite) {
-    if (!std::isfinite(value)) {
-      if (why) *why = std::string("smc option ") + name + " is not finite";
-      return false;
-    }
-  }
-  const std::pair<const char*, double> positive[] = {
-      {"a", a}, {"d", d_s}, {"e", e_s}, {"lambda", lambda_per_s}, {"kalman_r", kalman_r_m2}};
-  for (const auto& [name, value] : positive) {
-    if (!(value > 0.0)) {
-      if (why) *why = std::string("smc option ") + name + " = " + std::to_string(value) + ", expected > 0";
-      return false;
-    }
-  }
-  const std::pair<const char*, double> non_negative[] = {
-      {"b_uncertainty", b_uncertainty}, {"c_uncertainty", c_uncertainty}, {"eta", eta},
-      {"kalman_q", kalman_q}, {"lead_tau", lead_tau_s}, {"b_bar", b_bar_per_s},
-      {"c_bar", c_bar_per_s2}};
-  for (const auto& [name, value] : non_negative) {
-    if (!(value >= 0.0)) {
-      if (why) *why = std::string("smc option ") + name + " = " + std::to_string(value) + ", expected >= 0";
-      return false;
-    }
-  }
-  return true;
+const OptionsSchema<SmcController::Options>& SmcController::schema() {
+  static const auto s = [] {
+    const auto positive = ParameterBounds::positive();
+    const auto non_negative = ParameterBounds::non_negative();
+    OptionsSchema<Options> o("smc");
+    o.number("a", &Options::a, positive, "1/s^2", "reduced plant G_pr = a/(s^2 + b s + c) (1 + d s)/(1 + e s): a")
+        .number("b_bar", &Options::b_bar_per_s, non_negative, "1/s", "reduced plant: nominal b")
+        .number("c_bar", &Options::c_bar_per_s2, non_negative, "1/s^2", "reduced plant: nominal c")
+        .number("d", &Options::d_s, positive, "s", "reduced plant: zero time constant d")
+        .number("e", &Options::e_s, positive, "s", "reduced plant: pole time constant e")
+        .number("b_uncertainty", &Options::b_uncertainty, non_negative, "1", "bound on |b - b_bar| / b_bar")
+        .number("c_uncertainty", &Options::c_uncertainty, non_negative, "1", "bound on |c - c_bar| / c_bar")
+        .number("lambda", &Options::lambda_per_s, positive, "1/s", "sliding-surface slope lambda")
+        .number("eta", &Options::eta, non_negative, "m/s^2", "reaching gain eta")
+        .flag("boundary_layer", &Options::boundary_layer, "adaptive boundary layer Phi; false: sat = sign(E)")
+        .number("kalman_q", &Options::kalman_q, non_negative, "m^2/s^3",
+                "estimator process noise Q on u (0: L = 0, open-loop estimator as in the paper)")
+        .number("kalman_r", &Options::kalman_r_m2, positive, "m^2", "estimator measurement noise R")
+        .number("lead_tau", &Options::lead_tau_s, non_negative, "s",
+                "time constant of the target lead G_pl = (1 + 2 tau s)/(1 + tau s); 0: the loop step");
+    return o;
+  }();
+  return s;
 }
 
-SmcController::Options SmcController::options_from(const ControllerParameters& p) {
-  const auto positive = ParameterBounds::positive();
-  const auto non_negative = ParameterBounds::non_negative();
-  Options o;
-  o.a = p.number("a", o.a, positive);
-  o.b_bar_per_s = p.number("b_bar", o.b_bar_per_s, non_negative);
-  o.c_bar_per_s2 = p.number("c_bar", o.c_bar_per_s2, non_negative);
-  o.d_s = p.number("d", o.d_s, positive);
-  o.e_s = p.number("e", o.e_s, positive);
-  o.b_uncertainty = p.number("b_uncertainty", o.b_uncertainty, non_negative);
-  o.c_uncertainty = p.number("c_uncertainty", o.c_uncertainty, non_negative);
-  o.lambda_per_s = p.number("lambda", o.lambda_per_s, positive);
-  o.eta = p.number("eta", o.eta, non_negative);
-  o.boundary_layer = p.flag("boundary_layer", o.boundary_layer);
-  o.kalman_q = p.number("kalman_q", o.kalman_q, non_negative);
-  o.kalman_r_m2 = p.number("kalman_r", o.kalman_r_m2, positive);
-  o.lead_tau_s = p.number("lead_tau", o.lead_tau_s, non_negative);
-  return o;
+bool SmcController::Options::IsValid(std::string* why) const { return schema().IsValid(*this, why); }
+
+ControllerType SmcController::type() {
+  return {"smc", "sliding mode controller of Li et al. with estimator and boundary layer (BENCHMARK.md 6)",
+          schema().schema(), [](const ControllerContext& context, const ControllerParameters& given) {
+            return std::make_shared<SmcController>(context, schema().read(given));
+          }};
 }
 
 SmcController::SmcController(const ControllerContext& context, const Options& options)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "rths/error.hpp"
+#include "util/test_hooks.hpp"
 
 namespace rths::h5 {
 namespace {
@@ -68,6 +69,29 @@ void close_file(Handle& file, const std::filesystem::path& path) {
   const bool synced = fd >= 0 && ::fsync(fd) == 0;
   if (fd >= 0) ::close(fd);
   if (!synced) throw std::runtime_error("cannot flush '" + path.string() + "' to disk");
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& what, const std::string& hold_point,
+                           const std::function<void(Id root)>& contents) {
+  auto tmp = path;
+  tmp += ".tmp-";
+  tmp += std::to_string(::getpid());
+  try {
+    Handle file = create_file(tmp);
+    contents(file.id());
+    close_file(file, tmp);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + what + " '" + path.string() + "': " + e.what());
+  }
+  test_hooks::hold_point(hold_point);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + what + " '" + path.string() + "': " + ec.message());
+  }
 }
 
 Handle create_file(const std::filesystem::path& path) {

@@ -1,5 +1,6 @@
 #include "rths/io/results_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -7,21 +8,27 @@
 #include <unistd.h>
 
 #include "rths/error.hpp"
+#include "io/history_datasets.hpp"
 #include "rths/io/hdf5_file.hpp"
-#include "util/test_hooks.hpp"
 
 namespace rths {
 namespace {
 
 constexpr const char* kFormat = "rths-results";
-constexpr std::int64_t kFormatVersion = 1;
+// Version 2 (rths 0.2): runs numbered combination-major (run_index.hpp), which changes which runs
+// a shard file holds; the layout is that of version 1, which is still read.
+constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kOldestReadableVersion = 1;
+constexpr std::size_t kJ = kNumCriteria;
 constexpr const char* kStatusMeaning = "-1 pending, 0 ok, 1 force_limit, 2 diverged, 3 error";
 
-std::string combination_path(const ResultsFile& f, std::size_t c) {
-  const std::size_t m = f.motions.size(), k = f.cases.size();
-  const std::size_t motion = c % m, case_index = (c / m) % k, controller = c / (m * k);
-  return "runs/" + f.controllers[controller] + "/" + case_group_name(f.cases[case_index]) + "/" + f.motions[motion];
+/// "<controller>/case<c>/<motion>" of combination c.
+std::string combination_group(const ResultsFile& f, std::size_t c) {
+  const RunKey k = f.run_index().combination_key(c);
+  return f.controllers[k.controller] + "/" + case_group_name(f.cases[k.case_index]) + "/" + f.motions[k.motion];
 }
+
+std::string combination_path(const ResultsFile& f, std::size_t c) { return "runs/" + combination_group(f, c); }
 
 h5::Handle ensure_groups(h5::Id root, const std::string& path) {
   std::size_t pos = 0;
@@ -36,9 +43,7 @@ h5::Handle ensure_groups(h5::Id root, const std::string& path) {
 
 void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k);
 
-void write_contents(const std::filesystem::path& path, const ResultsFile& f, const ResultsFile::HistorySource& more) {
-  h5::Handle file = h5::create_file(path);
-  const h5::Id root = file.id();
+void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::HistorySource& more) {
   h5::write_attribute(root, "format", std::string(kFormat));
   h5::write_attribute(root, "format_version", kFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
@@ -86,7 +91,7 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f, con
   for (std::size_t c = 0; c < f.combinations.size(); ++c) {
     const auto& r = f.combinations[c];
     h5::Handle g = ensure_groups(root, combination_path(f, c));
-    h5::write_matrix(g.id(), "J", r.criteria, f.num_samples, 9, "J1 ms, J2-J9 %",
+    h5::write_matrix(g.id(), "J", r.criteria, f.num_samples, kJ, "J1 ms, J2-J9 %",
                      "criteria J1-J9 per sample (rows), NaN where the run has none");
     h5::write_int8_vector(g.id(), "status", r.status, kStatusMeaning);
     h5::write_vector(g.id(), "stop_time", r.stop_time_s, "s", "time of the last tick simulated");
@@ -100,29 +105,14 @@ void write_contents(const std::filesystem::path& path, const ResultsFile& f, con
     ResultsFile::KeptHistory k;
     while (more(k)) write_history(root, f, k);
   }
-  h5::close_file(file, path);
 }
 
 void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k) {
-  const std::string p = "histories" + combination_path(f, k.combination).substr(4) + "/sample_" + std::to_string(k.sample);
+  const std::string p = "histories/" + combination_group(f, k.combination) + "/sample_" + std::to_string(k.sample);
   h5::Handle g = ensure_groups(root, p);
   h5::write_attribute(g.id(), "sample", static_cast<std::int64_t>(k.sample));
   h5::write_attribute(g.id(), "reason", k.reason);
-  const TimeHistory& h = k.history;
-  h5::write_vector(g.id(), "t", h.t_s, "s", "tick time");
-  h5::write_vector(g.id(), "x1", h.x1_m, "m", "numerical floor 1 (target x_d)");
-  h5::write_vector(g.id(), "x2", h.x2_m, "m", "numerical floor 2");
-  h5::write_vector(g.id(), "x3", h.x3_m, "m", "numerical floor 3");
-  for (int fl = 0; fl < 3; ++fl) {
-    h5::write_vector(g.id(), "x" + std::to_string(fl + 1) + "_ref", k.reference_m[fl], "m", "reference structure");
-  }
-  h5::write_vector(g.id(), "x_m", h.x_m_m, "m", "measured specimen displacement");
-  h5::write_vector(g.id(), "f_m", h.f_m_N, "N", "measured specimen force");
-  h5::write_vector(g.id(), "y_gc", h.y_gc_m, "m", "actuator command");
-  h5::Handle cg = h5::create_group(g.id(), "controller");
-  for (std::size_t s = 0; s < h.signal_info.size(); ++s) {
-    h5::write_vector(cg.id(), h.signal_info[s].name, h.signals[s], h.signal_info[s].unit, h.signal_info[s].description);
-  }
+  write_history_datasets(g.id(), k.history, {k.reference_m[0], k.reference_m[1], k.reference_m[2]});
 }
 
 h5::Handle open_results(const std::filesystem::path& path) {
@@ -136,9 +126,10 @@ h5::Handle open_results(const std::filesystem::path& path) {
   }
   if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths results file");
   const auto version = h5::read_int_attribute(file.id(), "format_version");
-  if (version != kFormatVersion) {
+  if (version < kOldestReadableVersion || version > kFormatVersion) {
     throw InputError("'" + path.string() + "' has results format version " + std::to_string(version) +
-                     "; this rths reads version " + std::to_string(kFormatVersion));
+                     "; this rths reads versions " + std::to_string(kOldestReadableVersion) + " to " +
+                     std::to_string(kFormatVersion));
   }
   return file;
 }
@@ -146,7 +137,8 @@ h5::Handle open_results(const std::filesystem::path& path) {
 }  // namespace
 
 std::string case_group_name(const std::string& label) {
-  return label.size() == 1 && label[0] >= '1' && label[0] <= '9' ? "case" + label : label;
+  const bool digits = !label.empty() && std::all_of(label.begin(), label.end(), [](char c) { return c >= '0' && c <= '9'; });
+  return digits ? "case" + label : label;
 }
 
 void ResultsFile::allocate_runs() {
@@ -154,7 +146,7 @@ void ResultsFile::allocate_runs() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (auto& c : combinations) {
     c.status.assign(num_samples, kPendingStatus);
-    c.criteria.assign(num_samples * 9, nan);
+    c.criteria.assign(num_samples * kJ, nan);
     c.stop_time_s.assign(num_samples, nan);
     c.peak_force_N.assign(num_samples, nan);
     c.force_saturated.assign(num_samples, 0);
@@ -162,18 +154,36 @@ void ResultsFile::allocate_runs() {
   }
 }
 
-void ResultsFile::store(const RunRecord& r) {
-  const std::size_t per_sample = num_combinations();
-  const std::uint64_t sample = r.run_index / per_sample;
-  const std::size_t c = r.run_index % per_sample;
-  if (sample >= num_samples) throw std::out_of_range("run index beyond the study");
-  auto& comb = combinations[c];
+void ResultsFile::store(std::size_t combination, std::uint64_t sample, const RunRecord& r) {
+  if (combination >= combinations.size() || sample >= num_samples) throw std::out_of_range("run beyond the study");
+  auto& comb = combinations[combination];
   comb.status[sample] = static_cast<std::int8_t>(r.status);
-  for (int j = 0; j < 9; ++j) comb.criteria[sample * 9 + j] = r.criteria[j];
+  std::copy(r.criteria.j.begin(), r.criteria.j.end(), comb.criteria.begin() + static_cast<long>(sample * kJ));
   comb.stop_time_s[sample] = r.stop_time_s;
   comb.peak_force_N[sample] = r.peak_force_N;
   comb.force_saturated[sample] = r.force_saturated ? 1 : 0;
   comb.message[sample] = r.message;
+}
+
+bool ResultsFile::has_run(std::size_t combination, std::uint64_t sample) const {
+  return combinations.at(combination).status.at(sample) != kPendingStatus;
+}
+
+RunRecord ResultsFile::record(std::size_t combination, std::uint64_t sample) const {
+  const auto& comb = combinations.at(combination);
+  if (comb.status.at(sample) == kPendingStatus) throw std::logic_error("ResultsFile::record of a pending run");
+  RunRecord r;
+  r.status = static_cast<RunStatus>(comb.status[sample]);
+  std::copy_n(comb.criteria.begin() + static_cast<long>(sample * kJ), kJ, r.criteria.j.begin());
+  r.stop_time_s = comb.stop_time_s[sample];
+  r.peak_force_N = comb.peak_force_N[sample];
+  r.force_saturated = comb.force_saturated[sample] != 0;
+  r.message = comb.message[sample];
+  return r;
+}
+
+std::span<const double> ResultsFile::criteria_of(std::size_t combination, std::uint64_t sample) const {
+  return std::span<const double>(combinations.at(combination).criteria).subspan(sample * kJ, kJ);
 }
 
 std::uint64_t ResultsFile::runs_done() const {
@@ -185,23 +195,8 @@ std::uint64_t ResultsFile::runs_done() const {
 }
 
 void ResultsFile::write(const std::filesystem::path& path, const HistorySource& more) const {
-  auto tmp = path;
-  tmp += ".tmp-";
-  tmp += std::to_string(::getpid());
-  try {
-    write_contents(tmp, *this, more);
-  } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot write results file '" + path.string() + "': " + e.what());
-  }
-  test_hooks::hold_point("results-tmp");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot write results file '" + path.string() + "': " + ec.message());
-  }
+  h5::write_file_atomically(path, "results file", "results-tmp",
+                            [&](h5::Id root) { write_contents(root, *this, more); });
 }
 
 std::pair<std::uint32_t, std::uint32_t> ResultsFile::read_shard(const std::filesystem::path& path) {
@@ -233,6 +228,7 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.started_at = h5::read_string_attribute(root, "started_at");
     f.finished_at = h5::read_string_attribute(root, "finished_at");
     f.complete = h5::read_int_attribute(root, "complete") != 0;
+    f.format_version = h5::read_int_attribute(root, "format_version");
     const auto shard_index = h5::read_int_attribute(root, "shard_index");
     const auto shard_count = h5::read_int_attribute(root, "shard_count");
     if (shard_count < 1 || shard_count > 1'000'000 || shard_index < 0 || shard_index >= shard_count) {
@@ -284,7 +280,7 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
       comb.peak_force_N = h5::read_vector(root, p + "/peak_force");
       comb.force_saturated = h5::read_int8_vector(root, p + "/force_saturated");
       comb.message = h5::read_string_vector(root, p + "/message");
-      if (rows != f.num_samples || cols != 9 || comb.status.size() != f.num_samples ||
+      if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||
           comb.stop_time_s.size() != f.num_samples || comb.peak_force_N.size() != f.num_samples ||
           comb.force_saturated.size() != f.num_samples || comb.message.size() != f.num_samples) {
         throw InputError(p + ": datasets do not have num_samples rows");

@@ -15,7 +15,8 @@
 namespace rths {
 namespace {
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
+constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
 constexpr std::size_t kHeaderBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytes = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMaxMessage = 1000;
@@ -44,16 +45,18 @@ std::string header(const std::string& hash, std::uint64_t runs) {
   return h;
 }
 
-std::string encode(const RunRecord& r) {
+std::string encode(const JournalRecord& record) {
+  const RunRecord& r = record.run;
+  const std::string_view message = std::string_view(r.message).substr(0, kMaxMessage);
   std::string out;
-  put(out, r.run_index);
+  put(out, record.run_index);
   put(out, static_cast<std::uint8_t>(r.status));
   put(out, static_cast<std::uint8_t>(r.force_saturated ? 1 : 0));
-  put(out, static_cast<std::uint16_t>(r.message.size()));
+  put(out, static_cast<std::uint16_t>(message.size()));
   put(out, r.stop_time_s);
   put(out, r.peak_force_N);
   for (double j : r.criteria.j) put(out, j);
-  out += r.message;
+  out += message;
   const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out.data()), static_cast<uInt>(out.size())));
   put(out, crc);
   return out;
@@ -73,27 +76,19 @@ void write_all(int fd, const std::string& data, const std::filesystem::path& pat
 
 }  // namespace
 
-RunRecord RunRecord::from(std::uint64_t run_index, const SimulationResult& r) {
-  RunRecord rec;
-  rec.run_index = run_index;
-  rec.status = r.status;
-  rec.force_saturated = r.force_saturated;
-  rec.stop_time_s = r.stop_time_s;
-  rec.peak_force_N = r.peak_force_N;
-  rec.criteria = r.criteria;
-  rec.message = r.message.substr(0, kMaxMessage);
-  return rec;
-}
-
-std::vector<RunRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
+std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
                                         std::uint64_t num_runs, std::uint64_t* good_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open journal '" + path.string() + "'");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<RunRecord> out;
+  std::vector<JournalRecord> out;
   if (data.size() < kHeaderBytes) {  // killed before the header was complete: empty journal
     if (good_bytes) *good_bytes = 0;
     return out;
+  }
+  if (data.compare(0, 8, kMagicVersion1, 8) == 0) {
+    throw InputError("journal '" + path.string() + "' was written by an older rths that numbered runs otherwise; "
+                     "finish it with that version, or use --overwrite to start again");
   }
   if (data.compare(0, kHeaderBytes, header(study_hash, num_runs)) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
@@ -102,8 +97,9 @@ std::vector<RunRecord> RunJournal::read(const std::filesystem::path& path, const
   std::size_t pos = kHeaderBytes;
   while (pos + kFixedRecordBytes + 4 <= data.size()) {
     const char* p = data.data() + pos;
-    RunRecord r;
-    r.run_index = get<std::uint64_t>(p);
+    JournalRecord record;
+    RunRecord& r = record.run;
+    record.run_index = get<std::uint64_t>(p);
     const auto status = get<std::uint8_t>(p);
     r.force_saturated = get<std::uint8_t>(p) != 0;
     const auto msg_len = get<std::uint16_t>(p);
@@ -117,9 +113,9 @@ std::vector<RunRecord> RunJournal::read(const std::filesystem::path& path, const
     const std::size_t body = kFixedRecordBytes + msg_len;
     const auto want = static_cast<std::uint32_t>(
         crc32(0L, reinterpret_cast<const Bytef*>(data.data() + pos), static_cast<uInt>(body)));
-    if (crc != want || status > static_cast<std::uint8_t>(RunStatus::kError) || r.run_index >= num_runs) break;
+    if (crc != want || status > static_cast<std::uint8_t>(RunStatus::kError) || record.run_index >= num_runs) break;
     r.status = static_cast<RunStatus>(status);
-    out.push_back(std::move(r));
+    out.push_back(std::move(record));
     pos += body + 4;
   }
   if (good_bytes) *good_bytes = pos;
@@ -127,7 +123,7 @@ std::vector<RunRecord> RunJournal::read(const std::filesystem::path& path, const
 }
 
 RunJournal::RunJournal(const std::filesystem::path& path, const std::string& study_hash,
-                       std::uint64_t num_runs, std::vector<RunRecord>& existing)
+                       std::uint64_t num_runs, std::vector<JournalRecord>& existing)
     : path_(path) {
   std::error_code ec;
   std::uint64_t good = 0;
@@ -152,7 +148,7 @@ RunJournal::~RunJournal() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void RunJournal::append(std::span<const RunRecord> records) {
+void RunJournal::append(std::span<const JournalRecord> records) {
   std::string data;
   for (const auto& r : records) data += encode(r);
   ++commits_;

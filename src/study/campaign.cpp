@@ -4,7 +4,6 @@
 
 #include <stdexcept>
 
-#include "rths/control/controller_factory.hpp"
 #include "rths/error.hpp"
 
 namespace rths {
@@ -20,9 +19,12 @@ void set_parameter(PlantParameters& p, const std::string& name, double v) {
 
 }  // namespace
 
-Campaign::Campaign(Study study) : study_(std::move(study)) {
-  const ControllerContext context{kDt_s, PlantParameters{}};
-  for (const auto& e : study_.controllers) controllers_.push_back(make_controller(e.spec, context));
+Campaign::Campaign(Study study)
+    : study_(std::move(study)),
+      runs_(study_.num_samples(), study_.controllers.size(), study_.cases.size(), study_.motions.size()) {
+  for (const auto& e : study_.controllers) {
+    if (!e.controller) throw std::logic_error("Campaign: controller '" + e.label + "' was not built by the study reader");
+  }
 
   // Plants: one unit-cube point per perturbed sample, mapped by each parameter's inverse CDF.
   plants_.resize(study_.num_samples());
@@ -64,27 +66,6 @@ Campaign::Campaign(Study study) : study_(std::move(study)) {
     scenarios_[i] = Scenario::make(cases[i / m_count], motions[i % m_count], study_.motions[i % m_count].intensity);
     scenarios_[i].motion_name = study_.motions[i % m_count].label;
   });
-}
-
-std::uint64_t Campaign::num_runs() const {
-  return num_samples() * study_.controllers.size() * study_.cases.size() * study_.motions.size();
-}
-
-std::uint64_t Campaign::run_index(const RunKey& k) const {
-  const std::uint64_t c = study_.controllers.size(), n = study_.cases.size(), m = study_.motions.size();
-  return ((k.sample * c + k.controller) * n + k.case_index) * m + k.motion;
-}
-
-RunKey Campaign::run_key(std::uint64_t index) const {
-  const std::uint64_t c = study_.controllers.size(), n = study_.cases.size(), m = study_.motions.size();
-  RunKey k;
-  k.motion = static_cast<std::uint32_t>(index % m);
-  index /= m;
-  k.case_index = static_cast<std::uint32_t>(index % n);
-  index /= n;
-  k.controller = static_cast<std::uint32_t>(index % c);
-  k.sample = index / c;
-  return k;
 }
 
 std::array<double, kNumUncertainParameters> Campaign::parameter_values(std::uint64_t sample) const {

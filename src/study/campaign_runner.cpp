@@ -12,6 +12,7 @@
 #include <cmath>
 #include <ctime>
 #include <fmt/core.h>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -19,6 +20,7 @@
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
 #include "rths/version.hpp"
+#include "util/test_hooks.hpp"
 
 namespace rths {
 namespace {
@@ -159,14 +161,14 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
       requests->push_back({0, c, "nominal"});
       continue;
     }
-    std::vector<std::uint64_t> order;
-    const auto& comb = f.combinations[c];
     const auto j = static_cast<std::size_t>(policy.criterion);
+    auto criterion = [&](std::uint64_t i) { return f.criteria_of(c, i)[j]; };
+    std::vector<std::uint64_t> order;
     for (std::uint64_t i = 0; i < f.num_samples; ++i) {
-      if (std::isfinite(comb.criteria[i * 9 + j])) order.push_back(i);
+      if (std::isfinite(criterion(i))) order.push_back(i);
     }
     std::sort(order.begin(), order.end(), [&](std::uint64_t a, std::uint64_t b) {
-      const double ja = comb.criteria[a * 9 + j], jb = comb.criteria[b * 9 + j];
+      const double ja = criterion(a), jb = criterion(b);
       return ja != jb ? ja > jb : a < b;
     });
     for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
@@ -180,11 +182,10 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
   }
   // Replays one run per call, so that only one history is in memory at a time.
   auto next = std::make_shared<std::size_t>(0);
-  const std::uint64_t per_sample = f.num_combinations();
-  return [&campaign, requests, next, per_sample](ResultsFile::KeptHistory& k) {
+  return [&campaign, requests, next](ResultsFile::KeptHistory& k) {
     while (*next < requests->size()) {
       const Request& q = (*requests)[(*next)++];
-      const RunKey key = campaign.run_key(q.sample * per_sample + q.combination);
+      const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
       auto result = campaign.run(key, true);
       if (!result.history) continue;
       k.sample = q.sample;
@@ -229,136 +230,141 @@ std::filesystem::path shard_path(const std::filesystem::path& output, std::uint3
   return p;
 }
 
-CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError("run option " + why);
-  const Study& study = campaign.study();
-  CampaignRunSummary summary;
-  summary.output = options.output.empty() ? study.output : options.output;
-  const bool sharded = options.shard_count > 1;
-  if (sharded && options.output.empty()) summary.output = shard_path(study.output, options.shard_index, options.shard_count);
-  auto in_shard = [&](std::uint64_t run) { return run % options.shard_count == options.shard_index; };
-  for (std::uint64_t i = 0; i < campaign.num_runs(); ++i) summary.runs_total += in_shard(i);
-  const auto journal_file = journal_path(summary.output);
-  const auto start = Clock::now();
+namespace {
 
-  // Never touch another study's results without --overwrite.
+/// Refuses to touch another study's results (or another shard's) without --overwrite; returns
+/// the previous results of this study at the output, if any, to resume from.
+std::optional<ResultsFile> previous_results(const Study& study, const std::filesystem::path& output,
+                                            const CampaignRunOptions& options) {
   std::error_code ec;
-  std::optional<ResultsFile> previous;
-  if (std::filesystem::exists(summary.output, ec)) {
-    const auto [hash, name] = ResultsFile::read_identity(summary.output);
-    const auto [shard_index, shard_count] = ResultsFile::read_shard(summary.output);
-    if (hash == study.hash() && (shard_index != options.shard_index || shard_count != options.shard_count) &&
-        !options.overwrite) {
-      throw InputError(fmt::format("'{}' holds shard {} of {} of this study, not shard {} of {}; use --overwrite to "
-                                   "replace it",
-                                   summary.output.string(), shard_index, shard_count, options.shard_index,
-                                   options.shard_count));
-    }
-    if (hash != study.hash()) {
-      if (!options.overwrite) {
-        throw InputError("'" + summary.output.string() + "' holds results of study '" + name + "' (hash " + hash +
-                         "), not of this study file (hash " + study.hash() + "); use --overwrite to replace it");
-      }
-    } else if (!options.overwrite) {
-      previous = ResultsFile::read(summary.output);
-    }
+  if (!std::filesystem::exists(output, ec)) return std::nullopt;
+  const auto [hash, name] = ResultsFile::read_identity(output);
+  if (hash != study.hash()) {
+    if (options.overwrite) return std::nullopt;
+    throw InputError("'" + output.string() + "' holds results of study '" + name + "' (hash " + hash +
+                     "), not of this study file (hash " + study.hash() + "); use --overwrite to replace it");
   }
-  if (options.overwrite) {
-    std::filesystem::remove(journal_file, ec);
+  const auto [shard_index, shard_count] = ResultsFile::read_shard(output);
+  if (options.overwrite) return std::nullopt;
+  if (shard_index != options.shard_index || shard_count != options.shard_count) {
+    throw InputError(fmt::format("'{}' holds shard {} of {} of this study, not shard {} of {}; use --overwrite to "
+                                 "replace it",
+                                 output.string(), shard_index, shard_count, options.shard_index, options.shard_count));
   }
-  remove_stale_temporaries(summary.output);
-  if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
+  ResultsFile previous = ResultsFile::read(output);
+  if (previous.format_version < 2 && shard_count > 1) {
+    throw InputError("'" + output.string() + "' is a shard written by an older rths, whose shards hold other runs; "
+                     "use --overwrite to run this shard again");
+  }
+  return previous;
+}
 
-  ResultsFile results = results_skeleton(campaign);
-  results.shard_index = options.shard_index;
-  results.shard_count = options.shard_count;
-  results.started_at = utc_now();
-  std::vector<char> done(campaign.num_runs(), 0);
-  auto mark = [&](const RunRecord& r) {
-    if (r.run_index < done.size() && !done[r.run_index]) {
-      if (!in_shard(r.run_index)) return;
-      done[r.run_index] = 1;
-      results.store(r);
-      ++summary.runs_already_done;
+/// What a run of the campaign starts from: the results so far and the runs still to do.
+struct ResumeState {
+  ResultsFile results;
+  std::vector<char> done;  ///< per run index
+  std::vector<std::uint64_t> pending;
+};
+
+/// The study's results so far: from a previous results file and the journal (records of runs
+/// outside this shard are ignored).
+ResumeState resume_state(const Campaign& campaign, const CampaignRunOptions& options,
+                      const std::optional<ResultsFile>& previous, const std::vector<JournalRecord>& journaled,
+                      CampaignRunSummary& summary) {
+  const RunIndex& runs = campaign.runs();
+  ResumeState p{results_skeleton(campaign), std::vector<char>(runs.num_runs(), 0), {}};
+  auto mark = [&](std::uint64_t index, const RunRecord& r) {
+    if (index >= runs.num_runs() || p.done[index] ||
+        !RunIndex::in_shard(index, options.shard_index, options.shard_count)) {
+      return;
     }
+    p.done[index] = 1;
+    p.results.store(runs.combination_of(index), runs.sample_of(index), r);
+    ++summary.runs_already_done;
   };
   if (previous) {
-    results.started_at = previous->started_at;
-    const std::uint64_t per_sample = results.num_combinations();
+    p.results.started_at = previous->started_at;
     for (std::size_t c = 0; c < previous->combinations.size(); ++c) {
-      const auto& comb = previous->combinations[c];
       for (std::uint64_t i = 0; i < previous->num_samples; ++i) {
-        if (comb.status[i] == kPendingStatus) continue;
-        RunRecord r;
-        r.run_index = i * per_sample + c;
-        r.status = static_cast<RunStatus>(comb.status[i]);
-        for (int j = 0; j < 9; ++j) r.criteria[j] = comb.criteria[i * 9 + j];
-        r.stop_time_s = comb.stop_time_s[i];
-        r.peak_force_N = comb.peak_force_N[i];
-        r.force_saturated = comb.force_saturated[i] != 0;
-        r.message = comb.message[i];
-        mark(r);
+        if (previous->has_run(c, i)) mark(runs.index(c, i), previous->record(c, i));
       }
     }
   }
-  std::vector<RunRecord> journaled;
-  RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled);
-  for (const auto& r : journaled) mark(r);
-
-  std::vector<std::uint64_t> pending;
-  for (std::uint64_t i = 0; i < done.size(); ++i) {
-    if (!done[i] && in_shard(i)) pending.push_back(i);
+  for (const auto& r : journaled) mark(r.run_index, r.run);
+  for (std::uint64_t i = 0; i < runs.num_runs(); ++i) {
+    if (!p.done[i] && RunIndex::in_shard(i, options.shard_index, options.shard_count)) p.pending.push_back(i);
   }
+  return p;
+}
 
-  if (pending.empty() && previous && previous->complete) {  // nothing to do: leave the file as it is
-    summary.complete = true;
-    summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    for (const auto& c : previous->combinations) {
-      for (auto s : c.status) summary.runs_not_ok += s > 0;
-    }
-    std::filesystem::remove(journal_file, ec);
-    return summary;
-  }
+/// "run 12 (sample 3, PI-P, case 1, el-centro)", for messages.
+std::string describe_run(const Campaign& campaign, std::uint64_t index) {
+  const RunKey k = campaign.run_key(index);
+  const Study& s = campaign.study();
+  return fmt::format("run {} (sample {}, {}, case {}, {})", index, k.sample, s.controllers[k.controller].label,
+                     s.cases[k.case_index].label, s.motions[k.motion].label);
+}
 
-  // Workers simulate; this thread alone commits (journal) and reports.
+/// Simulates the pending runs on `threads` workers while this thread alone commits their
+/// records to the journal in batches and reports progress. A failure anywhere (a worker, the
+/// journal, the progress display) stops the workers; what was committed stays in the journal,
+/// and the failure is rethrown as std::runtime_error saying where it happened.
+void simulate_pending(const Campaign& campaign, const CampaignRunOptions& options, ResumeState& state,
+                      RunJournal& journal, CampaignRunSummary& summary, bool& stopped_early) {
   ProgressReporter progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done);
-  tbb::concurrent_bounded_queue<RunRecord> queue;
+  tbb::concurrent_bounded_queue<JournalRecord> queue;
   queue.set_capacity(4096);
   std::atomic<bool> cancel{false};
+  std::atomic<std::uint64_t> started{0};
+  std::mutex failure_mutex;
+  std::string worker_failure;
+  constexpr std::uint64_t kEndMarker = std::numeric_limits<std::uint64_t>::max();
   const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   std::thread workers([&] {
-    tbb::task_arena arena(std::max(1, threads));
-    arena.execute([&] {
-      tbb::parallel_for_each(pending.begin(), pending.end(), [&](std::uint64_t index) {
-        if (cancel.load(std::memory_order_relaxed)) return;
-        queue.push(RunRecord::from(index, campaign.run(campaign.run_key(index))));
+    try {
+      tbb::task_arena arena(std::max(1, threads));
+      arena.execute([&] {
+        tbb::parallel_for_each(state.pending.begin(), state.pending.end(), [&](std::uint64_t index) {
+          if (cancel.load(std::memory_order_relaxed)) return;
+          try {
+            if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++started));
+            auto result = campaign.run(campaign.run_key(index));
+            queue.push(JournalRecord{index, std::move(result)});
+          } catch (const std::exception& e) {
+            std::lock_guard lock(failure_mutex);
+            if (worker_failure.empty()) worker_failure = "a worker failed on " + describe_run(campaign, index) + ": " + e.what();
+            cancel = true;
+          }
+        });
       });
-    });
-    RunRecord end_marker;
-    end_marker.run_index = std::numeric_limits<std::uint64_t>::max();
-    queue.push(end_marker);
+    } catch (const std::exception& e) {  // the scheduler itself (e.g. out of memory)
+      std::lock_guard lock(failure_mutex);
+      if (worker_failure.empty()) worker_failure = std::string("the worker threads failed: ") + e.what();
+      cancel = true;
+    }
+    queue.push(JournalRecord{kEndMarker, {}});
   });
 
-  std::vector<RunRecord> batch;
+  std::vector<JournalRecord> batch;
   auto last_commit = Clock::now();
-  std::exception_ptr failure;
-  bool stopped_early = false;
+  std::string main_failure;
   auto commit = [&] {
     if (batch.empty()) return;
+    if (test_hooks::active()) test_hooks::fault_point("commit");
     journal.append(batch);
-    for (const auto& r : batch) results.store(r);
+    const RunIndex& runs = campaign.runs();
+    for (const auto& r : batch) state.results.store(runs.combination_of(r.run_index), runs.sample_of(r.run_index), r.run);
     summary.runs_done_now += batch.size();
     batch.clear();
     last_commit = Clock::now();
   };
   while (true) {
-    RunRecord r;
+    JournalRecord r;
     queue.pop(r);
-    if (r.run_index == std::numeric_limits<std::uint64_t>::max()) break;
-    if (cancel) continue;  // drain after a failure or an early stop
-    batch.push_back(std::move(r));
+    if (r.run_index == kEndMarker) break;
+    if (!main_failure.empty() || stopped_early) continue;  // drain, so that no worker blocks on a full queue
     try {
+      batch.push_back(std::move(r));
       if (batch.size() >= options.batch_runs ||
           std::chrono::duration<double>(Clock::now() - last_commit).count() >= options.batch_seconds) {
         commit();
@@ -367,23 +373,82 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
         stopped_early = true;
         cancel = true;
       }
-    } catch (...) {
-      failure = std::current_exception();
+      if (test_hooks::active()) test_hooks::fault_point("progress");
+      progress.update(summary.runs_done_now + batch.size());
+    } catch (const std::exception& e) {
+      main_failure = e.what();
       cancel = true;
     }
-    progress.update(summary.runs_done_now + batch.size());
   }
   workers.join();
-  if (failure) std::rethrow_exception(failure);
-  if (!stopped_early) commit();
-  progress.finish(summary.runs_done_now);
-
-  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  for (const auto& c : results.combinations) {
-    for (auto s : c.status) summary.runs_not_ok += s > 0;
+  // The records of runs that finished before a worker failed are valid: keep them.
+  if (main_failure.empty() && !stopped_early) {
+    try {
+      commit();
+      progress.finish(summary.runs_done_now);
+    } catch (const std::exception& e) {
+      main_failure = e.what();
+    }
   }
+  const std::string failure = !main_failure.empty() ? main_failure : worker_failure;
+  if (!failure.empty()) {
+    throw std::runtime_error(fmt::format("{}; the {} runs committed so far are kept in '{}': fix the cause and re-run "
+                                         "the same command to resume",
+                                         failure, summary.runs_already_done + summary.runs_done_now,
+                                         journal.path().string()));
+  }
+}
+
+}  // namespace
+
+CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("run option " + why);
+  const Study& study = campaign.study();
+  CampaignRunSummary summary;
+  summary.output = options.output.empty() ? study.output : options.output;
+  const bool sharded = options.shard_count > 1;
+  if (sharded && options.output.empty()) summary.output = shard_path(study.output, options.shard_index, options.shard_count);
+  for (std::uint64_t i = 0; i < campaign.num_runs(); ++i) {
+    summary.runs_total += RunIndex::in_shard(i, options.shard_index, options.shard_count);
+  }
+  const auto journal_file = journal_path(summary.output);
+  const auto start = Clock::now();
+
+  const std::optional<ResultsFile> previous = previous_results(study, summary.output, options);
+  std::error_code ec;
+  if (options.overwrite) std::filesystem::remove(journal_file, ec);
+  remove_stale_temporaries(summary.output);
+  if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
+
+  std::vector<JournalRecord> journaled;
+  RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled);
+  ResumeState state = resume_state(campaign, options, previous, journaled, summary);
+  state.results.shard_index = options.shard_index;
+  state.results.shard_count = options.shard_count;
+  if (!previous) state.results.started_at = utc_now();
+  journaled.clear();
+
+  auto count_not_ok = [&](const ResultsFile& f) {
+    for (const auto& c : f.combinations) {
+      for (auto s : c.status) summary.runs_not_ok += s > 0;
+    }
+  };
+  if (state.pending.empty() && previous && previous->complete) {  // nothing to do: leave the file as it is
+    summary.complete = true;
+    summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    count_not_ok(*previous);
+    std::filesystem::remove(journal_file, ec);
+    return summary;
+  }
+
+  bool stopped_early = false;
+  simulate_pending(campaign, options, state, journal, summary, stopped_early);
+  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  count_not_ok(state.results);
   if (stopped_early) return summary;
 
+  ResultsFile& results = state.results;
   results.complete = results.runs_done() == summary.runs_total;
   summary.complete = results.complete;
   results.finished_at = results.complete ? utc_now() : "";

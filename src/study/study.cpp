@@ -8,6 +8,8 @@
 #include <toml.hpp>
 
 #include "rths/error.hpp"
+#include "rths/control/controller_registry.hpp"
+#include "rths/io/results_file.hpp"
 #include "rths/model/ground_motion.hpp"
 
 namespace rths {
@@ -135,6 +137,24 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
   return (path.is_absolute() || base.empty() ? path : base / path).string();
 }
 
+/// One controller parameter from the study: stored with its FILE:LINE; a `path` parameter of
+/// the type's schema is resolved against the study's folder.
+void read_controller_parameter(const Reader& r, const ParameterSchema* schema, const std::string& name,
+                               const toml::value& v, const std::string& key, const std::filesystem::path& base_dir,
+                               ControllerParameters& out) {
+  const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
+  const ParameterInfo* info = schema ? schema->find(name) : nullptr;
+  if (info && info->kind == ParameterKind::kPath) {
+    out.set(name, resolve(base_dir, r.string(v, key)), at);
+    return;
+  }
+  if (v.is_floating()) out.set(name, v.as_floating(), at);
+  else if (v.is_integer()) out.set(name, static_cast<long long>(v.as_integer()), at);
+  else if (v.is_boolean()) out.set(name, v.as_boolean(), at);
+  else if (v.is_string()) out.set(name, v.as_string().str, at);
+  else r.fail(v, key, "controller parameters are numbers, booleans or strings");
+}
+
 ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t,
                                 const std::filesystem::path& base_dir) {
   const std::string where = "controllers." + label;
@@ -147,16 +167,21 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
   e.where = fmt::format("{}:{}", r.source(), t.location().line());
   const toml::value* type_v = r.find(t, "type");
   const toml::value* plugin_v = r.find(t, "plugin");
+  const ParameterSchema* schema = nullptr;
   if (plugin_v) {
     e.spec.plugin = resolve(base_dir, r.string(*plugin_v, where + ".plugin"));
     e.spec.type = type_v ? r.string(*type_v, where + ".type") : "plugin";
   } else {
-    if (!type_v) r.fail(t, where, "missing key 'type' (pi-p or smc) or 'plugin' (path of a plug-in .so)");
-    e.spec.type = r.string(*type_v, where + ".type");
-    const auto known = builtin_controller_names();
-    if (std::find(known.begin(), known.end(), e.spec.type) == known.end()) {
-      r.fail(*type_v, where + ".type", "unknown controller type '" + e.spec.type + "'; expected pi-p, smc or a plugin");
+    if (!type_v) {
+      r.fail(t, where, "missing key 'type' (" + controller_type_list() + ") or 'plugin' (path of a plug-in .so)");
     }
+    e.spec.type = r.string(*type_v, where + ".type");
+    const ControllerType* type = find_controller_type(e.spec.type);
+    if (!type) {
+      r.fail(*type_v, where + ".type",
+             "unknown controller type '" + e.spec.type + "'; expected " + controller_type_list() + " or a plugin");
+    }
+    schema = &type->parameters;
   }
   e.spec.parameters = ControllerParameters(fmt::format("controller '{}' ({})", label, e.spec.type));
   for (const auto& [k, v] : t.as_table()) {
@@ -173,18 +198,26 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
       const auto s = parse_tracking_signal(r.string(v, key));
       if (!s) r.fail(v, key, "got '" + v.as_string().str + "', expected measured or estimate");
       e.tracking_signal = s;
-      e.where = fmt::format("{}:{}", r.source(), v.location().line());
+      e.tracking_where = fmt::format("{}:{}", r.source(), v.location().line());
     } else {
-      // Everything else is the controller's own parameter, checked by the controller itself.
-      const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
-      if (v.is_floating()) e.spec.parameters.set(k, v.as_floating(), at);
-      else if (v.is_integer()) e.spec.parameters.set(k, static_cast<long long>(v.as_integer()), at);
-      else if (v.is_boolean()) e.spec.parameters.set(k, v.as_boolean(), at);
-      else if (v.is_string()) e.spec.parameters.set(k, v.as_string().str, at);
-      else r.fail(v, key, "controller parameters are numbers, booleans or strings");
+      // Everything else is the controller's own parameter, checked against its schema when built.
+      read_controller_parameter(r, schema, k, v, key, base_dir, e.spec.parameters);
     }
   }
   return e;
+}
+
+/// Builds the entry's controller once (plug-ins are loaded here), with the file and line in any
+/// message; the campaign uses this object for every run.
+void build_controller(const Study& s, const std::string& study_tracking_where, ControllerEntry& c) {
+  c.controller = make_controller(c.spec, ControllerContext{});
+  const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
+  if (tracking == TrackingSignal::kEstimate && c.controller->tracking_estimate_signal() < 0) {
+    throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which "
+                                 "reports no tracking estimate",
+                                 c.tracking_where.empty() ? study_tracking_where : c.tracking_where, c.label,
+                                 c.spec.type));
+  }
 }
 
 }  // namespace
@@ -197,7 +230,9 @@ std::vector<std::string> Study::varying_parameters() const {
   return out;
 }
 
-std::string Study::hash() const { return fmt::format("{:016x}", stable_hash(text)); }
+std::string Study::hash() const {
+  return identity_hash.empty() ? fmt::format("{:016x}", stable_hash(text)) : identity_hash;
+}
 
 Study Study::from_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -228,64 +263,82 @@ std::size_t invalid_utf8_at(const std::string& s) {
 
 }  // namespace
 
-Study Study::from_text(const std::string& text, const std::string& source_name,
-                       const std::filesystem::path& base_dir) {
-  const Reader r(source_name);
+namespace {
+
+/// The parsed TOML document, or InputError naming the file (and line, for syntax errors).
+toml::value parse_toml(const std::string& text, const std::string& source_name) {
   // TOML is UTF-8; checking first also keeps malformed bytes away from the parser.
   if (const auto at = invalid_utf8_at(text); at != std::string::npos) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
     throw InputError(fmt::format("{}:{}: not valid UTF-8 text (byte {}); study files are UTF-8 TOML", source_name,
                                  line, at + 1));
   }
-  toml::value root;
   try {
     std::istringstream in(text);
-    root = toml::parse(in, source_name);
+    return toml::parse(in, source_name);
   } catch (const toml::syntax_error& e) {
     throw InputError("study file '" + source_name + "' is not valid TOML:\n" + e.what());
   } catch (const std::exception& e) {
     throw InputError("study file '" + source_name + "': " + e.what());
   }
-  r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "cases", "motions", "intensity",
-                      "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories"},
-               "");
-  Study s;
-  s.text = text;
+}
+
+/// What later parts of the reader need from the top level, besides the Study's fields.
+struct TopLevel {
+  double intensity = 0.4;        ///< scale on motions without their own
+  std::size_t method_line = 1;   ///< lines, for messages of later checks
+  std::size_t samples_line = 1;
+  std::string tracking_where;    ///< FILE:LINE of the study's tracking_signal
+};
+
+/// name, seed, samples, nominal_sample, method, fidelity, tracking_signal, intensity, output.
+TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
+  TopLevel top;
   const toml::value* v = nullptr;
   if ((v = r.find(root, "name"))) s.name = r.string(*v, "name");
   if (!valid_label(s.name)) {
-    throw InputError(fmt::format("{}: key 'name': required; letters, digits, '-', '_', '.', '+'", source_name));
+    r.fail_at(v ? v->location().line() : 1, "name",
+              v ? "letters, digits, '-', '_', '.', '+' (at most 64)" : "required; letters, digits, '-', '_', '.', '+'");
   }
   if ((v = r.find(root, "seed"))) s.seed = r.count(*v, "seed");
-  if ((v = r.find(root, "samples"))) s.perturbed_samples = r.count(*v, "samples");
+  const toml::value* samples = r.find(root, "samples");
+  if (samples) s.perturbed_samples = r.count(*samples, "samples");
   if ((v = r.find(root, "nominal_sample"))) s.nominal_sample = r.boolean(*v, "nominal_sample");
   if (s.num_samples() == 0) {
-    throw InputError(fmt::format("{}: key 'samples': the study has no samples (samples = 0 and nominal_sample = false)", source_name));
+    r.fail_at(samples ? samples->location().line() : 1, "samples",
+              "the study has no samples (samples = 0 and nominal_sample = false)");
   }
-  if (s.perturbed_samples > 10'000'000) r.fail(*r.find(root, "samples"), "samples", "at most 10000000");
+  if (s.perturbed_samples > 10'000'000) r.fail(*samples, "samples", "at most 10000000");
   if ((v = r.find(root, "method"))) {
     const auto m = parse_sampling_method(r.string(*v, "method"));
     if (!m) r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube, sobol or saltelli");
     s.method = *m;
+    top.method_line = v->location().line();
   }
+  top.samples_line = samples ? samples->location().line() : 1;
   if ((v = r.find(root, "fidelity"))) {
     const auto f = parse_fidelity(r.string(*v, "fidelity"));
     if (!f) r.fail(*v, "fidelity", "got '" + v->as_string().str + "', expected exact or simulink");
     s.fidelity = *f;
   }
+  top.tracking_where = r.source() + ":1";
   if ((v = r.find(root, "tracking_signal"))) {
     const auto t = parse_tracking_signal(r.string(*v, "tracking_signal"));
     if (!t) r.fail(*v, "tracking_signal", "got '" + v->as_string().str + "', expected measured or estimate");
     s.tracking_signal = *t;
+    top.tracking_where = fmt::format("{}:{}", r.source(), v->location().line());
   }
-  double intensity = 0.4;
-  if ((v = r.find(root, "intensity"))) intensity = r.number(*v, "intensity");
+  if ((v = r.find(root, "intensity"))) top.intensity = r.number(*v, "intensity");
   s.output = s.name + ".h5";
   if ((v = r.find(root, "output"))) s.output = r.string(*v, "output");
+  return top;
+}
 
-  // Parameters: the benchmark's normals unless the study says otherwise.
+/// [parameters.*]: the benchmark's normals unless the study says otherwise; then the Saltelli
+/// design's size.
+void read_parameters(const Reader& r, const toml::value& root, const TopLevel& top, Study& s) {
   s.parameters = default_parameters();
-  if ((v = r.find(root, "parameters"))) {
+  if (const toml::value* v = r.find(root, "parameters")) {
     r.table(*v, "parameters");
     r.check_keys(*v, {"a3", "beta1", "beta2", "ke"}, "parameters");
     for (auto& p : s.parameters) {
@@ -295,26 +348,25 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
       }
     }
   }
-
-  if (s.method == SamplingMethod::kSaltelli) {
-    const std::size_t d = s.varying_parameters().size();
-    if (d == 0) throw InputError(fmt::format("{}: key 'method': saltelli needs at least one varying parameter", source_name));
-    if (s.perturbed_samples < 2) {
-      throw InputError(fmt::format("{}: key 'samples': method saltelli needs a base size of at least 2 (got {})",
-                                   source_name, s.perturbed_samples));
-    }
-    s.saltelli_base = s.perturbed_samples;
-    s.perturbed_samples = s.saltelli_base * (d + 2);
-    if (s.perturbed_samples > 10'000'000) {
-      throw InputError(fmt::format("{}: key 'samples': a saltelli design of {} plants is over the limit of 10000000",
-                                   source_name, s.perturbed_samples));
-    }
+  if (s.method != SamplingMethod::kSaltelli) return;
+  const std::size_t d = s.varying_parameters().size();
+  if (d == 0) r.fail_at(top.method_line, "method", "saltelli needs at least one varying parameter");
+  if (s.perturbed_samples < 2) {
+    r.fail_at(top.samples_line, "samples",
+              fmt::format("method saltelli needs a base size of at least 2 (got {})", s.perturbed_samples));
   }
-
-  // Controllers, in the order they appear in the file.
-  if (!(v = r.find(root, "controllers"))) {
-    throw InputError(fmt::format("{}: key 'controllers': required, e.g. [controllers.PI-P] with type = \"pi-p\"", source_name));
+  s.saltelli_base = s.perturbed_samples;
+  s.perturbed_samples = s.saltelli_base * (d + 2);
+  if (s.perturbed_samples > 10'000'000) {
+    r.fail_at(top.samples_line, "samples",
+              fmt::format("a saltelli design of {} plants is over the limit of 10000000", s.perturbed_samples));
   }
+}
+
+/// [controllers.*], in the order they appear in the file.
+void read_controllers(const Reader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
+  const toml::value* v = r.find(root, "controllers");
+  if (!v) r.fail_at(1, "controllers", "required, e.g. [controllers.PI-P] with type = \"pi-p\"");
   r.table(*v, "controllers");
   std::vector<std::pair<std::size_t, ControllerEntry>> ordered;
   for (const auto& [label, t] : v->as_table()) {
@@ -323,116 +375,177 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [line, e] : ordered) s.controllers.push_back(std::move(e));
   if (s.controllers.empty()) r.fail(*v, "controllers", "at least one controller is needed");
+}
 
-  // Cases.
-  if ((v = r.find(root, "cases"))) {
-    if (!v->is_array() || v->as_array().empty()) r.fail(*v, "cases", "expected a non-empty array of 1-4 or case-file paths");
-    for (const auto& c : v->as_array()) {
-      if (c.is_integer()) {
-        const auto n = c.as_integer();
-        if (n < 1 || n > 4) r.fail(c, "cases", fmt::format("unknown benchmark case {}; expected 1, 2, 3 or 4", n));
-        s.cases.push_back({std::to_string(n), std::to_string(n)});
-      } else if (c.is_string()) {
-        const std::string p = c.as_string().str;
-        const std::string label = std::filesystem::path(p).stem().string();
-        if (!valid_label(label)) r.fail(c, "cases", "case file names may hold letters, digits, '-', '_', '.', '+'");
-        s.cases.push_back({label, resolve(base_dir, p)});
-      } else {
-        r.fail(c, "cases", "expected 1-4 or a case-file path");
-      }
-    }
-  } else {
+void read_cases(const Reader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
+  const toml::value* v = r.find(root, "cases");
+  if (!v) {
     for (int c = 1; c <= 4; ++c) s.cases.push_back({std::to_string(c), std::to_string(c)});
+    return;
   }
+  if (!v->is_array() || v->as_array().empty()) r.fail(*v, "cases", "expected a non-empty array of 1-4 or case-file paths");
+  std::set<std::string> groups;
+  for (const auto& c : v->as_array()) {
+    if (c.is_integer()) {
+      const auto n = c.as_integer();
+      if (n < 1 || n > 4) r.fail(c, "cases", fmt::format("unknown benchmark case {}; expected 1, 2, 3 or 4", n));
+      s.cases.push_back({std::to_string(n), std::to_string(n)});
+    } else if (c.is_string()) {
+      const std::string p = c.as_string().str;
+      const std::string label = std::filesystem::path(p).stem().string();
+      if (!valid_label(label)) r.fail(c, "cases", "case file names may hold letters, digits, '-', '_', '.', '+'");
+      s.cases.push_back({label, resolve(base_dir, p)});
+    } else {
+      r.fail(c, "cases", "expected 1-4 or a case-file path");
+    }
+    // Labels name the results file's groups (case_group_name): two that map to one are refused.
+    if (!groups.insert(case_group_name(s.cases.back().label)).second) {
+      r.fail(c, "cases", "'" + s.cases.back().label + "' appears twice (or as both N and caseN)");
+    }
+  }
+}
 
-  // Motions.
-  if (!(v = r.find(root, "motions"))) {
-    s.motions.push_back({"el-centro", "el-centro", intensity});
+MotionEntry read_motion(const Reader& r, const toml::value& m, double intensity, const std::filesystem::path& base_dir) {
+  MotionEntry e;
+  e.intensity = intensity;
+  std::string name;
+  if (m.is_string()) {
+    name = m.as_string().str;
+  } else if (m.is_table()) {
+    r.check_keys(m, {"name", "intensity"}, "motions");
+    const toml::value* n = r.find(m, "name");
+    if (!n) r.fail(m, "motions", "a motion table needs 'name'");
+    name = r.string(*n, "motions.name");
+    if (const toml::value* i = r.find(m, "intensity")) e.intensity = r.number(*i, "motions.intensity");
   } else {
-    if (!v->is_array() || v->as_array().empty()) r.fail(*v, "motions", "expected a non-empty array");
-    for (const auto& m : v->as_array()) {
-      MotionEntry e;
-      e.intensity = intensity;
-      std::string name;
-      if (m.is_string()) {
-        name = m.as_string().str;
-      } else if (m.is_table()) {
-        r.check_keys(m, {"name", "intensity"}, "motions");
-        const toml::value* n = r.find(m, "name");
-        if (!n) r.fail(m, "motions", "a motion table needs 'name'");
-        name = r.string(*n, "motions.name");
-        if (const toml::value* i = r.find(m, "intensity")) e.intensity = r.number(*i, "motions.intensity");
-      } else {
-        r.fail(m, "motions", "expected a motion name, a file path or { name = ..., intensity = ... }");
-      }
-      if (GroundMotion::is_benchmark_name(name)) {
-        e.label = name;
-        e.source = name;
-      } else {
-        e.source = resolve(base_dir, name);
-        e.label = std::filesystem::path(name).stem().string();
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(e.source, ec)) {
-          r.fail(m, "motions", "unknown motion '" + name + "': expected el-centro, kobe, morgan-hill, chirp or an existing file");
-        }
-        if (!valid_label(e.label)) r.fail(m, "motions", "motion file names may hold letters, digits, '-', '_', '.', '+'");
-      }
-      s.motions.push_back(e);
-    }
+    r.fail(m, "motions", "expected a motion name, a file path or { name = ..., intensity = ... }");
   }
-  auto unique = [&](auto& list, const char* key) {
-    std::set<std::string> seen;
-    for (const auto& e : list) {
-      if (!seen.insert(e.label).second) {
-        throw InputError(fmt::format("{}: key '{}': '{}' appears twice", source_name, key, e.label));
-      }
-    }
-  };
-  unique(s.cases, "cases");
-  unique(s.motions, "motions");
+  if (GroundMotion::is_benchmark_name(name)) {
+    e.label = name;
+    e.source = name;
+    return e;
+  }
+  e.source = resolve(base_dir, name);
+  e.label = std::filesystem::path(name).stem().string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(e.source, ec)) {
+    r.fail(m, "motions", "unknown motion '" + name + "': expected el-centro, kobe, morgan-hill, chirp or an existing file");
+  }
+  if (!valid_label(e.label)) r.fail(m, "motions", "motion file names may hold letters, digits, '-', '_', '.', '+'");
+  return e;
+}
 
-  // Histories.
-  if ((v = r.find(root, "histories"))) {
-    r.table(*v, "histories");
-    r.check_keys(*v, {"keep", "count", "criterion", "max_total"}, "histories");
-    if (const toml::value* c = r.find(*v, "max_total")) {
-      const auto n = r.count(*c, "histories.max_total");
-      if (n > 10000) r.fail(*c, "histories.max_total", "expected 0..10000");
-      s.histories.max_total = static_cast<std::size_t>(n);
-    }
-    if (const toml::value* k = r.find(*v, "keep")) {
-      const std::string keep = r.string(*k, "histories.keep");
-      if (keep == "none") s.histories.keep = HistoryPolicy::Keep::kNone;
-      else if (keep == "nominal") s.histories.keep = HistoryPolicy::Keep::kNominal;
-      else if (keep == "worst") s.histories.keep = HistoryPolicy::Keep::kWorst;
-      else r.fail(*k, "histories.keep", "got '" + keep + "', expected none, nominal or worst");
-    }
-    if (const toml::value* c = r.find(*v, "count")) {
-      const auto n = r.count(*c, "histories.count");
-      if (n < 1 || n > 100) r.fail(*c, "histories.count", "expected 1..100");
-      s.histories.count = static_cast<int>(n);
-    }
-    if (const toml::value* c = r.find(*v, "criterion")) {
-      const std::string j = r.string(*c, "histories.criterion");
-      if (j.size() != 2 || j[0] != 'J' || j[1] < '1' || j[1] > '9') r.fail(*c, "histories.criterion", "expected J1 ... J9");
-      s.histories.criterion = j[1] - '1';
-    }
-    if (s.histories.keep == HistoryPolicy::Keep::kNominal && !s.nominal_sample) {
-      r.fail(*v, "histories.keep", "'nominal' needs nominal_sample = true");
+void read_motions(const Reader& r, const toml::value& root, double intensity, const std::filesystem::path& base_dir,
+                  Study& s) {
+  const toml::value* v = r.find(root, "motions");
+  if (!v) {
+    s.motions.push_back({"el-centro", "el-centro", intensity});
+    return;
+  }
+  if (!v->is_array() || v->as_array().empty()) r.fail(*v, "motions", "expected a non-empty array");
+  std::set<std::string> seen;
+  for (const auto& m : v->as_array()) {
+    s.motions.push_back(read_motion(r, m, intensity, base_dir));
+    if (!seen.insert(s.motions.back().label).second) {
+      r.fail(m, "motions", "'" + s.motions.back().label + "' appears twice");
     }
   }
-  // Build each controller once: its parameters (and a plug-in's handshake) are checked now, with
-  // the file and line in any message, rather than when the campaign starts.
-  const ControllerContext context{kDt_s, PlantParameters{}};
+}
+
+void read_histories(const Reader& r, const toml::value& root, Study& s) {
+  const toml::value* v = r.find(root, "histories");
+  if (!v) return;
+  r.table(*v, "histories");
+  r.check_keys(*v, {"keep", "count", "criterion", "max_total"}, "histories");
+  if (const toml::value* c = r.find(*v, "max_total")) {
+    const auto n = r.count(*c, "histories.max_total");
+    if (n > 10000) r.fail(*c, "histories.max_total", "expected 0..10000");
+    s.histories.max_total = static_cast<std::size_t>(n);
+  }
+  const toml::value* k = r.find(*v, "keep");
+  if (k) {
+    const std::string keep = r.string(*k, "histories.keep");
+    if (keep == "none") s.histories.keep = HistoryPolicy::Keep::kNone;
+    else if (keep == "nominal") s.histories.keep = HistoryPolicy::Keep::kNominal;
+    else if (keep == "worst") s.histories.keep = HistoryPolicy::Keep::kWorst;
+    else r.fail(*k, "histories.keep", "got '" + keep + "', expected none, nominal or worst");
+  }
+  if (const toml::value* c = r.find(*v, "count")) {
+    const auto n = r.count(*c, "histories.count");
+    if (n < 1 || n > 100) r.fail(*c, "histories.count", "expected 1..100");
+    s.histories.count = static_cast<int>(n);
+  }
+  if (const toml::value* c = r.find(*v, "criterion")) {
+    const std::string j = r.string(*c, "histories.criterion");
+    if (j.size() != 2 || j[0] != 'J' || j[1] < '1' || j[1] > '0' + kNumCriteria) {
+      r.fail(*c, "histories.criterion", "expected J1 ... J9");
+    }
+    s.histories.criterion = j[1] - '1';
+  }
+  if (s.histories.keep == HistoryPolicy::Keep::kNominal && !s.nominal_sample) {
+    r.fail(*k, "histories.keep", "'nominal' needs nominal_sample = true");
+  }
+}
+
+/// The files the study names whose content decides its results: case and motion files,
+/// plug-ins and `path` parameters of controllers.
+std::vector<std::filesystem::path> study_files(const Study& s) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& c : s.cases) {
+    const bool benchmark = c.source.size() == 1 && c.source[0] >= '1' && c.source[0] <= '4';
+    if (!benchmark) files.push_back(c.source);
+  }
+  for (const auto& m : s.motions) {
+    if (!GroundMotion::is_benchmark_name(m.source)) files.push_back(m.source);
+  }
   for (const auto& c : s.controllers) {
-    const auto controller = make_controller(c.spec, context);
-    const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
-    if (tracking == TrackingSignal::kEstimate && controller->tracking_estimate_signal() < 0) {
-      throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which "
-                                   "reports no tracking estimate",
-                                   c.where, c.label, c.spec.type));
+    if (!c.spec.plugin.empty()) files.push_back(c.spec.plugin);
+    const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
+    if (!type) continue;
+    for (const auto& p : type->parameters.parameters()) {
+      if (p.kind == ParameterKind::kPath && c.spec.parameters.has(p.name)) {
+        files.push_back(c.spec.parameters.text(p.name, ""));
+      }
     }
   }
+  return files;
+}
+
+/// FNV-1a 64 of the text and, for every file the study names, its path as resolved and a hash of
+/// its bytes: editing a motion file or a .mat file makes another study, as editing the text does.
+std::string compute_identity_hash(const Study& s, const std::string& source_name) {
+  const auto files = study_files(s);
+  if (files.empty()) return fmt::format("{:016x}", stable_hash(s.text));  // as before files counted
+  std::string identity = s.text;
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) throw InputError("study file '" + source_name + "': cannot read '" + f.string() + "'");
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    identity += fmt::format("\n#file {} {:016x}", f.string(), stable_hash(bytes.str()));
+  }
+  return fmt::format("{:016x}", stable_hash(identity));
+}
+
+}  // namespace
+
+Study Study::from_text(const std::string& text, const std::string& source_name,
+                       const std::filesystem::path& base_dir) {
+  const Reader r(source_name);
+  const toml::value root = parse_toml(text, source_name);
+  r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "cases", "motions", "intensity",
+                      "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories"},
+               "");
+  Study s;
+  s.text = text;
+  const TopLevel top = read_top_level(r, root, s);
+  read_parameters(r, root, top, s);
+  read_controllers(r, root, base_dir, s);
+  read_cases(r, root, base_dir, s);
+  read_motions(r, root, top.intensity, base_dir, s);
+  read_histories(r, root, s);
+  for (auto& c : s.controllers) build_controller(s, top.tracking_where, c);
+  s.identity_hash = compute_identity_hash(s, source_name);
   return s;
 }
 

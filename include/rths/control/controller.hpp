@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rths/plant/plant_parameters.hpp"
+#include "rths/types.hpp"
 
 namespace rths {
 
@@ -25,8 +26,8 @@ struct ControllerInputs {
 /// What a controller knows when it is built: the loop step and the nominal plant.
 /// A controller must not use the sampled (perturbed) plant: in a real test it is unknown.
 struct ControllerContext {
-  double dt_s;                    ///< loop step, s (1/4096 for the benchmark)
-  PlantParameters nominal_plant;  ///< the benchmark's nominal transfer system
+  double dt_s = kDt_s;              ///< loop step, s (1/4096 for the benchmark)
+  PlantParameters nominal_plant{};  ///< the benchmark's nominal transfer system
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).

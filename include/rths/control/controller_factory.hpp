@@ -1,5 +1,5 @@
-// Builds controllers by type name or from a plug-in. Campaigns and the CLI describe a
-// controller as a ControllerSpec: the type (or plug-in path) and its parameters.
+// Builds controllers by type name (controller_registry.hpp) or from a plug-in. Campaigns and the
+// CLI describe a controller as a ControllerSpec: the type (or plug-in path) and its parameters.
 #pragma once
 
 #include <filesystem>
@@ -13,15 +13,12 @@
 namespace rths {
 
 struct ControllerSpec {
-  std::string type = "pi-p";        ///< "pi-p" or "smc"; ignored when `plugin` is set
+  std::string type = "pi-p";        ///< a registered type (controller_registry.hpp); ignored when `plugin` is set
   std::filesystem::path plugin;     ///< shared library of a plug-in controller (see rths/plugin.hpp)
   ControllerParameters parameters;  ///< e.g. kp, ki (pi-p); lambda, eta, kalman_q … (smc)
 };
 
-/// Names of the built-in controller types.
-std::vector<std::string> builtin_controller_names();
-
-/// Builds the controller; every parameter given must be read by it. Throws InputError for an
+/// Builds the controller; every parameter given must be one it takes. Throws InputError for an
 /// unknown type (listing the known ones), invalid or unknown parameters, or plug-in failures.
 std::shared_ptr<Controller> make_controller(const ControllerSpec& spec, const ControllerContext& context);
 

@@ -6,6 +6,8 @@
 
 #include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
+#include "rths/control/controller_registry.hpp"
+#include "rths/control/parameter_schema.hpp"
 #include "rths/control/converters.hpp"
 #include "rths/control/tustin_filter.hpp"
 
@@ -26,14 +28,16 @@ class PiPController final : public Controller {
     double lead_a0_per_s = 8570.397339444286; ///< G_T pole, s⁻¹ (> 0)
     ConverterOptions converters;              ///< A/D and D/A range and resolution
 
-    /// False (with `why` naming the field) for non-finite values, a0 ≤ 0, range ≤ 0 or
-    /// resolution ≤ 0.
+    /// False (with `why` naming the study key, e.g. lead_a0) for non-finite values, a0 ≤ 0,
+    /// range ≤ 0 or resolution ≤ 0.
     bool IsValid(std::string* why) const;
   };
 
-  /// Options from study parameters: kp, ki (1/s), lead_b1 (s), lead_b0, lead_a0 (1/s),
-  /// converter_range, converter_resolution; absent ones keep the benchmark's values.
-  static Options options_from(const ControllerParameters& p);
+  /// The study keys: kp, ki (1/s), lead_b1 (s), lead_b0 (1/s), lead_a0 (1/s), converter_range (m),
+  /// converter_resolution (m); absent ones keep the benchmark's values above.
+  static const OptionsSchema<Options>& schema();
+  /// The registry entry "pi-p" (controller_registry.hpp).
+  static ControllerType type();
 
   /// Throws std::invalid_argument with IsValid's message for invalid options.
   PiPController(const ControllerContext& context, const Options& options);

@@ -7,6 +7,8 @@
 
 #include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
+#include "rths/control/controller_registry.hpp"
+#include "rths/control/parameter_schema.hpp"
 
 namespace rths {
 
@@ -40,13 +42,15 @@ class SmcController final : public Controller {
     double kalman_r_m2 = 2.56e-10;  ///< measurement noise R, m² (> 0)
     double lead_tau_s = 0.0;        ///< τ of G_pl, s; 0 means the loop's dt
 
-    /// False (with `why` naming the field and value) for invalid values.
+    /// False (with `why` naming the study key and value) for invalid values.
     bool IsValid(std::string* why) const;
   };
 
-  /// Options from study parameters: a, b_bar, c_bar, d, e, b_uncertainty, c_uncertainty,
-  /// lambda, eta, boundary_layer, kalman_q, kalman_r, lead_tau; absent ones keep the defaults.
-  static Options options_from(const ControllerParameters& p);
+  /// The study keys: a, b_bar, c_bar, d, e, b_uncertainty, c_uncertainty, lambda, eta,
+  /// boundary_layer, kalman_q, kalman_r, lead_tau; absent ones keep the defaults above.
+  static const OptionsSchema<Options>& schema();
+  /// The registry entry "smc" (controller_registry.hpp).
+  static ControllerType type();
 
   /// Throws std::invalid_argument with IsValid's message for invalid options.
   SmcController(const ControllerContext& context, const Options& options);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,6 +38,14 @@ class Handle {
 Handle create_file(const std::filesystem::path& path);
 /// Closes the file, flushing everything, and fsyncs it; throws std::runtime_error naming the path.
 void close_file(Handle& file, const std::filesystem::path& path);
+
+/// Writes a new file at `path` whole or not at all: `contents` fills a file created at a
+/// temporary path beside it ("<path>.tmp-<pid>"), which is then closed, fsynced and renamed into
+/// place. On failure the temporary is removed, the file at `path` (if any) is untouched, and
+/// std::runtime_error says "cannot write WHAT 'PATH': why". `hold_point` names the test hook
+/// (util/test_hooks.hpp) between the write and the rename.
+void write_file_atomically(const std::filesystem::path& path, const std::string& what, const std::string& hold_point,
+                           const std::function<void(Id root)>& contents);
 
 /// Opens an existing file read-only. Throws InputError naming the path.
 Handle open_file_read(const std::filesystem::path& path);

@@ -7,11 +7,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
-#include "rths/io/run_journal.hpp"
+#include "rths/simulation/run_record.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/study/run_index.hpp"
 
 namespace rths {
 
@@ -30,6 +32,7 @@ struct ResultsFile {
   std::string started_at;   ///< ISO 8601 UTC
   std::string finished_at;  ///< ISO 8601 UTC; empty while incomplete
   bool complete = false;      ///< every run (of this shard) is done
+  std::int64_t format_version = 2;  ///< as read (1: written by rths 0.1, other shard membership)
   std::uint32_t shard_index = 0;  ///< a shard file holds the runs ≡ shard_index (mod shard_count)
   std::uint32_t shard_count = 1;  ///< 1 for a whole study
 
@@ -53,7 +56,7 @@ struct ResultsFile {
   /// Per (controller, case, motion), per sample (/runs/<controller>/case<c>/<motion>/).
   struct Combination {
     std::vector<std::int8_t> status;          ///< RunStatus code or kPendingStatus
-    std::vector<double> criteria;             ///< num_samples × 9 (J1 ms, J2–J9 %), NaN if none
+    std::vector<double> criteria;             ///< num_samples × kNumCriteria (J1 ms, J2–J9 %), NaN if none
     std::vector<double> stop_time_s;
     std::vector<double> peak_force_N;
     std::vector<std::int8_t> force_saturated;
@@ -71,14 +74,22 @@ struct ResultsFile {
   };
   std::vector<KeptHistory> histories;
 
-  std::size_t num_combinations() const { return controllers.size() * cases.size() * motions.size(); }
+  /// The numbering of this study's runs and combinations (run_index.hpp).
+  RunIndex run_index() const { return RunIndex(num_samples, controllers.size(), cases.size(), motions.size()); }
+  std::size_t num_combinations() const { return run_index().num_combinations(); }
   std::size_t combination_index(std::size_t controller, std::size_t case_index, std::size_t motion) const {
-    return (controller * cases.size() + case_index) * motions.size() + motion;
+    return run_index().combination(controller, case_index, motion);
   }
   /// Sizes every per-combination array for num_samples, all runs pending.
   void allocate_runs();
-  /// Stores a run record given its campaign run index (sample-major numbering).
-  void store(const RunRecord& r);
+  /// Stores one run's record.
+  void store(std::size_t combination, std::uint64_t sample, const RunRecord& r);
+  /// False while the run is pending.
+  bool has_run(std::size_t combination, std::uint64_t sample) const;
+  /// The stored record of a run that is not pending.
+  RunRecord record(std::size_t combination, std::uint64_t sample) const;
+  /// J1–J9 of one run (NaN where it has none).
+  std::span<const double> criteria_of(std::size_t combination, std::uint64_t sample) const;
   /// Runs done, over all combinations.
   std::uint64_t runs_done() const;
 
@@ -97,7 +108,8 @@ struct ResultsFile {
   static std::pair<std::uint32_t, std::uint32_t> read_shard(const std::filesystem::path& path);
 };
 
-/// "case1" for case label "1", otherwise the label: the group name of a case.
+/// The group name of a case: "case<label>" for a label of digits only ("1" → "case1", a case
+/// file 10.json → "case10"), otherwise the label. analysis/rths_io.py applies the same rule.
 std::string case_group_name(const std::string& label);
 
 }  // namespace rths

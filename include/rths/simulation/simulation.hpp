@@ -11,6 +11,7 @@
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/simulation/criteria.hpp"
+#include "rths/simulation/run_record.hpp"
 #include "rths/simulation/scenario.hpp"
 
 namespace rths {
@@ -27,17 +28,8 @@ enum class TrackingSignal {
   kEstimate,  ///< the controller's tracking estimate (Controller::tracking_estimate_signal)
 };
 
-/// Outcome of a run. Only kOk and kForceLimit runs have criteria.
-enum class RunStatus {
-  kOk,          ///< finished within the force limit
-  kForceLimit,  ///< finished, but the actuator force reached its limit at least once
-  kDiverged,    ///< stopped early: a state became non-finite or ran away
-  kError,       ///< stopped: the controller threw or the setup was invalid (see message)
-};
-
 std::string_view to_string(Fidelity f);
 std::string_view to_string(TrackingSignal s);
-std::string_view to_string(RunStatus s);
 /// Parse "exact"/"simulink" and "measured"/"estimate"; std::nullopt otherwise.
 std::optional<Fidelity> parse_fidelity(std::string_view s);
 std::optional<TrackingSignal> parse_tracking_signal(std::string_view s);
@@ -67,17 +59,10 @@ struct TimeHistory {
   std::vector<std::vector<double>> signals;  ///< ... and their values, signal-major
 };
 
-struct SimulationResult {
-  RunStatus status = RunStatus::kOk;
-  std::string message;          ///< why a run stopped (empty when it finished)
-  double stop_time_s = 0.0;     ///< time of the last tick simulated, s
-  int ticks = 0;                ///< ticks simulated
-  bool force_saturated = false; ///< the actuator force reached ±force_limit_N at some evaluation
-  double peak_force_N = 0.0;    ///< max |f| of the actuator state at the ticks, N
-  Criteria criteria;            ///< J1–J9; NaN unless status is kOk or kForceLimit
+/// A run's record (status, J1–J9, ...) and, when asked, its time histories.
+struct SimulationResult : RunRecord {
+  int ticks = 0;  ///< ticks simulated
   std::optional<TimeHistory> history;
-
-  bool finished() const { return status == RunStatus::kOk || status == RunStatus::kForceLimit; }
 };
 
 /// Runs the loop of BENCHMARK.md §4 for `scenario` on the transfer system `plant` with

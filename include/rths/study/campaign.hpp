@@ -11,32 +11,27 @@
 #include "rths/control/controller.hpp"
 #include "rths/simulation/scenario.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/study/run_index.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths {
-
-/// Indices of one run. Runs are numbered sample-major:
-/// index = ((sample · C + controller) · K + case) · M + motion.
-struct RunKey {
-  std::uint64_t sample = 0;
-  std::uint32_t controller = 0;
-  std::uint32_t case_index = 0;
-  std::uint32_t motion = 0;
-};
 
 inline constexpr int kNumUncertainParameters = 4;  // a3, beta1, beta2, ke
 
 class Campaign {
  public:
-  /// Builds the controllers, samples every plant and prepares every (case, motion) scenario
-  /// (in parallel). Throws InputError for files that cannot be read.
+  /// Samples every plant and prepares every (case, motion) scenario (in parallel); the
+  /// controllers are the study's, built when it was read. Throws InputError for files that
+  /// cannot be read.
   explicit Campaign(Study study);
 
   const Study& study() const { return study_; }
-  std::uint64_t num_runs() const;
+  /// The numbering of the runs (run_index.hpp).
+  const RunIndex& runs() const { return runs_; }
+  std::uint64_t num_runs() const { return runs_.num_runs(); }
   std::uint64_t num_samples() const { return study_.num_samples(); }
-  std::uint64_t run_index(const RunKey& k) const;
-  RunKey run_key(std::uint64_t index) const;
+  std::uint64_t run_index(const RunKey& k) const { return runs_.index(k); }
+  RunKey run_key(std::uint64_t index) const { return runs_.key(index); }
 
   /// The plant of sample i: nominal for sample 0 when the study has a nominal sample;
   /// otherwise the study's distributions at design point i (− 1).
@@ -51,7 +46,7 @@ class Campaign {
   /// The run's options with the study's and the controller entry's settings.
   SimulationOptions options(const RunKey& k, bool record_history) const;
   PlantParameters run_plant(const RunKey& k) const;
-  const Controller& controller(std::uint32_t i) const { return *controllers_.at(i); }
+  const Controller& controller(std::uint32_t i) const { return *study_.controllers.at(i).controller; }
   const Scenario& scenario(std::uint32_t case_index, std::uint32_t motion) const;
 
   /// Runs one (never throws for numerical trouble; see simulate()).
@@ -59,7 +54,7 @@ class Campaign {
 
  private:
   Study study_;
-  std::vector<std::shared_ptr<Controller>> controllers_;
+  RunIndex runs_;
   std::vector<PlantParameters> plants_;
   std::vector<Scenario> scenarios_;  // case-major: case · M + motion
 };

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,7 +29,11 @@ struct ParameterSpec {
 struct ControllerEntry {
   std::string label;  ///< as in the study; letters, digits, '-', '_', '.', '+'
   std::string where;  ///< "FILE:LINE" of its table, for messages
+  std::string tracking_where;  ///< "FILE:LINE" of its tracking_signal, if it has one
   ControllerSpec spec;
+  /// Built once when the study is read (plug-ins loaded then); shared by every run, on every
+  /// thread (Controller methods are const).
+  std::shared_ptr<const Controller> controller;
   std::optional<double> plant_gain;              ///< overrides the plant's command gain
   std::optional<Fidelity> fidelity;              ///< overrides the study's fidelity
   std::optional<TrackingSignal> tracking_signal; ///< overrides the study's tracking signal
@@ -71,11 +76,15 @@ struct Study {
   TrackingSignal tracking_signal = TrackingSignal::kMeasured;
   std::filesystem::path output;  ///< results file (relative to the working directory)
   HistoryPolicy histories;
+  /// See hash(); set by the reader (empty: the hash of `text` alone).
+  std::string identity_hash;
 
   std::uint64_t num_samples() const { return perturbed_samples + (nominal_sample ? 1 : 0); }
   /// Names of the parameters that vary (the design's dimensions, in order).
   std::vector<std::string> varying_parameters() const;
-  /// FNV-1a 64 of the text, as 16 hex digits: any edit makes a different study.
+  /// The study's identity, 16 hex digits: FNV-1a 64 of the text and of every file it names
+  /// (case and motion files, plug-ins, controller `path` parameters). Any edit of the text or
+  /// of those files makes a different study; a study that names no files hashes its text alone.
   std::string hash() const;
 
   /// Parses and validates. Throws InputError "FILE:LINE: key 'K': what was expected".

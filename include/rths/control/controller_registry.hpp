@@ -1,0 +1,39 @@
+// The controller types rths knows by name. Each type is registered once (controller_registry.cpp
+// lists the built-ins) with its parameter schema and a builder; after that the study reader,
+// `rths simulate --controller`, `rths controllers`, --help texts and error messages know it.
+// Plug-ins (rths/plugin.hpp) are not types of this registry: they are named by their file.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rths/control/controller.hpp"
+#include "rths/control/controller_parameters.hpp"
+#include "rths/control/parameter_schema.hpp"
+
+namespace rths {
+
+/// One controller type.
+struct ControllerType {
+  std::string name;            ///< as in `type = "..."` and `--controller`
+  std::string summary;         ///< one line, for listings
+  ParameterSchema parameters;  ///< every parameter it takes
+  /// Builds a controller from given parameters (checked against `parameters` by the builder).
+  /// Throws InputError for bad parameters.
+  std::function<std::shared_ptr<Controller>(const ControllerContext&, const ControllerParameters&)> build;
+};
+
+/// Every registered type, in registration order (built-ins first).
+const std::deque<ControllerType>& controller_types();
+/// The type called `name`, or nullptr.
+const ControllerType* find_controller_type(const std::string& name);
+/// "pi-p, smc": the registered names, for messages and help.
+std::string controller_type_list();
+/// Adds a type (e.g. from a test or an embedding program) before any study is read. Throws
+/// std::logic_error when the name is taken.
+void register_controller_type(ControllerType type);
+
+}  // namespace rths

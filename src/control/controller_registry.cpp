@@ -1,0 +1,55 @@
+#include "rths/control/controller_registry.hpp"
+
+#include <deque>
+#include <mutex>
+#include <stdexcept>
+
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/smc_controller.hpp"
+
+namespace rths {
+namespace {
+
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+/// The built-in types: one line each.
+std::deque<ControllerType>& registry() {
+  static std::deque<ControllerType> types = {
+      PiPController::type(),
+      SmcController::type(),
+  };
+  return types;
+}
+
+}  // namespace
+
+const std::deque<ControllerType>& controller_types() {
+  std::lock_guard lock(registry_mutex());
+  return registry();
+}
+
+const ControllerType* find_controller_type(const std::string& name) {
+  for (const auto& t : controller_types()) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+std::string controller_type_list() {
+  std::string out;
+  for (const auto& t : controller_types()) out += (out.empty() ? "" : ", ") + t.name;
+  return out;
+}
+
+void register_controller_type(ControllerType type) {
+  std::lock_guard lock(registry_mutex());
+  for (const auto& t : registry()) {
+    if (t.name == type.name) throw std::logic_error("controller type '" + type.name + "' is registered twice");
+  }
+  registry().push_back(std::move(type));
+}
+
+}  // namespace rths
