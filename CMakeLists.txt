@@ -117,6 +117,7 @@ add_executable(rths
   src/cli/results_commands.cpp
   src/cli/merge_command.cpp
   src/cli/report_command.cpp
+  src/cli/controllers_command.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 if(RTHS_WITH_MPI)

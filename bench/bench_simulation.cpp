@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   const double setup_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
   fmt::print("scenario setup (record sampling + exact reference response): {:.1f} ms, {} ticks\n",
              setup_ms, scenario.num_ticks());
-  const rths::ControllerContext context{rths::kDt_s, rths::PlantParameters{}};
+  const rths::ControllerContext context{};
   for (const std::string type : {"pi-p", "smc"}) {
     rths::ControllerSpec spec;
     spec.type = type;

@@ -45,7 +45,7 @@ int run_reproduce(const ReproduceArgs& a) {
       {"PI-P", "pi-p", Fidelity::kExact, 1.0261, TrackingSignal::kMeasured},
       {"SMC", "smc", Fidelity::kExact, 1.0261, TrackingSignal::kMeasured},
   };
-  const ControllerContext context{kDt_s, PlantParameters{}};
+  const ControllerContext context{};
   const GroundMotion motion = GroundMotion::from_name_or_file(a.motion);
   std::vector<std::vector<Criteria>> table(settings.size());
   for (int c = 1; c <= 4; ++c) {

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "rths/control/controller_factory.hpp"
+#include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/io/history_writer.hpp"
 #include "rths/simulation/simulation.hpp"
@@ -147,6 +148,73 @@ int replay_study_run(const SimulateArgs& a) {
   return report_run(a, scenario, result, meta);
 }
 
+/// A --param value as the parameter's declared kind wants it (number, integer, flag, text or
+/// path); for plug-ins, which declare none, a number when it reads as one, true/false as a flag,
+/// otherwise text.
+ControllerParameters::Value parse_param_value(const ParameterInfo* info, const std::string& name,
+                                              const std::string& value) {
+  auto number = [&](bool whole) -> std::optional<ControllerParameters::Value> {
+    try {
+      std::size_t used = 0;
+      if (whole) {
+        const long long x = std::stoll(value, &used);
+        if (used == value.size()) return x;
+      } else {
+        const double x = std::stod(value, &used);
+        if (used == value.size()) return x;
+      }
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
+  };
+  const ParameterKind kind = info ? info->kind : ParameterKind::kString;
+  if (info && kind != ParameterKind::kString && kind != ParameterKind::kPath) {
+    std::optional<ControllerParameters::Value> v;
+    if (kind == ParameterKind::kFlag && (value == "true" || value == "false")) v = value == "true";
+    if (kind == ParameterKind::kNumber) v = number(false);
+    if (kind == ParameterKind::kInteger) v = number(true);
+    if (!v) {
+      throw InputError("--param " + name + "=" + value + ": expected " +
+                       (kind == ParameterKind::kFlag ? std::string("true or false") : "a " + std::string(to_string(kind))));
+    }
+    return *v;
+  }
+  if (info) return value;
+  if (value == "true" || value == "false") return value == "true";
+  if (auto v = number(false)) return *v;
+  return value;
+}
+
+/// The controller the options describe: a registered type or a plug-in, with its parameters.
+/// The shorthands --kp, --ki, --lambda, --eta, --kalman-q and --no-boundary-layer are
+/// --param kp=..., ki=..., lambda=..., eta=..., kalman_q=... and boundary_layer=false.
+ControllerSpec controller_spec(const SimulateArgs& a) {
+  ControllerSpec spec;
+  const bool is_plugin = a.controller.find(".so") != std::string::npos || a.controller.find('/') != std::string::npos;
+  if (is_plugin) spec.plugin = a.controller;
+  else spec.type = a.controller;
+  const ControllerType* type = is_plugin ? nullptr : find_controller_type(a.controller);
+  if (!is_plugin && !type) {
+    throw InputError("--controller '" + a.controller + "': expected " + controller_type_list() +
+                     " or a plug-in shared library (path/to/libname.so)");
+  }
+  spec.parameters = ControllerParameters("controller '" + a.controller + "'");
+  if (a.kp) spec.parameters.set("kp", *a.kp, "--kp");
+  if (a.ki) spec.parameters.set("ki", *a.ki, "--ki");
+  if (a.kalman_q) spec.parameters.set("kalman_q", *a.kalman_q, "--kalman-q");
+  if (a.no_boundary_layer) spec.parameters.set("boundary_layer", false, "--no-boundary-layer");
+  if (a.lambda) spec.parameters.set("lambda", *a.lambda, "--lambda");
+  if (a.eta) spec.parameters.set("eta", *a.eta, "--eta");
+  for (const auto& kv : a.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--param '" + kv + "': expected NAME=VALUE");
+    const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
+    const ParameterInfo* info = type ? type->parameters.find(name) : nullptr;
+    spec.parameters.set(name, parse_param_value(info, name, value), "--param " + name);
+  }
+  return spec;
+}
+
 int run_simulate(const SimulateArgs& a) {
   if (!a.study.empty()) return replay_study_run(a);
   const auto fidelity = parse_fidelity(a.fidelity);
@@ -163,38 +231,8 @@ int run_simulate(const SimulateArgs& a) {
   std::string why;
   if (!plant.IsValid(&why)) throw InputError(why);
 
-  ControllerSpec spec;
-  const bool is_plugin = a.controller.find(".so") != std::string::npos || a.controller.find('/') != std::string::npos;
-  if (is_plugin) spec.plugin = a.controller;
-  else spec.type = a.controller;
-  spec.parameters = ControllerParameters("controller '" + a.controller + "'");
-  // Options given on the command line become the controller's parameters (checked by it).
-  if (a.kp) spec.parameters.set("kp", *a.kp, "--kp");
-  if (a.ki) spec.parameters.set("ki", *a.ki, "--ki");
-  if (a.kalman_q) spec.parameters.set("kalman_q", *a.kalman_q, "--kalman-q");
-  if (a.no_boundary_layer) spec.parameters.set("boundary_layer", false, "--no-boundary-layer");
-  if (a.lambda) spec.parameters.set("lambda", *a.lambda, "--lambda");
-  if (a.eta) spec.parameters.set("eta", *a.eta, "--eta");
-  for (const auto& kv : a.params) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("--param '" + kv + "': expected NAME=VALUE");
-    const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
-    if (value == "true" || value == "false") {
-      spec.parameters.set(name, value == "true", "--param");
-      continue;
-    }
-    try {
-      std::size_t used = 0;
-      const double x = std::stod(value, &used);
-      if (used == value.size()) {
-        spec.parameters.set(name, x, "--param");
-        continue;
-      }
-    } catch (const std::exception&) {
-    }
-    spec.parameters.set(name, value, "--param");
-  }
-  const ControllerContext context{kDt_s, PlantParameters{}};
+  const ControllerSpec spec = controller_spec(a);
+  const ControllerContext context{};
   const auto controller = make_controller(spec, context);
 
   const Scenario scenario = Scenario::make(StructureCase::from_name_or_file(a.case_name),
@@ -221,8 +259,9 @@ Command add_simulate_command(CLI::App& app) {
       "Run one virtual RTHS simulation and print J1-J9 (J1 in ms, J2-J9 in %).\n"
       "Exit status: 0 finished, 3 the run diverged or failed, 2 bad input.");
   sub->add_option("--controller", args->controller,
-                  "Controller: pi-p, smc, or a plug-in shared library (path/to/libname.so); with --study: a "
-                  "controller label of the study")
+                  "Controller: " + controller_type_list() +
+                      " (`rths controllers` lists their parameters), or a plug-in shared library "
+                      "(path/to/libname.so); with --study: a controller label of the study")
       ->required();
   sub->add_option("--case", args->case_name,
                   "Partitioning case 1-4, or a JSON case file (mass_kg, stiffness_N_per_m, "
@@ -247,18 +286,19 @@ Command add_simulate_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"measured", "estimate"}));
   sub->add_option("--seed", args->seed, "Sensor-noise seed (non-negative integer)")->capture_default_str();
   sub->add_flag("--no-noise", args->no_noise, "Turn the sensor noise off");
-  sub->add_option("--kp", args->kp, "PI-P proportional gain (default 2)")->check(finite_number());
-  sub->add_option("--ki", args->ki, "PI-P integral gain, 1/s (default 95)")->check(finite_number());
-  sub->add_option("--kalman-q", args->kalman_q,
-                  "SMC estimator process noise Q on u (>= 0; 0 gives L = 0, the paper's choice)")
-      ->check(finite_number());
-  sub->add_flag("--no-boundary-layer", args->no_boundary_layer, "SMC: sat = sign(E), no boundary layer");
-  sub->add_option("--lambda", args->lambda, "SMC sliding-surface slope lambda, 1/s (default 188)")
-      ->check(finite_number());
-  sub->add_option("--eta", args->eta, "SMC reaching gain eta (default 0.1)")->check(finite_number());
   sub->add_option("--param", args->params,
-                  "NAME=VALUE: a controller parameter (repeatable), e.g. --param kp=2.5; for plug-ins")
+                  "NAME=VALUE: a controller parameter (repeatable), e.g. --param kp=2.5; `rths controllers` "
+                  "lists each type's parameters with units, defaults and ranges")
       ->take_all();
+  // Shorthands kept for scripts written against rths 0.1.
+  sub->add_option("--kp", args->kp, "= --param kp=VALUE")->check(finite_number())->group("Shorthands");
+  sub->add_option("--ki", args->ki, "= --param ki=VALUE")->check(finite_number())->group("Shorthands");
+  sub->add_option("--kalman-q", args->kalman_q, "= --param kalman_q=VALUE")->check(finite_number())
+      ->group("Shorthands");
+  sub->add_flag("--no-boundary-layer", args->no_boundary_layer, "= --param boundary_layer=false")
+      ->group("Shorthands");
+  sub->add_option("--lambda", args->lambda, "= --param lambda=VALUE")->check(finite_number())->group("Shorthands");
+  sub->add_option("--eta", args->eta, "= --param eta=VALUE")->check(finite_number())->group("Shorthands");
   sub->add_option("--history", args->history,
                   "Write the time histories to this HDF5 file (t, x1-x3 and reference, x_m, f_m, "
                   "y_gc, controller signals)");

@@ -44,6 +44,20 @@ std::string controller_type_list() {
   return out;
 }
 
+std::string controller_types_markdown() {
+  std::string out;
+  for (const auto& t : controller_types()) {
+    out += "### `type = \"" + t.name + "\"`\n\n" + t.summary + ".\n\n" + t.parameters.markdown() + "\n";
+  }
+  return out;
+}
+
+std::string controller_types_text() {
+  std::string out;
+  for (const auto& t : controller_types()) out += t.name + ": " + t.summary + "\n" + t.parameters.text() + "\n";
+  return out;
+}
+
 void register_controller_type(ControllerType type) {
   std::lock_guard lock(registry_mutex());
   for (const auto& t : registry()) {

@@ -219,9 +219,9 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
         const auto& comb = r.combinations[r.combination_index(ci, k, m)];
         corr.group_starts.push_back(corr.rows.size());
         if (saltelli) sobol.group_starts.push_back(sobol.rows.size());
-        for (int j = 0; j < 9; ++j) {
+        for (int j = 0; j < kNumCriteria; ++j) {
           std::vector<double> y(n);
-          for (std::size_t i = 0; i < n; ++i) y[i] = comb.criteria[i * 9 + static_cast<std::size_t>(j)];
+          for (std::size_t i = 0; i < n; ++i) y[i] = comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)];
           const auto partial = prcc(params, y);
           for (std::size_t v = 0; v < varying.size(); ++v) {
             const auto s = spearman(params[v], y);

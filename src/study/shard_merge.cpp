@@ -8,10 +8,19 @@
 
 namespace rths {
 
-ResultsFile merge_shards(const std::vector<std::filesystem::path>& shards) {
-  if (shards.empty()) throw InputError("merge: no shard files given");
-  std::vector<ResultsFile> files;
-  for (const auto& p : shards) files.push_back(ResultsFile::read(p));
+namespace {
+
+/// Runs of shard `f` still pending.
+std::uint64_t pending_in_shard(const ResultsFile& f) {
+  const std::uint64_t runs = f.run_index().num_runs();
+  std::uint64_t total = 0;
+  for (std::uint64_t r = 0; r < runs; ++r) total += RunIndex::in_shard(r, f.shard_index, f.shard_count);
+  return total - f.runs_done();
+}
+
+/// Every shard belongs to the same study, is one of the same N, appears once, is complete and
+/// is not missing; else InputError naming the file.
+void check_shards(const std::vector<ResultsFile>& files, const std::vector<std::filesystem::path>& shards) {
   const ResultsFile& first = files.front();
   const std::uint32_t count = first.shard_count;
   std::map<std::uint32_t, std::filesystem::path> seen;
@@ -26,6 +35,11 @@ ResultsFile merge_shards(const std::vector<std::filesystem::path>& shards) {
       throw InputError(fmt::format("merge: '{}' is shard {} of {}, but '{}' is one of {}", shards[i].string(),
                                    f.shard_index, f.shard_count, shards[0].string(), count));
     }
+    if (f.format_version < 2 && count > 1) {
+      throw InputError(fmt::format("merge: '{}' was written by an older rths whose shards hold other runs; run its "
+                                   "shards again with this rths",
+                                   shards[i].string()));
+    }
     if (const auto it = seen.find(f.shard_index); it != seen.end()) {
       throw InputError(fmt::format("merge: shard {} of {} given twice: '{}' and '{}'", f.shard_index, count,
                                    it->second.string(), shards[i].string()));
@@ -34,15 +48,8 @@ ResultsFile merge_shards(const std::vector<std::filesystem::path>& shards) {
     if (!f.complete) {
       throw InputError(fmt::format("merge: '{}' (shard {} of {}) is incomplete: {} runs still pending; re-run "
                                    "`rths run STUDY --shard {}/{}` to finish it",
-                                   shards[i].string(), f.shard_index, count,
-                                   [&] {
-                                     std::uint64_t total = 0;
-                                     for (std::uint64_t r = 0; r < f.num_samples * f.num_combinations(); ++r) {
-                                       total += r % count == f.shard_index;
-                                     }
-                                     return total - f.runs_done();
-                                   }(),
-                                   f.shard_index, count));
+                                   shards[i].string(), f.shard_index, count, pending_in_shard(f), f.shard_index,
+                                   count));
     }
   }
   std::string missing;
@@ -53,52 +60,57 @@ ResultsFile merge_shards(const std::vector<std::filesystem::path>& shards) {
     throw InputError(fmt::format("merge: study '{}' was split into {} shards; missing shard{} {}", first.study_name,
                                  count, missing.find(',') == std::string::npos ? "" : "s", missing));
   }
+}
 
+/// The shards' runs in one file: each run must come from exactly one shard.
+ResultsFile combine(const std::vector<ResultsFile>& files, const std::vector<std::filesystem::path>& shards) {
+  const ResultsFile& first = files.front();
   ResultsFile out = first;
   out.shard_index = 0;
   out.shard_count = 1;
+  out.format_version = 2;
   out.histories.clear();
   out.allocate_runs();
-  const std::size_t per_sample = out.num_combinations();
-  std::vector<const std::filesystem::path*> owner(out.num_samples * per_sample, nullptr);
+  const RunIndex runs = out.run_index();
+  std::vector<const std::filesystem::path*> owner(runs.num_runs(), nullptr);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const ResultsFile& f = files[i];
     if (f.sample_values != first.sample_values) {
       throw InputError(fmt::format("merge: '{}' holds other plant samples than '{}'", shards[i].string(), shards[0].string()));
     }
-    for (std::size_t c = 0; c < per_sample; ++c) {
-      const auto& comb = f.combinations[c];
+    for (std::size_t c = 0; c < runs.num_combinations(); ++c) {
       for (std::uint64_t s = 0; s < f.num_samples; ++s) {
-        if (comb.status[s] == kPendingStatus) continue;
-        const std::uint64_t run = s * per_sample + c;
+        if (!f.has_run(c, s)) continue;
+        const std::uint64_t run = runs.index(c, s);
         if (owner[run]) {
           throw InputError(fmt::format("merge: run {} (sample {}, {}) is in both '{}' and '{}'", run, s,
-                                       out.controllers[c / (out.cases.size() * out.motions.size())],
-                                       owner[run]->string(), shards[i].string()));
+                                       out.controllers[runs.combination_key(c).controller], owner[run]->string(),
+                                       shards[i].string()));
         }
         owner[run] = &shards[i];
-        auto& dst = out.combinations[c];
-        dst.status[s] = comb.status[s];
-        std::copy_n(comb.criteria.begin() + static_cast<long>(s * 9), 9, dst.criteria.begin() + static_cast<long>(s * 9));
-        dst.stop_time_s[s] = comb.stop_time_s[s];
-        dst.peak_force_N[s] = comb.peak_force_N[s];
-        dst.force_saturated[s] = comb.force_saturated[s];
-        dst.message[s] = comb.message[s];
+        out.store(c, s, f.record(c, s));
       }
     }
   }
   for (std::uint64_t run = 0; run < owner.size(); ++run) {
     if (!owner[run]) throw InputError(fmt::format("merge: run {} is in no shard", run));
   }
-  std::string started = first.started_at, finished = first.finished_at;
   for (const auto& f : files) {
-    started = std::min(started, f.started_at);
-    finished = std::max(finished, f.finished_at);
+    out.started_at = std::min(out.started_at, f.started_at);
+    out.finished_at = std::max(out.finished_at, f.finished_at);
   }
-  out.started_at = started;
-  out.finished_at = finished;
   out.complete = true;
   return out;
+}
+
+}  // namespace
+
+ResultsFile merge_shards(const std::vector<std::filesystem::path>& shards) {
+  if (shards.empty()) throw InputError("merge: no shard files given");
+  std::vector<ResultsFile> files;
+  for (const auto& p : shards) files.push_back(ResultsFile::read(p));
+  check_shards(files, shards);
+  return combine(files, shards);
 }
 
 }  // namespace rths

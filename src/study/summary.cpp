@@ -13,7 +13,7 @@ std::string num(double v, int digits = 3) { return std::isfinite(v) ? fmt::forma
 
 std::vector<double> column(const ResultsFile::Combination& c, int j, std::size_t n) {
   std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = c.criteria[i * 9 + static_cast<std::size_t>(j)];
+  for (std::size_t i = 0; i < n; ++i) out[i] = c.criteria[i * kNumCriteria + static_cast<std::size_t>(j)];
   return out;
 }
 
@@ -55,7 +55,7 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
         std::size_t not_ok = 0;
         for (auto s : comb.status) not_ok += s > 0;
         t.group_starts.push_back(t.rows.size());
-        for (int j = 0; j < 9; ++j) {
+        for (int j = 0; j < kNumCriteria; ++j) {
           const auto s = describe(column(comb, j, n));
           t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", j + 1),
                             std::to_string(s.count), std::to_string(not_ok), num(s.mean), num(s.std), num(s.min),
@@ -78,7 +78,7 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
       p.label = fmt::format("tab:{}-{}-{}", r.study_name, r.motions[m], kind == 0 ? "mean" : "nominal");
       p.headers = {"Case", "Controller"};
       p.numeric = {false, false};
-      for (int j = 0; j < 9; ++j) {
+      for (int j = 0; j < kNumCriteria; ++j) {
         p.headers.push_back(j_header(j, TableFormat::kLatex));
         p.numeric.push_back(true);
       }
@@ -87,7 +87,7 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
         for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
           const auto& comb = r.combinations[r.combination_index(ci, k, m)];
           std::vector<std::string> row = {ci == 0 ? r.cases[k] : "", r.controllers[ci]};
-          for (int j = 0; j < 9; ++j) {
+          for (int j = 0; j < kNumCriteria; ++j) {
             if (kind == 1) {
               row.push_back(num(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
             } else {
@@ -117,7 +117,7 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
       t.group_starts.push_back(t.rows.size());
       const auto& ca = r.combinations[r.combination_index(ia, k, m)];
       const auto& cb = r.combinations[r.combination_index(ib, k, m)];
-      for (int j = 0; j < 9; ++j) {
+      for (int j = 0; j < kNumCriteria; ++j) {
         const auto c = compare_paired(column(ca, j, r.num_samples), column(cb, j, r.num_samples));
         t.rows.push_back({r.cases[k], r.motions[m], fmt::format("J{}", j + 1), std::to_string(c.count),
                           num(c.share_a_better), num(c.mean_difference, 4), num(c.ci95_low, 4), num(c.ci95_high, 4)});
@@ -130,7 +130,7 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
 std::string export_csv(const ResultsFile& r) {
   std::string out = "sample,controller,case,motion";
   for (const auto& p : r.parameter_names) out += "," + p;
-  for (int j = 1; j <= 9; ++j) out += fmt::format(",J{}", j);
+  for (int j = 1; j <= kNumCriteria; ++j) out += fmt::format(",J{}", j);
   out += ",status\n";
   const std::size_t np = r.parameter_names.size();
   for (std::uint64_t i = 0; i < r.num_samples; ++i) {
@@ -140,7 +140,7 @@ std::string export_csv(const ResultsFile& r) {
           const auto& comb = r.combinations[r.combination_index(ci, k, m)];
           out += fmt::format("{},{},{},{}", i, r.controllers[ci], r.cases[k], r.motions[m]);
           for (std::size_t p = 0; p < np; ++p) out += fmt::format(",{}", r.sample_values[i * np + p]);
-          for (int j = 0; j < 9; ++j) out += fmt::format(",{}", comb.criteria[i * 9 + static_cast<std::size_t>(j)]);
+          for (int j = 0; j < kNumCriteria; ++j) out += fmt::format(",{}", comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
           out += "," + status_name(comb.status[i]) + "\n";
         }
       }

@@ -47,10 +47,11 @@ struct SignalInfo {
 /// Timing contract, per tick k (t_k = k·dt):
 ///  1. update_discrete(inputs at t_k, xc(t_k), xd): a discrete controller computes its new
 ///     discrete state, including any held output, from the samples at t_k.
-///  2. evaluate(...) at the four RK4 stages of [t_k, t_k+1] (times t_k, t_k + dt/2 twice,
+///  2. signals(inputs at t_k, xc(t_k), xd as just updated) fills the logged signals for tick k,
+///     before the step is integrated.
+///  3. evaluate(...) at the four RK4 stages of [t_k, t_k+1] (times t_k, t_k + dt/2 twice,
 ///     t_k + dt): returns y_gc at that stage and writes dxc/dt. A purely discrete controller
 ///     returns its held output from xd and has no continuous states.
-///  3. signals(inputs at t_k, xc(t_k), xd) fills the logged signals for tick k.
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -76,7 +77,7 @@ class Controller {
     (void)xd;
   }
 
-  /// Step 2: the command y_gc (m) at this evaluation; writes the derivative of xc into dxc
+  /// Step 3: the command y_gc (m) at this evaluation; writes the derivative of xc into dxc
   /// (same size as xc).
   virtual double evaluate(const ControllerInputs& in, std::span<const double> xc,
                           std::span<const double> xd, std::span<double> dxc) const = 0;
@@ -84,7 +85,7 @@ class Controller {
   /// The extra signals this controller logs (default none).
   virtual std::vector<SignalInfo> signal_info() const { return {}; }
 
-  /// Step 3: values of signal_info()'s signals at tick k, into `out` (same size).
+  /// Step 2: values of signal_info()'s signals at tick k, into `out` (same size).
   virtual void signals(const ControllerInputs& in, std::span<const double> xc,
                        std::span<const double> xd, std::span<double> out) const {
     (void)in;

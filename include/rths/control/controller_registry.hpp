@@ -32,6 +32,12 @@ const std::deque<ControllerType>& controller_types();
 const ControllerType* find_controller_type(const std::string& name);
 /// "pi-p, smc": the registered names, for messages and help.
 std::string controller_type_list();
+/// Every type's parameters as Markdown (a heading, the summary and ParameterSchema::markdown()
+/// per type): the block docs/study-format.md holds, and `rths controllers --format markdown`.
+std::string controller_types_markdown();
+/// The same as plain text, for `rths controllers`.
+std::string controller_types_text();
+
 /// Adds a type (e.g. from a test or an embedding program) before any study is read. Throws
 /// std::logic_error when the name is taken.
 void register_controller_type(ControllerType type);
