@@ -28,7 +28,7 @@ const Scenario& short_scenario() {
 std::shared_ptr<Controller> controller(const std::string& type) {
   ControllerSpec spec;
   spec.type = type;
-  return make_controller(spec, {kDt_s, {}});
+  return make_controller(spec, ControllerContext{});
 }
 
 /// A continuous test controller: one state with xc' = 1 (so xc = t), command 0, logs xc.
@@ -45,6 +45,32 @@ class ClockController final : public Controller {
   void signals(const ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                std::span<double> out) const override {
     out[0] = xc[0] - in.t_s;  // 0 when the state is integrated with the loop
+  }
+};
+
+/// Counts ticks in a discrete state and logs it with its clock state: shows when signals() is
+/// called within a tick.
+class TickCounter final : public Controller {
+ public:
+  std::string name() const override { return "tick-counter"; }
+  int num_continuous_states() const override { return 1; }
+  int num_discrete_states() const override { return 1; }
+  void update_discrete(const ControllerInputs&, std::span<const double>, std::span<double> xd) const override {
+    xd[0] += 1.0;
+  }
+  double evaluate(const ControllerInputs&, std::span<const double>, std::span<const double>,
+                  std::span<double> dxc) const override {
+    dxc[0] = 1.0;
+    return 0.0;
+  }
+  std::vector<SignalInfo> signal_info() const override {
+    return {{"xc", "s", "clock state"}, {"ticks", "1", "discrete updates so far"}, {"t", "s", "input time"}};
+  }
+  void signals(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
+               std::span<double> out) const override {
+    out[0] = xc[0];
+    out[1] = xd[0];
+    out[2] = in.t_s;
   }
 };
 
@@ -180,4 +206,20 @@ TEST_CASE("a run without excitation has undefined criteria and says so") {
   const auto r = simulate(quiet, {}, *controller("pi-p"), {});
   CHECK(r.status == RunStatus::kError);
   CHECK_THAT(r.message, Catch::Contains("zero variance"));
+}
+
+TEST_CASE("signals are logged after the discrete update and before RK4, as controller.hpp says") {
+  const TickCounter counter;
+  SimulationOptions o;
+  o.record_history = true;
+  const auto r = simulate(short_scenario(), {}, counter, o);
+  REQUIRE(r.history);
+  const auto& h = *r.history;
+  REQUIRE(h.signals.size() == 3);
+  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{100}, h.t_s.size() - 1}) {
+    INFO("tick " << k);
+    CHECK(h.signals[2][k] == h.t_s[k]);                          // the inputs of t_k
+    CHECK(h.signals[1][k] == static_cast<double>(k + 1));        // xd after tick k's update
+    CHECK(h.signals[0][k] == Approx(h.t_s[k]).margin(1e-12));    // xc(t_k), not xc(t_k+1)
+  }
 }

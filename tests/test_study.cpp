@@ -3,7 +3,9 @@
 #include "rths/error.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
+#include "rths/io/results_file.hpp"
 #include "rths/study/study.hpp"
+#include "test_util.hpp"
 
 using namespace rths;
 
@@ -19,6 +21,20 @@ type = "pi-p"
 void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
   try {
     Study::from_text(text, "s.toml");
+    FAIL("expected an error for:\n" << text);
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* f : fragments) {
+      INFO("message: " << m);
+      CHECK(m.find(f) != std::string::npos);
+    }
+  }
+}
+
+/// As expect_error, for a study whose files are in `dir`.
+void expect_error_in(const rths::test::TempDir& dir, const std::string& text, std::initializer_list<const char*> fragments) {
+  try {
+    Study::from_text(text, "s.toml", dir.path());
     FAIL("expected an error for:\n" << text);
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -153,4 +169,38 @@ TEST_CASE("the shipped studies parse") {
   CHECK(p5.fidelity == Fidelity::kSimulink);
   CHECK(p5.controllers[1].plant_gain == 1.0);
   CHECK(p5.controllers[1].tracking_signal == TrackingSignal::kEstimate);
+}
+
+TEST_CASE("checks after parsing name the file, the line and the key") {
+  expect_error("name = \"t\"\nsamples = 1\nmethod = \"saltelli\"\n[controllers.A]\ntype = \"pi-p\"\n",
+               {"s.toml:2", "samples", "base size"});
+  expect_error("name = \"t\"\nmethod = \"saltelli\"\nsamples = 4\n[parameters.a3]\ndistribution = \"fixed\"\nvalue = 3\n"
+               "[parameters.beta1]\ndistribution = \"fixed\"\nvalue = 425\n[parameters.beta2]\ndistribution = "
+               "\"fixed\"\nvalue = 1e5\n[parameters.ke]\ndistribution = \"fixed\"\nvalue = 1e6\n[controllers.A]\ntype = \"pi-p\"\n",
+               {"s.toml:2", "method", "varying"});
+  expect_error("name = \"t\"\nsamples = 0\nnominal_sample = false\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "samples"});
+  expect_error("samples = 3\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:1", "name", "required"});
+  expect_error("name = \"t\"\nsamples = 3\n", {"s.toml:1", "controllers", "required"});
+  expect_error("name = \"t\"\nnominal_sample = false\nsamples = 2\n[histories]\nkeep = \"nominal\"\n[controllers.A]\ntype = \"pi-p\"\n",
+               {"s.toml:5", "histories.keep"});
+  expect_error("name = \"t\"\nmotions = [\"kobe\",\n  \"kobe\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:3", "twice"});
+  expect_error("name = \"t\"\ntracking_signal = \"estimate\"\n[controllers.A]\ntype = \"pi-p\"\n",
+               {"s.toml:2", "tracking_signal", "controller 'A'"});
+}
+
+TEST_CASE("case labels map to distinct results groups: digits get the case prefix, whatever their length") {
+  CHECK(case_group_name("1") == "case1");
+  CHECK(case_group_name("10") == "case10");
+  CHECK(case_group_name("stiff-frame") == "stiff-frame");
+  CHECK(case_group_name("case1") == "case1");
+  rths::test::TempDir dir;
+  const std::string json = R"({"mass_kg": [1000, 1000, 1000], "stiffness_N_per_m": [[2e6, -1e6, 0], [-1e6, 2e6, -1e6], [0, -1e6, 1e6]], "modal_damping_ratios": [0.02, 0.02, 0.02]})";
+  dir.file("case1.json", json);
+  dir.file("10.json", json);
+  expect_error_in(dir, "name = \"t\"\ncases = [1, \"case1.json\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "twice"});
+  const Study s = Study::from_text("name = \"t\"\ncases = [1, \"10.json\"]\n[controllers.A]\ntype = \"pi-p\"\n", "s.toml",
+                                   dir.path());
+  REQUIRE(s.cases.size() == 2);
+  CHECK(s.cases[1].label == "10");
+  CHECK(case_group_name(s.cases[1].label) == "case10");
 }

@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
 
 #include "commands.hpp"
 #include "rths/error.hpp"
@@ -53,15 +57,46 @@ void write_file(const std::filesystem::path& p, const std::string& text) {
   if (!out) throw InputError("cannot write '" + p.string() + "'");
 }
 
+/// Runs an analysis script; on failure, InputError with the script's own last lines of error
+/// output. Only a missing module is reported as missing packages.
 void run_script(const std::filesystem::path& dir, const std::string& script, const std::string& args) {
-  const std::string cmd = quote(python()) + " " + quote((dir / script).string()) + " " + args;
+  char log_name[] = "/tmp/rths-report-XXXXXX";
+  const int fd = ::mkstemp(log_name);
+  if (fd < 0) throw std::runtime_error("cannot create a temporary file for " + script + "'s messages");
+  ::close(fd);
+  const std::filesystem::path log(log_name);
+  const std::string cmd = quote(python()) + " " + quote((dir / script).string()) + " " + args + " 2>" + quote(log.string());
   const int status = std::system(cmd.c_str());
-  if (status != 0) {
-    throw InputError(fmt::format("{} failed (exit status {}). The figures need Python 3 with h5py, numpy and "
-                                 "matplotlib: apt-get install python3-h5py python3-numpy python3-matplotlib "
-                                 "(or set RTHS_PYTHON); use --no-figures for the tables alone",
-                                 script, status));
+  std::string errors;
+  {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    errors = text.str();
   }
+  std::error_code ec;
+  std::filesystem::remove(log, ec);
+  if (status == 0) {
+    fmt::print(stderr, "{}", errors);  // warnings, if any
+    return;
+  }
+  // The last lines say what went wrong (a traceback ends with the exception).
+  std::vector<std::string> lines;
+  std::istringstream in(errors);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  std::string tail;
+  for (std::size_t i = lines.size() > 6 ? lines.size() - 6 : 0; i < lines.size(); ++i) tail += "\n  " + lines[i];
+  const bool missing_module = errors.find("ModuleNotFoundError") != std::string::npos ||
+                              errors.find("ImportError") != std::string::npos || status == 127 * 256;
+  const std::string advice =
+      missing_module ? "\nThe figures need Python 3 with h5py, numpy and matplotlib: apt-get install python3-h5py "
+                       "python3-numpy python3-matplotlib (or set RTHS_PYTHON); use --no-figures for the tables alone"
+                     : "";
+  throw std::runtime_error(fmt::format("{} failed (exit status {}){}{}", script,
+                                       WIFEXITED(status) ? WEXITSTATUS(status) : status,
+                                       tail.empty() ? "" : ":" + tail, advice));
 }
 
 int run_report(const ReportArgs& a) {

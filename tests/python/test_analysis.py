@@ -146,6 +146,56 @@ class CommandLine(unittest.TestCase):
         self.assertIn("\\toprule", open(os.path.join(out, "summary.tex")).read())
 
 
+class CaseNames(unittest.TestCase):
+    """The results file's case groups: one rule in C++ (case_group_name) and in rths_io."""
+
+    def test_rule(self):
+        from rths_io import case_group
+        self.assertEqual(case_group("1"), "case1")
+        self.assertEqual(case_group("10"), "case10")
+        self.assertEqual(case_group("stiff-frame"), "stiff-frame")
+
+    def test_a_case_file_named_with_digits_reads_and_reports(self):
+        d = os.path.join(TMP.name, "digits")
+        os.makedirs(d, exist_ok=True)
+        import json
+        cases = json.load(open(os.path.join(os.path.dirname(DATA), "cases.json")))
+        with open(os.path.join(d, "10.json"), "w") as f:
+            json.dump(cases["case2"], f)
+        with open(os.path.join(d, "study.toml"), "w") as f:
+            f.write('name = "digits"\nsamples = 2\ncases = [1, "10.json"]\nmotions = ["%s"]\noutput = "%s"\n'
+                    '[controllers.PI-P]\ntype = "pi-p"\n' % (os.path.join(TMP.name, "quake.csv"),
+                                                           os.path.join(d, "r.h5")))
+        subprocess.run([RTHS, "run", os.path.join(d, "study.toml"), "--progress", "none"], check=True)
+        with h5py.File(os.path.join(d, "r.h5"), "r") as f:
+            self.assertIn("case10", f["runs/PI-P"])
+        r = Results(os.path.join(d, "r.h5"))
+        self.assertEqual(len(r.values("PI-P", "10", "quake", "J4")[0]), 3)
+        out = os.path.join(d, "report")
+        p = subprocess.run([RTHS, "report", os.path.join(d, "r.h5"), "--out", out, "--bootstrap", "20"],
+                           capture_output=True, text=True, env=dict(os.environ, RTHS_PYTHON=sys.executable))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "figures", "box_J4.png")))
+
+    def test_a_failing_figure_script_is_reported_with_its_own_error(self):
+        fake = os.path.join(TMP.name, "fake_python")
+        with open(fake, "w") as f:
+            f.write("#!/bin/sh\necho 'Traceback (most recent call last):' >&2\n"
+                    "echo 'ValueError: the figure went wrong' >&2\nexit 1\n")
+        os.chmod(fake, 0o755)
+        p = subprocess.run([RTHS, "report", RESULTS, "--out", os.path.join(TMP.name, "bad-report")],
+                           capture_output=True, text=True, env=dict(os.environ, RTHS_PYTHON=fake))
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("ValueError: the figure went wrong", p.stderr)
+        self.assertNotIn("apt-get", p.stderr)  # not blamed on missing packages
+        with open(fake, "w") as f:
+            f.write("#!/bin/sh\necho \"ModuleNotFoundError: No module named 'h5py'\" >&2\nexit 1\n")
+        p = subprocess.run([RTHS, "report", RESULTS, "--out", os.path.join(TMP.name, "bad-report")],
+                           capture_output=True, text=True, env=dict(os.environ, RTHS_PYTHON=fake))
+        self.assertIn("No module named 'h5py'", p.stderr)
+        self.assertIn("apt-get install python3-h5py", p.stderr)
+
+
 if __name__ == "__main__":
     result = unittest.main(exit=False, verbosity=1).result
     failed = len(result.failures) + len(result.errors)
