@@ -244,3 +244,14 @@ TEST_CASE("a journal corrupted in the middle keeps the records before it and red
     }
   }
 }
+
+TEST_CASE("a journal of rths 0.1 (other run numbering) is refused with a message, not misread") {
+  test::TempDir dir;
+  const auto j = dir.path() / "old.journal";
+  std::string header = "RTHSJNL1";
+  header += "0123456789abcdef";
+  header += std::string(8, '\0');
+  std::ofstream(j, std::ios::binary) << header << std::string(120, 'x');
+  CHECK_THROWS_WITH(RunJournal::read(j, "0123456789abcdef", 0),
+                    Catch::Contains("old.journal") && Catch::Contains("older rths") && Catch::Contains("--overwrite"));
+}

@@ -17,10 +17,11 @@ samples = 3
 type = "pi-p"
 )";
 
-/// Parses `text`; expects InputError whose message contains every fragment.
-void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
+/// Parses `text` (its files in `dir`); expects InputError whose message contains every fragment.
+void expect_error_in(const std::filesystem::path& dir, const std::string& text,
+                     std::initializer_list<const char*> fragments) {
   try {
-    Study::from_text(text, "s.toml");
+    Study::from_text(text, "s.toml", dir);
     FAIL("expected an error for:\n" << text);
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -31,18 +32,8 @@ void expect_error(const std::string& text, std::initializer_list<const char*> fr
   }
 }
 
-/// As expect_error, for a study whose files are in `dir`.
-void expect_error_in(const rths::test::TempDir& dir, const std::string& text, std::initializer_list<const char*> fragments) {
-  try {
-    Study::from_text(text, "s.toml", dir.path());
-    FAIL("expected an error for:\n" << text);
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    for (const char* f : fragments) {
-      INFO("message: " << m);
-      CHECK(m.find(f) != std::string::npos);
-    }
-  }
+void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
+  expect_error_in({}, text, fragments);
 }
 
 }  // namespace
@@ -197,7 +188,7 @@ TEST_CASE("case labels map to distinct results groups: digits get the case prefi
   const std::string json = R"({"mass_kg": [1000, 1000, 1000], "stiffness_N_per_m": [[2e6, -1e6, 0], [-1e6, 2e6, -1e6], [0, -1e6, 1e6]], "modal_damping_ratios": [0.02, 0.02, 0.02]})";
   dir.file("case1.json", json);
   dir.file("10.json", json);
-  expect_error_in(dir, "name = \"t\"\ncases = [1, \"case1.json\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "twice"});
+  expect_error_in(dir.path(), "name = \"t\"\ncases = [1, \"case1.json\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "twice"});
   const Study s = Study::from_text("name = \"t\"\ncases = [1, \"10.json\"]\n[controllers.A]\ntype = \"pi-p\"\n", "s.toml",
                                    dir.path());
   REQUIRE(s.cases.size() == 2);

@@ -28,10 +28,8 @@ const OptionsSchema<PiPController::Options>& PiPController::schema() {
 bool PiPController::Options::IsValid(std::string* why) const { return schema().IsValid(*this, why); }
 
 ControllerType PiPController::type() {
-  return {"pi-p", "The benchmark's PI-P: discrete phase lead on the target and PI tracking (BENCHMARK.md 5)",
-          schema().schema(), [](const ControllerContext& context, const ControllerParameters& given) {
-            return std::make_shared<PiPController>(context, schema().read(given));
-          }};
+  return controller_type<PiPController>(
+      "pi-p", "The benchmark's PI-P: discrete phase lead on the target and PI tracking (BENCHMARK.md 5)");
 }
 
 PiPController::PiPController(const ControllerContext& context, const Options& options)

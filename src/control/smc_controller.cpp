@@ -42,10 +42,8 @@ const OptionsSchema<SmcController::Options>& SmcController::schema() {
 bool SmcController::Options::IsValid(std::string* why) const { return schema().IsValid(*this, why); }
 
 ControllerType SmcController::type() {
-  return {"smc", "Sliding mode controller of Li et al. with estimator and boundary layer (BENCHMARK.md 6)",
-          schema().schema(), [](const ControllerContext& context, const ControllerParameters& given) {
-            return std::make_shared<SmcController>(context, schema().read(given));
-          }};
+  return controller_type<SmcController>(
+      "smc", "Sliding mode controller of Li et al. with estimator and boundary layer (BENCHMARK.md 6)");
 }
 
 SmcController::SmcController(const ControllerContext& context, const Options& options)

@@ -305,45 +305,59 @@ std::string describe_run(const Campaign& campaign, std::uint64_t index) {
                      s.cases[k.case_index].label, s.motions[k.motion].label);
 }
 
-/// Simulates the pending runs on `threads` workers while this thread alone commits their
-/// records to the journal in batches and reports progress. A failure anywhere (a worker, the
-/// journal, the progress display) stops the workers; what was committed stays in the journal,
-/// and the failure is rethrown as std::runtime_error saying where it happened.
-void simulate_pending(const Campaign& campaign, const CampaignRunOptions& options, ResumeState& state,
-                      RunJournal& journal, CampaignRunSummary& summary, bool& stopped_early) {
-  ProgressReporter progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done);
-  tbb::concurrent_bounded_queue<JournalRecord> queue;
-  queue.set_capacity(4096);
-  std::atomic<bool> cancel{false};
-  std::atomic<std::uint64_t> started{0};
-  std::mutex failure_mutex;
-  std::string worker_failure;
-  constexpr std::uint64_t kEndMarker = std::numeric_limits<std::uint64_t>::max();
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  std::thread workers([&] {
+/// What the worker threads share with the committing thread.
+struct WorkerChannel {
+  static constexpr std::uint64_t kEndMarker = std::numeric_limits<std::uint64_t>::max();
+  tbb::concurrent_bounded_queue<JournalRecord> queue;  ///< finished runs, then an end marker
+  std::atomic<bool> cancel{false};                     ///< set to stop starting runs
+  std::atomic<std::uint64_t> started{0};               ///< runs started (for the fault hook)
+  std::mutex mutex;
+  std::string failure;  ///< the first worker failure, if any
+
+  void fail(const std::string& why) {
+    std::lock_guard lock(mutex);
+    if (failure.empty()) failure = why;
+    cancel = true;
+  }
+};
+
+/// Starts a thread that simulates `pending` on a TBB arena of `threads` workers and pushes each
+/// run's record into the channel, then the end marker (always, even after a failure).
+std::thread start_workers(const Campaign& campaign, const std::vector<std::uint64_t>& pending, int threads,
+                          WorkerChannel& channel) {
+  return std::thread([&campaign, &pending, threads, &channel] {
     try {
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
-        tbb::parallel_for_each(state.pending.begin(), state.pending.end(), [&](std::uint64_t index) {
-          if (cancel.load(std::memory_order_relaxed)) return;
+        tbb::parallel_for_each(pending.begin(), pending.end(), [&](std::uint64_t index) {
+          if (channel.cancel.load(std::memory_order_relaxed)) return;
           try {
-            if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++started));
+            if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++channel.started));
             auto result = campaign.run(campaign.run_key(index));
-            queue.push(JournalRecord{index, std::move(result)});
+            channel.queue.push(JournalRecord{index, std::move(result)});
           } catch (const std::exception& e) {
-            std::lock_guard lock(failure_mutex);
-            if (worker_failure.empty()) worker_failure = "a worker failed on " + describe_run(campaign, index) + ": " + e.what();
-            cancel = true;
+            channel.fail("a worker failed on " + describe_run(campaign, index) + ": " + e.what());
           }
         });
       });
     } catch (const std::exception& e) {  // the scheduler itself (e.g. out of memory)
-      std::lock_guard lock(failure_mutex);
-      if (worker_failure.empty()) worker_failure = std::string("the worker threads failed: ") + e.what();
-      cancel = true;
+      channel.fail(std::string("the worker threads failed: ") + e.what());
     }
-    queue.push(JournalRecord{kEndMarker, {}});
+    channel.queue.push(JournalRecord{WorkerChannel::kEndMarker, {}});
   });
+}
+
+/// Simulates the pending runs on the workers while this thread alone commits their records to
+/// the journal in batches and reports progress. A failure anywhere (a worker, the journal, the
+/// progress display) stops the workers; what was committed stays in the journal, and the failure
+/// is rethrown as std::runtime_error saying where it happened.
+void simulate_pending(const Campaign& campaign, const CampaignRunOptions& options, ResumeState& state,
+                      RunJournal& journal, CampaignRunSummary& summary, bool& stopped_early) {
+  ProgressReporter progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done);
+  WorkerChannel channel;
+  channel.queue.set_capacity(4096);
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  std::thread workers = start_workers(campaign, state.pending, threads, channel);
 
   std::vector<JournalRecord> batch;
   auto last_commit = Clock::now();
@@ -360,8 +374,8 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
   };
   while (true) {
     JournalRecord r;
-    queue.pop(r);
-    if (r.run_index == kEndMarker) break;
+    channel.queue.pop(r);
+    if (r.run_index == WorkerChannel::kEndMarker) break;
     if (!main_failure.empty() || stopped_early) continue;  // drain, so that no worker blocks on a full queue
     try {
       batch.push_back(std::move(r));
@@ -371,13 +385,13 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
       }
       if (options.stop_after_runs && summary.runs_done_now >= options.stop_after_runs) {
         stopped_early = true;
-        cancel = true;
+        channel.cancel = true;
       }
       if (test_hooks::active()) test_hooks::fault_point("progress");
       progress.update(summary.runs_done_now + batch.size());
     } catch (const std::exception& e) {
       main_failure = e.what();
-      cancel = true;
+      channel.cancel = true;
     }
   }
   workers.join();
@@ -390,7 +404,7 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
       main_failure = e.what();
     }
   }
-  const std::string failure = !main_failure.empty() ? main_failure : worker_failure;
+  const std::string failure = !main_failure.empty() ? main_failure : channel.failure;
   if (!failure.empty()) {
     throw std::runtime_error(fmt::format("{}; the {} runs committed so far are kept in '{}': fix the cause and re-run "
                                          "the same command to resume",

@@ -26,6 +26,16 @@ struct ControllerType {
   std::function<std::shared_ptr<Controller>(const ControllerContext&, const ControllerParameters&)> build;
 };
 
+/// The registry entry of a built-in controller class C: C::schema() (an OptionsSchema of
+/// C::Options) declares the parameters, and C(context, options) builds it.
+template <class C>
+ControllerType controller_type(std::string name, std::string summary) {
+  return {std::move(name), std::move(summary), C::schema().schema(),
+          [](const ControllerContext& context, const ControllerParameters& given) -> std::shared_ptr<Controller> {
+            return std::make_shared<C>(context, C::schema().read(given));
+          }};
+}
+
 /// Every registered type, in registration order (built-ins first).
 const std::deque<ControllerType>& controller_types();
 /// The type called `name`, or nullptr.
