@@ -107,7 +107,9 @@ target_link_libraries(rths_core
   PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11
           fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS})
+# No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
+# bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
+target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
 
 add_executable(rths
   src/cli/main.cpp

@@ -42,11 +42,8 @@ PiPController::PiPController(const ControllerContext& context, const Options& op
 
 void PiPController::update_discrete(const ControllerInputs& in, std::span<const double>,
                                     std::span<double> xd) const {
-  const auto& conv = options_.converters;
-  const double y_p = digital_to_analog(lead_.step(analog_to_digital(in.x_d_m, conv), xd[kLeadState]), conv);
-  const double error = analog_to_digital(y_p - in.x_m_m, conv);
-  xd[kCompensatedTarget] = y_p;
-  xd[kCommand] = digital_to_analog(pi_.step(error, xd[kPiState]), conv);
+  const LaneInputs<double> lanes{in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N};
+  update_discrete_lanes<double>(lanes, xd);
 }
 
 double PiPController::evaluate(const ControllerInputs&, std::span<const double>,

@@ -8,12 +8,6 @@
 #include "rths/control/kalman_gain.hpp"
 
 namespace rths {
-namespace {
-
-double sign(double x) { return (x > 0.0) - (x < 0.0); }
-
-}  // namespace
-
 const OptionsSchema<SmcController::Options>& SmcController::schema() {
   static const auto s = [] {
     const auto positive = ParameterBounds::positive();
@@ -60,47 +54,13 @@ SmcController::SmcController(const ControllerContext& context, const Options& op
            .gain;
 }
 
-SmcController::LawTerms SmcController::law(const ControllerInputs& in,
-                                           std::span<const double> xc) const {
-  const auto& o = options_;
-  LawTerms t;
-  // G_pl(s) = (1 + 2τs)/(1 + τs) = 2 − 1/(1 + τs): output 2·input − low-pass state.
-  t.x1d = 2.0 * in.x_d_m - xc[kLeadX];
-  t.x2d = 2.0 * in.v_d_mps - xc[kLeadV];
-  t.dx2d = 2.0 * in.a_d_mps2 - xc[kLeadA];
-  const double x1 = xc[kXhat1];
-  const double x2 = xc[kXhat2];
-  const double phi = xc[kPhi];
-  const double u_bar = o.b_bar_per_s * x2 + o.c_bar_per_s2 * x1 + t.dx2d - o.lambda_per_s * (x2 - t.x2d);
-  const double k = b_tilde_ * std::abs(x2) + c_tilde_ * std::abs(x1) + o.eta;
-  t.e = x2 - t.x2d + o.lambda_per_s * (x1 - t.x1d);
-  double sat = sign(t.e);
-  double k_bar = k;
-  t.phi_rate = 0.0;
-  if (o.boundary_layer) {
-    t.phi_rate = b_tilde_ * std::abs(t.x2d) + c_tilde_ * std::abs(t.x1d) + o.eta - o.lambda_per_s * phi;
-    k_bar = k - t.phi_rate;
-    if (std::abs(t.e) < phi) sat = t.e / phi;
-  }
-  t.u = u_bar - k_bar * sat;
-  return t;
+SmcController::LawTerms SmcController::law(const ControllerInputs& in, std::span<const double> xc) const {
+  return law_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc);
 }
 
 double SmcController::evaluate(const ControllerInputs& in, std::span<const double> xc,
                                std::span<const double>, std::span<double> dxc) const {
-  const auto& o = options_;
-  const LawTerms t = law(in, xc);
-  dxc[kLeadX] = (in.x_d_m - xc[kLeadX]) / tau_s_;
-  dxc[kLeadV] = (in.v_d_mps - xc[kLeadV]) / tau_s_;
-  dxc[kLeadA] = (in.a_d_mps2 - xc[kLeadA]) / tau_s_;
-  const double innovation = in.x_m_m - xc[kXhat1];
-  dxc[kXhat1] = xc[kXhat2] + l_(0) * innovation;
-  dxc[kXhat2] = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
-  dxc[kPhi] = t.phi_rate;
-  // (1 + e s)/(a (1 + d s)) = (1/a)[(e/d) + (1 − e/d)/(1 + d s)].
-  dxc[kCommandFilter] = (t.u - xc[kCommandFilter]) / o.d_s;
-  const double ratio = o.e_s / o.d_s;
-  return (ratio * t.u + (1.0 - ratio) * xc[kCommandFilter]) / o.a;
+  return evaluate_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, dxc);
 }
 
 std::vector<SignalInfo> SmcController::signal_info() const {

@@ -23,6 +23,22 @@ struct ControllerInputs {
   double f_m_N;     ///< measured specimen force (after the actuator's limit), N
 };
 
+/// ControllerInputs of W runs at once (a batch of the kernel, rths/simulation/lanes.hpp): the time
+/// is common, each lane holds its run's signals. LaneInputs<double> is one run.
+template <class L>
+struct LaneInputs {
+  double t_s;   ///< evaluation time, s
+  L x_d_m;      ///< target displacement, m
+  L v_d_mps;    ///< target velocity, m/s
+  L a_d_mps2;   ///< target acceleration, m/s²
+  L x_m_m;      ///< measured specimen displacement, m
+  L f_m_N;      ///< measured specimen force, N
+};
+
+inline ControllerInputs to_controller_inputs(const LaneInputs<double>& in) {
+  return {in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N};
+}
+
 /// What a controller knows when it is built: the loop step and the nominal plant.
 /// A controller must not use the sampled (perturbed) plant: in a real test it is unknown.
 struct ControllerContext {

@@ -1,8 +1,7 @@
 // A/D and D/A converters of the benchmark's PI-P loop (BENCHMARK.md §5).
 #pragma once
 
-#include <algorithm>
-#include <cmath>
+#include "rths/simulation/lanes.hpp"
 
 namespace rths {
 
@@ -11,17 +10,23 @@ struct ConverterOptions {
   double resolution = 0x1p-18;   ///< quantization step (2⁻¹⁸), same units (> 0)
 };
 
-/// Quantize to the nearest multiple of the resolution (halves away from zero).
-inline double quantize(double u, double resolution) { return std::round(u / resolution) * resolution; }
+/// Quantize to the nearest multiple of the resolution (halves away from zero). Generic over the
+/// lane type (rths/simulation/lanes.hpp).
+template <class L>
+inline L quantize(const L& u, double resolution) {
+  return round_half_away(u / resolution) * resolution;
+}
 
 /// A/D: clip to ±range, then quantize.
-inline double analog_to_digital(double u, const ConverterOptions& o) {
-  return quantize(std::clamp(u, -o.range, o.range), o.resolution);
+template <class L>
+inline L analog_to_digital(const L& u, const ConverterOptions& o) {
+  return quantize(clamp_between(u, L(-o.range), L(o.range)), o.resolution);
 }
 
 /// D/A: quantize, then clip to ±range.
-inline double digital_to_analog(double u, const ConverterOptions& o) {
-  return std::clamp(quantize(u, o.resolution), -o.range, o.range);
+template <class L>
+inline L digital_to_analog(const L& u, const ConverterOptions& o) {
+  return clamp_between(quantize(u, o.resolution), L(-o.range), L(o.range));
 }
 
 }  // namespace rths

@@ -9,6 +9,7 @@
 #include "rths/control/controller_parameters.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/control/parameter_schema.hpp"
+#include "rths/simulation/lanes.hpp"
 
 namespace rths {
 
@@ -68,13 +69,67 @@ class SmcController final : public Controller {
   const Eigen::Vector2d& estimator_gain() const { return l_; }
 
   /// The law's intermediate values at one evaluation (for signals and tests).
-  struct LawTerms {
-    double x1d, x2d, dx2d;  // compensated targets (m, m/s, m/s²)
-    double u;               // adjusted command to the reduced plant, m/s²
-    double phi_rate;        // Φ'
-    double e;               // compact error E, m/s
+  template <class L>
+  struct LaneLawTerms {
+    L x1d, x2d, dx2d;  // compensated targets (m, m/s, m/s²)
+    L u;               // adjusted command to the reduced plant, m/s²
+    L phi_rate;        // Φ'
+    L e;               // compact error E, m/s
   };
+  using LawTerms = LaneLawTerms<double>;
   LawTerms law(const ControllerInputs& in, std::span<const double> xc) const;
+
+  /// The law for any lane type (rths/simulation/lanes.hpp): evaluate() and the batched kernel
+  /// both run it, so a lane of a batch computes what one run computes.
+  template <class L>
+  LaneLawTerms<L> law_lanes(const LaneInputs<L>& in, std::span<const L> xc) const {
+    const auto& o = options_;
+    LaneLawTerms<L> t;
+    // G_pl(s) = (1 + 2τs)/(1 + τs) = 2 − 1/(1 + τs): output 2·input − low-pass state.
+    t.x1d = 2.0 * in.x_d_m - xc[kLeadX];
+    t.x2d = 2.0 * in.v_d_mps - xc[kLeadV];
+    t.dx2d = 2.0 * in.a_d_mps2 - xc[kLeadA];
+    const L x1 = xc[kXhat1];
+    const L x2 = xc[kXhat2];
+    const L phi = xc[kPhi];
+    const L u_bar = o.b_bar_per_s * x2 + o.c_bar_per_s2 * x1 + t.dx2d - o.lambda_per_s * (x2 - t.x2d);
+    const L k = b_tilde_ * abs_of(x2) + c_tilde_ * abs_of(x1) + o.eta;
+    t.e = x2 - t.x2d + o.lambda_per_s * (x1 - t.x1d);
+    L sat = sign_of(t.e);
+    L k_bar = k;
+    t.phi_rate = L(0.0);
+    if (o.boundary_layer) {
+      t.phi_rate = b_tilde_ * abs_of(t.x2d) + c_tilde_ * abs_of(t.x1d) + o.eta - o.lambda_per_s * phi;
+      k_bar = k - t.phi_rate;
+      sat = select(abs_of(t.e) < phi, t.e / phi, sat);
+    }
+    t.u = u_bar - k_bar * sat;
+    return t;
+  }
+
+  /// Command y_gc (m) and the state derivatives, for any lane type.
+  template <class L>
+  L evaluate_lanes(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
+    const auto& o = options_;
+    const LaneLawTerms<L> t = law_lanes(in, xc);
+    dxc[kLeadX] = (in.x_d_m - xc[kLeadX]) / tau_s_;
+    dxc[kLeadV] = (in.v_d_mps - xc[kLeadV]) / tau_s_;
+    dxc[kLeadA] = (in.a_d_mps2 - xc[kLeadA]) / tau_s_;
+    const L innovation = in.x_m_m - xc[kXhat1];
+    dxc[kXhat1] = xc[kXhat2] + l_(0) * innovation;
+    dxc[kXhat2] = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
+    dxc[kPhi] = t.phi_rate;
+    // (1 + e s)/(a (1 + d s)) = (1/a)[(e/d) + (1 − e/d)/(1 + d s)].
+    dxc[kCommandFilter] = (t.u - xc[kCommandFilter]) / o.d_s;
+    const double ratio = o.e_s / o.d_s;
+    return (ratio * t.u + (1.0 - ratio) * xc[kCommandFilter]) / o.a;
+  }
+
+  /// The tracking estimate x̂1, m.
+  template <class L>
+  L tracking_estimate_lanes(std::span<const L> xc) const {
+    return xc[kXhat1];
+  }
 
  private:
   static constexpr int kLeadX = 0, kLeadV = 1, kLeadA = 2, kXhat1 = 3, kXhat2 = 4, kPhi = 5,

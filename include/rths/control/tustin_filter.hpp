@@ -14,8 +14,10 @@ class TustinFilter {
   TustinFilter(double b1, double b0, double a1, double a0, double dt_s);
 
   /// One step: input u_k and the state w_{k−1}; returns y_k and updates the state to w_k.
-  double step(double u, double& state) const {
-    const double y = n0_ * u + state;
+  /// Generic over the lane type (rths/simulation/lanes.hpp).
+  template <class L>
+  L step(const L& u, L& state) const {
+    const L y = n0_ * u + state;
     state = n1_ * u - d1_ * y;
     return y;
   }

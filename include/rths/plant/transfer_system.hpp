@@ -3,9 +3,11 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <span>
 
 #include "rths/plant/plant_parameters.hpp"
+#include "rths/simulation/lanes.hpp"
 
 namespace rths {
 
@@ -15,7 +17,11 @@ namespace rths {
 ///   x'' = (f_c − c_e x' − k_e x)/m_e     (specimen)
 /// The actuator state f is not clipped; only the force acting on the specimen is.
 /// State (kNumStates = 5): [q, q', f (N), x (m), x' (m/s)].
-class TransferSystem {
+///
+/// Generic over the lane type L (rths/simulation/lanes.hpp): one plant (double) or one plant per
+/// lane of a batch, each lane computing what the plant alone computes.
+template <class L>
+class BasicTransferSystem {
  public:
   static constexpr int kNumStates = 5;
   static constexpr int kValve = 0;         ///< q, servo-valve output (force rate), N/s
@@ -24,24 +30,35 @@ class TransferSystem {
   static constexpr int kDisplacement = 3;  ///< x, specimen displacement, m
   static constexpr int kVelocity = 4;      ///< x', specimen velocity, m/s
 
-  /// `p` must satisfy PlantParameters::IsValid.
-  explicit TransferSystem(const PlantParameters& p)
-      : a1b0_(p.a1_beta0), a2_(p.a2_N_per_m), a3_(p.a3_per_s), b1_(p.beta1_per_s),
-        b2_(p.beta2_per_s2), gain_(p.command_gain), inv_m_(1.0 / p.specimen_mass_kg),
-        c_(p.specimen_damping_Ns_per_m()), k_(p.specimen_stiffness_N_per_m),
-        limit_(p.force_limit_N) {}
+  /// Lane i gets plants[i]; each must satisfy PlantParameters::IsValid.
+  explicit BasicTransferSystem(std::span<const PlantParameters> plants) {
+    for (std::size_t i = 0; i < LaneCount<L>::value; ++i) {
+      const PlantParameters& p = plants[i < plants.size() ? i : 0];
+      set(a1b0_, i, p.a1_beta0);
+      set(a2_, i, p.a2_N_per_m);
+      set(a3_, i, p.a3_per_s);
+      set(b1_, i, p.beta1_per_s);
+      set(b2_, i, p.beta2_per_s2);
+      set(gain_, i, p.command_gain);
+      set(inv_m_, i, 1.0 / p.specimen_mass_kg);
+      set(c_, i, p.specimen_damping_Ns_per_m());
+      set(k_, i, p.specimen_stiffness_N_per_m);
+      set(limit_, i, p.force_limit_N);
+      set(minus_limit_, i, -p.force_limit_N);
+    }
+  }
+  explicit BasicTransferSystem(const PlantParameters& p) : BasicTransferSystem(std::span<const PlantParameters>(&p, 1)) {}
 
   /// Force acting on the specimen, N: the actuator force clipped to ±force_limit_N.
-  double clipped_force(double f_N) const { return std::clamp(f_N, -limit_, limit_); }
-  bool at_force_limit(double f_N) const { return f_N >= limit_ || f_N <= -limit_; }
-
+  L clipped_force(const L& f_N) const { return clamp_between(f_N, minus_limit_, limit_); }
+  auto at_force_limit(const L& f_N) const { return f_N >= limit_ || f_N <= minus_limit_; }
   /// a2 (N/m), so that callers can form the a2·x' term (exactly or as Simulink does).
-  double a2_N_per_m() const { return a2_; }
+  const L& a2_N_per_m() const { return a2_; }
 
   /// Writes ds/dt for state s given the command y_gc (m) and the value of the a2·x' term (N/s).
-  void derivative(std::span<const double, kNumStates> s, double y_gc_m, double a2_velocity_term,
-                  std::span<double, kNumStates> ds) const {
-    const double error_m = gain_ * y_gc_m - s[kDisplacement];
+  void derivative(std::span<const L, kNumStates> s, const L& y_gc_m, const L& a2_velocity_term,
+                  std::span<L, kNumStates> ds) const {
+    const L error_m = gain_ * y_gc_m - s[kDisplacement];
     ds[kValve] = s[kValveRate];
     ds[kValveRate] = a1b0_ * error_m - b1_ * s[kValveRate] - b2_ * s[kValve];
     ds[kForce] = -a3_ * s[kForce] + s[kValve] - a2_velocity_term;
@@ -50,7 +67,18 @@ class TransferSystem {
   }
 
  private:
-  double a1b0_, a2_, a3_, b1_, b2_, gain_, inv_m_, c_, k_, limit_;
+  static void set(L& x, std::size_t lane, double v) {
+    if constexpr (LaneCount<L>::value == 1) {
+      (void)lane;
+      x = v;
+    } else {
+      x[lane] = v;
+    }
+  }
+  L a1b0_, a2_, a3_, b1_, b2_, gain_, inv_m_, c_, k_, limit_, minus_limit_;
 };
+
+/// The transfer system of one run.
+using TransferSystem = BasicTransferSystem<double>;
 
 }  // namespace rths

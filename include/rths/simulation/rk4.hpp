@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace rths {
@@ -16,31 +17,39 @@ struct Rk4Stage {
   double offset_s;  ///< time since t_k, s
 };
 
-/// Scratch space for rk4_step, sized once per run so that the loop never allocates.
-class Rk4Workspace {
+/// Scratch space for rk4_step, sized once per run so that the loop never allocates. L is the
+/// lane type (rths/simulation/lanes.hpp): double for one run.
+template <class L>
+class BasicRk4Workspace {
  public:
-  explicit Rk4Workspace(std::size_t n) : k1(n), k2(n), k3(n), k4(n), y_stage(n) {}
+  explicit BasicRk4Workspace(std::size_t n) : k1(n), k2(n), k3(n), k4(n), y_stage(n) {}
   std::size_t size() const { return k1.size(); }
-  std::vector<double> k1, k2, k3, k4, y_stage;
+  std::vector<L> k1, k2, k3, k4, y_stage;
 };
+using Rk4Workspace = BasicRk4Workspace<double>;
 
 /// Advances y from t to t + h. `f(stage, y_stage, dy)` writes dy/dt at stage time
 /// t + stage.offset_s. y_{k+1} = y_k + h/6 (k1 + 2 k2 + 2 k3 + k4).
-template <class Derivative>
-void rk4_step(Derivative&& f, double h, std::span<double> y, Rk4Workspace& w) {
+template <class L, class Derivative>
+void rk4_step(Derivative&& f, double h, std::span<L> y, BasicRk4Workspace<L>& w) {
   const std::size_t n = y.size();
-  double* ys = w.y_stage.data();
-  f(Rk4Stage{0, 0.0}, std::span<const double>(y.data(), n), std::span<double>(w.k1.data(), n));
+  L* ys = w.y_stage.data();
+  f(Rk4Stage{0, 0.0}, std::span<const L>(y.data(), n), std::span<L>(w.k1.data(), n));
   for (std::size_t i = 0; i < n; ++i) ys[i] = y[i] + 0.5 * h * w.k1[i];
-  f(Rk4Stage{1, 0.5 * h}, std::span<const double>(ys, n), std::span<double>(w.k2.data(), n));
+  f(Rk4Stage{1, 0.5 * h}, std::span<const L>(ys, n), std::span<L>(w.k2.data(), n));
   for (std::size_t i = 0; i < n; ++i) ys[i] = y[i] + 0.5 * h * w.k2[i];
-  f(Rk4Stage{2, 0.5 * h}, std::span<const double>(ys, n), std::span<double>(w.k3.data(), n));
+  f(Rk4Stage{2, 0.5 * h}, std::span<const L>(ys, n), std::span<L>(w.k3.data(), n));
   for (std::size_t i = 0; i < n; ++i) ys[i] = y[i] + h * w.k3[i];
-  f(Rk4Stage{3, h}, std::span<const double>(ys, n), std::span<double>(w.k4.data(), n));
+  f(Rk4Stage{3, h}, std::span<const L>(ys, n), std::span<L>(w.k4.data(), n));
   const double h6 = h / 6.0;
   for (std::size_t i = 0; i < n; ++i) {
     y[i] += h6 * (w.k1[i] + 2.0 * w.k2[i] + 2.0 * w.k3[i] + w.k4[i]);
   }
+}
+
+template <class Derivative>
+void rk4_step(Derivative&& f, double h, std::span<double> y, Rk4Workspace& w) {
+  rk4_step<double>(std::forward<Derivative>(f), h, y, w);
 }
 
 }  // namespace rths

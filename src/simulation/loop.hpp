@@ -1,0 +1,365 @@
+// The virtual RTHS loop (BENCHMARK.md §4), written once for any lane type L
+// (rths/simulation/lanes.hpp): L = double is one run (`simulate()`); L = Lanes<W> is W runs of
+// the same controller, case and motion on W plants with their own noise (the batched kernel).
+// Every lane computes exactly what the run alone computes: the same operations in the same
+// order, IEEE double, no fused multiply-add (the library builds with -ffp-contract=off).
+//
+// Read Loop::run() top to bottom to follow a tick: measure → discrete update → log → RK4 →
+// force delay → divergence; derivative() is one RK4 stage: structure, sensors, controller, plant.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rths/control/controller.hpp"
+#include "rths/model/numerical_substructure.hpp"
+#include "rths/plant/transfer_system.hpp"
+#include "rths/simulation/criteria.hpp"
+#include "rths/simulation/lanes.hpp"
+#include "rths/simulation/rk4.hpp"
+#include "rths/simulation/simulation.hpp"
+
+namespace rths::loop {
+
+// Layout of the one continuous-state vector that RK4 integrates.
+inline constexpr std::size_t kStructureOffset = 0;                                            // z, 6
+inline constexpr std::size_t kPlantOffset = kStructureOffset + NumericalSubstructure::kNumStates;  // 5
+inline constexpr std::size_t kControllerOffset = kPlantOffset + TransferSystem::kNumStates;
+
+/// Any Controller, one lane, through its virtual (scalar) interface: the law of a single run.
+class ControllerLaw {
+ public:
+  explicit ControllerLaw(const Controller& c)
+      : c_(c), info_(c.signal_info()), estimate_(c.tracking_estimate_signal()), values_(info_.size(), 0.0) {}
+  const Controller& controller() const { return c_; }
+  int num_continuous_states() const { return c_.num_continuous_states(); }
+  int num_discrete_states() const { return c_.num_discrete_states(); }
+  void initialize(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
+  void update_discrete(const LaneInputs<double>& in, std::span<const double> xc, std::span<double> xd) const {
+    c_.update_discrete(to_controller_inputs(in), xc, xd);
+  }
+  double evaluate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd,
+                  std::span<double> dxc) const {
+    return c_.evaluate(to_controller_inputs(in), xc, xd, dxc);
+  }
+  const std::vector<SignalInfo>& signal_info() const { return info_; }
+  /// The logged signals of this tick (kept until the next call).
+  const std::vector<double>& signals(const LaneInputs<double>& in, std::span<const double> xc,
+                                     std::span<const double> xd) const {
+    c_.signals(to_controller_inputs(in), xc, xd, values_);
+    return values_;
+  }
+  double tracking_estimate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd) const {
+    return signals(in, xc, xd)[static_cast<std::size_t>(estimate_)];
+  }
+  std::string name() const { return c_.name(); }
+
+ private:
+  const Controller& c_;
+  std::vector<SignalInfo> info_;
+  int estimate_;
+  mutable std::vector<double> values_;
+};
+
+/// One run's (or one lane's) outcome while the loop runs.
+struct LaneOutcome {
+  bool active = true;  ///< still simulating
+  SimulationResult result;
+};
+
+template <class L, class Law>
+class Loop {
+ public:
+  static constexpr std::size_t W = LaneCount<L>::value;
+
+  /// plants and noise_keys: one per lane (a shorter list repeats its first entry in the other
+  /// lanes, whose results are then to be ignored). The options' noise key is not used.
+  Loop(const Scenario& scenario, std::span<const PlantParameters> plants, std::span<const NoiseKey> noise_keys,
+       const Law& law, const SimulationOptions& options)
+      : scenario_(scenario),
+        law_(law),
+        options_(options),
+        structure_(scenario.structure, plants),
+        plant_(plants),
+        dt_(scenario.dt_s),
+        n_(static_cast<std::size_t>(scenario.num_ticks())),
+        a2_(plant_.a2_N_per_m()),
+        simulink_derivative_(options.fidelity == Fidelity::kSimulink),
+        n_xc_(static_cast<std::size_t>(law.num_continuous_states())),
+        y_(kControllerOffset + n_xc_, L(0.0)),
+        xd_(static_cast<std::size_t>(law.num_discrete_states()), L(0.0)),
+        scratch_(n_xc_, L(0.0)),
+        workspace_(y_.size()) {
+    for (std::size_t i = 0; i < W; ++i) {
+      noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
+    }
+    initialize_controller();
+    // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
+    // allocations per run cost more in page faults than the run itself. Every element is
+    // written before it is read, so nothing carries over between runs.
+    for (auto& lane : logs()) {
+      for (auto& v : lane) v.resize(n_);
+    }
+    if constexpr (W == 1) {
+      if (options.record_history) start_history();
+    }
+  }
+
+  /// Runs to the end (or until every lane has stopped); one result per lane.
+  std::array<SimulationResult, W> run() {
+    try {
+      for (k_ = 0; k_ < n_; ++k_) {
+        const double t = static_cast<double>(k_) * dt_;
+        const LaneInputs<L> in = measure(t);  // 1. measure at t_k (noise held over the step)
+        law_.update_discrete(in, xc(), xd_);  // 2. discrete parts, from the samples at t_k
+        log_tick(in);                         // 3. log tick k
+        integrate(in);                        // 4. RK4 over [t_k, t_k+1]
+        if constexpr (W == 1) {
+          if (options_.record_history) append_history(t, in);
+        }
+        f_fb_N_ = in.f_m_N;  // 5. the force delay: the next step sees this tick's measured force
+        if (stop_diverged(t)) break;
+      }
+    } catch (const std::exception& e) {
+      for (auto& lane : lanes_) {
+        if (lane.active) stop(lane, RunStatus::kError, std::string("controller '") + law_.name() + "' threw: " + e.what());
+      }
+    }
+    finish();
+    std::array<SimulationResult, W> out;
+    for (std::size_t i = 0; i < W; ++i) out[i] = std::move(lanes_[i].result);
+    return out;
+  }
+
+ private:
+  using Mask = decltype(L(0.0) < L(0.0));
+
+  std::span<const L> xc() const { return std::span<const L>(y_).subspan(kControllerOffset); }
+  static std::span<const L, 6> structure_of(std::span<const L> y) { return y.template subspan<kStructureOffset, 6>(); }
+  static std::span<L, 6> structure_of(std::span<L> y) { return y.template subspan<kStructureOffset, 6>(); }
+  static std::span<const L, 5> plant_of(std::span<const L> y) { return y.template subspan<kPlantOffset, 5>(); }
+  static std::span<L, 5> plant_of(std::span<L> y) { return y.template subspan<kPlantOffset, 5>(); }
+
+  void initialize_controller() {
+    if constexpr (W == 1) {
+      law_.initialize(std::span<double>(y_).subspan(kControllerOffset), xd_);
+    } else {  // every lane starts from the controller's one initial state
+      std::vector<double> xc0(n_xc_, 0.0), xd0(xd_.size(), 0.0);
+      law_.initialize_scalar(xc0, xd0);
+      for (std::size_t i = 0; i < n_xc_; ++i) y_[kControllerOffset + i] = L(xc0[i]);
+      for (std::size_t i = 0; i < xd0.size(); ++i) xd_[i] = L(xd0[i]);
+    }
+  }
+
+  /// Step 1: x_m and f_m from the states at t_k with the tick's noise; the Simulink derivative's
+  /// samples; the target acceleration for the discrete update.
+  LaneInputs<L> measure(double t) {
+    for (std::size_t i = 0; i < W; ++i) {
+      const auto s = noise_[i].at_tick(k_);
+      set_lane(n_x_, i, s.displacement_m);
+      set_lane(n_f_, i, s.force_N);
+    }
+    const std::span<const L> yc(y_);
+    const auto p = plant_of(yc);
+    const L f_c = plant_.clipped_force(p[TransferSystem::kForce]);
+    const L x_m = p[TransferSystem::kDisplacement] + n_x_;
+    const L f_m = f_c + n_f_;
+    saturated_ = saturated_ || plant_.at_force_limit(p[TransferSystem::kForce]);
+    peak_force_N_ = larger_of(peak_force_N_, abs_of(p[TransferSystem::kForce]));
+    u_prev_ = u_tick_;
+    u_tick_ = a2_ * p[TransferSystem::kDisplacement];
+    derivative_tick_ = k_ == 0 ? L(0.0) : (u_tick_ - u_prev_) / dt_;
+    const L a_d = structure_.acceleration(0, structure_of(yc), scenario_.a_g_half_steps_mps2[2 * k_], f_fb_N_);
+    return LaneInputs<L>{t, y_[0], y_[3], a_d, x_m, f_m};
+  }
+
+  /// Step 3: the signals the criteria need (and, for one run, the controller's logged signals).
+  void log_tick(const LaneInputs<L>& in) {
+    if constexpr (W == 1) {
+      if (options_.record_history) history_signals_ = law_.signals(in, xc(), xd_);
+    }
+    L tracking = in.x_m_m;
+    if (options_.tracking_signal == TrackingSignal::kEstimate) tracking = law_.tracking_estimate(in, xc(), xd_);
+    auto& log = logs();
+    for (std::size_t i = 0; i < W; ++i) {
+      log[i][0][k_] = lane_of(y_[0], i);
+      log[i][1][k_] = lane_of(y_[1], i);
+      log[i][2][k_] = lane_of(y_[2], i);
+      log[i][3][k_] = lane_of(tracking, i);
+    }
+  }
+
+  /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
+  void integrate(const LaneInputs<L>& in) {
+    if (k_ + 1 < n_) {
+      rk4_step<L>([this](Rk4Stage stage, std::span<const L> ys, std::span<L> dys) { derivative(stage, ys, dys); }, dt_,
+                  std::span<L>(y_), workspace_);
+    } else {
+      y_gc_tick_ = law_.evaluate(in, xc(), xd_, scratch_);
+    }
+  }
+
+  /// dy/dt at one RK4 stage of [t_k, t_k+1]: structure, sensors, controller, plant.
+  void derivative(Rk4Stage stage, std::span<const L> ys, std::span<L> dys) {
+    const std::size_t half = 2 * k_ + (stage.index == 0 ? 0 : (stage.index == 3 ? 2 : 1));
+    const L a_d = structure_.derivative(structure_of(ys), scenario_.a_g_half_steps_mps2[half], f_fb_N_, structure_of(dys));
+    const auto p = plant_of(ys);
+    const L f_c = plant_.clipped_force(p[TransferSystem::kForce]);
+    saturated_ = saturated_ || plant_.at_force_limit(p[TransferSystem::kForce]);
+    const LaneInputs<L> in{static_cast<double>(k_) * dt_ + stage.offset_s,
+                           ys[kStructureOffset + 0],
+                           ys[kStructureOffset + 3],
+                           a_d,
+                           p[TransferSystem::kDisplacement] + n_x_,
+                           f_c + n_f_};
+    const L y_gc = law_.evaluate(in, ys.subspan(kControllerOffset), xd_, dys.subspan(kControllerOffset));
+    if (stage.index == 0) y_gc_tick_ = y_gc;
+    L a2_velocity;
+    if (!simulink_derivative_) {
+      a2_velocity = a2_ * p[TransferSystem::kVelocity];
+    } else if (stage.index == 0) {
+      a2_velocity = derivative_tick_;
+    } else {
+      a2_velocity = (a2_ * p[TransferSystem::kDisplacement] - u_tick_) / stage.offset_s;
+    }
+    plant_.derivative(p, y_gc, a2_velocity, plant_of(dys));
+  }
+
+  /// Runaway or non-finite states: stops each lane that ran away at this tick (recording when);
+  /// true when no lane is left running.
+  bool stop_diverged(double t) {
+    const double limit = options_.divergence_limit_m;
+    const Mask within = abs_of(y_[0]) < limit && abs_of(y_[1]) < limit && abs_of(y_[2]) < limit &&
+                        abs_of(y_[kPlantOffset + TransferSystem::kDisplacement]) < limit && is_finite(y_gc_tick_);
+    Mask ok = within;
+    if ((k_ & 255) == 0) {
+      for (const L& v : y_) ok = ok && is_finite(v);
+    }
+    bool any_active = false;
+    for (std::size_t i = 0; i < W; ++i) {
+      LaneOutcome& lane = lanes_[i];
+      if (!lane.active) continue;
+      lane.result.ticks = static_cast<int>(k_) + 1;
+      lane.result.stop_time_s = t;
+      if (!lane_of(ok, i)) {
+        lane.result.peak_force_N = lane_of(peak_force_N_, i);
+        stop(lane, RunStatus::kDiverged,
+             "states ran away (|x| >= " + std::to_string(limit) + " m or non-finite) at t = " + std::to_string(t) + " s");
+      }
+      any_active = any_active || lane.active;
+    }
+    return !any_active;
+  }
+
+  void stop(LaneOutcome& lane, RunStatus status, std::string message) {
+    const auto i = static_cast<std::size_t>(&lane - lanes_.data());
+    lane.active = false;
+    lane.result.status = status;
+    lane.result.message = std::move(message);
+    for (auto& c : lane.result.criteria.j) c = std::numeric_limits<double>::quiet_NaN();
+    lane.result.force_saturated = lane_of(saturated_, i);
+    lane.result.peak_force_N = lane_of(peak_force_N_, i);
+  }
+
+  /// After the last tick: status and J1–J9 of every lane still running.
+  void finish() {
+    const auto& ref = scenario_.reference.floor_displacement_m;
+    auto& log = logs();
+    for (std::size_t i = 0; i < W; ++i) {
+      LaneOutcome& lane = lanes_[i];
+      if (!lane.active) continue;
+      lane.active = false;
+      SimulationResult& r = lane.result;
+      r.force_saturated = lane_of(saturated_, i);
+      r.peak_force_N = lane_of(peak_force_N_, i);
+      r.status = r.force_saturated ? RunStatus::kForceLimit : RunStatus::kOk;
+      auto first = [this](const std::vector<double>& v) { return std::span<const double>(v).first(n_); };
+      r.criteria = compute_criteria(
+          {first(log[i][0]), first(log[i][3]), first(log[i][1]), first(log[i][2]), ref[0], ref[1], ref[2]}, dt_);
+      for (double c : r.criteria.j) {
+        if (!std::isfinite(c)) {  // the states were finite: a signal without variance or peak
+          lane.active = true;
+          stop(lane, RunStatus::kError, "criteria undefined: the target, a reference floor or the tracking signal has "
+                                        "zero variance or peak (is there any excitation?)");
+          break;
+        }
+      }
+    }
+  }
+
+  void start_history() {
+    auto& h = lanes_[0].result.history.emplace();
+    for (auto* v : {&h.t_s, &h.x1_m, &h.x2_m, &h.x3_m, &h.x_m_m, &h.f_m_N, &h.y_gc_m}) v->reserve(n_);
+    h.signal_info = law_.signal_info();
+    h.signals.assign(h.signal_info.size(), {});
+    for (auto& sig : h.signals) sig.reserve(n_);
+  }
+
+  void append_history(double t, const LaneInputs<double>& in) {
+    auto& h = *lanes_[0].result.history;
+    h.t_s.push_back(t);
+    h.x1_m.push_back(logs()[0][0][k_]);
+    h.x2_m.push_back(logs()[0][1][k_]);
+    h.x3_m.push_back(logs()[0][2][k_]);
+    h.x_m_m.push_back(in.x_m_m);
+    h.f_m_N.push_back(in.f_m_N);
+    h.y_gc_m.push_back(y_gc_tick_);
+    // The controller's signals of tick k, as logged before RK4 (log_tick).
+    const auto& values = history_signals_;
+    for (std::size_t s = 0; s < values.size(); ++s) h.signals[s].push_back(values[s]);
+  }
+
+  static void set_lane(L& x, std::size_t i, double v) {
+    if constexpr (W == 1) {
+      (void)i;
+      x = v;
+    } else {
+      x[i] = v;
+    }
+  }
+
+  /// Per lane: x1, x2, x3 and the tracking signal of every tick (thread-local, reused).
+  static std::array<std::array<std::vector<double>, 4>, W>& logs() {
+    thread_local std::array<std::array<std::vector<double>, 4>, W> buffers;
+    return buffers;
+  }
+
+  // The run's blocks.
+  const Scenario& scenario_;
+  const Law& law_;
+  const SimulationOptions& options_;
+  const StructureDynamics<L> structure_;
+  const BasicTransferSystem<L> plant_;
+  std::vector<SensorNoise> noise_;
+  const double dt_;
+  const std::size_t n_;  // ticks
+  const L a2_;
+  const bool simulink_derivative_;
+  const std::size_t n_xc_;
+
+  // States: every continuous state in one vector for RK4 (structure, plant, controller), and the
+  // controller's discrete states.
+  std::vector<L> y_, xd_, scratch_;
+  BasicRk4Workspace<L> workspace_;
+  std::vector<double> history_signals_;
+
+  // Values held over the current step [t_k, t_k+1].
+  std::size_t k_ = 0;
+  L n_x_ = L(0.0), n_f_ = L(0.0);  // the tick's sensor noise, m and N
+  L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
+  L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block
+  L u_prev_ = L(0.0);              // a2·x(t_k−1)
+  L derivative_tick_ = L(0.0);
+  L y_gc_tick_ = L(0.0);           // command at stage 0, for the log
+  L peak_force_N_ = L(0.0);        // max |f| at the ticks
+  Mask saturated_ = L(0.0) < L(0.0);
+
+  std::array<LaneOutcome, W> lanes_{};
+};
+
+}  // namespace rths::loop
