@@ -34,6 +34,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(TBB REQUIRED)
 find_package(toml11 REQUIRED)
+find_package(HWY 1.0 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
@@ -77,6 +78,7 @@ add_library(rths_core SHARED
   src/control/plugin_loader.cpp
   src/simulation/scenario.cpp
   src/simulation/simulation.cpp
+  src/simulation/batch_kernel.cpp
   src/simulation/criteria.cpp
   src/io/run_journal.cpp
   src/io/results_file.cpp
@@ -104,7 +106,7 @@ target_include_directories(rths_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
-  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11
+  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11 hwy::hwy
           fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same

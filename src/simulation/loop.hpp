@@ -111,7 +111,7 @@ class Loop {
   }
 
   /// Runs to the end (or until every lane has stopped); one result per lane.
-  std::array<SimulationResult, W> run() {
+  RTHS_INLINE std::array<SimulationResult, W> run() {
     try {
       for (k_ = 0; k_ < n_; ++k_) {
         const double t = static_cast<double>(k_) * dt_;
@@ -139,13 +139,21 @@ class Loop {
  private:
   using Mask = decltype(L(0.0) < L(0.0));
 
-  std::span<const L> xc() const { return std::span<const L>(y_).subspan(kControllerOffset); }
-  static std::span<const L, 6> structure_of(std::span<const L> y) { return y.template subspan<kStructureOffset, 6>(); }
-  static std::span<L, 6> structure_of(std::span<L> y) { return y.template subspan<kStructureOffset, 6>(); }
-  static std::span<const L, 5> plant_of(std::span<const L> y) { return y.template subspan<kPlantOffset, 5>(); }
-  static std::span<L, 5> plant_of(std::span<L> y) { return y.template subspan<kPlantOffset, 5>(); }
+  /// dy/dt at a stage, for rk4_step (a named functor, so that it is always inlined too).
+  struct StageDerivative {
+    Loop* loop;
+    RTHS_INLINE void operator()(Rk4Stage stage, std::span<const L> ys, std::span<L> dys) const {
+      loop->derivative(stage, ys, dys);
+    }
+  };
 
-  void initialize_controller() {
+  RTHS_INLINE std::span<const L> xc() const { return std::span<const L>(y_).subspan(kControllerOffset); }
+  RTHS_INLINE static std::span<const L, 6> structure_of(std::span<const L> y) { return y.template subspan<kStructureOffset, 6>(); }
+  RTHS_INLINE static std::span<L, 6> structure_of(std::span<L> y) { return y.template subspan<kStructureOffset, 6>(); }
+  RTHS_INLINE static std::span<const L, 5> plant_of(std::span<const L> y) { return y.template subspan<kPlantOffset, 5>(); }
+  RTHS_INLINE static std::span<L, 5> plant_of(std::span<L> y) { return y.template subspan<kPlantOffset, 5>(); }
+
+  RTHS_INLINE void initialize_controller() {
     if constexpr (W == 1) {
       law_.initialize(std::span<double>(y_).subspan(kControllerOffset), xd_);
     } else {  // every lane starts from the controller's one initial state
@@ -158,7 +166,7 @@ class Loop {
 
   /// Step 1: x_m and f_m from the states at t_k with the tick's noise; the Simulink derivative's
   /// samples; the target acceleration for the discrete update.
-  LaneInputs<L> measure(double t) {
+  RTHS_INLINE LaneInputs<L> measure(double t) {
     for (std::size_t i = 0; i < W; ++i) {
       const auto s = noise_[i].at_tick(k_);
       set_lane(n_x_, i, s.displacement_m);
@@ -179,7 +187,7 @@ class Loop {
   }
 
   /// Step 3: the signals the criteria need (and, for one run, the controller's logged signals).
-  void log_tick(const LaneInputs<L>& in) {
+  RTHS_INLINE void log_tick(const LaneInputs<L>& in) {
     if constexpr (W == 1) {
       if (options_.record_history) history_signals_ = law_.signals(in, xc(), xd_);
     }
@@ -195,17 +203,16 @@ class Loop {
   }
 
   /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
-  void integrate(const LaneInputs<L>& in) {
+  RTHS_INLINE void integrate(const LaneInputs<L>& in) {
     if (k_ + 1 < n_) {
-      rk4_step<L>([this](Rk4Stage stage, std::span<const L> ys, std::span<L> dys) { derivative(stage, ys, dys); }, dt_,
-                  std::span<L>(y_), workspace_);
+      rk4_step<L>(StageDerivative{this}, dt_, std::span<L>(y_), workspace_);
     } else {
       y_gc_tick_ = law_.evaluate(in, xc(), xd_, scratch_);
     }
   }
 
   /// dy/dt at one RK4 stage of [t_k, t_k+1]: structure, sensors, controller, plant.
-  void derivative(Rk4Stage stage, std::span<const L> ys, std::span<L> dys) {
+  RTHS_INLINE void derivative(Rk4Stage stage, std::span<const L> ys, std::span<L> dys) {
     const std::size_t half = 2 * k_ + (stage.index == 0 ? 0 : (stage.index == 3 ? 2 : 1));
     const L a_d = structure_.derivative(structure_of(ys), scenario_.a_g_half_steps_mps2[half], f_fb_N_, structure_of(dys));
     const auto p = plant_of(ys);
@@ -232,7 +239,7 @@ class Loop {
 
   /// Runaway or non-finite states: stops each lane that ran away at this tick (recording when);
   /// true when no lane is left running.
-  bool stop_diverged(double t) {
+  RTHS_INLINE bool stop_diverged(double t) {
     const double limit = options_.divergence_limit_m;
     const Mask within = abs_of(y_[0]) < limit && abs_of(y_[1]) < limit && abs_of(y_[2]) < limit &&
                         abs_of(y_[kPlantOffset + TransferSystem::kDisplacement]) < limit && is_finite(y_gc_tick_);
@@ -256,7 +263,7 @@ class Loop {
     return !any_active;
   }
 
-  void stop(LaneOutcome& lane, RunStatus status, std::string message) {
+  RTHS_INLINE void stop(LaneOutcome& lane, RunStatus status, std::string message) {
     const auto i = static_cast<std::size_t>(&lane - lanes_.data());
     lane.active = false;
     lane.result.status = status;
@@ -267,7 +274,7 @@ class Loop {
   }
 
   /// After the last tick: status and J1–J9 of every lane still running.
-  void finish() {
+  RTHS_INLINE void finish() {
     const auto& ref = scenario_.reference.floor_displacement_m;
     auto& log = logs();
     for (std::size_t i = 0; i < W; ++i) {
@@ -314,7 +321,7 @@ class Loop {
     for (std::size_t s = 0; s < values.size(); ++s) h.signals[s].push_back(values[s]);
   }
 
-  static void set_lane(L& x, std::size_t i, double v) {
+  RTHS_INLINE static void set_lane(L& x, std::size_t i, double v) {
     if constexpr (W == 1) {
       (void)i;
       x = v;

@@ -13,19 +13,19 @@ struct ConverterOptions {
 /// Quantize to the nearest multiple of the resolution (halves away from zero). Generic over the
 /// lane type (rths/simulation/lanes.hpp).
 template <class L>
-inline L quantize(const L& u, double resolution) {
+RTHS_INLINE L quantize(const L& u, double resolution) {
   return round_half_away(u / resolution) * resolution;
 }
 
 /// A/D: clip to ±range, then quantize.
 template <class L>
-inline L analog_to_digital(const L& u, const ConverterOptions& o) {
+RTHS_INLINE L analog_to_digital(const L& u, const ConverterOptions& o) {
   return quantize(clamp_between(u, L(-o.range), L(o.range)), o.resolution);
 }
 
 /// D/A: quantize, then clip to ±range.
 template <class L>
-inline L digital_to_analog(const L& u, const ConverterOptions& o) {
+RTHS_INLINE L digital_to_analog(const L& u, const ConverterOptions& o) {
   return clamp_between(quantize(u, o.resolution), L(-o.range), L(o.range));
 }
 

@@ -57,7 +57,7 @@ class PiPController final : public Controller {
   /// The control law for any lane type (rths/simulation/lanes.hpp): update_discrete and the
   /// batched kernel both run it, so a lane of a batch computes what one run computes.
   template <class L>
-  void update_discrete_lanes(const LaneInputs<L>& in, std::span<L> xd) const {
+  RTHS_INLINE void update_discrete_lanes(const LaneInputs<L>& in, std::span<L> xd) const {
     const auto& conv = options_.converters;
     const L y_p = digital_to_analog(lead_.step(analog_to_digital(in.x_d_m, conv), xd[kLeadState]), conv);
     const L error = analog_to_digital(y_p - in.x_m_m, conv);
@@ -66,7 +66,7 @@ class PiPController final : public Controller {
   }
   /// The held command y_gc, m.
   template <class L>
-  L command_lanes(std::span<const L> xd) const {
+  RTHS_INLINE L command_lanes(std::span<const L> xd) const {
     return xd[kCommand];
   }
 

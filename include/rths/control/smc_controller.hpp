@@ -82,7 +82,7 @@ class SmcController final : public Controller {
   /// The law for any lane type (rths/simulation/lanes.hpp): evaluate() and the batched kernel
   /// both run it, so a lane of a batch computes what one run computes.
   template <class L>
-  LaneLawTerms<L> law_lanes(const LaneInputs<L>& in, std::span<const L> xc) const {
+  RTHS_INLINE LaneLawTerms<L> law_lanes(const LaneInputs<L>& in, std::span<const L> xc) const {
     const auto& o = options_;
     LaneLawTerms<L> t;
     // G_pl(s) = (1 + 2τs)/(1 + τs) = 2 − 1/(1 + τs): output 2·input − low-pass state.
@@ -109,7 +109,7 @@ class SmcController final : public Controller {
 
   /// Command y_gc (m) and the state derivatives, for any lane type.
   template <class L>
-  L evaluate_lanes(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
+  RTHS_INLINE L evaluate_lanes(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
     const auto& o = options_;
     const LaneLawTerms<L> t = law_lanes(in, xc);
     dxc[kLeadX] = (in.x_d_m - xc[kLeadX]) / tau_s_;
@@ -127,7 +127,7 @@ class SmcController final : public Controller {
 
   /// The tracking estimate x̂1, m.
   template <class L>
-  L tracking_estimate_lanes(std::span<const L> xc) const {
+  RTHS_INLINE L tracking_estimate_lanes(std::span<const L> xc) const {
     return xc[kXhat1];
   }
 

@@ -2,6 +2,8 @@
 // s = (2/dt)(z − 1)/(z + 1), run in transposed direct form II with one state.
 #pragma once
 
+#include "rths/simulation/lanes.hpp"
+
 #include <string>
 
 namespace rths {
@@ -16,7 +18,7 @@ class TustinFilter {
   /// One step: input u_k and the state w_{k−1}; returns y_k and updates the state to w_k.
   /// Generic over the lane type (rths/simulation/lanes.hpp).
   template <class L>
-  L step(const L& u, L& state) const {
+  RTHS_INLINE L step(const L& u, L& state) const {
     const L y = n0_ * u + state;
     state = n1_ * u - d1_ * y;
     return y;

@@ -88,7 +88,7 @@ class StructureDynamics {
   }
 
   /// Acceleration of floor i relative to the ground, m/s².
-  L acceleration(int i, std::span<const L, kNumStates> z, double a_g_mps2, const L& f_fb_N) const {
+  RTHS_INLINE L acceleration(int i, std::span<const L, kNumStates> z, double a_g_mps2, const L& f_fb_N) const {
     const auto& k = minv_k_[i];
     const auto& c = minv_c_[i];
     const L kx = i < 2 ? (k[0] * z[0] + k[1] * z[1]) + k[2] * z[2] : k[0] * z[0] + (k[1] * z[1] + k[2] * z[2]);
@@ -97,7 +97,7 @@ class StructureDynamics {
   }
 
   /// Writes dz/dt and returns x1'' (the target acceleration a_d), m/s².
-  L derivative(std::span<const L, kNumStates> z, double a_g_mps2, const L& f_fb_N, std::span<L, kNumStates> dz) const {
+  RTHS_INLINE L derivative(std::span<const L, kNumStates> z, double a_g_mps2, const L& f_fb_N, std::span<L, kNumStates> dz) const {
     const L a0 = acceleration(0, z, a_g_mps2, f_fb_N);
     const L a1 = acceleration(1, z, a_g_mps2, f_fb_N);
     const L a2 = acceleration(2, z, a_g_mps2, f_fb_N);

@@ -50,13 +50,13 @@ class BasicTransferSystem {
   explicit BasicTransferSystem(const PlantParameters& p) : BasicTransferSystem(std::span<const PlantParameters>(&p, 1)) {}
 
   /// Force acting on the specimen, N: the actuator force clipped to ±force_limit_N.
-  L clipped_force(const L& f_N) const { return clamp_between(f_N, minus_limit_, limit_); }
-  auto at_force_limit(const L& f_N) const { return f_N >= limit_ || f_N <= minus_limit_; }
+  RTHS_INLINE L clipped_force(const L& f_N) const { return clamp_between(f_N, minus_limit_, limit_); }
+  RTHS_INLINE auto at_force_limit(const L& f_N) const { return f_N >= limit_ || f_N <= minus_limit_; }
   /// a2 (N/m), so that callers can form the a2·x' term (exactly or as Simulink does).
   const L& a2_N_per_m() const { return a2_; }
 
   /// Writes ds/dt for state s given the command y_gc (m) and the value of the a2·x' term (N/s).
-  void derivative(std::span<const L, kNumStates> s, const L& y_gc_m, const L& a2_velocity_term,
+  RTHS_INLINE void derivative(std::span<const L, kNumStates> s, const L& y_gc_m, const L& a2_velocity_term,
                   std::span<L, kNumStates> ds) const {
     const L error_m = gain_ * y_gc_m - s[kDisplacement];
     ds[kValve] = s[kValveRate];

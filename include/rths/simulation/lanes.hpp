@@ -11,28 +11,33 @@
 #include <cmath>
 #include <cstddef>
 
+/// Functions of the loop are always inlined into the batched kernel's entry point, which the
+/// kernel compiles once per instruction set (Highway's dynamic dispatch): so every operation on
+/// lanes becomes that instruction set's vector code.
+#define RTHS_INLINE [[gnu::always_inline]] inline
+
 namespace rths {
 
 // ---- one lane: double --------------------------------------------------------------------------
 
-inline double select(bool m, double a, double b) { return m ? a : b; }
-inline double abs_of(double x) { return std::fabs(x); }
+RTHS_INLINE double select(bool m, double a, double b) { return m ? a : b; }
+RTHS_INLINE double abs_of(double x) { return std::fabs(x); }
 /// +1, −1 or 0 (also for NaN).
-inline double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+RTHS_INLINE double sign_of(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 /// False for ±inf and NaN.
-inline bool is_finite(double x) { return x - x == 0.0; }
+RTHS_INLINE bool is_finite(double x) { return x - x == 0.0; }
 /// std::round (halves away from zero), written so that every lane type computes it alike:
 /// t = trunc(x) and d = x − t are exact, and |d| ≥ 0.5 rounds away.
-inline double round_half_away(double x) {
+RTHS_INLINE double round_half_away(double x) {
   const double t = std::trunc(x);
   return abs_of(x - t) >= 0.5 ? t + std::copysign(1.0, x) : t;
 }
 /// std::clamp(x, lo, hi): lo when x < lo, hi when hi < x, else x.
-inline double clamp_between(double x, double lo, double hi) { return x < lo ? lo : (hi < x ? hi : x); }
+RTHS_INLINE double clamp_between(double x, double lo, double hi) { return x < lo ? lo : (hi < x ? hi : x); }
 /// std::max(a, b): b when a < b, else a.
-inline double larger_of(double a, double b) { return a < b ? b : a; }
-inline bool any_of(bool m) { return m; }
-inline double lane_of(double x, std::size_t) { return x; }
+RTHS_INLINE double larger_of(double a, double b) { return a < b ? b : a; }
+RTHS_INLINE bool any_of(bool m) { return m; }
+RTHS_INLINE double lane_of(double x, std::size_t) { return x; }
 
 template <class L>
 struct LaneCount {
@@ -54,11 +59,11 @@ struct alignas(64) Lanes {
 
   Lanes() = default;
   /// Every lane `x`.
-  Lanes(double x) {  // NOLINT: implicit, so that constants mix with lanes as with doubles
+  RTHS_INLINE Lanes(double x) {  // NOLINT: implicit, so that constants mix with lanes as with doubles
     for (std::size_t i = 0; i < W; ++i) v[i] = x;
   }
-  double& operator[](std::size_t i) { return v[i]; }
-  double operator[](std::size_t i) const { return v[i]; }
+  RTHS_INLINE double& operator[](std::size_t i) { return v[i]; }
+  RTHS_INLINE double operator[](std::size_t i) const { return v[i]; }
 };
 
 template <std::size_t W>
@@ -68,25 +73,25 @@ struct LaneCount<Lanes<W>> {
 
 #define RTHS_LANES_BINARY(OP)                                                            \
   template <std::size_t W>                                                               \
-  inline Lanes<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                    \
+  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                    \
     Lanes<W> r;                                                                          \
     for (std::size_t i = 0; i < W; ++i) r.v[i] = a.v[i] OP b.v[i];                      \
     return r;                                                                            \
   }                                                                                      \
   template <std::size_t W>                                                               \
-  inline Lanes<W> operator OP(const Lanes<W>& a, double b) {                             \
+  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, double b) {                             \
     Lanes<W> r;                                                                          \
     for (std::size_t i = 0; i < W; ++i) r.v[i] = a.v[i] OP b;                           \
     return r;                                                                            \
   }                                                                                      \
   template <std::size_t W>                                                               \
-  inline Lanes<W> operator OP(double a, const Lanes<W>& b) {                             \
+  RTHS_INLINE Lanes<W> operator OP(double a, const Lanes<W>& b) {                             \
     Lanes<W> r;                                                                          \
     for (std::size_t i = 0; i < W; ++i) r.v[i] = a OP b.v[i];                           \
     return r;                                                                            \
   }                                                                                      \
   template <std::size_t W>                                                               \
-  inline Lanes<W>& operator OP##=(Lanes<W>& a, const Lanes<W>& b) {                      \
+  RTHS_INLINE Lanes<W>& operator OP##=(Lanes<W>& a, const Lanes<W>& b) {                      \
     for (std::size_t i = 0; i < W; ++i) a.v[i] = a.v[i] OP b.v[i];                      \
     return a;                                                                            \
   }
@@ -97,7 +102,7 @@ RTHS_LANES_BINARY(/)
 #undef RTHS_LANES_BINARY
 
 template <std::size_t W>
-inline Lanes<W> operator-(const Lanes<W>& a) {
+RTHS_INLINE Lanes<W> operator-(const Lanes<W>& a) {
   Lanes<W> r;
   for (std::size_t i = 0; i < W; ++i) r.v[i] = -a.v[i];
   return r;
@@ -105,19 +110,19 @@ inline Lanes<W> operator-(const Lanes<W>& a) {
 
 #define RTHS_LANES_COMPARE(OP)                                                           \
   template <std::size_t W>                                                               \
-  inline LaneMask<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                 \
+  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                 \
     LaneMask<W> r;                                                                       \
     for (std::size_t i = 0; i < W; ++i) r.m[i] = a.v[i] OP b.v[i];                      \
     return r;                                                                            \
   }                                                                                      \
   template <std::size_t W>                                                               \
-  inline LaneMask<W> operator OP(const Lanes<W>& a, double b) {                          \
+  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, double b) {                          \
     LaneMask<W> r;                                                                       \
     for (std::size_t i = 0; i < W; ++i) r.m[i] = a.v[i] OP b;                           \
     return r;                                                                            \
   }                                                                                      \
   template <std::size_t W>                                                               \
-  inline LaneMask<W> operator OP(double a, const Lanes<W>& b) {                          \
+  RTHS_INLINE LaneMask<W> operator OP(double a, const Lanes<W>& b) {                          \
     LaneMask<W> r;                                                                       \
     for (std::size_t i = 0; i < W; ++i) r.m[i] = a OP b.v[i];                           \
     return r;                                                                            \
@@ -130,46 +135,46 @@ RTHS_LANES_COMPARE(==)
 #undef RTHS_LANES_COMPARE
 
 template <std::size_t W>
-inline LaneMask<W> operator&&(const LaneMask<W>& a, const LaneMask<W>& b) {
+RTHS_INLINE LaneMask<W> operator&&(const LaneMask<W>& a, const LaneMask<W>& b) {
   LaneMask<W> r;
   for (std::size_t i = 0; i < W; ++i) r.m[i] = a.m[i] && b.m[i];
   return r;
 }
 template <std::size_t W>
-inline LaneMask<W> operator||(const LaneMask<W>& a, const LaneMask<W>& b) {
+RTHS_INLINE LaneMask<W> operator||(const LaneMask<W>& a, const LaneMask<W>& b) {
   LaneMask<W> r;
   for (std::size_t i = 0; i < W; ++i) r.m[i] = a.m[i] || b.m[i];
   return r;
 }
 template <std::size_t W>
-inline LaneMask<W> operator!(const LaneMask<W>& a) {
+RTHS_INLINE LaneMask<W> operator!(const LaneMask<W>& a) {
   LaneMask<W> r;
   for (std::size_t i = 0; i < W; ++i) r.m[i] = !a.m[i];
   return r;
 }
 
 template <std::size_t W>
-inline Lanes<W> select(const LaneMask<W>& m, const Lanes<W>& a, const Lanes<W>& b) {
+RTHS_INLINE Lanes<W> select(const LaneMask<W>& m, const Lanes<W>& a, const Lanes<W>& b) {
   Lanes<W> r;
   for (std::size_t i = 0; i < W; ++i) r.v[i] = m.m[i] ? a.v[i] : b.v[i];
   return r;
 }
 template <std::size_t W>
-inline Lanes<W> abs_of(const Lanes<W>& x) {
+RTHS_INLINE Lanes<W> abs_of(const Lanes<W>& x) {
   Lanes<W> r;
   for (std::size_t i = 0; i < W; ++i) r.v[i] = std::fabs(x.v[i]);
   return r;
 }
 template <std::size_t W>
-inline Lanes<W> sign_of(const Lanes<W>& x) {
+RTHS_INLINE Lanes<W> sign_of(const Lanes<W>& x) {
   return select(x > 0.0, Lanes<W>(1.0), select(x < 0.0, Lanes<W>(-1.0), Lanes<W>(0.0)));
 }
 template <std::size_t W>
-inline LaneMask<W> is_finite(const Lanes<W>& x) {
+RTHS_INLINE LaneMask<W> is_finite(const Lanes<W>& x) {
   return (x - x) == 0.0;
 }
 template <std::size_t W>
-inline Lanes<W> round_half_away(const Lanes<W>& x) {
+RTHS_INLINE Lanes<W> round_half_away(const Lanes<W>& x) {
   Lanes<W> t, away;
   for (std::size_t i = 0; i < W; ++i) {
     t.v[i] = std::trunc(x.v[i]);
@@ -178,28 +183,28 @@ inline Lanes<W> round_half_away(const Lanes<W>& x) {
   return select(abs_of(x - t) >= 0.5, away, t);
 }
 template <std::size_t W>
-inline Lanes<W> clamp_between(const Lanes<W>& x, const Lanes<W>& lo, const Lanes<W>& hi) {
+RTHS_INLINE Lanes<W> clamp_between(const Lanes<W>& x, const Lanes<W>& lo, const Lanes<W>& hi) {
   return select(x < lo, lo, select(hi < x, hi, x));
 }
 template <std::size_t W>
-inline Lanes<W> larger_of(const Lanes<W>& a, const Lanes<W>& b) {
+RTHS_INLINE Lanes<W> larger_of(const Lanes<W>& a, const Lanes<W>& b) {
   return select(a < b, b, a);
 }
 template <std::size_t W>
-inline bool any_of(const LaneMask<W>& m) {
+RTHS_INLINE bool any_of(const LaneMask<W>& m) {
   bool r = false;
   for (std::size_t i = 0; i < W; ++i) r = r || m.m[i];
   return r;
 }
 template <std::size_t W>
-inline bool lane_of(const LaneMask<W>& m, std::size_t i) {
+RTHS_INLINE bool lane_of(const LaneMask<W>& m, std::size_t i) {
   return m.m[i];
 }
 template <std::size_t W>
-inline double lane_of(const Lanes<W>& x, std::size_t i) {
+RTHS_INLINE double lane_of(const Lanes<W>& x, std::size_t i) {
   return x.v[i];
 }
-inline bool lane_of(bool m, std::size_t) { return m; }
+RTHS_INLINE bool lane_of(bool m, std::size_t) { return m; }
 
 /// The number of runs a batch of the kernel simulates together (one AVX-512 vector of doubles;
 /// two AVX2 or four SSE4 vectors on machines without AVX-512).

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "rths/simulation/lanes.hpp"
+
 namespace rths {
 
 /// Stage index and time offset within the step [t_k, t_k + h]: stage 0 at 0, stages 1 and 2
@@ -31,7 +33,7 @@ using Rk4Workspace = BasicRk4Workspace<double>;
 /// Advances y from t to t + h. `f(stage, y_stage, dy)` writes dy/dt at stage time
 /// t + stage.offset_s. y_{k+1} = y_k + h/6 (k1 + 2 k2 + 2 k3 + k4).
 template <class L, class Derivative>
-void rk4_step(Derivative&& f, double h, std::span<L> y, BasicRk4Workspace<L>& w) {
+RTHS_INLINE void rk4_step(Derivative&& f, double h, std::span<L> y, BasicRk4Workspace<L>& w) {
   const std::size_t n = y.size();
   L* ys = w.y_stage.data();
   f(Rk4Stage{0, 0.0}, std::span<const L>(y.data(), n), std::span<L>(w.k1.data(), n));

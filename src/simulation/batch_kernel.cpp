@@ -1,0 +1,228 @@
+// The batched kernel: the loop of loop.hpp instantiated with Lanes<kBatchLanes> for the built-in
+// controllers, compiled once per instruction set by Highway (foreach_target re-includes this file
+// for each target, in its own namespace and with its compiler flags) and dispatched at run time.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simulation/batch_kernel.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+#include <mutex>
+#include <string>
+
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/smc_controller.hpp"
+#include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
+#include "simulation/loop.hpp"
+
+#ifndef RTHS_BATCH_KERNEL_TYPES
+#define RTHS_BATCH_KERNEL_TYPES
+namespace rths {
+/// What one batch needs; plants and keys hold kBatchLanes entries.
+struct BatchJob {
+  const Scenario* scenario;
+  const Controller* controller;
+  const SimulationOptions* options;
+  std::span<const PlantParameters> plants;
+  std::span<const NoiseKey> noise_keys;
+};
+
+using BatchOutput = std::array<SimulationResult, kBatchLanes>;
+
+// The lane forms are defined once, outside the per-target code: their always-inlined functions
+// become part of each target's RunBatch, compiled for that target.
+/// PI-P's lane form for the loop: the law of PiPController, on lanes.
+struct PiPLanes {
+  const PiPController& c;
+  int num_continuous_states() const { return 0; }
+  int num_discrete_states() const { return c.num_discrete_states(); }
+  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c.initialize(xc, xd); }
+  RTHS_INLINE void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes>,
+                                   std::span<BatchLanes> xd) const {
+    c.update_discrete_lanes<BatchLanes>(in, xd);
+  }
+  RTHS_INLINE BatchLanes evaluate(const LaneInputs<BatchLanes>&, std::span<const BatchLanes>,
+                                  std::span<const BatchLanes> xd, std::span<BatchLanes>) const {
+    return c.command_lanes<BatchLanes>(xd);
+  }
+  /// PI-P has no tracking estimate (the study reader refuses one).
+  RTHS_INLINE BatchLanes tracking_estimate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes>,
+                                           std::span<const BatchLanes>) const {
+    return in.x_m_m;
+  }
+  std::string name() const { return c.name(); }
+};
+
+/// SMC's lane form for the loop: the law of SmcController, on lanes.
+struct SmcLanes {
+  const SmcController& c;
+  int num_continuous_states() const { return c.num_continuous_states(); }
+  int num_discrete_states() const { return c.num_discrete_states(); }
+  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c.initialize(xc, xd); }
+  RTHS_INLINE void update_discrete(const LaneInputs<BatchLanes>&, std::span<const BatchLanes>,
+                                   std::span<BatchLanes>) const {}
+  RTHS_INLINE BatchLanes evaluate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
+                                  std::span<const BatchLanes>, std::span<BatchLanes> dxc) const {
+    return c.evaluate_lanes<BatchLanes>(in, xc, dxc);
+  }
+  RTHS_INLINE BatchLanes tracking_estimate(const LaneInputs<BatchLanes>&, std::span<const BatchLanes> xc,
+                                           std::span<const BatchLanes>) const {
+    return c.tracking_estimate_lanes<BatchLanes>(xc);
+  }
+  std::string name() const { return c.name(); }
+};
+
+}  // namespace rths
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace rths {
+namespace HWY_NAMESPACE {
+
+template <class Law>
+BatchOutput run_loop(const BatchJob& job, const Law& law) {
+  loop::Loop<BatchLanes, Law> run(*job.scenario, job.plants, job.noise_keys, law, *job.options);
+  return run.run();
+}
+
+void RunBatch(const BatchJob& job, BatchOutput* out) {
+  if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
+    *out = run_loop(job, PiPLanes{*pip});
+  } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
+    *out = run_loop(job, SmcLanes{*smc});
+  } else {
+    throw std::logic_error("RunBatch: controller '" + job.controller->name() + "' has no batched form");
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace rths
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace rths {
+
+HWY_EXPORT(RunBatch);
+
+namespace {
+
+std::string upper(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// The compiled targets, best (lowest bit) first.
+std::vector<std::int64_t> compiled_targets() {
+  std::vector<std::int64_t> out;
+  for (std::int64_t t = HWY_TARGETS; t != 0; t &= t - 1) out.push_back(t & -t);
+  return out;
+}
+
+/// Applies RTHS_SIMD_TARGET once, before the first dispatch.
+void choose_target() {
+  static std::once_flag once;
+  static std::string error;
+  std::call_once(once, [] {
+    const char* want = std::getenv("RTHS_SIMD_TARGET");
+    if (!want || !*want) return;
+    const auto targets = compiled_targets();
+    std::int64_t keep = 0;
+    if (upper(want) == "BASELINE") {
+      keep = HWY_STATIC_TARGET;
+    } else {
+      for (const auto t : targets) {
+        if (upper(hwy::TargetName(t)) == upper(want)) keep = t;
+      }
+    }
+    std::string names;
+    for (const auto t : targets) names += (names.empty() ? "" : ", ") + std::string(hwy::TargetName(t));
+    if (keep == 0) {
+      error = "RTHS_SIMD_TARGET='" + std::string(want) + "': expected baseline or one of the compiled targets " + names;
+      return;
+    }
+    if ((hwy::SupportedTargets() & keep) == 0) {
+      error = "RTHS_SIMD_TARGET='" + std::string(want) + "': this machine does not support it";
+      return;
+    }
+    hwy::DisableTargets(HWY_TARGETS & ~keep);
+  });
+  if (!error.empty()) throw InputError(error);
+}
+
+}  // namespace
+
+bool has_batched_form(const Controller& controller) {
+  return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller);
+}
+
+std::vector<std::string> simd_targets_compiled() {
+  std::vector<std::string> out;
+  for (const auto t : compiled_targets()) out.emplace_back(hwy::TargetName(t));
+  return out;
+}
+
+std::string simd_target_in_use() {
+  choose_target();
+  const std::int64_t supported = hwy::SupportedTargets() & HWY_TARGETS;
+  return hwy::TargetName(supported & -supported);
+}
+
+std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span<const PlantParameters> plants,
+                                             const Controller& controller, std::span<const SimulationOptions> options) {
+  if (plants.empty() || plants.size() > kBatchLanes || options.size() != plants.size()) {
+    throw std::invalid_argument("simulate_batch: 1 to " + std::to_string(kBatchLanes) +
+                                " runs, one option set per plant; got " + std::to_string(plants.size()) +
+                                " plants and " + std::to_string(options.size()) + " option sets");
+  }
+  if (!has_batched_form(controller)) {
+    throw InputError("controller '" + controller.name() + "' has no batched form; simulate its runs one at a time");
+  }
+  const SimulationOptions& shared = options[0];
+  std::string why;
+  if (!shared.IsValid(&why)) throw InputError("simulation option " + why);
+  if (shared.record_history) throw InputError("simulate_batch keeps no time histories: replay the run with simulate()");
+  if (shared.tracking_signal == TrackingSignal::kEstimate && controller.tracking_estimate_signal() < 0) {
+    throw InputError("tracking signal 'estimate' asked, but controller '" + controller.name() +
+                     "' reports no tracking estimate");
+  }
+  // Lanes of invalid plants (and the unused lanes of a short batch) simulate the first valid plant;
+  // their results are replaced or dropped.
+  std::vector<SimulationResult> results(plants.size());
+  std::array<PlantParameters, kBatchLanes> lane_plants;
+  std::array<NoiseKey, kBatchLanes> lane_keys;
+  std::vector<bool> valid(plants.size());
+  std::size_t first_valid = plants.size();
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    valid[i] = plants[i].IsValid(&why);
+    if (!valid[i]) {
+      results[i].status = RunStatus::kError;
+      results[i].message = why;
+      for (auto& c : results[i].criteria.j) c = std::numeric_limits<double>::quiet_NaN();
+    } else if (first_valid == plants.size()) {
+      first_valid = i;
+    }
+  }
+  if (first_valid == plants.size()) return results;
+  for (std::size_t i = 0; i < kBatchLanes; ++i) {
+    const std::size_t from = i < plants.size() && valid[i] ? i : first_valid;
+    lane_plants[i] = plants[from];
+    lane_keys[i] = options[from].noise_key;
+  }
+  choose_target();
+  const BatchJob job{&scenario, &controller, &shared, lane_plants, lane_keys};
+  BatchOutput lanes;
+  HWY_DYNAMIC_DISPATCH(RunBatch)(job, &lanes);
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    if (valid[i]) results[i] = std::move(lanes[i]);
+  }
+  return results;
+}
+
+}  // namespace rths
+#endif  // HWY_ONCE

@@ -1,0 +1,168 @@
+// The batched kernel: each lane of a batch gives bitwise what the run gives alone, for PI-P and
+// SMC, on the four cases and the four excitations, perturbed plants, lanes that stop early
+// (diverged) or reach the force limit beside lanes that finish, any batch size and lane.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+
+#include "rths/control/controller_factory.hpp"
+#include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
+#include "rths/simulation/simulation.hpp"
+
+using namespace rths;
+
+namespace {
+
+/// The first `seconds` of a benchmark motion on case `c`.
+Scenario short_scenario(int c, const std::string& motion, double seconds) {
+  if (motion == "chirp") {  // a faster sweep over the same band
+    return Scenario::make(StructureCase::benchmark(c), GroundMotion::chirp({0.5, 40.0, seconds}), 0.4);
+  }
+  const auto m = GroundMotion::benchmark(motion);
+  std::vector<double> t, a;
+  for (std::size_t i = 0; i < m.record_time_s().size() && m.record_time_s()[i] <= seconds; ++i) {
+    t.push_back(m.record_time_s()[i]);
+    a.push_back(m.record_accel_mps2()[i]);
+  }
+  return Scenario::make(StructureCase::benchmark(c), GroundMotion::from_record(motion, t, a, "test"), 0.4);
+}
+
+std::shared_ptr<Controller> controller(const std::string& type, const std::vector<std::pair<std::string, double>>& p = {}) {
+  ControllerSpec spec;
+  spec.type = type;
+  for (const auto& [k, v] : p) spec.parameters.set(k, v, "test");
+  return make_controller(spec, ControllerContext{});
+}
+
+/// Eight plants: nominal, perturbed ones, and one with a lower force limit.
+std::vector<PlantParameters> plants() {
+  std::vector<PlantParameters> out(kBatchLanes);
+  const double a3[] = {3.3, 1.8, 4.9, 3.0, 2.4, 3.9, 3.3, 5.5};
+  const double ke[] = {1.19e6, 1.25e6, 1.12e6, 1.3e6, 1.16e6, 1.21e6, 1.19e6, 1.08e6};
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].a3_per_s = a3[i];
+    out[i].specimen_stiffness_N_per_m = ke[i];
+    out[i].beta1_per_s = 425.0 + 3.0 * static_cast<double>(i);
+  }
+  out[3].force_limit_N = 5400.0;  // its El Centro run just reaches this force limit
+  out[6].force_limit_N = 4000.0;  // far below its peak: the run grows until it diverges
+  return out;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void require_equal(const SimulationResult& batched, const SimulationResult& alone) {
+  CHECK(batched.status == alone.status);
+  CHECK(batched.message == alone.message);
+  CHECK(batched.ticks == alone.ticks);
+  CHECK(same_bits(batched.stop_time_s, alone.stop_time_s));
+  CHECK(batched.force_saturated == alone.force_saturated);
+  CHECK(same_bits(batched.peak_force_N, alone.peak_force_N));
+  for (int j = 0; j < kNumCriteria; ++j) {
+    INFO("J" << j + 1 << ": " << batched.criteria[j] << " vs " << alone.criteria[j]);
+    CHECK(same_bits(batched.criteria[j], alone.criteria[j]));
+  }
+}
+
+/// Runs the plants as one batch and one by one; returns the statuses seen.
+std::vector<RunStatus> compare(const Scenario& s, const Controller& c, const std::vector<PlantParameters>& ps,
+                               SimulationOptions o) {
+  std::vector<SimulationOptions> options(ps.size(), o);
+  for (std::size_t i = 0; i < ps.size(); ++i) options[i].noise_key = {17, 1000 + i};
+  const auto batched = simulate_batch(s, ps, c, options);
+  REQUIRE(batched.size() == ps.size());
+  std::vector<RunStatus> statuses;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    INFO("lane " << i);
+    require_equal(batched[i], simulate(s, ps[i], c, options[i]));
+    statuses.push_back(batched[i].status);
+  }
+  return statuses;
+}
+
+}  // namespace
+
+TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation") {
+  const auto pip = controller("pi-p");
+  const auto smc = controller("smc");
+  const auto smc_estimator = controller("smc", {{"kalman_q", 1e3}});
+  const auto ps = plants();
+  for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
+    for (int c = 1; c <= 4; ++c) {
+      INFO(motion << ", case " << c);
+      const Scenario s = short_scenario(c, motion, 2.5);
+      SimulationOptions o;
+      compare(s, *pip, ps, o);
+      compare(s, *smc, ps, o);
+      o.fidelity = Fidelity::kSimulink;
+      o.tracking_signal = TrackingSignal::kEstimate;
+      compare(s, *smc_estimator, ps, o);
+    }
+  }
+  CHECK(has_batched_form(*pip));
+  CHECK(has_batched_form(*smc));
+}
+
+TEST_CASE("lanes that diverge or reach the force limit keep their own result beside lanes that finish") {
+  const auto pip = controller("pi-p");
+  const Scenario s = short_scenario(1, "el-centro", 8.0);
+  SimulationOptions o;
+  o.divergence_limit_m = 0.01;  // the weaker plants run past it at different times: "diverged"
+  const auto statuses = compare(s, *pip, plants(), o);
+  auto count = [&](RunStatus st) { return std::count(statuses.begin(), statuses.end(), st); };
+  INFO("ok " << count(RunStatus::kOk) << ", force limit " << count(RunStatus::kForceLimit) << ", diverged "
+             << count(RunStatus::kDiverged));
+  // One batch holds lanes that finish ok, one that reaches the force limit and one that stops early.
+  CHECK(count(RunStatus::kDiverged) >= 1);
+  CHECK(count(RunStatus::kForceLimit) >= 1);
+  CHECK(count(RunStatus::kOk) >= 1);
+  // Without the tight divergence limit, the low force limit is reached in its lane alone.
+  const auto loose = compare(s, *pip, plants(), SimulationOptions{});
+  CHECK(loose[3] == RunStatus::kForceLimit);
+  CHECK(loose[6] == RunStatus::kForceLimit);
+  CHECK(std::count(loose.begin(), loose.end(), RunStatus::kOk) >= 1);
+}
+
+TEST_CASE("a run's result does not depend on its lane, the batch size or the other lanes") {
+  const auto smc = controller("smc");
+  const Scenario s = short_scenario(2, "el-centro", 2.0);
+  const auto ps = plants();
+  SimulationOptions o;
+  o.noise_key = {5, 77};
+  const auto alone = simulate(s, ps[3], *smc, o);
+  for (std::size_t size : {std::size_t{1}, std::size_t{3}, kBatchLanes}) {
+    for (std::size_t lane = 0; lane < size; ++lane) {
+      INFO("batch of " << size << ", lane " << lane);
+      std::vector<PlantParameters> batch(size, ps[(lane + 1) % ps.size()]);
+      std::vector<SimulationOptions> options(size, o);
+      for (std::size_t i = 0; i < size; ++i) options[i].noise_key = {5, 900 + i};
+      batch[lane] = ps[3];
+      options[lane].noise_key = {5, 77};
+      require_equal(simulate_batch(s, batch, *smc, options)[lane], alone);
+    }
+  }
+}
+
+TEST_CASE("an invalid plant in a batch is that run's error, and the other lanes run") {
+  const auto pip = controller("pi-p");
+  const Scenario s = short_scenario(1, "el-centro", 1.0);
+  auto ps = plants();
+  ps.resize(3);
+  ps[1].specimen_stiffness_N_per_m = -1.0;
+  std::vector<SimulationOptions> options(3);
+  const auto r = simulate_batch(s, ps, *pip, options);
+  CHECK(r[1].status == RunStatus::kError);
+  CHECK_THAT(r[1].message, Catch::Contains("specimen_stiffness_N_per_m"));
+  require_equal(r[0], simulate(s, ps[0], *pip, options[0]));
+  require_equal(r[2], simulate(s, ps[2], *pip, options[2]));
+  CHECK_THROWS_AS(simulate(s, ps[1], *pip, options[1]), InputError);
+}
+
+TEST_CASE("the kernel names the instruction sets it was compiled for and the one in use") {
+  const auto compiled = simd_targets_compiled();
+  REQUIRE_FALSE(compiled.empty());
+  const std::string used = simd_target_in_use();
+  CHECK(std::find(compiled.begin(), compiled.end(), used) != compiled.end());
+}
