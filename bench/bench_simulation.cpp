@@ -1,47 +1,72 @@
-// Speed of one virtual RTHS run: El Centro, case 1, nominal plant, per controller, on one core.
-// Prints ticks/s and ms per run (median of the repetitions). Target on the 2-core CI machine:
-// PI-P >= 5e6 ticks/s (<= 35 ms per run), SMC >= 3e6 ticks/s.
-// Usage: rths_bench_simulation [repetitions (default 15)]
+// Speed of the virtual RTHS loop on one core: El Centro, case 1, per controller, the 1-lane path
+// (one run, simulate()) and the batched kernel (kBatchLanes runs on kBatchLanes plants at once,
+// simulate_batch()), measured in the same process, with their ratio.
+// Targets on the 2-core CI machine kind (issue 10): batched >= 8x the 1-lane path and >= 40 M
+// ticks/s per core.
+// Usage: rths_bench_simulation [repetitions (default 7)]
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <string>
 #include <vector>
 
 #include "rths/control/controller_factory.hpp"
+#include "rths/simulation/batch.hpp"
 #include "rths/simulation/simulation.hpp"
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using clock = std::chrono::steady_clock;
-  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
-  const auto t0 = clock::now();
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
+  const auto t0 = Clock::now();
   const rths::Scenario scenario = rths::Scenario::make(rths::StructureCase::benchmark(1),
                                                        rths::GroundMotion::benchmark("el-centro"), 0.4);
-  const double setup_ms = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-  fmt::print("scenario setup (record sampling + exact reference response): {:.1f} ms, {} ticks\n",
-             setup_ms, scenario.num_ticks());
-  const rths::ControllerContext context{};
+  const double setup_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const double ticks = scenario.num_ticks();
+  fmt::print("scenario setup (record sampling + exact reference response): {:.1f} ms, {} ticks\n", setup_ms,
+             scenario.num_ticks());
+  fmt::print("SIMD targets compiled: {}; in use: {}; {} lanes per batch\n",
+             fmt::format("{}", fmt::join(rths::simd_targets_compiled(), ", ")), rths::simd_target_in_use(),
+             rths::kBatchLanes);
+  // Plants as a campaign draws them: around the nominal one.
+  std::vector<rths::PlantParameters> plants(rths::kBatchLanes);
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    plants[i].a3_per_s = 3.3 + 0.1 * static_cast<double>(i) - 0.35;
+    plants[i].specimen_stiffness_N_per_m = 1.19e6 + 1e4 * static_cast<double>(i);
+  }
   for (const std::string type : {"pi-p", "smc"}) {
     rths::ControllerSpec spec;
     spec.type = type;
-    const auto controller = rths::make_controller(spec, context);
-    std::vector<double> ms;
+    const auto controller = rths::make_controller(spec, rths::ControllerContext{});
+    std::vector<double> single_s, batch_s;
     double checksum = 0.0;
     for (int r = 0; r < repetitions; ++r) {
-      rths::SimulationOptions options;
-      options.noise_key = {1, static_cast<std::uint64_t>(r)};
-      const auto start = clock::now();
-      const auto result = rths::simulate(scenario, rths::PlantParameters{}, *controller, options);
-      ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - start).count());
-      checksum += result.criteria[1];
+      std::vector<rths::SimulationOptions> options(plants.size());
+      for (std::size_t i = 0; i < options.size(); ++i) options[i].noise_key = {1, static_cast<std::uint64_t>(r * 64 + i)};
+      auto start = Clock::now();
+      const auto one = rths::simulate(scenario, plants[0], *controller, options[0]);
+      single_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      start = Clock::now();
+      const auto batch = rths::simulate_batch(scenario, plants, *controller, options);
+      batch_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      checksum += one.criteria[1] + batch[0].criteria[1];
     }
-    std::sort(ms.begin(), ms.end());
-    const double median_ms = ms[ms.size() / 2];
-    fmt::print("{:<5} {:>7.2f} ms per El Centro run (median of {}, min {:.2f})  {:>6.2f} M ticks/s  "
-               "(mean J2 {:.3f} %)\n",
-               type, median_ms, repetitions, ms.front(), scenario.num_ticks() / median_ms / 1e3,
-               checksum / repetitions);
+    const double single = ticks / median(single_s), batched = ticks * plants.size() / median(batch_s);
+    fmt::print("{:<5} 1-lane {:>6.2f} ms per run, {:>6.2f} M ticks/s | batched {:>6.2f} ms per {} runs, {:>6.2f} M "
+               "ticks/s | ratio {:.2f}x  (median of {}; checksum {:.3f})\n",
+               type, 1e3 * median(single_s), single / 1e6, 1e3 * median(batch_s), plants.size(), batched / 1e6,
+               batched / single, repetitions, checksum);
   }
   return 0;
 }

@@ -52,7 +52,9 @@ TEST_CASE("a failure in a worker, a commit or the progress display ends clearly 
     CHECK_FALSE(std::filesystem::exists(out));  // no results file from a failed run
     REQUIRE(std::filesystem::exists(journal_path(out)));
     const auto kept = RunJournal::read(journal_path(out), parsed.hash(), campaign.num_runs());
-    if (std::string(fault.point) == "worker-run-13") CHECK(kept.size() >= 12);  // the 12 runs started before the fault are committed
+    // The batches started before the fault finish and are committed: of the 12 runs started before
+    // it, at most 7 share the failing batch.
+    if (std::string(fault.point) == "worker-run-13") CHECK(kept.size() >= 5);
     // Without the fault, the same command resumes and ends with the uninterrupted results.
     REQUIRE(test::wait_exit(test::spawn(args)) == 0);
     CHECK(export_csv(out, dir.path() / "resumed.csv") == ref_csv);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
 
 namespace rths {
 namespace {
@@ -98,6 +99,36 @@ PlantParameters Campaign::run_plant(const RunKey& k) const {
 
 const Scenario& Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {
   return scenarios_.at(static_cast<std::size_t>(case_index) * study_.motions.size() + motion);
+}
+
+bool Campaign::batched(std::uint32_t controller_index) const { return has_batched_form(controller(controller_index)); }
+
+std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) const {
+  std::vector<SimulationResult> out;
+  if (keys.empty()) return out;
+  const RunKey& first = keys.front();
+  for (const auto& k : keys) {
+    if (k.controller != first.controller || k.case_index != first.case_index || k.motion != first.motion) {
+      throw std::logic_error("Campaign::run_batch: runs of different controllers, cases or motions");
+    }
+  }
+  if (keys.size() == 1 || !batched(first.controller)) {
+    for (const auto& k : keys) out.push_back(run(k));
+    return out;
+  }
+  std::vector<PlantParameters> plants;
+  std::vector<SimulationOptions> options;
+  for (const auto& k : keys) {
+    plants.push_back(run_plant(k));
+    options.push_back(this->options(k, false));
+  }
+  try {
+    return simulate_batch(scenario(first.case_index, first.motion), plants, controller(first.controller), options);
+  } catch (const std::exception& e) {  // options the loop refuses: every run's error, as run() records it
+    for (const auto& k : keys) out.push_back(run(k));
+    (void)e;
+    return out;
+  }
 }
 
 SimulationResult Campaign::run(const RunKey& k, bool record_history) const {

@@ -19,6 +19,7 @@
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
+#include "rths/simulation/lanes.hpp"
 #include "rths/version.hpp"
 #include "util/test_hooks.hpp"
 
@@ -321,22 +322,50 @@ struct WorkerChannel {
   }
 };
 
-/// Starts a thread that simulates `pending` on a TBB arena of `threads` workers and pushes each
-/// run's record into the channel, then the end marker (always, even after a failure).
+/// The pending runs cut into batches for the kernel: runs of one (controller, case, motion), in
+/// index order (consecutive samples), at most kBatchLanes each when the controller has a batched
+/// form, else one run each. Which runs share a batch never changes their results.
+std::vector<std::span<const std::uint64_t>> batches_of(const Campaign& campaign,
+                                                       const std::vector<std::uint64_t>& pending) {
+  std::vector<std::span<const std::uint64_t>> out;
+  const RunIndex& runs = campaign.runs();
+  std::size_t start = 0;
+  while (start < pending.size()) {
+    const std::size_t combination = runs.combination_of(pending[start]);
+    const bool batched = campaign.batched(runs.combination_key(combination).controller);
+    const std::size_t limit = batched ? kBatchLanes : 1;
+    std::size_t end = start + 1;
+    while (end < pending.size() && end - start < limit && runs.combination_of(pending[end]) == combination) ++end;
+    out.emplace_back(pending.data() + start, end - start);
+    start = end;
+  }
+  return out;
+}
+
+/// Starts a thread that simulates `pending` in batches on a TBB arena of `threads` workers and
+/// pushes each run's record into the channel, then the end marker (always, even after a failure).
 std::thread start_workers(const Campaign& campaign, const std::vector<std::uint64_t>& pending, int threads,
                           WorkerChannel& channel) {
   return std::thread([&campaign, &pending, threads, &channel] {
     try {
+      const auto batches = batches_of(campaign, pending);
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
-        tbb::parallel_for_each(pending.begin(), pending.end(), [&](std::uint64_t index) {
+        tbb::parallel_for_each(batches.begin(), batches.end(), [&](std::span<const std::uint64_t> batch) {
           if (channel.cancel.load(std::memory_order_relaxed)) return;
           try {
-            if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++channel.started));
-            auto result = campaign.run(campaign.run_key(index));
-            channel.queue.push(JournalRecord{index, std::move(result)});
+            std::vector<RunKey> keys;
+            for (const std::uint64_t index : batch) {
+              if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++channel.started));
+              keys.push_back(campaign.run_key(index));
+            }
+            auto results = campaign.run_batch(keys);
+            for (std::size_t i = 0; i < batch.size(); ++i) {
+              channel.queue.push(JournalRecord{batch[i], std::move(results[i])});
+            }
           } catch (const std::exception& e) {
-            channel.fail("a worker failed on " + describe_run(campaign, index) + ": " + e.what());
+            channel.fail("a worker failed on " + describe_run(campaign, batch.front()) +
+                         (batch.size() > 1 ? fmt::format(" (a batch of {} runs)", batch.size()) : "") + ": " + e.what());
           }
         });
       });

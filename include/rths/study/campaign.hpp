@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "rths/control/controller.hpp"
@@ -51,6 +52,12 @@ class Campaign {
 
   /// Runs one (never throws for numerical trouble; see simulate()).
   SimulationResult run(const RunKey& k, bool record_history = false) const;
+  /// Runs several of one (controller, case, motion) together in the batched kernel when the
+  /// controller has a batched form (at most kBatchLanes), else one by one; each result equals
+  /// run(key) bitwise. Never throws for numerical trouble or invalid plants.
+  std::vector<SimulationResult> run_batch(std::span<const RunKey> keys) const;
+  /// Whether the runs of controller i go through the batched kernel.
+  bool batched(std::uint32_t controller) const;
 
  private:
   Study study_;
