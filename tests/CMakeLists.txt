@@ -29,6 +29,7 @@ add_executable(rths_tests
   test_registry.cpp
   test_runner_faults.cpp
   test_batch.cpp
+  test_batch_campaign.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

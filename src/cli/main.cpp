@@ -6,13 +6,26 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
 #include "rths/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rths: virtual real-time hybrid simulation (RTHS) benchmark engine.\n"
                "Simulates the RTHS benchmark of Silva et al. (2020) with the PI-P and sliding mode "
                "controllers, and reports the benchmark's criteria J1-J9."};
-  app.set_version_flag("--version", std::string(rths::kVersion) + " (" + rths::kGitCommit + ")");
+  app.set_version_flag("--version", [] {
+    std::string targets;
+    for (const auto& t : rths::simd_targets_compiled()) targets += (targets.empty() ? "" : ", ") + t;
+    std::string in_use;
+    try {
+      in_use = rths::simd_target_in_use();
+    } catch (const std::exception& e) {
+      in_use = std::string("none: ") + e.what();
+    }
+    return std::string(rths::kVersion) + " (" + rths::kGitCommit + ")\nbatched kernel: " +
+           std::to_string(rths::kBatchLanes) + " lanes; SIMD targets compiled: " + targets + "; in use: " + in_use +
+           " (RTHS_SIMD_TARGET=baseline pins the lowest)";
+  });
   app.require_subcommand(1);
   std::map<CLI::App*, rths::cli::Command> commands;
   for (auto add : {rths::cli::add_run_command, rths::cli::add_summary_command, rths::cli::add_export_command, rths::cli::add_merge_command,

@@ -26,6 +26,7 @@ Campaign::Campaign(Study study)
   for (const auto& e : study_.controllers) {
     if (!e.controller) throw std::logic_error("Campaign: controller '" + e.label + "' was not built by the study reader");
   }
+  (void)simd_target_in_use();  // refuses a bad RTHS_SIMD_TARGET now, not in a worker
 
   // Plants: one unit-cube point per perturbed sample, mapped by each parameter's inverse CDF.
   plants_.resize(study_.num_samples());
