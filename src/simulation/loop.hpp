@@ -13,6 +13,7 @@
 #include <exception>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "rths/simulation/lanes.hpp"
 #include "rths/simulation/rk4.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "simulation/criteria_lanes.hpp"
 
 namespace rths::loop {
 
@@ -102,9 +104,7 @@ class Loop {
     // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
     // allocations per run cost more in page faults than the run itself. Every element is
     // written before it is read, so nothing carries over between runs.
-    for (auto& lane : logs()) {
-      for (auto& v : lane) v.resize(n_);
-    }
+    for (auto& v : logs()) v.resize(n_);
     if constexpr (W == 1) {
       if (options.record_history) start_history();
     }
@@ -194,12 +194,10 @@ class Loop {
     L tracking = in.x_m_m;
     if (options_.tracking_signal == TrackingSignal::kEstimate) tracking = law_.tracking_estimate(in, xc(), xd_);
     auto& log = logs();
-    for (std::size_t i = 0; i < W; ++i) {
-      log[i][0][k_] = lane_of(y_[0], i);
-      log[i][1][k_] = lane_of(y_[1], i);
-      log[i][2][k_] = lane_of(y_[2], i);
-      log[i][3][k_] = lane_of(tracking, i);
-    }
+    log[0][k_] = y_[0];
+    log[1][k_] = y_[1];
+    log[2][k_] = y_[2];
+    log[3][k_] = tracking;
   }
 
   /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
@@ -275,8 +273,19 @@ class Loop {
 
   /// After the last tick: status and J1–J9 of every lane still running.
   RTHS_INLINE void finish() {
+    bool any_active = false;
+    for (const auto& lane : lanes_) any_active = any_active || lane.active;
+    if (!any_active) return;
     const auto& ref = scenario_.reference.floor_displacement_m;
-    auto& log = logs();
+    for (const auto& floor : ref) {
+      if (floor.size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
+    }
+    if (n_ < 51) {
+      throw std::invalid_argument("criteria: J1: " + std::to_string(n_) + " samples are too few for lags up to 49");
+    }
+    const auto& log = logs();
+    const auto criteria = criteria::compute<L>(log[0].data(), log[3].data(), log[1].data(), log[2].data(),
+                                               ref[0].data(), ref[1].data(), ref[2].data(), n_, dt_);
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
       if (!lane.active) continue;
@@ -285,9 +294,7 @@ class Loop {
       r.force_saturated = lane_of(saturated_, i);
       r.peak_force_N = lane_of(peak_force_N_, i);
       r.status = r.force_saturated ? RunStatus::kForceLimit : RunStatus::kOk;
-      auto first = [this](const std::vector<double>& v) { return std::span<const double>(v).first(n_); };
-      r.criteria = compute_criteria(
-          {first(log[i][0]), first(log[i][3]), first(log[i][1]), first(log[i][2]), ref[0], ref[1], ref[2]}, dt_);
+      r.criteria = criteria[i];
       for (double c : r.criteria.j) {
         if (!std::isfinite(c)) {  // the states were finite: a signal without variance or peak
           lane.active = true;
@@ -310,9 +317,9 @@ class Loop {
   void append_history(double t, const LaneInputs<double>& in) {
     auto& h = *lanes_[0].result.history;
     h.t_s.push_back(t);
-    h.x1_m.push_back(logs()[0][0][k_]);
-    h.x2_m.push_back(logs()[0][1][k_]);
-    h.x3_m.push_back(logs()[0][2][k_]);
+    h.x1_m.push_back(logs()[0][k_]);
+    h.x2_m.push_back(logs()[1][k_]);
+    h.x3_m.push_back(logs()[2][k_]);
     h.x_m_m.push_back(in.x_m_m);
     h.f_m_N.push_back(in.f_m_N);
     h.y_gc_m.push_back(y_gc_tick_);
@@ -326,13 +333,13 @@ class Loop {
       (void)i;
       x = v;
     } else {
-      x[i] = v;
+      x.set(i, v);
     }
   }
 
-  /// Per lane: x1, x2, x3 and the tracking signal of every tick (thread-local, reused).
-  static std::array<std::array<std::vector<double>, 4>, W>& logs() {
-    thread_local std::array<std::array<std::vector<double>, 4>, W> buffers;
+  /// x1, x2, x3 and the tracking signal of every tick, all lanes (thread-local, reused).
+  static std::array<std::vector<L>, 4>& logs() {
+    thread_local std::array<std::vector<L>, 4> buffers;
     return buffers;
   }
 

@@ -116,7 +116,7 @@ class StructureDynamics {
       (void)lane;
       x = v;
     } else {
-      x[lane] = v;
+      x.set(lane, v);
     }
   }
   L minv_k_[3][3], minv_c_[3][3], b_ground_[3], b_force_[3];

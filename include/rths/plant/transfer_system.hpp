@@ -72,7 +72,7 @@ class BasicTransferSystem {
       (void)lane;
       x = v;
     } else {
-      x[lane] = v;
+      x.set(lane, v);
     }
   }
   L a1b0_, a2_, a3_, b1_, b2_, gain_, inv_m_, c_, k_, limit_, minus_limit_;

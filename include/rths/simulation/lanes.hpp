@@ -45,25 +45,49 @@ struct LaneCount {
 };
 
 // ---- W lanes -----------------------------------------------------------------------------------
+//
+// Stored as GCC/Clang vector types: the compiler emits the vector instructions of the target the
+// batched kernel is compiled for (AVX-512: one zmm per 8 doubles; AVX2: two ymm; SSE4: four xmm;
+// the baseline: scalar code), element-wise IEEE operations in every case.
+
+/// The vector types of W lanes (GCC's vector_size needs a constant outside templates); aligned to
+/// 8 bytes only, so that lanes may live anywhere a double may (the loads are unaligned ones).
+template <std::size_t W>
+struct LaneVectors;
+#define RTHS_LANE_VECTORS(W)                                                  \
+  template <>                                                                 \
+  struct LaneVectors<W> {                                                     \
+    typedef double Vec __attribute__((vector_size(sizeof(double) * W), aligned(8)));  \
+    typedef long long Bits __attribute__((vector_size(sizeof(long long) * W), aligned(8))); \
+  };
+RTHS_LANE_VECTORS(2)
+RTHS_LANE_VECTORS(4)
+RTHS_LANE_VECTORS(8)
+RTHS_LANE_VECTORS(16)
+#undef RTHS_LANE_VECTORS
 
 template <std::size_t W>
 struct LaneMask {
-  bool m[W];
+  typename LaneVectors<W>::Bits m;  ///< −1 (all bits set) where true, 0 where false
 };
 
-/// W doubles, one per run. Plain element-wise loops: compiled per instruction set by the batched
-/// kernel (Highway's dynamic dispatch), where they become vector instructions.
+/// W doubles, one per run.
 template <std::size_t W>
-struct alignas(64) Lanes {
-  double v[W];
+struct Lanes {
+  using Vec = typename LaneVectors<W>::Vec;
+  using Bits = typename LaneVectors<W>::Bits;
+  Vec v;
 
   Lanes() = default;
   /// Every lane `x`.
-  RTHS_INLINE Lanes(double x) {  // NOLINT: implicit, so that constants mix with lanes as with doubles
-    for (std::size_t i = 0; i < W; ++i) v[i] = x;
+  RTHS_INLINE Lanes(double x) : v(Vec{} + x) {}  // NOLINT: implicit, so that constants mix with lanes as with doubles
+  RTHS_INLINE static Lanes of(Vec x) {
+    Lanes r;
+    r.v = x;
+    return r;
   }
-  RTHS_INLINE double& operator[](std::size_t i) { return v[i]; }
   RTHS_INLINE double operator[](std::size_t i) const { return v[i]; }
+  RTHS_INLINE void set(std::size_t i, double x) { v[i] = x; }
 };
 
 template <std::size_t W>
@@ -71,29 +95,23 @@ struct LaneCount<Lanes<W>> {
   static constexpr std::size_t value = W;
 };
 
-#define RTHS_LANES_BINARY(OP)                                                            \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                    \
-    Lanes<W> r;                                                                          \
-    for (std::size_t i = 0; i < W; ++i) r.v[i] = a.v[i] OP b.v[i];                      \
-    return r;                                                                            \
-  }                                                                                      \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, double b) {                             \
-    Lanes<W> r;                                                                          \
-    for (std::size_t i = 0; i < W; ++i) r.v[i] = a.v[i] OP b;                           \
-    return r;                                                                            \
-  }                                                                                      \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE Lanes<W> operator OP(double a, const Lanes<W>& b) {                             \
-    Lanes<W> r;                                                                          \
-    for (std::size_t i = 0; i < W; ++i) r.v[i] = a OP b.v[i];                           \
-    return r;                                                                            \
-  }                                                                                      \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE Lanes<W>& operator OP##=(Lanes<W>& a, const Lanes<W>& b) {                      \
-    for (std::size_t i = 0; i < W; ++i) a.v[i] = a.v[i] OP b.v[i];                      \
-    return a;                                                                            \
+#define RTHS_LANES_BINARY(OP)                                                               \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                  \
+    return Lanes<W>::of(a.v OP b.v);                                                        \
+  }                                                                                         \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE Lanes<W> operator OP(const Lanes<W>& a, double b) {                           \
+    return Lanes<W>::of(a.v OP b);                                                          \
+  }                                                                                         \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE Lanes<W> operator OP(double a, const Lanes<W>& b) {                           \
+    return Lanes<W>::of(a OP b.v);                                                          \
+  }                                                                                         \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE Lanes<W>& operator OP##=(Lanes<W>& a, const Lanes<W>& b) {                    \
+    a.v = a.v OP b.v;                                                                       \
+    return a;                                                                               \
   }
 RTHS_LANES_BINARY(+)
 RTHS_LANES_BINARY(-)
@@ -103,29 +121,21 @@ RTHS_LANES_BINARY(/)
 
 template <std::size_t W>
 RTHS_INLINE Lanes<W> operator-(const Lanes<W>& a) {
-  Lanes<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.v[i] = -a.v[i];
-  return r;
+  return Lanes<W>::of(-a.v);
 }
 
-#define RTHS_LANES_COMPARE(OP)                                                           \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {                 \
-    LaneMask<W> r;                                                                       \
-    for (std::size_t i = 0; i < W; ++i) r.m[i] = a.v[i] OP b.v[i];                      \
-    return r;                                                                            \
-  }                                                                                      \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, double b) {                          \
-    LaneMask<W> r;                                                                       \
-    for (std::size_t i = 0; i < W; ++i) r.m[i] = a.v[i] OP b;                           \
-    return r;                                                                            \
-  }                                                                                      \
-  template <std::size_t W>                                                               \
-  RTHS_INLINE LaneMask<W> operator OP(double a, const Lanes<W>& b) {                          \
-    LaneMask<W> r;                                                                       \
-    for (std::size_t i = 0; i < W; ++i) r.m[i] = a OP b.v[i];                           \
-    return r;                                                                            \
+#define RTHS_LANES_COMPARE(OP)                                                              \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, const Lanes<W>& b) {               \
+    return LaneMask<W>{a.v OP b.v};                                                         \
+  }                                                                                         \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE LaneMask<W> operator OP(const Lanes<W>& a, double b) {                        \
+    return LaneMask<W>{a.v OP(typename Lanes<W>::Vec{} + b)};                               \
+  }                                                                                         \
+  template <std::size_t W>                                                                  \
+  RTHS_INLINE LaneMask<W> operator OP(double a, const Lanes<W>& b) {                        \
+    return LaneMask<W>{(typename Lanes<W>::Vec{} + a) OP b.v};                              \
   }
 RTHS_LANES_COMPARE(<)
 RTHS_LANES_COMPARE(>)
@@ -136,34 +146,33 @@ RTHS_LANES_COMPARE(==)
 
 template <std::size_t W>
 RTHS_INLINE LaneMask<W> operator&&(const LaneMask<W>& a, const LaneMask<W>& b) {
-  LaneMask<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.m[i] = a.m[i] && b.m[i];
-  return r;
+  return LaneMask<W>{a.m & b.m};
 }
 template <std::size_t W>
 RTHS_INLINE LaneMask<W> operator||(const LaneMask<W>& a, const LaneMask<W>& b) {
-  LaneMask<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.m[i] = a.m[i] || b.m[i];
-  return r;
+  return LaneMask<W>{a.m | b.m};
 }
 template <std::size_t W>
 RTHS_INLINE LaneMask<W> operator!(const LaneMask<W>& a) {
-  LaneMask<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.m[i] = !a.m[i];
-  return r;
+  return LaneMask<W>{~a.m};
 }
 
 template <std::size_t W>
 RTHS_INLINE Lanes<W> select(const LaneMask<W>& m, const Lanes<W>& a, const Lanes<W>& b) {
-  Lanes<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.v[i] = m.m[i] ? a.v[i] : b.v[i];
-  return r;
+  return Lanes<W>::of(m.m ? a.v : b.v);
 }
 template <std::size_t W>
 RTHS_INLINE Lanes<W> abs_of(const Lanes<W>& x) {
-  Lanes<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.v[i] = std::fabs(x.v[i]);
-  return r;
+  using Bits = typename Lanes<W>::Bits;
+  return Lanes<W>::of(reinterpret_cast<typename Lanes<W>::Vec>(reinterpret_cast<Bits>(x.v) & 0x7fffffffffffffffLL));
+}
+/// The magnitude of x with the sign of s.
+template <std::size_t W>
+RTHS_INLINE Lanes<W> copysign_of(const Lanes<W>& x, const Lanes<W>& s) {
+  using Bits = typename Lanes<W>::Bits;
+  const Bits sign = reinterpret_cast<Bits>(s.v) & static_cast<long long>(0x8000000000000000ULL);
+  return Lanes<W>::of(
+      reinterpret_cast<typename Lanes<W>::Vec>((reinterpret_cast<Bits>(x.v) & 0x7fffffffffffffffLL) | sign));
 }
 template <std::size_t W>
 RTHS_INLINE Lanes<W> sign_of(const Lanes<W>& x) {
@@ -173,14 +182,19 @@ template <std::size_t W>
 RTHS_INLINE LaneMask<W> is_finite(const Lanes<W>& x) {
   return (x - x) == 0.0;
 }
+/// std::trunc, exactly: below 2^52, |x| + 2^52 − 2^52 is |x| rounded to an integer (exact), one
+/// too many when it rounded up; at 2^52 and beyond (and for inf, NaN) x is its own truncation.
+template <std::size_t W>
+RTHS_INLINE Lanes<W> trunc_of(const Lanes<W>& x) {
+  const Lanes<W> a = abs_of(x);
+  Lanes<W> n = (a + 4503599627370496.0) - 4503599627370496.0;
+  n = select(n > a, n - 1.0, n);
+  return select(a < 4503599627370496.0, copysign_of(n, x), x);
+}
 template <std::size_t W>
 RTHS_INLINE Lanes<W> round_half_away(const Lanes<W>& x) {
-  Lanes<W> t, away;
-  for (std::size_t i = 0; i < W; ++i) {
-    t.v[i] = std::trunc(x.v[i]);
-    away.v[i] = t.v[i] + std::copysign(1.0, x.v[i]);
-  }
-  return select(abs_of(x - t) >= 0.5, away, t);
+  const Lanes<W> t = trunc_of(x);
+  return select(abs_of(x - t) >= 0.5, t + copysign_of(Lanes<W>(1.0), x), t);
 }
 template <std::size_t W>
 RTHS_INLINE Lanes<W> clamp_between(const Lanes<W>& x, const Lanes<W>& lo, const Lanes<W>& hi) {
@@ -193,12 +207,12 @@ RTHS_INLINE Lanes<W> larger_of(const Lanes<W>& a, const Lanes<W>& b) {
 template <std::size_t W>
 RTHS_INLINE bool any_of(const LaneMask<W>& m) {
   bool r = false;
-  for (std::size_t i = 0; i < W; ++i) r = r || m.m[i];
+  for (std::size_t i = 0; i < W; ++i) r = r || m.m[i] != 0;
   return r;
 }
 template <std::size_t W>
 RTHS_INLINE bool lane_of(const LaneMask<W>& m, std::size_t i) {
-  return m.m[i];
+  return m.m[i] != 0;
 }
 template <std::size_t W>
 RTHS_INLINE double lane_of(const Lanes<W>& x, std::size_t i) {
