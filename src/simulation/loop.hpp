@@ -328,14 +328,6 @@ class Loop {
     for (std::size_t s = 0; s < values.size(); ++s) h.signals[s].push_back(values[s]);
   }
 
-  RTHS_INLINE static void set_lane(L& x, std::size_t i, double v) {
-    if constexpr (W == 1) {
-      (void)i;
-      x = v;
-    } else {
-      x.set(i, v);
-    }
-  }
 
   /// x1, x2, x3 and the tracking signal of every tick, all lanes (thread-local, reused).
   static std::array<std::vector<L>, 4>& logs() {

@@ -78,11 +78,11 @@ class StructureDynamics {
       const Vector3& b_force = n.force_input();
       for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {
-          set(minv_k_[i][j], lane, minv_k(i, j));
-          set(minv_c_[i][j], lane, minv_c(i, j));
+          set_lane(minv_k_[i][j], lane, minv_k(i, j));
+          set_lane(minv_c_[i][j], lane, minv_c(i, j));
         }
-        set(b_ground_[i], lane, b_ground(i));
-        set(b_force_[i], lane, b_force(i));
+        set_lane(b_ground_[i], lane, b_ground(i));
+        set_lane(b_force_[i], lane, b_force(i));
       }
     }
   }
@@ -111,14 +111,6 @@ class StructureDynamics {
   }
 
  private:
-  static void set(L& x, std::size_t lane, double v) {
-    if constexpr (LaneCount<L>::value == 1) {
-      (void)lane;
-      x = v;
-    } else {
-      x.set(lane, v);
-    }
-  }
   L minv_k_[3][3], minv_c_[3][3], b_ground_[3], b_force_[3];
 };
 

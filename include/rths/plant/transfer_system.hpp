@@ -34,17 +34,17 @@ class BasicTransferSystem {
   explicit BasicTransferSystem(std::span<const PlantParameters> plants) {
     for (std::size_t i = 0; i < LaneCount<L>::value; ++i) {
       const PlantParameters& p = plants[i < plants.size() ? i : 0];
-      set(a1b0_, i, p.a1_beta0);
-      set(a2_, i, p.a2_N_per_m);
-      set(a3_, i, p.a3_per_s);
-      set(b1_, i, p.beta1_per_s);
-      set(b2_, i, p.beta2_per_s2);
-      set(gain_, i, p.command_gain);
-      set(inv_m_, i, 1.0 / p.specimen_mass_kg);
-      set(c_, i, p.specimen_damping_Ns_per_m());
-      set(k_, i, p.specimen_stiffness_N_per_m);
-      set(limit_, i, p.force_limit_N);
-      set(minus_limit_, i, -p.force_limit_N);
+      set_lane(a1b0_, i, p.a1_beta0);
+      set_lane(a2_, i, p.a2_N_per_m);
+      set_lane(a3_, i, p.a3_per_s);
+      set_lane(b1_, i, p.beta1_per_s);
+      set_lane(b2_, i, p.beta2_per_s2);
+      set_lane(gain_, i, p.command_gain);
+      set_lane(inv_m_, i, 1.0 / p.specimen_mass_kg);
+      set_lane(c_, i, p.specimen_damping_Ns_per_m());
+      set_lane(k_, i, p.specimen_stiffness_N_per_m);
+      set_lane(limit_, i, p.force_limit_N);
+      set_lane(minus_limit_, i, -p.force_limit_N);
     }
   }
   explicit BasicTransferSystem(const PlantParameters& p) : BasicTransferSystem(std::span<const PlantParameters>(&p, 1)) {}
@@ -67,14 +67,6 @@ class BasicTransferSystem {
   }
 
  private:
-  static void set(L& x, std::size_t lane, double v) {
-    if constexpr (LaneCount<L>::value == 1) {
-      (void)lane;
-      x = v;
-    } else {
-      x.set(lane, v);
-    }
-  }
   L a1b0_, a2_, a3_, b1_, b2_, gain_, inv_m_, c_, k_, limit_, minus_limit_;
 };
 

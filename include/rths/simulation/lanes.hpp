@@ -38,6 +38,8 @@ RTHS_INLINE double clamp_between(double x, double lo, double hi) { return x < lo
 RTHS_INLINE double larger_of(double a, double b) { return a < b ? b : a; }
 RTHS_INLINE bool any_of(bool m) { return m; }
 RTHS_INLINE double lane_of(double x, std::size_t) { return x; }
+/// Sets lane i of x (for double, x itself).
+RTHS_INLINE void set_lane(double& x, std::size_t, double v) { x = v; }
 
 template <class L>
 struct LaneCount {
@@ -219,6 +221,10 @@ RTHS_INLINE double lane_of(const Lanes<W>& x, std::size_t i) {
   return x.v[i];
 }
 RTHS_INLINE bool lane_of(bool m, std::size_t) { return m; }
+template <std::size_t W>
+RTHS_INLINE void set_lane(Lanes<W>& x, std::size_t i, double v) {
+  x.set(i, v);
+}
 
 /// The number of runs a batch of the kernel simulates together (one AVX-512 vector of doubles;
 /// two AVX2 or four SSE4 vectors on machines without AVX-512).
