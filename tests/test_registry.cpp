@@ -184,3 +184,45 @@ TEST_CASE("a parameter has one name in studies, --param, Options checks and mess
   CHECK(options.converters.range == 2.0);
   CHECK(options.kp == PiPController::Options{}.kp);
 }
+
+namespace {
+
+struct ToyOptions {
+  double gain = 1.0;
+  long long order = 2;
+  bool on = true;
+  std::string mode = "fast";
+  std::string table;
+};
+
+}  // namespace
+
+TEST_CASE("an OptionsSchema reads every kind into its field and checks numbers and integers alike") {
+  const auto schema = OptionsSchema<ToyOptions>("toy")
+                          .number("gain", &ToyOptions::gain, ParameterBounds::positive(), "1", "gain")
+                          .integer("order", &ToyOptions::order, ParameterBounds::between(1, 4), "1", "order")
+                          .flag("on", &ToyOptions::on, "switch")
+                          .text("mode", &ToyOptions::mode, {"fast", "slow"}, "mode")
+                          .path("table", &ToyOptions::table, "a file");
+  ControllerParameters given("controller 'T' (toy)");
+  given.set("gain", 2.5, "t.toml:3");
+  given.set("order", 3LL, "t.toml:4");
+  given.set("on", false, "t.toml:5");
+  given.set("mode", std::string("slow"), "t.toml:6");
+  given.set("table", std::string("/data/t.mat"), "t.toml:7");
+  const ToyOptions o = schema.read(given);
+  CHECK(o.gain == 2.5);
+  CHECK(o.order == 3);
+  CHECK_FALSE(o.on);
+  CHECK(o.mode == "slow");
+  CHECK(o.table == "/data/t.mat");
+  CHECK(schema.schema().find("table")->kind == ParameterKind::kPath);
+  ToyOptions bad;
+  bad.order = 9;
+  std::string why;
+  CHECK_FALSE(schema.IsValid(bad, &why));
+  CHECK_THAT(why, Catch::Contains("'order' = 9, expected [1, 4]"));
+  ControllerParameters wrong("controller 'T' (toy)");
+  wrong.set("mode", std::string("medium"), "t.toml:8");
+  CHECK_THROWS_WITH(schema.read(wrong), Catch::Contains("t.toml:8") && Catch::Contains("not one of fast, slow"));
+}

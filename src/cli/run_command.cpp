@@ -164,7 +164,8 @@ Command add_run_command(CLI::App& app) {
       "Run a robustness study (TOML, see docs/study-format.md) on all cores; write every run's J1-J9 to "
       "one HDF5 file. Re-running the same command resumes an interrupted study. Under mpirun, each rank "
       "runs a shard and rank 0 merges them.\n"
-      "Exit status: 0 complete, 2 bad input, 4 stopped early.");
+      "Exit status: 0 complete, 1 a failure while running (the message says where; the journal keeps every "
+      "committed run: re-run to resume), 2 bad input, 4 stopped early.");
   sub->add_option("study", args->study, "Study file (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
       ->check(CLI::Range(0, 4096));

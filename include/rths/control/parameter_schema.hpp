@@ -122,6 +122,33 @@ class OptionsSchema {
     return *this;
   }
 
+  template <class Field>
+  OptionsSchema& integer(std::string name, Field field, ParameterBounds bounds, std::string unit,
+                         std::string description) {
+    auto get = accessor<long long>(field);
+    ParameterInfo info{std::move(name), ParameterKind::kInteger, get(defaults_), bounds, {}, std::move(unit),
+                       std::move(description)};
+    readers_.push_back([get, info](const ControllerParameters& p, Options& o) {
+      get(o) = p.integer(info.name, get(o), info.bounds);
+    });
+    checkers_.push_back([get, info, type = schema_.type()](Options& o, std::string* why) {
+      return check_number_parameter(type, info, static_cast<double>(get(o)), why);
+    });
+    schema_.add(std::move(info));
+    return *this;
+  }
+
+  /// A file: the study reader resolves it against the study's folder and puts its content in the
+  /// study's identity.
+  template <class Field>
+  OptionsSchema& path(std::string name, Field field, std::string description) {
+    auto get = accessor<std::string>(field);
+    ParameterInfo info{std::move(name), ParameterKind::kPath, get(defaults_), {}, {}, {}, std::move(description)};
+    readers_.push_back([get, info](const ControllerParameters& p, Options& o) { get(o) = p.text(info.name, get(o)); });
+    schema_.add(std::move(info));
+    return *this;
+  }
+
   const ParameterSchema& schema() const { return schema_; }
 
   /// Options from given parameters. Throws InputError (naming where each was given) for
