@@ -19,6 +19,7 @@
 #include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
+#include "simulation/builtin_laws.hpp"
 #include "simulation/loop.hpp"
 
 #ifndef RTHS_BATCH_KERNEL_TYPES
@@ -35,49 +36,6 @@ struct BatchJob {
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
 
-// The lane forms are defined once, outside the per-target code: their always-inlined functions
-// become part of each target's RunBatch, compiled for that target.
-/// PI-P's lane form for the loop: the law of PiPController, on lanes.
-struct PiPLanes {
-  const PiPController& c;
-  int num_continuous_states() const { return 0; }
-  int num_discrete_states() const { return c.num_discrete_states(); }
-  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c.initialize(xc, xd); }
-  RTHS_INLINE void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes>,
-                                   std::span<BatchLanes> xd) const {
-    c.update_discrete_lanes<BatchLanes>(in, xd);
-  }
-  RTHS_INLINE BatchLanes evaluate(const LaneInputs<BatchLanes>&, std::span<const BatchLanes>,
-                                  std::span<const BatchLanes> xd, std::span<BatchLanes>) const {
-    return c.command_lanes<BatchLanes>(xd);
-  }
-  /// PI-P has no tracking estimate (the study reader refuses one).
-  RTHS_INLINE BatchLanes tracking_estimate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes>,
-                                           std::span<const BatchLanes>) const {
-    return in.x_m_m;
-  }
-  std::string name() const { return c.name(); }
-};
-
-/// SMC's lane form for the loop: the law of SmcController, on lanes.
-struct SmcLanes {
-  const SmcController& c;
-  int num_continuous_states() const { return c.num_continuous_states(); }
-  int num_discrete_states() const { return c.num_discrete_states(); }
-  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c.initialize(xc, xd); }
-  RTHS_INLINE void update_discrete(const LaneInputs<BatchLanes>&, std::span<const BatchLanes>,
-                                   std::span<BatchLanes>) const {}
-  RTHS_INLINE BatchLanes evaluate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
-                                  std::span<const BatchLanes>, std::span<BatchLanes> dxc) const {
-    return c.evaluate_lanes<BatchLanes>(in, xc, dxc);
-  }
-  RTHS_INLINE BatchLanes tracking_estimate(const LaneInputs<BatchLanes>&, std::span<const BatchLanes> xc,
-                                           std::span<const BatchLanes>) const {
-    return c.tracking_estimate_lanes<BatchLanes>(xc);
-  }
-  std::string name() const { return c.name(); }
-};
-
 }  // namespace rths
 #endif
 
@@ -93,9 +51,9 @@ BatchOutput run_loop(const BatchJob& job, const Law& law) {
 
 void RunBatch(const BatchJob& job, BatchOutput* out) {
   if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
-    *out = run_loop(job, PiPLanes{*pip});
+    *out = run_loop(job, loop::PiPLaw<BatchLanes>(*pip));
   } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
-    *out = run_loop(job, SmcLanes{*smc});
+    *out = run_loop(job, loop::SmcLaw<BatchLanes>(*smc));
   } else {
     throw std::logic_error("RunBatch: controller '" + job.controller->name() + "' has no batched form");
   }

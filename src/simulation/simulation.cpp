@@ -1,5 +1,5 @@
 // One run of the virtual RTHS loop: the 1-lane instance of the loop in loop.hpp (read that file
-// to follow a tick), with any Controller through its virtual interface.
+// to follow a tick): the built-in laws directly, any other Controller through its interface.
 #include "rths/simulation/simulation.hpp"
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "rths/error.hpp"
+#include "simulation/builtin_laws.hpp"
 #include "simulation/loop.hpp"
 
 namespace rths {
@@ -70,10 +71,19 @@ void check_run_inputs(const PlantParameters& plant, const Controller& controller
 SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant_parameters,
                           const Controller& controller, const SimulationOptions& options) {
   check_run_inputs(plant_parameters, controller, options);
+  const std::span<const PlantParameters> plant(&plant_parameters, 1);
+  const std::span<const NoiseKey> key(&options.noise_key, 1);
+  // The built-in laws without a virtual call per stage; any other controller through its interface.
+  if (const auto* pip = dynamic_cast<const PiPController*>(&controller)) {
+    const loop::PiPLaw<double> law(*pip);
+    return std::move(loop::Loop<double, loop::PiPLaw<double>>(scenario, plant, key, law, options).run()[0]);
+  }
+  if (const auto* smc = dynamic_cast<const SmcController*>(&controller)) {
+    const loop::SmcLaw<double> law(*smc);
+    return std::move(loop::Loop<double, loop::SmcLaw<double>>(scenario, plant, key, law, options).run()[0]);
+  }
   const loop::ControllerLaw law(controller);
-  loop::Loop<double, loop::ControllerLaw> run(scenario, std::span<const PlantParameters>(&plant_parameters, 1),
-                                              std::span<const NoiseKey>(&options.noise_key, 1), law, options);
-  return std::move(run.run()[0]);
+  return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
 }
 
 }  // namespace rths

@@ -1,0 +1,77 @@
+// The built-in controllers' laws in the form the loop (loop.hpp) runs, for any lane type: the
+// batched kernel runs them on Lanes<8>, simulate() on double (no virtual call per RK4 stage).
+// Each calls the controller's own lane-generic law, so every form computes the same bits.
+// Defined outside the kernel's per-target code: their always-inlined functions become part of
+// each target's code.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/smc_controller.hpp"
+#include "rths/simulation/lanes.hpp"
+
+namespace rths::loop {
+
+/// What both built-in laws share: sizes, the initial state, the logged signals of one run.
+template <class L>
+class BuiltinLaw {
+ public:
+  explicit BuiltinLaw(const Controller& c) : c_(c), info_(c.signal_info()), values_(info_.size(), 0.0) {}
+  int num_continuous_states() const { return c_.num_continuous_states(); }
+  int num_discrete_states() const { return c_.num_discrete_states(); }
+  void initialize(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
+  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
+  const std::vector<SignalInfo>& signal_info() const { return info_; }
+  /// The logged signals of one run's tick (histories are kept only for single runs).
+  const std::vector<double>& signals(const LaneInputs<double>& in, std::span<const double> xc,
+                                     std::span<const double> xd) const {
+    c_.signals(to_controller_inputs(in), xc, xd, values_);
+    return values_;
+  }
+  std::string name() const { return c_.name(); }
+
+ private:
+  const Controller& c_;
+  std::vector<SignalInfo> info_;
+  mutable std::vector<double> values_;
+};
+
+template <class L>
+class PiPLaw : public BuiltinLaw<L> {
+ public:
+  explicit PiPLaw(const PiPController& c) : BuiltinLaw<L>(c), c_(c) {}
+  RTHS_INLINE void update_discrete(const LaneInputs<L>& in, std::span<const L>, std::span<L> xd) const {
+    c_.update_discrete_lanes<L>(in, xd);
+  }
+  RTHS_INLINE L evaluate(const LaneInputs<L>&, std::span<const L>, std::span<const L> xd, std::span<L>) const {
+    return c_.command_lanes<L>(xd);
+  }
+  /// PI-P has no tracking estimate (the study reader and simulate() refuse to ask for one).
+  RTHS_INLINE L tracking_estimate(const LaneInputs<L>& in, std::span<const L>, std::span<const L>) const {
+    return in.x_m_m;
+  }
+
+ private:
+  const PiPController& c_;
+};
+
+template <class L>
+class SmcLaw : public BuiltinLaw<L> {
+ public:
+  explicit SmcLaw(const SmcController& c) : BuiltinLaw<L>(c), c_(c) {}
+  RTHS_INLINE void update_discrete(const LaneInputs<L>&, std::span<const L>, std::span<L>) const {}
+  RTHS_INLINE L evaluate(const LaneInputs<L>& in, std::span<const L> xc, std::span<const L>, std::span<L> dxc) const {
+    return c_.evaluate_lanes<L>(in, xc, dxc);
+  }
+  RTHS_INLINE L tracking_estimate(const LaneInputs<L>&, std::span<const L> xc, std::span<const L>) const {
+    return c_.tracking_estimate_lanes<L>(xc);
+  }
+
+ private:
+  const SmcController& c_;
+};
+
+}  // namespace rths::loop
