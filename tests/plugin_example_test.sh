@@ -48,6 +48,21 @@ ff=$(awk -F, '$1==0 && $2=="FF-PI" {print $10}' "$tmp/small.csv")
 pip=$(awk -F, '$1==0 && $2=="PI-P" {print $10}' "$tmp/small.csv")
 awk -v a="$ff" -v b="$pip" 'BEGIN { exit !(a > 0 && a < b) }' || fail "FF-PI J2 $ff not below PI-P J2 $pip"
 
+# The feedforward plug-in has a batched form: the campaign ran its three plants in one batch; each
+# run replayed alone (the 1-lane path) gives the same J1-J9 to the last bit.
+for sample in 0 1 2; do
+  json=$("$rths" simulate --study "$tmp/feedforward-plugin/small.toml" --sample $sample --controller FF-PI --case 1 \
+         --motion el-centro --format json)
+  /usr/bin/python3 - "$tmp/small.csv" "$sample" "$json" <<'PY' || fail "FF-PI sample $sample: batched and alone differ"
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["sample"] == sys.argv[2] and r["controller"] == "FF-PI"]
+one = json.loads(sys.argv[3])
+assert len(rows) == 1
+for j in range(1, 10):
+    assert float(rows[0]["J%d" % j]) == float(one["J%d" % j]), (j, rows[0]["J%d" % j], one["J%d" % j])
+PY
+done
+
 # The minimal plug-in through rths simulate, with a parameter and a history file.
 out=$("$rths" simulate --controller "$tmp/minimal-plugin/build/libminimal.so" --param kp=2 --format json \
       --history "$tmp/min.h5")

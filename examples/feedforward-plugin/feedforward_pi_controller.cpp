@@ -8,11 +8,15 @@
 //   y_gc = y_ff + kp (x* − x_m) + ki ∫ (x* − x_m) dt
 // Continuous states: the lead-lag filter's state w (w' = (u − w)/d) and the error integral.
 // Logged signals: y_ff (m) and the tracking error x* − x_m (m).
+//
+// The law is written once, as templates over the lane type (terms_of, evaluate_lanes): the scalar
+// Controller methods call it with double, the batched form (BatchedController) with
+// rths::BatchLanes, so campaigns run it eight plants at a time with the same results.
 #include <rths/plugin.hpp>
 
 namespace {
 
-class FeedforwardPiController final : public rths::Controller {
+class FeedforwardPiController final : public rths::Controller, public rths::BatchedController {
  public:
   FeedforwardPiController(const rths::ControllerContext& context, const rths::ControllerParameters& p)
       : a_(p.number("a", 53354.0, rths::ParameterBounds::positive())),
@@ -29,10 +33,14 @@ class FeedforwardPiController final : public rths::Controller {
 
   double evaluate(const rths::ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                   std::span<double> dxc) const override {
-    const Terms t = terms(in, xc);
-    dxc[kFilter] = (t.u - xc[kFilter]) / d_s_;
-    dxc[kIntegral] = t.error_m;
-    return t.feedforward_m + kp_ * t.error_m + ki_per_s_ * xc[kIntegral];
+    return evaluate_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, dxc);
+  }
+
+  // The batched form: the same law on eight runs at once.
+  void evaluate(const rths::LaneInputs<rths::BatchLanes>& in, std::span<const rths::BatchLanes> xc,
+                std::span<const rths::BatchLanes>, std::span<rths::BatchLanes> dxc,
+                rths::BatchLanes& y_gc_m) const override {
+    y_gc_m = evaluate_lanes<rths::BatchLanes>(in, xc, dxc);
   }
 
   std::vector<rths::SignalInfo> signal_info() const override {
@@ -41,24 +49,34 @@ class FeedforwardPiController final : public rths::Controller {
 
   void signals(const rths::ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                std::span<double> out) const override {
-    const Terms t = terms(in, xc);
+    const Terms<double> t = terms_of<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc);
     out[0] = t.feedforward_m;
     out[1] = t.error_m;
   }
 
  private:
   static constexpr int kFilter = 0, kIntegral = 1;
+  template <class L>
   struct Terms {
-    double u, feedforward_m, error_m;
+    L u, feedforward_m, error_m;
   };
 
-  Terms terms(const rths::ControllerInputs& in, std::span<const double> xc) const {
-    const double x = in.x_d_m + lead_s_ * in.v_d_mps;
-    const double v = in.v_d_mps + lead_s_ * in.a_d_mps2;
-    const double u = in.a_d_mps2 + b_ * v + c_ * x;
+  template <class L>
+  Terms<L> terms_of(const rths::LaneInputs<L>& in, std::span<const L> xc) const {
+    const L x = in.x_d_m + lead_s_ * in.v_d_mps;
+    const L v = in.v_d_mps + lead_s_ * in.a_d_mps2;
+    const L u = in.a_d_mps2 + b_ * v + c_ * x;
     // (1 + e s)/(1 + d s) = e/d + (1 − e/d)/(1 + d s)
     const double ratio = e_s_ / d_s_;
     return {u, (ratio * u + (1.0 - ratio) * xc[kFilter]) / a_, x - in.x_m_m};
+  }
+
+  template <class L>
+  L evaluate_lanes(const rths::LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
+    const Terms<L> t = terms_of<L>(in, xc);
+    dxc[kFilter] = (t.u - xc[kFilter]) / d_s_;
+    dxc[kIntegral] = t.error_m;
+    return t.feedforward_m + kp_ * t.error_m + ki_per_s_ * xc[kIntegral];
   }
 
   double a_, b_, c_, d_s_, e_s_, lead_s_, kp_, ki_per_s_;

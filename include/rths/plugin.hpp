@@ -17,13 +17,17 @@
 //     RTHS_CONTROLLER_PLUGIN(MyController)
 //
 // Build it as a shared library linked to rths::rths (find_package(rths)), then name it in a
-// study: [controllers.MINE] plugin = "path/to/libmine.so", gain = 0.9.
+// study: [controllers.MINE] plugin = "path/to/libmine.so", gain = 0.9. To run in the batched
+// kernel, derive the class from rths::BatchedController too (rths/control/batched_controller.hpp).
 #pragma once
 
 #include <cstddef>
 #include <cstring>
 #include <exception>
 
+#include <type_traits>
+
+#include "rths/control/batched_controller.hpp"
 #include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
 #include "rths/version.hpp"
@@ -38,7 +42,22 @@ using rths_plugin_abi_version_fn = int (*)();
 using rths_plugin_create_fn = rths::Controller* (*)(const rths::ControllerContext*, const rths::ControllerParameters*,
                                                     char* error, std::size_t error_size);
 using rths_plugin_destroy_fn = void (*)(rths::Controller*);
+/// Optional (rths 0.2): the batched form of a controller the plug-in created, or null.
+using rths_plugin_batched_fn = const rths::BatchedController* (*)(const rths::Controller*);
 }
+
+namespace rths::plugin_detail {
+/// CLASS's batched form when it derives from BatchedController, else null.
+template <class C>
+const BatchedController* batched_form_of(const Controller* c) {
+  if constexpr (std::is_base_of_v<BatchedController, C>) {
+    return static_cast<const C*>(c);
+  } else {
+    (void)c;
+    return nullptr;
+  }
+}
+}  // namespace rths::plugin_detail
 
 /// Defines the entry symbols for CLASS, whose constructor takes
 /// (const rths::ControllerContext&, const rths::ControllerParameters&). Exceptions thrown by the
@@ -66,4 +85,8 @@ using rths_plugin_destroy_fn = void (*)(rths::Controller*);
   }                                                                                                \
   extern "C" __attribute__((visibility("default"))) void rths_plugin_destroy(rths::Controller* c) { \
     delete c;                                                                                      \
+  }                                                                                                \
+  extern "C" __attribute__((visibility("default"))) const rths::BatchedController* rths_plugin_batched( \
+      const rths::Controller* c) {                                                                 \
+    return rths::plugin_detail::batched_form_of<CLASS>(c);                                         \
   }

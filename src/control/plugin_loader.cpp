@@ -8,6 +8,51 @@
 #include "rths/plugin.hpp"
 
 namespace rths {
+namespace {
+
+/// A plug-in's controller as rths holds it: every call goes to the plug-in's object; the library
+/// stays loaded while it lives; and it knows the plug-in's batched form, if any.
+class PluginController final : public Controller {
+ public:
+  PluginController(Controller* inner, rths_plugin_destroy_fn destroy, std::shared_ptr<void> library,
+                   const BatchedController* batched)
+      : inner_(inner), destroy_(destroy), library_(std::move(library)), batched_(batched) {}
+  ~PluginController() override { destroy_(inner_); }
+  PluginController(const PluginController&) = delete;
+  PluginController& operator=(const PluginController&) = delete;
+
+  std::string name() const override { return inner_->name(); }
+  int num_continuous_states() const override { return inner_->num_continuous_states(); }
+  int num_discrete_states() const override { return inner_->num_discrete_states(); }
+  void initialize(std::span<double> xc, std::span<double> xd) const override { inner_->initialize(xc, xd); }
+  void update_discrete(const ControllerInputs& in, std::span<const double> xc, std::span<double> xd) const override {
+    inner_->update_discrete(in, xc, xd);
+  }
+  double evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
+                  std::span<double> dxc) const override {
+    return inner_->evaluate(in, xc, xd, dxc);
+  }
+  std::vector<SignalInfo> signal_info() const override { return inner_->signal_info(); }
+  void signals(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
+               std::span<double> out) const override {
+    inner_->signals(in, xc, xd, out);
+  }
+  int tracking_estimate_signal() const override { return inner_->tracking_estimate_signal(); }
+  const BatchedController* batched() const { return batched_; }
+
+ private:
+  Controller* inner_;
+  rths_plugin_destroy_fn destroy_;
+  std::shared_ptr<void> library_;  // released after the object is destroyed
+  const BatchedController* batched_;
+};
+
+}  // namespace
+
+const BatchedController* plugin_batched_form(const Controller& controller) {
+  const auto* p = dynamic_cast<const PluginController*>(&controller);
+  return p ? p->batched() : nullptr;
+}
 
 std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& path, const ControllerContext& context,
                                                    const ControllerParameters& parameters) {
@@ -47,8 +92,10 @@ std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& 
   if (!raw) {
     throw InputError(fmt::format("plug-in '{}' failed to build its controller: {}", path.string(), error));
   }
-  // The deleter keeps the library loaded until the controller is gone.
-  return std::shared_ptr<Controller>(raw, [destroy, library](Controller* c) { destroy(c); });
+  // Plug-ins built before rths 0.2 have no rths_plugin_batched: they run one run at a time.
+  auto* batched_of = reinterpret_cast<rths_plugin_batched_fn>(symbol("rths_plugin_batched"));
+  const BatchedController* batched = batched_of ? batched_of(raw) : nullptr;
+  return std::make_shared<PluginController>(raw, destroy, std::move(library), batched);
 }
 
 }  // namespace rths

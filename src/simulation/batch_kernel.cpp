@@ -16,6 +16,7 @@
 #include <string>
 
 #include "rths/control/pi_p_controller.hpp"
+#include "rths/control/plugin_loader.hpp"
 #include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
@@ -54,6 +55,8 @@ void RunBatch(const BatchJob& job, BatchOutput* out) {
     *out = run_loop(job, loop::PiPLaw<BatchLanes>(*pip));
   } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
     *out = run_loop(job, loop::SmcLaw<BatchLanes>(*smc));
+  } else if (const BatchedController* plugin = plugin_batched_form(*job.controller)) {
+    *out = run_loop(job, loop::PluginBatchLaw(*job.controller, *plugin));
   } else {
     throw std::logic_error("RunBatch: controller '" + job.controller->name() + "' has no batched form");
   }
@@ -116,7 +119,8 @@ void choose_target() {
 }  // namespace
 
 bool has_batched_form(const Controller& controller) {
-  return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller);
+  return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller) ||
+         plugin_batched_form(controller) != nullptr;
 }
 
 std::vector<std::string> simd_targets_compiled() {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rths/control/batched_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -72,6 +73,32 @@ class SmcLaw : public BuiltinLaw<L> {
 
  private:
   const SmcController& c_;
+};
+
+/// A plug-in's batched form (batched_controller.hpp), for the batched kernel: virtual calls into
+/// the plug-in's own code.
+class PluginBatchLaw : public BuiltinLaw<BatchLanes> {
+ public:
+  PluginBatchLaw(const Controller& c, const BatchedController& b) : BuiltinLaw<BatchLanes>(c), b_(b) {}
+  void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
+                       std::span<BatchLanes> xd) const {
+    b_.update_discrete(in, xc, xd);
+  }
+  BatchLanes evaluate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
+                      std::span<const BatchLanes> xd, std::span<BatchLanes> dxc) const {
+    BatchLanes y_gc(0.0);
+    b_.evaluate(in, xc, xd, dxc, y_gc);
+    return y_gc;
+  }
+  BatchLanes tracking_estimate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
+                               std::span<const BatchLanes> xd) const {
+    BatchLanes estimate(0.0);
+    b_.tracking_estimate(in, xc, xd, estimate);
+    return estimate;
+  }
+
+ private:
+  const BatchedController& b_;
 };
 
 }  // namespace rths::loop
