@@ -102,6 +102,21 @@ void check_mat_v5_sizes(const std::filesystem::path& path) {
     if (!sparse && values > static_cast<double>(nbytes)) {
       throw InputError(where + ": a matrix claims more values than its bytes can hold (corrupted file)");
     }
+    // Every sub-element (flags, dimensions, name, data) fits in the matrix: matio allocates what
+    // each one claims (e.g. the name's length) before it reads it.
+    const std::size_t end = std::min(buf.size(), body + nbytes);
+    std::size_t p = body;
+    while (p + 8 <= end) {
+      const std::uint32_t tag = u32(buf, p);
+      if ((tag >> 16) != 0) {  // small data element: at most 4 bytes, packed in the tag
+        if ((tag >> 16) > 4) throw InputError(where + ": a matrix has a malformed small data element");
+        p += 8;
+        continue;
+      }
+      const std::size_t size = u32(buf, p + 4);
+      if (size > end - p - 8) throw InputError(where + ": a matrix's sub-element runs past the matrix (corrupted file)");
+      p += 8 + ((size + 7) & ~std::size_t{7});
+    }
   };
   std::size_t at = 128;
   while (at + 8 <= data.size()) {

@@ -125,9 +125,8 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) 
   }
   try {
     return simulate_batch(scenario(first.case_index, first.motion), plants, controller(first.controller), options);
-  } catch (const std::exception& e) {  // options the loop refuses: every run's error, as run() records it
+  } catch (const std::exception&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k));
-    (void)e;
     return out;
   }
 }
