@@ -98,3 +98,19 @@ TEST_CASE("a shard file is not resumed as another shard") {
                     Catch::Contains("holds shard 0 of 2"));
   CHECK(shard_path("results/a.h5", 2, 4) == std::filesystem::path("results/a.shard-2-of-4.h5"));
 }
+
+TEST_CASE("the shards' run counts are those of index mod N, and add up to the study") {
+  for (std::uint64_t samples : {1u, 7u, 64u}) {
+    const RunIndex runs(samples, 2, 3, 4);
+    for (std::uint32_t count : {1u, 2u, 5u, 1000u}) {
+      std::uint64_t total = 0;
+      for (std::uint32_t k = 0; k < count; ++k) {
+        std::uint64_t brute = 0;
+        for (std::uint64_t i = 0; i < runs.num_runs(); ++i) brute += RunIndex::in_shard(i, k, count);
+        CHECK(runs.runs_in_shard(k, count) == brute);
+        total += brute;
+      }
+      CHECK(total == runs.num_runs());
+    }
+  }
+}

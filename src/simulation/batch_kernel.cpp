@@ -20,7 +20,7 @@
 #include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
-#include "simulation/builtin_laws.hpp"
+#include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 
 #ifndef RTHS_BATCH_KERNEL_TYPES
@@ -146,13 +146,9 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
     throw InputError("controller '" + controller.name() + "' has no batched form; simulate its runs one at a time");
   }
   const SimulationOptions& shared = options[0];
-  std::string why;
-  if (!shared.IsValid(&why)) throw InputError("simulation option " + why);
+  loop::check_options(controller, shared);
   if (shared.record_history) throw InputError("simulate_batch keeps no time histories: replay the run with simulate()");
-  if (shared.tracking_signal == TrackingSignal::kEstimate && controller.tracking_estimate_signal() < 0) {
-    throw InputError("tracking signal 'estimate' asked, but controller '" + controller.name() +
-                     "' reports no tracking estimate");
-  }
+  std::string why;
   // Lanes of invalid plants (and the unused lanes of a short batch) simulate the first valid plant;
   // their results are replaced or dropped.
   std::vector<SimulationResult> results(plants.size());

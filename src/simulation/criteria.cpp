@@ -50,7 +50,7 @@ Criteria compute_criteria(const CriteriaSignals& s, double dt_s) {
   for (const auto& other : {s.tracking_m, s.numerical2_m, s.numerical3_m, s.reference1_m, s.reference2_m, s.reference3_m}) {
     require_same_length(s.target_m, other, "signals");
   }
-  if (n < 51) throw std::invalid_argument("criteria: J1: " + std::to_string(n) + " samples are too few for lags up to 49");
+  criteria::require_enough_samples(n);
   return criteria::compute(s.target_m.data(), s.tracking_m.data(), s.numerical2_m.data(), s.numerical3_m.data(),
                            s.reference1_m.data(), s.reference2_m.data(), s.reference3_m.data(), n, dt_s)[0];
 }

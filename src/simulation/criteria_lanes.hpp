@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <string>
 
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -24,20 +25,12 @@ RTHS_INLINE Lanes<W> sqrt_of(const Lanes<W>& x) {
   return r;
 }
 
-/// Σ (a[i] − ma)(b[i] − mb) with four accumulators (keeps the loop pipelined without
-/// -ffast-math).
-template <class L, class B, class MB>
-RTHS_INLINE L centred_dot(const L* a, const L& ma, const B* b, const MB& mb, std::size_t n) {
-  L s0(0.0), s1(0.0), s2(0.0), s3(0.0);
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += (a[i] - ma) * (b[i] - mb);
-    s1 += (a[i + 1] - ma) * (b[i + 1] - mb);
-    s2 += (a[i + 2] - ma) * (b[i + 2] - mb);
-    s3 += (a[i + 3] - ma) * (b[i + 3] - mb);
+/// Throws std::invalid_argument when a run has too few ticks for J1's lag search.
+inline void require_enough_samples(std::size_t n) {
+  if (n < static_cast<std::size_t>(kMaxCorrelationLag) + 2) {
+    throw std::invalid_argument("criteria: J1: " + std::to_string(n) + " samples are too few for lags up to " +
+                                std::to_string(kMaxCorrelationLag));
   }
-  for (; i < n; ++i) s0 += (a[i] - ma) * (b[i] - mb);
-  return (s0 + s1) + (s2 + s3);
 }
 
 template <class L>
@@ -65,9 +58,11 @@ RTHS_INLINE L best_correlation_lag(const L* y, const L* x, std::size_t n, int ma
     sy_all += dy;
     syy_all += dy * dy;
   }
-  // The cross terms Σ (x[ℓ+i] − mx)(y[i] − my) of every lag, each with four accumulators as
-  // centred_dot() sums them (i mod 4 in the body, the tail into the first), computed in blocks of
-  // i so that the signals stay in cache: every accumulator still adds its terms in increasing i.
+  // The cross terms Σ (x[ℓ+i] − mx)(y[i] − my) of every lag, each with four accumulators (term i
+  // into accumulator i mod 4 over the first ⌊m/4⌋·4 terms, the tail into the first; summed
+  // (a0 + a1) + (a2 + a3)), which keeps the sums pipelined without -ffast-math. They are computed
+  // in blocks of i so that the signals stay in cache; every accumulator still adds its terms in
+  // increasing i.
   constexpr std::size_t kMaxLags = 64;
   constexpr std::size_t kBlock = 256;
   const std::size_t lags = static_cast<std::size_t>(max_lag) + 1;
@@ -155,7 +150,7 @@ RTHS_INLINE std::array<Criteria, LaneCount<L>::value> compute(const L* x1, const
                                                                const L* x3, const double* r1, const double* r2,
                                                                const double* r3, std::size_t n, double dt_s) {
   constexpr std::size_t W = LaneCount<L>::value;
-  const L lag = best_correlation_lag(x1, tracking, n, 49);
+  const L lag = best_correlation_lag(x1, tracking, n, kMaxCorrelationLag);
   const L j[kNumCriteria - 1] = {nrms_error_percent(tracking, x1, n), peak_error_percent(tracking, x1, n),
                                  nrms_error_percent(tracking, r1, n), peak_error_percent(tracking, r1, n),
                                  nrms_error_percent(x2, r2, n),       nrms_error_percent(x3, r3, n),

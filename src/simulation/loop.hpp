@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "rths/control/controller.hpp"
+#include "rths/error.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/transfer_system.hpp"
 #include "rths/simulation/criteria.hpp"
@@ -33,40 +34,18 @@ inline constexpr std::size_t kStructureOffset = 0;                              
 inline constexpr std::size_t kPlantOffset = kStructureOffset + NumericalSubstructure::kNumStates;  // 5
 inline constexpr std::size_t kControllerOffset = kPlantOffset + TransferSystem::kNumStates;
 
-/// Any Controller, one lane, through its virtual (scalar) interface: the law of a single run.
-class ControllerLaw {
- public:
-  explicit ControllerLaw(const Controller& c)
-      : c_(c), info_(c.signal_info()), estimate_(c.tracking_estimate_signal()), values_(info_.size(), 0.0) {}
-  const Controller& controller() const { return c_; }
-  int num_continuous_states() const { return c_.num_continuous_states(); }
-  int num_discrete_states() const { return c_.num_discrete_states(); }
-  void initialize(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
-  void update_discrete(const LaneInputs<double>& in, std::span<const double> xc, std::span<double> xd) const {
-    c_.update_discrete(to_controller_inputs(in), xc, xd);
+/// Checks the options of a run (or of every run of a batch): valid, and a tracking estimate only
+/// from a controller that reports one. Throws InputError.
+inline void check_options(const Controller& controller, const SimulationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("simulation option " + why);
+  const int estimate = controller.tracking_estimate_signal();
+  const auto n_signals = static_cast<int>(controller.signal_info().size());
+  if (options.tracking_signal == TrackingSignal::kEstimate && (estimate < 0 || estimate >= n_signals)) {
+    throw InputError("tracking signal 'estimate' asked, but controller '" + controller.name() +
+                     "' reports no tracking estimate");
   }
-  double evaluate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd,
-                  std::span<double> dxc) const {
-    return c_.evaluate(to_controller_inputs(in), xc, xd, dxc);
-  }
-  const std::vector<SignalInfo>& signal_info() const { return info_; }
-  /// The logged signals of this tick (kept until the next call).
-  const std::vector<double>& signals(const LaneInputs<double>& in, std::span<const double> xc,
-                                     std::span<const double> xd) const {
-    c_.signals(to_controller_inputs(in), xc, xd, values_);
-    return values_;
-  }
-  double tracking_estimate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd) const {
-    return signals(in, xc, xd)[static_cast<std::size_t>(estimate_)];
-  }
-  std::string name() const { return c_.name(); }
-
- private:
-  const Controller& c_;
-  std::vector<SignalInfo> info_;
-  int estimate_;
-  mutable std::vector<double> values_;
-};
+}
 
 /// One run's (or one lane's) outcome while the loop runs.
 struct LaneOutcome {
@@ -104,7 +83,7 @@ class Loop {
     // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
     // allocations per run cost more in page faults than the run itself. Every element is
     // written before it is read, so nothing carries over between runs.
-    for (auto& v : logs()) v.resize(n_);
+    for (auto& v : logs_) v.resize(n_);
     if constexpr (W == 1) {
       if (options.record_history) start_history();
     }
@@ -123,6 +102,7 @@ class Loop {
           if (options_.record_history) append_history(t, in);
         }
         f_fb_N_ = in.f_m_N;  // 5. the force delay: the next step sees this tick's measured force
+        ticks_done_ = k_ + 1;
         if (stop_diverged(t)) break;
       }
     } catch (const std::exception& e) {
@@ -193,7 +173,7 @@ class Loop {
     }
     L tracking = in.x_m_m;
     if (options_.tracking_signal == TrackingSignal::kEstimate) tracking = law_.tracking_estimate(in, xc(), xd_);
-    auto& log = logs();
+    auto& log = logs_;
     log[0][k_] = y_[0];
     log[1][k_] = y_[1];
     log[2][k_] = y_[2];
@@ -249,10 +229,7 @@ class Loop {
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
       if (!lane.active) continue;
-      lane.result.ticks = static_cast<int>(k_) + 1;
-      lane.result.stop_time_s = t;
       if (!lane_of(ok, i)) {
-        lane.result.peak_force_N = lane_of(peak_force_N_, i);
         stop(lane, RunStatus::kDiverged,
              "states ran away (|x| >= " + std::to_string(limit) + " m or non-finite) at t = " + std::to_string(t) + " s");
       }
@@ -261,14 +238,22 @@ class Loop {
     return !any_active;
   }
 
+  /// Ends a lane: its status and message, and what it had reached (ticks done, the last tick's
+  /// time, force limit, peak force).
   RTHS_INLINE void stop(LaneOutcome& lane, RunStatus status, std::string message) {
     const auto i = static_cast<std::size_t>(&lane - lanes_.data());
+    record_progress(lane.result, i);
     lane.active = false;
     lane.result.status = status;
     lane.result.message = std::move(message);
     for (auto& c : lane.result.criteria.j) c = std::numeric_limits<double>::quiet_NaN();
-    lane.result.force_saturated = lane_of(saturated_, i);
-    lane.result.peak_force_N = lane_of(peak_force_N_, i);
+  }
+
+  RTHS_INLINE void record_progress(SimulationResult& r, std::size_t i) const {
+    r.ticks = static_cast<int>(ticks_done_);
+    r.stop_time_s = ticks_done_ > 0 ? static_cast<double>(ticks_done_ - 1) * dt_ : 0.0;
+    r.force_saturated = lane_of(saturated_, i);
+    r.peak_force_N = lane_of(peak_force_N_, i);
   }
 
   /// After the last tick: status and J1–J9 of every lane still running.
@@ -280,10 +265,8 @@ class Loop {
     for (const auto& floor : ref) {
       if (floor.size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
     }
-    if (n_ < 51) {
-      throw std::invalid_argument("criteria: J1: " + std::to_string(n_) + " samples are too few for lags up to 49");
-    }
-    const auto& log = logs();
+    criteria::require_enough_samples(n_);
+    const auto& log = logs_;
     const auto criteria = criteria::compute<L>(log[0].data(), log[3].data(), log[1].data(), log[2].data(),
                                                ref[0].data(), ref[1].data(), ref[2].data(), n_, dt_);
     for (std::size_t i = 0; i < W; ++i) {
@@ -291,8 +274,7 @@ class Loop {
       if (!lane.active) continue;
       lane.active = false;
       SimulationResult& r = lane.result;
-      r.force_saturated = lane_of(saturated_, i);
-      r.peak_force_N = lane_of(peak_force_N_, i);
+      record_progress(r, i);
       r.status = r.force_saturated ? RunStatus::kForceLimit : RunStatus::kOk;
       r.criteria = criteria[i];
       for (double c : r.criteria.j) {
@@ -317,9 +299,9 @@ class Loop {
   void append_history(double t, const LaneInputs<double>& in) {
     auto& h = *lanes_[0].result.history;
     h.t_s.push_back(t);
-    h.x1_m.push_back(logs()[0][k_]);
-    h.x2_m.push_back(logs()[1][k_]);
-    h.x3_m.push_back(logs()[2][k_]);
+    h.x1_m.push_back(logs_[0][k_]);
+    h.x2_m.push_back(logs_[1][k_]);
+    h.x3_m.push_back(logs_[2][k_]);
     h.x_m_m.push_back(in.x_m_m);
     h.f_m_N.push_back(in.f_m_N);
     h.y_gc_m.push_back(y_gc_tick_);
@@ -353,9 +335,11 @@ class Loop {
   std::vector<L> y_, xd_, scratch_;
   BasicRk4Workspace<L> workspace_;
   std::vector<double> history_signals_;
+  std::array<std::vector<L>, 4>& logs_ = logs();  // this thread's buffers, looked up once
 
   // Values held over the current step [t_k, t_k+1].
   std::size_t k_ = 0;
+  std::size_t ticks_done_ = 0;  // ticks completed, for the lanes that stop
   L n_x_ = L(0.0), n_f_ = L(0.0);  // the tick's sensor noise, m and N
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "rths/error.hpp"
-#include "simulation/builtin_laws.hpp"
+#include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 
 namespace rths {
@@ -57,13 +57,7 @@ namespace {
 void check_run_inputs(const PlantParameters& plant, const Controller& controller, const SimulationOptions& options) {
   std::string why;
   if (!plant.IsValid(&why)) throw InputError(why);
-  if (!options.IsValid(&why)) throw InputError("simulation option " + why);
-  const int estimate = controller.tracking_estimate_signal();
-  const auto n_signals = static_cast<int>(controller.signal_info().size());
-  if (options.tracking_signal == TrackingSignal::kEstimate && (estimate < 0 || estimate >= n_signals)) {
-    throw InputError("tracking signal 'estimate' asked, but controller '" + controller.name() +
-                     "' reports no tracking estimate");
-  }
+  loop::check_options(controller, options);
 }
 
 }  // namespace

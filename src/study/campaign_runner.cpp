@@ -452,9 +452,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   summary.output = options.output.empty() ? study.output : options.output;
   const bool sharded = options.shard_count > 1;
   if (sharded && options.output.empty()) summary.output = shard_path(study.output, options.shard_index, options.shard_count);
-  for (std::uint64_t i = 0; i < campaign.num_runs(); ++i) {
-    summary.runs_total += RunIndex::in_shard(i, options.shard_index, options.shard_count);
-  }
+  summary.runs_total = campaign.runs().runs_in_shard(options.shard_index, options.shard_count);
   const auto journal_file = journal_path(summary.output);
   const auto start = Clock::now();
 

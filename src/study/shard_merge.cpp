@@ -12,10 +12,7 @@ namespace {
 
 /// Runs of shard `f` still pending.
 std::uint64_t pending_in_shard(const ResultsFile& f) {
-  const std::uint64_t runs = f.run_index().num_runs();
-  std::uint64_t total = 0;
-  for (std::uint64_t r = 0; r < runs; ++r) total += RunIndex::in_shard(r, f.shard_index, f.shard_count);
-  return total - f.runs_done();
+  return f.run_index().runs_in_shard(f.shard_index, f.shard_count) - f.runs_done();
 }
 
 /// Every shard belongs to the same study, is one of the same N, appears once, is complete and

@@ -26,9 +26,12 @@ struct CriteriaSignals {
   std::span<const double> reference3_m;
 };
 
+/// The largest lag J1 searches, ticks (49 ticks ≈ 12 ms at 4096 Hz).
+inline constexpr int kMaxCorrelationLag = 49;
+
 /// Lag ℓ in 0..max_lag maximising the Pearson correlation of tracking[ℓ..] with target[..N−ℓ].
 int best_correlation_lag(std::span<const double> target, std::span<const double> tracking,
-                         int max_lag = 49);
+                         int max_lag = kMaxCorrelationLag);
 
 /// 100·std(a − b)/std(b), std with N − 1 and mean removed.
 double nrms_error_percent(std::span<const double> a, std::span<const double> b);

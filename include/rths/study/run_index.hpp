@@ -57,6 +57,11 @@ class RunIndex {
   static bool in_shard(std::uint64_t index, std::uint32_t shard_index, std::uint32_t shard_count) {
     return index % shard_count == shard_index;
   }
+  /// How many of the runs are in shard `shard_index` of `shard_count`.
+  std::uint64_t runs_in_shard(std::uint32_t shard_index, std::uint32_t shard_count) const {
+    const std::uint64_t n = num_runs();
+    return n > shard_index ? (n - shard_index + shard_count - 1) / shard_count : 0;
+  }
 
  private:
   std::uint64_t samples_;

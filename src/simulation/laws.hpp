@@ -1,8 +1,9 @@
-// The built-in controllers' laws in the form the loop (loop.hpp) runs, for any lane type: the
-// batched kernel runs them on Lanes<8>, simulate() on double (no virtual call per RK4 stage).
-// Each calls the controller's own lane-generic law, so every form computes the same bits.
-// Defined outside the kernel's per-target code: their always-inlined functions become part of
-// each target's code.
+// Controllers in the form the loop (loop.hpp) runs them, its "Law": any Controller through its
+// virtual interface (one lane); the built-in PI-P and SMC for any lane type — the batched kernel
+// runs them on Lanes<8>, simulate() on double without a virtual call per RK4 stage — each calling
+// the controller's own lane-generic law, so that every form computes the same bits; and a
+// plug-in's batched form. Defined outside the kernel's per-target code: their always-inlined
+// functions become part of each target's code.
 #pragma once
 
 #include <span>
@@ -16,11 +17,11 @@
 
 namespace rths::loop {
 
-/// What both built-in laws share: sizes, the initial state, the logged signals of one run.
+/// What every law shares: sizes, the initial state, the logged signals of one run.
 template <class L>
-class BuiltinLaw {
+class LawBase {
  public:
-  explicit BuiltinLaw(const Controller& c) : c_(c), info_(c.signal_info()), values_(info_.size(), 0.0) {}
+  explicit LawBase(const Controller& c) : c_(c), info_(c.signal_info()), values_(info_.size(), 0.0) {}
   int num_continuous_states() const { return c_.num_continuous_states(); }
   int num_discrete_states() const { return c_.num_discrete_states(); }
   void initialize(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
@@ -34,21 +35,42 @@ class BuiltinLaw {
   }
   std::string name() const { return c_.name(); }
 
- private:
+ protected:
   const Controller& c_;
+
+ private:
   std::vector<SignalInfo> info_;
   mutable std::vector<double> values_;
 };
 
-template <class L>
-class PiPLaw : public BuiltinLaw<L> {
+/// Any Controller, one lane, through its virtual (scalar) interface.
+class ControllerLaw : public LawBase<double> {
  public:
-  explicit PiPLaw(const PiPController& c) : BuiltinLaw<L>(c), c_(c) {}
+  explicit ControllerLaw(const Controller& c) : LawBase<double>(c), estimate_(c.tracking_estimate_signal()) {}
+  void update_discrete(const LaneInputs<double>& in, std::span<const double> xc, std::span<double> xd) const {
+    c_.update_discrete(to_controller_inputs(in), xc, xd);
+  }
+  double evaluate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd,
+                  std::span<double> dxc) const {
+    return c_.evaluate(to_controller_inputs(in), xc, xd, dxc);
+  }
+  double tracking_estimate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd) const {
+    return signals(in, xc, xd)[static_cast<std::size_t>(estimate_)];
+  }
+
+ private:
+  int estimate_;
+};
+
+template <class L>
+class PiPLaw : public LawBase<L> {
+ public:
+  explicit PiPLaw(const PiPController& c) : LawBase<L>(c), pip_(c) {}
   RTHS_INLINE void update_discrete(const LaneInputs<L>& in, std::span<const L>, std::span<L> xd) const {
-    c_.update_discrete_lanes<L>(in, xd);
+    pip_.template update_discrete_lanes<L>(in, xd);
   }
   RTHS_INLINE L evaluate(const LaneInputs<L>&, std::span<const L>, std::span<const L> xd, std::span<L>) const {
-    return c_.command_lanes<L>(xd);
+    return pip_.template command_lanes<L>(xd);
   }
   /// PI-P has no tracking estimate (the study reader and simulate() refuse to ask for one).
   RTHS_INLINE L tracking_estimate(const LaneInputs<L>& in, std::span<const L>, std::span<const L>) const {
@@ -56,30 +78,30 @@ class PiPLaw : public BuiltinLaw<L> {
   }
 
  private:
-  const PiPController& c_;
+  const PiPController& pip_;
 };
 
 template <class L>
-class SmcLaw : public BuiltinLaw<L> {
+class SmcLaw : public LawBase<L> {
  public:
-  explicit SmcLaw(const SmcController& c) : BuiltinLaw<L>(c), c_(c) {}
+  explicit SmcLaw(const SmcController& c) : LawBase<L>(c), smc_(c) {}
   RTHS_INLINE void update_discrete(const LaneInputs<L>&, std::span<const L>, std::span<L>) const {}
   RTHS_INLINE L evaluate(const LaneInputs<L>& in, std::span<const L> xc, std::span<const L>, std::span<L> dxc) const {
-    return c_.evaluate_lanes<L>(in, xc, dxc);
+    return smc_.template evaluate_lanes<L>(in, xc, dxc);
   }
   RTHS_INLINE L tracking_estimate(const LaneInputs<L>&, std::span<const L> xc, std::span<const L>) const {
-    return c_.tracking_estimate_lanes<L>(xc);
+    return smc_.template tracking_estimate_lanes<L>(xc);
   }
 
  private:
-  const SmcController& c_;
+  const SmcController& smc_;
 };
 
 /// A plug-in's batched form (batched_controller.hpp), for the batched kernel: virtual calls into
 /// the plug-in's own code.
-class PluginBatchLaw : public BuiltinLaw<BatchLanes> {
+class PluginBatchLaw : public LawBase<BatchLanes> {
  public:
-  PluginBatchLaw(const Controller& c, const BatchedController& b) : BuiltinLaw<BatchLanes>(c), b_(b) {}
+  PluginBatchLaw(const Controller& c, const BatchedController& b) : LawBase<BatchLanes>(c), b_(b) {}
   void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
                        std::span<BatchLanes> xd) const {
     b_.update_discrete(in, xc, xd);
