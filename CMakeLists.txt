@@ -36,6 +36,11 @@ find_package(TBB REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(HWY 1.0 REQUIRED)
 find_package(ZLIB REQUIRED)
+# rths tune's optimisers: Debian libnlopt-cxx-dev (the C++ build, target NLopt::nlopt_cxx).
+find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)
+if(NOT TARGET NLopt::nlopt_cxx)
+  message(FATAL_ERROR "rths needs NLopt's C++ build (Debian: libnlopt-cxx-dev); found ${NLopt_DIR}")
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
@@ -92,6 +97,13 @@ add_library(rths_core SHARED
   src/study/summary.cpp
   src/study/shard_merge.cpp
   src/study/sensitivity.cpp
+  src/study/objective.cpp
+  src/study/tuner.cpp
+  src/study/tune_summary.cpp
+  src/io/progress_display.cpp
+  src/io/journal_file.cpp
+  src/io/tune_journal.cpp
+  src/io/tune_file.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.
@@ -107,7 +119,7 @@ target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
   PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11 hwy::hwy
-          fmt::fmt ZLIB::ZLIB)
+          fmt::fmt ZLIB::ZLIB NLopt::nlopt_cxx)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
 # bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
@@ -124,6 +136,7 @@ add_executable(rths
   src/cli/merge_command.cpp
   src/cli/report_command.cpp
   src/cli/controllers_command.cpp
+  src/cli/tune_command.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 if(RTHS_WITH_MPI)

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev libboost-random-dev libhdf5-dev hdf5-tools
-  libtoml11-dev libcli11-dev libfmt-dev libmatio-dev librandom123-dev nlohmann-json3-dev libhwy-dev
+  libtoml11-dev libcli11-dev libfmt-dev libmatio-dev librandom123-dev nlohmann-json3-dev libhwy-dev libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin
   catch2
   python3-h5py python3-numpy python3-matplotlib

@@ -8,6 +8,11 @@
 
 namespace rths {
 
+const ControllerParameters::Value* ControllerParameters::value(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? nullptr : &it->second.value;
+}
+
 void ControllerParameters::set(const std::string& name, Value value, std::string where) {
   values_[name] = Entry{std::move(value), std::move(where)};
 }

@@ -170,6 +170,12 @@ void write_int8_vector(Id parent, const std::string& name, std::span<const std::
   write_attribute(set.id(), "description", description);
 }
 
+void write_int64_vector(Id parent, const std::string& name, std::span<const std::int64_t> values,
+                        const std::string& description) {
+  Handle set = write_dataset(parent, name, H5T_STD_I64LE, H5T_NATIVE_INT64, values.data(), {values.size()});
+  write_attribute(set.id(), "description", description);
+}
+
 /// Fixed-length string type of `size` bytes (NUL-padded UTF-8).
 static Handle fixed_string_type(std::size_t size) {
   Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
@@ -284,6 +290,16 @@ std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
   Handle set = open_dataset(parent, name, 1, dims);
   std::vector<std::int8_t> out(dims[0]);
   if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
+  }
+  return out;
+}
+
+std::vector<std::int64_t> read_int64_vector(Id parent, const std::string& name) {
+  std::vector<hsize_t> dims;
+  Handle set = open_dataset(parent, name, 1, dims);
+  std::vector<std::int64_t> out(dims[0]);
+  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
     throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
   }
   return out;

@@ -1,40 +1,21 @@
 #include "rths/io/run_journal.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-#include <zlib.h>
-
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <stdexcept>
 
 #include "rths/error.hpp"
-#include "util/test_hooks.hpp"
+#include "io/journal_file.hpp"
 
 namespace rths {
 namespace {
+
+using journal::get;
+using journal::put;
 
 constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
 constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
 constexpr std::size_t kHeaderBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytes = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMaxMessage = 1000;
-
-template <class T>
-void put(std::string& out, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-
-template <class T>
-T get(const char*& p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  p += sizeof(T);
-  return v;
-}
 
 std::string header(const std::string& hash, std::uint64_t runs) {
   std::string h(kMagic, 8);
@@ -57,30 +38,15 @@ std::string encode(const JournalRecord& record) {
   put(out, r.peak_force_N);
   for (double j : r.criteria.j) put(out, j);
   out += message;
-  const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(out.data()), static_cast<uInt>(out.size())));
-  put(out, crc);
+  put(out, journal::crc(out.data(), out.size()));
   return out;
-}
-
-void write_all(int fd, const std::string& data, const std::filesystem::path& path) {
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("cannot write journal '" + path.string() + "': " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
 }
 
 }  // namespace
 
 std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
                                         std::uint64_t num_runs, std::uint64_t* good_bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open journal '" + path.string() + "'");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string data = journal::read_all(path);
   std::vector<JournalRecord> out;
   if (data.size() < kHeaderBytes) {  // killed before the header was complete: empty journal
     if (good_bytes) *good_bytes = 0;
@@ -111,8 +77,7 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     p += msg_len;
     const auto crc = get<std::uint32_t>(p);
     const std::size_t body = kFixedRecordBytes + msg_len;
-    const auto want = static_cast<std::uint32_t>(
-        crc32(0L, reinterpret_cast<const Bytef*>(data.data() + pos), static_cast<uInt>(body)));
+    const auto want = journal::crc(data.data() + pos, body);
     if (crc != want || status > static_cast<std::uint8_t>(RunStatus::kError) || record.run_index >= num_runs) break;
     r.status = static_cast<RunStatus>(status);
     out.push_back(std::move(record));
@@ -123,48 +88,25 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
 }
 
 RunJournal::RunJournal(const std::filesystem::path& path, const std::string& study_hash,
-                       std::uint64_t num_runs, std::vector<JournalRecord>& existing)
-    : path_(path) {
+                       std::uint64_t num_runs, std::vector<JournalRecord>& existing) {
   std::error_code ec;
   std::uint64_t good = 0;
-  const bool exists = std::filesystem::exists(path, ec);
-  if (exists) existing = read(path, study_hash, num_runs, &good);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot open journal '" + path.string() + "' for writing: " + std::strerror(errno));
+  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good);
   if (good < kHeaderBytes) {
     good = 0;
     existing.clear();
   }
-  if (::ftruncate(fd_, static_cast<off_t>(good)) != 0 || ::lseek(fd_, static_cast<off_t>(good), SEEK_SET) < 0) {
-    throw std::runtime_error("cannot prepare journal '" + path.string() + "': " + std::strerror(errno));
-  }
-  if (good == 0) {
-    write_all(fd_, header(study_hash, num_runs), path_);
-    if (::fdatasync(fd_) != 0) throw std::runtime_error("cannot flush journal '" + path.string() + "'");
-  }
+  file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs));
 }
 
-RunJournal::~RunJournal() {
-  if (fd_ >= 0) ::close(fd_);
-}
+RunJournal::~RunJournal() = default;
+
+const std::filesystem::path& RunJournal::path() const { return file_->path(); }
 
 void RunJournal::append(std::span<const JournalRecord> records) {
   std::string data;
   for (const auto& r : records) data += encode(r);
-  ++commits_;
-  // Test hooks: hold with half of this commit written, or once it is on disk (util/test_hooks.hpp).
-  const bool hooks = test_hooks::active();
-  if (hooks && data.size() > 1) {
-    const std::string point = "commit-" + std::to_string(commits_) + "-half";
-    write_all(fd_, data.substr(0, data.size() / 2), path_);
-    test_hooks::hold_point(point);
-    data = data.substr(data.size() / 2);
-  }
-  write_all(fd_, data, path_);
-  if (::fdatasync(fd_) != 0) {
-    throw std::runtime_error("cannot flush journal '" + path_.string() + "': " + std::strerror(errno));
-  }
-  if (hooks) test_hooks::hold_point("commit-" + std::to_string(commits_));
+  file_->append(std::move(data), "commit");
 }
 
 }  // namespace rths

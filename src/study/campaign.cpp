@@ -105,6 +105,11 @@ const Scenario& Campaign::scenario(std::uint32_t case_index, std::uint32_t motio
 bool Campaign::batched(std::uint32_t controller_index) const { return has_batched_form(controller(controller_index)); }
 
 std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) const {
+  if (keys.empty()) return {};
+  return run_batch(keys, controller(keys.front().controller));
+}
+
+std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, const Controller& controller) const {
   std::vector<SimulationResult> out;
   if (keys.empty()) return out;
   const RunKey& first = keys.front();
@@ -113,8 +118,8 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) 
       throw std::logic_error("Campaign::run_batch: runs of different controllers, cases or motions");
     }
   }
-  if (keys.size() == 1 || !batched(first.controller)) {
-    for (const auto& k : keys) out.push_back(run(k));
+  if (keys.size() == 1 || !has_batched_form(controller)) {
+    for (const auto& k : keys) out.push_back(run(k, controller));
     return out;
   }
   std::vector<PlantParameters> plants;
@@ -124,17 +129,20 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) 
     options.push_back(this->options(k, false));
   }
   try {
-    return simulate_batch(scenario(first.case_index, first.motion), plants, controller(first.controller), options);
+    return simulate_batch(scenario(first.case_index, first.motion), plants, controller, options);
   } catch (const std::exception&) {  // options the loop refuses: each run records its error, as run() does
-    for (const auto& k : keys) out.push_back(run(k));
+    for (const auto& k : keys) out.push_back(run(k, controller));
     return out;
   }
 }
 
 SimulationResult Campaign::run(const RunKey& k, bool record_history) const {
+  return run(k, controller(k.controller), record_history);
+}
+
+SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bool record_history) const {
   try {
-    return simulate(scenario(k.case_index, k.motion), run_plant(k), controller(k.controller),
-                    options(k, record_history));
+    return simulate(scenario(k.case_index, k.motion), run_plant(k), controller, options(k, record_history));
   } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
     SimulationResult r;
     r.status = RunStatus::kError;

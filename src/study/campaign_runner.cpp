@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "rths/error.hpp"
+#include "rths/io/progress_display.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -36,61 +37,6 @@ std::string utc_now() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "--";
-  const auto total = static_cast<long>(std::lround(s));
-  if (total >= 3600) return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
-  if (total >= 60) return fmt::format("{}m{:02}s", total / 60, total % 60);
-  return fmt::format("{}s", total);
-}
-
-/// Done/total, runs/s and ETA: a redrawn bar on a terminal, else a log line now and then.
-class ProgressReporter {
- public:
-  ProgressReporter(CampaignRunOptions::Progress mode, double log_interval_s, std::uint64_t total,
-                   std::uint64_t already)
-      : total_(total), already_(already), log_interval_s_(log_interval_s), start_(Clock::now()), last_(start_) {
-    if (mode == CampaignRunOptions::Progress::kAuto) {
-      mode = ::isatty(STDERR_FILENO) ? CampaignRunOptions::Progress::kBar : CampaignRunOptions::Progress::kLog;
-    }
-    mode_ = mode;
-  }
-
-  void update(std::uint64_t done_now, bool force = false) {
-    if (mode_ == CampaignRunOptions::Progress::kNone) return;
-    const auto now = Clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    const double interval = mode_ == CampaignRunOptions::Progress::kBar ? 0.2 : log_interval_s_;
-    if (!force && since < interval) return;
-    last_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const std::uint64_t done = already_ + done_now;
-    const double rate = elapsed > 0 ? static_cast<double>(done_now) / elapsed : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : NAN;
-    const double frac = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
-    if (mode_ == CampaignRunOptions::Progress::kBar) {
-      const int width = 30;
-      const int filled = static_cast<int>(frac * width);
-      fmt::print(stderr, "\r[{}{}] {}/{} runs  {:.1f} runs/s  ETA {}   ", std::string(filled, '#'),
-                 std::string(width - filled, '.'), done, total_, rate, format_duration(eta));
-    } else {
-      fmt::print(stderr, "rths: {}/{} runs ({:.1f} %), {:.1f} runs/s, elapsed {}, ETA {}\n", done, total_,
-                 100.0 * frac, rate, format_duration(elapsed), format_duration(eta));
-    }
-  }
-
-  void finish(std::uint64_t done_now) {
-    update(done_now, true);
-    if (mode_ == CampaignRunOptions::Progress::kBar) fmt::print(stderr, "\n");
-  }
-
- private:
-  CampaignRunOptions::Progress mode_;
-  std::uint64_t total_, already_;
-  double log_interval_s_;
-  Clock::time_point start_, last_;
-};
 
 /// Removes "<output>.tmp-<pid>" files left by a process killed while writing the results file,
 /// when that process is gone.
@@ -382,7 +328,7 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
 /// is rethrown as std::runtime_error saying where it happened.
 void simulate_pending(const Campaign& campaign, const CampaignRunOptions& options, ResumeState& state,
                       RunJournal& journal, CampaignRunSummary& summary, bool& stopped_early) {
-  ProgressReporter progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done);
+  ProgressDisplay progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done, "runs");
   WorkerChannel channel;
   channel.queue.set_capacity(4096);
   const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());

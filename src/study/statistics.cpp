@@ -1,6 +1,7 @@
 #include "rths/study/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,24 @@ namespace rths {
 
 double t_quantile_975(double dof) {
   return boost::math::quantile(boost::math::students_t(dof), 0.975);
+}
+
+BinomialBounds clopper_pearson_interval(std::uint64_t k, std::uint64_t n, double confidence) {
+  using boost::math::binomial_distribution;
+  BinomialBounds b;
+  if (n == 0 || k > n) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  const double alpha = (1.0 - confidence) / 2.0;
+  const auto trials = static_cast<double>(n), events = static_cast<double>(k);
+  b.low = k == 0 ? 0.0 : binomial_distribution<>::find_lower_bound_on_p(trials, events, alpha);
+  b.high = k == n ? 1.0 : binomial_distribution<>::find_upper_bound_on_p(trials, events, alpha);
+  return b;
+}
+
+double clopper_pearson_upper(std::uint64_t k, std::uint64_t n, double confidence) {
+  if (n == 0 || k > n) return std::numeric_limits<double>::quiet_NaN();
+  if (k == n) return 1.0;
+  return boost::math::binomial_distribution<>::find_upper_bound_on_p(static_cast<double>(n), static_cast<double>(k),
+                                                                    1.0 - confidence);
 }
 
 double percentile_sorted(std::span<const double> sorted, double p) {

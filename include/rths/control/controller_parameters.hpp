@@ -63,6 +63,8 @@ class ControllerParameters {
   /// Throws InputError listing the unread names (call after the controller was built).
   void require_all_read() const;
   std::vector<std::string> names() const;
+  /// The value given for `name` (not marked as read), or nullptr.
+  const Value* value(const std::string& name) const;
   /// Where `name` was given ("FILE:LINE", "--param"), or empty.
   std::string where(const std::string& name) const;
 

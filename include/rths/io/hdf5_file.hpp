@@ -61,6 +61,8 @@ void write_matrix(Id parent, const std::string& name, std::span<const double> va
                   std::size_t cols, const std::string& units, const std::string& description);
 void write_int8_vector(Id parent, const std::string& name, std::span<const std::int8_t> values,
                        const std::string& description);
+void write_int64_vector(Id parent, const std::string& name, std::span<const std::int64_t> values,
+                        const std::string& description);
 /// Variable-length UTF-8 strings (h5py reads them as str/bytes, MATLAB's h5read as cell).
 void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
                          const std::string& description);
@@ -81,6 +83,7 @@ std::vector<double> read_vector(Id parent, const std::string& name);
 /// Reads a 2-D double dataset row-major; rows and cols are returned.
 std::vector<double> read_matrix(Id parent, const std::string& name, std::size_t& rows, std::size_t& cols);
 std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name);
+std::vector<std::int64_t> read_int64_vector(Id parent, const std::string& name);
 std::vector<std::string> read_string_vector(Id parent, const std::string& name);
 std::string read_string(Id parent, const std::string& name);
 std::int64_t read_int_attribute(Id object, const std::string& name);

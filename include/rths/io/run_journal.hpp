@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,6 +17,9 @@
 #include "rths/simulation/run_record.hpp"
 
 namespace rths {
+namespace journal {
+class AppendFile;
+}
 
 /// One journal record: a run's index (run_index.hpp) and its record. Messages are kept to
 /// their first 1000 bytes.
@@ -37,16 +41,14 @@ class RunJournal {
 
   /// Appends and flushes to disk. Throws std::runtime_error (e.g. disk full) naming the file.
   void append(std::span<const JournalRecord> records);
-  const std::filesystem::path& path() const { return path_; }
+  const std::filesystem::path& path() const;
 
   /// Reads a journal without opening it for writing (header checked as above).
   static std::vector<JournalRecord> read(const std::filesystem::path& path, const std::string& study_hash,
                                      std::uint64_t num_runs, std::uint64_t* good_bytes = nullptr);
 
  private:
-  std::filesystem::path path_;
-  int fd_ = -1;
-  std::uint64_t commits_ = 0;  ///< appends by this process, for the test hooks
+  std::unique_ptr<journal::AppendFile> file_;
 };
 
 }  // namespace rths

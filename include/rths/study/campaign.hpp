@@ -56,6 +56,11 @@ class Campaign {
   /// controller has a batched form (at most kBatchLanes), else one by one; each result equals
   /// run(key) bitwise. Never throws for numerical trouble or invalid plants.
   std::vector<SimulationResult> run_batch(std::span<const RunKey> keys) const;
+  /// The same with another controller in place of entry k.controller's (whose settings, such as
+  /// fidelity and plant gain, still apply): how `rths tune` evaluates a parameter set on the
+  /// study's plants and noise.
+  SimulationResult run(const RunKey& k, const Controller& controller, bool record_history = false) const;
+  std::vector<SimulationResult> run_batch(std::span<const RunKey> keys, const Controller& controller) const;
   /// Whether the runs of controller i go through the batched kernel.
   bool batched(std::uint32_t controller) const;
 

@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "rths/io/progress_display.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/study/campaign.hpp"
 
@@ -18,7 +19,7 @@ struct CampaignRunOptions {
   bool overwrite = false;                ///< discard results of another study at `output`
   std::uint64_t batch_runs = 64;         ///< commit after this many results ...
   double batch_seconds = 2.0;            ///< ... or this long since the last commit, s
-  enum class Progress { kAuto, kBar, kLog, kNone };
+  using Progress = ProgressMode;
   Progress progress = Progress::kAuto;   ///< kAuto: a bar on a terminal, log lines otherwise
   double log_interval_s = 10.0;          ///< seconds between plain log lines
   /// Test hook: stop (as if killed, without finishing) after this many committed results; 0 = never.

@@ -1,6 +1,7 @@
 // Descriptive statistics of J over a campaign's samples, and paired comparisons of controllers.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -29,6 +30,17 @@ struct PairedComparison {
 
 /// a[i] and b[i] belong to the same sample; pairs with a NaN are skipped.
 PairedComparison compare_paired(std::span<const double> a, std::span<const double> b);
+
+/// Exact (Clopper–Pearson) confidence bounds for a binomial share: `k` events in `n` independent
+/// trials (Boost.Math's beta quantiles; no normal approximation).
+struct BinomialBounds {
+  double low = 0.0, high = 1.0;
+};
+/// Two-sided interval at `confidence` (e.g. 0.95: 0 of 64 gives [0, 0.0560]).
+BinomialBounds clopper_pearson_interval(std::uint64_t k, std::uint64_t n, double confidence = 0.95);
+/// One-sided upper bound at `confidence`: the share is below it with that confidence (0 of 64
+/// at 0.95 gives 0.0457).
+double clopper_pearson_upper(std::uint64_t k, std::uint64_t n, double confidence = 0.95);
 
 /// Two-sided 95 % Student-t quantile for `dof` degrees of freedom (Boost.Math).
 double t_quantile_975(double dof);

@@ -13,6 +13,7 @@
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/study/distribution.hpp"
+#include "rths/study/objective.hpp"
 #include "rths/study/sampler.hpp"
 
 namespace rths {
@@ -59,6 +60,32 @@ struct HistoryPolicy {
   std::size_t max_total = 64;
 };
 
+/// One parameter `rths tune` searches ([tune.parameters.NAME]).
+struct TuneParameter {
+  std::string name;     ///< a number parameter of the tuned controller
+  double lower = 0.0;   ///< bounds, in the parameter's unit; lower < upper, both within its range
+  double upper = 0.0;
+  bool log = false;     ///< search on a log scale (needs lower > 0)
+  std::string where;    ///< "FILE:LINE" of its table
+};
+
+/// The [tune] table: what `rths tune` optimises (docs/study-format.md, "Robust tuning").
+struct TuneSpec {
+  std::string controller;            ///< label of the [controllers.*] entry tuned
+  std::size_t controller_index = 0;  ///< its index in Study::controllers
+  Objective objective;               ///< minimised over all of that entry's runs, pooled
+  std::uint64_t budget = 0;          ///< evaluations of the objective, ≥ 1
+  std::uint64_t seed = 1;            ///< the optimiser's own randomness
+  std::uint64_t validation_samples = 128;  ///< fresh plants of the out-of-sample check, ≥ 1
+  /// NLopt stages, from `algorithm = "GLOBAL+LOCAL"` (or one of them alone): global crs2,
+  /// direct-l or isres; local bobyqa, cobyla or neldermead; empty = no such stage.
+  std::string global_algorithm = "crs2";
+  std::string local_algorithm = "bobyqa";
+  double global_share = 0.6;         ///< share of the budget for the global stage, (0, 1)
+  std::vector<TuneParameter> parameters;
+  std::string where;                 ///< "FILE:LINE" of [tune]
+};
+
 struct Study {
   std::filesystem::path path;  ///< the file it was read from (empty for text)
   std::string text;            ///< the file's exact text (stored in results; hashed)
@@ -76,6 +103,7 @@ struct Study {
   TrackingSignal tracking_signal = TrackingSignal::kMeasured;
   std::filesystem::path output;  ///< results file (relative to the working directory)
   HistoryPolicy histories;
+  std::optional<TuneSpec> tune;  ///< [tune], read by `rths tune` (`rths run` ignores it)
   /// See hash(); set by the reader (empty: the hash of `text` alone).
   std::string identity_hash;
 

@@ -1,0 +1,37 @@
+// The append-only journal of a tuning's evaluations ("<TUNE.h5>.journal") that makes
+// `rths tune` resumable: after a kill, the same command replays the optimiser, which asks for
+// the same parameter sets in the same order, and every evaluation found in the journal is taken
+// from it instead of simulated again. Header: magic "RTHSTUN1", study hash (16 hex digits),
+// parameter count u16, budget u64. Record: index u32, stage u8, feasible u8, runs u64, runs not
+// ok u64, objective f64, the parameters f64 × P, the statistics f64 × 5 × 9 (mean, p50, p95,
+// max, cvar95 of J1..J9), CRC-32 u32.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rths/io/tune_file.hpp"
+
+namespace rths {
+namespace journal {
+class AppendFile;
+}
+
+class TuneJournal {
+ public:
+  /// Opens (creating) `path`; a journal of another study (or parameter count, or budget) is an
+  /// InputError. Whole records already in it are returned through `existing`; a torn tail is cut.
+  TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
+              std::uint64_t budget, std::vector<TuneEvaluation>& existing);
+  ~TuneJournal();
+  /// Appends one evaluation and flushes it to disk (test hook points "tune-commit-K").
+  void append(const TuneEvaluation& evaluation);
+
+ private:
+  std::unique_ptr<journal::AppendFile> file_;
+};
+
+}  // namespace rths

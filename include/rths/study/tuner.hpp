@@ -1,0 +1,68 @@
+// Robust tuning (`rths tune`, the study's [tune] table): NLopt searches a controller's parameters
+// for the lowest objective over all of the study's runs of that controller (every sample, case
+// and motion), with common random numbers: every evaluation meets the same plants and the same
+// sensor noise, so that two evaluations differ by their parameters alone. A parameter set is
+// feasible only if every run finishes ok; infeasible sets rank below every feasible one. After
+// the budget, the original and the tuned parameters (and the study's other controllers) are
+// checked on fresh plants that took no part in the search.
+//
+// Deterministic: the optimiser is seeded by [tune] seed, the runs are bitwise independent of
+// threads and batches, so the same study gives the same evaluations in the same order, for any
+// thread count, and a killed tuning resumes from its journal to the same result.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rths/control/controller_factory.hpp"
+#include "rths/io/progress_display.hpp"
+#include "rths/io/tune_file.hpp"
+#include "rths/study/campaign.hpp"
+#include "rths/study/study.hpp"
+
+namespace rths {
+
+struct TuneOptions {
+  int threads = 0;                       ///< worker threads; 0 = all cores
+  std::filesystem::path output;          ///< tuning file; empty = default_tune_output(study)
+  bool overwrite = false;                ///< discard another study's tuning at `output`
+  ProgressMode progress = ProgressMode::kAuto;
+  double log_interval_s = 10.0;          ///< seconds between plain log lines
+
+  bool IsValid(std::string* why) const;
+};
+
+/// "<study output without .h5>.tune.h5", e.g. results/tune-pi-p.tune.h5.
+std::filesystem::path default_tune_output(const Study& study);
+
+/// Runs the tuning of `study.tune` (InputError when the study has none), writes the tuning
+/// file and returns its contents. Resumes from "<output>.journal" when one is there; returns the
+/// file as it is when `output` already holds this study's finished tuning.
+TuneFile run_tune(const Study& study, const TuneOptions& options);
+
+/// One evaluation of the campaign's study's [tune] objective at parameter values `values` (in
+/// the order of [tune.parameters]): every run of the tuned entry, in parallel on the calling
+/// TBB context. What `rths tune` records for that point (index and stage left 0).
+TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<double>& values);
+
+/// The seed of the validation plants and noise: derived from the study's seed alone.
+std::uint64_t validation_seed(const Study& study);
+
+/// The tuned entry's specification: the study entry's, with the tuned parameters set to `values`.
+ControllerSpec tuned_spec(const Study& study, const std::vector<double>& values);
+
+/// Statistics of the finished runs' J1..J9 (mean, p50, p95, max, cvar95).
+CriteriaStatistics criteria_statistics(const std::vector<RunRecord>& runs);
+
+/// The text of a study for `rths run`: `study`'s text without its [tune] tables, its output
+/// set to `output`, and the entry "[controllers.<LABEL>-tuned]" (the tuned entry with the best
+/// parameters) added after the others. Its runs of the tuned entry are those of the best
+/// evaluation, bit for bit.
+std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output);
+
+/// The tuned entry's label: "<LABEL>-tuned".
+std::string tuned_label(const std::string& label);
+
+}  // namespace rths

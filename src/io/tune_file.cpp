@@ -1,0 +1,293 @@
+#include "rths/io/tune_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+#include "rths/error.hpp"
+#include "rths/io/hdf5_file.hpp"
+
+namespace rths {
+namespace {
+
+constexpr const char* kFormat = "rths-tune";
+constexpr std::int64_t kFormatVersion = 1;
+constexpr const char* kStatusMeaning = "0 ok, 1 force_limit, 2 diverged, 3 error";
+constexpr std::array<const char*, 5> kStatisticNames = {"mean", "p50", "p95", "max", "cvar95"};
+
+std::array<const std::array<double, kNumCriteria>*, 5> fields(const CriteriaStatistics& s) {
+  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
+}
+std::array<std::array<double, kNumCriteria>*, 5> fields(CriteriaStatistics& s) {
+  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
+}
+
+const char* statistic_description(std::size_t i) {
+  static constexpr std::array<const char*, 5> d = {
+      "mean of J1..J9 over the finished runs", "median (p50) of J1..J9 over the finished runs",
+      "95th percentile of J1..J9 over the finished runs", "maximum of J1..J9 over the finished runs",
+      "mean of the worst 5 % (cvar95) of J1..J9 over the finished runs"};
+  return d[i];
+}
+
+/// statistics/<name>: rows × 9 matrices, one row per entry of `rows`.
+void write_statistics(h5::Id parent, const std::vector<const CriteriaStatistics*>& rows) {
+  h5::Handle g = h5::create_group(parent, "statistics");
+  for (std::size_t f = 0; f < kStatisticNames.size(); ++f) {
+    std::vector<double> m;
+    for (const auto* r : rows) m.insert(m.end(), fields(*r)[f]->begin(), fields(*r)[f]->end());
+    h5::write_matrix(g.id(), kStatisticNames[f], m, rows.size(), kNumCriteria, "as J1..J9", statistic_description(f));
+  }
+}
+
+std::vector<CriteriaStatistics> read_statistics(h5::Id parent, std::size_t count) {
+  std::vector<CriteriaStatistics> out(count);
+  h5::Handle g = h5::open_group(parent, "statistics");
+  for (std::size_t f = 0; f < kStatisticNames.size(); ++f) {
+    std::size_t rows = 0, cols = 0;
+    const auto m = h5::read_matrix(g.id(), kStatisticNames[f], rows, cols);
+    if (rows != count || cols != kNumCriteria) throw InputError(std::string("statistics/") + kStatisticNames[f] + " has the wrong shape");
+    for (std::size_t r = 0; r < rows; ++r) std::copy_n(m.begin() + static_cast<long>(r * cols), cols, fields(out[r])[f]->begin());
+  }
+  return out;
+}
+
+void write_contents(h5::Id root, const TuneFile& f) {
+  h5::write_attribute(root, "format", std::string(kFormat));
+  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "study_name", f.study_name);
+  h5::write_attribute(root, "study_hash", f.study_hash);
+  h5::write_attribute(root, "controller", f.controller);
+  h5::write_attribute(root, "objective", f.objective);
+  h5::write_attribute(root, "budget", static_cast<std::int64_t>(f.budget));
+  h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
+  h5::write_attribute(root, "algorithm", f.algorithm);
+  h5::write_attribute(root, "global_share", f.global_share);
+  h5::write_attribute(root, "samples", static_cast<std::int64_t>(f.samples));
+  h5::write_attribute(root, "validation_samples", static_cast<std::int64_t>(f.validation_samples));
+  h5::write_attribute(root, "validation_seed", static_cast<std::int64_t>(f.validation_seed));
+  h5::write_attribute(root, "rths_version", f.rths_version);
+  h5::write_attribute(root, "git_commit", f.git_commit);
+  h5::write_attribute(root, "created_utc", f.created_utc);
+  h5::write_attribute(root, "seconds", f.seconds);
+  h5::write_attribute(root, "best_evaluation", static_cast<std::int64_t>(f.best));
+  h5::write_string(root, "study_text", f.study_text);
+  h5::write_string_vector(root, "cases", f.cases, "case labels of the study");
+  h5::write_string_vector(root, "motions", f.motions, "motion labels of the study");
+
+  {
+    h5::Handle g = h5::create_group(root, "parameters");
+    h5::write_string_vector(g.id(), "names", f.parameter_names, "the tuned controller's parameters searched");
+    h5::write_vector(g.id(), "lower", f.lower, "parameter units", "lower bounds");
+    h5::write_vector(g.id(), "upper", f.upper, "parameter units", "upper bounds");
+    h5::write_vector(g.id(), "original", f.original, "parameter units", "the study entry's values (the start point)");
+    std::vector<std::int8_t> log(f.log_scale.begin(), f.log_scale.end());
+    h5::write_int8_vector(g.id(), "log", log, "1 if searched on a log scale");
+  }
+  {
+    h5::Handle g = h5::create_group(root, "evaluations");
+    const std::size_t n = f.evaluations.size(), p = f.parameter_names.size();
+    std::vector<double> x, objective;
+    std::vector<std::int8_t> feasible, stage;
+    std::vector<std::int64_t> runs, not_ok;
+    std::vector<const CriteriaStatistics*> stats;
+    for (const auto& e : f.evaluations) {
+      x.insert(x.end(), e.parameters.begin(), e.parameters.end());
+      objective.push_back(e.objective);
+      feasible.push_back(e.feasible ? 1 : 0);
+      stage.push_back(static_cast<std::int8_t>(e.stage));
+      runs.push_back(static_cast<std::int64_t>(e.runs));
+      not_ok.push_back(static_cast<std::int64_t>(e.runs_not_ok));
+      stats.push_back(&e.statistics);
+    }
+    h5::write_matrix(g.id(), "parameters", x, n, p, "parameter units", "evaluations x parameters (parameters/names)");
+    h5::write_vector(g.id(), "objective", objective, "as the objective",
+                     "the objective over all runs (infeasible: over the finished runs, for information)");
+    h5::write_int8_vector(g.id(), "feasible", feasible, "1 if every run finished ok");
+    h5::write_int8_vector(g.id(), "stage", stage, "0 global, 1 local optimiser stage");
+    h5::write_int64_vector(g.id(), "runs", runs, "runs of the evaluation");
+    h5::write_int64_vector(g.id(), "runs_not_ok", not_ok, "runs that reached the force limit, diverged or failed");
+    write_statistics(g.id(), stats);
+  }
+  if (!f.evaluations.empty()) {
+    h5::Handle g = h5::create_group(root, "best");
+    const auto& b = f.best_evaluation();
+    h5::write_attribute(g.id(), "evaluation", static_cast<std::int64_t>(f.best));
+    h5::write_attribute(g.id(), "objective", b.objective);
+    h5::write_attribute(g.id(), "feasible", std::int64_t{b.feasible ? 1 : 0});
+    h5::write_vector(g.id(), "parameters", b.parameters, "parameter units", "the best evaluation's parameters");
+  }
+  h5::Handle v = h5::create_group(root, "validation");
+  std::vector<std::string> labels;
+  for (const auto& e : f.validation) labels.push_back(e.label);
+  h5::write_string_vector(v.id(), "labels", labels, "the controllers checked on the validation plants, in order");
+  for (const auto& e : f.validation) {
+    h5::Handle g = h5::create_group(v.id(), e.label);
+    h5::write_attribute(g.id(), "role", e.role);
+    h5::write_attribute(g.id(), "objective", e.objective);
+    h5::write_attribute(g.id(), "feasible", std::int64_t{e.feasible ? 1 : 0});
+    h5::write_attribute(g.id(), "runs", static_cast<std::int64_t>(e.runs));
+    h5::write_attribute(g.id(), "runs_not_ok", static_cast<std::int64_t>(e.runs_not_ok));
+    h5::write_attribute(g.id(), "plants", static_cast<std::int64_t>(e.plants));
+    h5::write_attribute(g.id(), "plants_not_ok", static_cast<std::int64_t>(e.plants_not_ok));
+    h5::write_attribute(g.id(), "plants_not_ok_upper95", e.plants_not_ok_upper95);
+    h5::write_vector(g.id(), "parameters", e.parameters, "parameter units", "values of parameters/names (empty for others)");
+    std::vector<double> criteria;
+    std::vector<std::int8_t> status;
+    for (const auto& r : e.run_records) {
+      criteria.insert(criteria.end(), r.criteria.j.begin(), r.criteria.j.end());
+      status.push_back(static_cast<std::int8_t>(r.status));
+    }
+    h5::write_matrix(g.id(), "criteria", criteria, e.run_records.size(), kNumCriteria, "as J1..J9",
+                     "runs x J1..J9; run (case * motions + motion) * validation_samples + sample");
+    h5::write_int8_vector(g.id(), "status", status, kStatusMeaning);
+    write_statistics(g.id(), {&e.statistics});
+  }
+}
+
+}  // namespace
+
+std::uint64_t TuneFile::infeasible_count() const {
+  return static_cast<std::uint64_t>(
+      std::count_if(evaluations.begin(), evaluations.end(), [](const TuneEvaluation& e) { return !e.feasible; }));
+}
+
+std::size_t best_evaluation_index(const std::vector<TuneEvaluation>& evaluations) {
+  std::size_t best = 0;
+  const auto better = [](const TuneEvaluation& a, const TuneEvaluation& b) {
+    if (a.feasible != b.feasible) return a.feasible;
+    if (!a.feasible && a.runs_not_ok != b.runs_not_ok) return a.runs_not_ok < b.runs_not_ok;
+    if (std::isnan(b.objective)) return !std::isnan(a.objective);
+    return a.objective < b.objective;  // ties: the earlier evaluation
+  };
+  for (std::size_t i = 1; i < evaluations.size(); ++i) {
+    if (better(evaluations[i], evaluations[best])) best = i;
+  }
+  return best;
+}
+
+void TuneFile::write(const std::filesystem::path& path) const {
+  h5::write_file_atomically(path, "tuning file", "tune-tmp", [&](h5::Id root) { write_contents(root, *this); });
+}
+
+bool TuneFile::is_tune_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  try {
+    h5::Handle file = h5::open_file_read(path);
+    return h5::read_string_attribute(file.id(), "format") == kFormat;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+TuneFile TuneFile::read(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError("tuning file '" + path.string() + "' does not exist");
+  h5::Handle file = h5::open_file_read(path);
+  const h5::Id root = file.id();
+  std::string format;
+  try {
+    format = h5::read_string_attribute(root, "format");
+  } catch (const InputError&) {
+  }
+  if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths tuning file");
+  if (h5::read_int_attribute(root, "format_version") != kFormatVersion) {
+    throw InputError("'" + path.string() + "' has tuning format version " +
+                     std::to_string(h5::read_int_attribute(root, "format_version")) + "; this rths reads version 1");
+  }
+  try {
+    TuneFile f;
+    f.study_name = h5::read_string_attribute(root, "study_name");
+    f.study_hash = h5::read_string_attribute(root, "study_hash");
+    f.controller = h5::read_string_attribute(root, "controller");
+    f.objective = h5::read_string_attribute(root, "objective");
+    f.budget = static_cast<std::uint64_t>(h5::read_int_attribute(root, "budget"));
+    f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
+    f.algorithm = h5::read_string_attribute(root, "algorithm");
+    f.global_share = h5::read_double_attribute(root, "global_share");
+    f.samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "samples"));
+    f.validation_samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_samples"));
+    f.validation_seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_seed"));
+    f.rths_version = h5::read_string_attribute(root, "rths_version");
+    f.git_commit = h5::read_string_attribute(root, "git_commit");
+    f.created_utc = h5::read_string_attribute(root, "created_utc");
+    f.seconds = h5::read_double_attribute(root, "seconds");
+    f.best = static_cast<std::size_t>(h5::read_int_attribute(root, "best_evaluation"));
+    f.study_text = h5::read_string(root, "study_text");
+    f.cases = h5::read_string_vector(root, "cases");
+    f.motions = h5::read_string_vector(root, "motions");
+    {
+      h5::Handle g = h5::open_group(root, "parameters");
+      f.parameter_names = h5::read_string_vector(g.id(), "names");
+      f.lower = h5::read_vector(g.id(), "lower");
+      f.upper = h5::read_vector(g.id(), "upper");
+      f.original = h5::read_vector(g.id(), "original");
+      for (auto l : h5::read_int8_vector(g.id(), "log")) f.log_scale.push_back(l != 0);
+    }
+    const std::size_t p = f.parameter_names.size();
+    {
+      h5::Handle g = h5::open_group(root, "evaluations");
+      std::size_t rows = 0, cols = 0;
+      const auto x = h5::read_matrix(g.id(), "parameters", rows, cols);
+      const auto objective = h5::read_vector(g.id(), "objective");
+      const auto feasible = h5::read_int8_vector(g.id(), "feasible");
+      const auto stage = h5::read_int8_vector(g.id(), "stage");
+      const auto runs = h5::read_int64_vector(g.id(), "runs");
+      const auto not_ok = h5::read_int64_vector(g.id(), "runs_not_ok");
+      if ((rows != 0 && cols != p) || objective.size() != rows || feasible.size() != rows || stage.size() != rows ||
+          runs.size() != rows || not_ok.size() != rows) {
+        throw InputError("the evaluations' datasets disagree in size");
+      }
+      const auto stats = read_statistics(g.id(), rows);
+      for (std::size_t i = 0; i < rows; ++i) {
+        TuneEvaluation e;
+        e.index = static_cast<std::uint32_t>(i);
+        e.stage = static_cast<std::uint8_t>(stage[i]);
+        e.parameters.assign(x.begin() + static_cast<long>(i * p), x.begin() + static_cast<long>((i + 1) * p));
+        e.objective = objective[i];
+        e.feasible = feasible[i] != 0;
+        e.runs = static_cast<std::uint64_t>(runs[i]);
+        e.runs_not_ok = static_cast<std::uint64_t>(not_ok[i]);
+        e.statistics = stats[i];
+        f.evaluations.push_back(std::move(e));
+      }
+    }
+    if (!f.evaluations.empty() && f.best >= f.evaluations.size()) throw InputError("best_evaluation out of range");
+    h5::Handle v = h5::open_group(root, "validation");
+    for (const auto& label : h5::read_string_vector(v.id(), "labels")) {
+      h5::Handle g = h5::open_group(v.id(), label);
+      TuneValidation e;
+      e.label = label;
+      e.role = h5::read_string_attribute(g.id(), "role");
+      e.objective = h5::read_double_attribute(g.id(), "objective");
+      e.feasible = h5::read_int_attribute(g.id(), "feasible") != 0;
+      e.runs = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs"));
+      e.runs_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs_not_ok"));
+      e.plants = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants"));
+      e.plants_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants_not_ok"));
+      e.plants_not_ok_upper95 = h5::read_double_attribute(g.id(), "plants_not_ok_upper95");
+      e.parameters = h5::read_vector(g.id(), "parameters");
+      std::size_t rows = 0, cols = 0;
+      const auto criteria = h5::read_matrix(g.id(), "criteria", rows, cols);
+      const auto status = h5::read_int8_vector(g.id(), "status");
+      if (status.size() != rows || (rows && cols != kNumCriteria)) throw InputError("validation '" + label + "' is inconsistent");
+      for (std::size_t r = 0; r < rows; ++r) {
+        RunRecord rec;
+        if (status[r] < 0 || status[r] > static_cast<std::int8_t>(RunStatus::kError)) {
+          throw InputError("validation '" + label + "' has an unknown run status");
+        }
+        rec.status = static_cast<RunStatus>(status[r]);
+        std::copy_n(criteria.begin() + static_cast<long>(r * cols), cols, rec.criteria.j.begin());
+        e.run_records.push_back(std::move(rec));
+      }
+      e.statistics = read_statistics(g.id(), 1).front();
+      f.validation.push_back(std::move(e));
+    }
+    return f;
+  } catch (const InputError& e) {
+    throw InputError("tuning file '" + path.string() + "': " + e.what());
+  }
+}
+
+}  // namespace rths

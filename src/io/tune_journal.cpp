@@ -1,0 +1,97 @@
+#include "rths/io/tune_journal.hpp"
+
+#include "io/journal_file.hpp"
+#include "rths/error.hpp"
+
+namespace rths {
+namespace {
+
+using journal::get;
+using journal::put;
+
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '1'};
+constexpr std::size_t kHeaderBytes = 8 + 16 + 2 + 8;
+constexpr std::size_t kStatistics = 5 * kNumCriteria;
+
+std::string header(const std::string& hash, std::size_t parameters, std::uint64_t budget) {
+  std::string h(kMagic, 8);
+  std::string hex = hash;
+  hex.resize(16, '0');
+  h += hex;
+  put(h, static_cast<std::uint16_t>(parameters));
+  put(h, budget);
+  return h;
+}
+
+std::size_t record_bytes(std::size_t parameters) {
+  return 4 + 1 + 1 + 8 + 8 + 8 + 8 * parameters + 8 * kStatistics + 4;
+}
+
+std::array<std::array<double, kNumCriteria>*, 5> statistics_fields(CriteriaStatistics& s) {
+  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
+}
+
+std::string encode(const TuneEvaluation& e) {
+  std::string out;
+  put(out, e.index);
+  put(out, e.stage);
+  put(out, static_cast<std::uint8_t>(e.feasible ? 1 : 0));
+  put(out, e.runs);
+  put(out, e.runs_not_ok);
+  put(out, e.objective);
+  for (double x : e.parameters) put(out, x);
+  CriteriaStatistics s = e.statistics;
+  for (auto* field : statistics_fields(s)) {
+    for (double v : *field) put(out, v);
+  }
+  put(out, journal::crc(out.data(), out.size()));
+  return out;
+}
+
+}  // namespace
+
+TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
+                         std::uint64_t budget, std::vector<TuneEvaluation>& existing) {
+  const std::string head = header(study_hash, parameters, budget);
+  std::uint64_t good = 0;
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) {
+    const std::string data = journal::read_all(path);
+    if (data.size() >= kHeaderBytes) {
+      if (data.compare(0, kHeaderBytes, head) != 0) {
+        throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of "
+                         "this study file); use --overwrite to discard it");
+      }
+      const std::size_t bytes = record_bytes(parameters);
+      std::size_t pos = kHeaderBytes;
+      while (pos + bytes <= data.size()) {
+        const char* crc_at = data.data() + pos + bytes - 4;
+        if (get<std::uint32_t>(crc_at) != journal::crc(data.data() + pos, bytes - 4)) break;
+        const char* p = data.data() + pos;
+        TuneEvaluation e;
+        e.index = get<std::uint32_t>(p);
+        e.stage = get<std::uint8_t>(p);
+        e.feasible = get<std::uint8_t>(p) != 0;
+        e.runs = get<std::uint64_t>(p);
+        e.runs_not_ok = get<std::uint64_t>(p);
+        e.objective = get<double>(p);
+        e.parameters.resize(parameters);
+        for (auto& x : e.parameters) x = get<double>(p);
+        for (auto* field : statistics_fields(e.statistics)) {
+          for (auto& v : *field) v = get<double>(p);
+        }
+        if (e.index != existing.size()) break;  // records are written in order
+        existing.push_back(std::move(e));
+        pos += bytes;
+      }
+      good = pos;
+    }
+  }
+  file_ = std::make_unique<journal::AppendFile>(path, good, head);
+}
+
+TuneJournal::~TuneJournal() = default;
+
+void TuneJournal::append(const TuneEvaluation& evaluation) { file_->append(encode(evaluation), "tune-commit"); }
+
+}  // namespace rths

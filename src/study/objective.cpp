@@ -1,0 +1,178 @@
+#include "rths/study/objective.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fmt/core.h>
+#include <limits>
+
+#include "rths/error.hpp"
+#include "rths/study/statistics.hpp"
+
+namespace rths {
+namespace {
+
+/// A recursive-descent reader of "term (('+'|'-') term)*", term = [number '*'] stat '(' 'J' d ')'.
+class Parser {
+ public:
+  explicit Parser(std::string_view text) : text_(text) {}
+
+  std::vector<ObjectiveTerm> terms() {
+    std::vector<ObjectiveTerm> out;
+    skip_space();
+    double sign = 1.0;
+    if (peek() == '-') {
+      sign = -1.0;
+      ++pos_;
+    }
+    for (;;) {
+      ObjectiveTerm t = term();
+      t.weight *= sign;
+      out.push_back(t);
+      skip_space();
+      if (pos_ == text_.size()) break;
+      if (peek() == '+') sign = 1.0;
+      else if (peek() == '-') sign = -1.0;
+      else fail("'+', '-' or the end");
+      ++pos_;
+    }
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& expected) const {
+    throw InputError(fmt::format("objective '{}': expected {} at character {}; objectives are mean(J), pNN(J), "
+                                 "max(J), cvarNN(J) of one of J1..J9, or a weighted sum such as "
+                                 "\"mean(J2) + 0.5*p95(J4)\"",
+                                 text_, expected, pos_ + 1));
+  }
+  char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
+  void skip_space() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  void expect(char c) {
+    skip_space();
+    if (peek() != c) fail(fmt::format("'{}'", c));
+    ++pos_;
+  }
+  bool number(double& out) {
+    skip_space();
+    const char* begin = text_.data() + pos_;
+    const auto [end, ec] = std::from_chars(begin, text_.data() + text_.size(), out);
+    if (ec != std::errc() || end == begin) return false;
+    pos_ += static_cast<std::size_t>(end - begin);
+    return true;
+  }
+  std::string word() {
+    skip_space();
+    std::string w;
+    while (pos_ < text_.size() && std::isalpha(static_cast<unsigned char>(text_[pos_]))) w += text_[pos_++];
+    return w;
+  }
+
+  ObjectiveTerm term() {
+    ObjectiveTerm t;
+    skip_space();
+    if (std::isdigit(static_cast<unsigned char>(peek())) || peek() == '.') {
+      if (!number(t.weight) || !std::isfinite(t.weight)) fail("a weight");
+      expect('*');
+    }
+    const std::size_t at = pos_;
+    const std::string name = word();
+    if (name == "mean") {
+      t.statistic = ObjectiveTerm::Statistic::kMean;
+    } else if (name == "max") {
+      t.statistic = ObjectiveTerm::Statistic::kMax;
+    } else if (name == "p" || name == "cvar") {
+      t.statistic = name == "p" ? ObjectiveTerm::Statistic::kPercentile : ObjectiveTerm::Statistic::kCvar;
+      if (!number(t.level)) fail("a level after '" + name + "', e.g. " + name + "95");
+      const bool ok = name == "p" ? t.level >= 0.0 && t.level <= 100.0 : t.level > 0.0 && t.level < 100.0;
+      if (!ok) {
+        pos_ = at;
+        fail(name == "p" ? "a percentile in [0, 100]" : "a cvar level in (0, 100)");
+      }
+    } else {
+      pos_ = at;
+      fail("mean, pNN, max or cvarNN");
+    }
+    expect('(');
+    skip_space();
+    if (peek() != 'J') fail("J1 ... J9");
+    ++pos_;
+    double j = 0.0;
+    if (!number(j) || j != std::floor(j) || j < 1 || j > kNumCriteria) fail("J1 ... J9");
+    t.criterion = static_cast<int>(j) - 1;
+    expect(')');
+    return t;
+  }
+
+  std::string_view text_;
+  std::size_t pos_ = 0;
+};
+
+std::string level_text(double level) { return fmt::format("{}", level); }
+
+}  // namespace
+
+std::string ObjectiveTerm::statistic_text() const {
+  const std::string j = fmt::format("(J{})", criterion + 1);
+  switch (statistic) {
+    case Statistic::kMean: return "mean" + j;
+    case Statistic::kMax: return "max" + j;
+    case Statistic::kPercentile: return "p" + level_text(level) + j;
+    case Statistic::kCvar: return "cvar" + level_text(level) + j;
+  }
+  return j;
+}
+
+double objective_statistic(const ObjectiveTerm& term, std::span<const double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (term.statistic == ObjectiveTerm::Statistic::kMean) {
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    return sum / static_cast<double>(values.size());
+  }
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  switch (term.statistic) {
+    case ObjectiveTerm::Statistic::kMax: return sorted.back();
+    case ObjectiveTerm::Statistic::kPercentile: return percentile_sorted(sorted, term.level);
+    case ObjectiveTerm::Statistic::kCvar: {
+      const double n = static_cast<double>(sorted.size());
+      const auto tail = static_cast<std::size_t>(std::max(1.0, std::ceil((1.0 - term.level / 100.0) * n - 1e-9)));
+      double sum = 0.0;
+      for (std::size_t i = sorted.size() - tail; i < sorted.size(); ++i) sum += sorted[i];
+      return sum / static_cast<double>(tail);
+    }
+    case ObjectiveTerm::Statistic::kMean: break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+Objective Objective::parse(std::string_view text) {
+  Objective o;
+  o.text_ = std::string(text);
+  o.terms_ = Parser(text).terms();
+  return o;
+}
+
+double Objective::evaluate(std::span<const Criteria> runs) const {
+  double total = 0.0;
+  std::vector<double> values(runs.size());
+  for (const auto& t : terms_) {
+    for (std::size_t i = 0; i < runs.size(); ++i) values[i] = runs[i][t.criterion];
+    total += t.weight * objective_statistic(t, values);
+  }
+  return total;
+}
+
+std::vector<int> Objective::criteria() const {
+  std::vector<int> out;
+  for (const auto& t : terms_) out.push_back(t.criterion);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace rths

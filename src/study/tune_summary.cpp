@@ -1,0 +1,106 @@
+#include "rths/study/tune_summary.hpp"
+
+#include <cmath>
+#include <fmt/core.h>
+
+#include "rths/study/objective.hpp"
+#include "rths/study/statistics.hpp"
+
+namespace rths {
+namespace {
+
+std::string number(double x, bool full) {
+  if (std::isnan(x)) return "-";
+  return full ? fmt::format("{}", x) : fmt::format("{:.4g}", x);
+}
+
+std::string parameters_text(const TuneFile& f, const std::vector<double>& values, bool full) {
+  std::string s;
+  for (std::size_t i = 0; i < f.parameter_names.size() && i < values.size(); ++i) {
+    s += (s.empty() ? "" : ", ") + f.parameter_names[i] + " = " + number(values[i], full);
+  }
+  return s.empty() ? "-" : s;
+}
+
+}  // namespace
+
+std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
+  const bool full = format == TableFormat::kCsv || format == TableFormat::kJson;
+  std::vector<Table> out;
+  const TuneEvaluation& best = f.best_evaluation();
+  std::uint64_t global = 0;
+  for (const auto& e : f.evaluations) global += e.stage == 0 ? 1 : 0;
+
+  Table search;
+  search.title = fmt::format("Tuning of {} for {} (study {}): {} evaluations of {} runs each ({} plants x {} cases x {} "
+                             "motions), algorithm {}, seed {}",
+                             f.controller, f.objective, f.study_name, f.evaluations.size(),
+                             f.evaluations.empty() ? 0 : f.evaluations.front().runs, f.samples, f.cases.size(),
+                             f.motions.size(), f.algorithm, f.seed);
+  search.label = "tab:tune-search";
+  search.headers = {"", "value"};
+  search.numeric = {false, false};
+  search.rows = {
+      {"evaluations (global + local)", fmt::format("{} ({} + {}) of budget {}", f.evaluations.size(), global,
+                                                   f.evaluations.size() - global, f.budget)},
+      {"infeasible (a run not ok)", std::to_string(f.infeasible_count())},
+      {"original", parameters_text(f, f.original, full)},
+      {"best", fmt::format("evaluation {}: {}", best.index, parameters_text(f, best.parameters, full))},
+      {"best " + f.objective, number(best.objective, full) + (best.feasible ? "" : " (infeasible: no feasible set found)")},
+      {"time", fmt::format("{:.1f} s", f.seconds)},
+  };
+  out.push_back(search);
+
+  if (!f.validation.empty()) {
+    Table v;
+    v.title = fmt::format("Validation on {} fresh plants (Monte Carlo, seed {}; no part in the search): {} over all runs; "
+                          "plants on which any run was not ok, with the exact one-sided 95 % (Clopper-Pearson) upper "
+                          "bound of their share",
+                          f.validation_samples, f.validation_seed, f.objective);
+    v.label = "tab:tune-validation";
+    v.headers = {"controller", "role", "parameters", f.objective, "feasible", "runs not ok", "plants not ok",
+                 "share not ok, 95 % upper bound"};
+    v.numeric = {false, false, false, true, false, true, true, true};
+    for (const auto& e : f.validation) {
+      v.rows.push_back({e.label, e.role, e.role == "other" ? "-" : parameters_text(f, e.parameters, full),
+                        number(e.objective, full), e.feasible ? "yes" : "no", std::to_string(e.runs_not_ok),
+                        fmt::format("{}/{}", e.plants_not_ok, e.plants),
+                        full ? number(e.plants_not_ok_upper95, true) : fmt::format("{:.2f} %", 100.0 * e.plants_not_ok_upper95)});
+    }
+    out.push_back(v);
+
+    // Paired: the tuned entry against each other one, run by run (same plant, case, motion, noise).
+    const TuneValidation* tuned = nullptr;
+    for (const auto& e : f.validation) {
+      if (e.role == "tuned") tuned = &e;
+    }
+    const Objective objective = Objective::parse(f.objective);
+    if (tuned) {
+      Table p;
+      p.title = fmt::format("Paired comparison on the validation runs: {} against each controller (same plant, case, "
+                            "motion and noise; lower J is better; mean difference with its paired-t 95 % interval)",
+                            tuned->label);
+      p.label = "tab:tune-paired";
+      p.headers = {"against", "J", "pairs", "share tuned better", "mean difference", "CI95 low", "CI95 high"};
+      p.numeric = {false, false, true, true, true, true, true};
+      for (const auto& e : f.validation) {
+        if (&e == tuned || e.run_records.size() != tuned->run_records.size()) continue;
+        for (const int j : objective.criteria()) {
+          std::vector<double> a, b;
+          for (std::size_t i = 0; i < e.run_records.size(); ++i) {
+            a.push_back(tuned->run_records[i].criteria[j]);
+            b.push_back(e.run_records[i].criteria[j]);
+          }
+          const PairedComparison c = compare_paired(a, b);
+          p.rows.push_back({e.label, fmt::format("J{}", j + 1), std::to_string(c.count),
+                            full ? number(c.share_a_better, true) : fmt::format("{:.1f} %", 100.0 * c.share_a_better),
+                            number(c.mean_difference, full), number(c.ci95_low, full), number(c.ci95_high, full)});
+        }
+      }
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+}  // namespace rths
