@@ -13,6 +13,7 @@
 #include "rths/error.hpp"
 #include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
+#include "rths/study/tune_summary.hpp"
 
 namespace rths::cli {
 namespace {
@@ -99,7 +100,32 @@ void run_script(const std::filesystem::path& dir, const std::string& script, con
                                        tail.empty() ? "" : ":" + tail, advice));
 }
 
+/// The report of a tuning file (rths tune): its tables and figures.
+int run_tune_report(const ReportArgs& a) {
+  const TuneFile t = TuneFile::read(a.results);
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  write_file(out / "tune.md", render(tune_tables(t, TableFormat::kMarkdown), TableFormat::kMarkdown));
+  write_file(out / "tune.tex", render(tune_tables(t, TableFormat::kLatex), TableFormat::kLatex));
+  write_file(out / "tune.csv", render(tune_tables(t, TableFormat::kCsv), TableFormat::kCsv));
+  std::string index = fmt::format(
+      "# Report: tuning of {} (study {})\n\nFrom `{}`: {} evaluations of {} ({}), validation on {} fresh plants; "
+      "rths {} {}.\n\n"
+      "- `tune.md`, `tune.tex`, `tune.csv`: the search, the best parameters, the validation and paired comparisons\n",
+      t.controller, t.study_name, a.results, t.evaluations.size(), t.objective, t.algorithm, t.validation_samples,
+      t.rths_version, t.git_commit);
+  if (!a.no_figures) {
+    run_script(analysis_directory(), "plot_tune.py", quote(a.results) + " --out " + quote((out / "figures").string()));
+    index += "- `figures/tune_objective.{png,pdf}`: the objective by evaluation (infeasible sets marked, best so far)\n"
+             "- `figures/tune_parameters.{png,pdf}`: the evaluated parameter sets over the parameter plane\n";
+  }
+  write_file(out / "README.md", index);
+  fmt::print(stderr, "rths: report of the tuning of '{}' (study '{}') in {}\n", t.controller, t.study_name, out.string());
+  return 0;
+}
+
 int run_report(const ReportArgs& a) {
+  if (TuneFile::is_tune_file(a.results)) return run_tune_report(a);
   const ResultsFile r = ResultsFile::read(a.results);
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
@@ -138,8 +164,9 @@ int run_report(const ReportArgs& a) {
 Command add_report_command(CLI::App& app) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* sub = app.add_subcommand(
-      "report", "Summary and sensitivity tables (Markdown, LaTeX) and all figures of a results file in one folder");
-  sub->add_option("results", args->results, "Results file (.h5)")->required();
+      "report", "Summary and sensitivity tables (Markdown, LaTeX) and all figures of a results file in one folder; "
+                "for a tuning file (rths tune), its tables and the figures of the search");
+  sub->add_option("results", args->results, "Results file or tuning file (.h5)")->required();
   sub->add_option("--out", args->out, "Output folder (created)")->required();
   sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for Sobol intervals")->capture_default_str()
       ->check(CLI::Range(10, 100000));

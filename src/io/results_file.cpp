@@ -124,6 +124,10 @@ h5::Handle open_results(const std::filesystem::path& path) {
     format = h5::read_string_attribute(file.id(), "format");
   } catch (const InputError&) {
   }
+  if (format == "rths-tune") {
+    throw InputError("'" + path.string() + "' is a tuning file (rths tune), not a results file; its tables: rths report " +
+                     path.string() + " --out DIR");
+  }
   if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths results file");
   const auto version = h5::read_int_attribute(file.id(), "format_version");
   if (version < kOldestReadableVersion || version > kFormatVersion) {

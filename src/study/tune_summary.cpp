@@ -1,5 +1,6 @@
 #include "rths/study/tune_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/core.h>
 
@@ -78,11 +79,12 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
     if (tuned) {
       Table p;
       p.title = fmt::format("Paired comparison on the validation runs: {} against each controller (same plant, case, "
-                            "motion and noise; lower J is better; mean difference with its paired-t 95 % interval)",
+                            "motion and noise; lower J is better; runs that did not finish are left out; mean difference with its paired-t 95 % interval)",
                             tuned->label);
       p.label = "tab:tune-paired";
-      p.headers = {"against", "J", "pairs", "share tuned better", "mean difference", "CI95 low", "CI95 high"};
-      p.numeric = {false, false, true, true, true, true, true};
+      p.headers = {"against", "J", "pairs", "share tuned better", "median difference", "mean difference", "CI95 low",
+                   "CI95 high"};
+      p.numeric = {false, false, true, true, true, true, true, true};
       for (const auto& e : f.validation) {
         if (&e == tuned || e.run_records.size() != tuned->run_records.size()) continue;
         for (const int j : objective.criteria()) {
@@ -92,9 +94,15 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
             b.push_back(e.run_records[i].criteria[j]);
           }
           const PairedComparison c = compare_paired(a, b);
+          std::vector<double> d;
+          for (std::size_t i = 0; i < a.size(); ++i) {
+            if (std::isfinite(a[i]) && std::isfinite(b[i])) d.push_back(a[i] - b[i]);
+          }
+          std::sort(d.begin(), d.end());
           p.rows.push_back({e.label, fmt::format("J{}", j + 1), std::to_string(c.count),
                             full ? number(c.share_a_better, true) : fmt::format("{:.1f} %", 100.0 * c.share_a_better),
-                            number(c.mean_difference, full), number(c.ci95_low, full), number(c.ci95_high, full)});
+                            number(percentile_sorted(d, 50.0), full), number(c.mean_difference, full),
+                            number(c.ci95_low, full), number(c.ci95_high, full)});
         }
       }
       out.push_back(p);

@@ -21,6 +21,7 @@ sys.path.insert(0, ANALYSIS)
 import plot_distributions  # noqa: E402
 import plot_history  # noqa: E402
 import plot_parameters  # noqa: E402
+import plot_tune  # noqa: E402
 from rths_io import History, Results  # noqa: E402
 
 RTHS = os.environ.get("RTHS_EXECUTABLE", os.path.join(HERE, "..", "..", "build", "rths"))
@@ -194,6 +195,60 @@ class CaseNames(unittest.TestCase):
                            capture_output=True, text=True, env=dict(os.environ, RTHS_PYTHON=fake))
         self.assertIn("No module named 'h5py'", p.stderr)
         self.assertIn("apt-get install python3-h5py", p.stderr)
+
+
+class Tuning(unittest.TestCase):
+    """rths tune on a tiny study, then its figures and `rths report TUNE.h5`."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        study = os.path.join(cls.dir.name, "tune.toml")
+        with open(study, "w") as f:
+            f.write('name = "tune-test"\nseed = 5\nsamples = 3\ncases = [1]\nmotions = ["%s"]\n'
+                    'output = "%s"\n[controllers.PI-P]\ntype = "pi-p"\n[controllers.SMC]\ntype = "smc"\n'
+                    '[tune]\ncontroller = "PI-P"\nobjective = "p95(J4)"\nbudget = 16\nvalidation_samples = 4\n'
+                    '[tune.parameters.kp]\nlower = 1.0\nupper = 6.0\n[tune.parameters.ki]\nlower = 20.0\n'
+                    'upper = 500.0\nlog = true\n' % (os.path.join(TMP.name, "quake.csv"), os.path.join(cls.dir.name, "r.h5")))
+        cls.tuning = os.path.join(cls.dir.name, "t.tune.h5")
+        subprocess.run([RTHS, "tune", study, "--progress", "none", "--output", cls.tuning], check=True,
+                       stdout=subprocess.DEVNULL)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def test_objective_figure_marks_infeasible_sets_and_the_running_best(self):
+        t = plot_tune.Tuning(self.tuning)
+        lines = lines_by_gid(plot_tune.objective_figure(t))
+        with h5py.File(self.tuning) as f:
+            objective = f["evaluations/objective"][()]
+            feasible = f["evaluations/feasible"][()].astype(bool)
+            best = int(f.attrs["best_evaluation"])
+        self.assertEqual(len(objective), 16)
+        shown = sum(len(lines[g].get_xdata()) for g in ("feasible:global", "feasible:local") if g in lines)
+        self.assertEqual(shown, feasible.sum())
+        if (~feasible).any():
+            self.assertEqual(len(lines["infeasible"].get_xdata()), (~feasible).sum())
+        self.assertAlmostEqual(lines["running-best"].get_ydata()[-1], objective[best])
+
+    def test_parameter_plane_shows_best_and_original(self):
+        t = plot_tune.Tuning(self.tuning)
+        lines = lines_by_gid(plot_tune.plane_figure(t))
+        with h5py.File(self.tuning) as f:
+            best = f["best/parameters"][()]
+            original = f["parameters/original"][()]
+        self.assertAlmostEqual(lines["best"].get_xdata()[0], best[0])
+        self.assertAlmostEqual(lines["best"].get_ydata()[0], best[1])
+        self.assertEqual(list(lines["original"].get_xdata()), [original[0]])
+
+    def test_rths_report_of_a_tuning_file(self):
+        out = os.path.join(self.dir.name, "report")
+        subprocess.run([RTHS, "report", self.tuning, "--out", out], check=True, stderr=subprocess.DEVNULL)
+        for name in ("tune.md", "tune.tex", "tune.csv", "README.md", "figures/tune_objective.png",
+                     "figures/tune_parameters.pdf"):
+            self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
+        self.assertIn("Validation on 4 fresh plants", open(os.path.join(out, "tune.md")).read())
 
 
 if __name__ == "__main__":
