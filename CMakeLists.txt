@@ -62,6 +62,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.h
 
 add_library(rths_core SHARED
   src/util/test_hooks.cpp
+  src/util/utc_time.cpp
   src/io/data_paths.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp

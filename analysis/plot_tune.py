@@ -65,7 +65,7 @@ def objective_figure(t):
     ax.set_xlabel("evaluation")
     ax.set_ylabel(t.objective_text)
     ax.set_title("%s: %s by evaluation" % (t.controller, t.objective_text))
-    ax.legend(loc="best")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), ncol=2, frameon=False)  # below: no data hidden
     fig.tight_layout()
     return fig
 
@@ -109,7 +109,7 @@ def plane_figure(t):
         if ok.any():
             fig.colorbar(sc, ax=ax, label=t.objective_text)
         if k == 0:
-            ax.legend(loc="best")
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=3, frameon=False)
     for k in range(len(pairs), rows * cols):
         axes[k // cols][k % cols].set_visible(False)
     fig.suptitle("%s: evaluated parameter sets" % t.controller)

@@ -257,24 +257,29 @@ TEST_CASE("rths tune: the best study reproduces the best objective bitwise; a ki
   const double recomputed = rths::Objective::parse("p95(J4)").evaluate(runs);
   CHECK(same_bits(recomputed, reference.best_evaluation().objective));
 
-  // Kill -9 once the 7th evaluation is in the journal, then the same command resumes.
+  // Kill -9 once the 7th evaluation is in the journal, and with the 5th half written (a torn
+  // record, cut off on resume); each time the same command resumes to the same path.
   const auto out = dir.path() / "killed.tune.h5";
-  const auto notify = dir.path() / "held";
-  const pid_t child = rths::test::spawn({"tune", study, "--threads", "2", "--progress", "none", "--output", out.string()},
-                                        rths::test::hold_env("tune-commit-7", notify));
-  int code = 0;
-  REQUIRE(rths::test::wait_for_hold(child, notify, &code));
-  kill(child, SIGKILL);
-  CHECK(rths::test::wait_exit(child) == -SIGKILL);
-  CHECK_FALSE(std::filesystem::exists(out));
-  CHECK(std::filesystem::exists(out.string() + ".journal"));
-  const auto log = dir.path() / "resume.log";
-  const pid_t again = rths::test::spawn({"tune", study, "--threads", "1", "--progress", "none", "--output", out.string()},
-                                        {}, RLIM_INFINITY, log);
-  REQUIRE(rths::test::wait_exit(again) == 0);
-  CHECK_THAT(rths::test::slurp(log), Contains("resuming: 7 evaluations"));
-  CHECK_FALSE(std::filesystem::exists(out.string() + ".journal"));
-  require_same_path(reference, rths::TuneFile::read(out));
+  for (const auto& [point, resumed] : {std::pair<std::string, int>{"tune-commit-7", 7}, {"tune-commit-5-half", 4}}) {
+    INFO(point);
+    std::filesystem::remove(out);
+    const auto notify = dir.path() / ("held-" + point);
+    const pid_t child = rths::test::spawn({"tune", study, "--threads", "2", "--progress", "none", "--output", out.string()},
+                                          rths::test::hold_env(point, notify));
+    int code = 0;
+    REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+    kill(child, SIGKILL);
+    CHECK(rths::test::wait_exit(child) == -SIGKILL);
+    CHECK_FALSE(std::filesystem::exists(out));
+    CHECK(std::filesystem::exists(out.string() + ".journal"));
+    const auto log = dir.path() / ("resume-" + point + ".log");
+    const pid_t again = rths::test::spawn({"tune", study, "--threads", "1", "--progress", "none", "--output", out.string()},
+                                          {}, RLIM_INFINITY, log);
+    REQUIRE(rths::test::wait_exit(again) == 0);
+    CHECK_THAT(rths::test::slurp(log), Contains(fmt::format("resuming: {} evaluations", resumed)));
+    CHECK_FALSE(std::filesystem::exists(out.string() + ".journal"));
+    require_same_path(reference, rths::TuneFile::read(out));
+  }
 
   // A finished tuning is not run again; another study's is refused without --overwrite.
   const auto log2 = dir.path() / "again.log";

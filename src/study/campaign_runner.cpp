@@ -22,6 +22,7 @@
 #include "rths/io/run_journal.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/version.hpp"
+#include "util/utc_time.hpp"
 #include "util/test_hooks.hpp"
 
 namespace rths {
@@ -29,14 +30,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 /// Removes "<output>.tmp-<pid>" files left by a process killed while writing the results file,
 /// when that process is gone.

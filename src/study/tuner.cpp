@@ -24,6 +24,7 @@
 #include "rths/study/campaign_runner.hpp"
 #include "rths/study/statistics.hpp"
 #include "rths/version.hpp"
+#include "util/utc_time.hpp"
 
 namespace rths {
 namespace {
@@ -35,14 +36,6 @@ using Clock = std::chrono::steady_clock;
 /// (The ranking of TuneFile::best does not rely on it: feasible sets always rank first.)
 constexpr double kInfeasiblePenalty = 1e9;
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 /// Every run of one controller entry of a campaign, simulated in batches of consecutive samples
 /// on a TBB arena; results in run-index order: (case · M + motion) · S + sample.
