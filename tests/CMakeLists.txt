@@ -31,6 +31,7 @@ add_executable(rths_tests
   test_batch.cpp
   test_batch_campaign.cpp
   test_tune.cpp
+  test_lane_math.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -17,14 +17,6 @@
 
 namespace rths::criteria {
 
-RTHS_INLINE double sqrt_of(double x) { return std::sqrt(x); }
-template <std::size_t W>
-RTHS_INLINE Lanes<W> sqrt_of(const Lanes<W>& x) {
-  Lanes<W> r;
-  for (std::size_t i = 0; i < W; ++i) r.v[i] = std::sqrt(x.v[i]);
-  return r;
-}
-
 /// Throws std::invalid_argument when a run has too few ticks for J1's lag search.
 inline void require_enough_samples(std::size_t n) {
   if (n < static_cast<std::size_t>(kMaxCorrelationLag) + 2) {

@@ -147,10 +147,17 @@ class Loop {
   /// Step 1: x_m and f_m from the states at t_k with the tick's noise; the Simulink derivative's
   /// samples; the target acceleration for the discrete update.
   RTHS_INLINE LaneInputs<L> measure(double t) {
-    for (std::size_t i = 0; i < W; ++i) {
-      const auto s = noise_[i].at_tick(k_);
-      set_lane(n_x_, i, s.displacement_m);
-      set_lane(n_f_, i, s.force_N);
+    if (noise_[0].enabled()) {  // every lane has the options of the batch
+      L angle = L(0.0), radius = L(0.0);
+      for (std::size_t i = 0; i < W; ++i) {
+        const auto u = noise_[i].uniforms_at_tick(k_);
+        set_lane(angle, i, u.angle);
+        set_lane(radius, i, u.radius);
+      }
+      L x = L(0.0), f = L(0.0);
+      box_muller(angle, radius, x, f);  // the transform of SensorNoise::at_tick, on all lanes at once
+      n_x_ = noise_[0].displacement_sigma_m() * x;
+      n_f_ = noise_[0].force_sigma_N() * f;
     }
     const std::span<const L> yc(y_);
     const auto p = plant_of(yc);

@@ -2,18 +2,19 @@
 // force sensors, a new value each sample, held over the sample.
 #pragma once
 
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
+#include <Random123/uniform.hpp>
 #include <cmath>
 #include <cstdint>
 
+#include "rths/simulation/lane_math.hpp"
 #include "rths/types.hpp"
 
 namespace rths {
 
 /// Identifies one noise realisation. The noise at tick k is a pure function of
 /// (seed, stream, k): counter-based (Philox 2×64 keyed by the seed, counter (k, stream), then
-/// Box–Muller), so a run's noise never
+/// Box–Muller with rths's own log and sincos, lane_math.hpp), so a run's noise never
 /// depends on thread scheduling, and any tick's noise can be computed without the ones before.
 struct NoiseKey {
   std::uint64_t seed = 0;    ///< the study's (or `--seed`'s) seed
@@ -46,14 +47,27 @@ class SensorNoise {
   double displacement_sigma_m() const { return sigma_x_m_; }
   double force_sigma_N() const { return sigma_f_N_; }
 
+  /// The two uniforms of tick k: v in [−1, 1] (the angle, Random123's uneg11) and u in (0, 1]
+  /// (the radius, u01), from Philox 2×64.
+  struct Uniforms {
+    double angle, radius;
+  };
+  Uniforms uniforms_at_tick(std::uint64_t k) const {
+    const r123::Philox2x64::ctr_type counter = {{k, stream_}};
+    const auto bits = r123::Philox2x64{}(counter, key_);
+    return {r123::uneg11<double>(bits[0]), r123::u01<double>(bits[1])};
+  }
+
   /// Noise values for tick k.
   Sample at_tick(std::uint64_t k) const {
     if (!enabled_) return {0.0, 0.0};
-    const r123::Philox2x64::ctr_type counter = {{k, stream_}};
-    const auto bits = r123::Philox2x64{}(counter, key_);
-    const auto normal = r123::boxmuller(bits[0], bits[1]);
-    return {sigma_x_m_ * normal.x, sigma_f_N_ * normal.y};
+    const Uniforms u = uniforms_at_tick(k);
+    double x = 0.0, y = 0.0;
+    box_muller(u.angle, u.radius, x, y);
+    return {sigma_x_m_ * x, sigma_f_N_ * y};
   }
+
+  bool enabled() const { return enabled_; }
 
  private:
   r123::Philox2x64::key_type key_;  // the seed

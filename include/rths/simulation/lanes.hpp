@@ -5,11 +5,14 @@
 // batch computes the same bits as the run alone. Code generic over lanes uses only:
 //   arithmetic + − * / with lanes or doubles, unary −; comparisons (→ a mask: bool or LaneMask);
 //   mask && || !; and the functions below: select, abs_of, sign_of, is_finite, round_half_away,
-//   clamp_between, larger_of, any_of, lane_of.
+//   clamp_between, larger_of, sqrt_of, split_exponent, any_of, lane_of (and lane_math.hpp's
+//   log_of and sincospi_of, built from them).
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 /// Functions of the loop are always inlined into the batched kernel's entry point, which the
 /// kernel compiles once per instruction set (Highway's dynamic dispatch): so every operation on
@@ -40,6 +43,15 @@ RTHS_INLINE bool any_of(bool m) { return m; }
 RTHS_INLINE double lane_of(double x, std::size_t) { return x; }
 /// Sets lane i of x (for double, x itself).
 RTHS_INLINE void set_lane(double& x, std::size_t, double v) { x = v; }
+
+/// √x (IEEE, correctly rounded in every lane type).
+RTHS_INLINE double sqrt_of(double x) { return std::sqrt(x); }
+/// For a positive normal x: x = m · 2^e with m in [1, 2); returns m and sets e.
+RTHS_INLINE double split_exponent(double x, double& e) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  e = static_cast<double>(static_cast<long long>((bits >> 52) & 0x7ff) - 1023);
+  return std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
+}
 
 template <class L>
 struct LaneCount {
@@ -224,6 +236,22 @@ RTHS_INLINE bool lane_of(bool m, std::size_t) { return m; }
 template <std::size_t W>
 RTHS_INLINE void set_lane(Lanes<W>& x, std::size_t i, double v) {
   x.set(i, v);
+}
+
+template <std::size_t W>
+RTHS_INLINE Lanes<W> sqrt_of(const Lanes<W>& x) {
+  Lanes<W> r;
+  for (std::size_t i = 0; i < W; ++i) r.v[i] = std::sqrt(x.v[i]);
+  return r;
+}
+template <std::size_t W>
+RTHS_INLINE Lanes<W> split_exponent(const Lanes<W>& x, Lanes<W>& e) {
+  using Bits = typename Lanes<W>::Bits;
+  using Vec = typename Lanes<W>::Vec;
+  const Bits bits = reinterpret_cast<Bits>(x.v);
+  const Bits biased = (bits >> 52) & 0x7ff;
+  e = Lanes<W>::of(__builtin_convertvector(biased - 1023, Vec));
+  return Lanes<W>::of(reinterpret_cast<Vec>((bits & 0x000fffffffffffffLL) | 0x3ff0000000000000LL));
 }
 
 /// The number of runs a batch of the kernel simulates together (one AVX-512 vector of doubles;

@@ -1,0 +1,80 @@
+// rths's own log, sincos(π·) and Box–Muller (lane_math.hpp): accurate against the C library and
+// Random123, and the same bits for one lane and for eight.
+#include <Random123/boxmuller.hpp>
+#include <Random123/philox.h>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "rths/simulation/lane_math.hpp"
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+struct Draw {
+  double angle, radius;
+  std::uint64_t bits0, bits1;
+};
+
+Draw draw(std::uint64_t k) {
+  const r123::Philox2x64::ctr_type c = {{k, 11}};
+  const r123::Philox2x64::key_type key = {{5}};
+  const auto b = r123::Philox2x64{}(c, key);
+  return {r123::uneg11<double>(b[0]), r123::u01<double>(b[1]), b[0], b[1]};
+}
+
+}  // namespace
+
+TEST_CASE("log_of and sincospi_of are accurate to a few units in the last place") {
+  double log_rel = 0.0, sin_abs = 0.0, cos_abs = 0.0, bm_abs = 0.0;
+  for (std::uint64_t k = 0; k < 200000; ++k) {
+    const Draw d = draw(k);
+    const double l = rths::log_of(d.radius), ref = std::log(d.radius);
+    if (ref != 0.0) log_rel = std::fmax(log_rel, std::fabs(l - ref) / std::fabs(ref));
+    double s = 0.0, c = 0.0;
+    rths::sincospi_of(d.angle, s, c);
+    sin_abs = std::fmax(sin_abs, std::fabs(s - std::sin(M_PI * d.angle)));
+    cos_abs = std::fmax(cos_abs, std::fabs(c - std::cos(M_PI * d.angle)));
+    double x = 0.0, y = 0.0;
+    rths::box_muller(d.angle, d.radius, x, y);
+    const auto n = r123::boxmuller(d.bits0, d.bits1);
+    bm_abs = std::fmax(bm_abs, std::fmax(std::fabs(x - n.x), std::fabs(y - n.y)));
+  }
+  CHECK(log_rel <= 4.5e-16);
+  CHECK(sin_abs <= 1e-15);
+  CHECK(cos_abs <= 1e-15);
+  CHECK(bm_abs <= 1e-14);  // the normals Random123 gives with the C library's functions
+  // Exact points and the ends of the ranges.
+  CHECK(rths::log_of(1.0) == 0.0);
+  CHECK(rths::log_of(0.5) == Approx(-std::log(2.0)).epsilon(1e-16));
+  CHECK(rths::log_of(std::ldexp(1.0, -64)) == Approx(-64.0 * std::log(2.0)).epsilon(1e-16));
+  for (const double v : {-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0}) {
+    double s = 0.0, c = 0.0;
+    rths::sincospi_of(v, s, c);
+    CHECK(s == Approx(std::sin(M_PI * v)).margin(1e-15));
+    CHECK(c == Approx(std::cos(M_PI * v)).margin(1e-15));
+  }
+}
+
+TEST_CASE("log_of, sincospi_of and box_muller give the same bits for one lane and for eight") {
+  using L = rths::Lanes<8>;
+  for (std::uint64_t k = 0; k < 20000; k += 8) {
+    L angle(0.0), radius(0.0);
+    for (std::size_t i = 0; i < 8; ++i) {
+      const Draw d = draw(k + i);
+      rths::set_lane(angle, i, d.angle);
+      rths::set_lane(radius, i, d.radius);
+    }
+    L x(0.0), y(0.0);
+    rths::box_muller(angle, radius, x, y);
+    const L l = rths::log_of(radius);
+    for (std::size_t i = 0; i < 8; ++i) {
+      double xs = 0.0, ys = 0.0;
+      rths::box_muller(rths::lane_of(angle, i), rths::lane_of(radius, i), xs, ys);
+      REQUIRE(same_bits(rths::lane_of(x, i), xs));
+      REQUIRE(same_bits(rths::lane_of(y, i), ys));
+      REQUIRE(same_bits(rths::lane_of(l, i), rths::log_of(rths::lane_of(radius, i))));
+    }
+  }
+}
