@@ -44,7 +44,15 @@ using rths_plugin_create_fn = rths::Controller* (*)(const rths::ControllerContex
 using rths_plugin_destroy_fn = void (*)(rths::Controller*);
 /// Optional (rths 0.2): the batched form of a controller the plug-in created, or null.
 using rths_plugin_batched_fn = const rths::BatchedController* (*)(const rths::Controller*);
+/// Optional (rths 0.2): the layout of the lanes the batched form was compiled for,
+/// rths::batched_layout(); rths uses the batched form only when it matches its own.
+using rths_plugin_batched_layout_fn = long (*)();
 }
+
+namespace rths {
+/// kBatchLanes · 1000 + the lanes' alignment in bytes: what a batched plug-in and rths must agree on.
+constexpr long batched_layout() { return static_cast<long>(kBatchLanes * 1000 + alignof(BatchLanes)); }
+}  // namespace rths
 
 namespace rths::plugin_detail {
 /// CLASS's batched form when it derives from BatchedController, else null.
@@ -89,4 +97,7 @@ const BatchedController* batched_form_of(const Controller* c) {
   extern "C" __attribute__((visibility("default"))) const rths::BatchedController* rths_plugin_batched( \
       const rths::Controller* c) {                                                                 \
     return rths::plugin_detail::batched_form_of<CLASS>(c);                                         \
+  }                                                                                                \
+  extern "C" __attribute__((visibility("default"))) long rths_plugin_batched_layout() {            \
+    return rths::batched_layout();                                                                 \
   }

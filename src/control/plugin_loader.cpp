@@ -92,9 +92,12 @@ std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& 
   if (!raw) {
     throw InputError(fmt::format("plug-in '{}' failed to build its controller: {}", path.string(), error));
   }
-  // Plug-ins built before rths 0.2 have no rths_plugin_batched: they run one run at a time.
+  // Plug-ins built before rths 0.2 have no rths_plugin_batched, and one built for other lanes
+  // (another kBatchLanes or alignment) cannot share them: those run one run at a time.
   auto* batched_of = reinterpret_cast<rths_plugin_batched_fn>(symbol("rths_plugin_batched"));
-  const BatchedController* batched = batched_of ? batched_of(raw) : nullptr;
+  auto* layout = reinterpret_cast<rths_plugin_batched_layout_fn>(symbol("rths_plugin_batched_layout"));
+  const bool same_lanes = layout && layout() == batched_layout();
+  const BatchedController* batched = batched_of && same_lanes ? batched_of(raw) : nullptr;
   return std::make_shared<PluginController>(raw, destroy, std::move(library), batched);
 }
 

@@ -11,6 +11,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -33,25 +34,21 @@ RTHS_INLINE L mean(const L* v, std::size_t n) {
 }
 
 /// Lag ℓ in 0..max_lag maximising the Pearson correlation of tracking[ℓ..] with target[..N−ℓ],
-/// per lane (as a double). The sizes are checked by the caller.
+/// per lane (as a double), for signals already centred on their whole-run means (the
+/// correlation is invariant to the shift; it limits cancellation). The window sums of lag ℓ
+/// differ from the whole-run sums by at most max_lag terms, so only the cross term costs O(N) per
+/// lag, and nothing allocates. The sizes are checked by the caller.
 template <class L>
-RTHS_INLINE L best_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag) {
-  // Work with both signals centred on their whole-run means (the correlation is invariant to
-  // the shift; it limits cancellation). The window sums of lag ℓ differ from the whole-run sums
-  // by at most max_lag terms, so only the cross term costs O(N) per lag, and nothing allocates.
-  const L mx = mean(x, n);
-  const L my = mean(y, n);
+RTHS_INLINE L best_centred_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag) {
   L sx_all(0.0), sxx_all(0.0), sy_all(0.0), syy_all(0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const L dx = x[i] - mx;
-    const L dy = y[i] - my;
-    sx_all += dx;
-    sxx_all += dx * dx;
-    sy_all += dy;
-    syy_all += dy * dy;
+    sx_all += x[i];
+    sxx_all += x[i] * x[i];
+    sy_all += y[i];
+    syy_all += y[i] * y[i];
   }
-  // The cross terms Σ (x[ℓ+i] − mx)(y[i] − my) of every lag, each with four accumulators (term i
-  // into accumulator i mod 4 over the first ⌊m/4⌋·4 terms, the tail into the first; summed
+  // The cross terms Σ x[ℓ+i]·y[i] of every lag, each with four accumulators (term i into
+  // accumulator i mod 4 over the first ⌊m/4⌋·4 terms, the tail into the first; summed
   // (a0 + a1) + (a2 + a3)), which keeps the sums pipelined without -ffast-math. They are computed
   // in blocks of i so that the signals stay in cache; every accumulator still adds its terms in
   // increasing i.
@@ -70,12 +67,12 @@ RTHS_INLINE L best_correlation_lag(const L* y, const L* x, std::size_t n, int ma
       const L* xl = x + l;
       std::size_t i = b0;
       for (; i + 4 <= end && i + 4 <= body; i += 4) {
-        acc[l][0] += (xl[i] - mx) * (y[i] - my);
-        acc[l][1] += (xl[i + 1] - mx) * (y[i + 1] - my);
-        acc[l][2] += (xl[i + 2] - mx) * (y[i + 2] - my);
-        acc[l][3] += (xl[i + 3] - mx) * (y[i + 3] - my);
+        acc[l][0] += xl[i] * y[i];
+        acc[l][1] += xl[i + 1] * y[i + 1];
+        acc[l][2] += xl[i + 2] * y[i + 2];
+        acc[l][3] += xl[i + 3] * y[i + 3];
       }
-      for (; i < end; ++i) acc[l][i < body ? i % 4 : 0] += (xl[i] - mx) * (y[i] - my);
+      for (; i < end; ++i) acc[l][i < body ? i % 4 : 0] += xl[i] * y[i];
     }
   }
   L best(0.0);
@@ -85,8 +82,8 @@ RTHS_INLINE L best_correlation_lag(const L* y, const L* x, std::size_t n, int ma
     const std::size_t m = n - l;  // x[l..n), y[0..m)
     L sx = sx_all, sxx = sxx_all, sy = sy_all, syy = syy_all;
     for (std::size_t i = 0; i < l; ++i) {  // x[0..l) and y[m..n) fall out of the window
-      const L dx = x[i] - mx;
-      const L dy = y[m + i] - my;
+      const L dx = x[i];
+      const L dy = y[m + i];
       sx -= dx;
       sxx -= dx * dx;
       sy -= dy;
@@ -102,6 +99,25 @@ RTHS_INLINE L best_correlation_lag(const L* y, const L* x, std::size_t n, int ma
     best = select(better, L(static_cast<double>(lag)), best);
   }
   return best;
+}
+
+/// Subtracts each signal's whole-run mean in place, then best_centred_correlation_lag.
+template <class L>
+RTHS_INLINE L best_correlation_lag_in_place(L* y, L* x, std::size_t n, int max_lag) {
+  const L mx = mean(x, n);
+  const L my = mean(y, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = x[i] - mx;
+    y[i] = y[i] - my;
+  }
+  return best_centred_correlation_lag(y, x, n, max_lag);
+}
+
+/// The same on copies of the signals.
+template <class L>
+L best_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag) {
+  std::vector<L> yc(y, y + n), xc(x, x + n);
+  return best_correlation_lag_in_place(yc.data(), xc.data(), n, max_lag);
 }
 
 /// 100·std(a − b)/std(b), std with N − 1 and mean removed; b is a lane signal or a shared one.
@@ -136,23 +152,33 @@ RTHS_INLINE L peak_error_percent(const L* a, const B* b, std::size_t n) {
 }
 
 /// J1–J9 of every lane: target x1, tracking signal, numerical x2 and x3 per lane and tick; the
-/// reference floors shared (at least n values each).
+/// reference floors shared (at least n values each). x1 and tracking are centred in place for
+/// J1's lag search (after J2–J9 used them): the loop's logs are not needed after this.
 template <class L>
-RTHS_INLINE std::array<Criteria, LaneCount<L>::value> compute(const L* x1, const L* tracking, const L* x2,
-                                                               const L* x3, const double* r1, const double* r2,
-                                                               const double* r3, std::size_t n, double dt_s) {
+RTHS_INLINE std::array<Criteria, LaneCount<L>::value> compute_in_place(L* x1, L* tracking, const L* x2, const L* x3,
+                                                                        const double* r1, const double* r2,
+                                                                        const double* r3, std::size_t n, double dt_s) {
   constexpr std::size_t W = LaneCount<L>::value;
-  const L lag = best_correlation_lag(x1, tracking, n, kMaxCorrelationLag);
   const L j[kNumCriteria - 1] = {nrms_error_percent(tracking, x1, n), peak_error_percent(tracking, x1, n),
                                  nrms_error_percent(tracking, r1, n), peak_error_percent(tracking, r1, n),
                                  nrms_error_percent(x2, r2, n),       nrms_error_percent(x3, r3, n),
                                  peak_error_percent(x2, r2, n),       peak_error_percent(x3, r3, n)};
+  const L lag = best_correlation_lag_in_place(x1, tracking, n, kMaxCorrelationLag);
   std::array<Criteria, W> out;
   for (std::size_t i = 0; i < W; ++i) {
     out[i][0] = std::round(10000.0 * lane_of(lag, i) * dt_s) / 10.0;
     for (int c = 1; c < kNumCriteria; ++c) out[i][c] = lane_of(j[c - 1], i);
   }
   return out;
+}
+
+/// The same, leaving the signals as they are (on copies of x1 and tracking).
+template <class L>
+std::array<Criteria, LaneCount<L>::value> compute(const L* x1, const L* tracking, const L* x2, const L* x3,
+                                                   const double* r1, const double* r2, const double* r3, std::size_t n,
+                                                   double dt_s) {
+  std::vector<L> x1c(x1, x1 + n), tc(tracking, tracking + n);
+  return compute_in_place(x1c.data(), tc.data(), x2, x3, r1, r2, r3, n, dt_s);
 }
 
 }  // namespace rths::criteria

@@ -232,6 +232,7 @@ class Loop {
     if ((k_ & 255) == 0) {
       for (const L& v : y_) ok = ok && is_finite(v);
     }
+    if (!any_of(!ok)) return false;  // nothing ran away (some lane is still running, or the loop had ended)
     bool any_active = false;
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
@@ -273,9 +274,9 @@ class Loop {
       if (floor.size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
     }
     criteria::require_enough_samples(n_);
-    const auto& log = logs_;
-    const auto criteria = criteria::compute<L>(log[0].data(), log[3].data(), log[1].data(), log[2].data(),
-                                               ref[0].data(), ref[1].data(), ref[2].data(), n_, dt_);
+    auto& log = logs_;  // x1 and the tracking signal are centred in place (this run's last use)
+    const auto criteria = criteria::compute_in_place<L>(log[0].data(), log[3].data(), log[1].data(), log[2].data(),
+                                                        ref[0].data(), ref[1].data(), ref[2].data(), n_, dt_);
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
       if (!lane.active) continue;

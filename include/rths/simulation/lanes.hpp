@@ -64,15 +64,18 @@ struct LaneCount {
 // batched kernel is compiled for (AVX-512: one zmm per 8 doubles; AVX2: two ymm; SSE4: four xmm;
 // the baseline: scalar code), element-wise IEEE operations in every case.
 
-/// The vector types of W lanes (GCC's vector_size needs a constant outside templates); aligned to
-/// 8 bytes only, so that lanes may live anywhere a double may (the loads are unaligned ones).
+/// The vector types of W lanes (GCC's vector_size needs a constant outside templates), aligned to
+/// their size explicitly: a vector type's natural alignment depends on the instruction set a
+/// function is compiled for (16 bytes without AVX), and the kernel's targets and the rest of rths
+/// must agree on it. Aligned lanes never straddle a cache line (unaligned 64-byte loads and stores
+/// did, and cost about a tenth of the kernel's time).
 template <std::size_t W>
 struct LaneVectors;
 #define RTHS_LANE_VECTORS(W)                                                  \
   template <>                                                                 \
   struct LaneVectors<W> {                                                     \
-    typedef double Vec __attribute__((vector_size(sizeof(double) * W), aligned(8)));  \
-    typedef long long Bits __attribute__((vector_size(sizeof(long long) * W), aligned(8))); \
+    typedef double Vec __attribute__((vector_size(sizeof(double) * W), aligned(sizeof(double) * W)));  \
+    typedef long long Bits __attribute__((vector_size(sizeof(long long) * W), aligned(sizeof(long long) * W))); \
   };
 RTHS_LANE_VECTORS(2)
 RTHS_LANE_VECTORS(4)
