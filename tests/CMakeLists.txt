@@ -49,7 +49,16 @@ foreach(p no_symbol wrong_version faulty)
   target_compile_options(test_plugin_${p} PRIVATE ${RTHS_WARNINGS})
   add_dependencies(rths_tests test_plugin_${p})
 endforeach()
+foreach(p batched batched_wrong_layout)
+  add_library(test_plugin_${p} MODULE plugins/batched.cpp)
+  target_link_libraries(test_plugin_${p} PRIVATE rths_core)
+  target_compile_options(test_plugin_${p} PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
+  add_dependencies(rths_tests test_plugin_${p})
+endforeach()
+target_compile_definitions(test_plugin_batched_wrong_layout PRIVATE RTHS_TEST_WRONG_LAYOUT)
 target_compile_definitions(rths_tests PRIVATE
+  RTHS_PLUGIN_BATCHED="$<TARGET_FILE:test_plugin_batched>"
+  RTHS_PLUGIN_BATCHED_WRONG_LAYOUT="$<TARGET_FILE:test_plugin_batched_wrong_layout>"
   RTHS_PLUGIN_NO_SYMBOL="$<TARGET_FILE:test_plugin_no_symbol>"
   RTHS_PLUGIN_WRONG_VERSION="$<TARGET_FILE:test_plugin_wrong_version>"
   RTHS_PLUGIN_FAULTY="$<TARGET_FILE:test_plugin_faulty>")

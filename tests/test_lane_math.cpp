@@ -8,6 +8,13 @@
 
 #include "rths/simulation/lane_math.hpp"
 
+// This test uses eight lanes (one AVX-512 vector) in code compiled for the baseline instruction
+// set; clang warns that such vectors passed by value would change the ABI. Everything here is
+// inlined into this file, and rths never passes lanes by value across a library boundary.
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#endif
+
 namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }

@@ -5,6 +5,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
+#include "rths/simulation/batch.hpp"
 #include "rths/study/campaign_runner.hpp"
 
 using namespace rths;
@@ -69,5 +70,25 @@ TEST_CASE("a plug-in that throws or returns NaN marks its runs, and the campaign
       CHECK(nan.status[i] == static_cast<std::int8_t>(RunStatus::kDiverged));
       CHECK(std::isnan(nan.criteria[i * 9 + 1]));
     }
+  }
+}
+
+TEST_CASE("a plug-in's batched form is used only when its lane layout is rths's") {
+  const auto good = make_controller(plugin(RTHS_PLUGIN_BATCHED), kContext);
+  CHECK(has_batched_form(*good));
+  // Built for other lanes (another kBatchLanes or alignment): one run at a time, same results.
+  const auto other = make_controller(plugin(RTHS_PLUGIN_BATCHED_WRONG_LAYOUT), kContext);
+  CHECK_FALSE(has_batched_form(*other));
+  const Scenario scenario = Scenario::make(StructureCase::benchmark(1), GroundMotion::benchmark("el-centro"), 0.4);
+  SimulationOptions o;
+  o.noise_key = {3, 4};
+  const auto a = simulate(scenario, PlantParameters{}, *good, o);
+  const auto b = simulate(scenario, PlantParameters{}, *other, o);
+  const std::vector<PlantParameters> plants(3);
+  const std::vector<SimulationOptions> options(3, o);
+  const auto batch = simulate_batch(scenario, plants, *good, options);
+  for (int j = 0; j < kNumCriteria; ++j) {
+    CHECK(a.criteria[j] == b.criteria[j]);
+    CHECK(batch[1].criteria[j] == a.criteria[j]);
   }
 }
