@@ -281,6 +281,17 @@ TEST_CASE("rths tune: the best study reproduces the best objective bitwise; a ki
     require_same_path(reference, rths::TuneFile::read(out));
   }
 
+  // The study names a motion file relative to its folder: a best study elsewhere is refused.
+  const rths::test::TempDir elsewhere;
+  const auto log_best = dir.path() / "best-elsewhere.log";
+  const pid_t best_elsewhere =
+      rths::test::spawn({"tune", study, "--progress", "none", "--output", ref.string(), "--best-study",
+                         (elsewhere.path() / "best.toml").string()},
+                        {}, RLIM_INFINITY, log_best);
+  CHECK(rths::test::wait_exit(best_elsewhere) == 2);
+  CHECK_THAT(rths::test::slurp(log_best), Contains("names files relative to its folder"));
+  CHECK_FALSE(std::filesystem::exists(elsewhere.path() / "best.toml"));
+
   // A finished tuning is not run again; another study's is refused without --overwrite.
   const auto log2 = dir.path() / "again.log";
   const pid_t third = rths::test::spawn({"tune", study, "--progress", "none", "--output", out.string()}, {}, RLIM_INFINITY, log2);

@@ -285,24 +285,24 @@ std::vector<double> read_matrix(Id parent, const std::string& name, std::size_t&
   return out;
 }
 
-std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
+/// A 1-D dataset of integers read as `mem_type` (HDF5 converts from the file's type).
+template <class T>
+static std::vector<T> read_integer_vector(Id parent, const std::string& name, Id mem_type) {
   std::vector<hsize_t> dims;
   Handle set = open_dataset(parent, name, 1, dims);
-  std::vector<std::int8_t> out(dims[0]);
-  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_INT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+  std::vector<T> out(dims[0]);
+  if (!out.empty() && H5Dread(set.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
     throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
   }
   return out;
 }
 
+std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
+  return read_integer_vector<std::int8_t>(parent, name, H5T_NATIVE_INT8);
+}
+
 std::vector<std::int64_t> read_int64_vector(Id parent, const std::string& name) {
-  std::vector<hsize_t> dims;
-  Handle set = open_dataset(parent, name, 1, dims);
-  std::vector<std::int64_t> out(dims[0]);
-  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
-  }
-  return out;
+  return read_integer_vector<std::int64_t>(parent, name, H5T_NATIVE_INT64);
 }
 
 std::vector<std::string> read_string_vector(Id parent, const std::string& name) {
