@@ -34,8 +34,7 @@ bool same_folder(const std::filesystem::path& a, const std::filesystem::path& b)
 /// Writes the best study whole or not at all (temporary file, then rename).
 void write_best_study(const Study& study, const TuneFile& tuning, const std::filesystem::path& path) {
   // Files the study names (cases, motions, plug-ins) are relative to its folder: so is the copy.
-  const bool names_files = study.identity_hash != fmt::format("{:016x}", stable_hash(study.text));
-  if (names_files && !same_folder(study.path.parent_path(), path.parent_path())) {
+  if (!study.named_files().empty() && !same_folder(study.path.parent_path(), path.parent_path())) {
     throw InputError("--best-study '" + path.string() + "': the study names files relative to its folder ('" +
                      study.path.parent_path().string() + "'); write the best study in that folder");
   }
@@ -74,10 +73,7 @@ int run_tune_command(const TuneArgs& a) {
              "rths: tuning '{}' of study '{}' for {}: {} evaluations of {} runs ({} plants x {} cases x {} motions), {}\n",
              t.controller, study.name, t.objective.text(), t.budget,
              study.num_samples() * study.cases.size() * study.motions.size(), study.num_samples(), study.cases.size(),
-             study.motions.size(),
-             t.global_algorithm.empty() ? t.local_algorithm
-             : t.local_algorithm.empty() ? t.global_algorithm
-                                         : t.global_algorithm + "+" + t.local_algorithm);
+             study.motions.size(), t.algorithm());
   const TuneFile result = run_tune(study, o);
   const auto format = *parse_table_format(a.format);
   fmt::print("{}", render(tune_tables(result, format), format));

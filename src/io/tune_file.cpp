@@ -152,16 +152,17 @@ std::uint64_t TuneFile::infeasible_count() const {
       std::count_if(evaluations.begin(), evaluations.end(), [](const TuneEvaluation& e) { return !e.feasible; }));
 }
 
+bool better_evaluation(const TuneEvaluation& a, const TuneEvaluation& b) {
+  if (a.feasible != b.feasible) return a.feasible;
+  if (!a.feasible && a.runs_not_ok != b.runs_not_ok) return a.runs_not_ok < b.runs_not_ok;
+  if (std::isnan(b.objective)) return !std::isnan(a.objective);
+  return a.objective < b.objective;
+}
+
 std::size_t best_evaluation_index(const std::vector<TuneEvaluation>& evaluations) {
   std::size_t best = 0;
-  const auto better = [](const TuneEvaluation& a, const TuneEvaluation& b) {
-    if (a.feasible != b.feasible) return a.feasible;
-    if (!a.feasible && a.runs_not_ok != b.runs_not_ok) return a.runs_not_ok < b.runs_not_ok;
-    if (std::isnan(b.objective)) return !std::isnan(a.objective);
-    return a.objective < b.objective;  // ties: the earlier evaluation
-  };
   for (std::size_t i = 1; i < evaluations.size(); ++i) {
-    if (better(evaluations[i], evaluations[best])) best = i;
+    if (better_evaluation(evaluations[i], evaluations[best])) best = i;  // ties: the earlier one
   }
   return best;
 }

@@ -604,9 +604,16 @@ void read_tune(const Reader& r, const toml::value& root, Study& s) {
   s.tune = std::move(t);
 }
 
-/// The files the study names whose content decides its results: case and motion files,
-/// plug-ins and `path` parameters of controllers.
-std::vector<std::filesystem::path> study_files(const Study& s) {
+}  // namespace
+
+std::string TuneSpec::algorithm() const {
+  if (global_algorithm.empty()) return local_algorithm;
+  if (local_algorithm.empty()) return global_algorithm;
+  return global_algorithm + "+" + local_algorithm;
+}
+
+std::vector<std::filesystem::path> Study::named_files() const {
+  const Study& s = *this;
   std::vector<std::filesystem::path> files;
   for (const auto& c : s.cases) {
     const bool benchmark = c.source.size() == 1 && c.source[0] >= '1' && c.source[0] <= '4';
@@ -628,10 +635,12 @@ std::vector<std::filesystem::path> study_files(const Study& s) {
   return files;
 }
 
+namespace {
+
 /// FNV-1a 64 of the text and, for every file the study names, its path as resolved and a hash of
 /// its bytes: editing a motion file or a .mat file makes another study, as editing the text does.
 std::string compute_identity_hash(const Study& s, const std::string& source_name) {
-  const auto files = study_files(s);
+  const auto files = s.named_files();
   if (files.empty()) return fmt::format("{:016x}", stable_hash(s.text));  // as before files counted
   std::string identity = s.text;
   for (const auto& f : files) {

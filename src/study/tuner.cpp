@@ -80,18 +80,36 @@ class RunSet {
   std::vector<Batch> batches_;
 };
 
-std::uint64_t count_not_ok(const std::vector<RunRecord>& runs) {
-  return static_cast<std::uint64_t>(
-      std::count_if(runs.begin(), runs.end(), [](const RunRecord& r) { return r.status != RunStatus::kOk; }));
+/// What an evaluation and a validation entry both record of a set of runs.
+struct RunsSummary {
+  std::uint64_t runs = 0, runs_not_ok = 0;
+  bool feasible = false;  ///< every run ok
+  /// The objective over all runs when every one is ok, else over the finished ones (NaN if none).
+  double objective = CriteriaStatistics::kNaN;
+  CriteriaStatistics statistics;
+};
+
+RunsSummary summarize(const Objective& objective, const std::vector<RunRecord>& runs) {
+  RunsSummary s;
+  s.runs = runs.size();
+  std::vector<Criteria> finished;
+  for (const auto& r : runs) {
+    if (r.status != RunStatus::kOk) ++s.runs_not_ok;
+    if (r.finished()) finished.push_back(r.criteria);
+  }
+  s.feasible = s.runs_not_ok == 0;
+  if (!finished.empty()) s.objective = objective.evaluate(finished);
+  s.statistics = criteria_statistics(runs);
+  return s;
 }
 
-/// The objective over all runs when every one is ok, else over the finished ones (NaN if none).
-double objective_of(const Objective& objective, const std::vector<RunRecord>& runs) {
-  std::vector<Criteria> criteria;
-  for (const auto& r : runs) {
-    if (r.finished()) criteria.push_back(r.criteria);
-  }
-  return criteria.empty() ? CriteriaStatistics::kNaN : objective.evaluate(criteria);
+template <class Record>
+void record_summary(const RunsSummary& s, Record& r) {
+  r.runs = s.runs;
+  r.runs_not_ok = s.runs_not_ok;
+  r.feasible = s.feasible;
+  r.objective = s.objective;
+  r.statistics = s.statistics;
 }
 
 /// Maps the optimiser's unit cube to the parameters and back (log or linear per parameter).
@@ -171,7 +189,7 @@ class Search {
       stage(global_algorithm(spec_.global_algorithm), 0, global, u, 0.0);
     }
     if (!spec_.local_algorithm.empty() && evaluations_.size() < budget) {
-      if (!evaluations_.empty()) u = scaling_.unit(evaluations_[best_evaluation_index(evaluations_)].parameters);
+      if (!evaluations_.empty()) u = scaling_.unit(evaluations_[best_].parameters);
       stage(local_algorithm(spec_.local_algorithm), 1, budget, u, 0.1);
     }
     if (evaluations_.empty()) throw std::runtime_error("rths tune: the optimiser evaluated nothing");
@@ -269,7 +287,8 @@ class Search {
     }
     evaluations_.push_back(std::move(e));
     seen_[x] = index;
-    const TuneEvaluation& best = evaluations_[best_evaluation_index(evaluations_)];
+    if (index == 0 || better_evaluation(evaluations_[index], evaluations_[best_])) best_ = index;
+    const TuneEvaluation& best = evaluations_[best_];
     progress_.update(simulated_, false,
                      best.feasible ? fmt::format("best {:.6g}", best.objective) : std::string("no feasible set yet"));
     return evaluations_.back();
@@ -284,6 +303,7 @@ class Search {
   ProgressDisplay& progress_;
   std::vector<TuneEvaluation> evaluations_;
   std::map<std::vector<double>, std::size_t> seen_;
+  std::size_t best_ = 0;  ///< best_evaluation_index(evaluations_), kept as evaluations come
   std::uint8_t stage_ = 0;
   std::uint64_t limit_ = 0, simulated_ = 0, resumed_ = 0;
   nlopt::opt* opt_ = nullptr;
@@ -297,11 +317,7 @@ TuneValidation validate(const Campaign& campaign, std::uint32_t controller, cons
   const ControllerEntry& entry = campaign.study().controllers.at(controller);
   v.label = entry.label;
   arena.execute([&] { v.run_records = RunSet(campaign, controller).run(*entry.controller); });
-  v.runs = v.run_records.size();
-  v.runs_not_ok = count_not_ok(v.run_records);
-  v.feasible = v.runs_not_ok == 0;
-  v.objective = objective_of(objective, v.run_records);
-  v.statistics = criteria_statistics(v.run_records);
+  record_summary(summarize(objective, v.run_records), v);
   const std::uint64_t samples = campaign.num_samples();
   v.plants = samples;
   std::vector<bool> bad(samples, false);
@@ -347,11 +363,6 @@ std::vector<TuneValidation> run_validation(const Study& study, const std::vector
   return out;
 }
 
-std::string algorithm_text(const TuneSpec& t) {
-  if (t.global_algorithm.empty()) return t.local_algorithm;
-  if (t.local_algorithm.empty()) return t.global_algorithm;
-  return t.global_algorithm + "+" + t.local_algorithm;
-}
 
 /// A TOML basic string.
 std::string toml_string(const std::string& s) {
@@ -426,11 +437,7 @@ TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<d
   e.parameters = values;
   const auto controller = make_controller(tuned_spec(study, values), ControllerContext{});
   const std::vector<RunRecord> records = RunSet(campaign, static_cast<std::uint32_t>(t.controller_index)).run(*controller);
-  e.runs = records.size();
-  e.runs_not_ok = count_not_ok(records);
-  e.feasible = e.runs_not_ok == 0;
-  e.objective = objective_of(t.objective, records);
-  e.statistics = criteria_statistics(records);
+  record_summary(summarize(t.objective, records), e);
   return e;
 }
 
@@ -501,7 +508,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   f.objective = t.objective.text();
   f.budget = t.budget;
   f.seed = t.seed;
-  f.algorithm = algorithm_text(t);
+  f.algorithm = t.algorithm();
   f.global_share = t.global_share;
   f.samples = study.num_samples();
   for (const auto& c : study.cases) f.cases.push_back(c.label);

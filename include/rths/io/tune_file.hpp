@@ -86,6 +86,10 @@ struct TuneFile {
   static bool is_tune_file(const std::filesystem::path& path);
 };
 
+/// True when a ranks above b by the rule of TuneFile::best (feasible first, then fewer runs not
+/// ok, then the lower objective).
+bool better_evaluation(const TuneEvaluation& a, const TuneEvaluation& b);
+
 /// The position of the best evaluation by the rule of TuneFile::best (evaluations not empty).
 std::size_t best_evaluation_index(const std::vector<TuneEvaluation>& evaluations);
 

@@ -84,6 +84,9 @@ struct TuneSpec {
   double global_share = 0.6;         ///< share of the budget for the global stage, (0, 1)
   std::vector<TuneParameter> parameters;
   std::string where;                 ///< "FILE:LINE" of [tune]
+
+  /// "crs2+bobyqa", "direct-l", "bobyqa": the stages, as `algorithm` spells them.
+  std::string algorithm() const;
 };
 
 struct Study {
@@ -114,6 +117,9 @@ struct Study {
   /// (case and motion files, plug-ins, controller `path` parameters). Any edit of the text or
   /// of those files makes a different study; a study that names no files hashes its text alone.
   std::string hash() const;
+  /// The files the study names whose content decides its results (case and motion files,
+  /// plug-ins, controller `path` parameters), resolved against its folder.
+  std::vector<std::filesystem::path> named_files() const;
 
   /// Parses and validates. Throws InputError "FILE:LINE: key 'K': what was expected".
   static Study from_file(const std::filesystem::path& path);
