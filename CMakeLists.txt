@@ -64,6 +64,7 @@ add_library(rths_core SHARED
   src/util/test_hooks.cpp
   src/util/utc_time.cpp
   src/io/data_paths.cpp
+  src/io/mat_file_check.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp
   src/io/history_datasets.cpp

@@ -32,8 +32,9 @@ add_executable(rths_tests
   test_batch_campaign.cpp
   test_tune.cpp
   test_lane_math.cpp
+  test_mat_file_check.cpp
 )
-target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb)
+target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_tests PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(rths_tests PRIVATE ${RTHS_WARNINGS})

@@ -1,12 +1,9 @@
 #include "rths/io/motion_files.hpp"
 
 #include <matio.h>
-#include <zlib.h>
 
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <iterator>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -14,6 +11,7 @@
 #include <system_error>
 
 #include "rths/error.hpp"
+#include "rths/io/mat_file_check.hpp"
 #include "rths/types.hpp"
 
 namespace rths {
@@ -55,106 +53,6 @@ std::ifstream open(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open motion file '" + path.string() + "'");
   return in;
-}
-
-/// Checks the sizes a MATLAB Level 5 file claims before matio allocates anything from them:
-/// every top-level element fits in the file; a compressed one inflates (to at most 256 MB) to
-/// one whole element; a matrix has no more values than bytes (except sparse ones). Files in the
-/// HDF5-based v7.3 format are left to matio (HDF5 checks its own structure).
-void check_mat_v5_sizes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string where = "motion file '" + path.string() + "'";
-  if (data.size() < 128) throw InputError(where + ": too short for a MATLAB file (no 128-byte header)");
-  const bool swap = data[126] == 'M' && data[127] == 'I';
-  if (!swap && !(data[126] == 'I' && data[127] == 'M')) throw InputError(where + ": not a MATLAB Level 5 or 7.3 file");
-  std::uint16_t version = 0;
-  std::memcpy(&version, data.data() + 124, 2);
-  if (swap) version = __builtin_bswap16(version);
-  if (version == 0x0200) return;  // v7.3: an HDF5 file, which matio reads through HDF5
-  if (version != 0x0100) throw InputError(where + ": unknown MATLAB file version");
-  auto u32 = [&](const std::string& buf, std::size_t at) {
-    std::uint32_t v = 0;
-    std::memcpy(&v, buf.data() + at, 4);
-    return swap ? __builtin_bswap32(v) : v;
-  };
-  constexpr std::uint32_t kMatrix = 14, kCompressed = 15;
-  constexpr std::size_t kMaxInflated = 256u << 20;
-  // One miMATRIX element (tag at `at` in `buf`, `nbytes` bytes of contents): its dimensions.
-  auto check_matrix = [&](const std::string& buf, std::size_t at, std::size_t nbytes) {
-    const std::size_t body = at + 8;
-    if (nbytes < 16 || body + 16 > buf.size()) return;  // too short to hold flags: matio refuses it
-    const std::uint32_t flags = u32(buf, body + 8);
-    const bool sparse = (flags & 0xff) == 5;
-    const std::size_t dims_at = body + 16;
-    if (dims_at + 8 > buf.size()) return;
-    std::uint32_t type = u32(buf, dims_at), dims_bytes = u32(buf, dims_at + 4);
-    std::size_t first = dims_at + 8;
-    if ((type >> 16) != 0) {  // small data element: 2 dimensions packed in the tag
-      dims_bytes = type >> 16;
-      first = dims_at + 4;
-    }
-    if (dims_bytes > nbytes || first + dims_bytes > buf.size()) {
-      throw InputError(where + ": a matrix's dimensions run past its element");
-    }
-    double values = 1.0;
-    for (std::size_t k = 0; k + 4 <= dims_bytes; k += 4) values *= static_cast<double>(u32(buf, first + k));
-    if (!sparse && values > static_cast<double>(nbytes)) {
-      throw InputError(where + ": a matrix claims more values than its bytes can hold (corrupted file)");
-    }
-    // Every sub-element (flags, dimensions, name, data) fits in the matrix: matio allocates what
-    // each one claims (e.g. the name's length) before it reads it.
-    const std::size_t end = std::min(buf.size(), body + nbytes);
-    std::size_t p = body;
-    while (p + 8 <= end) {
-      const std::uint32_t tag = u32(buf, p);
-      if ((tag >> 16) != 0) {  // small data element: at most 4 bytes, packed in the tag
-        if ((tag >> 16) > 4) throw InputError(where + ": a matrix has a malformed small data element");
-        p += 8;
-        continue;
-      }
-      const std::size_t size = u32(buf, p + 4);
-      if (size > end - p - 8) throw InputError(where + ": a matrix's sub-element runs past the matrix (corrupted file)");
-      p += 8 + ((size + 7) & ~std::size_t{7});
-    }
-  };
-  std::size_t at = 128;
-  while (at + 8 <= data.size()) {
-    const std::uint32_t type = u32(data, at);
-    const std::size_t nbytes = u32(data, at + 4);
-    if (nbytes > data.size() - at - 8) {
-      throw InputError(where + ": an element claims " + std::to_string(nbytes) + " bytes past the end of the file "
-                       "(truncated or corrupted)");
-    }
-    if (type == kCompressed) {
-      std::string inflated(std::min<std::size_t>(kMaxInflated, std::max<std::size_t>(64, nbytes * 16)), '\0');
-      z_stream z{};
-      if (inflateInit(&z) != Z_OK) throw InputError(where + ": zlib failed");
-      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data() + at + 8));
-      z.avail_in = static_cast<uInt>(nbytes);
-      int rc = Z_OK;
-      std::size_t out = 0;
-      while (rc == Z_OK) {
-        if (out == inflated.size()) {
-          if (inflated.size() >= kMaxInflated) break;
-          inflated.resize(std::min(kMaxInflated, inflated.size() * 2));
-        }
-        z.next_out = reinterpret_cast<Bytef*>(inflated.data() + out);
-        z.avail_out = static_cast<uInt>(inflated.size() - out);
-        rc = inflate(&z, Z_NO_FLUSH);
-        out = inflated.size() - z.avail_out;
-      }
-      inflateEnd(&z);
-      if (rc != Z_STREAM_END) throw InputError(where + ": a compressed element does not inflate (corrupted or over 256 MB)");
-      inflated.resize(out);
-      if (out < 8 || u32(inflated, 4) > out - 8) throw InputError(where + ": a compressed element is inconsistent");
-      if (u32(inflated, 0) == kMatrix) check_matrix(inflated, 0, u32(inflated, 4));
-      at += 8 + nbytes;  // compressed elements are not padded
-    } else {
-      if (type == kMatrix) check_matrix(data, at, nbytes);
-      at += 8 + ((nbytes + 7) & ~std::size_t{7});
-    }
-  }
 }
 
 }  // namespace
@@ -263,7 +161,7 @@ MotionColumns read_motion_at2(const std::filesystem::path& path) {
 MotionColumns read_motion_mat(const std::filesystem::path& path) {
   constexpr std::size_t kMaxMatValues = 200'000'000;
   const std::string file = path.string();
-  check_mat_v5_sizes(path);
+  mat_file::check_mat_file(path, "motion file");
   std::unique_ptr<mat_t, decltype(&Mat_Close)> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY),
                                                    &Mat_Close);
   if (!mat) throw InputError("motion file '" + file + "' is not a readable MATLAB .mat file");

@@ -1,0 +1,176 @@
+// The structural check that runs before matio reads a MATLAB file: files MATLAB and matio write
+// pass it whatever they hold beside the record (structs, cells, text, empty arrays, compressed or
+// not); corrupted sizes that would make matio allocate what a header claims are refused first.
+#include <catch2/catch.hpp>
+#include <matio.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "rths/error.hpp"
+#include "rths/io/data_paths.hpp"
+#include "rths/io/mat_file_check.hpp"
+#include "rths/io/motion_files.hpp"
+#include "test_util.hpp"
+
+using namespace rths;
+
+namespace {
+
+std::string read_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); }
+
+std::uint32_t get_u32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, bytes.data() + at, 4);
+  return v;
+}
+
+/// Writes `first` (a variable matio builds), then a 2×5 record named "motionAccel", with matio.
+void write_with_matio(const std::filesystem::path& p, matvar_t* first, matio_compression compression) {
+  mat_t* mat = Mat_CreateVer(p.string().c_str(), nullptr, MAT_FT_MAT5);
+  REQUIRE(mat != nullptr);
+  if (first != nullptr) {
+    REQUIRE(Mat_VarWrite(mat, first, compression) == 0);
+    Mat_VarFree(first);
+  }
+  double record[10] = {0.0, 0.1, 0.01, 0.2, 0.02, -0.3, 0.03, 0.1, 0.04, 0.0};  // column-major 2×5
+  std::size_t dims[2] = {2, 5};
+  matvar_t* motion = Mat_VarCreate("motionAccel", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, record, 0);
+  REQUIRE(Mat_VarWrite(mat, motion, compression) == 0);
+  Mat_VarFree(motion);
+  Mat_Close(mat);
+}
+
+matvar_t* scalar(const char* name, double value) {
+  std::size_t dims[2] = {1, 1};
+  return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &value, 0);  // copies the value
+}
+
+/// A 1×1 struct {gain = 2.5, note = 'abc', inner = {1×2 cell: 1.0, empty}}.
+matvar_t* nested_struct() {
+  std::size_t one[2] = {1, 1}, two[2] = {1, 2}, text_dims[2] = {1, 3}, empty[2] = {0, 0};
+  const char* fields[] = {"gain", "note", "inner"};
+  matvar_t* s = Mat_VarCreateStruct("settings", 2, one, fields, 3);
+  Mat_VarSetStructFieldByName(s, "gain", 0, scalar("gain", 2.5));
+  char text[] = "abc";
+  Mat_VarSetStructFieldByName(s, "note", 0, Mat_VarCreate("note", MAT_C_CHAR, MAT_T_UINT8, 2, text_dims, text, 0));
+  matvar_t* cell = Mat_VarCreate("inner", MAT_C_CELL, MAT_T_CELL, 2, two, nullptr, 0);
+  Mat_VarSetCell(cell, 0, scalar("", 1.0));
+  Mat_VarSetCell(cell, 1, Mat_VarCreate("", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, empty, nullptr, 0));
+  Mat_VarSetStructFieldByName(s, "inner", 0, cell);
+  return s;
+}
+
+/// A 1×2 cell {1.0, 2.0} named "c".
+matvar_t* small_cell() {
+  std::size_t two[2] = {1, 2};
+  matvar_t* cell = Mat_VarCreate("c", MAT_C_CELL, MAT_T_CELL, 2, two, nullptr, 0);
+  Mat_VarSetCell(cell, 0, scalar("", 1.0));
+  Mat_VarSetCell(cell, 1, scalar("", 2.0));
+  return cell;
+}
+
+}  // namespace
+
+TEST_CASE("MATLAB files with structs, cells, text and empty arrays beside the record pass the check") {
+  test::TempDir dir;
+  for (const auto compression : {MAT_COMPRESSION_NONE, MAT_COMPRESSION_ZLIB}) {
+    INFO("compression " << compression);
+    const auto p = dir.path() / "record.mat";
+    write_with_matio(p, nested_struct(), compression);
+    CHECK_NOTHROW(mat_file::check_mat_file(p));
+    const auto cols = read_motion_mat(p);
+    REQUIRE(cols.time_s.size() == 5);
+    CHECK(cols.time_s[4] == 0.04);
+    CHECK(cols.accel_mps2[2] == -0.3);  // m/s², as stored
+    write_with_matio(p, small_cell(), compression);
+    CHECK(read_motion_mat(p).time_s.size() == 5);
+  }
+  // The benchmark's own files, written by MATLAB: the cases (structs) and the records.
+  for (const auto& e : std::filesystem::directory_iterator(data_directory() / "benchmark")) {
+    if (e.path().extension() != ".mat") continue;
+    INFO(e.path());
+    CHECK_NOTHROW(mat_file::check_mat_file(e.path()));
+  }
+}
+
+TEST_CASE("a .mat file whose sizes would make matio allocate what they claim is refused first") {
+  test::TempDir dir;
+  const auto p = dir.path() / "bad.mat";
+  // Uncompressed, a matio file is the 128-byte header, then the first variable's miMATRIX tag
+  // (type, bytes) at 128, its flags element at 136 and its dimensions element at 152 (data at
+  // 160), then its name.
+  write_with_matio(p, small_cell(), MAT_COMPRESSION_NONE);
+  const std::string good = read_bytes(p);
+  REQUIRE(get_u32(good, 128) == 14);
+  REQUIRE(get_u32(good, 152) == 5);
+  REQUIRE(get_u32(good, 164) == 2);
+
+  auto refused = [&](const std::string& bytes, const char* expected) {
+    write_bytes(p, bytes);
+    CHECK_THROWS_WITH(mat_file::check_mat_file(p, "motion file"), Catch::Contains("motion file '" + p.string() + "'") &&
+                                                                      Catch::Contains(expected));
+    CHECK_THROWS_AS(read_motion_mat(p), InputError);
+  };
+  std::string bytes = good;
+  put_u32(bytes, 164, 1'000'000);  // a 1×10^6 cell in a few hundred bytes
+  refused(bytes, "more parts than its bytes can hold");
+  bytes = good;
+  put_u32(bytes, 132, 0);  // a top-level array of 0 bytes: matio would read the next one's tag as its flags
+  refused(bytes, "an array's flags is missing");
+  bytes = good;
+  put_u32(bytes, 156, 0xfffffff0);  // dimensions claiming 4 GB (matio: a rank of 10^9)
+  refused(bytes, "an array's dimensions claims");
+  bytes = good;
+  put_u32(bytes, 144, 16);  // the array class: a function handle
+  refused(bytes, "function handle");
+  bytes = good;
+  bytes.resize(bytes.size() - 9);
+  refused(bytes, "past the end of the file");
+
+  // Every input the fuzzer found to exhaust memory is refused by the check, before matio.
+  int ooms = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RTHS_SOURCE_DIR) / "fuzz/regressions/motion_mat")) {
+    if (e.path().filename().string().rfind("oom-", 0) != 0) continue;
+    INFO(e.path());
+    CHECK_THROWS_AS(mat_file::check_mat_file(e.path()), InputError);
+    ++ooms;
+  }
+  CHECK(ooms >= 4);
+}
+
+TEST_CASE("cells nested deeper than the limit and arrays of more than 64 dimensions are refused") {
+  test::TempDir dir;
+  const auto p = dir.path() / "deep.mat";
+  std::size_t one[2] = {1, 1};
+  matvar_t* inner = scalar("", 1.0);
+  for (int depth = 0; depth < mat_file::kMaxDepth + 2; ++depth) {
+    matvar_t* cell = Mat_VarCreate(depth == mat_file::kMaxDepth + 1 ? "deep" : "", MAT_C_CELL, MAT_T_CELL, 2, one, nullptr, 0);
+    Mat_VarSetCell(cell, 0, inner);
+    inner = cell;
+  }
+  write_with_matio(p, inner, MAT_COMPRESSION_NONE);
+  CHECK_THROWS_WITH(mat_file::check_mat_file(p), Catch::Contains("nested more than 32 deep"));
+
+  std::vector<std::size_t> dims(80, 1);
+  double value = 1.0;
+  write_with_matio(p, Mat_VarCreate("wide", MAT_C_DOUBLE, MAT_T_DOUBLE, 80, dims.data(), &value, 0), MAT_COMPRESSION_NONE);
+  CHECK_THROWS_WITH(mat_file::check_mat_file(p), Catch::Contains("2 to 64 miINT32 values"));
+  dims.resize(64);
+  write_with_matio(p, Mat_VarCreate("wide", MAT_C_DOUBLE, MAT_T_DOUBLE, 64, dims.data(), &value, 0), MAT_COMPRESSION_NONE);
+  CHECK_NOTHROW(mat_file::check_mat_file(p));
+}
