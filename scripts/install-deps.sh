@@ -11,6 +11,7 @@ packages=(
   catch2
   python3-h5py python3-numpy python3-matplotlib
   clang libclang-rt-14-dev
+  texlive-latex-base texlive-latex-recommended poppler-utils
 )
 
 missing=()

@@ -208,12 +208,12 @@ TEST_CASE("summary tables and the paired comparison") {
   CHECK_THAT(text, Catch::Contains("PI-P") && Catch::Contains("J9") && Catch::Contains("CI95"));
   const auto latex = render(summary_tables(r, TableFormat::kLatex), TableFormat::kLatex);
   CHECK_THAT(latex, Catch::Contains("\\toprule") && Catch::Contains("\\midrule") && Catch::Contains("$J_1$ (ms)"));
-  CHECK_THAT(latex, Catch::Contains("Evaluation criteria on the nominal plant"));
+  CHECK_THAT(latex, Catch::Contains("J1-J9 on the nominal plant"));
   const auto tables = comparison_tables(r, "SMC", "PI-P");
   REQUIRE(tables.size() == 1);
   REQUIRE(tables[0].rows.size() == 2 * 9);
   // SMC tracks better than PI-P on every sample for J2.
-  CHECK(tables[0].rows[1][2] == "J2");
-  CHECK(tables[0].rows[1][4] == "1.000");
+  CHECK(tables[0].rows[1][2].text == "J2");
+  CHECK(tables[0].rows[1][4].value == 1.0);
   CHECK_THROWS_WITH(comparison_tables(r, "SMC", "LQG"), Catch::Contains("unknown controller 'LQG'"));
 }

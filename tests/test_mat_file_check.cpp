@@ -142,6 +142,16 @@ TEST_CASE("a .mat file whose sizes would make matio allocate what they claim is 
   bytes.resize(bytes.size() - 9);
   refused(bytes, "past the end of the file");
 
+  // A record whose data element holds fewer values than its dimensions claim (matio would read
+  // past it): header, tag, flags (136), dimensions (152), name "motionAccel" (168, 24 bytes),
+  // then the data element at 192.
+  write_with_matio(p, nullptr, MAT_COMPRESSION_NONE);
+  bytes = read_bytes(p);
+  REQUIRE(get_u32(bytes, 192) == 9);  // miDOUBLE
+  REQUIRE(get_u32(bytes, 196) == 80);
+  put_u32(bytes, 196, 72);
+  refused(bytes, "holds 9 values where its dimensions say 10");
+
   // Every input the fuzzer found to exhaust memory is refused by the check, before matio.
   int ooms = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RTHS_SOURCE_DIR) / "fuzz/regressions/motion_mat")) {

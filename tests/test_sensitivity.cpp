@@ -101,17 +101,17 @@ TEST_CASE("a Saltelli study whose J depends on one parameter: the tables say so"
   // Rows for PI-P, case 1, J2: parameters in order a3, beta1, beta2, ke.
   const auto& corr = tables[0].rows;
   REQUIRE(corr.size() == 2 * 2 * 1 * 9 * 4);
-  CHECK(corr[4][3] == "J2");
-  CHECK(corr[4][4] == "a3");
-  CHECK(std::stod(corr[4][5]) > 0.95);  // monotone over the sampled a3 (mostly > 0)
-  CHECK(std::stod(corr[4][7]) > 0.95);
-  CHECK(std::abs(std::stod(corr[5][7])) < 0.15);
+  CHECK(corr[4][3].text == "J2");
+  CHECK(corr[4][4].text == "a3");
+  CHECK(corr[4][5].value > 0.95);  // monotone over the sampled a3 (mostly > 0)
+  CHECK(corr[4][7].value > 0.95);
+  CHECK(std::abs(corr[5][7].value) < 0.15);
   const auto& sob = tables[1].rows;
-  CHECK(sob[4][4] == "a3");
-  CHECK(std::stod(sob[4][5]) == Approx(1.0).margin(0.1));  // S1(a3)
-  CHECK(std::stod(sob[4][8]) == Approx(1.0).margin(0.1));  // ST(a3)
+  CHECK(sob[4][4].text == "a3");
+  CHECK(sob[4][5].value == Approx(1.0).margin(0.1));  // S1(a3)
+  CHECK(sob[4][8].value == Approx(1.0).margin(0.1));  // ST(a3)
   for (int p = 5; p < 8; ++p) {
-    CHECK(std::abs(std::stod(sob[static_cast<std::size_t>(p)][5])) < 0.05);
-    CHECK(std::abs(std::stod(sob[static_cast<std::size_t>(p)][8])) < 0.05);
+    CHECK(std::abs(sob[static_cast<std::size_t>(p)][5].value) < 0.05);
+    CHECK(std::abs(sob[static_cast<std::size_t>(p)][8].value) < 0.05);
   }
 }

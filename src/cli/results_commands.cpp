@@ -13,6 +13,7 @@ struct SummaryArgs {
   std::string results;
   std::string format = "text";
   std::string compare;
+  std::vector<std::string> thresholds;
 };
 
 int run_summary(const SummaryArgs& a) {
@@ -25,6 +26,12 @@ int run_summary(const SummaryArgs& a) {
       throw InputError("--compare '" + a.compare + "': expected two controller labels, A,B");
     }
     auto more = comparison_tables(r, a.compare.substr(0, comma), a.compare.substr(comma + 1));
+    tables.insert(tables.end(), more.begin(), more.end());
+  }
+  if (!a.thresholds.empty()) {
+    std::vector<Threshold> parsed;
+    for (const auto& text : a.thresholds) parsed.push_back(parse_threshold(text));
+    auto more = exceedance_tables(r, parsed);
     tables.insert(tables.end(), more.begin(), more.end());
   }
   fmt::print("{}", render(tables, format));
@@ -91,7 +98,12 @@ Command add_summary_command(CLI::App& app) {
       ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
   sub->add_option("--compare", args->compare,
                   "A,B: paired comparison of controllers A and B (share of samples where A has the lower J, "
-                  "mean difference with 95 % CI)");
+                  "mean and median difference with 95 % CIs, Wilcoxon signed-rank p-value)");
+  sub->add_option("--threshold", args->thresholds,
+                  "J=VALUE (repeatable, e.g. --threshold J4=10): per controller x case x motion, the share of runs "
+                  "with J above VALUE (ms for J1, % otherwise) and its exact Clopper-Pearson 95 % interval; runs that "
+                  "did not finish count as above")
+      ->allow_extra_args(false);
   return [args] { return run_summary(*args); };
 }
 

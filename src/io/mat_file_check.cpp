@@ -19,6 +19,19 @@ constexpr std::uint32_t kInt8 = 1, kInt32 = 5, kUInt32 = 6, kMatrix = 14, kCompr
 constexpr std::uint32_t kCellClass = 1, kStructClass = 2, kObjectClass = 3, kCharClass = 4,
                         kSparseClass = 5, kUInt64Class = 15, kFunctionClass = 16, kOpaqueClass = 17;
 
+/// Bytes of one value of a numeric data type (miINT8 … miUINT64), 0 for the others.
+std::size_t value_bytes(std::uint32_t type) {
+  switch (type) {
+    case 1: case 2: return 1;          // miINT8, miUINT8
+    case 3: case 4: return 2;          // miINT16, miUINT16
+    case 5: case 6: case 7: return 4;  // miINT32, miUINT32, miSINGLE
+    case 9: case 12: case 13: return 8;  // miDOUBLE, miINT64, miUINT64
+    default: return 0;
+  }
+}
+
+std::string fmt_count(double v) { return std::to_string(static_cast<unsigned long long>(v)); }
+
 /// One data element: its type, its data bytes [data, data + size) and where the next one starts.
 struct Element {
   std::uint32_t type = 0;
@@ -80,8 +93,10 @@ class Reader {
     if (dims.type != kInt32 || dims.size % 4 != 0 || dims.size < 8 || dims.size / 4 > kMaxRank) {
       fail("an array's dimensions are not 2 to " + std::to_string(kMaxRank) + " miINT32 values");
     }
+    // The number of values, saturating at +inf (never inf · 0): any zero dimension makes it 0.
     double values = 1.0;
     for (std::size_t k = 0; k < dims.size; k += 4) values *= static_cast<double>(u32(dims.data + k));
+    for (std::size_t k = 0; k < dims.size; k += 4) values = u32(dims.data + k) == 0 ? 0.0 : values;
     const Element name = element(dims.next, end, "an array's name");
     if (name.type != kInt8) fail("an array's name is not miINT8 text");
     std::size_t p = name.next;
@@ -99,7 +114,7 @@ class Reader {
         p = names.next;
       }
       // Each cell, or each field of each element, is a whole array of at least an 8-byte tag.
-      const double parts = values * fields;
+      const double parts = values == 0.0 || fields == 0.0 ? 0.0 : values * fields;
       if (parts * 8.0 > room) fail("a cell or struct array claims more parts than its bytes can hold");
       for (std::size_t k = 0; k < static_cast<std::size_t>(parts); ++k) {
         const Element part = element(p, end, "a cell or field");
@@ -109,6 +124,20 @@ class Reader {
       }
     } else if (array_class >= kCharClass && array_class <= kUInt64Class && array_class != kSparseClass) {
       if (values > room) fail("an array claims more values than its bytes can hold");
+      if (array_class != kCharClass) {  // text may be UTF-8 (variable width); numbers are not
+        // The real part, then (complex) the imaginary part: exactly one value of its type each.
+        const bool complex = (u32(flags.data) & 0x0800) != 0;
+        for (int part = 0; part < (complex ? 2 : 1); ++part) {
+          const Element data = element(p, end, "an array's data");
+          const std::size_t width = value_bytes(data.type);
+          if (width == 0) fail("an array's data has no numeric type");
+          if (static_cast<double>(data.size) != values * static_cast<double>(width)) {
+            fail("an array's data holds " + std::to_string(data.size / width) + " values where its dimensions say " +
+                 fmt_count(values));
+          }
+          p = data.next;
+        }
+      }
     }
     while (p < end) p = element(p, end, "an array's data").next;
   }

@@ -184,7 +184,13 @@ MotionColumns read_motion_mat(const std::filesystem::path& path) {
     const bool preferred = name.size() >= 5 && name.compare(name.size() - 5, 5, "Accel") == 0;
     if (!chosen || preferred) {
       VarPtr full(Mat_VarRead(mat.get(), name.c_str()), &Mat_VarFree);
-      if (full && full->data != nullptr) chosen = std::move(full);
+      // Mat_VarRead finds the first variable of that name, which need not be this one: keep it
+      // only if it is the real double matrix of the same size, all its values read.
+      const bool same = full && full->data != nullptr && full->class_type == MAT_C_DOUBLE && !full->isComplex &&
+                        full->rank == 2 && full->dims[0] == info->dims[0] && full->dims[1] == info->dims[1] &&
+                        full->data_size == static_cast<int>(sizeof(double)) &&
+                        full->nbytes >= info->dims[0] * info->dims[1] * sizeof(double);
+      if (same) chosen = std::move(full);
       if (preferred && chosen) break;
     }
   }

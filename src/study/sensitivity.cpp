@@ -37,8 +37,8 @@ double p_value(double r, double dof) {
   return 2.0 * boost::math::cdf(boost::math::complement(boost::math::students_t(dof), t));
 }
 
-std::string fmt_num(double v, int digits = 3) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "nan"; }
-std::string fmt_p(double v) { return std::isfinite(v) ? fmt::format("{:.2e}", v) : "nan"; }
+Cell fmt_num(double v) { return Cell::number(v, 3); }
+Cell fmt_p(double v) { return Cell::p_value(v); }
 
 }  // namespace
 
@@ -201,7 +201,6 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
   corr.title = fmt::format("Study {}: rank correlations of J with the plant parameters ({} samples)", r.study_name, n);
   corr.label = "tab:" + r.study_name + "-rank-correlations";
   corr.headers = {"controller", "case", "motion", "J", "parameter", "Spearman", "p", "PRCC", "p (PRCC)"};
-  corr.numeric = {false, false, false, false, false, true, true, true, true};
   Table sobol;
   const bool saltelli = r.saltelli_base > 0 && !r.design_parameters.empty();
   const std::size_t base = r.saltelli_base;
@@ -211,7 +210,6 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
                               r.study_name, base, bootstrap);
     sobol.label = "tab:" + r.study_name + "-sobol";
     sobol.headers = {"controller", "case", "motion", "J", "parameter", "S1", "S1 low", "S1 high", "ST", "ST low", "ST high"};
-    sobol.numeric = {false, false, false, false, false, true, true, true, true, true, true};
   }
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {

@@ -1,5 +1,6 @@
 #include "rths/study/summary.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fmt/core.h>
 
@@ -8,8 +9,6 @@
 
 namespace rths {
 namespace {
-
-std::string num(double v, int digits = 3) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "nan"; }
 
 std::vector<double> column(const ResultsFile::Combination& c, int j, std::size_t n) {
   std::vector<double> out(n);
@@ -31,35 +30,63 @@ std::size_t index_of(const std::vector<std::string>& v, const std::string& label
   throw InputError(fmt::format("unknown {} '{}': the file has {}", what, label, known));
 }
 
-std::string j_header(int j, TableFormat f) {
-  if (f == TableFormat::kLatex) return j == 0 ? "$J_1$ (ms)" : fmt::format("$J_{}$ (\\%)", j + 1);
-  return j == 0 ? "J1 (ms)" : fmt::format("J{} (%)", j + 1);
+std::string j_latex(int j) { return j == 0 ? "$J_1$ (ms)" : fmt::format("$J_{{{}}}$ (\\%)", j + 1); }
+std::string j_text(int j) { return j == 0 ? "J1 (ms)" : fmt::format("J{} (%)", j + 1); }
+
+/// Runs of a combination that are done (not pending) and, of those, not ok.
+std::pair<std::size_t, std::size_t> done_and_not_ok(const ResultsFile::Combination& c) {
+  std::size_t done = 0, not_ok = 0;
+  for (auto s : c.status) {
+    done += s != kPendingStatus;
+    not_ok += s > 0;
+  }
+  return {done, not_ok};
 }
 
+Cell wilcoxon_p(const SignedRankTest& w) {
+  Cell c = Cell::p_value(w.p_value);
+  if (w.exact) c.latex_note = "e";
+  return c;
+}
+
+/// Half-width of a 95 % CI of the mean, for the decimals of a row.
+double half_width(const SampleStatistics& s) { return 0.5 * (s.ci95_high - s.ci95_low); }
+
 }  // namespace
+
+std::string provenance(const ResultsFile& r) {
+  std::string s = fmt::format("study {} (n = {}, {} sampling, seed {}", r.study_name, r.num_samples, r.method, r.seed);
+  if (!r.complete) s += fmt::format("; partial: {} of {} runs", r.runs_done(), r.run_index().num_runs());
+  return s + ")";
+}
 
 std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
   std::vector<Table> out;
   const std::size_t n = r.num_samples;
+  const std::string from = provenance(r);
   Table t;
-  t.title = fmt::format("Study {}: J statistics over {} samples ({} sampling, seed {}{})", r.study_name, n,
-                        r.method, r.seed, r.complete ? "" : "; INCOMPLETE");
+  t.title = "J statistics per controller, case and motion, " + from +
+            "; CI95: Student-t interval of the mean; decimals follow its half-width";
   t.label = "tab:" + r.study_name + "-statistics";
   t.headers = {"controller", "case", "motion", "J", "n", "not ok", "mean", "std", "min", "p5", "p50", "p95", "max",
                "CI95 low", "CI95 high"};
-  t.numeric = {false, false, false, false, true, true, true, true, true, true, true, true, true, true, true};
+  t.latex_group_columns = 3;
+  t.latex_intervals = {{13, "95 \\% CI"}};
+  t.partial = !r.complete;
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {
       for (std::size_t m = 0; m < r.motions.size(); ++m) {
         const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-        std::size_t not_ok = 0;
-        for (auto s : comb.status) not_ok += s > 0;
+        const auto not_ok = done_and_not_ok(comb).second;
         t.group_starts.push_back(t.rows.size());
         for (int j = 0; j < kNumCriteria; ++j) {
           const auto s = describe(column(comb, j, n));
+          const int d = decimals_for_uncertainty(half_width(s));
           t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", j + 1),
-                            std::to_string(s.count), std::to_string(not_ok), num(s.mean), num(s.std), num(s.min),
-                            num(s.p5), num(s.p50), num(s.p95), num(s.max), num(s.ci95_low), num(s.ci95_high)});
+                            Cell::integer(static_cast<std::int64_t>(s.count)), Cell::integer(static_cast<std::int64_t>(not_ok)),
+                            Cell::number(s.mean, d), Cell::number(s.std, d), Cell::number(s.min, d), Cell::number(s.p5, d),
+                            Cell::number(s.p50, d), Cell::number(s.p95, d), Cell::number(s.max, d),
+                            Cell::number(s.ci95_low, d), Cell::number(s.ci95_high, d)});
         }
       }
     }
@@ -68,34 +95,46 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
     out.push_back(std::move(t));
     return out;
   }
-  // LaTeX: the paper's layout, one table per motion; then the nominal sample's values.
+  // LaTeX: the benchmark papers' layout, per motion: mean ± std of J1–J5 (the specimen's floor:
+  // tracking and accuracy) and of J6–J9 (floors 2 and 3), then the nominal sample's J1–J9.
   const bool has_nominal = n > 0 && r.nominal[0] == 1;
-  for (int kind = 0; kind < (has_nominal ? 2 : 1); ++kind) {
-    for (std::size_t m = 0; m < r.motions.size(); ++m) {
+  struct Part {
+    const char* what;
+    int first, last;  // criteria first..last (0-based, inclusive)
+    bool nominal;
+  };
+  const Part parts[] = {{"J1-J5 (floor 1: tracking and accuracy)", 0, 4, false},
+                        {"J6-J9 (floors 2 and 3)", 5, 8, false},
+                        {"J1-J9 on the nominal plant", 0, 8, true}};
+  for (std::size_t m = 0; m < r.motions.size(); ++m) {
+    for (const Part& part : parts) {
+      if (part.nominal && !has_nominal) continue;
       Table p;
-      p.title = kind == 0 ? fmt::format("Mean $\\pm$ standard deviation of the evaluation criteria over {} samples, {}", n, r.motions[m])
-                          : fmt::format("Evaluation criteria on the nominal plant, {}", r.motions[m]);
-      p.label = fmt::format("tab:{}-{}-{}", r.study_name, r.motions[m], kind == 0 ? "mean" : "nominal");
+      p.title = part.nominal ? fmt::format("{}, {}; {}", part.what, r.motions[m], from)
+                             : fmt::format("Mean ± standard deviation of {}, {}; {}; decimals follow the 95 % CI of the mean",
+                                           part.what, r.motions[m], from);
+      p.label = fmt::format("tab:{}-{}-{}-{}", r.study_name, r.motions[m], part.nominal ? "nominal" : "mean", part.first + 1);
       p.headers = {"Case", "Controller"};
-      p.numeric = {false, false};
-      for (int j = 0; j < kNumCriteria; ++j) {
-        p.headers.push_back(j_header(j, TableFormat::kLatex));
-        p.numeric.push_back(true);
+      p.latex_headers = {"Case", "Controller"};
+      for (int j = part.first; j <= part.last; ++j) {
+        p.headers.push_back(j_text(j));
+        p.latex_headers.push_back(j_latex(j));
       }
+      p.latex_group_columns = 1;
+      p.partial = !r.complete;
       for (std::size_t k = 0; k < r.cases.size(); ++k) {
-        p.group_starts.push_back(p.rows.size());
         for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
           const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-          std::vector<std::string> row = {ci == 0 ? r.cases[k] : "", r.controllers[ci]};
-          for (int j = 0; j < kNumCriteria; ++j) {
-            if (kind == 1) {
-              row.push_back(num(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
+          std::vector<Cell> row = {"Case " + r.cases[k], r.controllers[ci]};
+          for (int j = part.first; j <= part.last; ++j) {
+            if (part.nominal) {
+              row.push_back(Cell::number(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
             } else {
               const auto s = describe(column(comb, j, n));
-              row.push_back(num(s.mean, j == 0 ? 1 : 2) + " $\\pm$ " + num(s.std, j == 0 ? 1 : 2));
+              row.push_back(Cell::plus_minus(s.mean, s.std, decimals_for_uncertainty(half_width(s), 2)));
             }
           }
-          p.rows.push_back(row);
+          p.rows.push_back(std::move(row));
         }
       }
       out.push_back(std::move(p));
@@ -105,13 +144,83 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
   return out;
 }
 
+Threshold parse_threshold(const std::string& text) {
+  const auto bad = [&](const char* why) {
+    return InputError("--threshold '" + text + "': " + why + " (expected J<1-9>=<value>, e.g. J4=10)");
+  };
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq != 2 || (text[0] != 'J' && text[0] != 'j') || text[1] < '1' || text[1] > '9') {
+    throw bad("not a criterion and a value");
+  }
+  Threshold t;
+  t.criterion = text[1] - '1';
+  const char* first = text.data() + eq + 1;
+  const char* last = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(first, last, t.value);
+  if (first == last || ec != std::errc{} || ptr != last || !std::isfinite(t.value)) throw bad("the value is not a finite number");
+  return t;
+}
+
+std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Threshold>& thresholds) {
+  std::vector<Table> out;
+  for (const Threshold& th : thresholds) {
+    Table t;
+    const std::string unit = th.criterion == 0 ? "ms" : "%";
+    t.title = fmt::format("Exceedance of J{} > {} {}: share of runs above the threshold with its exact Clopper-Pearson 95 % "
+                          "interval; runs that did not finish (diverged, error) count as above; {}",
+                          th.criterion + 1, th.value, unit, provenance(r));
+    t.label = fmt::format("tab:{}-exceedance-J{}", r.study_name, th.criterion + 1);
+    t.headers = {"controller", "case", "motion", "J", "threshold", "n", "above", "share above", "CI95 low", "CI95 high"};
+    t.latex_group_columns = 1;
+    t.latex_hidden_columns = {3, 4};
+    t.latex_intervals = {{8, "95 \\% CI"}};
+    t.partial = !r.complete;
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      t.group_starts.push_back(t.rows.size());
+      for (std::size_t k = 0; k < r.cases.size(); ++k) {
+        for (std::size_t m = 0; m < r.motions.size(); ++m) {
+          const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+          std::uint64_t done = 0, above = 0;
+          for (std::size_t i = 0; i < r.num_samples; ++i) {
+            const std::int8_t s = comb.status[i];
+            if (s == kPendingStatus) continue;
+            ++done;
+            const bool finished = s == static_cast<std::int8_t>(RunStatus::kOk) || s == static_cast<std::int8_t>(RunStatus::kForceLimit);
+            const double j = comb.criteria[i * kNumCriteria + static_cast<std::size_t>(th.criterion)];
+            above += !finished || !(j <= th.value);  // NaN J of a finished run: above too
+          }
+          const auto ci95 = clopper_pearson_interval(above, done);
+          const double share = done ? static_cast<double>(above) / static_cast<double>(done) : std::nan("");
+          t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", th.criterion + 1),
+                            Cell::number(th.value, 2), Cell::integer(static_cast<std::int64_t>(done)),
+                            Cell::integer(static_cast<std::int64_t>(above)), Cell::number(share, 3),
+                            Cell::number(ci95.low, 3), Cell::number(ci95.high, 3)});
+        }
+      }
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a, const std::string& b) {
   const std::size_t ia = index_of(r.controllers, a, "controller");
   const std::size_t ib = index_of(r.controllers, b, "controller");
   Table t;
-  t.title = fmt::format("Paired comparison {} vs {} over {} samples (lower J is better)", a, b, r.num_samples);
-  t.headers = {"case", "motion", "J", "pairs", "share " + a + " better", "mean " + a + " - " + b, "CI95 low", "CI95 high"};
-  t.numeric = {false, false, false, true, true, true, true, true};
+  t.title = fmt::format("Paired comparison {} vs {} (lower J is better; pairs where both finished): share of samples "
+                        "where {} is better, mean difference with its paired-t 95 % CI, median difference with its "
+                        "order-statistic 95 % CI, two-sided Wilcoxon signed-rank p-value (exact without ties for at most "
+                        "{} nonzero differences (LaTeX: marked e), otherwise normal approximation with tie and continuity "
+                        "corrections); {}",
+                        a, b, a, kWilcoxonExactMax, provenance(r));
+  t.label = "tab:" + r.study_name + "-compare";
+  t.headers = {"case", "motion", "J", "pairs", "share " + a + " better", "mean " + a + " - " + b, "CI95 low", "CI95 high",
+               "median " + a + " - " + b, "median CI95 low", "median CI95 high", "Wilcoxon p", "Wilcoxon method"};
+  t.latex_headers = {"case", "motion", "J", "pairs", "share", "mean diff.", "", "", "median diff.", "", "", "Wilcoxon $p$", ""};
+  t.latex_group_columns = 2;
+  t.latex_intervals = {{6, "95 \\% CI"}, {9, "95 \\% CI"}};
+  t.latex_hidden_columns = {12};
+  t.partial = !r.complete;
   for (std::size_t k = 0; k < r.cases.size(); ++k) {
     for (std::size_t m = 0; m < r.motions.size(); ++m) {
       t.group_starts.push_back(t.rows.size());
@@ -119,8 +228,12 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
       const auto& cb = r.combinations[r.combination_index(ib, k, m)];
       for (int j = 0; j < kNumCriteria; ++j) {
         const auto c = compare_paired(column(ca, j, r.num_samples), column(cb, j, r.num_samples));
-        t.rows.push_back({r.cases[k], r.motions[m], fmt::format("J{}", j + 1), std::to_string(c.count),
-                          num(c.share_a_better), num(c.mean_difference, 4), num(c.ci95_low, 4), num(c.ci95_high, 4)});
+        const int d = decimals_for_uncertainty(0.5 * (c.ci95_high - c.ci95_low), 4);
+        t.rows.push_back({r.cases[k], r.motions[m], fmt::format("J{}", j + 1), Cell::integer(static_cast<std::int64_t>(c.count)),
+                          Cell::number(c.share_a_better, 3), Cell::number(c.mean_difference, d), Cell::number(c.ci95_low, d),
+                          Cell::number(c.ci95_high, d), Cell::number(c.median_difference.median, d),
+                          Cell::number(c.median_difference.low, d), Cell::number(c.median_difference.high, d),
+                          wilcoxon_p(c.wilcoxon), c.wilcoxon.nonzero == 0 ? "-" : (c.wilcoxon.exact ? "exact" : "normal")});
       }
     }
   }

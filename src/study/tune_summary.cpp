@@ -10,15 +10,17 @@
 namespace rths {
 namespace {
 
-std::string number(double x, bool full) {
-  if (std::isnan(x)) return "-";
-  return full ? fmt::format("{}", x) : fmt::format("{:.4g}", x);
+/// Four significant digits in text (full precision in CSV and JSON, as every number cell).
+Cell number(double x) {
+  const int magnitude = std::isfinite(x) && x != 0.0 ? static_cast<int>(std::floor(std::log10(std::fabs(x)))) : 0;
+  return Cell::number(x, std::clamp(3 - magnitude, 0, 12));
 }
 
 std::string parameters_text(const TuneFile& f, const std::vector<double>& values, bool full) {
   std::string s;
   for (std::size_t i = 0; i < f.parameter_names.size() && i < values.size(); ++i) {
-    s += (s.empty() ? "" : ", ") + f.parameter_names[i] + " = " + number(values[i], full);
+    s += (s.empty() ? "" : ", ") + f.parameter_names[i] + " = " +
+         (full ? fmt::format("{}", values[i]) : number(values[i]).display(TableFormat::kText));
   }
   return s.empty() ? "-" : s;
 }
@@ -40,14 +42,14 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
                              f.motions.size(), f.algorithm, f.seed);
   search.label = "tab:tune-search";
   search.headers = {"", "value"};
-  search.numeric = {false, false};
   search.rows = {
       {"evaluations (global + local)", fmt::format("{} ({} + {}) of budget {}", f.evaluations.size(), global,
                                                    f.evaluations.size() - global, f.budget)},
       {"infeasible (a run not ok)", std::to_string(f.infeasible_count())},
       {"original", parameters_text(f, f.original, full)},
       {"best", fmt::format("evaluation {}: {}", best.index, parameters_text(f, best.parameters, full))},
-      {"best " + f.objective, number(best.objective, full) + (best.feasible ? "" : " (infeasible: no feasible set found)")},
+      {"best " + f.objective, (full ? fmt::format("{}", best.objective) : number(best.objective).display(TableFormat::kText)) +
+                                  (best.feasible ? "" : " (infeasible: no feasible set found)")},
       {"time", fmt::format("{:.1f} s", f.seconds)},
   };
   out.push_back(search);
@@ -61,12 +63,10 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
     v.label = "tab:tune-validation";
     v.headers = {"controller", "role", "parameters", f.objective, "feasible", "runs not ok", "plants not ok",
                  "share not ok, 95 % upper bound"};
-    v.numeric = {false, false, false, true, false, true, true, true};
     for (const auto& e : f.validation) {
       v.rows.push_back({e.label, e.role, e.role == "other" ? "-" : parameters_text(f, e.parameters, full),
-                        number(e.objective, full), e.feasible ? "yes" : "no", std::to_string(e.runs_not_ok),
-                        fmt::format("{}/{}", e.plants_not_ok, e.plants),
-                        full ? number(e.plants_not_ok_upper95, true) : fmt::format("{:.2f} %", 100.0 * e.plants_not_ok_upper95)});
+                        number(e.objective), e.feasible ? "yes" : "no", Cell::integer(static_cast<std::int64_t>(e.runs_not_ok)),
+                        fmt::format("{}/{}", e.plants_not_ok, e.plants), Cell::number(e.plants_not_ok_upper95, 4)});
     }
     out.push_back(v);
 
@@ -84,7 +84,6 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
       p.label = "tab:tune-paired";
       p.headers = {"against", "J", "pairs", "share tuned better", "median difference", "mean difference", "CI95 low",
                    "CI95 high"};
-      p.numeric = {false, false, true, true, true, true, true, true};
       for (const auto& e : f.validation) {
         if (&e == tuned || e.run_records.size() != tuned->run_records.size()) continue;
         for (const int j : objective.criteria()) {
@@ -94,15 +93,9 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
             b.push_back(e.run_records[i].criteria[j]);
           }
           const PairedComparison c = compare_paired(a, b);
-          std::vector<double> d;
-          for (std::size_t i = 0; i < a.size(); ++i) {
-            if (std::isfinite(a[i]) && std::isfinite(b[i])) d.push_back(a[i] - b[i]);
-          }
-          std::sort(d.begin(), d.end());
-          p.rows.push_back({e.label, fmt::format("J{}", j + 1), std::to_string(c.count),
-                            full ? number(c.share_a_better, true) : fmt::format("{:.1f} %", 100.0 * c.share_a_better),
-                            number(percentile_sorted(d, 50.0), full), number(c.mean_difference, full),
-                            number(c.ci95_low, full), number(c.ci95_high, full)});
+          p.rows.push_back({e.label, fmt::format("J{}", j + 1), Cell::integer(static_cast<std::int64_t>(c.count)),
+                            Cell::number(c.share_a_better, 3), number(c.median_difference.median),
+                            number(c.mean_difference), number(c.ci95_low), number(c.ci95_high)});
         }
       }
       out.push_back(p);

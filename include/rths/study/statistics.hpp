@@ -21,11 +21,36 @@ double percentile_sorted(std::span<const double> sorted, double p);
 /// two values, std and the interval are NaN.
 SampleStatistics describe(std::span<const double> values);
 
+/// Wilcoxon's signed-rank test of paired differences d (H0: symmetric about 0), two-sided.
+/// Zero differences are dropped (Wilcoxon's convention) and tied |d| get their mean rank.
+/// Exact null distribution of W+ (enumerated by counting) when at most kWilcoxonExactMax
+/// nonzero differences remain and none tie; otherwise the normal approximation with the tie
+/// correction of the variance, n(n+1)(2n+1)/24 − Σ(t³ − t)/48, and a continuity correction of
+/// 1/2 (Hollander, Wolfe & Chicken, Nonparametric Statistical Methods, 3rd ed., §3.1).
+struct SignedRankTest {
+  std::size_t nonzero = 0;  ///< differences used (zeros dropped)
+  double w_plus = 0.0;      ///< sum of the ranks of the positive differences
+  double p_value = 0.0;     ///< two-sided; NaN without a nonzero difference
+  bool exact = false;       ///< exact distribution (true) or normal approximation
+};
+inline constexpr std::size_t kWilcoxonExactMax = 50;
+SignedRankTest wilcoxon_signed_rank(std::span<const double> d);
+
+/// Distribution-free 95 % interval of a median from order statistics: [x_(k), x_(n+1−k)] with
+/// the largest k such that P(Binomial(n, 1/2) ≤ k − 1) ≤ 0.025 (coverage ≥ 95 %; the sign
+/// test's interval). NaN bounds for n < 6, where no such k exists.
+struct MedianInterval {
+  double median = 0.0, low = 0.0, high = 0.0;
+};
+MedianInterval median_interval_95(std::span<const double> values);
+
 struct PairedComparison {
   std::size_t count = 0;          ///< samples where both are finite
   double share_a_better = 0.0;    ///< fraction with a < b (lower J is better), ties count half
   double mean_difference = 0.0;   ///< mean of a − b
   double ci95_low = 0.0, ci95_high = 0.0;  ///< paired-t 95 % interval of the mean difference
+  MedianInterval median_difference;        ///< median of a − b and its order-statistic 95 % interval
+  SignedRankTest wilcoxon;                 ///< signed-rank test of a − b
 };
 
 /// a[i] and b[i] belong to the same sample; pairs with a NaN are skipped.

@@ -1,5 +1,9 @@
 // The statistics tables of a results file (`rths summary`): per controller × case × motion and
-// per J, and the paired comparison of two controllers.
+// per J, exceedance of thresholds, the paired comparison of two controllers, and convergence.
+//
+// Every table's title says n, the sampling method and the seed; a results file of a study that
+// is still running or was interrupted (ResultsFile::read_partial) gives tables titled
+// "partial: X of Y runs" and flagged `partial` (JSON "partial": true).
 #pragma once
 
 #include <string>
@@ -11,16 +15,37 @@
 namespace rths {
 
 /// Long table (one row per controller, case, motion, J: n, non-ok, mean, std, min, p5, p50,
-/// p95, max, 95 % CI of the mean), and for LaTeX also the paper-layout tables (rows case ×
-/// controller, columns J1–J9: mean ± std per motion, and the nominal sample's values).
+/// p95, max, 95 % CI of the mean; decimals from the CI's half-width), and for LaTeX first the
+/// paper-layout tables (per motion, rows case × controller: mean ± std of J1–J5, of J6–J9, and
+/// the nominal sample's J1–J9).
 std::vector<Table> summary_tables(const ResultsFile& results, TableFormat format);
 
-/// Per case, motion and J: share of samples where A has the lower J, mean difference A − B and
-/// its 95 % CI. Throws InputError when a label is not in the file.
+/// `--threshold J4=10`: criterion index 0..8 and the value (J1 in ms, the others in %).
+struct Threshold {
+  int criterion = 0;
+  double value = 0.0;
+};
+/// Parses "J<1-9>=<finite number>"; InputError naming the text otherwise.
+Threshold parse_threshold(const std::string& text);
+
+/// One table per threshold: per controller × case × motion, n runs done, how many have J above
+/// the threshold (a run that did not finish — diverged or error — counts as above), their share
+/// and its exact Clopper–Pearson 95 % interval. Columns (the JSON keys): controller, case,
+/// motion, J, threshold, n, above, share above, CI95 low, CI95 high.
+std::vector<Table> exceedance_tables(const ResultsFile& results, const std::vector<Threshold>& thresholds);
+
+/// Per case, motion and J: pairs, share of samples where A has the lower J, mean difference
+/// A − B with its paired-t 95 % CI, median difference with its order-statistic 95 % CI, and
+/// the two-sided Wilcoxon signed-rank p-value (exact or normal, said per row). Throws
+/// InputError when a label is not in the file.
 std::vector<Table> comparison_tables(const ResultsFile& results, const std::string& a, const std::string& b);
 
 /// One row per run: sample, controller, case, motion, a3, beta1, beta2, ke, J1..J9, status,
 /// sorted by sample, controller, case, motion; numbers printed to round-trip exactly.
 std::string export_csv(const ResultsFile& results);
+
+/// "Study S (n = 64, monte-carlo sampling, seed 1)" and, for partial files, "; partial: X of Y
+/// runs": the provenance every table title carries.
+std::string provenance(const ResultsFile& results);
 
 }  // namespace rths
