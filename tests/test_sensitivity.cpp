@@ -78,6 +78,26 @@ TEST_CASE("Sobol indices of the Ishigami function match the analytic values") {
     CHECK(idx[i].first <= idx[i].first_high);
     CHECK(idx[i].total_high - idx[i].total_low < 0.15);
   }
+  // An offset far above the spread (as J's mean is above its spread) changes nothing: the
+  // first-order estimator works on centred outputs. Uncentred, S1's interval would widen
+  // with the offset's square.
+  for (const double offset : {1e3, -5e4}) {
+    auto shift = [&](std::vector<double> v) {
+      for (auto& x : v) x += offset;
+      return v;
+    };
+    std::vector<std::vector<double>> fab_shifted;
+    for (const auto& v : fab) fab_shifted.push_back(shift(v));
+    const auto moved = sobol_indices(shift(fa), shift(fb), fab_shifted, 200, 3);
+    for (int i = 0; i < 3; ++i) {
+      INFO("offset " << offset << ", x" << i + 1);
+      CHECK(moved[i].first == Approx(idx[i].first).margin(1e-6));
+      CHECK(moved[i].first_low == Approx(idx[i].first_low).margin(1e-6));
+      CHECK(moved[i].first_high == Approx(idx[i].first_high).margin(1e-6));
+      CHECK(moved[i].total == Approx(idx[i].total).margin(1e-6));
+      CHECK(moved[i].total_high == Approx(idx[i].total_high).margin(1e-6));
+    }
+  }
 }
 
 TEST_CASE("a Saltelli study whose J depends on one parameter: the tables say so") {

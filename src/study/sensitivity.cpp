@@ -139,7 +139,7 @@ std::vector<SobolIndices> sobol_indices(std::span<const double> f_a, std::span<c
       double s1 = 0.0, st = 0.0;
       for (auto k : use) {
         const std::size_t r = rows[k];
-        s1 += f_b[r] * (f_ab[i][r] - f_a[r]);
+        s1 += (f_b[r] - mean) * (f_ab[i][r] - f_a[r]);  // centred: invariant to an additive constant
         st += std::pow(f_a[r] - f_ab[i][r], 2);
       }
       first[i] = s1 / n / var;

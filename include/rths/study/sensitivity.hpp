@@ -34,8 +34,13 @@ struct SobolIndices {
   double total = 0.0, total_low = 0.0, total_high = 0.0;  ///< S_Ti and its bootstrap 95 % interval
 };
 
-/// First-order (Saltelli 2010) and total (Jansen 1999) indices from the model outputs on the
-/// design blocks: f(A), f(B) and f(AB_i), each of N values. Rows with a NaN are dropped. The
+/// First-order (Saltelli et al. 2010, Table 2 (b)) and total (Jansen 1999) indices from the
+/// model outputs on the design blocks: f(A), f(B) and f(AB_i), each of N values. The
+/// first-order estimator is applied to outputs centred by the mean of f(A) and f(B) of the same
+/// (re)sample, (1/N) Σ (f_B − f̂0)(f_ABi − f_A) / V̂, as Sobol' (2001) recommends: uncentred, its
+/// variance grows with the square of the outputs' mean, and J's mean (tens of %) dwarfs its
+/// spread. Centred, both estimates and their intervals are invariant to an additive constant
+/// (up to rounding). Rows with a NaN are dropped. The
 /// intervals are percentile intervals over `bootstrap` resamples of the rows, drawn by a
 /// counter-based generator from `seed` (so they are reproducible).
 std::vector<SobolIndices> sobol_indices(std::span<const double> f_a, std::span<const double> f_b,
