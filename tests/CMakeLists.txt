@@ -89,6 +89,11 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
   set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
                        ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
                        LABELS no-sanitizer)
+  # Every LaTeX table rths writes compiles cleanly in a plain article (TeX Live, poppler-utils).
+  add_test(NAME "every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)
+  set_tests_properties("every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
+                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
 endif()

@@ -166,9 +166,12 @@ MotionColumns read_motion_mat(const std::filesystem::path& path) {
                                                    &Mat_Close);
   if (!mat) throw InputError("motion file '" + file + "' is not a readable MATLAB .mat file");
   using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
-  VarPtr chosen(nullptr, &Mat_VarFree);
+  // Pass 1, headers only: the variable to read is the first real double 2×N or N×2 matrix whose
+  // name ends in "Accel", else the first such matrix.
+  std::size_t chosen_index = 0, index = 0;
+  bool found = false;
   std::string names;
-  while (true) {
+  for (;; ++index) {
     VarPtr info(Mat_VarReadNextInfo(mat.get()), &Mat_VarFree);
     if (!info) break;
     const std::string name = info->name ? info->name : "";
@@ -180,27 +183,34 @@ MotionColumns read_motion_mat(const std::filesystem::path& path) {
       throw InputError("motion file '" + file + "', variable '" + name + "': " + std::to_string(info->dims[0]) + "×" +
                        std::to_string(info->dims[1]) + " is larger than a ground-motion record can be");
     }
-    if (info->class_type != MAT_C_DOUBLE || info->isComplex || !two_d) continue;
+    if (info->class_type != MAT_C_DOUBLE || info->isComplex || info->isLogical || !two_d) continue;
     const bool preferred = name.size() >= 5 && name.compare(name.size() - 5, 5, "Accel") == 0;
-    if (!chosen || preferred) {
-      VarPtr full(Mat_VarRead(mat.get(), name.c_str()), &Mat_VarFree);
-      // Mat_VarRead finds the first variable of that name, which need not be this one: keep it
-      // only if it is the real double matrix of the same size, all its values read.
-      const bool same = full && full->data != nullptr && full->class_type == MAT_C_DOUBLE && !full->isComplex &&
-                        full->rank == 2 && full->dims[0] == info->dims[0] && full->dims[1] == info->dims[1] &&
-                        full->data_size == static_cast<int>(sizeof(double)) &&
-                        full->nbytes >= info->dims[0] * info->dims[1] * sizeof(double);
-      if (same) chosen = std::move(full);
-      if (preferred && chosen) break;
+    if (!found || preferred) {
+      chosen_index = index;
+      found = true;
+      if (preferred) break;
     }
   }
-  if (!chosen) {
+  if (!found) {
     throw InputError("motion file '" + file + "': no real double 2×N or N×2 matrix found (variables: " +
                      (names.empty() ? std::string("none") : names) + ")");
   }
+  // Pass 2: that variable's header again, then its values into a buffer of its size (not
+  // Mat_VarRead by name, which would read the first variable of that name, whatever it is).
+  Mat_Rewind(mat.get());
+  VarPtr chosen(nullptr, &Mat_VarFree);
+  for (std::size_t i = 0; i <= chosen_index; ++i) chosen.reset(Mat_VarReadNextInfo(mat.get()));
+  if (!chosen || chosen->rank != 2) throw InputError("motion file '" + file + "': cannot read its variables again");
   const std::size_t rows = chosen->dims[0];
   const std::size_t cols = chosen->dims[1];
-  const auto* data = static_cast<const double*>(chosen->data);  // column-major
+  std::vector<double> values(rows * cols);  // column-major
+  int start[2] = {0, 0}, stride[2] = {1, 1};
+  int edge[2] = {static_cast<int>(rows), static_cast<int>(cols)};
+  if (Mat_VarReadData(mat.get(), chosen.get(), values.data(), start, stride, edge) != 0) {
+    throw InputError("motion file '" + file + "', variable '" + chosen->name + "': its values cannot be read "
+                     "(truncated or corrupted)");
+  }
+  const double* data = values.data();
   MotionColumns out;
   const bool by_rows = rows == 2;  // 2×N: row 1 time, row 2 acceleration
   const std::size_t n = by_rows ? cols : rows;

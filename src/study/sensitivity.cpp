@@ -201,15 +201,19 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
   corr.title = fmt::format("Study {}: rank correlations of J with the plant parameters ({} samples)", r.study_name, n);
   corr.label = "tab:" + r.study_name + "-rank-correlations";
   corr.headers = {"controller", "case", "motion", "J", "parameter", "Spearman", "p", "PRCC", "p (PRCC)"};
+  corr.latex_group_columns = 3;
   Table sobol;
   const bool saltelli = r.saltelli_base > 0 && !r.design_parameters.empty();
   const std::size_t base = r.saltelli_base;
   const std::size_t offset = n > 0 && r.nominal[0] == 1 ? 1 : 0;
   if (saltelli) {
-    sobol.title = fmt::format("Study {}: Sobol indices (Saltelli design, N = {}, {} bootstrap resamples, 95 % intervals)",
+    sobol.title = fmt::format("Study {}: Sobol indices (Saltelli design, N = {}, {} bootstrap resamples, 95 % percentile intervals; first order on centred outputs)",
                               r.study_name, base, bootstrap);
     sobol.label = "tab:" + r.study_name + "-sobol";
     sobol.headers = {"controller", "case", "motion", "J", "parameter", "S1", "S1 low", "S1 high", "ST", "ST low", "ST high"};
+    sobol.latex_headers = {"", "", "", "J", "parameter", "$S_1$", "", "", "$S_T$", "", ""};
+    sobol.latex_group_columns = 3;
+    sobol.latex_intervals = {{6, "95 \\% interval"}, {9, "95 \\% interval"}};
   }
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {

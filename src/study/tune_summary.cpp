@@ -63,6 +63,8 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
     v.label = "tab:tune-validation";
     v.headers = {"controller", "role", "parameters", f.objective, "feasible", "runs not ok", "plants not ok",
                  "share not ok, 95 % upper bound"};
+    v.latex_headers = {"controller", "role", "parameters", latex_escape(f.objective), "feasible",
+                       "\\shortstack{runs\\\\not ok}", "\\shortstack{plants\\\\not ok}", "\\shortstack{95 \\% upper\\\\bound}"};
     for (const auto& e : f.validation) {
       v.rows.push_back({e.label, e.role, e.role == "other" ? "-" : parameters_text(f, e.parameters, full),
                         number(e.objective), e.feasible ? "yes" : "no", Cell::integer(static_cast<std::int64_t>(e.runs_not_ok)),
@@ -84,6 +86,8 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
       p.label = "tab:tune-paired";
       p.headers = {"against", "J", "pairs", "share tuned better", "median difference", "mean difference", "CI95 low",
                    "CI95 high"};
+      p.latex_headers = {"against", "J", "pairs", "share better", "median diff.", "mean diff.", "", ""};
+      p.latex_intervals = {{6, "95 \\% CI"}};
       for (const auto& e : f.validation) {
         if (&e == tuned || e.run_records.size() != tuned->run_records.size()) continue;
         for (const int j : objective.criteria()) {
