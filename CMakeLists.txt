@@ -91,6 +91,7 @@ add_library(rths_core SHARED
   src/io/results_file.cpp
   src/io/table.cpp
   src/study/distribution.cpp
+  src/study/results_so_far.cpp
   src/study/sampler.cpp
   src/study/study.cpp
   src/study/campaign.cpp

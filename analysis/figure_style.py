@@ -56,3 +56,43 @@ def per_criterion_main(argv, doc, figures):
         for stem, fig in figures(results, criterion).items():
             save(fig, args.out, stem, args.formats.split(","))
     return 0
+
+
+def panel_grid(n, width_in=None, height_in=1.9, max_cols=2):
+    """A grid of n panels (at most max_cols per row), the unused ones hidden; returns (fig, axes
+    as a flat list of n)."""
+    cols = min(n, max_cols)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(width_in or COLUMN_WIDTH_IN * (1 if cols == 1 else 2), height_in * rows),
+                             squeeze=False)
+    flat = [axes[i // cols][i % cols] for i in range(rows * cols)]
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def log_if_wide(ax, values, decades=1.0):
+    """Switches the y axis to log when the positive values span more than `decades` decades
+    (e.g. force-limited runs far above the rest); returns True when it did."""
+    import numpy as np
+
+    v = np.asarray([x for x in values if np.isfinite(x)])
+    if len(v) and v.min() > 0 and np.log10(v.max() / v.min()) > decades:
+        ax.set_yscale("log")
+        return True
+    return False
+
+
+# Runs that did not finish ok, drawn apart from the distributions of those that did.
+FORCE_LIMIT_MARKER = {"marker": "^", "markersize": 3.5, "markerfacecolor": "none", "linestyle": "none"}
+STOPPED_MARKER = {"marker": "x", "markersize": 4, "linestyle": "none"}
+
+
+def add_not_ok_entries(handles, labels, force_limit, stopped):
+    """Legend entries that count the runs drawn apart: force limit reached, diverged or error."""
+    for count, text, marker in ((force_limit, "force limit reached", FORCE_LIMIT_MARKER),
+                                (stopped, "diverged or error (no J)", STOPPED_MARKER)):
+        if count:
+            handles.append(plt.Line2D([], [], color="0.3", **marker))
+            labels.append("%s: %d runs" % (text, count))
+    return handles, labels

@@ -57,6 +57,17 @@ class Results:
         if isinstance(obj, h5py.Group) and name.split("/")[-1].startswith("sample_"):
             self.histories.append("histories/" + name)
 
+    def split_by_status(self, controller, case, motion, criterion):
+        """The run's J split by status (codes of docs/results-format.md): `ok` (finished within the
+        force limit), `force_limit` (finished, J values of those runs), and `stopped` (diverged or
+        error: no J, only their number); pending runs are left out."""
+        j = CRITERIA.index(criterion)
+        run = self.runs[(controller, case, motion)]
+        col, status = run["J"][:, j], run["status"]
+        return {"ok": col[(status == 0) & np.isfinite(col)],
+                "force_limit": col[(status == 1) & np.isfinite(col)],
+                "stopped": int(np.count_nonzero(status >= 2))}
+
     def values(self, controller, case, motion, criterion):
         """J values of the finished runs (NaN dropped) and the nominal run's value (or None)."""
         j = CRITERIA.index(criterion)

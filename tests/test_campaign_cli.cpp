@@ -8,15 +8,27 @@
 #include <thread>
 #include <unistd.h>
 
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
 #include "campaign_fixture.hpp"
 #include "child_process.hpp"
+#include "rths/study/results_so_far.hpp"
 
 namespace {
 
-int run_cli(const std::string& args) {
-  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >/dev/null 2>&1").c_str());
+int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
+  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+/// Kills a held child when the test ends, however it ends.
+struct KillAtExit {
+  pid_t pid;
+  ~KillAtExit() {
+    if (pid > 0 && kill(pid, SIGKILL) == 0) rths::test::wait_exit(pid);
+  }
+};
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -91,4 +103,58 @@ TEST_CASE("summary and export reject files that are not rths results") {
   CHECK(run_cli("summary " + junk.string()) == 2);
   CHECK(run_cli("export " + junk.string()) == 2);
   CHECK(run_cli("summary " + (dir.path() / "missing.h5").string()) == 2);
+}
+
+TEST_CASE("summary, export and report read a running study from its journal, say partial, and leave it undisturbed") {
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
+  const std::string study = (dir.path() / "study.toml").string();
+  const auto ref = dir.path() / "ref.h5";
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + ref.string()) == 0);
+  REQUIRE(run_cli("export " + ref.string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+
+  const auto out = dir.path() / "running.h5";
+  const auto journal = dir.path() / "running.h5.journal";
+  const auto notify = dir.path() / "held";
+  const pid_t child = rths::test::spawn({"run", study, "--threads", "2", "--progress", "none", "--batch-runs", "4",
+                                         "--output", out.string()},
+                                        rths::test::hold_env("commit-2", notify));
+  KillAtExit guard{child};
+  int code = 0;
+  REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+  // The child holds after its 2nd commit: the journal has those runs, and no results file exists.
+  REQUIRE_FALSE(std::filesystem::exists(out));
+  const std::string journal_before = slurp(journal);
+  const std::string json_path = (dir.path() / "partial.json").string();
+  REQUIRE(run_cli("summary " + out.string() + " --format json --threshold J4=20", json_path) == 0);
+  const auto tables = nlohmann::json::parse(slurp(json_path));
+  const rths::ResultsFile partial = rths::read_results_so_far(out);
+  const std::uint64_t done = partial.runs_done();
+  const std::uint64_t total = partial.run_index().num_runs();
+  CHECK(done >= 2);
+  CHECK(done < total);
+  REQUIRE(tables.size() == 2);
+  for (const auto& t : tables) {
+    CHECK(t["partial"] == true);
+    CHECK_THAT(t["title"].get<std::string>(), Catch::Contains(fmt::format("partial: {} of {} runs", done, total)));
+  }
+  REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "partial.csv").string()) == 0);
+  const std::string csv = slurp(dir.path() / "partial.csv");
+  std::size_t pending = 0;
+  for (std::size_t p = csv.find(",pending\n"); p != std::string::npos; p = csv.find(",pending\n", p + 1)) ++pending;
+  CHECK(pending == total - done);
+  REQUIRE(run_cli("report " + out.string() + " --out " + (dir.path() / "report").string() + " --no-figures") == 0);
+  CHECK_THAT(slurp(dir.path() / "report" / "README.md"), Catch::Contains(fmt::format("partial: {} of {} runs", done, total)));
+  CHECK_THAT(slurp(dir.path() / "report" / "summary.md"), Catch::Contains("partial:"));
+  // Reading changed nothing: the journal is byte for byte as before, and the study goes on.
+  CHECK(slurp(journal) == journal_before);
+  kill(child, SIGKILL);
+  CHECK(rths::test::wait_exit(child) == -SIGKILL);
+  guard.pid = 0;
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + out.string()) == 0);
+  REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "resumed.csv").string()) == 0);
+  CHECK(slurp(dir.path() / "resumed.csv") == slurp(dir.path() / "ref.csv"));
+  REQUIRE(run_cli("summary " + out.string() + " --format json", json_path) == 0);
+  CHECK_FALSE(nlohmann::json::parse(slurp(json_path))[0].contains("partial"));
+  CHECK(run_cli("summary " + (dir.path() / "nothing.h5").string()) != 0);
 }

@@ -152,15 +152,47 @@ TEST_CASE("a .mat file whose sizes would make matio allocate what they claim is 
   put_u32(bytes, 196, 72);
   refused(bytes, "holds 9 values where its dimensions say 10");
 
-  // Every input the fuzzer found to exhaust memory is refused by the check, before matio.
+  // Every input the fuzzer found to exhaust memory through a header is refused by the check,
+  // before matio (oom-148f… is well formed: it is the reader's case below).
   int ooms = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RTHS_SOURCE_DIR) / "fuzz/regressions/motion_mat")) {
-    if (e.path().filename().string().rfind("oom-", 0) != 0) continue;
+    const std::string name = e.path().filename().string();
+    if (name.rfind("oom-", 0) != 0 || name.rfind("oom-148f", 0) == 0) continue;
     INFO(e.path());
     CHECK_THROWS_AS(mat_file::check_mat_file(e.path()), InputError);
     ++ooms;
   }
   CHECK(ooms >= 4);
+}
+
+TEST_CASE("the reader reads the record it inspected, not the first variable of the same name") {
+  // Two variables named motionAccel: an int32 2×5 first (not a record), then the real double
+  // record. Reading by name would find the first; the reader takes the second's own values.
+  // matio refuses to write a name twice: the file is spliced from two (header, then elements).
+  test::TempDir dir;
+  const auto p = dir.path() / "twins.mat";
+  std::int32_t ints[10] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  std::size_t dims[2] = {2, 5};
+  mat_t* mat = Mat_CreateVer((dir.path() / "ints.mat").string().c_str(), nullptr, MAT_FT_MAT5);
+  REQUIRE(mat != nullptr);
+  matvar_t* first = Mat_VarCreate("motionAccel", MAT_C_INT32, MAT_T_INT32, 2, dims, ints, 0);
+  REQUIRE(Mat_VarWrite(mat, first, MAT_COMPRESSION_NONE) == 0);
+  Mat_VarFree(first);
+  Mat_Close(mat);
+  write_with_matio(dir.path() / "record.mat", nullptr, MAT_COMPRESSION_NONE);
+  write_bytes(p, read_bytes(dir.path() / "ints.mat") + read_bytes(dir.path() / "record.mat").substr(128));
+  CHECK_NOTHROW(mat_file::check_mat_file(p));
+  const auto cols = read_motion_mat(p);
+  REQUIRE(cols.time_s.size() == 5);
+  CHECK(cols.time_s[1] == 0.01);
+  CHECK(cols.accel_mps2[2] == -0.3);
+  // The fuzzer's case (a sparse twin whose read would have allocated 4 GB): refused or read, in bounds.
+  const auto twin = std::filesystem::path(RTHS_SOURCE_DIR) / "fuzz/regressions/motion_mat/oom-148f106e36b6908c1eaec19e40fb9afa44d6fa61";
+  try {
+    CHECK(read_motion_mat(twin).time_s.size() == 5);
+  } catch (const InputError&) {
+    SUCCEED("refused");
+  }
 }
 
 TEST_CASE("cells nested deeper than the limit and arrays of more than 64 dimensions are refused") {

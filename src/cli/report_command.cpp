@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/study/results_so_far.hpp"
 #include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
 #include "rths/study/tune_summary.hpp"
@@ -125,30 +126,49 @@ int run_tune_report(const ReportArgs& a) {
 }
 
 int run_report(const ReportArgs& a) {
-  if (TuneFile::is_tune_file(a.results)) return run_tune_report(a);
-  const ResultsFile r = ResultsFile::read(a.results);
+  std::error_code ec;
+  if (std::filesystem::exists(a.results, ec) && TuneFile::is_tune_file(a.results)) return run_tune_report(a);
+  const ResultsFile r = read_results_so_far(a.results);
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
+  // The figures read an HDF5 file: for a study that is running or was interrupted, the runs so
+  // far are written into the report's folder for them.
+  std::string source = a.results;
+  if (!r.complete) {
+    source = (out / "results-so-far.h5").string();
+    r.write(source);
+  }
   write_file(out / "summary.md", render(summary_tables(r, TableFormat::kMarkdown), TableFormat::kMarkdown));
   write_file(out / "summary.tex", render(summary_tables(r, TableFormat::kLatex), TableFormat::kLatex));
   write_file(out / "summary.csv", render(summary_tables(r, TableFormat::kCsv), TableFormat::kCsv));
+  const Table convergence = convergence_table_all(r);
+  const bool monte_carlo = !convergence.rows.empty();
+  if (monte_carlo) write_file(out / "convergence.csv", render({convergence}, TableFormat::kCsv));
   const auto sensitivity = sensitivity_tables(r, a.bootstrap);
   write_file(out / "sensitivity.md", render(sensitivity, TableFormat::kMarkdown));
   write_file(out / "sensitivity.tex", render(sensitivity, TableFormat::kLatex));
   std::string index = fmt::format(
-      "# Report: study {}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}).\n\n"
+      "# Report: study {}{}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}).\n\n"
       "- `summary.md`, `summary.tex`, `summary.csv`: statistics of J1-J9 per controller, case and motion "
       "(the .tex adds the paper-layout tables; booktabs)\n"
       "- `sensitivity.md`, `sensitivity.tex`: Spearman and partial rank correlations{}\n",
-      r.study_name, a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit,
+      r.study_name,
+      r.complete ? "" : fmt::format(" (partial: {} of {} runs; runs so far in `results-so-far.h5`)", r.runs_done(), r.run_index().num_runs()),
+      a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit,
       r.saltelli_base ? ", Sobol indices" : "");
   if (!a.no_figures) {
     const auto dir = analysis_directory();
     const auto figures = (out / "figures").string();
-    run_script(dir, "plot_distributions.py", quote(a.results) + " --out " + quote(figures));
-    run_script(dir, "plot_parameters.py", quote(a.results) + " --out " + quote(figures));
-    if (r.study_text.find("[histories]") != std::string::npos && r.study_text.find("keep = \"none\"") == std::string::npos) {
-      run_script(dir, "plot_history.py", quote(a.results) + " --all --out " + quote(figures));
+    run_script(dir, "plot_distributions.py", quote(source) + " --out " + quote(figures));
+    run_script(dir, "plot_parameters.py", quote(source) + " --out " + quote(figures));
+    // Histories are written with the complete results (replayed at the end of the run).
+    if (r.complete && r.study_text.find("[histories]") != std::string::npos && r.study_text.find("keep = \"none\"") == std::string::npos) {
+      run_script(dir, "plot_history.py", quote(source) + " --all --out " + quote(figures));
+    }
+    if (monte_carlo) {
+      run_script(dir, "plot_convergence.py", quote((out / "convergence.csv").string()) + " --out " + quote(figures));
+      index += "- `convergence.csv`, `figures/convergence_J2`, `figures/convergence_J4`: the 95 % CI half-width of each "
+               "mean against the number of samples (was N enough?)\n";
     }
     index += "- `figures/box_J*.{png,pdf}`, `figures/ecdf_J*`: distributions of each criterion, nominal plant marked\n"
              "- `figures/parameters_J*`: each criterion against a3, beta1, beta2, k_e\n"

@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/study/results_so_far.hpp"
 #include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
 
@@ -14,10 +15,11 @@ struct SummaryArgs {
   std::string format = "text";
   std::string compare;
   std::vector<std::string> thresholds;
+  std::string convergence;
 };
 
 int run_summary(const SummaryArgs& a) {
-  const ResultsFile r = ResultsFile::read(a.results);
+  const ResultsFile r = read_results_so_far(a.results);
   const auto format = *parse_table_format(a.format);
   std::vector<Table> tables = summary_tables(r, format);
   if (!a.compare.empty()) {
@@ -34,6 +36,10 @@ int run_summary(const SummaryArgs& a) {
     auto more = exceedance_tables(r, parsed);
     tables.insert(tables.end(), more.begin(), more.end());
   }
+  if (!a.convergence.empty()) {
+    auto more = convergence_tables(r, parse_criterion(a.convergence, "--convergence"));
+    tables.insert(tables.end(), more.begin(), more.end());
+  }
   fmt::print("{}", render(tables, format));
   return 0;
 }
@@ -45,8 +51,12 @@ struct ExportArgs {
 };
 
 int run_export(const ExportArgs& a) {
-  const ResultsFile r = ResultsFile::read(a.results);
+  const ResultsFile r = read_results_so_far(a.results);
   const std::string csv = export_csv(r);
+  if (!r.complete) {
+    fmt::print(stderr, "rths: partial: {} of {} runs (the others have status 'pending')\n", r.runs_done(),
+               r.run_index().num_runs());
+  }
   if (a.output.empty()) {
     fmt::print("{}", csv);
   } else {
@@ -65,7 +75,7 @@ struct SensitivityArgs {
 };
 
 int run_sensitivity(const SensitivityArgs& a) {
-  const ResultsFile r = ResultsFile::read(a.results);
+  const ResultsFile r = read_results_so_far(a.results);
   fmt::print("{}", render(sensitivity_tables(r, a.bootstrap), *parse_table_format(a.format)));
   return 0;
 }
@@ -104,6 +114,9 @@ Command add_summary_command(CLI::App& app) {
                   "with J above VALUE (ms for J1, % otherwise) and its exact Clopper-Pearson 95 % interval; runs that "
                   "did not finish count as above")
       ->allow_extra_args(false);
+  sub->add_option("--convergence", args->convergence,
+                  "J (e.g. J4): running mean of J and its 95 % CI half-width at n = 8, 16, 32, ... and all samples, per "
+                  "controller x case x motion (Monte Carlo designs; for others, why not)");
   return [args] { return run_summary(*args); };
 }
 

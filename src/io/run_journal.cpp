@@ -11,18 +11,72 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
+constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
 constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
-constexpr std::size_t kHeaderBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
+constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytes = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMaxMessage = 1000;
 
-std::string header(const std::string& hash, std::uint64_t runs) {
-  std::string h(kMagic, 8);
+/// Magic, study hash and run count: the part of the header a journal must match.
+std::string prefix(const char* magic, const std::string& hash, std::uint64_t runs) {
+  std::string h(magic, 8);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
   put(h, runs);
+  return h;
+}
+
+std::string header(const std::string& hash, std::uint64_t runs, const std::string& study_path, const std::string& text) {
+  std::string h = prefix(kMagic, hash, runs);
+  put(h, static_cast<std::uint32_t>(study_path.size()));
+  h += study_path;
+  put(h, static_cast<std::uint32_t>(text.size()));
+  h += text;
+  put(h, journal::crc(h.data(), h.size()));
+  return h;
+}
+
+/// The parsed header: its length (0 while it is not complete), and the study it names (v3).
+struct Header {
+  std::size_t bytes = 0;
+  std::optional<JournalStudy> study;
+};
+
+Header parse_header(const std::string& data, const std::filesystem::path& path) {
+  Header h;
+  if (data.size() < kPrefixBytes) return h;  // killed before the header was complete: empty journal
+  if (data.compare(0, 8, kMagicVersion1, 8) == 0) {
+    throw InputError("journal '" + path.string() + "' was written by an older rths that numbered runs otherwise; "
+                     "finish it with that version, or use --overwrite to start again");
+  }
+  const bool v2 = data.compare(0, 8, kMagicVersion2, 8) == 0;
+  if (!v2 && data.compare(0, 8, kMagic, 8) != 0) throw InputError("'" + path.string() + "' is not an rths journal");
+  const char* p = data.data() + 24;
+  JournalStudy study;
+  study.study_hash = data.substr(8, 16);
+  study.num_runs = get<std::uint64_t>(p);
+  if (v2) {
+    h.bytes = kPrefixBytes;
+    return h;
+  }
+  std::size_t pos = kPrefixBytes;
+  for (std::string* field : {&study.study_path, &study.study_text}) {
+    if (pos + 4 > data.size()) return h;
+    p = data.data() + pos;
+    const auto n = get<std::uint32_t>(p);
+    if (pos + 4 + n > data.size()) return h;
+    field->assign(data, pos + 4, n);
+    pos += 4 + n;
+  }
+  if (pos + 4 > data.size()) return h;
+  p = data.data() + pos;
+  if (get<std::uint32_t>(p) != journal::crc(data.data(), pos)) {
+    throw InputError("journal '" + path.string() + "': its header is corrupted; use --overwrite to start again");
+  }
+  h.bytes = pos + 4;
+  h.study = std::move(study);
   return h;
 }
 
@@ -48,19 +102,16 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
                                         std::uint64_t num_runs, std::uint64_t* good_bytes) {
   const std::string data = journal::read_all(path);
   std::vector<JournalRecord> out;
-  if (data.size() < kHeaderBytes) {  // killed before the header was complete: empty journal
+  const Header h = parse_header(data, path);
+  if (h.bytes == 0) {
     if (good_bytes) *good_bytes = 0;
     return out;
   }
-  if (data.compare(0, 8, kMagicVersion1, 8) == 0) {
-    throw InputError("journal '" + path.string() + "' was written by an older rths that numbered runs otherwise; "
-                     "finish it with that version, or use --overwrite to start again");
-  }
-  if (data.compare(0, kHeaderBytes, header(study_hash, num_runs)) != 0) {
+  if (data.compare(8, 24, prefix(kMagic, study_hash, num_runs), 8, 24) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
                      "this study file); use --overwrite to discard it");
   }
-  std::size_t pos = kHeaderBytes;
+  std::size_t pos = h.bytes;
   while (pos + kFixedRecordBytes + 4 <= data.size()) {
     const char* p = data.data() + pos;
     JournalRecord record;
@@ -88,15 +139,17 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
 }
 
 RunJournal::RunJournal(const std::filesystem::path& path, const std::string& study_hash,
-                       std::uint64_t num_runs, std::vector<JournalRecord>& existing) {
+                       std::uint64_t num_runs, std::vector<JournalRecord>& existing, const std::string& study_path,
+                       const std::string& study_text) {
   std::error_code ec;
   std::uint64_t good = 0;
   if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good);
-  if (good < kHeaderBytes) {
-    good = 0;
-    existing.clear();
-  }
-  file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs));
+  if (good == 0) existing.clear();
+  file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs, study_path, study_text));
+}
+
+std::optional<JournalStudy> RunJournal::read_study(const std::filesystem::path& path) {
+  return parse_header(journal::read_all(path), path).study;
 }
 
 RunJournal::~RunJournal() = default;

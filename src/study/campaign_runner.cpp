@@ -402,7 +402,8 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
 
   std::vector<JournalRecord> journaled;
-  RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled);
+  RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled,
+                     study.path.empty() ? std::string() : std::filesystem::absolute(study.path).string(), study.text);
   ResumeState state = resume_state(campaign, options, previous, journaled, summary);
   state.results.shard_index = options.shard_index;
   state.results.shard_count = options.shard_count;

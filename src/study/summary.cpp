@@ -161,6 +161,13 @@ Threshold parse_threshold(const std::string& text) {
   return t;
 }
 
+int parse_criterion(const std::string& text, const std::string& option) {
+  if (text.size() != 2 || (text[0] != 'J' && text[0] != 'j') || text[1] < '1' || text[1] > '9') {
+    throw InputError(option + " '" + text + "': expected a criterion J1 ... J9");
+  }
+  return text[1] - '1';
+}
+
 std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Threshold>& thresholds) {
   std::vector<Table> out;
   for (const Threshold& th : thresholds) {
@@ -238,6 +245,99 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
     }
   }
   return {t};
+}
+
+namespace {
+
+/// Why partial means of a design are not estimates, or "" when they are (Monte Carlo).
+std::string partial_means_invalid(const ResultsFile& r) {
+  if (r.method == "latin-hypercube") {
+    return "Latin hypercube sampling stratifies each parameter over all N samples: the first n of them are not a "
+           "Latin hypercube of size n (their strata are those of N), so their mean is not an estimate with a "
+           "known interval. Run the study again with a larger samples count, or use method = \"monte-carlo\" to "
+           "watch convergence.";
+  }
+  if (r.method == "saltelli") {
+    return "A Saltelli design's samples are blocks (A, B, AB_i) of the base size N: a prefix of them is not a "
+           "sample of the plant distribution, so its mean is not an estimate. Judge N by the width of the Sobol "
+           "intervals of rths sensitivity instead.";
+  }
+  return "";
+}
+
+/// The rows of one criterion's convergence for one combination, appended to `t`.
+void convergence_rows(const ResultsFile& r, std::size_t ci, std::size_t k, std::size_t m, int j, Table& t) {
+  const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+  std::vector<double> values;
+  std::size_t taken = 0;  // random samples looked at (done, nominal left out)
+  auto row = [&] {
+    const auto s = describe(values);
+    const double half = 0.5 * (s.ci95_high - s.ci95_low);
+    const int d = decimals_for_uncertainty(half);
+    t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", j + 1),
+                      Cell::integer(static_cast<std::int64_t>(taken)), Cell::integer(static_cast<std::int64_t>(s.count)),
+                      Cell::number(s.mean, d), Cell::number(half, d), Cell::number(100.0 * half / std::fabs(s.mean), 1)});
+  };
+  std::size_t next = 8;
+  for (std::size_t i = 0; i < r.num_samples; ++i) {
+    if (r.nominal[i] == 1 || comb.status[i] == kPendingStatus) continue;
+    ++taken;
+    values.push_back(comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
+    if (taken == next) {
+      row();
+      next *= 2;
+    }
+  }
+  if (taken > 0 && taken != next / 2) row();  // all samples, unless that was the last power of 2
+}
+
+Table convergence_skeleton(const ResultsFile& r, const std::string& what) {
+  Table t;
+  t.title = fmt::format("Convergence of {}: running mean over the first n random samples (nominal sample left out, "
+                        "runs that did not finish skipped) and the half-width of its Student-t 95 % CI; {}",
+                        what, provenance(r));
+  t.label = "tab:" + r.study_name + "-convergence";
+  t.headers = {"controller", "case", "motion", "J", "n", "finished", "mean", "CI95 half-width", "half-width (% of mean)"};
+  t.latex_group_columns = 3;
+  t.partial = !r.complete;
+  return t;
+}
+
+}  // namespace
+
+std::vector<Table> convergence_tables(const ResultsFile& r, int criterion) {
+  if (const std::string why = partial_means_invalid(r); !why.empty()) {
+    Table t;
+    t.title = fmt::format("Convergence of J{} is not shown for a {} design; {}", criterion + 1, r.method, provenance(r));
+    t.headers = {"why"};
+    t.rows.push_back({why});
+    t.partial = !r.complete;
+    return {t};
+  }
+  Table t = convergence_skeleton(r, fmt::format("J{}", criterion + 1));
+  t.latex_hidden_columns = {3};
+  for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+    for (std::size_t k = 0; k < r.cases.size(); ++k) {
+      for (std::size_t m = 0; m < r.motions.size(); ++m) {
+        t.group_starts.push_back(t.rows.size());
+        convergence_rows(r, ci, k, m, criterion, t);
+      }
+    }
+  }
+  return {t};
+}
+
+Table convergence_table_all(const ResultsFile& r) {
+  Table t = convergence_skeleton(r, "J1-J9");
+  if (!partial_means_invalid(r).empty()) return t;
+  for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+    for (std::size_t k = 0; k < r.cases.size(); ++k) {
+      for (std::size_t m = 0; m < r.motions.size(); ++m) {
+        for (int j = 0; j < kNumCriteria; ++j) convergence_rows(r, ci, k, m, j, t);
+      }
+    }
+  }
+  return t;
 }
 
 std::string export_csv(const ResultsFile& r) {

@@ -18,6 +18,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ANALYSIS = os.path.join(HERE, "..", "..", "analysis")
 sys.path.insert(0, ANALYSIS)
 
+import plot_convergence  # noqa: E402
 import plot_distributions  # noqa: E402
 import plot_history  # noqa: E402
 import plot_parameters  # noqa: E402
@@ -59,7 +60,7 @@ class Distributions(unittest.TestCase):
         fig = plot_distributions.box_figure(r, "J4")
         with h5py.File(RESULTS) as f:
             j = f["runs/SMC/case2/quake/J"][:, 3]
-        nominal = lines_by_gid(fig)["nominal:SMC"]
+        nominal = lines_by_gid(fig)["nominal:SMC:quake"]
         self.assertAlmostEqual(nominal.get_ydata()[1], j[0])  # second group = case 2
         # Medians: boxplot draws one median line per box; find SMC's for case 2 by value.
         medians = [l.get_ydata()[0] for l in fig.axes[0].get_lines() if len(l.get_ydata()) == 2
@@ -195,6 +196,119 @@ class CaseNames(unittest.TestCase):
                            capture_output=True, text=True, env=dict(os.environ, RTHS_PYTHON=fake))
         self.assertIn("No module named 'h5py'", p.stderr)
         self.assertIn("apt-get install python3-h5py", p.stderr)
+
+
+def overlapping_labels(fig):
+    """Pairs of tick labels (x or y, per axes) whose drawn extents overlap."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    pairs = []
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        for labels in (ax.get_xticklabels(), ax.get_yticklabels()):
+            boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in labels
+                     if t.get_visible() and t.get_text()]
+            for i in range(len(boxes)):
+                for j in range(i + 1, len(boxes)):
+                    if boxes[i][1].overlaps(boxes[j][1]):
+                        pairs.append((boxes[i][0], boxes[j][0]))
+    return pairs
+
+
+class AtScale(unittest.TestCase):
+    """A 4 cases x 4 motions study with runs that reach the force limit or diverge: the report's
+    figures stay readable (no overlapping tick labels) and mark the runs that were not ok."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        study = os.path.join(cls.dir.name, "grid.toml")
+        cls.results = os.path.join(cls.dir.name, "grid.h5")
+        with open(study, "w") as f:
+            f.write('name = "grid"\nseed = 3\nsamples = 9\ncases = [1, 2, 3, 4]\n'
+                    'motions = ["el-centro", "kobe", "morgan-hill", "chirp"]\noutput = "%s"\n'
+                    '[controllers.PI-P]\ntype = "pi-p"\n[controllers.soft]\ntype = "pi-p"\nkp = 1.2\n' % cls.results)
+        subprocess.run([RTHS, "run", study, "--progress", "none"], check=True, stderr=subprocess.DEVNULL)
+        cls.r = Results(cls.results)
+        cls.not_ok = {}
+        for key, run in cls.r.runs.items():
+            cls.not_ok[key] = (int(np.count_nonzero(run["status"] == 1)), int(np.count_nonzero(run["status"] >= 2)))
+        assert sum(a + b for a, b in cls.not_ok.values()) > 0, "the study should have runs that are not ok"
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def marked(self, fig, kind, controller, motion):
+        """Number of points in the figure's `kind` markers for a controller and motion."""
+        return sum(len(l.get_xdata()) for ax in fig.axes for l in ax.get_lines()
+                   if (l.get_gid() or "").startswith("%s:%s:" % (kind, controller)) and (l.get_gid() or "").split(":")[-1] == motion
+                   or l.get_gid() == "%s:%s:%s" % (kind, controller, motion))
+
+    def test_box_plots_facet_by_motion_and_mark_runs_not_ok(self):
+        for criterion in ("J4", "J1"):
+            fig = plot_distributions.box_figure(self.r, criterion)
+            self.assertEqual(len([ax for ax in fig.axes if ax.get_visible()]), 4)
+            self.assertEqual(overlapping_labels(fig), [])
+            for c in self.r.controllers:
+                for m in self.r.motions:
+                    limit = sum(self.not_ok[(c, k, m)][0] for k in self.r.cases)
+                    stopped = sum(self.not_ok[(c, k, m)][1] for k in self.r.cases)
+                    self.assertEqual(len(lines_by_gid(fig)["force-limit:%s:%s" % (c, m)].get_xdata()), limit)
+                    self.assertEqual(len(lines_by_gid(fig)["stopped:%s:%s" % (c, m)].get_xdata()), stopped)
+            legend = " ".join(t.get_text() for t in fig.legends[0].get_texts())
+            total_limit = sum(a for a, _ in self.not_ok.values())
+            total_stopped = sum(b for _, b in self.not_ok.values())
+            if total_limit:
+                self.assertIn("force limit reached: %d runs" % total_limit, legend)
+            if total_stopped:
+                self.assertIn("diverged or error (no J): %d runs" % total_stopped, legend)
+            style_close(fig)
+
+    def test_a_panel_spanning_decades_gets_a_log_axis(self):
+        fig = plot_distributions.box_figure(self.r, "J4")
+        for ax, m in zip(fig.axes, self.r.motions):
+            values = np.concatenate([np.concatenate([s["ok"], s["force_limit"]]) for s in
+                                     (self.r.split_by_status(c, k, m, "J4") for c in self.r.controllers for k in self.r.cases)])
+            wide = len(values) and values.min() > 0 and np.log10(values.max() / values.min()) > 1
+            self.assertEqual(ax.get_yscale(), "log" if wide else "linear", m)
+        style_close(fig)
+
+    def test_parameter_figures_one_per_motion_with_runs_not_ok_marked(self):
+        figs = plot_parameters.figures(self.r, "J4")
+        self.assertEqual(set(figs), {"parameters_J4_" + m for m in self.r.motions})
+        for m in self.r.motions:
+            fig = figs["parameters_J4_" + m]
+            self.assertEqual(overlapping_labels(fig), [])
+            for c in self.r.controllers:
+                for k in self.r.cases:
+                    g = lines_by_gid(fig)
+                    self.assertEqual(len(g["force-limit:%s:%s:%s:ke" % (c, k, m)].get_xdata()), self.not_ok[(c, k, m)][0])
+                    self.assertEqual(len(g["stopped:%s:%s:%s:ke" % (c, k, m)].get_xdata()), self.not_ok[(c, k, m)][1])
+                    ok = [col for ax in fig.axes for col in ax.collections if col.get_gid() == "scatter:%s:%s:%s:ke" % (c, k, m)]
+                    status = self.r.runs[(c, k, m)]["status"]
+                    self.assertEqual(len(ok[0].get_offsets()), int(np.count_nonzero((status == 0) & ~self.r.nominal)))
+            style_close(fig)
+
+    def test_report_draws_convergence_and_readable_figures(self):
+        out = os.path.join(self.dir.name, "report")
+        subprocess.run([RTHS, "report", self.results, "--out", out, "--bootstrap", "20"], check=True,
+                       stderr=subprocess.DEVNULL)
+        for name in ("convergence_J4.png", "convergence_J2.pdf", "box_J4.png", "parameters_J4_chirp.png"):
+            self.assertGreater(os.path.getsize(os.path.join(out, "figures", name)), 1000, name)
+        table = plot_convergence.read_table(os.path.join(out, "convergence.csv"))
+        n, mean, half = table[("PI-P", "1", "kobe", "J4")]
+        np.testing.assert_array_equal(n, [8, 9])  # 9 random samples (the nominal one is left out): n = 8, then all
+        fig = plot_convergence.convergence_figure(table, "J4")
+        self.assertEqual(overlapping_labels(fig), [])
+        style_close(fig)
+
+
+def style_close(fig):
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
 
 
 class Tuning(unittest.TestCase):

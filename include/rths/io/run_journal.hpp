@@ -1,8 +1,11 @@
 // The append-only journal of completed runs that makes campaigns resumable. While a study
 // runs, each batch of results is appended and flushed to disk (fdatasync) before it counts as
 // committed; after a kill, the next start reads every whole record back and drops a torn tail.
-// Header: magic "RTHSJNL2" (version 2: runs numbered combination-major, run_index.hpp), study
-// hash (16 hex digits), run count u64. Record layout (little-endian): run index u64, status u8,
+// Header: magic "RTHSJNL3" (runs numbered combination-major, run_index.hpp), study hash (16 hex
+// digits), run count u64, then the study file's path and text (u32 length + bytes each) and a
+// CRC-32 of the header, so that `rths summary`, `export` and `report` can read the results of a
+// study that is still running or was interrupted without its study file. Version 2 journals
+// (no path and text) are still read and appended to. Record layout (little-endian): run index u64, status u8,
 // force flag u8, message length u16, stop time f64, peak force f64, J1..J9 f64, message bytes,
 // CRC-32 of all of it u32.
 #pragma once
@@ -10,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,13 +32,23 @@ struct JournalRecord {
   RunRecord run;
 };
 
+/// The study a journal belongs to, as its header names it.
+struct JournalStudy {
+  std::string study_hash;
+  std::uint64_t num_runs = 0;
+  std::string study_path;  ///< the study file as the run named it (absolute)
+  std::string study_text;  ///< its exact text
+};
+
 class RunJournal {
  public:
   /// Opens `path` for appending, creating it when absent. An existing journal must carry the
   /// same study hash and run count, else InputError. Whole records already in it are returned
   /// through `existing`; a torn or corrupted tail is cut off.
+  /// `study_path` and `study_text` go into the header of a new journal.
   RunJournal(const std::filesystem::path& path, const std::string& study_hash, std::uint64_t num_runs,
-             std::vector<JournalRecord>& existing);
+             std::vector<JournalRecord>& existing, const std::string& study_path = {},
+             const std::string& study_text = {});
   RunJournal(const RunJournal&) = delete;
   RunJournal& operator=(const RunJournal&) = delete;
   ~RunJournal();
@@ -46,6 +60,9 @@ class RunJournal {
   /// Reads a journal without opening it for writing (header checked as above).
   static std::vector<JournalRecord> read(const std::filesystem::path& path, const std::string& study_hash,
                                      std::uint64_t num_runs, std::uint64_t* good_bytes = nullptr);
+  /// The study named in a journal's header; nullopt for a version 2 journal or one whose header
+  /// is not complete yet. InputError when the file is not a journal.
+  static std::optional<JournalStudy> read_study(const std::filesystem::path& path);
 
  private:
   std::unique_ptr<journal::AppendFile> file_;

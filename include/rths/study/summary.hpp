@@ -27,6 +27,8 @@ struct Threshold {
 };
 /// Parses "J<1-9>=<finite number>"; InputError naming the text otherwise.
 Threshold parse_threshold(const std::string& text);
+/// Parses "J<1-9>" into 0..8; InputError naming `option` and the text otherwise.
+int parse_criterion(const std::string& text, const std::string& option);
 
 /// One table per threshold: per controller × case × motion, n runs done, how many have J above
 /// the threshold (a run that did not finish — diverged or error — counts as above), their share
@@ -39,6 +41,15 @@ std::vector<Table> exceedance_tables(const ResultsFile& results, const std::vect
 /// the two-sided Wilcoxon signed-rank p-value (exact or normal, said per row). Throws
 /// InputError when a label is not in the file.
 std::vector<Table> comparison_tables(const ResultsFile& results, const std::string& a, const std::string& b);
+
+/// `--convergence J4`: per controller × case × motion, the running mean of J over the first n
+/// random samples (the nominal sample left out; runs that did not finish skipped) and its 95 %
+/// CI half-width (Student t), absolute and relative to the mean, at n = 8, 16, 32, … and at all
+/// samples. Latin hypercube and Saltelli designs give one table whose single row says why a
+/// partial mean is no estimate there (their first n points are not a design of size n).
+std::vector<Table> convergence_tables(const ResultsFile& results, int criterion);
+/// The same for every criterion J1–J9 in one table (the report's convergence.csv).
+Table convergence_table_all(const ResultsFile& results);
 
 /// One row per run: sample, controller, case, motion, a3, beta1, beta2, ke, J1..J9, status,
 /// sorted by sample, controller, case, motion; numbers printed to round-trip exactly.
