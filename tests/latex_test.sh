@@ -95,7 +95,8 @@ for tex in tex/*.tex; do
   problems=$(grep -E 'Overfull \\hbox|Float too large|LaTeX Warning: (Reference|Label)' "$dir/doc.log" || true)
   if [ -n "$problems" ]; then echo "FAIL $name:"; echo "$problems" | head -n 5; failed=$((failed + 1)); continue; fi
   pdftotext "$dir/doc.pdf" "$dir/doc.txt"
-  markup=$(grep -nE '[\\${}]|textsuperscript|textbackslash' "$dir/doc.txt" || true)
+  # (¡ and ¿ are what OT1 text fonts draw for an unescaped < and >.)
+  markup=$(grep -nE '[\\${}]|¡|¿|textsuperscript|textbackslash' "$dir/doc.txt" || true)
   if [ -n "$markup" ]; then echo "FAIL $name: markup in the PDF's text:"; echo "$markup" | head -n 5; failed=$((failed + 1)); continue; fi
   echo "ok   $name ($(pdfinfo "$dir/doc.pdf" 2>/dev/null | awk '/^Pages/ {print $2}') pages, packages: $packages)"
   checked=$((checked + 1))

@@ -142,13 +142,14 @@ TEST_CASE("CSV and JSON carry every double to the bit and counts as integers") {
 
 TEST_CASE("LaTeX escapes user text and says which packages it needs") {
   Table t;
-  t.title = "Study PI_P 50% & #1 {x} ~ $y$ ± 2";
+  t.title = "Study PI_P 50% & #1 {x} ~ $y$ ± 2 > 1 < 3 | 4";
   t.headers = {"controller", "J4 (%)"};
   t.rows.push_back({"PI_P 50%", Cell::number(-1.5, 1)});
   t.rows.push_back({"a\\b^c", Cell::plus_minus(2.25, 0.5, 2)});
   const std::string latex = render({t}, TableFormat::kLatex);
   CHECK(latex.rfind("% requires: booktabs\n", 0) == 0);
-  CHECK_THAT(latex, Catch::Contains("Study PI\\_P 50\\% \\& \\#1 \\{x\\} \\textasciitilde{} \\$y\\$ $\\pm$ 2"));
+  CHECK_THAT(latex, Catch::Contains("Study PI\\_P 50\\% \\& \\#1 \\{x\\} \\textasciitilde{} \\$y\\$ $\\pm$ 2 \\textgreater{} 1 "
+                                    "\\textless{} 3 \\textbar{} 4"));
   CHECK_THAT(latex, Catch::Contains("PI\\_P 50\\% & $-$1.5"));
   CHECK_THAT(latex, Catch::Contains("a\\textbackslash{}b\\textasciicircum{}c & $2.25 \\pm 0.50$"));
   CHECK_THAT(latex, Catch::Contains("J4 (\\%)"));

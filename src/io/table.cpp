@@ -334,6 +334,9 @@ std::string latex_escape(std::string_view s) {
       case '~': out += "\\textasciitilde{}"; break;
       case '^': out += "\\textasciicircum{}"; break;
       case '\\': out += "\\textbackslash{}"; break;
+      case '<': out += "\\textless{}"; break;  // OT1 text fonts draw < > | as other glyphs
+      case '>': out += "\\textgreater{}"; break;
+      case '|': out += "\\textbar{}"; break;
       default: out += c;
     }
   }

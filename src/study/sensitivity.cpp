@@ -10,6 +10,7 @@
 
 #include "rths/study/sampler.hpp"
 #include "rths/study/statistics.hpp"
+#include "rths/study/summary.hpp"
 
 namespace rths {
 namespace {
@@ -198,7 +199,9 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
     params.push_back(std::move(col));
   }
   Table corr;
-  corr.title = fmt::format("Study {}: rank correlations of J with the plant parameters ({} samples)", r.study_name, n);
+  corr.title = fmt::format("Rank correlations of J with the plant parameters (Spearman; PRCC: partial rank correlation); {}",
+                           provenance(r));
+  corr.partial = !r.complete;
   corr.label = "tab:" + r.study_name + "-rank-correlations";
   corr.headers = {"controller", "case", "motion", "J", "parameter", "Spearman", "p", "PRCC", "p (PRCC)"};
   corr.latex_group_columns = 3;
@@ -207,8 +210,10 @@ std::vector<Table> sensitivity_tables(const ResultsFile& r, int bootstrap) {
   const std::size_t base = r.saltelli_base;
   const std::size_t offset = n > 0 && r.nominal[0] == 1 ? 1 : 0;
   if (saltelli) {
-    sobol.title = fmt::format("Study {}: Sobol indices (Saltelli design, N = {}, {} bootstrap resamples, 95 % percentile intervals; first order on centred outputs)",
-                              r.study_name, base, bootstrap);
+    sobol.title = fmt::format("Sobol indices (Saltelli design, base N = {}, {} bootstrap resamples, 95 % percentile "
+                              "intervals; first order on centred outputs); {}",
+                              base, bootstrap, provenance(r));
+    sobol.partial = !r.complete;
     sobol.label = "tab:" + r.study_name + "-sobol";
     sobol.headers = {"controller", "case", "motion", "J", "parameter", "S1", "S1 low", "S1 high", "ST", "ST low", "ST high"};
     sobol.latex_headers = {"", "", "", "J", "parameter", "$S_1$", "", "", "$S_T$", "", ""};

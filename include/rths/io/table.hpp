@@ -87,7 +87,7 @@ inline constexpr std::size_t kLatexFloatRows = 40;
 /// (and "partial" when set), a row an object keyed by column.
 std::string render(const std::vector<Table>& tables, TableFormat format);
 
-/// Escapes LaTeX specials (_ % & # $ { } ~ ^ \) for text mode, and writes the few non-ASCII
+/// Escapes LaTeX specials (_ % & # $ { } ~ ^ \ < > |) for text mode, and writes the few non-ASCII
 /// symbols rths puts in titles (± × · ≤ ≥ − ² μ) as math.
 std::string latex_escape(std::string_view s);
 
