@@ -65,6 +65,7 @@ add_library(rths_core SHARED
   src/util/utc_time.cpp
   src/io/data_paths.cpp
   src/io/mat_file_check.cpp
+  src/io/mat_matrices.cpp
   src/io/motion_files.cpp
   src/io/hdf5_file.cpp
   src/io/history_datasets.cpp
@@ -80,6 +81,8 @@ add_library(rths_core SHARED
   src/control/smc_controller.cpp
   src/control/parameter_schema.cpp
   src/control/controller_registry.cpp
+  src/control/block_diagram.cpp
+  src/control/blocks_controller.cpp
   src/control/controller_factory.cpp
   src/control/controller_parameters.cpp
   src/control/plugin_loader.cpp

@@ -34,6 +34,7 @@ add_executable(rths_tests
   test_lane_math.cpp
   test_mat_file_check.cpp
   test_tables.cpp
+  test_blocks.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

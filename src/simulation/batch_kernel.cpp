@@ -37,6 +37,13 @@ struct BatchJob {
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
 
+/// The batched form of a controller other than PI-P and SMC: a plug-in's (checked layout), or
+/// a built-in controller that derives from BatchedController (the blocks controller); or null.
+inline const BatchedController* batched_interface(const Controller& controller) {
+  if (const BatchedController* plugin = plugin_batched_form(controller)) return plugin;
+  return dynamic_cast<const BatchedController*>(&controller);
+}
+
 }  // namespace rths
 #endif
 
@@ -55,8 +62,8 @@ void RunBatch(const BatchJob& job, BatchOutput* out) {
     *out = run_loop(job, loop::PiPLaw<BatchLanes>(*pip));
   } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
     *out = run_loop(job, loop::SmcLaw<BatchLanes>(*smc));
-  } else if (const BatchedController* plugin = plugin_batched_form(*job.controller)) {
-    *out = run_loop(job, loop::PluginBatchLaw(*job.controller, *plugin));
+  } else if (const BatchedController* batched = batched_interface(*job.controller)) {
+    *out = run_loop(job, loop::PluginBatchLaw(*job.controller, *batched));
   } else {
     throw std::logic_error("RunBatch: controller '" + job.controller->name() + "' has no batched form");
   }
@@ -120,7 +127,7 @@ void choose_target() {
 
 bool has_batched_form(const Controller& controller) {
   return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller) ||
-         plugin_batched_form(controller) != nullptr;
+         batched_interface(controller) != nullptr;
 }
 
 std::vector<std::string> simd_targets_compiled() {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <fmt/core.h>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <toml.hpp>
 
-#include "rths/error.hpp"
 #include "rths/control/controller_registry.hpp"
+#include "rths/error.hpp"
+#include "rths/io/mat_matrices.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/model/ground_motion.hpp"
 
@@ -155,6 +157,132 @@ void read_controller_parameter(const Reader& r, const ParameterSchema* schema, c
   else r.fail(v, key, "controller parameters are numbers, booleans or strings");
 }
 
+/// A TOML array of numbers (`num = [1.0, 2.0]`), or one number as a 1-vector.
+std::vector<double> read_numbers(const Reader& r, const toml::value& v, const std::string& key) {
+  if (!v.is_array()) return {r.number(v, key)};
+  std::vector<double> out;
+  for (const auto& x : v.as_array()) out.push_back(r.number(x, key));
+  return out;
+}
+
+/// A matrix inline: `a = [[1.0, 2.0], [0.0, 1.0]]` (rows), a row `[1.0, 2.0]`, or a number.
+Eigen::MatrixXd read_matrix(const Reader& r, const toml::value& v, const std::string& key) {
+  if (!v.is_array()) return Eigen::MatrixXd::Constant(1, 1, r.number(v, key));
+  const auto& rows = v.as_array();
+  if (rows.empty()) return Eigen::MatrixXd(0, 0);
+  if (!rows.front().is_array()) {
+    const auto row = read_numbers(r, v, key);
+    return Eigen::Map<const Eigen::RowVectorXd>(row.data(), static_cast<long>(row.size()));
+  }
+  Eigen::MatrixXd m(static_cast<long>(rows.size()), static_cast<long>(rows.front().as_array().size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!rows[i].is_array() || rows[i].as_array().size() != static_cast<std::size_t>(m.cols())) {
+      r.fail(rows[i], key, fmt::format("row {} has another length than row 1 ({} numbers)", i + 1, m.cols()));
+    }
+    const auto row = read_numbers(r, rows[i], key);
+    for (std::size_t j = 0; j < row.size(); ++j) m(static_cast<long>(i), static_cast<long>(j)) = row[j];
+  }
+  return m;
+}
+
+/// [[controllers.LABEL.block]] tables of a `type = "blocks"` entry, and its `output`.
+std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::string& where, const toml::value& t,
+                                                    const std::filesystem::path& base_dir) {
+  auto spec = std::make_shared<BlockDiagramSpec>();
+  spec->where = fmt::format("{}:{}", r.source(), t.location().line());
+  if (const toml::value* o = r.find(t, "output")) spec->output = r.string(*o, where + ".output");
+  const toml::value* blocks = r.find(t, "block");
+  if (!blocks || !blocks->is_array() || blocks->as_array().empty()) {
+    r.fail(t, where, "a blocks controller needs [[" + where + ".block]] tables (name, type, input, ...)");
+  }
+  const std::map<std::string, std::set<std::string>> keys = {
+      {"gain", {"gain"}},
+      {"sum", {}},
+      {"saturation", {"lower", "upper"}},
+      {"ad", {"range", "resolution"}},
+      {"da", {"range", "resolution"}},
+      {"transfer-function", {"num", "den", "domain", "discretize", "ts"}},
+      {"state-space", {"a", "b", "c", "d", "file", "ts"}},
+  };
+  std::size_t index = 0;
+  for (const auto& bt : blocks->as_array()) {
+    const std::string at = fmt::format("{}.block[{}]", where, ++index);
+    r.table(bt, at);
+    BlockSpec b;
+    b.where = fmt::format("{}:{}", r.source(), bt.location().line());
+    const toml::value* name = r.find(bt, "name");
+    const toml::value* type = r.find(bt, "type");
+    if (!name) r.fail(bt, at, "missing key 'name' (its output signal is named after it)");
+    if (!type) r.fail(bt, at, "missing key 'type' (gain, sum, saturation, ad, da, transfer-function, state-space)");
+    b.name = r.string(*name, at + ".name");
+    b.type = r.string(*type, at + ".type");
+    const auto allowed = keys.find(b.type);
+    if (allowed == keys.end()) {
+      r.fail(*type, at + ".type", "unknown block type '" + b.type + "'; expected gain, sum, saturation, ad, da, "
+                                  "transfer-function or state-space");
+    }
+    std::set<std::string> ok = allowed->second;
+    ok.insert({"name", "type", "input", "inputs"});
+    r.check_keys(bt, ok, at);
+    if (const toml::value* v = r.find(bt, "input")) b.inputs.push_back(r.string(*v, at + ".input"));
+    if (const toml::value* v = r.find(bt, "inputs")) {
+      if (!v->is_array()) r.fail(*v, at + ".inputs", "expected an array of signal names, e.g. [\"lead\", \"-x_m\"]");
+      for (const auto& x : v->as_array()) b.inputs.push_back(r.string(x, at + ".inputs"));
+    }
+    auto number = [&](const char* key, double& out) {
+      if (const toml::value* v = r.find(bt, key)) out = r.number(*v, at + "." + key);
+    };
+    number("gain", b.gain);
+    number("lower", b.lower);
+    number("upper", b.upper);
+    number("range", b.converters.range);
+    number("resolution", b.converters.resolution);
+    if (const toml::value* v = r.find(bt, "ts")) {
+      b.ts_s = r.number(*v, at + ".ts");
+      b.has_ts = true;
+    }
+    if (const toml::value* v = r.find(bt, "domain")) b.domain = r.string(*v, at + ".domain");
+    if (const toml::value* v = r.find(bt, "discretize")) b.discretize = r.string(*v, at + ".discretize");
+    if (const toml::value* v = r.find(bt, "num")) b.num = read_numbers(r, *v, at + ".num");
+    if (const toml::value* v = r.find(bt, "den")) b.den = read_numbers(r, *v, at + ".den");
+    if (b.type == "transfer-function" && (b.num.empty() || b.den.empty())) r.fail(bt, at, "needs num and den");
+    if (b.type == "state-space") {
+      const toml::value* file = r.find(bt, "file");
+      const bool inline_abcd = r.find(bt, "a") || r.find(bt, "b") || r.find(bt, "c") || r.find(bt, "d");
+      if (file && inline_abcd) r.fail(*file, at + ".file", "give either file or inline a, b, c, d, not both");
+      if (file) {
+        b.file = resolve(base_dir, r.string(*file, at + ".file"));
+        try {
+          auto m = read_mat_matrices(b.file, {"A", "B", "C", "D"}, {"ts"});
+          b.a = m["A"];
+          b.b = m["B"];
+          b.c = m["C"];
+          b.d = m["D"];
+          if (m.count("ts") && !b.has_ts) {
+            if (m["ts"].size() != 1) r.fail(*file, at + ".file", "variable ts must be a scalar (s)");
+            b.ts_s = m["ts"](0, 0);
+            b.has_ts = true;
+          }
+        } catch (const InputError& e) {
+          r.fail(*file, at + ".file", e.what());
+        }
+      } else {
+        for (const char* k : {"a", "b", "c", "d"}) {
+          if (!r.find(bt, k)) r.fail(bt, at, std::string("missing key '") + k + "' (or file = \"....mat\" with A, B, C, D)");
+        }
+        b.a = read_matrix(r, *r.find(bt, "a"), at + ".a");
+        b.b = read_matrix(r, *r.find(bt, "b"), at + ".b");
+        b.c = read_matrix(r, *r.find(bt, "c"), at + ".c");
+        b.d = read_matrix(r, *r.find(bt, "d"), at + ".d");
+        // A column of B for one input may be written as a row: b = [1.0, 0.0] for 2 states.
+        if (b.b.rows() == 1 && b.b.cols() == b.a.rows() && b.inputs.size() == 1 && b.a.rows() > 1) b.b.transposeInPlace();
+      }
+    }
+    spec->blocks.push_back(std::move(b));
+  }
+  return spec;
+}
+
 ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t,
                                 const std::filesystem::path& base_dir) {
   const std::string where = "controllers." + label;
@@ -176,6 +304,21 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
       r.fail(t, where, "missing key 'type' (" + controller_type_list() + ") or 'plugin' (path of a plug-in .so)");
     }
     e.spec.type = r.string(*type_v, where + ".type");
+    if (e.spec.type == "blocks") {
+      e.spec.parameters = ControllerParameters(fmt::format("controller '{}' (blocks)", label));
+      e.spec.blocks = read_blocks(r, where, t, base_dir);
+      for (const auto& [k, v] : t.as_table()) {
+        const std::string key = where + "." + k;
+        if (k == "type" || k == "output" || k == "block") continue;
+        if (k == "plant_gain") {
+          e.plant_gain = r.number(v, key);
+          if (!(*e.plant_gain > 0.0)) r.fail(v, key, "expected > 0");
+        } else {
+          r.fail(v, key, "unknown key for a blocks controller; expected type, output, block, plant_gain");
+        }
+      }
+      return e;
+    }
     const ControllerType* type = find_controller_type(e.spec.type);
     if (!type) {
       r.fail(*type_v, where + ".type",
@@ -624,6 +767,11 @@ std::vector<std::filesystem::path> Study::named_files() const {
   }
   for (const auto& c : s.controllers) {
     if (!c.spec.plugin.empty()) files.push_back(c.spec.plugin);
+    if (c.spec.blocks) {
+      for (const auto& b : c.spec.blocks->blocks) {
+        if (!b.file.empty()) files.push_back(b.file);
+      }
+    }
     const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
     if (!type) continue;
     for (const auto& p : type->parameters.parameters()) {

@@ -1,0 +1,48 @@
+// A controller built from linear blocks (block_diagram.hpp): `type = "blocks"` in a study.
+//
+// Control law: the diagram's `output` signal is the command y_gc (m). States: the continuous
+// blocks' states are the controller's continuous states (integrated by the loop's RK4, the
+// diagram evaluated at every stage); the discrete blocks' states and held outputs are its
+// discrete states (updated at t_k, controller.hpp's timing contract). No logged signals beyond
+// the loop's own. The 1-lane and batched forms run the same template
+// (BlockDiagram::evaluate), so a run gives the same bits alone or in a batch.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rths/control/batched_controller.hpp"
+#include "rths/control/block_diagram.hpp"
+#include "rths/control/controller.hpp"
+
+namespace rths {
+
+class BlocksController final : public Controller, public BatchedController {
+ public:
+  /// Compiles the diagram at the context's loop step; InputError as BlockDiagram.
+  BlocksController(const ControllerContext& context, const BlockDiagramSpec& spec);
+
+  std::string name() const override { return "blocks"; }
+  int num_continuous_states() const override { return diagram_.num_continuous_states(); }
+  int num_discrete_states() const override { return diagram_.num_discrete_states(); }
+  void update_discrete(const ControllerInputs& in, std::span<const double> xc, std::span<double> xd) const override;
+  double evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
+                  std::span<double> dxc) const override;
+
+  void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
+                       std::span<BatchLanes> xd) const override;
+  void evaluate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc, std::span<const BatchLanes> xd,
+                std::span<BatchLanes> dxc, BatchLanes& y_gc_m) const override;
+
+  const BlockDiagram& diagram() const { return diagram_; }
+
+ private:
+  /// The command after one evaluation of the diagram (kUpdate: step 1 at t_k; else a stage).
+  template <bool kUpdate, class L>
+  L run(const LaneInputs<L>& in, const L* xc, std::conditional_t<kUpdate, L*, const L*> xd, L* dxc) const;
+
+  BlockDiagram diagram_;
+  double dt_s_;
+};
+
+}  // namespace rths
