@@ -268,4 +268,27 @@ TEST_CASE("a blocks study's errors name the file, line and key") {
   const std::string loop_ok = "[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\nnum = [100.0]\nden = [1.0, 100.0]\n"
                               "input = \"e\"\n[[controllers.B.block]]\nname = \"e\"\ntype = \"sum\"\ninputs = [\"x_d\", \"-y\"]\n";
   CHECK_NOTHROW(Study::from_text(study_with(loop_ok), "s.toml"));
+  CHECK(Study::from_text(study_with(loop_ok), "s.toml").warnings.empty());
+  // Unstable poles: the study reads (the controller runs), with a warning naming the block.
+  const Study unstable = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\n"
+                                                     "num = [1.0]\nden = [1.0, -2.0]\ninput = \"x_m\"\n"), "s.toml");
+  REQUIRE(unstable.warnings.size() == 1);
+  CHECK_THAT(unstable.warnings[0], Catch::Contains("s.toml:6: controller 'B' (blocks) has unstable poles (y: s = 2+0i)"));
+  const Study discrete = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\n"
+                                                     "domain = \"z\"\nnum = [1.0]\nden = [1.0, -1.5]\ninput = \"x_m\"\n"), "s.toml");
+  REQUIRE(discrete.warnings.size() == 1);
+  CHECK_THAT(discrete.warnings[0], Catch::Contains("y: z = 1.5"));
+}
+
+TEST_CASE("the blocks example reads its MATLAB file and its compensator tracks the nominal plant") {
+  const Study study = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "examples" / "blocks" / "compare.toml");
+  REQUIRE(study.controllers.size() == 3);
+  REQUIRE(study.controllers[2].spec.type == "blocks");
+  CHECK(study.warnings.empty());
+  const Campaign campaign(study);
+  const auto inv = campaign.run({0, 2, 0, 0});  // sample 0: the nominal plant, case 1
+  const auto smc = campaign.run({0, 1, 0, 0});
+  REQUIRE(inv.status == RunStatus::kOk);
+  CHECK(inv.criteria[3] < 5.0);               // J4 (%), README.md: 3.0 on the nominal plant
+  CHECK(inv.criteria[3] < smc.criteria[3]);
 }

@@ -18,6 +18,11 @@ int run_controllers(const ControllersArgs& a) {
     fmt::print("{}", a.format == "markdown" ? controller_types_markdown() : controller_types_text());
     return 0;
   }
+  if (a.type == "blocks") {  // no parameter schema: the last entry of the full list
+    const std::string all = a.format == "markdown" ? controller_types_markdown() : controller_types_text();
+    fmt::print("{}", all.substr(all.rfind(a.format == "markdown" ? "### `type = \"blocks\"`" : "blocks: ")));
+    return 0;
+  }
   const ControllerType* t = find_controller_type(a.type);
   if (!t) throw InputError("unknown controller type '" + a.type + "': expected " + controller_type_list());
   if (a.format == "markdown") {

@@ -129,6 +129,7 @@ int run_under_mpi(Study study, CampaignRunOptions o) {
 
 int run_run(const RunArgs& a) {
   Study study = Study::from_file(a.study);
+  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
   CampaignRunOptions o;
   o.threads = a.threads;
   o.output = a.output;

@@ -122,6 +122,7 @@ int replay_study_run(const SimulateArgs& a) {
   }
   Campaign campaign(Study::from_file(a.study));
   const Study& st = campaign.study();
+  for (const auto& w : st.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
   auto find = [&](const auto& list, const std::string& label, const char* what) {
     std::string known;
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -194,6 +195,10 @@ ControllerSpec controller_spec(const SimulateArgs& a) {
   if (is_plugin) spec.plugin = a.controller;
   else spec.type = a.controller;
   const ControllerType* type = is_plugin ? nullptr : find_controller_type(a.controller);
+  if (a.controller == "blocks") {
+    throw InputError("--controller 'blocks': a blocks controller is described in a study file; replay one of its runs "
+                     "with --study STUDY.toml --controller LABEL");
+  }
   if (!is_plugin && !type) {
     throw InputError("--controller '" + a.controller + "': expected " + controller_type_list() +
                      " or a plug-in shared library (path/to/libname.so)");

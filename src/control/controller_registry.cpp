@@ -38,10 +38,20 @@ const ControllerType* find_controller_type(const std::string& name) {
   return nullptr;
 }
 
+namespace {
+// The blocks controller has no parameter schema: its diagram is the study's [[...block]] tables.
+constexpr const char* kBlocksSummary =
+    "Linear blocks wired by named signals (gain, sum, saturation, ad, da, transfer-function, state-space), "
+    "from the study file or a MATLAB .mat file";
+constexpr const char* kBlocksKeys =
+    "keys: output (the command signal) and [[controllers.LABEL.block]] tables; see \"Blocks controllers\" in "
+    "docs/study-format.md";
+}  // namespace
+
 std::string controller_type_list() {
   std::string out;
   for (const auto& t : controller_types()) out += (out.empty() ? "" : ", ") + t.name;
-  return out;
+  return out + ", blocks";
 }
 
 std::string controller_types_markdown() {
@@ -49,13 +59,13 @@ std::string controller_types_markdown() {
   for (const auto& t : controller_types()) {
     out += "### `type = \"" + t.name + "\"`\n\n" + t.summary + ".\n\n" + t.parameters.markdown() + "\n";
   }
-  return out;
+  return out + "### `type = \"blocks\"`\n\n" + kBlocksSummary + "; " + kBlocksKeys + ".\n\n";
 }
 
 std::string controller_types_text() {
   std::string out;
   for (const auto& t : controller_types()) out += t.name + ": " + t.summary + "\n" + t.parameters.text() + "\n";
-  return out;
+  return out + "blocks: " + kBlocksSummary + "\n  " + kBlocksKeys + "\n";
 }
 
 void register_controller_type(ControllerType type) {

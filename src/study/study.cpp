@@ -8,6 +8,7 @@
 #include <sstream>
 #include <toml.hpp>
 
+#include "rths/control/blocks_controller.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/io/mat_matrices.hpp"
@@ -352,8 +353,18 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
 
 /// Builds the entry's controller once (plug-ins are loaded here), with the file and line in any
 /// message; the campaign uses this object for every run.
-void build_controller(const Study& s, const std::string& study_tracking_where, ControllerEntry& c) {
+void build_controller(Study& s, const std::string& study_tracking_where, ControllerEntry& c) {
   c.controller = make_controller(c.spec, ControllerContext{});
+  if (const auto* blocks = dynamic_cast<const BlocksController*>(c.controller.get())) {
+    const auto poles = blocks->diagram().unstable_poles();
+    if (!poles.empty()) {
+      std::string list;
+      for (const auto& p : poles) list += (list.empty() ? "" : "; ") + p;
+      s.warnings.push_back(fmt::format("{}: controller '{}' (blocks) has unstable poles ({}); it runs, but check the "
+                                       "design",
+                                       c.where, c.label, list));
+    }
+  }
   const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
   if (tracking == TrackingSignal::kEstimate && c.controller->tracking_estimate_signal() < 0) {
     throw InputError(fmt::format("{}: key 'tracking_signal': 'estimate' applies to controller '{}' ({}), which "

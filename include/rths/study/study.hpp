@@ -109,6 +109,9 @@ struct Study {
   std::optional<TuneSpec> tune;  ///< [tune], read by `rths tune` (`rths run` ignores it)
   /// See hash(); set by the reader (empty: the hash of `text` alone).
   std::string identity_hash;
+  /// What the reader noticed but accepted, "FILE:LINE: ..." each (e.g. a blocks controller with
+  /// unstable poles); the commands print them on stderr.
+  std::vector<std::string> warnings;
 
   std::uint64_t num_samples() const { return perturbed_samples + (nominal_sample ? 1 : 0); }
   /// Names of the parameters that vary (the design's dimensions, in order).
