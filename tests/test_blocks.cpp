@@ -8,13 +8,17 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "rths/control/block_diagram.hpp"
 #include "rths/control/blocks_controller.hpp"
 #include "rths/error.hpp"
+#include "rths/io/results_file.hpp"
 #include "rths/study/campaign.hpp"
+#include "rths/study/campaign_runner.hpp"
 #include "rths/study/study.hpp"
+#include "rths/study/summary.hpp"
 #include "rths/types.hpp"
 #include "test_util.hpp"
 
@@ -234,6 +238,63 @@ TEST_CASE("a state-space block from a MATLAB file written by matio equals the sa
   for (int j = 0; j < kNumCriteria; ++j) CHECK(std::bit_cast<std::uint64_t>(r1.criteria[j]) == std::bit_cast<std::uint64_t>(r2.criteria[j]));
   // The .mat file is part of the study's identity.
   CHECK(s1.hash() != Study::from_text(study_with(inline_abcd), "s.toml", dir.path()).hash());
+  // Column-major as MATLAB stores it: a 2x2 A and a 1x2 C written by matio read back in place,
+  // and the block's response equals the same matrices inline.
+  {
+    mat_t* m2 = Mat_CreateVer((dir.path() / "two.mat").string().c_str(), nullptr, MAT_FT_MAT5);
+    REQUIRE(m2 != nullptr);
+    const double a2[4] = {-10.0, 3.0, -2.0, -20.0};  // column-major: A = [-10 -2; 3 -20]
+    const double b2[2] = {1.0, 0.5}, c2[2] = {4.0, -1.0}, d2[1] = {0.0};
+    std::size_t d22[2] = {2, 2}, d21[2] = {2, 1}, d12[2] = {1, 2};
+    for (const auto& [name, dims, value] : std::vector<std::tuple<const char*, std::size_t*, const double*>>{
+             {"A", d22, a2}, {"B", d21, b2}, {"C", d12, c2}, {"D", one, d2}}) {
+      matvar_t* v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(value), 0);
+      REQUIRE(Mat_VarWrite(m2, v, MAT_COMPRESSION_NONE) == 0);
+      Mat_VarFree(v);
+    }
+    Mat_Close(m2);
+    const Study f = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"two.mat\"\ninput = \"x_m\"\n"),
+                                     (dir.path() / "s.toml").string(), dir.path());
+    const Study i = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\n"
+                                                "a = [[-10.0, -2.0], [3.0, -20.0]]\nb = [[1.0], [0.5]]\nc = [[4.0, -1.0]]\nd = [[0.0]]\n"
+                                                "input = \"x_m\"\n"),
+                                     "s.toml", dir.path());
+    const auto rf = Campaign(f).run({0, 0, 0, 0});
+    const auto ri = Campaign(i).run({0, 0, 0, 0});
+    for (int j = 0; j < kNumCriteria; ++j) CHECK(std::bit_cast<std::uint64_t>(rf.criteria[j]) == std::bit_cast<std::uint64_t>(ri.criteria[j]));
+  }
+  // Not a real double matrix, and non-finite entries: refused naming the variable.
+  {
+    mat_t* m3 = Mat_CreateVer((dir.path() / "bad.mat").string().c_str(), nullptr, MAT_FT_MAT5);
+    REQUIRE(m3 != nullptr);
+    const std::int32_t ints[1] = {3};
+    const double nan_value[1] = {std::nan("")}, unit[1] = {1.0};
+    for (const auto& [name, cls, type, value] : std::vector<std::tuple<const char*, matio_classes, matio_types, const void*>>{
+             {"A", MAT_C_INT32, MAT_T_INT32, ints}, {"B", MAT_C_DOUBLE, MAT_T_DOUBLE, unit},
+             {"C", MAT_C_DOUBLE, MAT_T_DOUBLE, nan_value}, {"D", MAT_C_DOUBLE, MAT_T_DOUBLE, unit}}) {
+      matvar_t* v = Mat_VarCreate(name, cls, type, 2, one, const_cast<void*>(value), 0);
+      REQUIRE(Mat_VarWrite(m3, v, MAT_COMPRESSION_NONE) == 0);
+      Mat_VarFree(v);
+    }
+    Mat_Close(m3);
+    CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"bad.mat\"\ninput = \"x_m\"\n"),
+                                       "s.toml", dir.path()),
+                      Catch::Contains("variable 'A': expected a real double matrix"));
+  }
+  {
+    const double nan_value[1] = {std::nan("")}, unit[1] = {1.0};
+    mat_t* m4 = Mat_CreateVer((dir.path() / "nan.mat").string().c_str(), nullptr, MAT_FT_MAT5);
+    REQUIRE(m4 != nullptr);
+    for (const auto& [name, value] : std::vector<std::pair<const char*, const double*>>{{"A", unit}, {"B", unit}, {"C", nan_value}, {"D", unit}}) {
+      matvar_t* v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, const_cast<double*>(value), 0);
+      REQUIRE(Mat_VarWrite(m4, v, MAT_COMPRESSION_NONE) == 0);
+      Mat_VarFree(v);
+    }
+    Mat_Close(m4);
+    CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"nan.mat\"\ninput = \"x_m\"\n"),
+                                       "s.toml", dir.path()),
+                      Catch::Contains("A, B, C and D must be finite"));
+  }
   CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"none.mat\"\ninput = \"x_m\"\n"), "s.toml", dir.path()),
                     Catch::Contains("s.toml:12: key 'controllers.B.block[1].file'") && Catch::Contains("does not exist"));
   CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"" +
@@ -264,6 +325,9 @@ TEST_CASE("a blocks study's errors name the file, line and key") {
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"integrator\"\ninput = \"x_m\"\n",
           "s.toml:11: key 'controllers.B.block[1].type': unknown block type 'integrator'");
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\nnum = [1.0]\ninput = \"x_m\"\n", "controllers.B.block[1]");
+  refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\ninput = \"x_m\"\n[tune]\ncontroller = \"B\"\nobjective = \"p95(J4)\"\n"
+          "budget = 10\n[tune.parameters.gain]\nlower = 0.5\nupper = 2.0\n",
+          "key 'tune.parameters.gain': controller 'B' is a blocks controller");
   // A strictly proper block breaks a loop: this one runs.
   const std::string loop_ok = "[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\nnum = [100.0]\nden = [1.0, 100.0]\n"
                               "input = \"e\"\n[[controllers.B.block]]\nname = \"e\"\ntype = \"sum\"\ninputs = [\"x_d\", \"-y\"]\n";
@@ -291,4 +355,22 @@ TEST_CASE("the blocks example reads its MATLAB file and its compensator tracks t
   REQUIRE(inv.status == RunStatus::kOk);
   CHECK(inv.criteria[3] < 5.0);               // J4 (%), README.md: 3.0 on the nominal plant
   CHECK(inv.criteria[3] < smc.criteria[3]);
+}
+
+TEST_CASE("a blocks controller with unstable poles runs, and the results file and the summary say so") {
+  test::TempDir dir;
+  const Study study = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\n"
+                                                  "num = [1.0]\nden = [1.0, -2.0]\ninput = \"x_m\"\n"),
+                                       "s.toml");
+  const Campaign campaign(study);
+  ResultsFile r = results_skeleton(campaign);
+  r.store(0, 0, campaign.run({0, 0, 0, 0}));  // it runs (and diverges: a pole at s = +2)
+  r.write(dir.path() / "r.h5");
+  const ResultsFile back = ResultsFile::read(dir.path() / "r.h5");
+  REQUIRE(back.warnings.size() == 1);
+  CHECK_THAT(back.warnings[0], Catch::Contains("unstable poles (y: s = 2+0i)"));
+  const auto tables = summary_tables(back, TableFormat::kText);
+  REQUIRE(tables.size() >= 2);
+  CHECK_THAT(tables[0].title, Catch::Contains("Warnings"));
+  CHECK(tables[0].rows[0][0].text == back.warnings[0]);
 }

@@ -358,6 +358,8 @@ std::vector<double> read_vector(Id parent, const std::string& name) {
   return out;
 }
 
+bool has_attribute(Id object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
+
 std::string read_string_attribute(Id object, const std::string& name) {
   Handle attr(H5Aopen(object, name.c_str(), H5P_DEFAULT));
   if (!attr.valid()) throw InputError("HDF5: no attribute '" + name + "'");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
@@ -54,6 +55,11 @@ void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::Histor
   h5::write_attribute(root, "git_commit", f.git_commit);
   h5::write_attribute(root, "started_at", f.started_at);
   h5::write_attribute(root, "finished_at", f.finished_at);
+  if (!f.warnings.empty()) {
+    std::string lines;
+    for (const auto& w : f.warnings) lines += (lines.empty() ? "" : "\n") + w;
+    h5::write_attribute(root, "warnings", lines);
+  }
   h5::write_attribute(root, "complete", std::int64_t{f.complete ? 1 : 0});
   h5::write_attribute(root, "shard_index", static_cast<std::int64_t>(f.shard_index));
   h5::write_attribute(root, "shard_count", static_cast<std::int64_t>(f.shard_count));
@@ -231,6 +237,10 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.git_commit = h5::read_string_attribute(root, "git_commit");
     f.started_at = h5::read_string_attribute(root, "started_at");
     f.finished_at = h5::read_string_attribute(root, "finished_at");
+    if (h5::has_attribute(root, "warnings")) {
+      std::istringstream lines(h5::read_string_attribute(root, "warnings"));
+      for (std::string w; std::getline(lines, w);) f.warnings.push_back(w);
+    }
     f.complete = h5::read_int_attribute(root, "complete") != 0;
     f.format_version = h5::read_int_attribute(root, "format_version");
     const auto shard_index = h5::read_int_attribute(root, "shard_index");

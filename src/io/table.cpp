@@ -208,6 +208,7 @@ std::string render_latex(const Table& table) {
   const std::size_t ncols = t.headers.size();
   std::string spec;
   for (std::size_t c = 0; c < ncols; ++c) spec += numeric_column(t, c) ? "r" : "l";
+  if (ncols == 1 && !numeric_column(t, 0)) spec = "p{0.95\\linewidth}";  // one column of sentences: wrapped
   std::string header_row;
   for (std::size_t c = 0; c < ncols; ++c) {
     header_row += (c ? " & " : "") + (c < t.latex_headers.size() ? t.latex_headers[c] : latex_escape(t.headers[c]));

@@ -59,6 +59,7 @@ ResultsFile results_skeleton(const Campaign& campaign) {
   f.seed = s.seed;
   f.rths_version = kVersion;
   f.git_commit = kGitCommit;
+  f.warnings = s.warnings;
   for (const auto& p : s.parameters) {
     f.parameter_names.push_back(p.name);
     f.parameter_units.push_back(p.unit);

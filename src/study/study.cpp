@@ -683,6 +683,11 @@ TuneParameter read_tune_parameter(const Reader& r, const std::string& name, cons
   if (!(p.lower < p.upper)) r.fail(*lower, where + ".lower", fmt::format("lower = {} must be < upper = {}", p.lower, p.upper));
   if (p.log && !(p.lower > 0.0)) r.fail(*lower, where + ".lower", "log = true needs lower > 0");
   if (!entry.spec.plugin.empty()) return p;  // a plug-in checks its own parameters when built
+  if (entry.spec.blocks) {
+    r.fail(v, where, fmt::format("controller '{}' is a blocks controller, whose numbers live in its blocks: rths tune "
+                                 "cannot search them yet (tune a built-in type or a plug-in)",
+                                 entry.label));
+  }
   const ControllerType* type = find_controller_type(entry.spec.type);
   const ParameterInfo* info = type ? type->parameters.find(name) : nullptr;
   if (!info) {

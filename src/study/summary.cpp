@@ -62,6 +62,14 @@ std::string provenance(const ResultsFile& r) {
 
 std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
   std::vector<Table> out;
+  if (!r.warnings.empty()) {  // e.g. a blocks controller with unstable poles: said first
+    Table w;
+    w.title = "Warnings from the study file; " + provenance(r);
+    w.headers = {"warning"};
+    for (const auto& text : r.warnings) w.rows.push_back({text});
+    w.partial = !r.complete;
+    out.push_back(std::move(w));
+  }
   const std::size_t n = r.num_samples;
   const std::string from = provenance(r);
   Table t;

@@ -88,6 +88,8 @@ std::vector<std::string> read_string_vector(Id parent, const std::string& name);
 std::string read_string(Id parent, const std::string& name);
 std::int64_t read_int_attribute(Id object, const std::string& name);
 std::string read_string_attribute(Id object, const std::string& name);
+/// True when the object has the attribute (files of older versions may lack newer ones).
+bool has_attribute(Id object, const std::string& name);
 double read_double_attribute(Id object, const std::string& name);
 
 }  // namespace rths::h5

@@ -35,6 +35,9 @@ struct ResultsFile {
   std::int64_t format_version = 2;  ///< as read (1: written by rths 0.1, other shard membership)
   std::uint32_t shard_index = 0;  ///< a shard file holds the runs ≡ shard_index (mod shard_count)
   std::uint32_t shard_count = 1;  ///< 1 for a whole study
+  /// What the study reader noticed but accepted (Study::warnings, e.g. a blocks controller with
+  /// unstable poles); root attribute `warnings`, one per line (absent in older files).
+  std::vector<std::string> warnings;
 
   // What was run (/index).
   std::vector<std::string> parameter_names;   ///< a3, beta1, beta2, ke
