@@ -75,6 +75,32 @@ struct Driver {
   }
 };
 
+/// One variable for write_mat(): name, class and type, size, column-major data.
+struct MatVar {
+  const char* name;
+  matio_classes cls;
+  matio_types type;
+  std::size_t rows, cols;
+  const void* data;
+};
+
+/// Writes the variables to a MATLAB v5 file with matio (as MATLAB's save('-v7') would).
+void write_mat(const std::filesystem::path& p, const std::vector<MatVar>& vars, matio_compression compression = MAT_COMPRESSION_NONE) {
+  mat_t* mat = Mat_CreateVer(p.string().c_str(), nullptr, MAT_FT_MAT5);
+  REQUIRE(mat != nullptr);
+  for (const auto& v : vars) {
+    std::size_t dims[2] = {v.rows, v.cols};
+    matvar_t* m = Mat_VarCreate(v.name, v.cls, v.type, 2, dims, const_cast<void*>(v.data), 0);
+    REQUIRE(Mat_VarWrite(mat, m, compression) == 0);
+    Mat_VarFree(m);
+  }
+  Mat_Close(mat);
+}
+
+MatVar real(const char* name, std::size_t rows, std::size_t cols, const double* data) {
+  return {name, MAT_C_DOUBLE, MAT_T_DOUBLE, rows, cols, data};
+}
+
 std::string study_with(const std::string& blocks, const std::string& output = "y") {
   return "name = \"blocks-test\"\nseed = 1\nsamples = 2\ncases = [1]\nmotions = [\"el-centro\"]\n"
          "[controllers.B]\ntype = \"blocks\"\noutput = \"" + output + "\"\n" + blocks;
@@ -217,15 +243,8 @@ TEST_CASE("a state-space block from a MATLAB file written by matio equals the sa
   // A lead filter as state space: x' = -a0 x + u, y = (b0 - b1 a0) x + b1 u (column-major A, B, C, D).
   const double b1 = 50.0, b0 = 8000.0, a0 = 8000.0;
   const double A[1] = {-a0}, B[1] = {1.0}, C[1] = {b0 - b1 * a0}, D[1] = {b1};
-  mat_t* mat = Mat_CreateVer((dir.path() / "lead.mat").string().c_str(), nullptr, MAT_FT_MAT5);
-  REQUIRE(mat != nullptr);
-  std::size_t one[2] = {1, 1};
-  for (const auto& [name, value] : std::vector<std::pair<const char*, const double*>>{{"A", A}, {"B", B}, {"C", C}, {"D", D}}) {
-    matvar_t* v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, const_cast<double*>(value), 0);
-    REQUIRE(Mat_VarWrite(mat, v, MAT_COMPRESSION_ZLIB) == 0);
-    Mat_VarFree(v);
-  }
-  Mat_Close(mat);
+  write_mat(dir.path() / "lead.mat", {real("A", 1, 1, A), real("B", 1, 1, B), real("C", 1, 1, C), real("D", 1, 1, D)},
+            MAT_COMPRESSION_ZLIB);
   const std::string from_file = "[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"lead.mat\"\ninput = \"x_m\"\n";
   const std::string inline_abcd = "[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\na = [[-8000.0]]\nb = [[1.0]]\n"
                                   "c = [[-392000.0]]\nd = [[50.0]]\ninput = \"x_m\"\n";
@@ -241,18 +260,9 @@ TEST_CASE("a state-space block from a MATLAB file written by matio equals the sa
   // Column-major as MATLAB stores it: a 2x2 A and a 1x2 C written by matio read back in place,
   // and the block's response equals the same matrices inline.
   {
-    mat_t* m2 = Mat_CreateVer((dir.path() / "two.mat").string().c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m2 != nullptr);
     const double a2[4] = {-10.0, 3.0, -2.0, -20.0};  // column-major: A = [-10 -2; 3 -20]
     const double b2[2] = {1.0, 0.5}, c2[2] = {4.0, -1.0}, d2[1] = {0.0};
-    std::size_t d22[2] = {2, 2}, d21[2] = {2, 1}, d12[2] = {1, 2};
-    for (const auto& [name, dims, value] : std::vector<std::tuple<const char*, std::size_t*, const double*>>{
-             {"A", d22, a2}, {"B", d21, b2}, {"C", d12, c2}, {"D", one, d2}}) {
-      matvar_t* v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(value), 0);
-      REQUIRE(Mat_VarWrite(m2, v, MAT_COMPRESSION_NONE) == 0);
-      Mat_VarFree(v);
-    }
-    Mat_Close(m2);
+    write_mat(dir.path() / "two.mat", {real("A", 2, 2, a2), real("B", 2, 1, b2), real("C", 1, 2, c2), real("D", 1, 1, d2)});
     const Study f = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"two.mat\"\ninput = \"x_m\"\n"),
                                      (dir.path() / "s.toml").string(), dir.path());
     const Study i = Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\n"
@@ -265,32 +275,17 @@ TEST_CASE("a state-space block from a MATLAB file written by matio equals the sa
   }
   // Not a real double matrix, and non-finite entries: refused naming the variable.
   {
-    mat_t* m3 = Mat_CreateVer((dir.path() / "bad.mat").string().c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m3 != nullptr);
     const std::int32_t ints[1] = {3};
-    const double nan_value[1] = {std::nan("")}, unit[1] = {1.0};
-    for (const auto& [name, cls, type, value] : std::vector<std::tuple<const char*, matio_classes, matio_types, const void*>>{
-             {"A", MAT_C_INT32, MAT_T_INT32, ints}, {"B", MAT_C_DOUBLE, MAT_T_DOUBLE, unit},
-             {"C", MAT_C_DOUBLE, MAT_T_DOUBLE, nan_value}, {"D", MAT_C_DOUBLE, MAT_T_DOUBLE, unit}}) {
-      matvar_t* v = Mat_VarCreate(name, cls, type, 2, one, const_cast<void*>(value), 0);
-      REQUIRE(Mat_VarWrite(m3, v, MAT_COMPRESSION_NONE) == 0);
-      Mat_VarFree(v);
-    }
-    Mat_Close(m3);
+    const double unit[1] = {1.0};
+    write_mat(dir.path() / "bad.mat", {{"A", MAT_C_INT32, MAT_T_INT32, 1, 1, ints}, real("B", 1, 1, unit), real("C", 1, 1, unit),
+                                       real("D", 1, 1, unit)});
     CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"bad.mat\"\ninput = \"x_m\"\n"),
                                        "s.toml", dir.path()),
                       Catch::Contains("variable 'A': expected a real double matrix"));
   }
   {
     const double nan_value[1] = {std::nan("")}, unit[1] = {1.0};
-    mat_t* m4 = Mat_CreateVer((dir.path() / "nan.mat").string().c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m4 != nullptr);
-    for (const auto& [name, value] : std::vector<std::pair<const char*, const double*>>{{"A", unit}, {"B", unit}, {"C", nan_value}, {"D", unit}}) {
-      matvar_t* v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, const_cast<double*>(value), 0);
-      REQUIRE(Mat_VarWrite(m4, v, MAT_COMPRESSION_NONE) == 0);
-      Mat_VarFree(v);
-    }
-    Mat_Close(m4);
+    write_mat(dir.path() / "nan.mat", {real("A", 1, 1, unit), real("B", 1, 1, unit), real("C", 1, 1, nan_value), real("D", 1, 1, unit)});
     CHECK_THROWS_WITH(Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"state-space\"\nfile = \"nan.mat\"\ninput = \"x_m\"\n"),
                                        "s.toml", dir.path()),
                       Catch::Contains("A, B, C and D must be finite"));
