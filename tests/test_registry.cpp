@@ -159,6 +159,10 @@ TEST_CASE("the parameter tables in docs/study-format.md are the registry's") {
     if (t.name.rfind("test-", 0) == 0) continue;  // registered by these tests
     expected += "### `type = \"" + t.name + "\"`\n\n" + t.summary + ".\n\n" + t.parameters.markdown() + "\n";
   }
+  // The blocks controller has no parameter schema: its entry closes the list.
+  const std::string all = controller_types_markdown();
+  REQUIRE(all.rfind("### `type = \"blocks\"`") != std::string::npos);
+  expected += all.substr(all.rfind("### `type = \"blocks\"`"));
   INFO("regenerate with: build/rths controllers --format markdown");
   CHECK(block == expected);
 }
