@@ -195,3 +195,14 @@ TEST_CASE("case labels map to distinct results groups: digits get the case prefi
   CHECK(s.cases[1].label == "10");
   CHECK(case_group_name(s.cases[1].label) == "case10");
 }
+
+TEST_CASE("arrays nested thousands deep are refused before the TOML parser recurses into them") {
+  const std::string base = "name = \"deep\"\nseed = 1\nsamples = 2\ncases = [1]\nmotions = [\"el-centro\"]\n"
+                           "[controllers.PI-P]\ntype = \"pi-p\"\n";
+  CHECK_THROWS_WITH(Study::from_text(base + "x = " + std::string(5000, '[') + "\n", "deep.toml"),
+                    Catch::Contains("deep.toml:8: arrays or inline tables nested more than 64 deep"));
+  // Brackets inside strings and comments are text, not nesting.
+  CHECK_THROWS_WITH(Study::from_text(base + "note = \"" + std::string(200, '[') + "\"  # " + std::string(200, '{') + "\n",
+                                     "deep.toml"),
+                    Catch::Contains("unknown key") || Catch::Contains("note"));
+}

@@ -420,12 +420,50 @@ std::size_t invalid_utf8_at(const std::string& s) {
 namespace {
 
 /// The parsed TOML document, or InputError naming the file (and line, for syntax errors).
+/// Deepest nesting of arrays and inline tables allowed: the TOML parser recurses once per level,
+/// so a file of thousands of '[' would overflow the stack. Study files nest at most 3.
+constexpr int kMaxTomlNesting = 64;
+
+/// Offset of the first '[' or '{' that opens a level deeper than kMaxTomlNesting, outside strings
+/// and comments; npos when there is none.
+std::size_t too_deep_at(const std::string& text) {
+  int depth = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '#') {  // a comment, to the end of the line
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {  // a string: basic or literal, one line or three quotes
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      i += multi ? 3 : 1;
+      while (i < text.size()) {
+        if (c == '"' && text[i] == '\\') {
+          i += 2;
+          continue;
+        }
+        if (multi ? text.compare(i, 3, std::string(3, c)) == 0 : (text[i] == c || text[i] == '\n')) break;
+        ++i;
+      }
+      if (multi) i += 2;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxTomlNesting) return i;
+    } else if (c == ']' || c == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+  return std::string::npos;
+}
+
 toml::value parse_toml(const std::string& text, const std::string& source_name) {
   // TOML is UTF-8; checking first also keeps malformed bytes away from the parser.
   if (const auto at = invalid_utf8_at(text); at != std::string::npos) {
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
     throw InputError(fmt::format("{}:{}: not valid UTF-8 text (byte {}); study files are UTF-8 TOML", source_name,
                                  line, at + 1));
+  }
+  if (const auto at = too_deep_at(text); at != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    throw InputError(fmt::format("{}:{}: arrays or inline tables nested more than {} deep", source_name, line,
+                                 kMaxTomlNesting));
   }
   try {
     std::istringstream in(text);
