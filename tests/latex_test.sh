@@ -71,8 +71,9 @@ mkdir tex
 "$rths" summary grid.h5 --format latex --compare SMC,PI_P+soft --threshold J4=10 --threshold J1=5 > tex/summary-compare-threshold.tex
 "$rths" sensitivity saltelli.h5 --format latex --bootstrap 50 > tex/sensitivity-saltelli.tex
 "$rths" sensitivity grid.h5 --format latex --bootstrap 50 > tex/sensitivity-grid.tex
-MPLBACKEND=Agg "$rths" report grid.h5 --out report-grid --bootstrap 20 > /dev/null 2>&1 || { echo "latex test: rths report grid.h5 failed" >&2; exit 1; }
-MPLBACKEND=Agg "$rths" report tune.h5 --out report-tune > /dev/null 2>&1 || { echo "latex test: rths report tune.h5 failed" >&2; exit 1; }
+# The report's tables (its figures are the analysis tests' business: --no-figures).
+"$rths" report grid.h5 --out report-grid --bootstrap 20 --no-figures > /dev/null 2>&1 || { echo "latex test: rths report grid.h5 failed" >&2; exit 1; }
+"$rths" report tune.h5 --out report-tune --no-figures > /dev/null 2>&1 || { echo "latex test: rths report tune.h5 failed" >&2; exit 1; }
 for f in report-grid/*.tex; do cp "$f" "tex/report-grid-$(basename "$f")"; done
 for f in report-tune/*.tex; do cp "$f" "tex/report-tune-$(basename "$f")"; done
 

@@ -142,8 +142,9 @@ class CommandLine(unittest.TestCase):
         out = os.path.join(TMP.name, "report")
         subprocess.run([RTHS, "report", RESULTS, "--out", out, "--bootstrap", "50"], check=True,
                        env=dict(os.environ, RTHS_PYTHON=sys.executable))
-        for name in ("summary.md", "summary.tex", "sensitivity.md", "sensitivity.tex", "README.md",
-                     "figures/box_J2.png", "figures/parameters_J4.pdf", "figures/SMC_case1_quake_sample_0_smc.pdf"):
+        for name in ("summary.md", "summary.tex", "sensitivity.md", "sensitivity.tex", "README.md", "convergence.csv",
+                     "figures/box_J2.png", "figures/parameters_J4.pdf", "figures/SMC_case1_quake_sample_0_smc.pdf",
+                     "figures/convergence_J4.png", "figures/convergence_J2.pdf"):
             self.assertTrue(os.path.exists(os.path.join(out, name)), name)
         self.assertIn("\\toprule", open(os.path.join(out, "summary.tex")).read())
 
@@ -291,16 +292,21 @@ class AtScale(unittest.TestCase):
                     self.assertEqual(len(ok[0].get_offsets()), int(np.count_nonzero((status == 0) & ~self.r.nominal)))
             style_close(fig)
 
-    def test_report_draws_convergence_and_readable_figures(self):
-        out = os.path.join(self.dir.name, "report")
-        subprocess.run([RTHS, "report", self.results, "--out", out, "--bootstrap", "20"], check=True,
-                       stderr=subprocess.DEVNULL)
-        for name in ("convergence_J4.png", "convergence_J2.pdf", "box_J4.png", "parameters_J4_chirp.png"):
-            self.assertGreater(os.path.getsize(os.path.join(out, "figures", name)), 1000, name)
-        table = plot_convergence.read_table(os.path.join(out, "convergence.csv"))
+    def test_convergence_table_and_figure(self):
+        csv_path = os.path.join(self.dir.name, "convergence.csv")
+        with open(csv_path, "w") as f:
+            subprocess.run([RTHS, "summary", self.results, "--convergence", "J4", "--format", "csv"], check=True,
+                           stdout=f, stderr=subprocess.DEVNULL)
+        # rths summary writes the statistics table first, then the convergence table.
+        text = open(csv_path).read()
+        with open(csv_path, "w") as f:
+            f.write(text[text.index("# Convergence"):])
+        table = plot_convergence.read_table(csv_path)
         n, mean, half = table[("PI-P", "1", "kobe", "J4")]
         np.testing.assert_array_equal(n, [8, 9])  # 9 random samples (the nominal one is left out): n = 8, then all
+        self.assertTrue(np.all(half > 0))
         fig = plot_convergence.convergence_figure(table, "J4")
+        self.assertEqual(len([ax for ax in fig.axes if ax.get_visible()]), 4)
         self.assertEqual(overlapping_labels(fig), [])
         style_close(fig)
 
