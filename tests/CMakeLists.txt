@@ -72,7 +72,9 @@ add_test(NAME "example plug-ins build against an installed rths and run in a cam
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_example_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600
                      LABELS no-sanitizer)
-catch_discover_tests(rths_tests)
+# --warn NoTests: a ctest entry whose name does not select its test case (ctest splits names at
+# ';') fails instead of passing without running anything.
+catch_discover_tests(rths_tests EXTRA_ARGS --warn NoTests)
 
 if(MPI_C_FOUND)
   add_test(NAME "mpirun -np 1, 2 and 3 equal the threaded run"

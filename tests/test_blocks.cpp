@@ -126,7 +126,7 @@ TEST_CASE("a continuous first-order block integrated by RK4 follows the exponent
   CHECK(worst < 1e-11);  // RK4: local error ~ (dt/tau)^5/120 = 2e-14 per step, over 2048 steps
 }
 
-TEST_CASE("a z-domain block is its difference equation; ts holds the output between samples") {
+TEST_CASE("a z-domain block is its difference equation, and ts holds the output between samples") {
   auto tf = block("y", "transfer-function", {"x_d"});
   tf.domain = "z";
   tf.num = {0.5, 0.2};

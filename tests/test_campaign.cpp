@@ -109,7 +109,7 @@ TEST_CASE("another study's results are never overwritten without --overwrite") {
   CHECK(ResultsFile::read(dir.path() / "r.h5").num_samples == 3);
 }
 
-TEST_CASE("controllers meet the same plants and the same noise; a run replays exactly") {
+TEST_CASE("controllers meet the same plants and the same noise, and a run replays exactly") {
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 4), "small.toml", dir.path()));
   run_campaign(campaign, quiet(dir.path() / "r.h5", 2));

@@ -39,7 +39,7 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-TEST_CASE("kill -9 during a campaign loses nothing committed; re-running resumes to identical results") {
+TEST_CASE("kill -9 during a campaign loses nothing committed, and re-running resumes to identical results") {
   rths::test::TempDir dir;
   std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
   const std::string study = (dir.path() / "study.toml").string();

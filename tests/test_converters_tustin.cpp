@@ -8,7 +8,7 @@
 
 using namespace rths;
 
-TEST_CASE("A/D clips to ±3.8 then quantizes to 2⁻¹⁸; D/A quantizes then clips") {
+TEST_CASE("A/D clips to ±3.8 then quantizes to 2⁻¹⁸, and D/A quantizes then clips") {
   const ConverterOptions o;
   const double q = std::ldexp(1.0, -18);
   CHECK(analog_to_digital(0.0, o) == 0.0);
@@ -19,7 +19,12 @@ TEST_CASE("A/D clips to ±3.8 then quantizes to 2⁻¹⁸; D/A quantizes then cl
   CHECK(analog_to_digital(12.0, o) == std::round(3.8 / q) * q);
   CHECK(analog_to_digital(-12.0, o) == -std::round(3.8 / q) * q);
   CHECK(digital_to_analog(12.0, o) == 3.8);          // clipped after quantizing
-  CHECK(digital_to_analog(-3.8000001, o) == -3.8);
+  // Quantizing first matters: 3.8 + 0.3q rounds up to 3.8 + 0.8q, then clips to 3.8 (clipping
+  // first would give the multiple of q below 3.8).
+  CHECK(digital_to_analog(3.8 + 0.3 * q, o) == 3.8);
+  CHECK(digital_to_analog(-3.8 - 0.3 * q, o) == -3.8);
+  CHECK(analog_to_digital(3.8 + 0.3 * q, o) == std::round(3.8 / q) * q);
+  CHECK(digital_to_analog(-3.8000001, o) == std::round(-3.8000001 / q) * q);  // within range after quantizing
   CHECK(digital_to_analog(0.123456789, o) == std::round(0.123456789 / q) * q);
 }
 

@@ -115,7 +115,7 @@ TEST_CASE("a file a controller parameter names is part of the study's identity")
   CHECK_THAT(error_of(text, dir.path()), Catch::Contains("table.txt"));
 }
 
-TEST_CASE("case and motion files are part of the study's identity; a study without files hashes its text") {
+TEST_CASE("case and motion files are part of the study's identity, and a study without files hashes its text") {
   test::TempDir dir;
   dir.file("quake.csv", "time_s,accel\n0,0\n0.01,0.1\n0.02,0\n");
   const std::string text = "name = \"t\"\nmotions = [\"quake.csv\"]\n[controllers.A]\ntype = \"pi-p\"\n";

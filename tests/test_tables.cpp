@@ -56,7 +56,7 @@ double enumerated_p(const std::vector<double>& d) {
 
 }  // namespace
 
-TEST_CASE("Wilcoxon signed-rank: exact p equals enumeration; normal approximation with ties as the formula") {
+TEST_CASE("Wilcoxon signed-rank: exact p equals enumeration, and normal approximation with ties as the formula") {
   // All ten differences positive: W+ = 55, p = 2 / 2^10.
   const std::vector<double> up = {0.3, 1.2, 0.5, 2.2, 0.9, 1.7, 0.1, 3.0, 0.7, 1.1};
   const auto all_up = wilcoxon_signed_rank(up);

@@ -223,7 +223,7 @@ TEST_CASE("rths tune respects bounds, avoids the force-limit region, and is dete
   }
 }
 
-TEST_CASE("rths tune: the best study reproduces the best objective bitwise; a kill -9 resumes to the same path") {
+TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and a kill -9 resumes to the same path") {
   rths::test::TempDir dir;
   std::ofstream(dir.path() / "tune.toml") << tune_study(dir, "", 24);
   const std::string study = (dir.path() / "tune.toml").string();
