@@ -148,16 +148,10 @@ class Loop {
   /// samples; the target acceleration for the discrete update.
   RTHS_INLINE LaneInputs<L> measure(double t) {
     if (noise_[0].enabled()) {  // every lane has the options of the batch
-      L angle = L(0.0), radius = L(0.0);
-      for (std::size_t i = 0; i < W; ++i) {
-        const auto u = noise_[i].uniforms_at_tick(k_);
-        set_lane(angle, i, u.angle);
-        set_lane(radius, i, u.radius);
-      }
-      L x = L(0.0), f = L(0.0);
-      box_muller(angle, radius, x, f);  // the transform of SensorNoise::at_tick, on all lanes at once
-      n_x_ = noise_[0].displacement_sigma_m() * x;
-      n_f_ = noise_[0].force_sigma_N() * f;
+      const std::size_t j = k_ % kNoiseBlock;
+      if (j == 0) fill_noise_block();
+      n_x_ = noise_block_.x[j];
+      n_f_ = noise_block_.f[j];
     }
     const std::span<const L> yc(y_);
     const auto p = plant_of(yc);
@@ -171,6 +165,29 @@ class Loop {
     derivative_tick_ = k_ == 0 ? L(0.0) : (u_tick_ - u_prev_) / dt_;
     const L a_d = structure_.acceleration(0, structure_of(yc), scenario_.a_g_half_steps_mps2[2 * k_], f_fb_N_);
     return LaneInputs<L>{t, y_[0], y_[3], a_d, x_m, f_m};
+  }
+
+  /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes: each lane's uniforms from
+  /// its own Philox stream, then the transform of SensorNoise::at_tick on all lanes at once
+  /// (the same operations on the same values as tick by tick; computed ahead so that neither the
+  /// random numbers nor the transform's long chain of operations wait on the loop's states).
+  RTHS_INLINE void fill_noise_block() {
+    const std::size_t count = n_ - k_ < kNoiseBlock ? n_ - k_ : kNoiseBlock;
+    auto& b = noise_block_;
+    for (std::size_t i = 0; i < W; ++i) {
+      for (std::size_t j = 0; j < count; ++j) {
+        const auto u = noise_[i].uniforms_at_tick(k_ + j);
+        set_lane(b.angle[j], i, u.angle);
+        set_lane(b.radius[j], i, u.radius);
+      }
+    }
+    const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
+    for (std::size_t j = 0; j < count; ++j) {
+      L x = L(0.0), f = L(0.0);
+      box_muller(b.angle[j], b.radius[j], x, f);
+      b.x[j] = sigma_x * x;
+      b.f[j] = sigma_f * f;
+    }
   }
 
   /// Step 3: the signals the criteria need (and, for one run, the controller's logged signals).
@@ -349,6 +366,11 @@ class Loop {
   std::size_t k_ = 0;
   std::size_t ticks_done_ = 0;  // ticks completed, for the lanes that stop
   L n_x_ = L(0.0), n_f_ = L(0.0);  // the tick's sensor noise, m and N
+  static constexpr std::size_t kNoiseBlock = 64;  // ticks of noise computed ahead
+  struct NoiseBlock {
+    L angle[kNoiseBlock], radius[kNoiseBlock];  // the uniforms of Box–Muller
+    L x[kNoiseBlock], f[kNoiseBlock];           // displacement noise (m) and force noise (N)
+  } noise_block_;
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block
   L u_prev_ = L(0.0);              // a2·x(t_k−1)

@@ -52,7 +52,7 @@ class SensorNoise {
   struct Uniforms {
     double angle, radius;
   };
-  Uniforms uniforms_at_tick(std::uint64_t k) const {
+  RTHS_INLINE Uniforms uniforms_at_tick(std::uint64_t k) const {
     const r123::Philox2x64::ctr_type counter = {{k, stream_}};
     const auto bits = r123::Philox2x64{}(counter, key_);
     return {r123::uneg11<double>(bits[0]), r123::u01<double>(bits[1])};
