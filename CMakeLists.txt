@@ -129,7 +129,8 @@ target_link_libraries(rths_core
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
 # bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
-target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
+# -fno-math-errno: std::sqrt needs no errno check and vectorises (the same correctly rounded value).
+target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno-math-errno)
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 

@@ -46,6 +46,8 @@ class LawBase {
 /// Any Controller, one lane, through its virtual (scalar) interface.
 class ControllerLaw : public LawBase<double> {
  public:
+  /// Continuous states known only at run time.
+  static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
   explicit ControllerLaw(const Controller& c) : LawBase<double>(c), estimate_(c.tracking_estimate_signal()) {}
   void update_discrete(const LaneInputs<double>& in, std::span<const double> xc, std::span<double> xd) const {
     c_.update_discrete(to_controller_inputs(in), xc, xd);
@@ -65,6 +67,7 @@ class ControllerLaw : public LawBase<double> {
 template <class L>
 class PiPLaw : public LawBase<L> {
  public:
+  static constexpr std::size_t kFixedContinuousStates = 0;
   explicit PiPLaw(const PiPController& c) : LawBase<L>(c), pip_(c) {}
   RTHS_INLINE void update_discrete(const LaneInputs<L>& in, std::span<const L>, std::span<L> xd) const {
     pip_.template update_discrete_lanes<L>(in, xd);
@@ -84,6 +87,7 @@ class PiPLaw : public LawBase<L> {
 template <class L>
 class SmcLaw : public LawBase<L> {
  public:
+  static constexpr std::size_t kFixedContinuousStates = SmcController::kNumContinuousStates;
   explicit SmcLaw(const SmcController& c) : LawBase<L>(c), smc_(c) {}
   RTHS_INLINE void update_discrete(const LaneInputs<L>&, std::span<const L>, std::span<L>) const {}
   RTHS_INLINE L evaluate(const LaneInputs<L>& in, std::span<const L> xc, std::span<const L>, std::span<L> dxc) const {
@@ -101,6 +105,7 @@ class SmcLaw : public LawBase<L> {
 /// the plug-in's own code.
 class PluginBatchLaw : public LawBase<BatchLanes> {
  public:
+  static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
   PluginBatchLaw(const Controller& c, const BatchedController& b) : LawBase<BatchLanes>(c), b_(b) {}
   void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
                        std::span<BatchLanes> xd) const {

@@ -15,6 +15,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "rths/control/controller.hpp"
@@ -57,6 +58,12 @@ template <class L, class Law>
 class Loop {
  public:
   static constexpr std::size_t W = LaneCount<L>::value;
+  /// The size of the state vector when the law fixes it at compile time (the built-in
+  /// controllers: RK4's stages then live in registers), else std::dynamic_extent.
+  static constexpr std::size_t kStates = Law::kFixedContinuousStates == std::dynamic_extent
+                                             ? std::dynamic_extent
+                                             : kControllerOffset + Law::kFixedContinuousStates;
+  using StateVector = std::conditional_t<kStates == std::dynamic_extent, std::vector<L>, std::array<L, kStates>>;
 
   /// plants and noise_keys: one per lane (a shorter list repeats its first entry in the other
   /// lanes, whose results are then to be ignored). The options' noise key is not used.
@@ -72,10 +79,10 @@ class Loop {
         a2_(plant_.a2_N_per_m()),
         simulink_derivative_(options.fidelity == Fidelity::kSimulink),
         n_xc_(static_cast<std::size_t>(law.num_continuous_states())),
-        y_(kControllerOffset + n_xc_, L(0.0)),
+        y_(make_states(kControllerOffset + n_xc_)),
         xd_(static_cast<std::size_t>(law.num_discrete_states()), L(0.0)),
         scratch_(n_xc_, L(0.0)),
-        workspace_(y_.size()) {
+        workspace_(kStates == std::dynamic_extent ? y_.size() : 0) {
     for (std::size_t i = 0; i < W; ++i) {
       noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
     }
@@ -126,6 +133,20 @@ class Loop {
       loop->derivative(stage, ys, dys);
     }
   };
+
+  static StateVector make_states(std::size_t n) {
+    if constexpr (kStates == std::dynamic_extent) {
+      return StateVector(n, L(0.0));
+    } else {
+      if (n != kStates) {
+        throw std::logic_error("loop: the controller has " + std::to_string(n - kControllerOffset) +
+                               " continuous states, its law " + std::to_string(kStates - kControllerOffset));
+      }
+      StateVector y;
+      y.fill(L(0.0));
+      return y;
+    }
+  }
 
   RTHS_INLINE std::span<const L> xc() const { return std::span<const L>(y_).subspan(kControllerOffset); }
   RTHS_INLINE static std::span<const L, 6> structure_of(std::span<const L> y) { return y.template subspan<kStructureOffset, 6>(); }
@@ -207,7 +228,11 @@ class Loop {
   /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
   RTHS_INLINE void integrate(const LaneInputs<L>& in) {
     if (k_ + 1 < n_) {
-      rk4_step<L>(StageDerivative{this}, dt_, std::span<L>(y_), workspace_);
+      if constexpr (kStates == std::dynamic_extent) {
+        rk4_step<L>(StageDerivative{this}, dt_, std::span<L>(y_), workspace_);
+      } else {
+        rk4_step<L, kStates>(StageDerivative{this}, dt_, std::span<L, kStates>(y_));
+      }
     } else {
       y_gc_tick_ = law_.evaluate(in, xc(), xd_, scratch_);
     }
@@ -357,8 +382,9 @@ class Loop {
 
   // States: every continuous state in one vector for RK4 (structure, plant, controller), and the
   // controller's discrete states.
-  std::vector<L> y_, xd_, scratch_;
-  BasicRk4Workspace<L> workspace_;
+  StateVector y_;
+  std::vector<L> xd_, scratch_;
+  BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
   std::array<std::vector<L>, 4>& logs_ = logs();  // this thread's buffers, looked up once
 

@@ -57,7 +57,8 @@ class SmcController final : public Controller {
   SmcController(const ControllerContext& context, const Options& options);
 
   std::string name() const override { return "smc"; }
-  int num_continuous_states() const override { return 7; }
+  static constexpr int kNumContinuousStates = 7;
+  int num_continuous_states() const override { return kNumContinuousStates; }
   double evaluate(const ControllerInputs& in, std::span<const double> xc,
                   std::span<const double> xd, std::span<double> dxc) const override;
   std::vector<SignalInfo> signal_info() const override;

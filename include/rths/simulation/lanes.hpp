@@ -221,11 +221,28 @@ template <std::size_t W>
 RTHS_INLINE Lanes<W> larger_of(const Lanes<W>& a, const Lanes<W>& b) {
   return select(a < b, b, a);
 }
+/// True when any element of the integer vector v is nonzero: OR of its halves down to one
+/// element (a few vector instructions, no branch per lane).
+template <class V>
+RTHS_INLINE bool any_bits(const V& v) {
+  constexpr std::size_t n = sizeof(V) / sizeof(long long);
+  if constexpr (n == 1) {
+    return v[0] != 0;
+  } else if constexpr (n == 2) {
+    return (v[0] | v[1]) != 0;
+  } else if constexpr (n == 4) {
+    return any_bits(__builtin_shufflevector(v, v, 0, 1) | __builtin_shufflevector(v, v, 2, 3));
+  } else if constexpr (n == 8) {
+    return any_bits(__builtin_shufflevector(v, v, 0, 1, 2, 3) | __builtin_shufflevector(v, v, 4, 5, 6, 7));
+  } else {
+    static_assert(n == 16, "any_bits: 1 to 16 lanes");
+    return any_bits(__builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7) |
+                    __builtin_shufflevector(v, v, 8, 9, 10, 11, 12, 13, 14, 15));
+  }
+}
 template <std::size_t W>
 RTHS_INLINE bool any_of(const LaneMask<W>& m) {
-  bool r = false;
-  for (std::size_t i = 0; i < W; ++i) r = r || m.m[i] != 0;
-  return r;
+  return any_bits(m.m);
 }
 template <std::size_t W>
 RTHS_INLINE bool lane_of(const LaneMask<W>& m, std::size_t i) {

@@ -2,6 +2,7 @@
 // (BENCHMARK.md §4), over all continuous states at once.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <utility>
@@ -47,6 +48,34 @@ RTHS_INLINE void rk4_step(Derivative&& f, double h, std::span<L> y, BasicRk4Work
   for (std::size_t i = 0; i < n; ++i) {
     y[i] += h6 * (w.k1[i] + 2.0 * w.k2[i] + 2.0 * w.k3[i] + w.k4[i]);
   }
+}
+
+/// The same for a state vector of a size N known at compile time: the stages' values are local
+/// arrays, which the compiler keeps in registers (the batched kernel's built-in controllers).
+/// The same operations in the same order as above: the same bits.
+template <class L, std::size_t N, class Derivative>
+  requires(N != std::dynamic_extent)
+RTHS_INLINE void rk4_step(Derivative&& f, double h, std::span<L, N> y) {
+  std::array<L, N> y0, k, ys, sum;
+  for (std::size_t i = 0; i < N; ++i) y0[i] = y[i];
+  f(Rk4Stage{0, 0.0}, std::span<const L, N>(y0), std::span<L, N>(k));
+  for (std::size_t i = 0; i < N; ++i) {
+    sum[i] = k[i];
+    ys[i] = y0[i] + 0.5 * h * k[i];
+  }
+  f(Rk4Stage{1, 0.5 * h}, std::span<const L, N>(ys), std::span<L, N>(k));
+  for (std::size_t i = 0; i < N; ++i) {
+    sum[i] = sum[i] + 2.0 * k[i];
+    ys[i] = y0[i] + 0.5 * h * k[i];
+  }
+  f(Rk4Stage{2, 0.5 * h}, std::span<const L, N>(ys), std::span<L, N>(k));
+  for (std::size_t i = 0; i < N; ++i) {
+    sum[i] = sum[i] + 2.0 * k[i];
+    ys[i] = y0[i] + h * k[i];
+  }
+  f(Rk4Stage{3, h}, std::span<const L, N>(ys), std::span<L, N>(k));
+  const double h6 = h / 6.0;
+  for (std::size_t i = 0; i < N; ++i) y[i] = y0[i] + h6 * (sum[i] + k[i]);
 }
 
 template <class Derivative>
