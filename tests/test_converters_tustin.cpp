@@ -1,5 +1,7 @@
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <complex>
 
 #include "rths/control/converters.hpp"
@@ -26,6 +28,34 @@ TEST_CASE("A/D clips to ±3.8 then quantizes to 2⁻¹⁸, and D/A quantizes the
   CHECK(analog_to_digital(3.8 + 0.3 * q, o) == std::round(3.8 / q) * q);
   CHECK(digital_to_analog(-3.8000001, o) == std::round(-3.8000001 / q) * q);  // within range after quantizing
   CHECK(digital_to_analog(0.123456789, o) == std::round(0.123456789 / q) * q);
+}
+
+TEST_CASE("a power-of-two resolution quantizes by its reciprocal with the bits of the division") {
+  // u / 2^-18 and u · 2^18 are the same exact scaling: the Converter's multiplication must give
+  // what the division gives, for ordinary, tiny, huge and half-way values.
+  CHECK(is_exact_power_of_two(std::ldexp(1.0, -18)));
+  CHECK(is_exact_power_of_two(4.0));
+  CHECK_FALSE(is_exact_power_of_two(1e-3));
+  CHECK_FALSE(is_exact_power_of_two(3.0));
+  CHECK_FALSE(is_exact_power_of_two(std::ldexp(1.0, -1070)));  // subnormal: 1/x overflows
+  CHECK_FALSE(is_exact_power_of_two(0.0));
+  for (const double resolution : {std::ldexp(1.0, -18), 1e-3, 0.3}) {
+    const Converter c(ConverterOptions{1e300, resolution});
+    std::uint64_t state = 88172645463325252ULL;  // xorshift: arbitrary bit patterns
+    for (int i = 0; i < 20000; ++i) {
+      state ^= state << 13;
+      state ^= state >> 7;
+      state ^= state << 17;
+      const double u = std::ldexp(static_cast<double>(state >> 11) * 0x1p-53 - 0.5, static_cast<int>(state % 80) - 60);
+      const double by_division = std::round(u / resolution) * resolution;
+      INFO("resolution " << resolution << ", u = " << u);
+      CHECK(std::bit_cast<std::uint64_t>(c.quantize(u)) == std::bit_cast<std::uint64_t>(by_division));
+    }
+    for (const double steps : {0.5, 1.5, -2.5, 1e6 + 0.5}) {
+      const double u = steps * resolution;
+      CHECK(c.quantize(u) == std::round(u / resolution) * resolution);
+    }
+  }
 }
 
 TEST_CASE("Tustin's discretisation equals the continuous response at the pre-warped frequency") {

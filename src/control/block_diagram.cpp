@@ -141,7 +141,7 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
         fail(s, "range and resolution must be > 0");
       }
       b.kind = s.type == "ad" ? Kind::kAd : Kind::kDa;
-      b.converters = s.converters;
+      b.converter = Converter(s.converters);
     } else if (s.type == "transfer-function") {
       single_input();
       if (s.domain != "s" && s.domain != "z") fail(s, "domain must be \"s\" or \"z\", got '" + s.domain + "'");

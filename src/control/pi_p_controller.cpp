@@ -36,6 +36,7 @@ PiPController::PiPController(const ControllerContext& context, const Options& op
     : options_(options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  converter_ = Converter(options.converters);
   lead_ = TustinFilter(options.lead_b1_s, options.lead_b0, 1.0, options.lead_a0_per_s, context.dt_s);
   pi_ = TustinFilter(options.kp, options.ki_per_s, 1.0, 0.0, context.dt_s);
 }

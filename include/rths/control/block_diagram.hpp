@@ -91,7 +91,7 @@ class BlockDiagram {
     std::vector<int> in;        ///< signal indices
     std::vector<bool> negate;   ///< sum: subtract this input
     double gain = 1.0, lower = 0.0, upper = 0.0;
-    ConverterOptions converters;
+    Converter converter;         ///< ad, da
     Eigen::MatrixXd A, B, C, D;  ///< state-space (continuous or discrete)
     TustinFilter tustin;         ///< kTustin1: a first-order s-domain transfer function by Tustin
     int states = 0;              ///< continuous or discrete states
@@ -121,8 +121,8 @@ void BlockDiagram::evaluate(const L* inputs, const L* xc, std::conditional_t<kUp
         break;
       }
       case Kind::kSaturation: y = clamp_between(sig[b.in[0]], L(b.lower), L(b.upper)); break;
-      case Kind::kAd: y = analog_to_digital(sig[b.in[0]], b.converters); break;
-      case Kind::kDa: y = digital_to_analog(sig[b.in[0]], b.converters); break;
+      case Kind::kAd: y = b.converter.analog_to_digital(sig[b.in[0]]); break;
+      case Kind::kDa: y = b.converter.digital_to_analog(sig[b.in[0]]); break;
       case Kind::kTustin1:
         if constexpr (kUpdate) {
           if (tick % b.period_ticks == 0) xd[b.held_at] = b.tustin.step(sig[b.in[0]], xd[b.state_at]);

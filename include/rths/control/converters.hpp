@@ -20,27 +20,46 @@ inline bool is_exact_power_of_two(double x) {
          std::frexp(1.0 / x, &exponent) == 0.5;
 }
 
-/// Quantize to the nearest multiple of the resolution (halves away from zero). Generic over the
-/// lane type (rths/simulation/lanes.hpp). For a power-of-two resolution (the benchmark's 2⁻¹⁸)
-/// u / resolution is computed as a multiplication by the exact reciprocal, with the same bits
-/// and without a division, which would sit in the PI-P law's chain of operations four times a
-/// tick.
-template <class L>
-RTHS_INLINE L quantize(const L& u, double resolution) {
-  if (is_exact_power_of_two(resolution)) return round_half_away(u * (1.0 / resolution)) * resolution;
-  return round_half_away(u / resolution) * resolution;
-}
+/// The A/D and D/A converters of one controller, ready to run (the options checked for a
+/// power-of-two resolution once). Generic over the lane type (rths/simulation/lanes.hpp).
+class Converter {
+ public:
+  explicit Converter(const ConverterOptions& o = {})
+      : range_(o.range), resolution_(o.resolution), scale_(1.0 / o.resolution),
+        by_scale_(is_exact_power_of_two(o.resolution)) {}
 
-/// A/D: clip to ±range, then quantize.
-template <class L>
-RTHS_INLINE L analog_to_digital(const L& u, const ConverterOptions& o) {
-  return quantize(clamp_between(u, L(-o.range), L(o.range)), o.resolution);
-}
+  /// The nearest multiple of the resolution (halves away from zero). For a power-of-two
+  /// resolution (the benchmark's 2⁻¹⁸) u / resolution is a multiplication by the exact
+  /// reciprocal: the same bits without a division, which would sit in the PI-P law's chain of
+  /// operations four times a tick.
+  template <class L>
+  RTHS_INLINE L quantize(const L& u) const {
+    return round_half_away(by_scale_ ? u * scale_ : u / resolution_) * resolution_;
+  }
+  /// A/D: clip to ±range, then quantize.
+  template <class L>
+  RTHS_INLINE L analog_to_digital(const L& u) const {
+    return quantize(clamp_between(u, L(-range_), L(range_)));
+  }
+  /// D/A: quantize, then clip to ±range.
+  template <class L>
+  RTHS_INLINE L digital_to_analog(const L& u) const {
+    return clamp_between(quantize(u), L(-range_), L(range_));
+  }
 
-/// D/A: quantize, then clip to ±range.
+ private:
+  double range_, resolution_, scale_;
+  bool by_scale_;
+};
+
+/// One-off forms (each builds the Converter).
 template <class L>
-RTHS_INLINE L digital_to_analog(const L& u, const ConverterOptions& o) {
-  return clamp_between(quantize(u, o.resolution), L(-o.range), L(o.range));
+L analog_to_digital(const L& u, const ConverterOptions& o) {
+  return Converter(o).analog_to_digital(u);
+}
+template <class L>
+L digital_to_analog(const L& u, const ConverterOptions& o) {
+  return Converter(o).digital_to_analog(u);
 }
 
 }  // namespace rths

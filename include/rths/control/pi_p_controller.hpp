@@ -58,11 +58,11 @@ class PiPController final : public Controller {
   /// batched kernel both run it, so a lane of a batch computes what one run computes.
   template <class L>
   RTHS_INLINE void update_discrete_lanes(const LaneInputs<L>& in, std::span<L> xd) const {
-    const auto& conv = options_.converters;
-    const L y_p = digital_to_analog(lead_.step(analog_to_digital(in.x_d_m, conv), xd[kLeadState]), conv);
-    const L error = analog_to_digital(y_p - in.x_m_m, conv);
+    const Converter& c = converter_;
+    const L y_p = c.digital_to_analog(lead_.step(c.analog_to_digital(in.x_d_m), xd[kLeadState]));
+    const L error = c.analog_to_digital(y_p - in.x_m_m);
     xd[kCompensatedTarget] = y_p;
-    xd[kCommand] = digital_to_analog(pi_.step(error, xd[kPiState]), conv);
+    xd[kCommand] = c.digital_to_analog(pi_.step(error, xd[kPiState]));
   }
   /// The held command y_gc, m.
   template <class L>
@@ -76,6 +76,7 @@ class PiPController final : public Controller {
   static constexpr int kCompensatedTarget = 2;
   static constexpr int kCommand = 3;
   Options options_;
+  Converter converter_;
   TustinFilter lead_;
   TustinFilter pi_;
 };
