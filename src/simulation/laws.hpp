@@ -87,7 +87,9 @@ class PiPLaw : public LawBase<L> {
 template <class L>
 class SmcLaw : public LawBase<L> {
  public:
-  static constexpr std::size_t kFixedContinuousStates = SmcController::kNumContinuousStates;
+  /// Sized at run time on purpose: with its 7 states in fixed arrays (18 states in all), RK4's
+  /// stages no longer fit the registers and the batch ran 10 % slower (measured).
+  static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
   explicit SmcLaw(const SmcController& c) : LawBase<L>(c), smc_(c) {}
   RTHS_INLINE void update_discrete(const LaneInputs<L>&, std::span<const L>, std::span<L>) const {}
   RTHS_INLINE L evaluate(const LaneInputs<L>& in, std::span<const L> xc, std::span<const L>, std::span<L> dxc) const {
