@@ -1,3 +1,4 @@
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -109,6 +110,23 @@ TEST_CASE("another study's results are never overwritten without --overwrite") {
   CHECK(ResultsFile::read(dir.path() / "r.h5").num_samples == 3);
 }
 
+TEST_CASE("a scenario is prepared once, shared, and prepared again with the same values after a release") {
+  test::TempDir dir;
+  const Campaign campaign(Study::from_text(test::small_study(dir, 2), "small.toml", dir.path()));
+  const auto first = campaign.scenario(1, 0);
+  CHECK(campaign.scenario(1, 0) == first);  // the same object while the campaign keeps it
+  const RunKey key{1, 0, 1, 0};
+  const auto before = campaign.run(key);
+  campaign.release_scenario(1, 0);
+  const auto again = campaign.scenario(1, 0);
+  CHECK(again != first);                   // prepared anew ...
+  CHECK(first->a_g_half_steps_mps2 == again->a_g_half_steps_mps2);  // ... with the same values
+  for (int f = 0; f < 3; ++f) CHECK(first->reference.floor_displacement_m[f] == again->reference.floor_displacement_m[f]);
+  const auto after = campaign.run(key);
+  for (int j = 0; j < kNumCriteria; ++j) CHECK(std::bit_cast<std::uint64_t>(after.criteria[j]) == std::bit_cast<std::uint64_t>(before.criteria[j]));
+  CHECK_THROWS_AS(campaign.scenario(9, 0), std::out_of_range);
+}
+
 TEST_CASE("controllers meet the same plants and the same noise, and a run replays exactly") {
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 4), "small.toml", dir.path()));
@@ -158,7 +176,7 @@ TEST_CASE("the results schema round-trips and is laid out as documented") {
   for (std::size_t i = 1; i < 3; ++i) worst = comb.criteria[i * 9 + 3] > comb.criteria[worst * 9 + 3] ? i : worst;
   const auto path = "histories/SMC/case3/quake/sample_" + std::to_string(worst);
   REQUIRE(h5::exists(f.id(), path));
-  CHECK(h5::read_vector(f.id(), path + "/x_m").size() == static_cast<std::size_t>(campaign.scenario(1, 0).num_ticks()));
+  CHECK(h5::read_vector(f.id(), path + "/x_m").size() == static_cast<std::size_t>(campaign.scenario(1, 0)->num_ticks()));
   CHECK(h5::read_string_attribute(h5::open_group(f.id(), path).id(), "reason") == "worst J4 #1");
 }
 

@@ -1,5 +1,6 @@
 // rths: Monte Carlo robustness studies of controllers for real-time hybrid simulation.
 #include <exception>
+#include <malloc.h>
 #include <fmt/core.h>
 #include <map>
 #include <string>
@@ -10,6 +11,11 @@
 #include "rths/version.hpp"
 
 int main(int argc, char** argv) {
+  // Buffers of a megabyte or more (records, reference responses, the kernel's logs, histories)
+  // come from mmap and go back to the system when freed. Left to itself, glibc raises this
+  // threshold after the first such buffer is freed and serves later ones from the heap, where
+  // they fragment: a full study's peak memory was 80 MB higher.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"rths: virtual real-time hybrid simulation (RTHS) benchmark engine.\n"
                "Simulates the RTHS benchmark of Silva et al. (2020) with the PI-P and sliding mode "
                "controllers, and reports the benchmark's criteria J1-J9."};

@@ -142,7 +142,8 @@ int replay_study_run(const SimulateArgs& a) {
   key.sample = a.sample;
   const auto options = campaign.options(key, !a.history.empty());
   const auto result = campaign.run(key, !a.history.empty());
-  const Scenario& scenario = campaign.scenario(key.case_index, key.motion);
+  const auto scenario_ptr = campaign.scenario(key.case_index, key.motion);
+  const Scenario& scenario = *scenario_ptr;
   RunMetadata meta{st.controllers[key.controller].label, scenario.structure.name, scenario.motion_name,
                    scenario.intensity, options.fidelity, options.tracking_signal, options.noise_key,
                    campaign.run_plant(key)};

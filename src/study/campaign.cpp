@@ -1,8 +1,7 @@
 #include "rths/study/campaign.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include <stdexcept>
+#include <string>
 
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
@@ -54,20 +53,14 @@ Campaign::Campaign(Study study)
     }
   }
 
-  // Scenarios: the records and exact reference responses, shared read-only by all runs.
-  std::vector<StructureCase> cases;
+  // The cases and records, read now (so that a file that cannot be read fails here); their
+  // scenarios are prepared when a run first needs them.
   for (const auto& c : study_.cases) {
-    cases.push_back(StructureCase::from_name_or_file(c.source));
-    cases.back().name = c.label;
+    cases_.push_back(StructureCase::from_name_or_file(c.source));
+    cases_.back().name = c.label;
   }
-  std::vector<GroundMotion> motions;
-  for (const auto& m : study_.motions) motions.push_back(GroundMotion::from_name_or_file(m.source));
-  const std::size_t m_count = motions.size();
-  scenarios_.resize(cases.size() * m_count);
-  tbb::parallel_for(std::size_t{0}, scenarios_.size(), [&](std::size_t i) {
-    scenarios_[i] = Scenario::make(cases[i / m_count], motions[i % m_count], study_.motions[i % m_count].intensity);
-    scenarios_[i].motion_name = study_.motions[i % m_count].label;
-  });
+  for (const auto& m : study_.motions) motions_.push_back(GroundMotion::from_name_or_file(m.source));
+  scenarios_ = std::make_unique<ScenarioSlot[]>(cases_.size() * motions_.size());
 }
 
 std::array<double, kNumUncertainParameters> Campaign::parameter_values(std::uint64_t sample) const {
@@ -98,8 +91,30 @@ PlantParameters Campaign::run_plant(const RunKey& k) const {
   return p;
 }
 
-const Scenario& Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {
-  return scenarios_.at(static_cast<std::size_t>(case_index) * study_.motions.size() + motion);
+Campaign::ScenarioSlot& Campaign::slot(std::uint32_t case_index, std::uint32_t motion) const {
+  if (case_index >= cases_.size() || motion >= motions_.size()) {
+    throw std::out_of_range("Campaign: no scenario for case " + std::to_string(case_index) + ", motion " +
+                            std::to_string(motion));
+  }
+  return scenarios_[static_cast<std::size_t>(case_index) * motions_.size() + motion];
+}
+
+std::shared_ptr<const Scenario> Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {
+  ScenarioSlot& s = slot(case_index, motion);
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  if (!s.scenario) {
+    auto made = std::make_shared<Scenario>(
+        Scenario::make(cases_[case_index], motions_[motion], study_.motions[motion].intensity));
+    made->motion_name = study_.motions[motion].label;
+    s.scenario = std::move(made);
+  }
+  return s.scenario;
+}
+
+void Campaign::release_scenario(std::uint32_t case_index, std::uint32_t motion) const {
+  ScenarioSlot& s = slot(case_index, motion);
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  s.scenario.reset();
 }
 
 bool Campaign::batched(std::uint32_t controller_index) const { return has_batched_form(controller(controller_index)); }
@@ -129,7 +144,7 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
     options.push_back(this->options(k, false));
   }
   try {
-    return simulate_batch(scenario(first.case_index, first.motion), plants, controller, options);
+    return simulate_batch(*scenario(first.case_index, first.motion), plants, controller, options);
   } catch (const std::exception&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k, controller));
     return out;
@@ -142,7 +157,7 @@ SimulationResult Campaign::run(const RunKey& k, bool record_history) const {
 
 SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bool record_history) const {
   try {
-    return simulate(scenario(k.case_index, k.motion), run_plant(k), controller, options(k, record_history));
+    return simulate(*scenario(k.case_index, k.motion), run_plant(k), controller, options(k, record_history));
   } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
     SimulationResult r;
     r.status = RunStatus::kError;

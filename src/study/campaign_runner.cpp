@@ -132,7 +132,8 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
       k.sample = q.sample;
       k.combination = q.combination;
       k.reason = q.reason;
-      const auto& ref = campaign.scenario(key.case_index, key.motion).reference.floor_displacement_m;
+      const auto scenario = campaign.scenario(key.case_index, key.motion);
+      const auto& ref = scenario->reference.floor_displacement_m;
       const std::size_t n = result.history->t_s.size();
       for (int fl = 0; fl < 3; ++fl) k.reference_m[fl].assign(ref[fl].begin(), ref[fl].begin() + static_cast<long>(n));
       k.history = std::move(*result.history);
@@ -262,9 +263,18 @@ struct WorkerChannel {
   }
 };
 
+/// The scenario slot (case · M + motion) of a run.
+std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
+  const RunKey k = campaign.run_key(index);
+  return static_cast<std::size_t>(k.case_index) * campaign.study().motions.size() + k.motion;
+}
+
 /// The pending runs cut into batches for the kernel: runs of one (controller, case, motion), in
 /// index order (consecutive samples), at most kBatchLanes each when the controller has a batched
-/// form, else one run each. Which runs share a batch never changes their results.
+/// form, else one run each. Which runs share a batch never changes their results. The batches
+/// are then ordered by scenario (case, motion), every controller's runs of one scenario
+/// together, so that the workers need only a few scenarios at a time (each is released when its
+/// last run is done: a full study held all 16 of its 9–15 MB scenarios at once).
 std::vector<std::span<const std::uint64_t>> batches_of(const Campaign& campaign,
                                                        const std::vector<std::uint64_t>& pending) {
   std::vector<std::span<const std::uint64_t>> out;
@@ -279,6 +289,9 @@ std::vector<std::span<const std::uint64_t>> batches_of(const Campaign& campaign,
     out.emplace_back(pending.data() + start, end - start);
     start = end;
   }
+  std::stable_sort(out.begin(), out.end(), [&](std::span<const std::uint64_t> a, std::span<const std::uint64_t> b) {
+    return scenario_slot(campaign, a.front()) < scenario_slot(campaign, b.front());
+  });
   return out;
 }
 
@@ -289,6 +302,9 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
   return std::thread([&campaign, &pending, threads, &channel] {
     try {
       const auto batches = batches_of(campaign, pending);
+      // Pending runs per scenario: the worker that finishes a scenario's last one releases it.
+      std::vector<std::atomic<std::uint64_t>> remaining(campaign.study().cases.size() * campaign.study().motions.size());
+      for (const std::uint64_t index : pending) remaining[scenario_slot(campaign, index)].fetch_add(1);
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
         tbb::parallel_for_each(batches.begin(), batches.end(), [&](std::span<const std::uint64_t> batch) {
@@ -302,6 +318,9 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
             auto results = campaign.run_batch(keys);
             for (std::size_t i = 0; i < batch.size(); ++i) {
               channel.queue.push(JournalRecord{batch[i], std::move(results[i])});
+            }
+            if (remaining[scenario_slot(campaign, batch.front())].fetch_sub(batch.size()) == batch.size()) {
+              campaign.release_scenario(keys.front().case_index, keys.front().motion);
             }
           } catch (const std::exception& e) {
             channel.fail("a worker failed on " + describe_run(campaign, batch.front()) +

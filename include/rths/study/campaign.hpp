@@ -6,10 +6,13 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
 #include "rths/control/controller.hpp"
+#include "rths/model/ground_motion.hpp"
+#include "rths/model/structure_case.hpp"
 #include "rths/simulation/scenario.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/study/run_index.hpp"
@@ -21,9 +24,8 @@ inline constexpr int kNumUncertainParameters = 4;  // a3, beta1, beta2, ke
 
 class Campaign {
  public:
-  /// Samples every plant and prepares every (case, motion) scenario (in parallel); the
-  /// controllers are the study's, built when it was read. Throws InputError for files that
-  /// cannot be read.
+  /// Samples every plant and reads every case and motion; the controllers are the study's,
+  /// built when it was read. Throws InputError for files that cannot be read.
   explicit Campaign(Study study);
 
   const Study& study() const { return study_; }
@@ -48,7 +50,14 @@ class Campaign {
   SimulationOptions options(const RunKey& k, bool record_history) const;
   PlantParameters run_plant(const RunKey& k) const;
   const Controller& controller(std::uint32_t i) const { return *study_.controllers.at(i).controller; }
-  const Scenario& scenario(std::uint32_t case_index, std::uint32_t motion) const;
+  /// The scenario of (case, motion) (the sampled record and the exact reference response),
+  /// prepared on first use — once, whichever threads ask — and kept until release_scenario.
+  /// Hold the pointer while using it.
+  std::shared_ptr<const Scenario> scenario(std::uint32_t case_index, std::uint32_t motion) const;
+  /// Drops the campaign's copy of a scenario (the runner does when the last pending run of it
+  /// is done, so that a study holds a few of its scenarios at a time, not all); a later
+  /// scenario() prepares it again, with the same values.
+  void release_scenario(std::uint32_t case_index, std::uint32_t motion) const;
 
   /// Runs one (never throws for numerical trouble; see simulate()).
   SimulationResult run(const RunKey& k, bool record_history = false) const;
@@ -68,7 +77,14 @@ class Campaign {
   Study study_;
   RunIndex runs_;
   std::vector<PlantParameters> plants_;
-  std::vector<Scenario> scenarios_;  // case-major: case · M + motion
+  std::vector<StructureCase> cases_;
+  std::vector<GroundMotion> motions_;
+  struct ScenarioSlot {
+    std::mutex mutex;
+    std::shared_ptr<const Scenario> scenario;  // null until prepared, and after a release
+  };
+  std::unique_ptr<ScenarioSlot[]> scenarios_;  // case-major: case · M + motion
+  ScenarioSlot& slot(std::uint32_t case_index, std::uint32_t motion) const;
 };
 
 }  // namespace rths
