@@ -48,6 +48,15 @@ inline void check_options(const Controller& controller, const SimulationOptions&
   }
 }
 
+/// x1, x2, x3 and the tracking signal of every tick of a run, all lanes: buffers of this thread,
+/// reused by every run of lane type L it simulates, whatever the controller (one set per
+/// controller doubled a full study's peak memory).
+template <class L>
+std::array<std::vector<L>, 4>& thread_logs() {
+  thread_local std::array<std::vector<L>, 4> buffers;
+  return buffers;
+}
+
 /// One run's (or one lane's) outcome while the loop runs.
 struct LaneOutcome {
   bool active = true;  ///< still simulating
@@ -361,12 +370,6 @@ class Loop {
   }
 
 
-  /// x1, x2, x3 and the tracking signal of every tick, all lanes (thread-local, reused).
-  static std::array<std::vector<L>, 4>& logs() {
-    thread_local std::array<std::vector<L>, 4> buffers;
-    return buffers;
-  }
-
   // The run's blocks.
   const Scenario& scenario_;
   const Law& law_;
@@ -386,7 +389,7 @@ class Loop {
   std::vector<L> xd_, scratch_;
   BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
-  std::array<std::vector<L>, 4>& logs_ = logs();  // this thread's buffers, looked up once
+  std::array<std::vector<L>, 4>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once
 
   // Values held over the current step [t_k, t_k+1].
   std::size_t k_ = 0;
