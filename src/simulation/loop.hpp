@@ -190,9 +190,11 @@ class Loop {
     const L f_m = f_c + n_f_;
     saturated_ = saturated_ || plant_.at_force_limit(p[TransferSystem::kForce]);
     peak_force_N_ = larger_of(peak_force_N_, abs_of(p[TransferSystem::kForce]));
-    u_prev_ = u_tick_;
-    u_tick_ = a2_ * p[TransferSystem::kDisplacement];
-    derivative_tick_ = k_ == 0 ? L(0.0) : (u_tick_ - u_prev_) / dt_;
+    if (simulink_derivative_) {  // only Simulink's Derivative block reads these (a division a tick)
+      u_prev_ = u_tick_;
+      u_tick_ = a2_ * p[TransferSystem::kDisplacement];
+      derivative_tick_ = k_ == 0 ? L(0.0) : (u_tick_ - u_prev_) / dt_;
+    }
     const L a_d = structure_.acceleration(0, structure_of(yc), scenario_.a_g_half_steps_mps2[2 * k_], f_fb_N_);
     return LaneInputs<L>{t, y_[0], y_[3], a_d, x_m, f_m};
   }

@@ -60,7 +60,7 @@ Campaign::Campaign(Study study)
     cases_.back().name = c.label;
   }
   for (const auto& m : study_.motions) motions_.push_back(GroundMotion::from_name_or_file(m.source));
-  scenarios_ = std::make_unique<ScenarioSlot[]>(cases_.size() * motions_.size());
+  scenarios_ = std::make_unique<ScenarioSlot[]>(num_scenarios());
 }
 
 std::array<double, kNumUncertainParameters> Campaign::parameter_values(std::uint64_t sample) const {
@@ -96,7 +96,7 @@ Campaign::ScenarioSlot& Campaign::slot(std::uint32_t case_index, std::uint32_t m
     throw std::out_of_range("Campaign: no scenario for case " + std::to_string(case_index) + ", motion " +
                             std::to_string(motion));
   }
-  return scenarios_[static_cast<std::size_t>(case_index) * motions_.size() + motion];
+  return scenarios_[scenario_index(RunKey{0, 0, case_index, motion})];
 }
 
 std::shared_ptr<const Scenario> Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {

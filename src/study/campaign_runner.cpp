@@ -263,10 +263,9 @@ struct WorkerChannel {
   }
 };
 
-/// The scenario slot (case · M + motion) of a run.
+/// The scenario of a run (Campaign::scenario_index).
 std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
-  const RunKey k = campaign.run_key(index);
-  return static_cast<std::size_t>(k.case_index) * campaign.study().motions.size() + k.motion;
+  return campaign.scenario_index(campaign.run_key(index));
 }
 
 /// The pending runs cut into batches for the kernel: runs of one (controller, case, motion), in
@@ -303,7 +302,7 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
     try {
       const auto batches = batches_of(campaign, pending);
       // Pending runs per scenario: the worker that finishes a scenario's last one releases it.
-      std::vector<std::atomic<std::uint64_t>> remaining(campaign.study().cases.size() * campaign.study().motions.size());
+      std::vector<std::atomic<std::uint64_t>> remaining(campaign.num_scenarios());
       for (const std::uint64_t index : pending) remaining[scenario_slot(campaign, index)].fetch_add(1);
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
