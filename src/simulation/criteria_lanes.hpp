@@ -47,19 +47,20 @@ inline constexpr std::size_t kLagGroup = 10;
 /// every lag group passes over it.
 inline constexpr std::size_t kLagBlock = 256;
 
-/// acc[g] += Σ_i x[l0 + g + i]·y[i] for i in [begin, end), g < G (G lags from l0), each lag's
-/// terms added in increasing i; terms with l0 + g + i ≥ n are outside that lag's window.
+/// acc[g] += Σ_i x[l0 + g + i]·y[i] for i in [0, m), g < G (G lags from l0; G = 0: g_count lags),
+/// each lag's terms added in increasing i; x holds x_len values, and terms past them are outside
+/// that lag's window.
 template <std::size_t G, class L>
-RTHS_INLINE void add_cross_terms(const L* y, const L* x, std::size_t n, std::size_t l0, std::size_t g_count,
-                                 std::size_t begin, std::size_t end, L* acc) {
+RTHS_INLINE void add_cross_terms(const L* y, const L* x, std::size_t m, std::size_t x_len, std::size_t l0,
+                                 std::size_t g_count, L* acc) {
   const std::size_t groups = G > 0 ? G : g_count;
-  // Every lag of the group has term i while l0 + groups − 1 + i < n.
-  const std::size_t full_end = n >= l0 + groups ? n - (l0 + groups - 1) : 0;
-  std::size_t i = begin;
+  // Every lag of the group has term i while l0 + groups − 1 + i < x_len.
+  const std::size_t full_end = x_len >= l0 + groups ? x_len - (l0 + groups - 1) : 0;
+  std::size_t i = 0;
   if constexpr (G > 0) {
     L a[G];
     for (std::size_t g = 0; g < G; ++g) a[g] = acc[g];
-    const std::size_t stop = end < full_end ? end : full_end;
+    const std::size_t stop = m < full_end ? m : full_end;
     for (; i < stop; ++i) {
       const L yi = y[i];
       const L* xi = x + l0 + i;
@@ -67,59 +68,76 @@ RTHS_INLINE void add_cross_terms(const L* y, const L* x, std::size_t n, std::siz
     }
     for (std::size_t g = 0; g < G; ++g) acc[g] = a[g];
   }
-  for (; i < end; ++i) {
+  for (; i < m; ++i) {
     for (std::size_t g = 0; g < groups; ++g) {
-      if (l0 + g + i < n) acc[g] += x[l0 + g + i] * y[i];
+      if (l0 + g + i < x_len) acc[g] += x[l0 + g + i] * y[i];
     }
   }
 }
 
-/// Lag ℓ in 0..max_lag maximising the Pearson correlation of tracking[ℓ..] with target[..N−ℓ],
-/// per lane (as a double), for signals already centred on their whole-run means (the
-/// correlation is invariant to the shift; it limits cancellation), given their whole-run sums.
-/// The window sums of lag ℓ differ from the whole-run sums by at most max_lag terms, so only the
-/// cross term Σ x[ℓ+i]·y[i] costs O(N) per lag; it is summed with one accumulator per lag, in
-/// increasing i, in blocks of kLagBlock ticks and groups of kLagGroup lags (the same sums in
-/// every lane type). Nothing allocates. The sizes are checked by the caller.
+/// J1's lag search on signals centred on their whole-run means (the correlation is invariant to
+/// the shift; it limits cancellation): the lag ℓ in 0..max_lag maximising the Pearson
+/// correlation of x[ℓ..] (tracking) with y[..N−ℓ] (target). The window sums of lag ℓ differ from
+/// the whole-run sums by at most max_lag terms, so only the cross term Σ x[ℓ+i]·y[i] costs O(N)
+/// per lag: it is summed with one accumulator per lag, in increasing i, over blocks of
+/// consecutive ticks (kLagBlock, in order) and groups of kLagGroup lags — the same sums in every
+/// lane type, whether the blocks come from whole signals or from a pass that centres them block
+/// by block. Nothing allocates.
 template <class L>
-RTHS_INLINE L best_centred_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag,
-                                           const WindowSums<L>& all) {
-  constexpr std::size_t kMaxLags = 64;
-  const std::size_t lags = static_cast<std::size_t>(max_lag) + 1;
-  if (lags > kMaxLags) throw std::invalid_argument("criteria: J1: at most 63 lags");
-  L cross[kMaxLags];
-  for (std::size_t l = 0; l < lags; ++l) cross[l] = L(0.0);
-  for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) {
-    const std::size_t b1 = b0 + kLagBlock < n ? b0 + kLagBlock : n;
+class LagSearch {
+ public:
+  static constexpr std::size_t kMaxLags = 64;
+
+  explicit LagSearch(int max_lag) : max_lag_(max_lag), lags_(static_cast<std::size_t>(max_lag) + 1) {
+    if (max_lag < 0 || lags_ > kMaxLags) throw std::invalid_argument("criteria: J1: lags 0 to 63");
+    for (std::size_t l = 0; l < lags_; ++l) cross_[l] = L(0.0);
+  }
+
+  /// Ticks needed past a block: x of a block of m ticks holds m + lookahead() values (fewer at
+  /// the end of the run).
+  std::size_t lookahead() const { return lags_ - 1; }
+
+  /// The next block: y of its m ticks, x of its ticks and up to lookahead() after (x_len values).
+  RTHS_INLINE void add_block(const L* y, const L* x, std::size_t m, std::size_t x_len) {
     std::size_t l0 = 0;
-    for (; l0 + kLagGroup <= lags; l0 += kLagGroup) add_cross_terms<kLagGroup>(y, x, n, l0, kLagGroup, b0, b1, cross + l0);
-    if (l0 < lags) add_cross_terms<0>(y, x, n, l0, lags - l0, b0, b1, cross + l0);
+    for (; l0 + kLagGroup <= lags_; l0 += kLagGroup) add_cross_terms<kLagGroup>(y, x, m, x_len, l0, kLagGroup, cross_ + l0);
+    if (l0 < lags_) add_cross_terms<0>(y, x, m, x_len, l0, lags_ - l0, cross_ + l0);
   }
-  L best(0.0);
-  L best_r(-std::numeric_limits<double>::infinity());
-  for (int lag = 0; lag <= max_lag; ++lag) {
-    const std::size_t l = static_cast<std::size_t>(lag);
-    const std::size_t m = n - l;  // x[l..n), y[0..m)
-    L sx = all.sx, sxx = all.sxx, sy = all.sy, syy = all.syy;
-    for (std::size_t i = 0; i < l; ++i) {  // x[0..l) and y[m..n) fall out of the window
-      const L dx = x[i];
-      const L dy = y[m + i];
-      sx -= dx;
-      sxx -= dx * dx;
-      sy -= dy;
-      syy -= dy * dy;
+
+  /// After every block of the n ticks: the best lag per lane (as a double), given the whole-run
+  /// sums, x's first max_lag values and y's last max_lag values (centred).
+  RTHS_INLINE L best(std::size_t n, const WindowSums<L>& all, const L* x_head, const L* y_tail) const {
+    const auto max_lag = static_cast<std::size_t>(max_lag_);
+    L best(0.0);
+    L best_r(-std::numeric_limits<double>::infinity());
+    for (std::size_t l = 0; l < lags_; ++l) {
+      const std::size_t m = n - l;  // x[l..n), y[0..m)
+      L sx = all.sx, sxx = all.sxx, sy = all.sy, syy = all.syy;
+      for (std::size_t i = 0; i < l; ++i) {  // x[0..l) and y[m..n) fall out of the window
+        const L dx = x_head[i];
+        const L dy = y_tail[max_lag - l + i];
+        sx -= dx;
+        sxx -= dx * dx;
+        sy -= dy;
+        syy -= dy * dy;
+      }
+      const L sxy = cross_[l];
+      const double dm = static_cast<double>(m);
+      const L cov = sxy - sx * sy / dm;
+      const L var = (sxx - sx * sx / dm) * (syy - sy * sy / dm);
+      const L r = select(var > 0.0, cov / sqrt_of(var), L(0.0));
+      const auto better = r > best_r;
+      best_r = select(better, r, best_r);
+      best = select(better, L(static_cast<double>(l)), best);
     }
-    const L sxy = cross[l];
-    const double dm = static_cast<double>(m);
-    const L cov = sxy - sx * sy / dm;
-    const L var = (sxx - sx * sx / dm) * (syy - sy * sy / dm);
-    const L r = select(var > 0.0, cov / sqrt_of(var), L(0.0));
-    const auto better = r > best_r;
-    best_r = select(better, r, best_r);
-    best = select(better, L(static_cast<double>(lag)), best);
+    return best;
   }
-  return best;
-}
+
+ private:
+  int max_lag_;
+  std::size_t lags_;
+  L cross_[kMaxLags];
+};
 
 /// Adds x[i] and y[i] of one tick to the whole-run sums.
 template <class L>
@@ -130,7 +148,8 @@ RTHS_INLINE void add_to_window_sums(WindowSums<L>& s, const L& x, const L& y) {
   s.syy += y * y;
 }
 
-/// Subtracts each signal's whole-run mean in place, then best_centred_correlation_lag.
+/// Subtracts each signal's whole-run mean in place, then the lag search (the sizes checked by
+/// the caller: n ≥ max_lag + 2).
 template <class L>
 RTHS_INLINE L best_correlation_lag_in_place(L* y, L* x, std::size_t n, int max_lag) {
   const L mx = mean(x, n);
@@ -141,7 +160,13 @@ RTHS_INLINE L best_correlation_lag_in_place(L* y, L* x, std::size_t n, int max_l
     y[i] = y[i] - my;
     add_to_window_sums(all, x[i], y[i]);
   }
-  return best_centred_correlation_lag(y, x, n, max_lag, all);
+  LagSearch<L> search(max_lag);
+  for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) {
+    const std::size_t m = n - b0 < kLagBlock ? n - b0 : kLagBlock;
+    const std::size_t x_len = n - b0 < m + search.lookahead() ? n - b0 : m + search.lookahead();
+    search.add_block(y + b0, x + b0, m, x_len);
+  }
+  return search.best(n, all, x, y + (n - static_cast<std::size_t>(max_lag)));
 }
 
 /// The same on copies of the signals.
@@ -153,7 +178,7 @@ L best_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag) {
 
 /// The sums of one NRMS and one peak criterion, 100·std(a − b)/std(b) and 100·max|a − b|/max|b|,
 /// accumulated tick by tick in two passes (means, then squares) exactly as nrms_error_percent
-/// and peak_error_percent add them, so that the fused passes of compute_in_place give the same
+/// and peak_error_percent add them, so that RunCriteria's fused passes give the same
 /// bits as those functions.
 template <class L>
 struct ErrorSums {
@@ -206,57 +231,87 @@ RTHS_INLINE L peak_error_percent(const L* a, const B* b, std::size_t n) {
   return e.peak_percent();
 }
 
-/// J1–J9 of every lane: target x1, tracking signal, numerical x2 and x3 per lane and tick; the
-/// reference floors shared (at least n values each). Two fused passes over the signals give
-/// J2–J9 and the means and sums J1's lag search starts from; x1 and tracking are centred in place
-/// in the second pass (after J2–J9 read them): the loop's logs are not needed after this.
+/// J1–J9 of every lane, in two passes over the run's signals: target x1, tracking signal,
+/// numerical x2 and x3 per lane and tick, the reference floors shared. The first pass is
+/// add_tick, one tick at a time in order — the loop calls it as it logs a tick, while the values
+/// are in registers; finish() is the second, over the logged signals (read-only), block by
+/// block: J2–J9's squares about the means, J1's centring and window sums, and the lag search's
+/// cross terms on the block's centred values, so that each signal is read once more. Every sum
+/// is added in the order of the two-pass definitions (nrms_error_percent, peak_error_percent,
+/// best_correlation_lag): the same bits in every lane type.
 template <class L>
-RTHS_INLINE std::array<Criteria, LaneCount<L>::value> compute_in_place(L* x1, L* tracking, const L* x2, const L* x3,
-                                                                        const double* r1, const double* r2,
-                                                                        const double* r3, std::size_t n, double dt_s) {
-  constexpr std::size_t W = LaneCount<L>::value;
-  ErrorSums<L> target, ref1, floor2, floor3;  // tracking vs x1, tracking vs x_r1, x2 vs x_r2, x3 vs x_r3
-  L sum_tracking(0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    target.first_pass(tracking[i], x1[i]);
-    ref1.first_pass(tracking[i], r1[i]);
-    floor2.first_pass(x2[i], r2[i]);
-    floor3.first_pass(x3[i], r3[i]);
-    sum_tracking += tracking[i];
-  }
-  for (auto* e : {&target, &ref1, &floor2, &floor3}) e->means(n);
-  // J1's centring: mean(x1) is the target criterion's mean of b (the same sum).
-  const L mean_x1 = target.mean_b;
-  const L mean_tracking = sum_tracking / static_cast<double>(n);
-  WindowSums<L> all;
-  for (std::size_t i = 0; i < n; ++i) {
-    target.second_pass(tracking[i], x1[i]);
-    ref1.second_pass(tracking[i], r1[i]);
-    floor2.second_pass(x2[i], r2[i]);
-    floor3.second_pass(x3[i], r3[i]);
-    tracking[i] = tracking[i] - mean_tracking;
-    x1[i] = x1[i] - mean_x1;
-    add_to_window_sums(all, tracking[i], x1[i]);
-  }
-  const L j[kNumCriteria - 1] = {target.nrms_percent(), target.peak_percent(), ref1.nrms_percent(),
-                                 ref1.peak_percent(),   floor2.nrms_percent(), floor3.nrms_percent(),
-                                 floor2.peak_percent(), floor3.peak_percent()};
-  const L lag = best_centred_correlation_lag(x1, tracking, n, kMaxCorrelationLag, all);
-  std::array<Criteria, W> out;
-  for (std::size_t i = 0; i < W; ++i) {
-    out[i][0] = std::round(10000.0 * lane_of(lag, i) * dt_s) / 10.0;
-    for (int c = 1; c < kNumCriteria; ++c) out[i][c] = lane_of(j[c - 1], i);
-  }
-  return out;
-}
+class RunCriteria {
+ public:
+  static constexpr std::size_t W = LaneCount<L>::value;
 
-/// The same, leaving the signals as they are (on copies of x1 and tracking).
+  /// Tick i of the first pass (ticks in increasing order).
+  RTHS_INLINE void add_tick(const L& x1, const L& tracking, const L& x2, const L& x3, double r1, double r2, double r3) {
+    target_.first_pass(tracking, x1);
+    ref1_.first_pass(tracking, r1);
+    floor2_.first_pass(x2, r2);
+    floor3_.first_pass(x3, r3);
+    sum_tracking_ += tracking;
+  }
+
+  /// After add_tick of all n ticks (n ≥ kMaxCorrelationLag + 2, checked by the caller): the
+  /// second pass over the same values (at least n each), J1–J9 per lane.
+  RTHS_INLINE std::array<Criteria, W> finish(const L* x1, const L* tracking, const L* x2, const L* x3, const double* r1,
+                                             const double* r2, const double* r3, std::size_t n, double dt_s) {
+    for (auto* e : {&target_, &ref1_, &floor2_, &floor3_}) e->means(n);
+    // J1's centring: mean(x1) is the target criterion's mean of b (the same sum).
+    const L mean_x1 = target_.mean_b;
+    const L mean_tracking = sum_tracking_ / static_cast<double>(n);
+    constexpr auto kLag = static_cast<std::size_t>(kMaxCorrelationLag);
+    LagSearch<L> search(kMaxCorrelationLag);
+    WindowSums<L> all;
+    L y[kLagBlock], x[kLagBlock + kLag];  // the block's centred x1 and tracking (and the ticks after it)
+    L x_head[kLag], y_tail[kLag];         // centred tracking's first and x1's last kLag ticks
+    for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) {
+      const std::size_t m = n - b0 < kLagBlock ? n - b0 : kLagBlock;
+      const std::size_t x_len = n - b0 < m + kLag ? n - b0 : m + kLag;
+      for (std::size_t j = 0; j < m; ++j) {
+        const std::size_t i = b0 + j;
+        target_.second_pass(tracking[i], x1[i]);
+        ref1_.second_pass(tracking[i], r1[i]);
+        floor2_.second_pass(x2[i], r2[i]);
+        floor3_.second_pass(x3[i], r3[i]);
+        x[j] = tracking[i] - mean_tracking;
+        y[j] = x1[i] - mean_x1;
+        add_to_window_sums(all, x[j], y[j]);
+      }
+      for (std::size_t j = m; j < x_len; ++j) x[j] = tracking[b0 + j] - mean_tracking;
+      for (std::size_t j = 0; j < m; ++j) {
+        const std::size_t i = b0 + j;
+        if (i < kLag) x_head[i] = x[j];
+        if (i + kLag >= n) y_tail[i + kLag - n] = y[j];
+      }
+      search.add_block(y, x, m, x_len);
+    }
+    const L j[kNumCriteria - 1] = {target_.nrms_percent(), target_.peak_percent(), ref1_.nrms_percent(),
+                                   ref1_.peak_percent(),   floor2_.nrms_percent(), floor3_.nrms_percent(),
+                                   floor2_.peak_percent(), floor3_.peak_percent()};
+    const L lag = search.best(n, all, x_head, y_tail);
+    std::array<Criteria, W> out;
+    for (std::size_t i = 0; i < W; ++i) {
+      out[i][0] = std::round(10000.0 * lane_of(lag, i) * dt_s) / 10.0;
+      for (int c = 1; c < kNumCriteria; ++c) out[i][c] = lane_of(j[c - 1], i);
+    }
+    return out;
+  }
+
+ private:
+  ErrorSums<L> target_, ref1_, floor2_, floor3_;  // tracking vs x1, tracking vs x_r1, x2 vs x_r2, x3 vs x_r3
+  L sum_tracking_{0.0};
+};
+
+/// J1–J9 of whole signals (n ≥ kMaxCorrelationLag + 2, checked by the caller).
 template <class L>
 std::array<Criteria, LaneCount<L>::value> compute(const L* x1, const L* tracking, const L* x2, const L* x3,
                                                    const double* r1, const double* r2, const double* r3, std::size_t n,
                                                    double dt_s) {
-  std::vector<L> x1c(x1, x1 + n), tc(tracking, tracking + n);
-  return compute_in_place(x1c.data(), tc.data(), x2, x3, r1, r2, r3, n, dt_s);
+  RunCriteria<L> run;
+  for (std::size_t i = 0; i < n; ++i) run.add_tick(x1[i], tracking[i], x2[i], x3[i], r1[i], r2[i], r3[i]);
+  return run.finish(x1, tracking, x2, x3, r1, r2, r3, n, dt_s);
 }
 
 }  // namespace rths::criteria

@@ -95,6 +95,11 @@ class Loop {
     for (std::size_t i = 0; i < W; ++i) {
       noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
     }
+    const auto& ref = scenario.reference.floor_displacement_m;
+    for (std::size_t f = 0; f < ref.size(); ++f) {
+      if (ref[f].size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
+      reference_[f] = ref[f].data();
+    }
     initialize_controller();
     // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
     // allocations per run cost more in page faults than the run itself. Every element is
@@ -188,7 +193,6 @@ class Loop {
     const L f_c = plant_.clipped_force(p[TransferSystem::kForce]);
     const L x_m = p[TransferSystem::kDisplacement] + n_x_;
     const L f_m = f_c + n_f_;
-    saturated_ = saturated_ || plant_.at_force_limit(p[TransferSystem::kForce]);
     peak_force_N_ = larger_of(peak_force_N_, abs_of(p[TransferSystem::kForce]));
     if (simulink_derivative_) {  // only Simulink's Derivative block reads these (a division a tick)
       u_prev_ = u_tick_;
@@ -222,7 +226,8 @@ class Loop {
     }
   }
 
-  /// Step 3: the signals the criteria need (and, for one run, the controller's logged signals).
+  /// Step 3: the signals the criteria need, logged and added to their first pass (and, for one
+  /// run, the controller's logged signals).
   RTHS_INLINE void log_tick(const LaneInputs<L>& in) {
     if constexpr (W == 1) {
       if (options_.record_history) history_signals_ = law_.signals(in, xc(), xd_);
@@ -234,6 +239,7 @@ class Loop {
     log[1][k_] = y_[1];
     log[2][k_] = y_[2];
     log[3][k_] = tracking;
+    criteria_.add_tick(y_[0], tracking, y_[1], y_[2], reference_[0][k_], reference_[1][k_], reference_[2][k_]);
   }
 
   /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
@@ -255,7 +261,8 @@ class Loop {
     const L a_d = structure_.derivative(structure_of(ys), scenario_.a_g_half_steps_mps2[half], f_fb_N_, structure_of(dys));
     const auto p = plant_of(ys);
     const L f_c = plant_.clipped_force(p[TransferSystem::kForce]);
-    saturated_ = saturated_ || plant_.at_force_limit(p[TransferSystem::kForce]);
+    // Stage 0's state is the tick's, whose force measure() has taken into the peak.
+    if (stage.index != 0) stage_peak_force_N_ = larger_of(stage_peak_force_N_, abs_of(p[TransferSystem::kForce]));
     const LaneInputs<L> in{static_cast<double>(k_) * dt_ + stage.offset_s,
                            ys[kStructureOffset + 0],
                            ys[kStructureOffset + 3],
@@ -279,8 +286,13 @@ class Loop {
   /// true when no lane is left running.
   RTHS_INLINE bool stop_diverged(double t) {
     const double limit = options_.divergence_limit_m;
-    const Mask within = abs_of(y_[0]) < limit && abs_of(y_[1]) < limit && abs_of(y_[2]) < limit &&
-                        abs_of(y_[kPlantOffset + TransferSystem::kDisplacement]) < limit && is_finite(y_gc_tick_);
+    // Each |v| < limit and the command finite, with two comparisons: the largest |v| (larger_of
+    // may skip a NaN; an inf never passes the test) below the limit, and the sum of the values'
+    // v − v zero (a NaN or inf makes it NaN; no overflow).
+    const L& x = y_[kPlantOffset + TransferSystem::kDisplacement];
+    const L largest = larger_of(larger_of(abs_of(y_[0]), abs_of(y_[1])), larger_of(abs_of(y_[2]), abs_of(x)));
+    const L zero = (((y_[0] - y_[0]) + (y_[1] - y_[1])) + ((y_[2] - y_[2]) + (x - x))) + (y_gc_tick_ - y_gc_tick_);
+    const Mask within = largest < limit && zero == 0.0;
     Mask ok = within;
     if ((k_ & 255) == 0) {
       for (const L& v : y_) ok = ok && is_finite(v);
@@ -313,7 +325,8 @@ class Loop {
   RTHS_INLINE void record_progress(SimulationResult& r, std::size_t i) const {
     r.ticks = static_cast<int>(ticks_done_);
     r.stop_time_s = ticks_done_ > 0 ? static_cast<double>(ticks_done_ - 1) * dt_ : 0.0;
-    r.force_saturated = lane_of(saturated_, i);
+    // |f| ≥ limit at some tick or stage (NaN forces never reach the limit, and larger_of skips them).
+    r.force_saturated = lane_of(plant_.at_force_limit(larger_of(peak_force_N_, stage_peak_force_N_)), i);
     r.peak_force_N = lane_of(peak_force_N_, i);
   }
 
@@ -322,14 +335,10 @@ class Loop {
     bool any_active = false;
     for (const auto& lane : lanes_) any_active = any_active || lane.active;
     if (!any_active) return;
-    const auto& ref = scenario_.reference.floor_displacement_m;
-    for (const auto& floor : ref) {
-      if (floor.size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
-    }
     criteria::require_enough_samples(n_);
-    auto& log = logs_;  // x1 and the tracking signal are centred in place (this run's last use)
-    const auto criteria = criteria::compute_in_place<L>(log[0].data(), log[3].data(), log[1].data(), log[2].data(),
-                                                        ref[0].data(), ref[1].data(), ref[2].data(), n_, dt_);
+    const auto& log = logs_;
+    const auto criteria = criteria_.finish(log[0].data(), log[3].data(), log[1].data(), log[2].data(), reference_[0],
+                                           reference_[1], reference_[2], n_, dt_);
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
       if (!lane.active) continue;
@@ -392,6 +401,8 @@ class Loop {
   BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
   std::array<std::vector<L>, 4>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once
+  std::array<const double*, 3> reference_{};  // the reference response's floors, one value per tick
+  criteria::RunCriteria<L> criteria_;         // J1–J9's first pass, tick by tick
 
   // Values held over the current step [t_k, t_k+1].
   std::size_t k_ = 0;
@@ -408,7 +419,7 @@ class Loop {
   L derivative_tick_ = L(0.0);
   L y_gc_tick_ = L(0.0);           // command at stage 0, for the log
   L peak_force_N_ = L(0.0);        // max |f| at the ticks
-  Mask saturated_ = L(0.0) < L(0.0);
+  L stage_peak_force_N_ = L(0.0);  // max |f| at RK4's stages 1–3 (the force limit is reached when max |f| ≥ limit)
 
   std::array<LaneOutcome, W> lanes_{};
 };
