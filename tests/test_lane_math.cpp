@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "rths/simulation/lane_math.hpp"
 
@@ -82,6 +83,34 @@ TEST_CASE("log_of, sincospi_of and box_muller give the same bits for one lane an
       REQUIRE(same_bits(rths::lane_of(x, i), xs));
       REQUIRE(same_bits(rths::lane_of(y, i), ys));
       REQUIRE(same_bits(rths::lane_of(l, i), rths::log_of(rths::lane_of(radius, i))));
+    }
+  }
+}
+
+TEST_CASE("round_half_away gives std::round's bits in one lane and in eight") {
+  using L = rths::Lanes<8>;
+  const double big = 4503599627370496.0;  // 2^52, where doubles become integers
+  std::vector<double> values = {0.0,  -0.0,  0.5,  -0.5, 1.5,   -1.5,  2.5,  -2.5, 0.49999999999999994,
+                                -0.49999999999999994, 0.3, -0.3, big - 0.5, -(big - 0.5), big - 1.5, big, -big,
+                                big + 1.0, 2.0 * big + 2.0, 1e300, -1e300, 5e-324, -5e-324, INFINITY, -INFINITY, NAN};
+  std::uint64_t state = 12345;
+  for (int i = 0; i < 20000; ++i) {  // integers and halves around them at many scales, and in between
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double scale = std::ldexp(1.0, static_cast<int>(state >> 58) - 8);
+    const double v = std::floor(static_cast<double>(state >> 11) * 0x1p-53 * 4096.0) * scale * 0.5;
+    values.push_back((state & 1) ? v : -v);
+    values.push_back(std::nextafter(values.back(), 0.0));
+  }
+  while (values.size() % 8 != 0) values.push_back(0.25);
+  for (std::size_t k = 0; k < values.size(); k += 8) {
+    L x(0.0);
+    for (std::size_t i = 0; i < 8; ++i) rths::set_lane(x, i, values[k + i]);
+    const L r = rths::round_half_away(x);
+    for (std::size_t i = 0; i < 8; ++i) {
+      const double v = values[k + i];
+      INFO("x = " << v);
+      REQUIRE(same_bits(rths::round_half_away(v), std::round(v)));
+      REQUIRE(same_bits(rths::lane_of(r, i), rths::round_half_away(v)));
     }
   }
 }
