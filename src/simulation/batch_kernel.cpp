@@ -51,9 +51,70 @@ HWY_BEFORE_NAMESPACE();
 namespace rths {
 namespace HWY_NAMESPACE {
 
+#if HWY_TARGET == HWY_SCALAR
+/// One lane per vector: Random123's own Philox.
+using KernelPhilox = loop::ScalarPhilox;
+#else
+namespace hn = hwy::HWY_NAMESPACE;
+
+/// Random123's Philox 2×64 (10 rounds) on a vector of lanes at a time, in this target's
+/// instructions: the same words as loop::ScalarPhilox (test: a batch's runs equal the runs
+/// alone). The 64×64 → 128-bit product of a round is put together from four 32×32 → 64-bit
+/// multiplications (MulEven), which every target has; a scalar mulx per lane was a fifth of the
+/// batched kernel's time.
+struct VectorPhilox {
+  static constexpr std::uint64_t kMultiplier = 0xD2B74407B1CE6E93ULL;  // PHILOX_M2x64_0
+  static constexpr std::uint64_t kKeyBump = 0x9E3779B97F4A7C15ULL;     // PHILOX_W64_0
+
+  /// hi:lo = kMultiplier · a (each lane's 128-bit product).
+  template <class D, class V>
+  static HWY_INLINE void multiply(D d, V a, V& hi, V& lo) {
+    const hn::Repartition<std::uint32_t, D> d32;
+    const V low_half = hn::Set(d, 0xffffffffULL);
+    const auto m_lo = hn::BitCast(d32, hn::Set(d, kMultiplier & 0xffffffffULL));
+    const auto m_hi = hn::BitCast(d32, hn::Set(d, kMultiplier >> 32));
+    const auto a_lo = hn::BitCast(d32, a);
+    const auto a_hi = hn::BitCast(d32, hn::ShiftRight<32>(a));
+    const V ll = hn::MulEven(a_lo, m_lo), lh = hn::MulEven(a_lo, m_hi);
+    const V hl = hn::MulEven(a_hi, m_lo), hh = hn::MulEven(a_hi, m_hi);
+    // a·M = hh·2^64 + (lh + hl)·2^32 + ll; mid carries the middle 32-bit column (< 3·2^32).
+    const V mid = hn::ShiftRight<32>(ll) + hn::And(lh, low_half) + hn::And(hl, low_half);
+    lo = hn::Or(hn::ShiftLeft<32>(mid), hn::And(ll, low_half));
+    hi = hh + hn::ShiftRight<32>(lh) + hn::ShiftRight<32>(hl) + hn::ShiftRight<32>(mid);
+  }
+
+  template <std::size_t W>
+  static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
+                       std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
+    const hn::ScalableTag<std::uint64_t> d;
+    const std::size_t n = hn::Lanes(d);
+    static_assert(W % 8 == 0, "VectorPhilox: a multiple of 8 lanes (every vector target holds 2 to 8 words)");
+    for (std::size_t i = 0; i < W; i += n) {
+      const auto key0 = hn::LoadU(d, seed + i);
+      const auto stream_i = hn::LoadU(d, stream + i);
+      for (std::size_t j = 0; j < count; ++j) {
+        auto c0 = hn::Set(d, k0 + j);
+        auto c1 = stream_i;
+        auto key = key0;
+        for (int round = 0; round < 10; ++round) {  // a round: (c0, c1) = (hi ^ key ^ c1, lo)
+          if (round > 0) key = key + hn::Set(d, kKeyBump);
+          decltype(c0) hi, lo;
+          multiply(d, c0, hi, lo);
+          c0 = hn::Xor(hn::Xor(hi, key), c1);
+          c1 = lo;
+        }
+        hn::StoreU(c0, d, &words0[j][i]);
+        hn::StoreU(c1, d, &words1[j][i]);
+      }
+    }
+  }
+};
+using KernelPhilox = VectorPhilox;
+#endif
+
 template <class Law>
 BatchOutput run_loop(const BatchJob& job, const Law& law) {
-  loop::Loop<BatchLanes, Law> run(*job.scenario, job.plants, job.noise_keys, law, *job.options);
+  loop::Loop<BatchLanes, Law, KernelPhilox> run(*job.scenario, job.plants, job.noise_keys, law, *job.options);
   return run.run();
 }
 

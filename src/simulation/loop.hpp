@@ -8,8 +8,11 @@
 // force delay → divergence; derivative() is one RK4 stage: structure, sensors, controller, plant.
 #pragma once
 
+#include <Random123/philox.h>
+
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <span>
@@ -21,6 +24,7 @@
 #include "rths/control/controller.hpp"
 #include "rths/error.hpp"
 #include "rths/model/numerical_substructure.hpp"
+#include "rths/plant/sensor_noise.hpp"
 #include "rths/plant/transfer_system.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -57,13 +61,34 @@ std::array<std::vector<L>, 4>& thread_logs() {
   return buffers;
 }
 
+/// The sensor noise's random bits, lane by lane: Random123's Philox 2×64 (the 1-lane path's and
+/// the reference of every other form, such as the batched kernel's vector Philox).
+struct ScalarPhilox {
+  /// words0[j][i], words1[j][i] = Philox2x64(counter (k0 + j, stream[i]), key seed[i]), j < count.
+  template <std::size_t W>
+  static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
+                       std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
+    for (std::size_t i = 0; i < W; ++i) {
+      const r123::Philox2x64::key_type key = {{seed[i]}};
+      for (std::size_t j = 0; j < count; ++j) {
+        const r123::Philox2x64::ctr_type counter = {{k0 + j, stream[i]}};
+        const auto words = r123::Philox2x64{}(counter, key);
+        words0[j][i] = words[0];
+        words1[j][i] = words[1];
+      }
+    }
+  }
+};
+
 /// One run's (or one lane's) outcome while the loop runs.
 struct LaneOutcome {
   bool active = true;  ///< still simulating
   SimulationResult result;
 };
 
-template <class L, class Law>
+/// Philox: where the noise's random bits come from (ScalarPhilox, or a vector form computing the
+/// same words).
+template <class L, class Law, class Philox = ScalarPhilox>
 class Loop {
  public:
   static constexpr std::size_t W = LaneCount<L>::value;
@@ -94,6 +119,8 @@ class Loop {
         workspace_(kStates == std::dynamic_extent ? y_.size() : 0) {
     for (std::size_t i = 0; i < W; ++i) {
       noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
+      noise_seed_[i] = noise_.back().seed();
+      noise_stream_[i] = noise_.back().stream();
     }
     const auto& ref = scenario.reference.floor_displacement_m;
     for (std::size_t f = 0; f < ref.size(); ++f) {
@@ -203,24 +230,20 @@ class Loop {
     return LaneInputs<L>{t, y_[0], y_[3], a_d, x_m, f_m};
   }
 
-  /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes: each lane's uniforms from
-  /// its own Philox stream, then the transform of SensorNoise::at_tick on all lanes at once
-  /// (the same operations on the same values as tick by tick; computed ahead so that neither the
-  /// random numbers nor the transform's long chain of operations wait on the loop's states).
+  /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes: each lane's Philox words
+  /// of its own stream, then the transform of SensorNoise::at_tick on all lanes at once (the same
+  /// operations on the same values as tick by tick; computed ahead so that neither the random
+  /// numbers nor the transform's long chain of operations wait on the loop's states).
   RTHS_INLINE void fill_noise_block() {
     const std::size_t count = n_ - k_ < kNoiseBlock ? n_ - k_ : kNoiseBlock;
     auto& b = noise_block_;
-    for (std::size_t i = 0; i < W; ++i) {
-      for (std::size_t j = 0; j < count; ++j) {
-        const auto u = noise_[i].uniforms_at_tick(k_ + j);
-        set_lane(b.angle[j], i, u.angle);
-        set_lane(b.radius[j], i, u.radius);
-      }
-    }
+    Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
     const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
     for (std::size_t j = 0; j < count; ++j) {
+      L angle, radius;
+      uniforms_of_words<L>(load_words<L>(b.words0[j]), load_words<L>(b.words1[j]), angle, radius);
       L x = L(0.0), f = L(0.0);
-      box_muller(b.angle[j], b.radius[j], x, f);
+      box_muller(angle, radius, x, f);
       b.x[j] = sigma_x * x;
       b.f[j] = sigma_f * f;
     }
@@ -409,9 +432,11 @@ class Loop {
   std::size_t ticks_done_ = 0;  // ticks completed, for the lanes that stop
   L n_x_ = L(0.0), n_f_ = L(0.0);  // the tick's sensor noise, m and N
   static constexpr std::size_t kNoiseBlock = 64;  // ticks of noise computed ahead
+  std::array<std::uint64_t, W> noise_seed_{}, noise_stream_{};  // each lane's Philox key and stream
   struct NoiseBlock {
-    L angle[kNoiseBlock], radius[kNoiseBlock];  // the uniforms of Box–Muller
-    L x[kNoiseBlock], f[kNoiseBlock];           // displacement noise (m) and force noise (N)
+    alignas(sizeof(L)) std::uint64_t words0[kNoiseBlock][W];  // Philox's words, per tick and lane
+    alignas(sizeof(L)) std::uint64_t words1[kNoiseBlock][W];
+    L x[kNoiseBlock], f[kNoiseBlock];  // displacement noise (m) and force noise (N)
   } noise_block_;
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block

@@ -30,6 +30,18 @@ struct SensorNoiseOptions {
   bool enabled = true;
 };
 
+/// Philox 2×64's (seed, counter (k, stream)) words to the two uniforms of tick k, for any lane
+/// type (lanes.hpp): Random123's uneg11<double>(w0) (the angle, in [−1, 1]) and u01<double>(w1)
+/// (the radius, in (0, 1]) — the word converted to double (as a signed word for the angle),
+/// times 2^−63 or 2^−64, plus half of that: the same operations as Random123's, in every lane.
+template <class L>
+RTHS_INLINE void uniforms_of_words(const LaneWords<L>& w0, const LaneWords<L>& w1, L& angle, L& radius) {
+  constexpr double kSigned = 1.0 / (static_cast<double>(INT64_MAX) + 1.0);     // 2^−63
+  constexpr double kUnsigned = 1.0 / (static_cast<double>(UINT64_MAX) + 1.0);  // 2^−64
+  angle = signed_words_to_lanes<L>(w0) * kSigned + 0.5 * kSigned;
+  radius = unsigned_words_to_lanes<L>(w1) * kUnsigned + 0.5 * kUnsigned;
+}
+
 class SensorNoise {
  public:
   struct Sample {
@@ -68,6 +80,8 @@ class SensorNoise {
   }
 
   bool enabled() const { return enabled_; }
+  std::uint64_t seed() const { return key_[0]; }
+  std::uint64_t stream() const { return stream_; }
 
  private:
   r123::Philox2x64::key_type key_;  // the seed

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 /// Functions of the loop are always inlined into the batched kernel's entry point, which the
 /// kernel compiles once per instruction set (Highway's dynamic dispatch): so every operation on
@@ -76,6 +77,7 @@ struct LaneVectors;
   struct LaneVectors<W> {                                                     \
     typedef double Vec __attribute__((vector_size(sizeof(double) * W), aligned(sizeof(double) * W)));  \
     typedef long long Bits __attribute__((vector_size(sizeof(long long) * W), aligned(sizeof(long long) * W))); \
+    typedef unsigned long long Words __attribute__((vector_size(sizeof(long long) * W), aligned(sizeof(long long) * W))); \
   };
 RTHS_LANE_VECTORS(2)
 RTHS_LANE_VECTORS(4)
@@ -272,6 +274,45 @@ RTHS_INLINE Lanes<W> split_exponent(const Lanes<W>& x, Lanes<W>& e) {
   const Bits biased = (bits >> 52) & 0x7ff;
   e = Lanes<W>::of(__builtin_convertvector(biased - 1023, Vec));
   return Lanes<W>::of(reinterpret_cast<Vec>((bits & 0x000fffffffffffffLL) | 0x3ff0000000000000LL));
+}
+
+/// 64-bit words, one per lane (the sensor noise's random bits): std::uint64_t for one lane, a
+/// vector of W words for Lanes<W>.
+template <class L>
+struct LaneWordsOf {
+  using type = std::uint64_t;
+};
+template <std::size_t W>
+struct LaneWordsOf<Lanes<W>> {
+  using type = typename LaneVectors<W>::Words;
+};
+template <class L>
+using LaneWords = typename LaneWordsOf<L>::type;
+
+/// The words of every lane of L from p[0 .. W) (aligned to the vector's size).
+template <class L>
+RTHS_INLINE LaneWords<L> load_words(const std::uint64_t* p) {
+  LaneWords<L> w;
+  std::memcpy(&w, p, sizeof w);
+  return w;
+}
+/// Each word as an unsigned integer, or as a signed (two's complement) one, converted to the
+/// nearest double (correctly rounded in every lane type and instruction set).
+template <class L>
+RTHS_INLINE L unsigned_words_to_lanes(const LaneWords<L>& w) {
+  if constexpr (LaneCount<L>::value == 1) {
+    return static_cast<double>(w);
+  } else {
+    return L::of(__builtin_convertvector(w, typename L::Vec));
+  }
+}
+template <class L>
+RTHS_INLINE L signed_words_to_lanes(const LaneWords<L>& w) {
+  if constexpr (LaneCount<L>::value == 1) {
+    return static_cast<double>(static_cast<std::int64_t>(w));
+  } else {
+    return L::of(__builtin_convertvector(reinterpret_cast<typename L::Bits>(w), typename L::Vec));
+  }
 }
 
 /// The number of runs a batch of the kernel simulates together (one AVX-512 vector of doubles;
