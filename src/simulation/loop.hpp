@@ -309,13 +309,13 @@ class Loop {
   /// true when no lane is left running.
   RTHS_INLINE bool stop_diverged(double t) {
     const double limit = options_.divergence_limit_m;
-    // Each |v| < limit and the command finite, with two comparisons: the largest |v| (larger_of
-    // may skip a NaN; an inf never passes the test) below the limit, and the sum of the values'
-    // v − v zero (a NaN or inf makes it NaN; no overflow).
+    // Each |v| < limit and the command finite, in one comparison: the largest |v| (larger_of may
+    // skip a NaN; an inf never passes the test) plus the sum of the values' v − v, which is 0, or
+    // NaN when any of them is NaN or inf (no overflow), below the limit.
     const L& x = y_[kPlantOffset + TransferSystem::kDisplacement];
     const L largest = larger_of(larger_of(abs_of(y_[0]), abs_of(y_[1])), larger_of(abs_of(y_[2]), abs_of(x)));
     const L zero = (((y_[0] - y_[0]) + (y_[1] - y_[1])) + ((y_[2] - y_[2]) + (x - x))) + (y_gc_tick_ - y_gc_tick_);
-    const Mask within = largest < limit && zero == 0.0;
+    const Mask within = largest + zero < limit;
     Mask ok = within;
     if ((k_ & 255) == 0) {
       for (const L& v : y_) ok = ok && is_finite(v);
