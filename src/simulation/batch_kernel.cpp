@@ -63,8 +63,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 /// multiplications (MulEven), which every target has; a scalar mulx per lane was a fifth of the
 /// batched kernel's time.
 struct VectorPhilox {
-  static constexpr std::uint64_t kMultiplier = 0xD2B74407B1CE6E93ULL;  // PHILOX_M2x64_0
-  static constexpr std::uint64_t kKeyBump = 0x9E3779B97F4A7C15ULL;     // PHILOX_W64_0
+  static constexpr std::uint64_t kMultiplier = PHILOX_M2x64_0;  // Random123's constants
+  static constexpr std::uint64_t kKeyBump = PHILOX_W64_0;
 
   /// hi:lo = kMultiplier · a (each lane's 128-bit product).
   template <class D, class V>

@@ -11,7 +11,6 @@
 #include <span>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/lanes.hpp"
@@ -75,47 +74,64 @@ RTHS_INLINE void add_cross_terms(const L* y, const L* x, std::size_t m, std::siz
   }
 }
 
-/// J1's lag search on signals centred on their whole-run means (the correlation is invariant to
-/// the shift; it limits cancellation): the lag ℓ in 0..max_lag maximising the Pearson
-/// correlation of x[ℓ..] (tracking) with y[..N−ℓ] (target). The window sums of lag ℓ differ from
-/// the whole-run sums by at most max_lag terms, so only the cross term Σ x[ℓ+i]·y[i] costs O(N)
-/// per lag: it is summed with one accumulator per lag, in increasing i, over blocks of
-/// consecutive ticks (kLagBlock, in order) and groups of kLagGroup lags — the same sums in every
-/// lane type, whether the blocks come from whole signals or from a pass that centres them block
-/// by block. Nothing allocates.
+/// Adds x[i] and y[i] of one tick to the whole-run sums.
+template <class L>
+RTHS_INLINE void add_to_window_sums(WindowSums<L>& s, const L& x, const L& y) {
+  s.sx += x;
+  s.sxx += x * x;
+  s.sy += y;
+  s.syy += y * y;
+}
+
+/// J1's lag search: the lag ℓ in 0..max_lag maximising the Pearson correlation of x[ℓ..]
+/// (tracking) with y[..N−ℓ] (target), on the signals centred on their whole-run means (the
+/// correlation is invariant to the shift; it limits cancellation). The signals are read block
+/// by block (kLagBlock ticks, in order), each block centred into a buffer of the search, so the
+/// signals are neither copied nor changed. The window sums of lag ℓ differ from the whole-run
+/// sums by at most max_lag terms, so only the cross term Σ x[ℓ+i]·y[i] costs O(N) per lag: it is
+/// summed with one accumulator per lag, in increasing i, in groups of kLagGroup lags — the same
+/// sums in every lane type. Nothing allocates.
 template <class L>
 class LagSearch {
  public:
   static constexpr std::size_t kMaxLags = 64;
 
-  explicit LagSearch(int max_lag) : max_lag_(max_lag), lags_(static_cast<std::size_t>(max_lag) + 1) {
+  /// mean_y, mean_x: the whole-run means of the two signals.
+  LagSearch(int max_lag, const L& mean_y, const L& mean_x)
+      : max_lag_(static_cast<std::size_t>(max_lag)), lags_(max_lag_ + 1), mean_y_(mean_y), mean_x_(mean_x) {
     if (max_lag < 0 || lags_ > kMaxLags) throw std::invalid_argument("criteria: J1: lags 0 to 63");
     for (std::size_t l = 0; l < lags_; ++l) cross_[l] = L(0.0);
   }
 
-  /// Ticks needed past a block: x of a block of m ticks holds m + lookahead() values (fewer at
-  /// the end of the run).
-  std::size_t lookahead() const { return lags_ - 1; }
-
-  /// The next block: y of its m ticks, x of its ticks and up to lookahead() after (x_len values).
-  RTHS_INLINE void add_block(const L* y, const L* x, std::size_t m, std::size_t x_len) {
+  /// The block of ticks [b0, b0 + kLagBlock) ∩ [0, n) of the signals y and x (n values each,
+  /// n ≥ max_lag + 2): blocks are added in order, b0 = 0, kLagBlock, 2·kLagBlock, ...
+  RTHS_INLINE void add_block(const L* y, const L* x, std::size_t b0, std::size_t n) {
+    const std::size_t m = n - b0 < kLagBlock ? n - b0 : kLagBlock;
+    const std::size_t x_len = n - b0 < m + max_lag_ ? n - b0 : m + max_lag_;  // x past the block, for the lags
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = b0 + j;
+      x_[j] = x[i] - mean_x_;
+      y_[j] = y[i] - mean_y_;
+      add_to_window_sums(all_, x_[j], y_[j]);
+      if (i < max_lag_) x_head_[i] = x_[j];
+      if (i + max_lag_ >= n) y_tail_[i + max_lag_ - n] = y_[j];
+    }
+    for (std::size_t j = m; j < x_len; ++j) x_[j] = x[b0 + j] - mean_x_;
     std::size_t l0 = 0;
-    for (; l0 + kLagGroup <= lags_; l0 += kLagGroup) add_cross_terms<kLagGroup>(y, x, m, x_len, l0, kLagGroup, cross_ + l0);
-    if (l0 < lags_) add_cross_terms<0>(y, x, m, x_len, l0, lags_ - l0, cross_ + l0);
+    for (; l0 + kLagGroup <= lags_; l0 += kLagGroup) add_cross_terms<kLagGroup>(y_, x_, m, x_len, l0, kLagGroup, cross_ + l0);
+    if (l0 < lags_) add_cross_terms<0>(y_, x_, m, x_len, l0, lags_ - l0, cross_ + l0);
   }
 
-  /// After every block of the n ticks: the best lag per lane (as a double), given the whole-run
-  /// sums, x's first max_lag values and y's last max_lag values (centred).
-  RTHS_INLINE L best(std::size_t n, const WindowSums<L>& all, const L* x_head, const L* y_tail) const {
-    const auto max_lag = static_cast<std::size_t>(max_lag_);
+  /// After every block of the n ticks: the best lag per lane (as a double).
+  RTHS_INLINE L best(std::size_t n) const {
     L best(0.0);
     L best_r(-std::numeric_limits<double>::infinity());
     for (std::size_t l = 0; l < lags_; ++l) {
       const std::size_t m = n - l;  // x[l..n), y[0..m)
-      L sx = all.sx, sxx = all.sxx, sy = all.sy, syy = all.syy;
+      L sx = all_.sx, sxx = all_.sxx, sy = all_.sy, syy = all_.syy;
       for (std::size_t i = 0; i < l; ++i) {  // x[0..l) and y[m..n) fall out of the window
-        const L dx = x_head[i];
-        const L dy = y_tail[max_lag - l + i];
+        const L dx = x_head_[i];
+        const L dy = y_tail_[max_lag_ - l + i];
         sx -= dx;
         sxx -= dx * dx;
         sy -= dy;
@@ -134,46 +150,20 @@ class LagSearch {
   }
 
  private:
-  int max_lag_;
-  std::size_t lags_;
-  L cross_[kMaxLags];
+  std::size_t max_lag_, lags_;
+  L mean_y_, mean_x_;
+  WindowSums<L> all_;                                 // whole-run sums of the centred signals
+  L cross_[kMaxLags];                                 // Σ x[ℓ+i]·y[i] per lag
+  L y_[kLagBlock], x_[kLagBlock + kMaxLags - 1];      // the block, centred (x with the ticks after it)
+  L x_head_[kMaxLags - 1], y_tail_[kMaxLags - 1];     // centred x's first and y's last max_lag ticks
 };
 
-/// Adds x[i] and y[i] of one tick to the whole-run sums.
-template <class L>
-RTHS_INLINE void add_to_window_sums(WindowSums<L>& s, const L& x, const L& y) {
-  s.sx += x;
-  s.sxx += x * x;
-  s.sy += y;
-  s.syy += y * y;
-}
-
-/// Subtracts each signal's whole-run mean in place, then the lag search (the sizes checked by
-/// the caller: n ≥ max_lag + 2).
-template <class L>
-RTHS_INLINE L best_correlation_lag_in_place(L* y, L* x, std::size_t n, int max_lag) {
-  const L mx = mean(x, n);
-  const L my = mean(y, n);
-  WindowSums<L> all;
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = x[i] - mx;
-    y[i] = y[i] - my;
-    add_to_window_sums(all, x[i], y[i]);
-  }
-  LagSearch<L> search(max_lag);
-  for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) {
-    const std::size_t m = n - b0 < kLagBlock ? n - b0 : kLagBlock;
-    const std::size_t x_len = n - b0 < m + search.lookahead() ? n - b0 : m + search.lookahead();
-    search.add_block(y + b0, x + b0, m, x_len);
-  }
-  return search.best(n, all, x, y + (n - static_cast<std::size_t>(max_lag)));
-}
-
-/// The same on copies of the signals.
+/// J1's lag of a pair of whole signals (the sizes checked by the caller: n ≥ max_lag + 2).
 template <class L>
 L best_correlation_lag(const L* y, const L* x, std::size_t n, int max_lag) {
-  std::vector<L> yc(y, y + n), xc(x, x + n);
-  return best_correlation_lag_in_place(yc.data(), xc.data(), n, max_lag);
+  LagSearch<L> search(max_lag, mean(y, n), mean(x, n));
+  for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) search.add_block(y, x, b0, n);
+  return search.best(n);
 }
 
 /// The sums of one NRMS and one peak criterion, 100·std(a − b)/std(b) and 100·max|a − b|/max|b|,
@@ -261,36 +251,21 @@ class RunCriteria {
     // J1's centring: mean(x1) is the target criterion's mean of b (the same sum).
     const L mean_x1 = target_.mean_b;
     const L mean_tracking = sum_tracking_ / static_cast<double>(n);
-    constexpr auto kLag = static_cast<std::size_t>(kMaxCorrelationLag);
-    LagSearch<L> search(kMaxCorrelationLag);
-    WindowSums<L> all;
-    L y[kLagBlock], x[kLagBlock + kLag];  // the block's centred x1 and tracking (and the ticks after it)
-    L x_head[kLag], y_tail[kLag];         // centred tracking's first and x1's last kLag ticks
+    LagSearch<L> search(kMaxCorrelationLag, mean_x1, mean_tracking);
     for (std::size_t b0 = 0; b0 < n; b0 += kLagBlock) {
-      const std::size_t m = n - b0 < kLagBlock ? n - b0 : kLagBlock;
-      const std::size_t x_len = n - b0 < m + kLag ? n - b0 : m + kLag;
-      for (std::size_t j = 0; j < m; ++j) {
-        const std::size_t i = b0 + j;
+      const std::size_t end = n - b0 < kLagBlock ? n : b0 + kLagBlock;
+      for (std::size_t i = b0; i < end; ++i) {
         target_.second_pass(tracking[i], x1[i]);
         ref1_.second_pass(tracking[i], r1[i]);
         floor2_.second_pass(x2[i], r2[i]);
         floor3_.second_pass(x3[i], r3[i]);
-        x[j] = tracking[i] - mean_tracking;
-        y[j] = x1[i] - mean_x1;
-        add_to_window_sums(all, x[j], y[j]);
       }
-      for (std::size_t j = m; j < x_len; ++j) x[j] = tracking[b0 + j] - mean_tracking;
-      for (std::size_t j = 0; j < m; ++j) {
-        const std::size_t i = b0 + j;
-        if (i < kLag) x_head[i] = x[j];
-        if (i + kLag >= n) y_tail[i + kLag - n] = y[j];
-      }
-      search.add_block(y, x, m, x_len);
+      search.add_block(x1, tracking, b0, n);  // the same ticks, while they are in the cache
     }
     const L j[kNumCriteria - 1] = {target_.nrms_percent(), target_.peak_percent(), ref1_.nrms_percent(),
                                    ref1_.peak_percent(),   floor2_.nrms_percent(), floor3_.nrms_percent(),
                                    floor2_.peak_percent(), floor3_.peak_percent()};
-    const L lag = search.best(n, all, x_head, y_tail);
+    const L lag = search.best(n);
     std::array<Criteria, W> out;
     for (std::size_t i = 0; i < W; ++i) {
       out[i][0] = std::round(10000.0 * lane_of(lag, i) * dt_s) / 10.0;

@@ -8,8 +8,6 @@
 // force delay → divergence; derivative() is one RK4 stage: structure, sensors, controller, plant.
 #pragma once
 
-#include <Random123/philox.h>
-
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -69,10 +67,8 @@ struct ScalarPhilox {
   static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
                        std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
     for (std::size_t i = 0; i < W; ++i) {
-      const r123::Philox2x64::key_type key = {{seed[i]}};
       for (std::size_t j = 0; j < count; ++j) {
-        const r123::Philox2x64::ctr_type counter = {{k0 + j, stream[i]}};
-        const auto words = r123::Philox2x64{}(counter, key);
+        const auto words = philox_words(seed[i], stream[i], k0 + j);
         words0[j][i] = words[0];
         words1[j][i] = words[1];
       }

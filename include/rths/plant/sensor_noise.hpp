@@ -30,6 +30,13 @@ struct SensorNoiseOptions {
   bool enabled = true;
 };
 
+/// The two Philox 2×64 words of tick k of a noise realisation: key seed, counter (k, stream).
+RTHS_INLINE r123::Philox2x64::ctr_type philox_words(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) {
+  const r123::Philox2x64::key_type key = {{seed}};
+  const r123::Philox2x64::ctr_type counter = {{k, stream}};
+  return r123::Philox2x64{}(counter, key);
+}
+
 /// Philox 2×64's (seed, counter (k, stream)) words to the two uniforms of tick k, for any lane
 /// type (lanes.hpp): Random123's uneg11<double>(w0) (the angle, in [−1, 1]) and u01<double>(w1)
 /// (the radius, in (0, 1]) — the word converted to double (as a signed word for the angle),
@@ -65,9 +72,10 @@ class SensorNoise {
     double angle, radius;
   };
   RTHS_INLINE Uniforms uniforms_at_tick(std::uint64_t k) const {
-    const r123::Philox2x64::ctr_type counter = {{k, stream_}};
-    const auto bits = r123::Philox2x64{}(counter, key_);
-    return {r123::uneg11<double>(bits[0]), r123::u01<double>(bits[1])};
+    const auto words = philox_words(key_[0], stream_, k);
+    Uniforms u{};
+    uniforms_of_words<double>(words[0], words[1], u.angle, u.radius);
+    return u;
   }
 
   /// Noise values for tick k.
