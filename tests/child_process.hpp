@@ -21,10 +21,11 @@
 
 namespace rths::test {
 
-/// Starts `rths ARGS...` with the environment additions `env` ("NAME=value"); standard output
+/// Starts `program ARGS...` with the environment additions `env` ("NAME=value"); standard output
 /// goes to /dev/null, standard error to `stderr_file` when given. Returns its pid.
-inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
-                   rlim_t file_size_limit = RLIM_INFINITY, const std::filesystem::path& stderr_file = {}) {
+inline pid_t spawn_program(const std::string& program, const std::vector<std::string>& args,
+                           const std::vector<std::string>& env = {}, rlim_t file_size_limit = RLIM_INFINITY,
+                           const std::filesystem::path& stderr_file = {}) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
   for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
@@ -40,11 +41,17 @@ inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::
     dup2(fd, STDERR_FILENO);
   }
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(RTHS_EXECUTABLE));
+  argv.push_back(const_cast<char*>(program.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  execv(RTHS_EXECUTABLE, argv.data());
+  execv(program.c_str(), argv.data());
   _exit(127);
+}
+
+/// Starts `rths ARGS...` (as spawn_program).
+inline pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env = {},
+                   rlim_t file_size_limit = RLIM_INFINITY, const std::filesystem::path& stderr_file = {}) {
+  return spawn_program(RTHS_EXECUTABLE, args, env, file_size_limit, stderr_file);
 }
 
 /// Exit code, or minus the signal that ended it.

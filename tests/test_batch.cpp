@@ -10,6 +10,8 @@
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "child_process.hpp"
+#include "test_util.hpp"
 
 using namespace rths;
 
@@ -165,4 +167,33 @@ TEST_CASE("the kernel names the instruction sets it was compiled for and the one
   REQUIRE_FALSE(compiled.empty());
   const std::string used = simd_target_in_use();
   CHECK(std::find(compiled.begin(), compiled.end(), used) != compiled.end());
+}
+
+TEST_CASE("the bitwise tests hold with every instruction set this machine can dispatch") {
+  // This process dispatches the best target; the bit-for-bit tests (batch vs alone, the 1-lane
+  // noise vs the scalar reference, broadcasts, exact divisors) run again in a child process
+  // pinned to each other target this machine supports, and to the baseline.
+  const std::vector<std::string> tests = {
+      "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation",
+      "lanes that diverge or reach the force limit keep their own result beside lanes that finish",
+      "a run's result does not depend on its lane, the batch size or the other lanes",
+      "SensorNoise::at_ticks gives at_tick's bits, for any start and count",
+      "ExactDivisor multiplies by a power of two's reciprocal with the division's bits, and divides otherwise"};
+  std::string names;
+  for (const auto& t : tests) {  // Catch's test spec: names separated by ',' (a comma in a name escaped)
+    if (!names.empty()) names += ',';
+    for (const char c : t) names += c == ',' ? std::string("\\,") : std::string(1, c);
+  }
+  auto targets = simd_targets_supported();
+  REQUIRE_FALSE(targets.empty());
+  targets.erase(targets.begin());  // the one this process uses
+  targets.emplace_back("baseline");
+  test::TempDir dir;
+  for (const auto& target : targets) {
+    const auto err = dir.path() / ("stderr-" + target + ".txt");
+    const int code = test::wait_exit(test::spawn_program(
+        "/proc/self/exe", {names, "--warn", "NoTests"}, {"RTHS_SIMD_TARGET=" + target}, RLIM_INFINITY, err));
+    INFO("RTHS_SIMD_TARGET=" << target << ": " << test::slurp(err));
+    CHECK(code == 0);
+  }
 }

@@ -1,11 +1,19 @@
+// ExactDivisor's test uses eight lanes in code compiled for the baseline instruction set: clang
+// warns that such vectors passed by value would change the ABI (all of it is inlined here).
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#endif
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <complex>
+#include <limits>
 
 #include "rths/control/converters.hpp"
 #include "rths/control/tustin_filter.hpp"
+#include "rths/simulation/exact_divisor.hpp"
+#include "rths/simulation/lanes.hpp"
 #include "rths/types.hpp"
 
 using namespace rths;
@@ -93,4 +101,36 @@ TEST_CASE("the Tustin lead filter's step response settles at its DC gain") {
   double y = first;
   for (int k = 0; k < 200; ++k) y = lead.step(1.0, state);
   CHECK(y == Approx(1.0).epsilon(1e-12));
+}
+
+TEST_CASE("ExactDivisor multiplies by a power of two's reciprocal with the division's bits, and divides otherwise") {
+  // SMC's lead filters divide by τ = dt = 2⁻¹² three times a stage; the divisor must give the
+  // division's bits for every u: ordinary, subnormal, overflowing, ±0, ±inf, NaN, one lane or 8.
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  for (const double d : {std::ldexp(1.0, -12), std::ldexp(1.0, -18), 4.0, std::ldexp(1.0, 1000), 1e-3, 0.3, 3.0}) {
+    const ExactDivisor divisor(d);
+    std::uint64_t state = 0x2545F4914F6CDD1DULL;  // xorshift: arbitrary bit patterns, every exponent
+    for (int i = 0; i < 40000; ++i) {
+      state ^= state << 13;
+      state ^= state >> 7;
+      state ^= state << 17;
+      const double u = std::bit_cast<double>(state);
+      INFO("d = " << d << ", u = " << u);
+      if (std::isnan(u)) {
+        CHECK(std::isnan(divisor.divide(u)));
+      } else {
+        REQUIRE(bits(divisor.divide(u)) == bits(u / d));
+      }
+    }
+    for (const double u : {0.0, -0.0, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), 1.0 / 3.0}) {
+      CHECK(bits(divisor.divide(u)) == bits(u / d));
+      Lanes<8> lanes(u);
+      set_lane(lanes, 3, -u * 0.75);
+      const Lanes<8> q = divisor.divide(lanes);
+      CHECK(bits(lane_of(q, 0)) == bits(u / d));
+      CHECK(bits(lane_of(q, 3)) == bits(-u * 0.75 / d));
+    }
+    CHECK(divisor.divisor() == d);
+  }
 }

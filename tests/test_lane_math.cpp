@@ -114,3 +114,14 @@ TEST_CASE("round_half_away gives std::round's bits in one lane and in eight") {
     }
   }
 }
+
+TEST_CASE("a value broadcast to every lane keeps its bits: -0, subnormals, inf, NaN payloads") {
+  // A lane's operations must see the run alone's operands bit for bit; a broadcast computed as
+  // 0 + x turned -0 into +0 (which then differs in a division by it, or in x - (-0)).
+  for (const double x : {-0.0, 0.0, 5e-324, -5e-324, 1.0, -2.5, HUGE_VAL, -HUGE_VAL, std::nan("0x5a5a"), -std::nan("1")}) {
+    const rths::Lanes<8> lanes(x);
+    for (std::size_t i = 0; i < 8; ++i) CHECK(same_bits(rths::lane_of(lanes, i), x));
+    const rths::Lanes<2> two(x);
+    CHECK(same_bits(rths::lane_of(two, 1), x));
+  }
+}

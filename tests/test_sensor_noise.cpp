@@ -1,5 +1,8 @@
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 
 #include "rths/plant/sensor_noise.hpp"
 
@@ -43,4 +46,38 @@ TEST_CASE("noise is a pure function of (seed, stream, tick)") {
   const SensorNoise silent({11, 5}, off, kDt_s);
   CHECK(silent.at_tick(3).displacement_m == 0.0);
   CHECK(silent.at_tick(3).force_N == 0.0);
+}
+
+TEST_CASE("SensorNoise::at_ticks gives at_tick's bits, for any start and count") {
+  // The 1-lane loop takes its noise from at_ticks (8 ticks per vector, in the dispatched
+  // instruction set); at_tick is the scalar reference. A wrong Philox counter, lane order or
+  // transform shows as a differing value.
+  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+  std::size_t compared = 0;
+  for (const NoiseKey key : {NoiseKey{1, 0}, NoiseKey{11, 5}, NoiseKey{~0ull, ~0ull}, NoiseKey{0x9e3779b97f4a7c15ull, 3}}) {
+    const SensorNoise noise(key, {}, kDt_s);
+    for (const std::uint64_t k0 : {0ull, 1ull, 63ull, 64ull, 168610ull, (1ull << 32) - 3, (1ull << 63) + 5, ~0ull - 70}) {
+      for (std::size_t count = 1; count <= SensorNoise::kMaxTicksAtOnce; count += count < 10 ? 1 : 9) {
+        double x[SensorNoise::kMaxTicksAtOnce], f[SensorNoise::kMaxTicksAtOnce];
+        noise.at_ticks(k0, count, x, f);
+        for (std::size_t j = 0; j < count; ++j) {
+          const auto one = noise.at_tick(k0 + j);
+          INFO("seed " << key.seed << ", stream " << key.stream << ", tick " << k0 + j);
+          REQUIRE(bits(x[j]) == bits(one.displacement_m));
+          REQUIRE(bits(f[j]) == bits(one.force_N));
+          ++compared;
+        }
+      }
+    }
+  }
+  CHECK(compared > 9000);  // 4 keys × 8 starts × 304 ticks
+  // Disabled noise is zero; more ticks than one call computes is refused.
+  SensorNoiseOptions off;
+  off.enabled = false;
+  double x[SensorNoise::kMaxTicksAtOnce], f[SensorNoise::kMaxTicksAtOnce];
+  SensorNoise({3, 4}, off, kDt_s).at_ticks(7, 20, x, f);
+  CHECK(x[0] == 0.0);
+  CHECK(f[19] == 0.0);
+  CHECK_THROWS_AS(SensorNoise({3, 4}, {}, kDt_s).at_ticks(0, SensorNoise::kMaxTicksAtOnce + 1, x, f),
+                  std::invalid_argument);
 }

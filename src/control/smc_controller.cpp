@@ -41,10 +41,9 @@ ControllerType SmcController::type() {
 }
 
 SmcController::SmcController(const ControllerContext& context, const Options& options)
-    : options_(options) {
+    : options_(options), tau_s_(options.lead_tau_s > 0.0 ? options.lead_tau_s : context.dt_s) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  tau_s_ = options.lead_tau_s > 0.0 ? options.lead_tau_s : context.dt_s;
   b_tilde_ = options.b_uncertainty * options.b_bar_per_s;
   c_tilde_ = options.c_uncertainty * options.c_bar_per_s2;
   Eigen::Matrix2d a;

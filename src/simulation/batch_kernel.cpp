@@ -1,6 +1,7 @@
 // The batched kernel: the loop of loop.hpp instantiated with Lanes<kBatchLanes> for the built-in
 // controllers, compiled once per instruction set by Highway (foreach_target re-includes this file
 // for each target, in its own namespace and with its compiler flags) and dispatched at run time.
+// Also the one run's noise, 8 ticks per vector (SensorNoise::at_ticks, for the 1-lane loop).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simulation/batch_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cstring>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +38,9 @@ struct BatchJob {
 };
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
+
+/// Ticks per vector in loop::noise_of_ticks.
+inline constexpr std::size_t kNoiseLanes = 8;
 
 /// The batched form of a controller other than PI-P and SMC: a plug-in's (checked layout), or
 /// a built-in controller that derives from BatchedController (the blocks controller); or null.
@@ -95,17 +100,41 @@ struct VectorPhilox {
       for (std::size_t j = 0; j < count; ++j) {
         auto c0 = hn::Set(d, k0 + j);
         auto c1 = stream_i;
-        auto key = key0;
-        for (int round = 0; round < 10; ++round) {  // a round: (c0, c1) = (hi ^ key ^ c1, lo)
-          if (round > 0) key = key + hn::Set(d, kKeyBump);
-          decltype(c0) hi, lo;
-          multiply(d, c0, hi, lo);
-          c0 = hn::Xor(hn::Xor(hi, key), c1);
-          c1 = lo;
-        }
+        rounds(d, key0, c0, c1);
         hn::StoreU(c0, d, &words0[j][i]);
         hn::StoreU(c1, d, &words1[j][i]);
       }
+    }
+  }
+
+  /// words0[j], words1[j] = Philox2x64(counter (k0 + j, stream), key seed), j < count (a
+  /// multiple of 8): one run's consecutive ticks, a vector of them at a time.
+  static void generate_ticks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count,
+                             std::uint64_t* words0, std::uint64_t* words1) {
+    const hn::ScalableTag<std::uint64_t> d;
+    const std::size_t n = hn::Lanes(d);
+    const auto key0 = hn::Set(d, seed);
+    for (std::size_t j = 0; j < count; j += n) {
+      auto c0 = hn::Iota(d, k0 + j);
+      auto c1 = hn::Set(d, stream);
+      rounds(d, key0, c0, c1);
+      hn::StoreU(c0, d, words0 + j);
+      hn::StoreU(c1, d, words1 + j);
+    }
+  }
+
+ private:
+  /// Philox's 10 rounds on the counter (c0, c1) with the key key0: a round is
+  /// (c0, c1) = (hi ^ key ^ c1, lo), hi:lo = kMultiplier · c0, the key bumped between rounds.
+  template <class D, class V>
+  static HWY_INLINE void rounds(D d, V key0, V& c0, V& c1) {
+    V key = key0;
+    for (int round = 0; round < 10; ++round) {
+      if (round > 0) key = key + hn::Set(d, kKeyBump);
+      V hi, lo;
+      multiply(d, c0, hi, lo);
+      c0 = hn::Xor(hn::Xor(hi, key), c1);
+      c1 = lo;
     }
   }
 };
@@ -116,6 +145,30 @@ template <class Law>
 BatchOutput run_loop(const BatchJob& job, const Law& law) {
   loop::Loop<BatchLanes, Law, KernelPhilox> run(*job.scenario, job.plants, job.noise_keys, law, *job.options);
   return run.run();
+}
+
+/// SensorNoise::at_ticks in this target's instructions: kNoiseLanes ticks at a time, through the
+/// same uniforms_of_words and box_muller as a batch's lanes.
+void NoiseOfTicks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count, double sigma_x_m,
+                  double sigma_f_N, double* x_m, double* f_N) {
+  using T = Lanes<kNoiseLanes>;
+  static_assert(SensorNoise::kMaxTicksAtOnce % kNoiseLanes == 0);
+  alignas(sizeof(T)) std::uint64_t words0[SensorNoise::kMaxTicksAtOnce], words1[SensorNoise::kMaxTicksAtOnce];
+  const std::size_t vectors = (count + kNoiseLanes - 1) / kNoiseLanes;
+  KernelPhilox::generate_ticks(seed, stream, k0, vectors * kNoiseLanes, words0, words1);
+  for (std::size_t v = 0; v < vectors; ++v) {
+    const std::size_t j = v * kNoiseLanes;
+    LaneWords<T> w0, w1;
+    std::memcpy(&w0, words0 + j, sizeof w0);
+    std::memcpy(&w1, words1 + j, sizeof w1);
+    T angle, radius;
+    uniforms_of_words<T>(w0, w1, angle, radius);
+    T x(0.0), f(0.0);
+    box_muller(angle, radius, x, f);
+    const T noise_x = sigma_x_m * x, noise_f = sigma_f_N * f;
+    std::memcpy(x_m + j, &noise_x, sizeof noise_x);
+    std::memcpy(f_N + j, &noise_f, sizeof noise_f);
+  }
 }
 
 void RunBatch(const BatchJob& job, BatchOutput* out) {
@@ -138,6 +191,7 @@ HWY_AFTER_NAMESPACE();
 namespace rths {
 
 HWY_EXPORT(RunBatch);
+HWY_EXPORT(NoiseOfTicks);
 
 namespace {
 
@@ -186,6 +240,20 @@ void choose_target() {
 
 }  // namespace
 
+void SensorNoise::at_ticks(std::uint64_t k0, std::size_t count, double* displacement_m, double* force_N) const {
+  if (count > kMaxTicksAtOnce) {
+    throw std::invalid_argument("SensorNoise::at_ticks: " + std::to_string(count) + " ticks asked, at most " +
+                                std::to_string(kMaxTicksAtOnce));
+  }
+  if (!enabled_) {
+    std::fill(displacement_m, displacement_m + kMaxTicksAtOnce, 0.0);
+    std::fill(force_N, force_N + kMaxTicksAtOnce, 0.0);
+    return;
+  }
+  choose_target();
+  HWY_DYNAMIC_DISPATCH(NoiseOfTicks)(key_[0], stream_, k0, count, sigma_x_m_, sigma_f_N_, displacement_m, force_N);
+}
+
 bool has_batched_form(const Controller& controller) {
   return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller) ||
          batched_interface(controller) != nullptr;
@@ -194,6 +262,14 @@ bool has_batched_form(const Controller& controller) {
 std::vector<std::string> simd_targets_compiled() {
   std::vector<std::string> out;
   for (const auto t : compiled_targets()) out.emplace_back(hwy::TargetName(t));
+  return out;
+}
+
+std::vector<std::string> simd_targets_supported() {
+  std::vector<std::string> out;
+  for (const auto t : compiled_targets()) {
+    if ((hwy::SupportedTargets() & t) != 0) out.emplace_back(hwy::TargetName(t));
+  }
   return out;
 }
 

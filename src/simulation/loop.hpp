@@ -74,6 +74,17 @@ struct ScalarPhilox {
       }
     }
   }
+
+  /// words0[j], words1[j] = Philox2x64(counter (k0 + j, stream), key seed), j < count: one run's
+  /// consecutive ticks.
+  static void generate_ticks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count,
+                             std::uint64_t* words0, std::uint64_t* words1) {
+    for (std::size_t j = 0; j < count; ++j) {
+      const auto words = philox_words(seed, stream, k0 + j);
+      words0[j] = words[0];
+      words1[j] = words[1];
+    }
+  }
 };
 
 /// One run's (or one lane's) outcome while the loop runs.
@@ -229,10 +240,16 @@ class Loop {
   /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes: each lane's Philox words
   /// of its own stream, then the transform of SensorNoise::at_tick on all lanes at once (the same
   /// operations on the same values as tick by tick; computed ahead so that neither the random
-  /// numbers nor the transform's long chain of operations wait on the loop's states).
+  /// numbers nor the transform's long chain of operations wait on the loop's states). One run
+  /// (W = 1) computes its block's ticks side by side instead (SensorNoise::at_ticks).
   RTHS_INLINE void fill_noise_block() {
     const std::size_t count = n_ - k_ < kNoiseBlock ? n_ - k_ : kNoiseBlock;
     auto& b = noise_block_;
+    if constexpr (W == 1) {  // one run: its ticks side by side in the lanes of vector code
+      static_assert(kNoiseBlock <= SensorNoise::kMaxTicksAtOnce);
+      noise_[0].at_ticks(k_, count, b.x, b.f);
+      return;
+    }
     Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
     const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
     for (std::size_t j = 0; j < count; ++j) {

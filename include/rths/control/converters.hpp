@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "rths/simulation/exact_divisor.hpp"
 #include "rths/simulation/lanes.hpp"
 
 namespace rths {
@@ -12,29 +13,18 @@ struct ConverterOptions {
   double resolution = 0x1p-18;   ///< quantization step (2⁻¹⁸), same units (> 0)
 };
 
-/// True when x is a power of two whose reciprocal is exact too: then u / x and u · (1/x) are the
-/// same exact scaling of u, rounded alike, for every u.
-inline bool is_exact_power_of_two(double x) {
-  int exponent = 0;
-  return x > 0.0 && std::isfinite(1.0 / x) && std::frexp(x, &exponent) == 0.5 &&
-         std::frexp(1.0 / x, &exponent) == 0.5;
-}
-
-/// The A/D and D/A converters of one controller, ready to run (the options checked for a
-/// power-of-two resolution once). Generic over the lane type (rths/simulation/lanes.hpp).
 class Converter {
  public:
   explicit Converter(const ConverterOptions& o = {})
-      : range_(o.range), resolution_(o.resolution), scale_(1.0 / o.resolution),
-        by_scale_(is_exact_power_of_two(o.resolution)) {}
+      : range_(o.range), resolution_(o.resolution), step_(o.resolution) {}
 
   /// The nearest multiple of the resolution (halves away from zero). For a power-of-two
   /// resolution (the benchmark's 2⁻¹⁸) u / resolution is a multiplication by the exact
-  /// reciprocal: the same bits without a division, which would sit in the PI-P law's chain of
-  /// operations four times a tick.
+  /// reciprocal (ExactDivisor): the same bits without a division, which would sit in the PI-P
+  /// law's chain of operations four times a tick.
   template <class L>
   RTHS_INLINE L quantize(const L& u) const {
-    return round_half_away(by_scale_ ? u * scale_ : u / resolution_) * resolution_;
+    return round_half_away(step_.divide(u)) * resolution_;
   }
   /// A/D: clip to ±range, then quantize.
   template <class L>
@@ -48,8 +38,8 @@ class Converter {
   }
 
  private:
-  double range_, resolution_, scale_;
-  bool by_scale_;
+  double range_, resolution_;
+  ExactDivisor step_;  // u / resolution
 };
 
 /// One-off forms (each builds the Converter).

@@ -9,6 +9,7 @@
 #include "rths/control/controller_parameters.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/control/parameter_schema.hpp"
+#include "rths/simulation/exact_divisor.hpp"
 #include "rths/simulation/lanes.hpp"
 
 namespace rths {
@@ -113,9 +114,9 @@ class SmcController final : public Controller {
   RTHS_INLINE L evaluate_lanes(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
     const auto& o = options_;
     const LaneLawTerms<L> t = law_lanes(in, xc);
-    dxc[kLeadX] = (in.x_d_m - xc[kLeadX]) / tau_s_;
-    dxc[kLeadV] = (in.v_d_mps - xc[kLeadV]) / tau_s_;
-    dxc[kLeadA] = (in.a_d_mps2 - xc[kLeadA]) / tau_s_;
+    dxc[kLeadX] = tau_s_.divide(in.x_d_m - xc[kLeadX]);
+    dxc[kLeadV] = tau_s_.divide(in.v_d_mps - xc[kLeadV]);
+    dxc[kLeadA] = tau_s_.divide(in.a_d_mps2 - xc[kLeadA]);
     const L innovation = in.x_m_m - xc[kXhat1];
     dxc[kXhat1] = xc[kXhat2] + l_(0) * innovation;
     dxc[kXhat2] = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
@@ -136,7 +137,7 @@ class SmcController final : public Controller {
   static constexpr int kLeadX = 0, kLeadV = 1, kLeadA = 2, kXhat1 = 3, kXhat2 = 4, kPhi = 5,
                        kCommandFilter = 6;
   Options options_;
-  double tau_s_;
+  ExactDivisor tau_s_;  // the lead filters' time constant τ, s (lead_tau, else dt)
   double b_tilde_, c_tilde_;
   Eigen::Vector2d l_;
 };

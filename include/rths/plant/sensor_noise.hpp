@@ -5,6 +5,7 @@
 #include <Random123/philox.h>
 #include <Random123/uniform.hpp>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "rths/simulation/lane_math.hpp"
@@ -86,6 +87,17 @@ class SensorNoise {
     box_muller(u.angle, u.radius, x, y);
     return {sigma_x_m_ * x, sigma_f_N_ * y};
   }
+
+  /// The most ticks at_ticks computes in one call.
+  static constexpr std::size_t kMaxTicksAtOnce = 64;
+
+  /// Noise values of ticks k0 .. k0 + count − 1 (count ≤ kMaxTicksAtOnce) at once:
+  /// displacement_m[j], force_N[j] = at_tick(k0 + j), the same bits, computed 8 ticks at a time in
+  /// the lanes of the batched kernel's vector code (dispatched like the batch; a run's ticks are
+  /// data-parallel in its noise). Both arrays hold kMaxTicksAtOnce values: those past count are
+  /// written too, and are to be ignored. Throws InputError when RTHS_SIMD_TARGET names no usable
+  /// target (as the batched kernel does).
+  void at_ticks(std::uint64_t k0, std::size_t count, double* displacement_m, double* force_N) const;
 
   bool enabled() const { return enabled_; }
   std::uint64_t seed() const { return key_[0]; }

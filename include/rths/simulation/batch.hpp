@@ -36,5 +36,8 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
 /// RTHS_SIMD_TARGET names a target that is not compiled or not supported here.
 std::vector<std::string> simd_targets_compiled();
 std::string simd_target_in_use();
+/// The compiled instruction sets this machine can run, best first (the values RTHS_SIMD_TARGET
+/// may name here, besides "baseline").
+std::vector<std::string> simd_targets_supported();
 
 }  // namespace rths

@@ -98,8 +98,9 @@ struct Lanes {
   Vec v;
 
   Lanes() = default;
-  /// Every lane `x`.
-  RTHS_INLINE Lanes(double x) : v(Vec{} + x) {}  // NOLINT: implicit, so that constants mix with lanes as with doubles
+  /// Every lane `x`, bit for bit: x − 0 is x for every x, −0 included (0 + x, the obvious
+  /// broadcast, turns −0 into +0).
+  RTHS_INLINE Lanes(double x) : v(x - Vec{}) {}  // NOLINT: implicit, so that constants mix with lanes as with doubles
   RTHS_INLINE static Lanes of(Vec x) {
     Lanes r;
     r.v = x;
