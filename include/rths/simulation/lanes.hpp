@@ -98,9 +98,10 @@ struct Lanes {
   Vec v;
 
   Lanes() = default;
-  /// Every lane `x`, bit for bit: x − 0 is x for every x, −0 included (0 + x, the obvious
-  /// broadcast, turns −0 into +0).
-  RTHS_INLINE Lanes(double x) : v(x - Vec{}) {}  // NOLINT: implicit, so that constants mix with lanes as with doubles
+  /// Every lane `x`, bit for bit. 0 + x is x but for x = −0, which gets its own vector (0 + x
+  /// alone turned −0 into +0). Other exact forms (−0 + x, x − 0, a loop of stores) compiled to a
+  /// batched PI-P 5 % slower (measured): GCC folds 0 + constant best.
+  RTHS_INLINE Lanes(double x) : v(x == 0.0 && std::signbit(x) ? -Vec{} : Vec{} + x) {}  // NOLINT: implicit, so that constants mix with lanes as with doubles
   RTHS_INLINE static Lanes of(Vec x) {
     Lanes r;
     r.v = x;
