@@ -39,7 +39,7 @@ struct BatchJob {
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
 
-/// Ticks per vector in loop::noise_of_ticks.
+/// Ticks per vector in SensorNoise::at_ticks.
 inline constexpr std::size_t kNoiseLanes = 8;
 
 /// The batched form of a controller other than PI-P and SMC: a plug-in's (checked layout), or

@@ -13,6 +13,8 @@ struct ConverterOptions {
   double resolution = 0x1p-18;   ///< quantization step (2⁻¹⁸), same units (> 0)
 };
 
+/// The A/D and D/A converters of one controller, ready to run (the options checked for a
+/// power-of-two resolution once). Generic over the lane type (rths/simulation/lanes.hpp).
 class Converter {
  public:
   explicit Converter(const ConverterOptions& o = {})
