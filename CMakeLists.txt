@@ -144,15 +144,26 @@ add_executable(rths
   src/cli/report_command.cpp
   src/cli/controllers_command.cpp
   src/cli/tune_command.cpp
+  src/cli/mpi_loader.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(rths PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# MPI lives in a module that `rths run` loads only when mpirun/srun started it, so that no other
+# command loads MPI's libraries (src/cli/mpi_ranks.hpp).
+include(GNUInstallDirs)
+target_compile_definitions(rths PRIVATE RTHS_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 if(RTHS_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
 if(MPI_C_FOUND)
   message(STATUS "rths: MPI found (${MPI_C_LIBRARY_VERSION_STRING}); rths run distributes over ranks")
-  target_link_libraries(rths PRIVATE MPI::MPI_C)
-  target_compile_definitions(rths PRIVATE RTHS_HAVE_MPI)
+  add_library(rths_mpi MODULE src/cli/mpi_ranks.cpp)
+  target_link_libraries(rths_mpi PRIVATE rths_core MPI::MPI_C fmt::fmt)
+  target_include_directories(rths_mpi PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(rths_mpi PRIVATE ${RTHS_WARNINGS})
+  set_target_properties(rths_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                        INSTALL_RPATH "$ORIGIN")
+  add_dependencies(rths rths_mpi)
 else()
   message(STATUS "rths: built without MPI")
 endif()
@@ -196,6 +207,9 @@ include(CMakePackageConfigHelpers)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(rths PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS rths RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET rths_mpi)
+  install(TARGETS rths_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(TARGETS rths_core EXPORT rthsTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

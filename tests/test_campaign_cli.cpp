@@ -158,3 +158,24 @@ TEST_CASE("summary, export and report read a running study from its journal, say
   CHECK_FALSE(nlohmann::json::parse(slurp(json_path))[0].contains("partial"));
   CHECK(run_cli("summary " + (dir.path() / "nothing.h5").string()) != 0);
 }
+
+TEST_CASE("rths run started by mpirun without an MPI module next to it says so, and writes nothing") {
+  // MPI is a module (librths_mpi.so) that only `rths run` under mpirun loads. An rths with no
+  // module beside it (a copy of the executable elsewhere) must refuse, not run the whole study
+  // on every rank.
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 2, 2.0);
+  const auto exe = dir.path() / "bin" / "rths";
+  std::filesystem::create_directories(exe.parent_path());
+  std::filesystem::copy_file(RTHS_EXECUTABLE, exe);
+  std::filesystem::permissions(exe, std::filesystem::perms::owner_all);
+  const auto err = dir.path() / "err.txt", out = dir.path() / "out.h5";
+  const int code = rths::test::wait_exit(rths::test::spawn_program(
+      exe.string(), {"run", (dir.path() / "study.toml").string(), "--progress", "none", "--output", out.string()},
+      {"OMPI_COMM_WORLD_SIZE=2"}, RLIM_INFINITY, err));
+  CHECK(code == 2);
+  CHECK_THAT(slurp(err), Catch::Contains("no MPI module") && Catch::Contains("librths_mpi.so"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  // Every other command runs without it (and without MPI loaded).
+  CHECK(rths::test::wait_exit(rths::test::spawn_program(exe.string(), {"--version"})) == 0);
+}

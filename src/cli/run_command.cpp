@@ -1,20 +1,13 @@
 // `rths run STUDY.toml`: the campaign, in parallel, resumable.
 #include <fmt/core.h>
 
-#include <cstdlib>
 #include <sys/resource.h>
-#include <thread>
 
+#include "cli/mpi_ranks.hpp"
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/study/campaign_runner.hpp"
-#include "rths/study/shard_merge.hpp"
 
-#ifdef RTHS_HAVE_MPI
-#define OMPI_SKIP_MPICXX 1  // the C API only (the deprecated C++ bindings need another library)
-#define MPICH_SKIP_MPICXX 1
-#include <mpi.h>
-#endif
 
 namespace rths::cli {
 namespace {
@@ -61,72 +54,6 @@ void print_summary(const CampaignRunSummary& s, const std::string& who) {
              s.complete ? "" : "; stopped early (re-run to resume)");
 }
 
-#ifdef RTHS_HAVE_MPI
-/// True when started by mpirun/srun (so that MPI_Init will find its peers).
-bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"}) {
-    if (std::getenv(v)) return true;
-  }
-  return false;
-}
-
-/// Every rank runs one shard (shard = rank) into its own file, with serial HDF5; rank 0 then
-/// merges them into the study's results file and removes them.
-int run_under_mpi(Study study, CampaignRunOptions o) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const std::filesystem::path final_output = o.output.empty() ? study.output : o.output;
-  int code = 0;
-  std::string error;
-  std::optional<Campaign> campaign;
-  CampaignRunSummary summary;
-  try {
-    if (o.threads == 0) {  // share the node's cores among the ranks on it
-      const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
-      const int per_node = local ? std::max(1, std::atoi(local)) : 1;
-      o.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
-    }
-    o.shard_index = static_cast<std::uint32_t>(rank);
-    o.shard_count = static_cast<std::uint32_t>(size);
-    o.output = shard_path(final_output, o.shard_index, o.shard_count);
-    if (rank != 0) o.progress = CampaignRunOptions::Progress::kNone;
-    campaign.emplace(std::move(study));
-    summary = run_campaign(*campaign, o);
-    if (!summary.complete) code = 4;
-  } catch (const InputError& e) {
-    error = e.what();
-    code = 2;
-  } catch (const std::exception& e) {
-    error = e.what();
-    code = 1;
-  }
-  if (!error.empty()) fmt::print(stderr, "rths: error (rank {}): {}\n", rank, error);
-  else print_summary(summary, fmt::format(" (rank {} of {})", rank, size));
-  int worst = 0;
-  MPI_Allreduce(&code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (rank == 0 && worst == 0) {
-    try {
-      std::vector<std::filesystem::path> shards;
-      for (int r = 0; r < size; ++r) shards.push_back(shard_path(final_output, static_cast<std::uint32_t>(r), size));
-      ResultsFile merged = merge_shards(shards);
-      merged.write(final_output, history_source(*campaign, merged));
-      std::error_code ec;
-      for (const auto& p : shards) std::filesystem::remove(p, ec);
-      fmt::print(stderr, "rths: merged {} ranks into {}\n", size, final_output.string());
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "rths: error: merging the ranks' shards: {}\n", e.what());
-      worst = 1;
-    }
-  }
-  MPI_Bcast(&worst, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
-}
-#endif
-
 int run_run(const RunArgs& a) {
   Study study = Study::from_file(a.study);
   for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
@@ -141,12 +68,11 @@ int run_run(const RunArgs& a) {
                : a.progress == "none" ? CampaignRunOptions::Progress::kNone
                                       : CampaignRunOptions::Progress::kAuto;
   if (!a.shard.empty()) std::tie(o.shard_index, o.shard_count) = parse_shard(a.shard);
-#ifdef RTHS_HAVE_MPI
-  if (launched_by_mpi()) {
+  if (launched_by_mpi()) {  // MPI is loaded only here (mpi_ranks.hpp)
     if (!a.shard.empty()) throw InputError("--shard cannot be combined with mpirun: each rank runs its own shard");
-    return run_under_mpi(std::move(study), o);
+    MpiRunRequest request{std::move(study), o, &print_summary};
+    return run_over_mpi_ranks(request);
   }
-#endif
   fmt::print(stderr, "rths: study '{}' ({} samples x {} controllers x {} cases x {} motions); preparing...\n",
              study.name, study.num_samples(), study.controllers.size(), study.cases.size(), study.motions.size());
   const Campaign campaign(std::move(study));
