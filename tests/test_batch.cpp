@@ -187,6 +187,9 @@ TEST_CASE("the bitwise tests hold with every instruction set this machine can di
   auto targets = simd_targets_supported();
   REQUIRE_FALSE(targets.empty());
   targets.erase(targets.begin());  // the one this process uses
+  // The sanitizer build (4-8x slower) checks the baseline only, the target most unlike the
+  // default (scalar code, Random123's own Philox); the optimized build checks them all.
+  if (test::kSanitized) targets.clear();
   targets.emplace_back("baseline");
   test::TempDir dir;
   for (const auto& target : targets) {
