@@ -58,6 +58,21 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
 if(NOT RTHS_GIT_COMMIT)
   set(RTHS_GIT_COMMIT "unknown")
 endif()
+# A new commit or checkout re-runs this configure step at the next build, so that the commit
+# recorded in results files is the one built, not the one configured first.
+foreach(ref HEAD HEAD_REF)
+  if(ref STREQUAL "HEAD_REF")
+    execute_process(COMMAND git symbolic-ref -q HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  if(ref)
+    execute_process(COMMAND git rev-parse --path-format=absolute --git-path ${ref} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(ref_file AND EXISTS ${ref_file})
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ref_file})
+    endif()
+  endif()
+endforeach()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.hpp @ONLY)
 
 add_library(rths_core SHARED

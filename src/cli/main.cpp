@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "cli/mpi_ranks.hpp"
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
@@ -28,9 +29,12 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
       in_use = std::string("none: ") + e.what();
     }
+    const auto mpi = rths::cli::find_mpi_module();
     return std::string(rths::kVersion) + " (" + rths::kGitCommit + ")\nbatched kernel: " +
            std::to_string(rths::kBatchLanes) + " lanes; SIMD targets compiled: " + targets + "; in use: " + in_use +
-           " (RTHS_SIMD_TARGET=baseline pins the lowest)";
+           " (RTHS_SIMD_TARGET=baseline pins the lowest)\nMPI: " +
+           (mpi.empty() ? std::string("no module (built without MPI): use --shard K/N on a cluster")
+                        : mpi.string() + " (loaded only by rths run under mpirun/srun)");
   });
   app.require_subcommand(1);
   std::map<CLI::App*, rths::cli::Command> commands;

@@ -2,6 +2,7 @@
 // rths loads only when mpirun/srun started it: no other command loads MPI and its libraries.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "rths/study/campaign_runner.hpp"
@@ -23,6 +24,10 @@ using MpiEntryPoint = int (*)(MpiRunRequest*);
 
 /// True when started by mpirun/srun (so that MPI_Init will find its peers).
 bool launched_by_mpi();
+
+/// The MPI module this rths would load (next to the executable, then in the library directory
+/// of an installed rths), or an empty path; `looked_in` (if given) gets the places looked at.
+std::filesystem::path find_mpi_module(std::string* looked_in = nullptr);
 
 /// Loads librths_mpi.so (next to the rths executable, or in the library directory it is
 /// installed with) and runs the request on this rank: every rank runs one shard, rank 0 merges
