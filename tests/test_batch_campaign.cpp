@@ -44,6 +44,10 @@ TEST_CASE("a study's results are the same whichever instruction set the kernel d
                                      (dir.path() / "x.h5").string()},
                                     {"RTHS_SIMD_TARGET=quantum"}, RLIM_INFINITY, err)) != 0);
   CHECK_THAT(test::slurp(err), Catch::Contains("RTHS_SIMD_TARGET='quantum'") && Catch::Contains("baseline"));
+  // A single run refuses it too, as an input error (exit 2), not as the controller's error.
+  CHECK(test::wait_exit(test::spawn({"simulate", "--controller", "pi-p"}, {"RTHS_SIMD_TARGET=quantum"}, RLIM_INFINITY,
+                                    err)) == 2);
+  CHECK_THAT(test::slurp(err), Catch::Contains("rths: error: RTHS_SIMD_TARGET='quantum'"));
 }
 
 TEST_CASE("a 64-plant and a 21-plant study agree bit for bit on the runs they share") {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 
@@ -53,11 +54,14 @@ bool SimulationOptions::IsValid(std::string* why) const {
 
 namespace {
 
-/// Checks what simulate() is given; throws InputError.
+/// Checks what simulate() is given; throws InputError. That includes RTHS_SIMD_TARGET: the run's
+/// noise is dispatched vector code (SensorNoise::at_ticks), and a bad value found inside the loop
+/// would be recorded as the controller's error.
 void check_run_inputs(const PlantParameters& plant, const Controller& controller, const SimulationOptions& options) {
   std::string why;
   if (!plant.IsValid(&why)) throw InputError(why);
   loop::check_options(controller, options);
+  simd_target_in_use();
 }
 
 }  // namespace
