@@ -158,6 +158,8 @@ void NoiseOfTicks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, st
   KernelPhilox::generate_ticks(seed, stream, k0, vectors * kNoiseLanes, words0, words1);
   for (std::size_t v = 0; v < vectors; ++v) {
     const std::size_t j = v * kNoiseLanes;
+    // Copied, not load_words<T>: GCC sees a call returning an 8-word vector from this function,
+    // compiled for targets without AVX-512, and warns (-Wpsabi) although it is inlined.
     LaneWords<T> w0, w1;
     std::memcpy(&w0, words0 + j, sizeof w0);
     std::memcpy(&w1, words1 + j, sizeof w1);

@@ -248,17 +248,17 @@ class Loop {
     if constexpr (W == 1) {  // one run: its ticks side by side in the lanes of vector code
       static_assert(kNoiseBlock <= SensorNoise::kMaxTicksAtOnce);
       noise_[0].at_ticks(k_, count, b.x, b.f);
-      return;
-    }
-    Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
-    const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
-    for (std::size_t j = 0; j < count; ++j) {
-      L angle, radius;
-      uniforms_of_words<L>(load_words<L>(b.words0[j]), load_words<L>(b.words1[j]), angle, radius);
-      L x = L(0.0), f = L(0.0);
-      box_muller(angle, radius, x, f);
-      b.x[j] = sigma_x * x;
-      b.f[j] = sigma_f * f;
+    } else {
+      Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
+      const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
+      for (std::size_t j = 0; j < count; ++j) {
+        L angle, radius;
+        uniforms_of_words<L>(load_words<L>(b.words0[j]), load_words<L>(b.words1[j]), angle, radius);
+        L x = L(0.0), f = L(0.0);
+        box_muller(angle, radius, x, f);
+        b.x[j] = sigma_x * x;
+        b.f[j] = sigma_f * f;
+      }
     }
   }
 
