@@ -146,6 +146,10 @@ target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURC
 # bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
 # -fno-math-errno: std::sqrt needs no errno check and vectorises (the same correctly rounded value).
 target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno-math-errno)
+# The batched kernel's rounding (std::trunc lane by lane, lanes.hpp) becomes one vector
+# instruction only without -ftrapping-math (GCC keeps a scalar one per lane otherwise); only the
+# floating-point exception flags, which rths never reads, can differ, never a value.
+set_source_files_properties(src/simulation/batch_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 

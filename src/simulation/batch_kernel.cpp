@@ -71,7 +71,11 @@ struct VectorPhilox {
   static constexpr std::uint64_t kMultiplier = PHILOX_M2x64_0;  // Random123's constants
   static constexpr std::uint64_t kKeyBump = PHILOX_W64_0;
 
-  /// hi:lo = kMultiplier · a (each lane's 128-bit product).
+  /// hi:lo = kMultiplier · a (each lane's 128-bit product), from the four 32×32-bit products
+  /// of a = a_hi·2³² + a_lo and M = m_hi·2³² + m_lo. With t = lh + (ll >> 32) and
+  /// u = hl + (t mod 2³²) (neither overflows: each product is at most 2⁶⁴ − 2³³ + 1),
+  /// a·M = (hh + (t >> 32) + (u >> 32))·2⁶⁴ + (u mod 2³²)·2³² + ll mod 2³². The low word is
+  /// one multiplication where the target has it (AVX-512's vpmullq).
   template <class D, class V>
   static HWY_INLINE void multiply(D d, V a, V& hi, V& lo) {
     const hn::Repartition<std::uint32_t, D> d32;
@@ -82,10 +86,14 @@ struct VectorPhilox {
     const auto a_hi = hn::BitCast(d32, hn::ShiftRight<32>(a));
     const V ll = hn::MulEven(a_lo, m_lo), lh = hn::MulEven(a_lo, m_hi);
     const V hl = hn::MulEven(a_hi, m_lo), hh = hn::MulEven(a_hi, m_hi);
-    // a·M = hh·2^64 + (lh + hl)·2^32 + ll; mid carries the middle 32-bit column (< 3·2^32).
-    const V mid = hn::ShiftRight<32>(ll) + hn::And(lh, low_half) + hn::And(hl, low_half);
-    lo = hn::Or(hn::ShiftLeft<32>(mid), hn::And(ll, low_half));
-    hi = hh + hn::ShiftRight<32>(lh) + hn::ShiftRight<32>(hl) + hn::ShiftRight<32>(mid);
+    const V t = lh + hn::ShiftRight<32>(ll);
+    const V u = hl + hn::And(t, low_half);
+    hi = hh + hn::ShiftRight<32>(t) + hn::ShiftRight<32>(u);
+#if HWY_TARGET <= HWY_AVX3
+    lo = a * hn::Set(d, kMultiplier);
+#else
+    lo = hn::Or(hn::ShiftLeft<32>(u), hn::And(ll, low_half));
+#endif
   }
 
   template <std::size_t W>

@@ -203,14 +203,15 @@ template <std::size_t W>
 RTHS_INLINE LaneMask<W> is_finite(const Lanes<W>& x) {
   return (x - x) == 0.0;
 }
-/// std::trunc, exactly: below 2^52, |x| + 2^52 − 2^52 is |x| rounded to an integer (exact), one
-/// too many when it rounded up; at 2^52 and beyond (and for inf, NaN) x is its own truncation.
+/// std::trunc lane by lane (exact in IEEE arithmetic): the compiler turns the loop into the
+/// target's rounding instruction (SSE4.1's roundpd, AVX-512's vrndscalepd; the kernel is built
+/// with -fno-trapping-math for that), one instruction instead of eight in each quantizer of the
+/// PI-P law's chain of operations and in the noise's sincospi_of.
 template <std::size_t W>
 RTHS_INLINE Lanes<W> trunc_of(const Lanes<W>& x) {
-  const Lanes<W> a = abs_of(x);
-  Lanes<W> n = (a + 4503599627370496.0) - 4503599627370496.0;
-  n = select(n > a, n - 1.0, n);
-  return select(a < 4503599627370496.0, copysign_of(n, x), x);
+  Lanes<W> r;
+  for (std::size_t i = 0; i < W; ++i) r.v[i] = std::trunc(x.v[i]);
+  return r;
 }
 template <std::size_t W>
 RTHS_INLINE Lanes<W> round_half_away(const Lanes<W>& x) {
