@@ -104,6 +104,7 @@ add_library(rths_core SHARED
   src/simulation/scenario.cpp
   src/simulation/simulation.cpp
   src/simulation/batch_kernel.cpp
+  src/simulation/single_run.cpp
   src/simulation/criteria.cpp
   src/io/run_journal.cpp
   src/io/results_file.cpp

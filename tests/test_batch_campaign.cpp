@@ -3,8 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "campaign_fixture.hpp"
+#include "rths/simulation/batch.hpp"
 #include "child_process.hpp"
 
 using namespace rths;
@@ -64,4 +67,52 @@ TEST_CASE("a 64-plant and a 21-plant study agree bit for bit on the runs they sh
   const std::string shared_small = rows_below(export_of(b, dir.path() / "small.csv"), small + 1);
   CHECK(std::count(shared_small.begin(), shared_small.end(), '\n') == (small + 1) * 4);
   CHECK(shared_big == shared_small);
+}
+
+TEST_CASE("a single run gives the same bits whichever instruction set it is dispatched to") {
+  // simulate()'s 1-lane loop of PI-P and SMC is compiled once per instruction set and dispatched
+  // like the batch. `rths simulate --format json` prints every value with the digits that give
+  // its double back, so equal texts are equal bits.
+  test::TempDir dir;
+  const std::vector<std::vector<std::string>> runs = {
+      {"--controller", "pi-p", "--case", "2", "--motion", "kobe", "--a3", "3.1", "--ke", "1.25e6", "--fidelity",
+       "simulink"},
+      {"--controller", "smc", "--case", "3", "--motion", "chirp", "--beta1", "440", "--seed", "7"}};
+  auto targets = simd_targets_supported();
+  if (test::kSanitized) targets.clear();  // see "the bitwise tests hold with every instruction set"
+  targets.emplace_back("baseline");
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    auto json = [&](const std::string& target) {
+      const auto out = dir.path() / ("run" + std::to_string(r) + "-" + target + ".json");
+      std::string command = std::string(RTHS_EXECUTABLE) + " simulate --format json";
+      for (const auto& a : runs[r]) command += " " + a;
+      command += " > " + out.string();
+      const std::vector<std::string> env =
+          target.empty() ? std::vector<std::string>{} : std::vector<std::string>{"RTHS_SIMD_TARGET=" + target};
+      REQUIRE(test::wait_exit(test::spawn_program("/bin/sh", {"-c", command}, env)) == 0);
+      return test::slurp(out);
+    };
+    const std::string best = json("");
+    REQUIRE_THAT(best, Catch::Contains("\"J4\""));
+    for (const auto& target : targets) {
+      INFO(runs[r][1] << " with RTHS_SIMD_TARGET=" << target);
+      CHECK(json(target) == best);
+    }
+  }
+}
+
+TEST_CASE("RTHS_SIMD_TARGET pins what every dispatch runs") {
+  // `rths --version` names the target a dispatched function reports it runs in, after rths has
+  // asked Highway which targets the machine supports (asking reset the dispatch to the best
+  // target, ignoring the pin, until rths set it again).
+  test::TempDir dir;
+  auto targets = simd_targets_supported();
+  REQUIRE_FALSE(targets.empty());
+  for (const auto& target : targets) {
+    const auto out = dir.path() / ("version-" + target + ".txt");
+    const std::string command = std::string(RTHS_EXECUTABLE) + " --version > " + out.string();
+    REQUIRE(test::wait_exit(test::spawn_program("/bin/sh", {"-c", command}, {"RTHS_SIMD_TARGET=" + target})) == 0);
+    INFO(test::slurp(out));
+    CHECK_THAT(test::slurp(out), Catch::Contains("in use: " + target + " "));
+  }
 }

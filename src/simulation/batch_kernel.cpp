@@ -14,7 +14,6 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
-#include <mutex>
 #include <string>
 
 #include "rths/control/pi_p_controller.hpp"
@@ -181,6 +180,9 @@ void NoiseOfTicks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, st
   }
 }
 
+/// This target's name: what a dispatch runs (simd_target_in_use asks it).
+const char* DispatchedTarget() { return hwy::TargetName(HWY_TARGET); }
+
 void RunBatch(const BatchJob& job, BatchOutput* out) {
   if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
     *out = run_loop(job, loop::PiPLaw<BatchLanes>(*pip));
@@ -202,6 +204,7 @@ namespace rths {
 
 HWY_EXPORT(RunBatch);
 HWY_EXPORT(NoiseOfTicks);
+HWY_EXPORT(DispatchedTarget);
 
 namespace {
 
@@ -217,35 +220,54 @@ std::vector<std::int64_t> compiled_targets() {
   return out;
 }
 
-/// Applies RTHS_SIMD_TARGET once, before the first dispatch.
-void choose_target() {
-  static std::once_flag once;
-  static std::string error;
-  std::call_once(once, [] {
+/// The targets this machine runs and what was wrong with RTHS_SIMD_TARGET (empty when nothing).
+struct TargetChoice {
+  std::int64_t machine = 0;  ///< compiled targets the machine supports
+  std::string error;
+};
+
+/// Applies RTHS_SIMD_TARGET once, before the first dispatch (every dispatch of rths calls this
+/// first), and remembers what it found. hwy::SupportedTargets() is called here only: Highway
+/// 1.0's SupportedTargets() also resets the target every later dispatch calls to the best one
+/// the machine has, ignoring DisableTargets, so the pinned target is set again after it
+/// (GetChosenTarget().Update), and nothing calls it afterwards. (Until this was found, a
+/// pinned run dispatched the best target after any call of simd_target_in_use(): every
+/// "pinned" test ran the best one.)
+const TargetChoice& target_choice() {
+  static const TargetChoice choice = [] {
+    TargetChoice c;
+    c.machine = hwy::SupportedTargets() & HWY_TARGETS;
     const char* want = std::getenv("RTHS_SIMD_TARGET");
-    if (!want || !*want) return;
-    const auto targets = compiled_targets();
-    std::int64_t keep = 0;
-    if (upper(want) == "BASELINE") {
-      keep = HWY_STATIC_TARGET;
-    } else {
-      for (const auto t : targets) {
-        if (upper(hwy::TargetName(t)) == upper(want)) keep = t;
+    if (want && *want) {
+      const auto targets = compiled_targets();
+      std::int64_t keep = 0;
+      if (upper(want) == "BASELINE") {
+        keep = HWY_STATIC_TARGET;
+      } else {
+        for (const auto t : targets) {
+          if (upper(hwy::TargetName(t)) == upper(want)) keep = t;
+        }
+      }
+      std::string names;
+      for (const auto t : targets) names += (names.empty() ? "" : ", ") + std::string(hwy::TargetName(t));
+      if (keep == 0) {
+        c.error = "RTHS_SIMD_TARGET='" + std::string(want) + "': expected baseline or one of the compiled targets " + names;
+      } else if ((c.machine & keep) == 0) {
+        c.error = "RTHS_SIMD_TARGET='" + std::string(want) + "': this machine does not support it";
+      } else {
+        hwy::DisableTargets(HWY_TARGETS & ~keep);
       }
     }
-    std::string names;
-    for (const auto t : targets) names += (names.empty() ? "" : ", ") + std::string(hwy::TargetName(t));
-    if (keep == 0) {
-      error = "RTHS_SIMD_TARGET='" + std::string(want) + "': expected baseline or one of the compiled targets " + names;
-      return;
-    }
-    if ((hwy::SupportedTargets() & keep) == 0) {
-      error = "RTHS_SIMD_TARGET='" + std::string(want) + "': this machine does not support it";
-      return;
-    }
-    hwy::DisableTargets(HWY_TARGETS & ~keep);
-  });
-  if (!error.empty()) throw InputError(error);
+    hwy::GetChosenTarget().Update(hwy::SupportedTargets());
+    return c;
+  }();
+  return choice;
+}
+
+/// Applies RTHS_SIMD_TARGET (target_choice); throws InputError for a bad value.
+void choose_target() {
+  const TargetChoice& c = target_choice();
+  if (!c.error.empty()) throw InputError(c.error);
 }
 
 }  // namespace
@@ -278,15 +300,14 @@ std::vector<std::string> simd_targets_compiled() {
 std::vector<std::string> simd_targets_supported() {
   std::vector<std::string> out;
   for (const auto t : compiled_targets()) {
-    if ((hwy::SupportedTargets() & t) != 0) out.emplace_back(hwy::TargetName(t));
+    if ((target_choice().machine & t) != 0) out.emplace_back(hwy::TargetName(t));
   }
   return out;
 }
 
 std::string simd_target_in_use() {
   choose_target();
-  const std::int64_t supported = hwy::SupportedTargets() & HWY_TARGETS;
-  return hwy::TargetName(supported & -supported);
+  return HWY_DYNAMIC_DISPATCH(DispatchedTarget)();  // the dispatch's own answer, not a prediction of it
 }
 
 std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span<const PlantParameters> plants,

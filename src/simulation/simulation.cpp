@@ -1,5 +1,6 @@
 // One run of the virtual RTHS loop: the 1-lane instance of the loop in loop.hpp (read that file
-// to follow a tick): the built-in laws directly, any other Controller through its interface.
+// to follow a tick): the built-in laws directly, compiled with the batched kernel for each
+// instruction set (single_run.hpp), any other Controller through its interface.
 #include "rths/simulation/simulation.hpp"
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "rths/simulation/batch.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
+#include "simulation/single_run.hpp"
 
 namespace rths {
 
@@ -71,15 +73,10 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
   check_run_inputs(plant_parameters, controller, options);
   const std::span<const PlantParameters> plant(&plant_parameters, 1);
   const std::span<const NoiseKey> key(&options.noise_key, 1);
-  // The built-in laws without a virtual call per stage; any other controller through its interface.
-  if (const auto* pip = dynamic_cast<const PiPController*>(&controller)) {
-    const loop::PiPLaw<double> law(*pip);
-    return std::move(loop::Loop<double, loop::PiPLaw<double>>(scenario, plant, key, law, options).run()[0]);
-  }
-  if (const auto* smc = dynamic_cast<const SmcController*>(&controller)) {
-    const loop::SmcLaw<double> law(*smc);
-    return std::move(loop::Loop<double, loop::SmcLaw<double>>(scenario, plant, key, law, options).run()[0]);
-  }
+  // The built-in laws without a virtual call per stage, in the best instruction set (the
+  // batched kernel's dispatch); any other controller through its interface.
+  SimulationResult result;
+  if (simulate_built_in(scenario, plant_parameters, controller, options, result)) return result;
   const loop::ControllerLaw law(controller);
   return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
 }

@@ -109,22 +109,30 @@ class SmcController final : public Controller {
     return t;
   }
 
-  /// Command y_gc (m) and the state derivatives, for any lane type.
+  /// Command y_gc (m) and the state derivatives, for any lane type. Every derivative is
+  /// computed before the first is stored: for one lane (double) a store to dxc could otherwise
+  /// change, for all the compiler knows, the options read after it, so it would read them again.
   template <class L>
   RTHS_INLINE L evaluate_lanes(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> dxc) const {
     const auto& o = options_;
     const LaneLawTerms<L> t = law_lanes(in, xc);
-    dxc[kLeadX] = tau_s_.divide(in.x_d_m - xc[kLeadX]);
-    dxc[kLeadV] = tau_s_.divide(in.v_d_mps - xc[kLeadV]);
-    dxc[kLeadA] = tau_s_.divide(in.a_d_mps2 - xc[kLeadA]);
+    const L lead_x = tau_s_.divide(in.x_d_m - xc[kLeadX]);
+    const L lead_v = tau_s_.divide(in.v_d_mps - xc[kLeadV]);
+    const L lead_a = tau_s_.divide(in.a_d_mps2 - xc[kLeadA]);
     const L innovation = in.x_m_m - xc[kXhat1];
-    dxc[kXhat1] = xc[kXhat2] + l_(0) * innovation;
-    dxc[kXhat2] = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
-    dxc[kPhi] = t.phi_rate;
+    const L xhat1 = xc[kXhat2] + l_(0) * innovation;
+    const L xhat2 = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
     // (1 + e s)/(a (1 + d s)) = (1/a)[(e/d) + (1 − e/d)/(1 + d s)].
-    dxc[kCommandFilter] = (t.u - xc[kCommandFilter]) / o.d_s;
-    const double ratio = o.e_s / o.d_s;
-    return (ratio * t.u + (1.0 - ratio) * xc[kCommandFilter]) / o.a;
+    const L command_filter = (t.u - xc[kCommandFilter]) / o.d_s;
+    const L y_gc = (filter_ratio_ * t.u + filter_rest_ * xc[kCommandFilter]) / o.a;
+    dxc[kLeadX] = lead_x;
+    dxc[kLeadV] = lead_v;
+    dxc[kLeadA] = lead_a;
+    dxc[kXhat1] = xhat1;
+    dxc[kXhat2] = xhat2;
+    dxc[kPhi] = t.phi_rate;
+    dxc[kCommandFilter] = command_filter;
+    return y_gc;
   }
 
   /// The tracking estimate x̂1, m.
@@ -139,6 +147,7 @@ class SmcController final : public Controller {
   Options options_;
   ExactDivisor tau_s_;  // the lead filters' time constant τ, s (lead_tau, else dt)
   double b_tilde_, c_tilde_;
+  double filter_ratio_, filter_rest_;  // the command filter's e/d and 1 − e/d
   Eigen::Vector2d l_;
 };
 
