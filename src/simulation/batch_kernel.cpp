@@ -38,9 +38,6 @@ struct BatchJob {
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
 
-/// Ticks per vector in SensorNoise::at_ticks.
-inline constexpr std::size_t kNoiseLanes = 8;
-
 /// The batched form of a controller other than PI-P and SMC: a plug-in's (checked layout), or
 /// a built-in controller that derives from BatchedController (the blocks controller); or null.
 inline const BatchedController* batched_interface(const Controller& controller) {
@@ -54,6 +51,21 @@ inline const BatchedController* batched_interface(const Controller& controller) 
 HWY_BEFORE_NAMESPACE();
 namespace rths {
 namespace HWY_NAMESPACE {
+
+/// Lanes of the loop in this target: one vector register of doubles (AVX-512: 8, AVX2: 4,
+/// SSE2-SSE4: 2). A batch of kBatchLanes runs of a built-in controller is simulated as
+/// kBatchLanes / kLoopLanes loops of that width, one after the other: GCC compiles a vector type
+/// wider than the target's registers into spills to the stack, and 8 lanes as two AVX2 vectors
+/// ran no faster than 8 runs alone (measured: 289 ms per batch vs 37.6 ms with AVX-512). Each
+/// lane computes the same bits in any width, so the split changes no result. Also the ticks
+/// per vector of SensorNoise::at_ticks.
+#if HWY_TARGET <= HWY_AVX3
+inline constexpr std::size_t kLoopLanes = 8;
+#else
+inline constexpr std::size_t kLoopLanes = 2;
+#endif
+static_assert(kBatchLanes % kLoopLanes == 0 && SensorNoise::kMaxTicksAtOnce % kLoopLanes == 0);
+using LoopLanes = Lanes<kLoopLanes>;
 
 #if HWY_TARGET == HWY_SCALAR
 /// One lane per vector: Random123's own Philox.
@@ -98,9 +110,9 @@ struct VectorPhilox {
   template <std::size_t W>
   static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
                        std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
-    const hn::ScalableTag<std::uint64_t> d;
+    const hn::CappedTag<std::uint64_t, W> d;  // W lanes or whole vectors of them
     const std::size_t n = hn::Lanes(d);
-    static_assert(W % 8 == 0, "VectorPhilox: a multiple of 8 lanes (every vector target holds 2 to 8 words)");
+    static_assert(W % hn::MaxLanes(d) == 0, "VectorPhilox: whole vectors of lanes");
     for (std::size_t i = 0; i < W; i += n) {
       const auto key0 = hn::LoadU(d, seed + i);
       const auto stream_i = hn::LoadU(d, stream + i);
@@ -115,10 +127,10 @@ struct VectorPhilox {
   }
 
   /// words0[j], words1[j] = Philox2x64(counter (k0 + j, stream), key seed), j < count (a
-  /// multiple of 8): one run's consecutive ticks, a vector of them at a time.
+  /// multiple of the vector's lanes): one run's consecutive ticks, a vector of them at a time.
   static void generate_ticks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count,
                              std::uint64_t* words0, std::uint64_t* words1) {
-    const hn::ScalableTag<std::uint64_t> d;
+    const hn::CappedTag<std::uint64_t, kLoopLanes> d;
     const std::size_t n = hn::Lanes(d);
     const auto key0 = hn::Set(d, seed);
     for (std::size_t j = 0; j < count; j += n) {
@@ -148,23 +160,39 @@ struct VectorPhilox {
 using KernelPhilox = VectorPhilox;
 #endif
 
+/// A batch through one loop of all its lanes (a plug-in's batched form, whose interface is
+/// kBatchLanes wide).
 template <class Law>
 BatchOutput run_loop(const BatchJob& job, const Law& law) {
   loop::Loop<BatchLanes, Law, KernelPhilox> run(*job.scenario, job.plants, job.noise_keys, law, *job.options);
   return run.run();
 }
 
-/// SensorNoise::at_ticks in this target's instructions: kNoiseLanes ticks at a time, through the
+/// A batch of a built-in controller through kBatchLanes / kLoopLanes loops of this target's width.
+template <template <class> class LawOf, class C>
+BatchOutput run_loops(const BatchJob& job, const C& controller) {
+  const LawOf<LoopLanes> law(controller);
+  BatchOutput out;
+  for (std::size_t first = 0; first < kBatchLanes; first += kLoopLanes) {
+    loop::Loop<LoopLanes, LawOf<LoopLanes>, KernelPhilox> run(*job.scenario, job.plants.subspan(first, kLoopLanes),
+                                                              job.noise_keys.subspan(first, kLoopLanes), law,
+                                                              *job.options);
+    auto lanes = run.run();
+    for (std::size_t i = 0; i < kLoopLanes; ++i) out[first + i] = std::move(lanes[i]);
+  }
+  return out;
+}
+
+/// SensorNoise::at_ticks in this target's instructions: kLoopLanes ticks at a time, through the
 /// same uniforms_of_words and box_muller as a batch's lanes.
 void NoiseOfTicks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count, double sigma_x_m,
                   double sigma_f_N, double* x_m, double* f_N) {
-  using T = Lanes<kNoiseLanes>;
-  static_assert(SensorNoise::kMaxTicksAtOnce % kNoiseLanes == 0);
+  using T = LoopLanes;
   alignas(sizeof(T)) std::uint64_t words0[SensorNoise::kMaxTicksAtOnce], words1[SensorNoise::kMaxTicksAtOnce];
-  const std::size_t vectors = (count + kNoiseLanes - 1) / kNoiseLanes;
-  KernelPhilox::generate_ticks(seed, stream, k0, vectors * kNoiseLanes, words0, words1);
+  const std::size_t vectors = (count + kLoopLanes - 1) / kLoopLanes;
+  KernelPhilox::generate_ticks(seed, stream, k0, vectors * kLoopLanes, words0, words1);
   for (std::size_t v = 0; v < vectors; ++v) {
-    const std::size_t j = v * kNoiseLanes;
+    const std::size_t j = v * kLoopLanes;
     // Copied, not load_words<T>: GCC sees a call returning an 8-word vector from this function,
     // compiled for targets without AVX-512, and warns (-Wpsabi) although it is inlined.
     LaneWords<T> w0, w1;
@@ -185,9 +213,9 @@ const char* DispatchedTarget() { return hwy::TargetName(HWY_TARGET); }
 
 void RunBatch(const BatchJob& job, BatchOutput* out) {
   if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
-    *out = run_loop(job, loop::PiPLaw<BatchLanes>(*pip));
+    *out = run_loops<loop::PiPLaw>(job, *pip);
   } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
-    *out = run_loop(job, loop::SmcLaw<BatchLanes>(*smc));
+    *out = run_loops<loop::SmcLaw>(job, *smc);
   } else if (const BatchedController* batched = batched_interface(*job.controller)) {
     *out = run_loop(job, loop::PluginBatchLaw(*job.controller, *batched));
   } else {
