@@ -319,7 +319,8 @@ RTHS_INLINE L signed_words_to_lanes(const LaneWords<L>& w) {
 }
 
 /// The number of runs a batch of the kernel simulates together (one AVX-512 vector of doubles;
-/// two AVX2 or four SSE4 vectors on machines without AVX-512).
+/// without AVX-512 the built-in controllers' batch runs as four loops of 2 lanes, and a
+/// plug-in's batched form gets two AVX2 or four SSE4 vectors).
 inline constexpr std::size_t kBatchLanes = 8;
 using BatchLanes = Lanes<kBatchLanes>;
 
