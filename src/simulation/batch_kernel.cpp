@@ -52,8 +52,8 @@ HWY_BEFORE_NAMESPACE();
 namespace rths {
 namespace HWY_NAMESPACE {
 
-/// Lanes of the loop in this target: one vector register of doubles (AVX-512: 8, AVX2: 4,
-/// SSE2-SSE4: 2). A batch of kBatchLanes runs of a built-in controller is simulated as
+/// Lanes of the loop in this target: 8 with AVX-512 (one register), 2 otherwise (one 128-bit
+/// register; 4 per AVX2 register stop GCC 12 with an internal compiler error). A batch of kBatchLanes runs of a built-in controller is simulated as
 /// kBatchLanes / kLoopLanes loops of that width, one after the other: GCC compiles a vector type
 /// wider than the target's registers into spills to the stack, and 8 lanes as two AVX2 vectors
 /// ran no faster than 8 runs alone (measured: 289 ms per batch vs 37.6 ms with AVX-512). Each

@@ -15,7 +15,6 @@
 
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
-#include "rths/simulation/batch.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 #include "simulation/single_run.hpp"
@@ -71,7 +70,6 @@ HWY_EXPORT(RunSingle);
 
 bool simulate_built_in(const Scenario& scenario, const PlantParameters& plant, const Controller& controller,
                        const SimulationOptions& options, SimulationResult& out) {
-  simd_target_in_use();  // applies RTHS_SIMD_TARGET (or throws InputError) before the dispatch
   bool done = false;
   HWY_DYNAMIC_DISPATCH(RunSingle)(SingleJob{&scenario, &controller, &options, &plant}, &out, &done);
   return done;

@@ -11,7 +11,8 @@ namespace rths {
 
 /// Simulates one run of PI-P or SMC with the best instruction set this machine has (or the one
 /// RTHS_SIMD_TARGET pins) into `out`, and returns true; returns false, leaving `out` alone, for
-/// any other controller. The inputs are checked by the caller (simulate()). Every target computes
+/// any other controller. The inputs are checked, and RTHS_SIMD_TARGET applied, by the caller
+/// (simulate()'s check_run_inputs calls simd_target_in_use()). Every target computes
 /// the same bits: scalar IEEE operations, no fused multiply-add.
 bool simulate_built_in(const Scenario& scenario, const PlantParameters& plant, const Controller& controller,
                        const SimulationOptions& options, SimulationResult& out);
