@@ -77,6 +77,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.h
 
 add_library(rths_core SHARED
   src/util/test_hooks.cpp
+  src/util/huge_page_allocator.cpp
   src/util/utc_time.cpp
   src/io/data_paths.cpp
   src/io/mat_file_check.cpp

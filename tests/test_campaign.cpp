@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -121,7 +122,9 @@ TEST_CASE("a scenario is prepared once, shared, and prepared again with the same
   const auto again = campaign.scenario(1, 0);
   CHECK(again != first);                   // prepared anew ...
   CHECK(first->a_g_half_steps_mps2 == again->a_g_half_steps_mps2);  // ... with the same values
-  for (int f = 0; f < 3; ++f) CHECK(first->reference.floor_displacement_m[f] == again->reference.floor_displacement_m[f]);
+  for (int f = 0; f < 3; ++f) {
+    CHECK(std::ranges::equal(first->reference.floor_displacement_m(f), again->reference.floor_displacement_m(f)));
+  }
   const auto after = campaign.run(key);
   for (int j = 0; j < kNumCriteria; ++j) CHECK(std::bit_cast<std::uint64_t>(after.criteria[j]) == std::bit_cast<std::uint64_t>(before.criteria[j]));
   CHECK_THROWS_AS(campaign.scenario(9, 0), std::out_of_range);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include "rths/control/controller_factory.hpp"
@@ -29,7 +30,7 @@ TEST_CASE("a run's time histories round-trip through the HDF5 history file") {
   CHECK(h5::read_vector(f.id(), "t") == r.history->t_s);
   CHECK(h5::read_vector(f.id(), "x1") == r.history->x1_m);
   CHECK(h5::read_vector(f.id(), "y_gc") == r.history->y_gc_m);
-  CHECK(h5::read_vector(f.id(), "x1_ref") == scenario.reference.floor_displacement_m[0]);
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "x1_ref"), scenario.reference.floor_displacement_m(0)));
   CHECK(h5::read_vector(f.id(), "controller/x_hat1") == r.history->signals[0]);
   CHECK(h5::read_vector(f.id(), "controller/e") == r.history->signals[4]);
   CHECK(h5::read_string_attribute(f.id(), "controller") == "smc");

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <Eigen/LU>
 #include <cmath>
+#include <span>
 
 #include "rths/model/ground_motion.hpp"
 #include "rths/model/reference_response.hpp"
@@ -12,7 +13,7 @@ namespace {
 
 /// Independent check: classical RK4 written here, with 16 sub-steps per tick and a_g linear
 /// between ticks (the first-order hold the exact solution assumes).
-std::vector<Vector3> integrate_independently(const StructureCase& s, const std::vector<double>& a_half,
+std::vector<Vector3> integrate_independently(const StructureCase& s, std::span<const double> a_half,
                                              double dt, std::size_t n_ticks) {
   const Matrix3 minv = s.mass_kg.inverse();
   auto f = [&](const Vector6& z, double ag) {
@@ -59,7 +60,7 @@ TEST_CASE("the exact reference response matches an independent fine-step integra
     for (std::size_t k = 0; k < n_ticks; ++k) {
       for (int f = 0; f < 3; ++f) {
         peak = std::max(peak, std::abs(check[k](f)));
-        err = std::max(err, std::abs(exact.floor_displacement_m[f][k] - check[k](f)));
+        err = std::max(err, std::abs(exact.floor_displacement_m(f)[k] - check[k](f)));
       }
     }
     INFO("case " << c << " peak " << peak << " max error " << err);

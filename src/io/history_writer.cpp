@@ -38,8 +38,9 @@ void write_contents(h5::Id root, const Scenario& scenario, const SimulationResul
     name += std::to_string(j + 1);
     h5::write_attribute(root, name, result.criteria[j]);
   }
-  const auto& ref = scenario.reference.floor_displacement_m;
-  write_history_datasets(root, *result.history, {ref[0], ref[1], ref[2]});
+  const auto& ref = scenario.reference;
+  write_history_datasets(root, *result.history,
+                         {ref.floor_displacement_m(0), ref.floor_displacement_m(1), ref.floor_displacement_m(2)});
 }
 
 }  // namespace

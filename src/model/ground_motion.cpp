@@ -137,10 +137,10 @@ double GroundMotion::at(double t_s) const {
   return accel_mps2_[i - 1] + w * (accel_mps2_[i] - accel_mps2_[i - 1]);
 }
 
-std::vector<double> GroundMotion::sample_half_steps(double intensity, double dt_s) const {
+TickSeries GroundMotion::sample_half_steps(double intensity, double dt_s) const {
   const int n_ticks = num_ticks(dt_s);
   const std::size_t n = 2 * static_cast<std::size_t>(n_ticks - 1) + 1;
-  std::vector<double> out(n);
+  TickSeries out(n);
   std::size_t cursor = 1;  // time_s_[cursor-1] <= t < time_s_[cursor] for records
   for (std::size_t j = 0; j < n; ++j) {
     const double t = static_cast<double>(j) * (0.5 * dt_s);

@@ -31,11 +31,11 @@ ReferenceResponse compute_reference_response(const StructureCase& structure,
                                              std::span<const double> a_g_half_steps, double dt_s) {
   const auto model = FirstOrderHoldModel::of(structure, dt_s);
   const std::size_t n_ticks = (a_g_half_steps.size() + 1) / 2;
-  ReferenceResponse out;
-  for (auto& v : out.floor_displacement_m) v.resize(n_ticks);
+  ReferenceResponse out(n_ticks);
+  const std::array floors = {out.floor_displacement_m(0), out.floor_displacement_m(1), out.floor_displacement_m(2)};
   Vector6 z = Vector6::Zero();
   for (std::size_t k = 0; k < n_ticks; ++k) {
-    for (int f = 0; f < kNumFloors; ++f) out.floor_displacement_m[f][k] = z(f);
+    for (int f = 0; f < kNumFloors; ++f) floors[static_cast<std::size_t>(f)][k] = z(f);
     if (k + 1 == n_ticks) break;
     const double a_k = a_g_half_steps[2 * k];
     const double a_next = a_g_half_steps[2 * k + 2];

@@ -21,6 +21,7 @@
 
 #include "rths/control/controller.hpp"
 #include "rths/error.hpp"
+#include "rths/huge_page_allocator.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/plant/transfer_system.hpp"
@@ -50,13 +51,36 @@ inline void check_options(const Controller& controller, const SimulationOptions&
   }
 }
 
-/// x1, x2, x3 and the tracking signal of every tick of a run, all lanes: buffers of this thread,
-/// reused by every run of lane type L it simulates, whatever the controller (one set per
-/// controller doubled a full study's peak memory).
+/// x1, x2, x3 and the tracking signal of every tick of a run, all lanes, in one buffer on huge
+/// pages (rths/huge_page_allocator.hpp: on 4 KiB pages, first touching the 43 MB of a batch of
+/// 8 El Centro runs cost as much as a third of the batch's run).
 template <class L>
-std::array<std::vector<L>, 4>& thread_logs() {
-  thread_local std::array<std::vector<L>, 4> buffers;
-  return buffers;
+class TickLogs {
+ public:
+  static constexpr std::size_t kSignals = 4;
+
+  /// Room for n ticks of every signal (keeps the buffer if it is large enough). Every value a
+  /// run reads it has written first, so nothing carries over from an earlier run.
+  void reserve(std::size_t n) {
+    if (n <= capacity_) return;
+    buffer_ = std::vector<L, HugePageAllocator<L>>();  // the old one goes before the new one comes
+    buffer_.resize(kSignals * n, L(0.0));
+    capacity_ = n;
+  }
+  /// Signal j (0–2: x1–x3, 3: tracking), one value per tick.
+  L* operator[](std::size_t j) { return buffer_.data() + j * capacity_; }
+
+ private:
+  std::vector<L, HugePageAllocator<L>> buffer_;
+  std::size_t capacity_ = 0;
+};
+
+/// This thread's logs, reused by every run of lane type L it simulates, whatever the controller
+/// (one set per controller doubled a full study's peak memory).
+template <class L>
+TickLogs<L>& thread_logs() {
+  thread_local TickLogs<L> logs;
+  return logs;
 }
 
 /// The sensor noise's random bits, lane by lane: Random123's Philox 2×64 (the 1-lane path's and
@@ -129,16 +153,16 @@ class Loop {
       noise_seed_[i] = noise_.back().seed();
       noise_stream_[i] = noise_.back().stream();
     }
-    const auto& ref = scenario.reference.floor_displacement_m;
-    for (std::size_t f = 0; f < ref.size(); ++f) {
-      if (ref[f].size() != n_) throw std::invalid_argument("criteria: the reference response does not match the ticks");
-      reference_[f] = ref[f].data();
+    if (scenario.reference.num_ticks() != n_) {
+      throw std::invalid_argument("criteria: the reference response does not match the ticks");
+    }
+    for (std::size_t f = 0; f < reference_.size(); ++f) {
+      reference_[f] = scenario.reference.floor_displacement_m(static_cast<int>(f)).data();
     }
     initialize_controller();
     // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
-    // allocations per run cost more in page faults than the run itself. Every element is
-    // written before it is read, so nothing carries over between runs.
-    for (auto& v : logs_) v.resize(n_);
+    // allocations per run cost more in page faults than the run itself.
+    logs_.reserve(n_);
     if constexpr (W == 1) {
       if (options.record_history) start_history();
     }
@@ -372,8 +396,8 @@ class Loop {
     for (const auto& lane : lanes_) any_active = any_active || lane.active;
     if (!any_active) return;
     criteria::require_enough_samples(n_);
-    const auto& log = logs_;
-    const auto criteria = criteria_.finish(log[0].data(), log[3].data(), log[1].data(), log[2].data(), reference_[0],
+    auto& log = logs_;
+    const auto criteria = criteria_.finish(log[0], log[3], log[1], log[2], reference_[0],
                                            reference_[1], reference_[2], n_, dt_);
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
@@ -436,7 +460,7 @@ class Loop {
   std::vector<L> xd_, scratch_;
   BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
-  std::array<std::vector<L>, 4>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once
+  TickLogs<L>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once
   std::array<const double*, 3> reference_{};  // the reference response's floors, one value per tick
   criteria::RunCriteria<L> criteria_;         // J1–J9's first pass, tick by tick
 

@@ -133,9 +133,11 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
       k.combination = q.combination;
       k.reason = q.reason;
       const auto scenario = campaign.scenario(key.case_index, key.motion);
-      const auto& ref = scenario->reference.floor_displacement_m;
       const std::size_t n = result.history->t_s.size();
-      for (int fl = 0; fl < 3; ++fl) k.reference_m[fl].assign(ref[fl].begin(), ref[fl].begin() + static_cast<long>(n));
+      for (int fl = 0; fl < 3; ++fl) {
+        const auto ref = scenario->reference.floor_displacement_m(fl);
+        k.reference_m[fl].assign(ref.begin(), ref.begin() + static_cast<long>(n));
+      }
       k.history = std::move(*result.history);
       return true;
     }

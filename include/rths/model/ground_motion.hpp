@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "rths/huge_page_allocator.hpp"
+
 namespace rths {
 
 /// Linear chirp a_g = sin(2π(f0 t + (f1 − f0) t²/(2T))) over [0, T] (times the intensity).
@@ -46,7 +48,7 @@ class GroundMotion {
   double at(double t_s) const;
   /// intensity·a_g at the half-step times j·dt/2, j = 0 .. 2(num_ticks − 1): every time an RK4
   /// stage needs.
-  std::vector<double> sample_half_steps(double intensity, double dt_s) const;
+  TickSeries sample_half_steps(double intensity, double dt_s) const;
 
   bool is_chirp() const { return is_chirp_; }
   const std::vector<double>& record_time_s() const { return time_s_; }

@@ -6,6 +6,8 @@
 #include <span>
 #include <vector>
 
+#include "rths/huge_page_allocator.hpp"
+
 #include "rths/model/structure_case.hpp"
 #include "rths/types.hpp"
 
@@ -21,9 +23,20 @@ struct FirstOrderHoldModel {
   static FirstOrderHoldModel of(const StructureCase& structure, double dt_s);
 };
 
-struct ReferenceResponse {
-  /// Reference floor displacements x_r1..x_r3 relative to the ground at each tick, m.
-  std::array<std::vector<double>, kNumFloors> floor_displacement_m;
+class ReferenceResponse {
+ public:
+  /// Zero displacements at n_ticks ticks.
+  explicit ReferenceResponse(std::size_t n_ticks = 0) : n_ticks_(n_ticks), values_(kNumFloors * n_ticks, 0.0) {}
+
+  std::size_t num_ticks() const { return n_ticks_; }
+  /// Reference floor displacement x_r(f+1), f = 0..2, relative to the ground at each tick, m.
+  std::span<const double> floor_displacement_m(int f) const { return {values_.data() + offset(f), n_ticks_}; }
+  std::span<double> floor_displacement_m(int f) { return {values_.data() + offset(f), n_ticks_}; }
+
+ private:
+  std::size_t offset(int f) const { return static_cast<std::size_t>(f) * n_ticks_; }
+  std::size_t n_ticks_;
+  TickSeries values_;  // the floors one after the other, in one buffer (whole huge pages)
 };
 
 /// `a_g_half_steps` is the sampled excitation at j·dt/2 (GroundMotion::sample_half_steps); its

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "rths/huge_page_allocator.hpp"
 #include "rths/model/ground_motion.hpp"
 #include "rths/model/reference_response.hpp"
 #include "rths/model/structure_case.hpp"
@@ -17,7 +18,7 @@ struct Scenario {
   std::string motion_name;
   double intensity = 0.4;          ///< scale on the record (dimensionless)
   double dt_s = kDt_s;             ///< loop step, s
-  std::vector<double> a_g_half_steps_mps2;  ///< intensity·a_g at j·dt/2, j = 0..2(N − 1)
+  TickSeries a_g_half_steps_mps2;  ///< intensity·a_g at j·dt/2, j = 0..2(N − 1)
   ReferenceResponse reference;     ///< exact response of the unpartitioned structure
 
   /// Number of ticks N.
