@@ -7,6 +7,7 @@ add_executable(rths_tests
   test_ground_motion.cpp
   test_reference_response.cpp
   test_huge_page_allocator.cpp
+  test_hdf5_chunks.cpp
   test_plant.cpp
   test_sensor_noise.cpp
   test_rk4.cpp

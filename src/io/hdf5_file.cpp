@@ -4,7 +4,13 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 #include "rths/error.hpp"
@@ -120,9 +126,88 @@ Handle create_group(Id parent, const std::string& name) {
 
 namespace {
 
-/// Creates a chunked, shuffled, deflated, Fletcher32-checksummed dataset of `file_type` with
-/// dimensions `dims` (1 or 2) and writes `data` (memory type `mem_type`) into it.
-Handle write_dataset(Id parent, const std::string& name, Id file_type, Id mem_type, const void* data,
+// HDF5's own Fletcher-32 (the checksum its filter appends; exported by libhdf5, declared only
+// in its internal headers).
+extern "C" std::uint32_t H5_checksum_fletcher32(const void* data, std::size_t len);
+
+/// Deflate level of every dataset (zlib's 1-9).
+constexpr unsigned kDeflateLevel = 4;
+
+// The datasets' bytes are handed to HDF5 as they are in memory, in the file types' order.
+static_assert(std::endian::native == std::endian::little, "rths writes little-endian HDF5 types from memory");
+
+/// One thread's filter pipeline for the chunks write_dataset writes — Fletcher-32, shuffle,
+/// deflate — done as HDF5 1.10's filters do: the checksum of the chunk appended little-endian;
+/// shuffle over the chunk and its checksum, byte j of element e to position j·m + e (m = the
+/// bytes' whole elements; trailing bytes copied); deflate as zlib's compress2 at the dataset's
+/// level. Its buffers and zlib state are reused from chunk to chunk (a fresh zlib state per
+/// chunk cost a quarter-megabyte allocation, and page faults, each time).
+class ChunkFilter {
+ public:
+  ChunkFilter() {
+    if (deflateInit(&zlib_, static_cast<int>(kDeflateLevel)) != Z_OK) throw std::runtime_error("HDF5: zlib's deflateInit failed");
+  }
+  ~ChunkFilter() { deflateEnd(&zlib_); }
+  ChunkFilter(const ChunkFilter&) = delete;
+  ChunkFilter& operator=(const ChunkFilter&) = delete;
+
+  /// The stored bytes of the chunk whose first `used` of `chunk_bytes` bytes are `data` (the
+  /// rest is the fill value, 0).
+  std::vector<unsigned char> apply(const unsigned char* data, std::size_t used, std::size_t chunk_bytes,
+                                   std::size_t element_size) {
+    raw_.assign(chunk_bytes + 4, 0);
+    std::memcpy(raw_.data(), data, used);
+    const std::uint32_t sum = H5_checksum_fletcher32(raw_.data(), chunk_bytes);
+    for (std::size_t i = 0; i < 4; ++i) raw_[chunk_bytes + i] = static_cast<unsigned char>(sum >> (8 * i));
+    const std::size_t total = raw_.size(), m = total / element_size;
+    shuffled_ = raw_;  // the trailing bytes stay where they are
+    if (element_size > 1 && m > 1) {
+      for (std::size_t e = 0; e < m; ++e) {
+        for (std::size_t j = 0; j < element_size; ++j) shuffled_[j * m + e] = raw_[e * element_size + j];
+      }
+    }
+    std::vector<unsigned char> out(deflateBound(&zlib_, static_cast<uLong>(total)));
+    zlib_.next_in = shuffled_.data();
+    zlib_.avail_in = static_cast<uInt>(total);
+    zlib_.next_out = out.data();
+    zlib_.avail_out = static_cast<uInt>(out.size());
+    const int status = deflate(&zlib_, Z_FINISH);
+    out.resize(out.size() - zlib_.avail_out);
+    deflateReset(&zlib_);
+    if (status != Z_STREAM_END) throw std::runtime_error("HDF5: compressing a chunk failed (zlib)");
+    return out;
+  }
+
+ private:
+  z_stream zlib_{};
+  std::vector<unsigned char> raw_, shuffled_;
+};
+
+/// Writes `data` (rows × row_bytes, in the file's byte order) into the chunked dataset `set`
+/// chunk by chunk: the chunks go through the filter pipeline in parallel (TBB; HDF5 1.10 runs
+/// its filters on the one thread that calls H5Dwrite, and deflating the kept histories took 20
+/// of a 512-run study's 27 s) and are written in order with H5Dwrite_chunk. The edge chunk is
+/// padded with the fill value, 0, as HDF5 stores it.
+void write_chunks(Id set, const std::string& name, const unsigned char* data, hsize_t rows, std::size_t row_bytes,
+                  hsize_t chunk_rows, std::size_t element_size) {
+  const hsize_t n_chunks = (rows + chunk_rows - 1) / chunk_rows;
+  std::vector<std::vector<unsigned char>> chunks(n_chunks);
+  tbb::parallel_for(hsize_t{0}, n_chunks, [&](hsize_t c) {
+    thread_local ChunkFilter filter;
+    const hsize_t first = c * chunk_rows, count = std::min(chunk_rows, rows - first);
+    chunks[c] = filter.apply(data + first * row_bytes, count * row_bytes, chunk_rows * row_bytes, element_size);
+  });
+  for (hsize_t c = 0; c < n_chunks; ++c) {
+    const hsize_t offset[2] = {c * chunk_rows, 0};
+    check_status(H5Dwrite_chunk(set, H5P_DEFAULT, 0, offset, chunks[c].size(), chunks[c].data()),
+                 "writing dataset '" + name + "'");
+  }
+}
+
+/// Creates a chunked, Fletcher32-checksummed, shuffled, deflated dataset of `file_type` with
+/// dimensions `dims` (1 or 2) and writes `data` into it; `data` has the file type's byte
+/// order and size (every memory type rths writes is the native little-endian one).
+Handle write_dataset(Id parent, const std::string& name, Id file_type, const void* data,
                      std::initializer_list<hsize_t> dims_list) {
   const std::vector<hsize_t> dims(dims_list);
   const int rank = static_cast<int>(dims.size());
@@ -130,28 +215,29 @@ Handle write_dataset(Id parent, const std::string& name, Id file_type, Id mem_ty
   Handle props(check(H5Pcreate(H5P_DATASET_CREATE), "properties for '" + name + "'"));
   hsize_t total = 1;
   for (auto d : dims) total *= d;
+  std::vector<hsize_t> chunk(dims);
   if (total > 0) {
-    std::vector<hsize_t> chunk(dims);
     chunk[0] = std::min<hsize_t>(dims[0], rank == 1 ? 16384 : 4096);
     check_status(H5Pset_chunk(props.id(), rank, chunk.data()), "chunking '" + name + "'");
     check_status(H5Pset_fletcher32(props.id()), "checksum on '" + name + "'");
     check_status(H5Pset_shuffle(props.id()), "shuffle on '" + name + "'");
-    check_status(H5Pset_deflate(props.id(), 4), "compression on '" + name + "'");
+    check_status(H5Pset_deflate(props.id(), kDeflateLevel), "compression on '" + name + "'");
   }
   Handle set(check(H5Dcreate2(parent, name.c_str(), file_type, space.id(), H5P_DEFAULT, props.id(), H5P_DEFAULT),
                    "creating dataset '" + name + "'"));
   if (total > 0) {
-    check_status(H5Dwrite(set.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing dataset '" + name + "'");
+    const std::size_t element_size = H5Tget_size(file_type);
+    const std::size_t row_bytes = element_size * (rank == 2 ? dims[1] : 1);
+    write_chunks(set.id(), name, static_cast<const unsigned char*>(data), dims[0], row_bytes, chunk[0], element_size);
   }
   return set;
 }
-
 
 }  // namespace
 
 void write_vector(Id parent, const std::string& name, std::span<const double> values,
                   const std::string& units, const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), {values.size()});
+  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, values.data(), {values.size()});
   write_attribute(set.id(), "units", units);
   write_attribute(set.id(), "description", description);
 }
@@ -159,20 +245,20 @@ void write_vector(Id parent, const std::string& name, std::span<const double> va
 void write_matrix(Id parent, const std::string& name, std::span<const double> values, std::size_t rows,
                   std::size_t cols, const std::string& units, const std::string& description) {
   if (values.size() != rows * cols) throw std::invalid_argument("write_matrix: size mismatch for " + name);
-  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), {rows, cols});
+  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, values.data(), {rows, cols});
   write_attribute(set.id(), "units", units);
   write_attribute(set.id(), "description", description);
 }
 
 void write_int8_vector(Id parent, const std::string& name, std::span<const std::int8_t> values,
                        const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_STD_I8LE, H5T_NATIVE_INT8, values.data(), {values.size()});
+  Handle set = write_dataset(parent, name, H5T_STD_I8LE, values.data(), {values.size()});
   write_attribute(set.id(), "description", description);
 }
 
 void write_int64_vector(Id parent, const std::string& name, std::span<const std::int64_t> values,
                         const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_STD_I64LE, H5T_NATIVE_INT64, values.data(), {values.size()});
+  Handle set = write_dataset(parent, name, H5T_STD_I64LE, values.data(), {values.size()});
   write_attribute(set.id(), "description", description);
 }
 
@@ -193,7 +279,7 @@ void write_string_vector(Id parent, const std::string& name, const std::vector<s
   std::string packed(values.size() * width, '\0');
   for (std::size_t i = 0; i < values.size(); ++i) packed.replace(i * width, values[i].size(), values[i]);
   Handle type = fixed_string_type(width);
-  Handle set = write_dataset(parent, name, type.id(), type.id(), packed.data(), {values.size()});
+  Handle set = write_dataset(parent, name, type.id(), packed.data(), {values.size()});
   write_attribute(set.id(), "description", description);
 }
 

@@ -52,7 +52,9 @@ Handle open_file_read(const std::filesystem::path& path);
 
 Handle create_group(Id parent, const std::string& name);
 
-/// 1-D double dataset, chunked, shuffled and deflate-compressed, with a Fletcher32 checksum.
+/// 1-D double dataset, chunked (16,384 values), with a Fletcher32 checksum, shuffled and
+/// deflate-compressed (that filter order). The chunks are compressed in parallel and stored
+/// byte for byte as HDF5's own filters store them (tests/test_hdf5_chunks.cpp checks it).
 void write_vector(Id parent, const std::string& name, std::span<const double> values,
                   const std::string& units, const std::string& description);
 
@@ -63,7 +65,8 @@ void write_int8_vector(Id parent, const std::string& name, std::span<const std::
                        const std::string& description);
 void write_int64_vector(Id parent, const std::string& name, std::span<const std::int64_t> values,
                         const std::string& description);
-/// Variable-length UTF-8 strings (h5py reads them as str/bytes, MATLAB's h5read as cell).
+/// Fixed-length UTF-8 strings, NUL-padded to the longest (h5py reads them as bytes, MATLAB's
+/// h5read as a char array), chunked and compressed like write_vector.
 void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
                          const std::string& description);
 /// One scalar variable-length string dataset (for texts longer than an attribute may hold).

@@ -1,0 +1,113 @@
+// rths compresses a dataset's chunks itself, in parallel, and hands them to HDF5 ready-made
+// (H5Dwrite_chunk): the bytes stored must be those HDF5's own filter pipeline stores for the
+// same dataset, so that every reader (HDF5's checksum check, h5py, MATLAB) sees a normal file.
+#include <catch2/catch.hpp>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rths/io/hdf5_file.hpp"
+#include "test_util.hpp"
+
+using namespace rths;
+
+namespace {
+
+/// The dataset `name` written by HDF5 itself: the same type, chunks and filters as rths's
+/// (Fletcher32, shuffle, deflate 4, in that order), from memory of type `mem_type`.
+void write_with_hdf5(h5::Id file, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+                     std::vector<hsize_t> dims, std::vector<hsize_t> chunk) {
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+  REQUIRE(H5Pset_chunk(props, static_cast<int>(chunk.size()), chunk.data()) >= 0);
+  REQUIRE(H5Pset_fletcher32(props) >= 0);
+  REQUIRE(H5Pset_shuffle(props) >= 0);
+  REQUIRE(H5Pset_deflate(props, 4) >= 0);
+  const hid_t set = H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  REQUIRE(set >= 0);
+  REQUIRE(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+  H5Dclose(set);
+  H5Pclose(props);
+  H5Sclose(space);
+}
+
+/// The bytes of every stored chunk of dataset `name`, in order.
+std::vector<std::vector<unsigned char>> stored_chunks(h5::Id file, const std::string& name) {
+  const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  REQUIRE(set >= 0);
+  const hid_t space = H5Dget_space(set);
+  hsize_t n = 0;
+  REQUIRE(H5Dget_num_chunks(set, space, &n) >= 0);
+  std::vector<std::vector<unsigned char>> out;
+  for (hsize_t i = 0; i < n; ++i) {
+    hsize_t offset[2] = {0, 0}, size = 0;
+    unsigned mask = 0;
+    haddr_t address = 0;
+    REQUIRE(H5Dget_chunk_info(set, space, i, offset, &mask, &address, &size) >= 0);
+    CHECK(mask == 0);  // every filter applied
+    std::vector<unsigned char> bytes(size);
+    std::uint32_t read_mask = 0;
+    REQUIRE(H5Dread_chunk(set, H5P_DEFAULT, offset, &read_mask, bytes.data()) >= 0);
+    out.push_back(std::move(bytes));
+  }
+  H5Sclose(space);
+  H5Dclose(set);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("datasets compressed in parallel are stored byte for byte as HDF5's own filters store them") {
+  test::TempDir dir;
+  const auto path = dir.path() / "chunks.h5";
+  // Several chunks and a partial edge chunk each; values that compress somewhat, as signals do.
+  std::vector<double> signal(3 * 16384 + 123);
+  for (std::size_t i = 0; i < signal.size(); ++i) signal[i] = std::sin(0.001 * static_cast<double>(i)) * 1e-3 + static_cast<double>(i % 7);
+  const std::size_t rows = 4096 + 77, cols = 3;
+  std::vector<double> matrix(rows * cols);
+  for (std::size_t i = 0; i < matrix.size(); ++i) matrix[i] = static_cast<double>(i) / 3.0;
+  std::vector<std::int64_t> counts(20000);
+  for (std::size_t i = 0; i < counts.size(); ++i) counts[i] = static_cast<std::int64_t>(i * i) - 5;
+  std::vector<std::int8_t> status(17000);
+  for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int8_t>(i % 5);
+  std::vector<std::string> labels(16384 + 5);  // 3-byte strings: the checksum's 4 bytes are not whole elements
+  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = std::to_string(i % 1000);
+  {
+    h5::Handle f = h5::create_file(path);
+    h5::write_vector(f.id(), "signal", signal, "m", "a signal");
+    h5::write_matrix(f.id(), "matrix", matrix, rows, cols, "-", "a matrix");
+    h5::write_int64_vector(f.id(), "counts", counts, "counts");
+    h5::write_int8_vector(f.id(), "status", status, "status");
+    h5::write_string_vector(f.id(), "labels", labels, "labels");
+    write_with_hdf5(f.id(), "signal_hdf5", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, signal.data(), {signal.size()}, {16384});
+    write_with_hdf5(f.id(), "matrix_hdf5", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, matrix.data(), {rows, cols}, {4096, cols});
+    write_with_hdf5(f.id(), "counts_hdf5", H5T_STD_I64LE, H5T_NATIVE_INT64, counts.data(), {counts.size()}, {16384});
+    write_with_hdf5(f.id(), "status_hdf5", H5T_STD_I8LE, H5T_NATIVE_INT8, status.data(), {status.size()}, {16384});
+    std::string packed;
+    for (const auto& l : labels) packed += l + std::string(3 - l.size(), '\0');
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 3);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    write_with_hdf5(f.id(), "labels_hdf5", type, type, packed.data(), {labels.size()}, {16384});
+    H5Tclose(type);
+    h5::close_file(f, path);
+  }
+  const h5::Handle f = h5::open_file_read(path);
+  for (const std::string name : {"signal", "matrix", "counts", "status", "labels"}) {
+    INFO(name);
+    const auto ours = stored_chunks(f.id(), name), theirs = stored_chunks(f.id(), name + "_hdf5");
+    CHECK(ours.size() >= 2);
+    CHECK(ours == theirs);
+  }
+  // And they read back (HDF5 verifies each chunk's checksum as it reads).
+  CHECK(h5::read_vector(f.id(), "signal") == signal);
+  std::size_t r = 0, c = 0;
+  CHECK(h5::read_matrix(f.id(), "matrix", r, c) == matrix);
+  CHECK(h5::read_int64_vector(f.id(), "counts") == counts);
+  CHECK(h5::read_int8_vector(f.id(), "status") == status);
+  CHECK(h5::read_string_vector(f.id(), "labels") == labels);
+}
