@@ -48,7 +48,7 @@ struct HugePageAllocator {
     if (bytes >= huge_pages::kThreshold_B) {
       huge_pages::unmap(p, bytes);
     } else {
-      ::operator delete(p, bytes, std::align_val_t{alignof(T)});
+      ::operator delete(p, std::align_val_t{alignof(T)});  // (sized delete needs -fsized-deallocation in clang)
     }
   }
   template <class U>
