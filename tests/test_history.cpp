@@ -27,12 +27,12 @@ TEST_CASE("a run's time histories round-trip through the HDF5 history file") {
     CHECK(e.path().filename() == "h.h5");  // no temporary left behind
   }
   const h5::Handle f = h5::open_file_read(path);
-  CHECK(h5::read_vector(f.id(), "t") == r.history->t_s);
-  CHECK(h5::read_vector(f.id(), "x1") == r.history->x1_m);
-  CHECK(h5::read_vector(f.id(), "y_gc") == r.history->y_gc_m);
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "t"), r.history->t_s));
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "x1"), r.history->x1_m));
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "y_gc"), r.history->y_gc_m));
   CHECK(std::ranges::equal(h5::read_vector(f.id(), "x1_ref"), scenario.reference.floor_displacement_m(0)));
-  CHECK(h5::read_vector(f.id(), "controller/x_hat1") == r.history->signals[0]);
-  CHECK(h5::read_vector(f.id(), "controller/e") == r.history->signals[4]);
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "controller/x_hat1"), r.history->signals[0]));
+  CHECK(std::ranges::equal(h5::read_vector(f.id(), "controller/e"), r.history->signals[4]));
   CHECK(h5::read_string_attribute(f.id(), "controller") == "smc");
   CHECK(h5::read_string_attribute(f.id(), "status") == "ok");
   CHECK(h5::read_double_attribute(f.id(), "J2") == r.criteria[1]);

@@ -73,7 +73,7 @@ struct ResultsFile {
     std::size_t combination = 0;
     std::string reason;  ///< "nominal" or "worst J4 #1" etc.
     TimeHistory history;
-    std::array<std::vector<double>, 3> reference_m;
+    std::array<TickSeries, 3> reference_m;
   };
   std::vector<KeptHistory> histories;
 

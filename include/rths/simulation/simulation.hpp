@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rths/control/controller.hpp"
+#include "rths/huge_page_allocator.hpp"
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/simulation/criteria.hpp"
@@ -49,14 +50,16 @@ struct SimulationOptions {
 };
 
 /// Per-tick time histories of one run (only when SimulationOptions::record_history).
+/// One value per tick of each signal; TickSeries (rths/huge_page_allocator.hpp) is a
+/// std::vector<double> on huge pages: copy into a std::vector with assign(begin, end).
 struct TimeHistory {
-  std::vector<double> t_s;
-  std::vector<double> x1_m, x2_m, x3_m;  ///< numerical substructure floors
-  std::vector<double> x_m_m;             ///< measured specimen displacement
-  std::vector<double> f_m_N;             ///< measured specimen force
-  std::vector<double> y_gc_m;            ///< actuator command
-  std::vector<SignalInfo> signal_info;   ///< the controller's logged signals ...
-  std::vector<std::vector<double>> signals;  ///< ... and their values, signal-major
+  TickSeries t_s;
+  TickSeries x1_m, x2_m, x3_m;          ///< numerical substructure floors
+  TickSeries x_m_m;                     ///< measured specimen displacement
+  TickSeries f_m_N;                     ///< measured specimen force
+  TickSeries y_gc_m;                    ///< actuator command
+  std::vector<SignalInfo> signal_info;  ///< the controller's logged signals ...
+  std::vector<TickSeries> signals;      ///< ... and their values, signal-major
 };
 
 /// A run's record (status, J1–J9, ...) and, when asked, its time histories.
