@@ -65,7 +65,9 @@ TEST_CASE("datasets compressed in parallel are stored byte for byte as HDF5's ow
   const auto path = dir.path() / "chunks.h5";
   // Several chunks and a partial edge chunk each; values that compress somewhat, as signals do.
   std::vector<double> signal(3 * 16384 + 123);
-  for (std::size_t i = 0; i < signal.size(); ++i) signal[i] = std::sin(0.001 * static_cast<double>(i)) * 1e-3 + static_cast<double>(i % 7);
+  for (std::size_t i = 0; i < signal.size(); ++i) {
+    signal[i] = std::sin(0.001 * static_cast<double>(i)) * 1e-3 + static_cast<double>(i % 7);
+  }
   const std::size_t rows = 4096 + 77, cols = 3;
   std::vector<double> matrix(rows * cols);
   for (std::size_t i = 0; i < matrix.size(); ++i) matrix[i] = static_cast<double>(i) / 3.0;

@@ -9,7 +9,8 @@ using namespace rths;
 
 TEST_CASE("the huge-page allocator gives aligned, zeroed, writable buffers that grow and keep their values") {
   constexpr std::size_t kSmall = 1000, kLarge = 168674;  // 8 kB from operator new; 1.3 MB mapped
-  static_assert(kLarge * sizeof(double) >= huge_pages::kThreshold_B && kSmall * sizeof(double) < huge_pages::kThreshold_B);
+  static_assert(kLarge * sizeof(double) >= huge_pages::kThreshold_B);
+  static_assert(kSmall * sizeof(double) < huge_pages::kThreshold_B);
   TickSeries v(kSmall);
   std::iota(v.begin(), v.end(), 0.0);
   v.resize(kLarge);  // crosses the threshold: the values move from the small buffer to the mapping

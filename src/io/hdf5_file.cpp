@@ -145,7 +145,9 @@ static_assert(std::endian::native == std::endian::little, "rths writes little-en
 class ChunkFilter {
  public:
   ChunkFilter() {
-    if (deflateInit(&zlib_, static_cast<int>(kDeflateLevel)) != Z_OK) throw std::runtime_error("HDF5: zlib's deflateInit failed");
+    if (deflateInit(&zlib_, static_cast<int>(kDeflateLevel)) != Z_OK) {
+      throw std::runtime_error("HDF5: zlib's deflateInit failed");
+    }
   }
   ~ChunkFilter() { deflateEnd(&zlib_); }
   ChunkFilter(const ChunkFilter&) = delete;
