@@ -32,7 +32,7 @@ void* map(std::size_t bytes) {
   void* p = mmap(nullptr, mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc();
   const auto start = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t aligned = (start + kPage_B - 1) / kPage_B * kPage_B;
+  const std::uintptr_t aligned = round_up(start, kPage_B);
   const std::size_t head = aligned - start, tail = mapped - head - size;
   if (head > 0) munmap(p, head);
   if (tail > 0) munmap(reinterpret_cast<void*>(aligned + size), tail);
