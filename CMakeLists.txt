@@ -83,6 +83,7 @@ add_library(rths_core SHARED
   src/io/mat_file_check.cpp
   src/io/mat_matrices.cpp
   src/io/motion_files.cpp
+  src/io/formats_module.cpp
   src/io/hdf5_file.cpp
   src/io/history_datasets.cpp
   src/io/history_writer.cpp
@@ -138,11 +139,9 @@ target_include_directories(rths_core
          $<INSTALL_INTERFACE:include>)
 target_include_directories(rths_core SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
 target_include_directories(rths_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_include_directories(rths_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
-  PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json PkgConfig::MATIO TBB::tbb toml11::toml11 hwy::hwy
-          fmt::fmt ZLIB::ZLIB NLopt::nlopt_cxx)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb toml11::toml11 hwy::hwy fmt::fmt ZLIB::ZLIB NLopt::nlopt_cxx)
 target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
 # bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
@@ -154,6 +153,19 @@ target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno
 set_source_files_properties(src/simulation/batch_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
+
+# HDF5 (and matio, which links it) pull in 36 libraries (curl, OpenSSL, GnuTLS, Kerberos, LDAP),
+# 15 ms at every start: they live in a module that librths loads the first time a command reads
+# or writes an HDF5 or .mat file (src/io/formats_module.hpp). Its symbols are hidden but for the
+# one entry point, so that its rths::h5 and librths's forwarding one never mix.
+add_library(rths_formats MODULE src/io/hdf5_module.cpp src/io/mat_module.cpp src/io/formats_module_entry.cpp)
+target_include_directories(rths_formats PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(rths_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(rths_formats PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::MATIO TBB::tbb ZLIB::ZLIB Eigen3::Eigen)
+target_compile_options(rths_formats PRIVATE ${RTHS_WARNINGS})
+set_target_properties(rths_formats PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(rths_core rths_formats)  # whatever links librths finds the module beside it
 
 add_executable(rths
   src/cli/main.cpp
@@ -231,6 +243,7 @@ install(TARGETS rths RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET rths_mpi)
   install(TARGETS rths_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
+install(TARGETS rths_formats LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rths_core EXPORT rthsTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -15,8 +15,9 @@ struct Output {
   std::string text;  // stdout and stderr
 };
 
-Output run(const std::string& args) {
-  const std::string cmd = std::string(RTHS_EXECUTABLE) + " " + args + " 2>&1";
+/// Runs `env rths args` through the shell (env: "NAME=value ..." or empty).
+Output run_with(const std::string& env, const std::string& args) {
+  const std::string cmd = env + " " + std::string(RTHS_EXECUTABLE) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string text;
@@ -25,6 +26,8 @@ Output run(const std::string& args) {
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
 }
+
+Output run(const std::string& args) { return run_with("", args); }
 
 }  // namespace
 
@@ -96,4 +99,36 @@ TEST_CASE("a malformed motion file is named, and no history file is left behind"
   CHECK(out.exit_code == 2);
   CHECK_THAT(out.text, Catch::Contains("quake.csv") && Catch::Contains("line 4"));
   CHECK_FALSE(std::filesystem::exists(h5));
+}
+
+// HDF5 and matio live in librths_formats.so, loaded on first use (src/io/formats_module.hpp):
+// glibc's LD_DEBUG=libs names every library a process initialises.
+TEST_CASE("only commands that read or write HDF5 or .mat files load HDF5") {
+  rths::test::TempDir dir;
+  const auto loaded = [](const std::string& args) { return run_with("LD_DEBUG=libs", args).text; };
+  for (const std::string args : {"--version", "controllers", "simulate --controller smc --case 2"}) {
+    INFO(args);
+    const auto text = loaded(args);
+    CHECK_THAT(text, Catch::Contains("calling init:") && Catch::Contains("libtbb"));
+    CHECK_THAT(text, !Catch::Contains("libhdf5") && !Catch::Contains("librths_formats") && !Catch::Contains("libcurl"));
+  }
+  const auto h5 = dir.path() / "run.h5";
+  const auto text = loaded("simulate --controller pi-p --history " + h5.string());
+  CHECK_THAT(text, Catch::Contains("librths_formats.so") && Catch::Contains("libhdf5"));
+  CHECK(std::filesystem::file_size(h5) > 100000);
+}
+
+TEST_CASE("without its HDF5 module rths says so and writes no file") {
+  rths::test::TempDir dir;
+  // librths alone in a directory: it looks for the module beside itself.
+  const auto exe_dir = std::filesystem::path(RTHS_EXECUTABLE).parent_path();
+  std::filesystem::copy_file(std::filesystem::canonical(exe_dir / "librths.so.0"), dir.path() / "librths.so.0");
+  const auto h5 = dir.path() / "run.h5";
+  const auto out = run_with("LD_LIBRARY_PATH=" + dir.path().string(), "simulate --controller pi-p --history " + h5.string());
+  CHECK(out.exit_code == 1);
+  CHECK_THAT(out.text, Catch::Contains("cannot write") && Catch::Contains(h5.string()) &&
+                           Catch::Contains((dir.path() / "librths_formats.so").string()) &&
+                           Catch::Contains("does not load"));
+  CHECK_FALSE(std::filesystem::exists(h5));
+  CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()) == 1);
 }

@@ -1,81 +1,39 @@
+// rths::h5 as librths offers it: each function calls the module librths_formats.so, which holds
+// the HDF5 code (io/hdf5_module.cpp) and is loaded on first use (io/formats_module.hpp), so
+// that a command that touches no HDF5 file does not load HDF5. write_file_atomically, which
+// only sequences the others, stays here beside the test hook it holds at.
 #include "rths/io/hdf5_file.hpp"
 
-#include <fcntl.h>
-#include <hdf5.h>
 #include <unistd.h>
 
-#include <tbb/parallel_for.h>
-#include <zlib.h>
-
-#include <algorithm>
-#include <bit>
-#include <cstdint>
-#include <cstring>
 #include <stdexcept>
+#include <system_error>
 
-#include "rths/error.hpp"
+#include "io/formats_module.hpp"
 #include "util/test_hooks.hpp"
 
 namespace rths::h5 {
+
 namespace {
-
-/// Turns off HDF5's printing of its error stack; rths reports errors itself.
-void silence_hdf5() {
-  static const bool done = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)done;
-}
-
-Id check(Id id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
-  return id;
-}
-
-void check_status(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
-}
-
+const formats::Module& hdf5() { return formats::module(); }
 }  // namespace
 
-Handle& Handle::operator=(Handle&& o) noexcept {
-  if (this != &o) {
-    Handle tmp(std::move(*this));
-    id_ = o.id_;
-    o.id_ = -1;
-  }
-  return *this;
-}
-
 bool Handle::close() {
-  if (id_ < 0) return true;
-  herr_t status = 0;
-  switch (H5Iget_type(id_)) {
-    case H5I_FILE: status = H5Fclose(id_); break;
-    case H5I_GROUP: status = H5Gclose(id_); break;
-    case H5I_DATASET: status = H5Dclose(id_); break;
-    case H5I_DATASPACE: status = H5Sclose(id_); break;
-    case H5I_DATATYPE: status = H5Tclose(id_); break;
-    case H5I_ATTR: status = H5Aclose(id_); break;
-    case H5I_GENPROP_LST: status = H5Pclose(id_); break;
-    default: break;
-  }
+  if (id_ < 0) return true;  // (a valid identifier came from the module, which is loaded then)
+  const bool closed = hdf5().close_id(id_);
   id_ = -1;
-  return status >= 0;
+  return closed;
 }
 
 Handle::~Handle() { close(); }
 
-void close_file(Handle& file, const std::filesystem::path& path) {
-  if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0 || !file.close()) {
-    throw std::runtime_error("HDF5: writing '" + path.string() + "' failed (disk full or not writable?)");
-  }
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  const bool synced = fd >= 0 && ::fsync(fd) == 0;
-  if (fd >= 0) ::close(fd);
-  if (!synced) throw std::runtime_error("cannot flush '" + path.string() + "' to disk");
-}
+Handle create_file(const std::filesystem::path& path) { return hdf5().create_file(path); }
+void close_file(Handle& file, const std::filesystem::path& path) { hdf5().close_file(file, path); }
+Handle open_file_read(const std::filesystem::path& path) { return hdf5().open_file_read(path); }
+Handle open_file_rw(const std::filesystem::path& path) { return hdf5().open_file_rw(path); }
+Handle create_group(Id parent, const std::string& name) { return hdf5().create_group(parent, name); }
+Handle open_group(Id parent, const std::string& name) { return hdf5().open_group(parent, name); }
+bool exists(Id parent, const std::string& path) { return hdf5().exists(parent, path); }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& what, const std::string& hold_point,
                            const std::function<void(Id root)>& contents) {
@@ -100,373 +58,58 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
-Handle create_file(const std::filesystem::path& path) {
-  silence_hdf5();
-  // The 1.10 file format checksums its metadata too (object headers and the chunk indexes), so
-  // that a corrupted address cannot make one dataset read another's checksummed chunks.
-  // HDF5 1.10 tools, h5py and MATLAB R2019b or later read it.
-  Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
-  check_status(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), "format bounds");
-  const Id id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
-  if (id < 0) throw std::runtime_error("cannot create HDF5 file '" + path.string() + "'");
-  return Handle(id);
+void write_vector(Id parent, const std::string& name, std::span<const double> values, const std::string& units,
+                  const std::string& description) {
+  hdf5().write_vector(parent, name, values, units, description);
 }
-
-Handle open_file_read(const std::filesystem::path& path) {
-  silence_hdf5();
-  const Id id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file");
-  return Handle(id);
-}
-
-Handle create_group(Id parent, const std::string& name) {
-  return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                      "creating group '" + name + "'"));
-}
-
-namespace {
-
-// HDF5's own Fletcher-32 (the checksum its filter appends; exported by libhdf5, declared only
-// in its internal headers).
-extern "C" std::uint32_t H5_checksum_fletcher32(const void* data, std::size_t len);
-
-/// Deflate level of every dataset (zlib's 1-9).
-constexpr unsigned kDeflateLevel = 4;
-
-// The datasets' bytes are handed to HDF5 as they are in memory, in the file types' order.
-static_assert(std::endian::native == std::endian::little, "rths writes little-endian HDF5 types from memory");
-
-/// One thread's filter pipeline for the chunks write_dataset writes — Fletcher-32, shuffle,
-/// deflate — done as HDF5 1.10's filters do: the checksum of the chunk appended little-endian;
-/// shuffle over the chunk and its checksum, byte j of element e to position j·m + e (m = the
-/// bytes' whole elements; trailing bytes copied); deflate as zlib's compress2 at the dataset's
-/// level. Its buffers and zlib state are reused from chunk to chunk (a fresh zlib state per
-/// chunk cost a quarter-megabyte allocation, and page faults, each time).
-class ChunkFilter {
- public:
-  ChunkFilter() {
-    if (deflateInit(&zlib_, static_cast<int>(kDeflateLevel)) != Z_OK) {
-      throw std::runtime_error("HDF5: zlib's deflateInit failed");
-    }
-  }
-  ~ChunkFilter() { deflateEnd(&zlib_); }
-  ChunkFilter(const ChunkFilter&) = delete;
-  ChunkFilter& operator=(const ChunkFilter&) = delete;
-
-  /// The stored bytes of the chunk whose first `used` of `chunk_bytes` bytes are `data` (the
-  /// rest is the fill value, 0).
-  std::vector<unsigned char> apply(const unsigned char* data, std::size_t used, std::size_t chunk_bytes,
-                                   std::size_t element_size) {
-    raw_.assign(chunk_bytes + 4, 0);
-    std::memcpy(raw_.data(), data, used);
-    const std::uint32_t sum = H5_checksum_fletcher32(raw_.data(), chunk_bytes);
-    for (std::size_t i = 0; i < 4; ++i) raw_[chunk_bytes + i] = static_cast<unsigned char>(sum >> (8 * i));
-    const std::size_t total = raw_.size(), m = total / element_size;
-    shuffled_ = raw_;  // the trailing bytes stay where they are
-    if (element_size > 1 && m > 1) {
-      for (std::size_t e = 0; e < m; ++e) {
-        for (std::size_t j = 0; j < element_size; ++j) shuffled_[j * m + e] = raw_[e * element_size + j];
-      }
-    }
-    std::vector<unsigned char> out(deflateBound(&zlib_, static_cast<uLong>(total)));
-    zlib_.next_in = shuffled_.data();
-    zlib_.avail_in = static_cast<uInt>(total);
-    zlib_.next_out = out.data();
-    zlib_.avail_out = static_cast<uInt>(out.size());
-    const int status = deflate(&zlib_, Z_FINISH);
-    out.resize(out.size() - zlib_.avail_out);
-    deflateReset(&zlib_);
-    if (status != Z_STREAM_END) throw std::runtime_error("HDF5: compressing a chunk failed (zlib)");
-    return out;
-  }
-
- private:
-  z_stream zlib_{};
-  std::vector<unsigned char> raw_, shuffled_;
-};
-
-/// Writes `data` (rows × row_bytes, in the file's byte order) into the chunked dataset `set`
-/// chunk by chunk: the chunks go through the filter pipeline in parallel (TBB; HDF5 1.10 runs
-/// its filters on the one thread that calls H5Dwrite, and deflating the kept histories took 20
-/// of a 512-run study's 27 s) and are written in order with H5Dwrite_chunk. The edge chunk is
-/// padded with the fill value, 0, as HDF5 stores it.
-void write_chunks(Id set, const std::string& name, const unsigned char* data, hsize_t rows, std::size_t row_bytes,
-                  hsize_t chunk_rows, std::size_t element_size) {
-  const hsize_t n_chunks = (rows + chunk_rows - 1) / chunk_rows;
-  std::vector<std::vector<unsigned char>> chunks(n_chunks);
-  tbb::parallel_for(hsize_t{0}, n_chunks, [&](hsize_t c) {
-    thread_local ChunkFilter filter;
-    const hsize_t first = c * chunk_rows, count = std::min(chunk_rows, rows - first);
-    chunks[c] = filter.apply(data + first * row_bytes, count * row_bytes, chunk_rows * row_bytes, element_size);
-  });
-  for (hsize_t c = 0; c < n_chunks; ++c) {
-    const hsize_t offset[2] = {c * chunk_rows, 0};
-    check_status(H5Dwrite_chunk(set, H5P_DEFAULT, 0, offset, chunks[c].size(), chunks[c].data()),
-                 "writing dataset '" + name + "'");
-  }
-}
-
-/// Creates a chunked, Fletcher32-checksummed, shuffled, deflated dataset of `file_type` with
-/// dimensions `dims` (1 or 2) and writes `data` into it; `data` has the file type's byte
-/// order and size (every memory type rths writes is the native little-endian one).
-Handle write_dataset(Id parent, const std::string& name, Id file_type, const void* data,
-                     std::initializer_list<hsize_t> dims_list) {
-  const std::vector<hsize_t> dims(dims_list);
-  const int rank = static_cast<int>(dims.size());
-  Handle space(check(H5Screate_simple(rank, dims.data(), nullptr), "dataspace for '" + name + "'"));
-  Handle props(check(H5Pcreate(H5P_DATASET_CREATE), "properties for '" + name + "'"));
-  hsize_t total = 1;
-  for (auto d : dims) total *= d;
-  std::vector<hsize_t> chunk(dims);
-  if (total > 0) {
-    chunk[0] = std::min<hsize_t>(dims[0], rank == 1 ? 16384 : 4096);
-    check_status(H5Pset_chunk(props.id(), rank, chunk.data()), "chunking '" + name + "'");
-    check_status(H5Pset_fletcher32(props.id()), "checksum on '" + name + "'");
-    check_status(H5Pset_shuffle(props.id()), "shuffle on '" + name + "'");
-    check_status(H5Pset_deflate(props.id(), kDeflateLevel), "compression on '" + name + "'");
-  }
-  Handle set(check(H5Dcreate2(parent, name.c_str(), file_type, space.id(), H5P_DEFAULT, props.id(), H5P_DEFAULT),
-                   "creating dataset '" + name + "'"));
-  if (total > 0) {
-    const std::size_t element_size = H5Tget_size(file_type);
-    const std::size_t row_bytes = element_size * (rank == 2 ? dims[1] : 1);
-    write_chunks(set.id(), name, static_cast<const unsigned char*>(data), dims[0], row_bytes, chunk[0], element_size);
-  }
-  return set;
-}
-
-}  // namespace
-
-void write_vector(Id parent, const std::string& name, std::span<const double> values,
-                  const std::string& units, const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, values.data(), {values.size()});
-  write_attribute(set.id(), "units", units);
-  write_attribute(set.id(), "description", description);
-}
-
 void write_matrix(Id parent, const std::string& name, std::span<const double> values, std::size_t rows,
                   std::size_t cols, const std::string& units, const std::string& description) {
-  if (values.size() != rows * cols) throw std::invalid_argument("write_matrix: size mismatch for " + name);
-  Handle set = write_dataset(parent, name, H5T_IEEE_F64LE, values.data(), {rows, cols});
-  write_attribute(set.id(), "units", units);
-  write_attribute(set.id(), "description", description);
+  hdf5().write_matrix(parent, name, values, rows, cols, units, description);
 }
-
 void write_int8_vector(Id parent, const std::string& name, std::span<const std::int8_t> values,
                        const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_STD_I8LE, values.data(), {values.size()});
-  write_attribute(set.id(), "description", description);
+  hdf5().write_int8_vector(parent, name, values, description);
 }
-
 void write_int64_vector(Id parent, const std::string& name, std::span<const std::int64_t> values,
                         const std::string& description) {
-  Handle set = write_dataset(parent, name, H5T_STD_I64LE, values.data(), {values.size()});
-  write_attribute(set.id(), "description", description);
+  hdf5().write_int64_vector(parent, name, values, description);
 }
-
-/// Fixed-length string type of `size` bytes (NUL-padded UTF-8).
-static Handle fixed_string_type(std::size_t size) {
-  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
-  check_status(H5Tset_size(type.id(), std::max<std::size_t>(size, 1)), "string size");
-  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
-  check_status(H5Tset_strpad(type.id(), H5T_STR_NULLPAD), "string padding");
-  return type;
-}
-
 void write_string_vector(Id parent, const std::string& name, const std::vector<std::string>& values,
                          const std::string& description) {
-  // Fixed-length strings, so that the dataset is chunked and checksummed like the numbers.
-  std::size_t width = 1;
-  for (const auto& v : values) width = std::max(width, v.size());
-  std::string packed(values.size() * width, '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) packed.replace(i * width, values[i].size(), values[i]);
-  Handle type = fixed_string_type(width);
-  Handle set = write_dataset(parent, name, type.id(), packed.data(), {values.size()});
-  write_attribute(set.id(), "description", description);
+  hdf5().write_string_vector(parent, name, values, description);
 }
-
 void write_string(Id parent, const std::string& name, const std::string& value) {
-  write_string_vector(parent, name, {value}, "text");
+  hdf5().write_string(parent, name, value);
 }
-
 void write_attribute(Id object, const std::string& name, const std::string& value) {
-  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
-  check_status(H5Tset_size(type.id(), std::max<std::size_t>(value.size(), 1)), "string size");
-  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
-  check_status(H5Tset_strpad(type.id(), H5T_STR_NULLPAD), "string padding");
-  Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
-  Handle attr(check(H5Acreate2(object, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
-                    "creating attribute '" + name + "'"));
-  const std::string padded = value.empty() ? std::string(1, '\0') : value;
-  check_status(H5Awrite(attr.id(), type.id(), padded.data()), "writing attribute '" + name + "'");
+  hdf5().write_string_attribute(object, name, value);
 }
-
 void write_attribute(Id object, const std::string& name, double value) {
-  Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
-  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
-                    "creating attribute '" + name + "'"));
-  check_status(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, &value), "writing attribute '" + name + "'");
+  hdf5().write_double_attribute(object, name, value);
 }
-
 void write_attribute(Id object, const std::string& name, std::int64_t value) {
-  Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
-  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
-                    "creating attribute '" + name + "'"));
-  check_status(H5Awrite(attr.id(), H5T_NATIVE_INT64, &value), "writing attribute '" + name + "'");
+  hdf5().write_int_attribute(object, name, value);
 }
 
-Handle open_file_rw(const std::filesystem::path& path) {
-  silence_hdf5();
-  const Id id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file for writing");
-  return Handle(id);
-}
-
-Handle open_group(Id parent, const std::string& name) {
-  const Id id = H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
-  if (id < 0) throw InputError("HDF5: no group '" + name + "'");
-  return Handle(id);
-}
-
-bool exists(Id parent, const std::string& path) {
-  // Check each component, as H5Lexists requires.
-  std::size_t pos = 0;
-  while (true) {
-    const auto next = path.find('/', pos);
-    const std::string prefix = path.substr(0, next);
-    if (H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-    if (next == std::string::npos) return true;
-    pos = next + 1;
-  }
-}
-
-namespace {
-
-/// Opens dataset `name`, checks its rank, returns its dimensions.
-Handle open_dataset(Id parent, const std::string& name, int rank, std::vector<hsize_t>& dims) {
-  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
-  if (!set.valid()) throw InputError("HDF5: no dataset '" + name + "'");
-  Handle space(check(H5Dget_space(set.id()), "dataspace of '" + name + "'"));
-  if (H5Sget_simple_extent_ndims(space.id()) != rank) {
-    throw InputError("HDF5: dataset '" + name + "' has rank " + std::to_string(H5Sget_simple_extent_ndims(space.id())) +
-                     ", expected " + std::to_string(rank));
-  }
-  dims.assign(static_cast<std::size_t>(rank), 0);
-  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
-  hsize_t total = 1;
-  for (auto d : dims) total *= d;
-  if (total > (hsize_t{1} << 31)) throw InputError("HDF5: dataset '" + name + "' is implausibly large");
-  return set;
-}
-
-}  // namespace
-
+std::vector<double> read_vector(Id parent, const std::string& name) { return hdf5().read_vector(parent, name); }
 std::vector<double> read_matrix(Id parent, const std::string& name, std::size_t& rows, std::size_t& cols) {
-  std::vector<hsize_t> dims;
-  Handle set = open_dataset(parent, name, 2, dims);
-  rows = dims[0];
-  cols = dims[1];
-  std::vector<double> out(rows * cols);
-  if (!out.empty() && H5Dread(set.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
-  }
-  return out;
+  return hdf5().read_matrix(parent, name, rows, cols);
 }
-
-/// A 1-D dataset of integers read as `mem_type` (HDF5 converts from the file's type).
-template <class T>
-static std::vector<T> read_integer_vector(Id parent, const std::string& name, Id mem_type) {
-  std::vector<hsize_t> dims;
-  Handle set = open_dataset(parent, name, 1, dims);
-  std::vector<T> out(dims[0]);
-  if (!out.empty() && H5Dread(set.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
-  }
-  return out;
-}
-
 std::vector<std::int8_t> read_int8_vector(Id parent, const std::string& name) {
-  return read_integer_vector<std::int8_t>(parent, name, H5T_NATIVE_INT8);
+  return hdf5().read_int8_vector(parent, name);
 }
-
 std::vector<std::int64_t> read_int64_vector(Id parent, const std::string& name) {
-  return read_integer_vector<std::int64_t>(parent, name, H5T_NATIVE_INT64);
+  return hdf5().read_int64_vector(parent, name);
 }
-
 std::vector<std::string> read_string_vector(Id parent, const std::string& name) {
-  std::vector<hsize_t> dims;
-  Handle set = open_dataset(parent, name, 1, dims);
-  Handle type(check(H5Dget_type(set.id()), "type of '" + name + "'"));
-  if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) > 0) {
-    throw InputError("HDF5: dataset '" + name + "' is not of fixed-length strings");
-  }
-  const std::size_t width = H5Tget_size(type.id());
-  if (width == 0 || width > (1u << 24) || dims[0] * width > (std::size_t{1} << 30)) {
-    throw InputError("HDF5: dataset '" + name + "' has implausible string sizes");
-  }
-  Handle mem = fixed_string_type(width);
-  std::string packed(dims[0] * width, '\0');
-  if (!packed.empty() && H5Dread(set.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()) < 0) {
-    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
-  }
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < dims[0]; ++i) {
-    std::string v = packed.substr(i * width, width);
-    v.erase(std::find(v.begin(), v.end(), '\0'), v.end());
-    out.push_back(std::move(v));
-  }
-  return out;
+  return hdf5().read_string_vector(parent, name);
 }
-
-std::string read_string(Id parent, const std::string& name) {
-  const auto v = read_string_vector(parent, name);
-  if (v.size() != 1) throw InputError("HDF5: '" + name + "' should hold one string");
-  return v[0];
-}
-
-std::int64_t read_int_attribute(Id object, const std::string& name) {
-  Handle attr(H5Aopen(object, name.c_str(), H5P_DEFAULT));
-  if (!attr.valid()) throw InputError("HDF5: no attribute '" + name + "'");
-  std::int64_t v = 0;
-  check_status(H5Aread(attr.id(), H5T_NATIVE_INT64, &v), "reading attribute '" + name + "'");
-  return v;
-}
-
-std::vector<double> read_vector(Id parent, const std::string& name) {
-  Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
-  if (!set.valid()) throw InputError("HDF5: no dataset '" + name + "'");
-  Handle space(check(H5Dget_space(set.id()), "dataspace of '" + name + "'"));
-  if (H5Sget_simple_extent_ndims(space.id()) != 1) throw InputError("HDF5: '" + name + "' is not 1-D");
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space.id(), &n, nullptr);
-  std::vector<double> out(n);
-  if (n > 0 && H5Dread(set.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    throw InputError("HDF5: cannot read '" + name + "' (corrupted data or checksum mismatch)");
-  }
-  return out;
-}
-
-bool has_attribute(Id object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
-
+std::string read_string(Id parent, const std::string& name) { return hdf5().read_string(parent, name); }
+std::int64_t read_int_attribute(Id object, const std::string& name) { return hdf5().read_int_attribute(object, name); }
 std::string read_string_attribute(Id object, const std::string& name) {
-  Handle attr(H5Aopen(object, name.c_str(), H5P_DEFAULT));
-  if (!attr.valid()) throw InputError("HDF5: no attribute '" + name + "'");
-  Handle type(check(H5Aget_type(attr.id()), "type of attribute '" + name + "'"));
-  if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) > 0) {
-    throw InputError("HDF5: attribute '" + name + "' is not a fixed-length string");
-  }
-  std::string out(H5Tget_size(type.id()), '\0');
-  check_status(H5Aread(attr.id(), type.id(), out.data()), "reading attribute '" + name + "'");
-  out.erase(std::find(out.begin(), out.end(), '\0'), out.end());
-  return out;
+  return hdf5().read_string_attribute(object, name);
 }
-
-double read_double_attribute(Id object, const std::string& name) {
-  Handle attr(H5Aopen(object, name.c_str(), H5P_DEFAULT));
-  if (!attr.valid()) throw InputError("HDF5: no attribute '" + name + "'");
-  double v = 0.0;
-  check_status(H5Aread(attr.id(), H5T_NATIVE_DOUBLE, &v), "reading attribute '" + name + "'");
-  return v;
-}
+bool has_attribute(Id object, const std::string& name) { return hdf5().has_attribute(object, name); }
+double read_double_attribute(Id object, const std::string& name) { return hdf5().read_double_attribute(object, name); }
 
 }  // namespace rths::h5

@@ -1,15 +1,13 @@
 #include "rths/io/motion_files.hpp"
 
-#include <matio.h>
-
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <string>
 #include <string_view>
 #include <system_error>
 
+#include "io/formats_module.hpp"
 #include "rths/error.hpp"
 #include "rths/io/mat_file_check.hpp"
 #include "rths/types.hpp"
@@ -159,74 +157,8 @@ MotionColumns read_motion_at2(const std::filesystem::path& path) {
 }
 
 MotionColumns read_motion_mat(const std::filesystem::path& path) {
-  constexpr std::size_t kMaxMatValues = 200'000'000;
-  const std::string file = path.string();
   mat_file::check_mat_file(path, "motion file");
-  std::unique_ptr<mat_t, decltype(&Mat_Close)> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY),
-                                                   &Mat_Close);
-  if (!mat) throw InputError("motion file '" + file + "' is not a readable MATLAB .mat file");
-  using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
-  // Pass 1, headers only: the variable to read is the first real double 2×N or N×2 matrix whose
-  // name ends in "Accel", else the first such matrix.
-  std::size_t chosen_index = 0, index = 0;
-  bool found = false;
-  std::string names;
-  for (;; ++index) {
-    VarPtr info(Mat_VarReadNextInfo(mat.get()), &Mat_VarFree);
-    if (!info) break;
-    const std::string name = info->name ? info->name : "";
-    names += (names.empty() ? "" : ", ") + name;
-    const bool two_d = info->rank == 2 && (info->dims[0] == 2 || info->dims[1] == 2) &&
-                       info->dims[0] >= 1 && info->dims[1] >= 1 && info->dims[0] * info->dims[1] >= 4;
-    // A header may claim any size: refuse more than 2·10^8 values (1.6 GB) before reading it.
-    if (two_d && info->dims[0] > 0 && info->dims[1] > kMaxMatValues / info->dims[0]) {
-      throw InputError("motion file '" + file + "', variable '" + name + "': " + std::to_string(info->dims[0]) + "×" +
-                       std::to_string(info->dims[1]) + " is larger than a ground-motion record can be");
-    }
-    if (info->class_type != MAT_C_DOUBLE || info->isComplex || info->isLogical || !two_d) continue;
-    const bool preferred = name.size() >= 5 && name.compare(name.size() - 5, 5, "Accel") == 0;
-    if (!found || preferred) {
-      chosen_index = index;
-      found = true;
-      if (preferred) break;
-    }
-  }
-  if (!found) {
-    throw InputError("motion file '" + file + "': no real double 2×N or N×2 matrix found (variables: " +
-                     (names.empty() ? std::string("none") : names) + ")");
-  }
-  // Pass 2: that variable's header again, then its values into a buffer of its size (not
-  // Mat_VarRead by name, which would read the first variable of that name, whatever it is).
-  Mat_Rewind(mat.get());
-  VarPtr chosen(nullptr, &Mat_VarFree);
-  for (std::size_t i = 0; i <= chosen_index; ++i) chosen.reset(Mat_VarReadNextInfo(mat.get()));
-  if (!chosen || chosen->rank != 2) throw InputError("motion file '" + file + "': cannot read its variables again");
-  const std::size_t rows = chosen->dims[0];
-  const std::size_t cols = chosen->dims[1];
-  std::vector<double> values(rows * cols);  // column-major
-  int start[2] = {0, 0}, stride[2] = {1, 1};
-  int edge[2] = {static_cast<int>(rows), static_cast<int>(cols)};
-  if (Mat_VarReadData(mat.get(), chosen.get(), values.data(), start, stride, edge) != 0) {
-    throw InputError("motion file '" + file + "', variable '" + chosen->name + "': its values cannot be read "
-                     "(truncated or corrupted)");
-  }
-  const double* data = values.data();
-  MotionColumns out;
-  const bool by_rows = rows == 2;  // 2×N: row 1 time, row 2 acceleration
-  const std::size_t n = by_rows ? cols : rows;
-  out.time_s.resize(n);
-  out.accel_mps2.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out.time_s[i] = by_rows ? data[2 * i] : data[i];
-    out.accel_mps2[i] = by_rows ? data[2 * i + 1] : data[rows + i];
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(out.time_s[i]) || !std::isfinite(out.accel_mps2[i])) {
-      throw InputError("motion file '" + file + "', variable '" + chosen->name + "': sample " +
-                       std::to_string(i + 1) + " is not finite");
-    }
-  }
-  return out;
+  return formats::module().read_motion_mat(path);  // matio, in the module that holds HDF5
 }
 
 }  // namespace rths

@@ -22,7 +22,14 @@ class Handle {
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = -1; }
-  Handle& operator=(Handle&& o) noexcept;
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      Handle old(std::move(*this));  // closes the one held until now
+      id_ = o.id_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
   ~Handle();
   Id id() const { return id_; }
   bool valid() const { return id_ >= 0; }
