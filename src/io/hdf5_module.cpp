@@ -7,6 +7,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <zlib.h>
 
@@ -164,8 +165,11 @@ void write_chunks(Id set, const std::string& name, const unsigned char* data, hs
                   hsize_t chunk_rows, std::size_t element_size) {
   const hsize_t n_chunks = (rows + chunk_rows - 1) / chunk_rows;
   std::vector<std::vector<unsigned char>> chunks(n_chunks);
+  // One filter per thread, kept for the next datasets. Not thread_local: in a module that is
+  // dlopen'ed, that is dynamic TLS, and LeakSanitizer's scan at exit crashed on it.
+  static tbb::enumerable_thread_specific<ChunkFilter> filters;
   tbb::parallel_for(hsize_t{0}, n_chunks, [&](hsize_t c) {
-    thread_local ChunkFilter filter;
+    ChunkFilter& filter = filters.local();
     const hsize_t first = c * chunk_rows, count = std::min(chunk_rows, rows - first);
     chunks[c] = filter.apply(data + first * row_bytes, count * row_bytes, chunk_rows * row_bytes, element_size);
   });
