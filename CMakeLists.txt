@@ -151,6 +151,12 @@ target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno
 # instruction only without -ftrapping-math (GCC keeps a scalar one per lane otherwise); only the
 # floating-point exception flags, which rths never reads, can differ, never a value.
 set_source_files_properties(src/simulation/batch_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# One run's loop (PI-P and SMC on double) without loop vectorisation: GCC turned SMC's RK4 stage
+# updates over its 18 states (sized at run time) into 512-bit loads of the derivatives that the
+# stage had just stored one by one, and each such load waited for the stores to reach the cache
+# (failed store-to-load forwarding, 12 % of the run's samples on three vaddpd). Scalar updates:
+# SMC's run 31 → 25 ms, PI-P's unchanged, the same bits (element-wise operations either way).
+set_source_files_properties(src/simulation/single_run.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-loop-vectorize)
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 
