@@ -156,7 +156,9 @@ set_source_files_properties(src/simulation/batch_kernel.cpp PROPERTIES COMPILE_O
 # stage had just stored one by one, and each such load waited for the stores to reach the cache
 # (failed store-to-load forwarding, 12 % of the run's samples on three vaddpd). Scalar updates:
 # SMC's run 31 → 25 ms, PI-P's unchanged, the same bits (element-wise operations either way).
-set_source_files_properties(src/simulation/single_run.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-loop-vectorize)
+# (clang's loop vectoriser: -fno-vectorize.)
+set_source_files_properties(src/simulation/single_run.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<IF:$<CXX_COMPILER_ID:GNU>,-fno-tree-loop-vectorize,-fno-vectorize>")
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 
