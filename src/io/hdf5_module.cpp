@@ -83,12 +83,19 @@ Handle create_file(const std::filesystem::path& path) {
   return Handle(id);
 }
 
-Handle open_file_read(const std::filesystem::path& path) {
+namespace {
+
+/// Opens an existing file with H5Fopen's `flags`; InputError naming the path (and `purpose`).
+Handle open_existing_file(const std::filesystem::path& path, unsigned flags, const std::string& purpose) {
   silence_hdf5();
-  const Id id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file");
+  const Id id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
+  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file" + purpose);
   return Handle(id);
 }
+
+}  // namespace
+
+Handle open_file_read(const std::filesystem::path& path) { return open_existing_file(path, H5F_ACC_RDONLY, ""); }
 
 Handle create_group(Id parent, const std::string& name) {
   return Handle(check(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
@@ -264,10 +271,7 @@ void write_string(Id parent, const std::string& name, const std::string& value) 
 }
 
 void write_attribute(Id object, const std::string& name, const std::string& value) {
-  Handle type(check(H5Tcopy(H5T_C_S1), "string type"));
-  check_status(H5Tset_size(type.id(), std::max<std::size_t>(value.size(), 1)), "string size");
-  check_status(H5Tset_cset(type.id(), H5T_CSET_UTF8), "string charset");
-  check_status(H5Tset_strpad(type.id(), H5T_STR_NULLPAD), "string padding");
+  Handle type = fixed_string_type(value.size());
   Handle space(check(H5Screate(H5S_SCALAR), "scalar dataspace"));
   Handle attr(check(H5Acreate2(object, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
                     "creating attribute '" + name + "'"));
@@ -290,10 +294,7 @@ void write_attribute(Id object, const std::string& name, std::int64_t value) {
 }
 
 Handle open_file_rw(const std::filesystem::path& path) {
-  silence_hdf5();
-  const Id id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (id < 0) throw InputError("cannot open '" + path.string() + "' as an HDF5 file for writing");
-  return Handle(id);
+  return open_existing_file(path, H5F_ACC_RDWR, " for writing");
 }
 
 Handle open_group(Id parent, const std::string& name) {

@@ -11,14 +11,34 @@
 #include "rths/error.hpp"
 
 namespace rths::formats {
+namespace {
+
+using MatPtr = std::unique_ptr<mat_t, decltype(&Mat_Close)>;
+using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
+
+/// Opens the file read-only; InputError `unreadable` when matio cannot.
+MatPtr open_mat(const std::string& file, const std::string& unreadable) {
+  MatPtr mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY), &Mat_Close);
+  if (!mat) throw InputError(unreadable);
+  return mat;
+}
+
+/// The header of the index-th variable (from 0), read again from the file's start (null when
+/// the file has fewer).
+VarPtr header_at(mat_t* mat, std::size_t index) {
+  Mat_Rewind(mat);
+  VarPtr info(nullptr, &Mat_VarFree);
+  for (std::size_t i = 0; i <= index; ++i) info.reset(Mat_VarReadNextInfo(mat));
+  return info;
+}
+
+}  // namespace
 
 std::map<std::string, Eigen::MatrixXd> read_mat_matrices_unchecked(const std::filesystem::path& path,
                                                                    const std::vector<std::string>& required,
                                                                    const std::vector<std::string>& optional) {
   const std::string file = path.string();
-  std::unique_ptr<mat_t, decltype(&Mat_Close)> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY), &Mat_Close);
-  if (!mat) throw InputError("MATLAB file '" + file + "' is not a readable .mat file");
-  using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
+  const MatPtr mat = open_mat(file, "MATLAB file '" + file + "' is not a readable .mat file");
   std::vector<std::string> wanted = required;
   wanted.insert(wanted.end(), optional.begin(), optional.end());
   std::map<std::string, Eigen::MatrixXd> out;
@@ -34,9 +54,7 @@ std::map<std::string, Eigen::MatrixXd> read_mat_matrices_unchecked(const std::fi
   }
   // Pass 2, per variable: its header again, then its values into a buffer of its own size.
   for (const auto& [name, index] : index_of) {
-    Mat_Rewind(mat.get());
-    VarPtr info(nullptr, &Mat_VarFree);
-    for (std::size_t i = 0; i <= index; ++i) info.reset(Mat_VarReadNextInfo(mat.get()));
+    const VarPtr info = header_at(mat.get(), index);
     const std::string where = "MATLAB file '" + file + "', variable '" + name + "'";
     if (!info) throw InputError(where + ": cannot be read again");
     if (info->class_type != MAT_C_DOUBLE || info->isComplex || info->isLogical || info->rank != 2) {
@@ -65,10 +83,7 @@ std::map<std::string, Eigen::MatrixXd> read_mat_matrices_unchecked(const std::fi
 MotionColumns read_motion_mat_unchecked(const std::filesystem::path& path) {
   constexpr std::size_t kMaxMatValues = 200'000'000;
   const std::string file = path.string();
-  std::unique_ptr<mat_t, decltype(&Mat_Close)> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY),
-                                                   &Mat_Close);
-  if (!mat) throw InputError("motion file '" + file + "' is not a readable MATLAB .mat file");
-  using VarPtr = std::unique_ptr<matvar_t, decltype(&Mat_VarFree)>;
+  const MatPtr mat = open_mat(file, "motion file '" + file + "' is not a readable MATLAB .mat file");
   // Pass 1, headers only: the variable to read is the first real double 2×N or N×2 matrix whose
   // name ends in "Accel", else the first such matrix.
   std::size_t chosen_index = 0, index = 0;
@@ -100,9 +115,7 @@ MotionColumns read_motion_mat_unchecked(const std::filesystem::path& path) {
   }
   // Pass 2: that variable's header again, then its values into a buffer of its size (not
   // Mat_VarRead by name, which would read the first variable of that name, whatever it is).
-  Mat_Rewind(mat.get());
-  VarPtr chosen(nullptr, &Mat_VarFree);
-  for (std::size_t i = 0; i <= chosen_index; ++i) chosen.reset(Mat_VarReadNextInfo(mat.get()));
+  const VarPtr chosen = header_at(mat.get(), chosen_index);
   if (!chosen || chosen->rank != 2) throw InputError("motion file '" + file + "': cannot read its variables again");
   const std::size_t rows = chosen->dims[0];
   const std::size_t cols = chosen->dims[1];
