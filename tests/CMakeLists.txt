@@ -61,12 +61,19 @@ foreach(p batched batched_wrong_layout)
   add_dependencies(rths_tests test_plugin_${p})
 endforeach()
 target_compile_definitions(test_plugin_batched_wrong_layout PRIVATE RTHS_TEST_WRONG_LAYOUT)
+# The example feedforward plug-in (with its batched form), built from examples/ as a user would
+# build it (-ffp-contract=off is what an installed rths gives its plug-ins), for the bitwise tests.
+add_library(test_plugin_feedforward MODULE ${CMAKE_SOURCE_DIR}/examples/feedforward-plugin/feedforward_pi_controller.cpp)
+target_link_libraries(test_plugin_feedforward PRIVATE rths_core)
+target_compile_options(test_plugin_feedforward PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
+add_dependencies(rths_tests test_plugin_feedforward)
 target_compile_definitions(rths_tests PRIVATE
   RTHS_PLUGIN_BATCHED="$<TARGET_FILE:test_plugin_batched>"
   RTHS_PLUGIN_BATCHED_WRONG_LAYOUT="$<TARGET_FILE:test_plugin_batched_wrong_layout>"
   RTHS_PLUGIN_NO_SYMBOL="$<TARGET_FILE:test_plugin_no_symbol>"
   RTHS_PLUGIN_WRONG_VERSION="$<TARGET_FILE:test_plugin_wrong_version>"
-  RTHS_PLUGIN_FAULTY="$<TARGET_FILE:test_plugin_faulty>")
+  RTHS_PLUGIN_FAULTY="$<TARGET_FILE:test_plugin_faulty>"
+  RTHS_PLUGIN_FEEDFORWARD="$<TARGET_FILE:test_plugin_feedforward>")
 
 # The example plug-ins, built as separate CMake projects against rths installed in a temporary
 # prefix, then used in a small campaign.

@@ -1,10 +1,15 @@
-// The batched kernel: each lane of a batch gives bitwise what the run gives alone, for PI-P and
-// SMC, on the four cases and the four excitations, perturbed plants, lanes that stop early
-// (diverged) or reach the force limit beside lanes that finish, any batch size and lane.
+// The batched kernel: each lane of a batch gives bitwise what the run gives alone, for PI-P, SMC
+// and the example feedforward plug-in (examples/feedforward-plugin), on the four cases and the
+// four excitations, perturbed plants, lanes that stop early (diverged) or reach the force limit
+// beside lanes that finish, any batch size and lane.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "rths/control/controller_factory.hpp"
 #include "rths/error.hpp"
@@ -31,15 +36,22 @@ Scenario short_scenario(int c, const std::string& motion, double seconds) {
   return Scenario::make(StructureCase::benchmark(c), GroundMotion::from_record(motion, t, a, "test"), 0.4);
 }
 
+/// A built-in controller type, or a plug-in's path.
 std::shared_ptr<Controller> controller(const std::string& type, const std::vector<std::pair<std::string, double>>& p = {}) {
   ControllerSpec spec;
-  spec.type = type;
+  if (type.ends_with(".so")) {
+    spec.plugin = type;
+  } else {
+    spec.type = type;
+  }
   for (const auto& [k, v] : p) spec.parameters.set(k, v, "test");
   return make_controller(spec, ControllerContext{});
 }
 
-/// Eight plants: nominal, perturbed ones, and one with a lower force limit.
-std::vector<PlantParameters> plants() {
+/// Eight plants: nominal, perturbed ones, and two with a lower force limit (lane 3: one that
+/// PI-P's El Centro run just reaches; lane 6: one far below its peak, so that the run grows until
+/// it diverges).
+std::vector<PlantParameters> plants(double force_limit_3_N = 5400.0, double force_limit_6_N = 4000.0) {
   std::vector<PlantParameters> out(kBatchLanes);
   const double a3[] = {3.3, 1.8, 4.9, 3.0, 2.4, 3.9, 3.3, 5.5};
   const double ke[] = {1.19e6, 1.25e6, 1.12e6, 1.3e6, 1.16e6, 1.21e6, 1.19e6, 1.08e6};
@@ -48,8 +60,8 @@ std::vector<PlantParameters> plants() {
     out[i].specimen_stiffness_N_per_m = ke[i];
     out[i].beta1_per_s = 425.0 + 3.0 * static_cast<double>(i);
   }
-  out[3].force_limit_N = 5400.0;  // its El Centro run just reaches this force limit
-  out[6].force_limit_N = 4000.0;  // far below its peak: the run grows until it diverges
+  out[3].force_limit_N = force_limit_3_N;
+  out[6].force_limit_N = force_limit_6_N;
   return out;
 }
 
@@ -86,10 +98,11 @@ std::vector<RunStatus> compare(const Scenario& s, const Controller& c, const std
 
 }  // namespace
 
-TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation") {
+TEST_CASE("a batch of PI-P, SMC or the example plug-in runs equals the runs alone, bit for bit, on every case and excitation") {
   const auto pip = controller("pi-p");
   const auto smc = controller("smc");
   const auto smc_estimator = controller("smc", {{"kalman_q", 1e3}});
+  const auto feedforward = controller(RTHS_PLUGIN_FEEDFORWARD);  // examples/feedforward-plugin
   const auto ps = plants();
   for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
     for (int c = 1; c <= 4; ++c) {
@@ -98,6 +111,7 @@ TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on ev
       SimulationOptions o;
       compare(s, *pip, ps, o);
       compare(s, *smc, ps, o);
+      compare(s, *feedforward, ps, o);
       o.fidelity = Fidelity::kSimulink;
       o.tracking_signal = TrackingSignal::kEstimate;
       compare(s, *smc_estimator, ps, o);
@@ -105,26 +119,34 @@ TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on ev
   }
   CHECK(has_batched_form(*pip));
   CHECK(has_batched_form(*smc));
+  CHECK(has_batched_form(*feedforward));  // so the comparisons above ran its batched form
 }
 
 TEST_CASE("lanes that diverge or reach the force limit keep their own result beside lanes that finish") {
-  const auto pip = controller("pi-p");
   const Scenario s = short_scenario(1, "el-centro", 8.0);
-  SimulationOptions o;
-  o.divergence_limit_m = 0.01;  // the weaker plants run past it at different times: "diverged"
-  const auto statuses = compare(s, *pip, plants(), o);
-  auto count = [&](RunStatus st) { return std::count(statuses.begin(), statuses.end(), st); };
-  INFO("ok " << count(RunStatus::kOk) << ", force limit " << count(RunStatus::kForceLimit) << ", diverged "
-             << count(RunStatus::kDiverged));
-  // One batch holds lanes that finish ok, one that reaches the force limit and one that stops early.
-  CHECK(count(RunStatus::kDiverged) >= 1);
-  CHECK(count(RunStatus::kForceLimit) >= 1);
-  CHECK(count(RunStatus::kOk) >= 1);
-  // Without the tight divergence limit, the low force limit is reached in its lane alone.
-  const auto loose = compare(s, *pip, plants(), SimulationOptions{});
-  CHECK(loose[3] == RunStatus::kForceLimit);
-  CHECK(loose[6] == RunStatus::kForceLimit);
-  CHECK(std::count(loose.begin(), loose.end(), RunStatus::kOk) >= 1);
+  // Each controller's force limits for lanes 3 and 6 (SMC and the feedforward plug-in need less
+  // force than PI-P, and diverge only further below their peak).
+  const std::vector<std::tuple<std::string, double, double>> limits = {
+      {"pi-p", 5400.0, 4000.0}, {"smc", 4000.0, 1000.0}, {RTHS_PLUGIN_FEEDFORWARD, 4000.0, 2000.0}};
+  for (const auto& [type, limit_3_N, limit_6_N] : limits) {
+    INFO(type);
+    const auto c = controller(type);
+    SimulationOptions o;
+    o.divergence_limit_m = 0.01;  // the weaker plants run past it at different times: "diverged"
+    const auto statuses = compare(s, *c, plants(limit_3_N, limit_6_N), o);
+    auto count = [&](RunStatus st) { return std::count(statuses.begin(), statuses.end(), st); };
+    INFO("ok " << count(RunStatus::kOk) << ", force limit " << count(RunStatus::kForceLimit) << ", diverged "
+               << count(RunStatus::kDiverged));
+    // One batch holds lanes that finish ok, one that reaches the force limit and one that stops early.
+    CHECK(count(RunStatus::kDiverged) >= 1);
+    CHECK(count(RunStatus::kForceLimit) >= 1);
+    CHECK(count(RunStatus::kOk) >= 1);
+    // Without the tight divergence limit, the low force limit is reached in its lane alone.
+    const auto loose = compare(s, *c, plants(limit_3_N, limit_6_N), SimulationOptions{});
+    CHECK(loose[3] == RunStatus::kForceLimit);
+    CHECK(loose[6] == RunStatus::kForceLimit);
+    CHECK(std::count(loose.begin(), loose.end(), RunStatus::kOk) >= 1);
+  }
 }
 
 TEST_CASE("a run's result does not depend on its lane, the batch size or the other lanes") {
@@ -174,7 +196,7 @@ TEST_CASE("the bitwise tests hold with every instruction set this machine can di
   // noise vs the scalar reference, broadcasts, exact divisors) run again in a child process
   // pinned to each other target this machine supports, and to the baseline.
   const std::vector<std::string> tests = {
-      "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation",
+      "a batch of PI-P, SMC or the example plug-in runs equals the runs alone, bit for bit, on every case and excitation",
       "lanes that diverge or reach the force limit keep their own result beside lanes that finish",
       "a run's result does not depend on its lane, the batch size or the other lanes",
       "SensorNoise::at_ticks gives at_tick's bits, for any start and count",
