@@ -65,7 +65,7 @@ TEST_CASE("help documents every option with units and defaults") {
   CHECK_THAT(sim.text, Catch::Contains("N/m") && Catch::Contains("1/s^2") && Catch::Contains("1/s"));
 }
 
-TEST_CASE("bad input gives a message naming the problem and a non-zero exit") {
+TEST_CASE("bad input gives a message naming the problem and exit status 2") {
   struct Case {
     const char* args;
     const char* message;
@@ -82,11 +82,15 @@ TEST_CASE("bad input gives a message naming the problem and a non-zero exit") {
       {"simulate --controller pi-p --fidelity best", "--fidelity"},
       {"simulate --controller pi-p --tracking-signal estimate", "reports no tracking estimate"},
       {"simulate --controller smc --kalman-q -1", "kalman_q"},
+      {"simulate --controller pi-p --speed 2", "--speed"},
+      {"run", "study is required"},
+      {"run studies/robustness-full.toml --progress plain", "--progress: plain not in"},
+      {"frobnicate", "frobnicate"},
   };
   for (const auto& c : cases) {
     const auto out = run(c.args);
     INFO(c.args << "\n" << out.text);
-    CHECK(out.exit_code != 0);
+    CHECK(out.exit_code == 2);  // the documented status of bad input, command line or file alike
     CHECK_THAT(out.text, Catch::Contains(c.message));
   }
 }

@@ -48,7 +48,15 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {  // CLI11 would only say one is required
+      std::string names;
+      for (const auto* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+      fmt::print(stderr, "rths: error: unknown command '{}': expected one of {}\n", argv[1], names);
+      return 2;
+    }
+    // app.exit prints the help, the version or the error; a command line rths cannot take is
+    // bad input, exit status 2 like every other (CLI11's own codes are 100 and up).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (auto& [sub, command] : commands) {
