@@ -84,7 +84,7 @@ TEST_CASE("bad input gives a message naming the problem and exit status 2") {
       {"simulate --controller smc --kalman-q -1", "kalman_q"},
       {"simulate --controller pi-p --speed 2", "--speed"},
       {"run", "study is required"},
-      {"run studies/robustness-full.toml --progress plain", "--progress: plain not in"},
+      {"run " RTHS_SOURCE_DIR "/studies/robustness-full.toml --progress plain", "--progress: plain not in"},
       {"frobnicate", "frobnicate"},
   };
   for (const auto& c : cases) {
