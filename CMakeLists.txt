@@ -159,6 +159,12 @@ set_source_files_properties(src/simulation/batch_kernel.cpp PROPERTIES COMPILE_O
 # (clang's loop vectoriser: -fno-vectorize.)
 set_source_files_properties(src/simulation/single_run.cpp PROPERTIES COMPILE_OPTIONS
                             "$<IF:$<CXX_COMPILER_ID:GNU>,-fno-tree-loop-vectorize,-fno-vectorize>")
+if(RTHS_SANITIZE)
+  # The sanitizer build's tests run the kernel in the machine's best target and pinned to the
+  # baseline (tests/test_batch.cpp), never in the targets between: those are not compiled there
+  # (the two dispatched files are a quarter of that build's compile time).
+  target_compile_definitions(rths_core PRIVATE "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4|HWY_AVX2)")
+endif()
 # Plug-ins built against rths get it too: their batched form must compute their runs' bits.
 target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
 

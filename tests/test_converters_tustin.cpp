@@ -1,8 +1,3 @@
-// ExactDivisor's test uses eight lanes in code compiled for the baseline instruction set: clang
-// warns that such vectors passed by value would change the ABI (all of it is inlined here).
-#if defined(__clang__)
-#pragma clang diagnostic ignored "-Wpsabi"
-#endif
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,11 +1,5 @@
 // rths's own log, sincos(π·) and Box–Muller (lane_math.hpp): accurate against the C library and
 // Random123, and the same bits for one lane and for eight.
-// This test uses eight lanes (one AVX-512 vector) in code compiled for the baseline instruction
-// set; clang warns that such vectors passed by value would change the ABI. Everything here is
-// inlined into this file, and rths never passes lanes by value across a library boundary.
-#if defined(__clang__)
-#pragma clang diagnostic ignored "-Wpsabi"
-#endif
 #include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
 #include <catch2/catch.hpp>

@@ -1,10 +1,3 @@
-// The batched form below runs the diagram on eight lanes (one AVX-512 vector) in code compiled
-// for the baseline instruction set; clang warns that such vectors passed by value would change
-// the ABI. All lane arithmetic is inlined into this file, and the BatchedController interface
-// passes lanes by reference, so no vector crosses a call by value.
-#if defined(__clang__)
-#pragma clang diagnostic ignored "-Wpsabi"
-#endif
 #include "rths/control/blocks_controller.hpp"
 
 #include <array>

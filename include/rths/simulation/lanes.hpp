@@ -20,6 +20,17 @@
 /// lanes becomes that instruction set's vector code.
 #define RTHS_INLINE [[gnu::always_inline]] inline
 
+// Code compiled for the baseline instruction set (a plug-in, rths's own files outside the
+// dispatched kernel) that uses 8 lanes gets from clang "AVX vector argument ... without 'avx512f'
+// enabled changes the ABI" on these operations, which take a vector by value. They are always
+// inlined and never called across a library boundary (the controller interfaces pass lanes by
+// reference), so the warning does not apply; silenced here, for the operations' own lines, so
+// that a plug-in built with -Werror compiles with clang as with GCC.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpsabi"
+#endif
+
 namespace rths {
 
 // ---- one lane: double --------------------------------------------------------------------------
@@ -325,3 +336,7 @@ inline constexpr std::size_t kBatchLanes = 8;
 using BatchLanes = Lanes<kBatchLanes>;
 
 }  // namespace rths
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
