@@ -80,10 +80,15 @@ target_compile_definitions(rths_tests PRIVATE
 add_test(NAME "example plug-ins build against an installed rths and run in a campaign"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_example_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties("example plug-ins build against an installed rths and run in a campaign" PROPERTIES TIMEOUT 600
-                     LABELS no-sanitizer)
+                     LABELS no-sanitizer COST 12)
 # --warn NoTests: a ctest entry whose name does not select its test case (ctest splits names at
 # ';') fails instead of passing without running anything.
 catch_discover_tests(rths_tests EXTRA_ARGS --warn NoTests)
+# A clean clone has no test timings for ctest -j to schedule by, and the longest tests, started
+# last, held both test runs of CI for half a minute each: those get a COST (about their seconds)
+# so that they start first. The Catch2 tests exist only once discovered, so theirs are set in a
+# file ctest reads after the discovered list.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
 
 if(MPI_C_FOUND)
   add_test(NAME "mpirun -np 1, 2 and 3 equal the threaded run"
@@ -100,12 +105,12 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
            COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
   set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
                        ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
-                       LABELS no-sanitizer)
+                       LABELS no-sanitizer COST 70)
   # Every LaTeX table rths writes compiles cleanly in a plain article (TeX Live, poppler-utils).
   add_test(NAME "every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)
   set_tests_properties("every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
-                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer)
+                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 12)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
 endif()

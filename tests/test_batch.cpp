@@ -98,11 +98,10 @@ std::vector<RunStatus> compare(const Scenario& s, const Controller& c, const std
 
 }  // namespace
 
-TEST_CASE("a batch of PI-P, SMC or the example plug-in runs equals the runs alone, bit for bit, on every case and excitation") {
+TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation") {
   const auto pip = controller("pi-p");
   const auto smc = controller("smc");
   const auto smc_estimator = controller("smc", {{"kalman_q", 1e3}});
-  const auto feedforward = controller(RTHS_PLUGIN_FEEDFORWARD);  // examples/feedforward-plugin
   const auto ps = plants();
   for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
     for (int c = 1; c <= 4; ++c) {
@@ -111,7 +110,6 @@ TEST_CASE("a batch of PI-P, SMC or the example plug-in runs equals the runs alon
       SimulationOptions o;
       compare(s, *pip, ps, o);
       compare(s, *smc, ps, o);
-      compare(s, *feedforward, ps, o);
       o.fidelity = Fidelity::kSimulink;
       o.tracking_signal = TrackingSignal::kEstimate;
       compare(s, *smc_estimator, ps, o);
@@ -119,7 +117,20 @@ TEST_CASE("a batch of PI-P, SMC or the example plug-in runs equals the runs alon
   }
   CHECK(has_batched_form(*pip));
   CHECK(has_batched_form(*smc));
-  CHECK(has_batched_form(*feedforward));  // so the comparisons above ran its batched form
+}
+
+// The plug-in's batched form is its own code, the same whichever target rths dispatches: this
+// test is not among those rerun under every target below.
+TEST_CASE("the example plug-in's batched form equals its runs alone, bit for bit, on every case and excitation") {
+  const auto feedforward = controller(RTHS_PLUGIN_FEEDFORWARD);  // examples/feedforward-plugin
+  REQUIRE(has_batched_form(*feedforward));  // so that the comparisons run its batched form
+  const auto ps = plants();
+  for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
+    for (int c = 1; c <= 4; ++c) {
+      INFO(motion << ", case " << c);
+      compare(short_scenario(c, motion, 2.5), *feedforward, ps, SimulationOptions{});
+    }
+  }
 }
 
 TEST_CASE("lanes that diverge or reach the force limit keep their own result beside lanes that finish") {
@@ -196,7 +207,7 @@ TEST_CASE("the bitwise tests hold with every instruction set this machine can di
   // noise vs the scalar reference, broadcasts, exact divisors) run again in a child process
   // pinned to each other target this machine supports, and to the baseline.
   const std::vector<std::string> tests = {
-      "a batch of PI-P, SMC or the example plug-in runs equals the runs alone, bit for bit, on every case and excitation",
+      "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation",
       "lanes that diverge or reach the force limit keep their own result beside lanes that finish",
       "a run's result does not depend on its lane, the batch size or the other lanes",
       "SensorNoise::at_ticks gives at_tick's bits, for any start and count",
