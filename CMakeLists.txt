@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(rths VERSION 0.1.0 LANGUAGES C CXX
+project(rths VERSION 0.3.0 LANGUAGES C CXX
         DESCRIPTION "Monte Carlo robustness studies of controllers for real-time hybrid simulation")
 
 set(CMAKE_CXX_STANDARD 20)

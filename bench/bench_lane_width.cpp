@@ -1,5 +1,5 @@
 // How the cost of a lane-tick depends on the vector width on this machine: the RK4 step of the
-// numerical substructure and the transfer system alone (BENCHMARK.md §1–2; no controller, sensor
+// numerical substructure and the transfer system alone (docs/model.md §1–2; no controller, sensor
 // noise, logs or criteria; the command is the target x1), for 1, 2, 4 and 8 lanes in the lane
 // types of the batched kernel (rths/simulation/lanes.hpp). The program is built three times, for
 // the baseline (SSE2), AVX2 and AVX-512 (rths_bench_lane_width, _avx2, _avx512), and prints the

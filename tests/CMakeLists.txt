@@ -114,3 +114,9 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
 endif()
+
+# The repository's own specification (docs/model.md) is what code and docs cite; README is a user's page.
+add_test(NAME "docs cite docs/model.md sections that exist, and README stays a user's page"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:rths>)
+set_tests_properties("docs cite docs/model.md sections that exist, and README stays a user's page"
+                     PROPERTIES LABELS no-sanitizer)

@@ -10,7 +10,7 @@
 
 using namespace rths;
 
-TEST_CASE("the shipped records have the durations and rates of BENCHMARK.md §3") {
+TEST_CASE("the shipped records have the durations and rates of docs/model.md §3") {
   const auto el = GroundMotion::benchmark("el-centro");
   CHECK(el.duration_s() == Approx(41.18));
   CHECK(el.record_time_s()[1] - el.record_time_s()[0] == Approx(0.02));

@@ -16,7 +16,7 @@ Eigen::Matrix2d smc_a() {
   return a;
 }
 
-/// The law of BENCHMARK.md §6 written out by hand for one evaluation.
+/// The law of docs/model.md §6 written out by hand for one evaluation.
 struct Expected {
   double u, phi_rate, e;
 };

@@ -6,7 +6,7 @@
 
 using namespace rths;
 
-TEST_CASE("benchmark cases carry the masses and damping ratios of BENCHMARK.md §1") {
+TEST_CASE("benchmark cases carry the masses and damping ratios of docs/model.md §1") {
   const double mass[] = {1000.0, 1100.0, 1300.0, 1000.0};
   const double zeta[] = {0.05, 0.04, 0.03, 0.03};
   for (int c = 1; c <= 4; ++c) {

@@ -1,4 +1,4 @@
-// Validation against the published benchmark results (BENCHMARK.md §5).
+// Validation against the published benchmark results (docs/model.md §5).
 #include <catch2/catch.hpp>
 
 #include "rths/control/controller_factory.hpp"

@@ -31,7 +31,7 @@ def main():
     p.add_argument("--ki", type=float, default=60.0, help="feedback integral gain (1/s)")
     p.add_argument("--out", default="inverse_compensator.mat")
     a = p.parse_args()
-    # The SMC paper's nominal reduced plant (BENCHMARK.md 6): G_pr(s) = A/(s^2 + b s + c) (1 + d s)/(1 + e s).
+    # The SMC paper's nominal reduced plant (docs/model.md §6): G_pr(s) = A/(s^2 + b s + c) (1 + d s)/(1 + e s).
     A_, b, c, d, e = 53354.0, 221.64, 54290.0, 1.0595e-4, 2.1072e-2
     r = e / d
     # Inputs u = [x_d, v_d, a_d, x_m]; states [z (the (1+es)/(1+ds) filter), q (integral of x_d - x_m)].

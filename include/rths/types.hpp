@@ -10,7 +10,7 @@ inline constexpr int kNumFloors = 3;
 /// States of a 3-DOF structural model, z = [x; x'] (m, m/s).
 inline constexpr int kStructureStates = 2 * kNumFloors;
 
-/// Loop sampling rate of the benchmark (BENCHMARK.md §4), Hz.
+/// Loop sampling rate of the benchmark (docs/model.md §4), Hz.
 inline constexpr double kSampleRate_Hz = 4096.0;
 /// Loop step, s.
 inline constexpr double kDt_s = 1.0 / kSampleRate_Hz;

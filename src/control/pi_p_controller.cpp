@@ -29,7 +29,7 @@ bool PiPController::Options::IsValid(std::string* why) const { return schema().I
 
 ControllerType PiPController::type() {
   return controller_type<PiPController>(
-      "pi-p", "The benchmark's PI-P: discrete phase lead on the target and PI tracking (BENCHMARK.md 5)");
+      "pi-p", "The benchmark's PI-P: discrete phase lead on the target and PI tracking (docs/model.md §5)");
 }
 
 PiPController::PiPController(const ControllerContext& context, const Options& options)

@@ -37,7 +37,7 @@ bool SmcController::Options::IsValid(std::string* why) const { return schema().I
 
 ControllerType SmcController::type() {
   return controller_type<SmcController>(
-      "smc", "Sliding mode controller of Li et al. with estimator and boundary layer (BENCHMARK.md 6)");
+      "smc", "Sliding mode controller of Li et al. with estimator and boundary layer (docs/model.md §6)");
 }
 
 SmcController::SmcController(const ControllerContext& context, const Options& options)

@@ -1,4 +1,4 @@
-// The virtual RTHS loop (BENCHMARK.md §4), written once for any lane type L
+// The virtual RTHS loop (docs/model.md §4), written once for any lane type L
 // (rths/simulation/lanes.hpp): L = double is one run (`simulate()`); L = Lanes<W> is W runs of
 // the same controller, case and motion on W plants with their own noise (the batched kernel).
 // Every lane computes exactly what the run alone computes: the same operations in the same

@@ -7,7 +7,7 @@
 //   gain               y = k·u
 //   sum                y = ±u1 ± u2 ...   (inputs = ["lead", "-x_m"])
 //   saturation         y = min(max(u, lower), upper)
-//   ad, da             the benchmark's converters (BENCHMARK.md §5; converters.hpp)
+//   ad, da             the benchmark's converters (docs/model.md §5; converters.hpp)
 //   transfer-function  num/den in descending powers of s (continuous; discretize = "tustin" for
 //                      Tustin at the loop's step) or of z (discrete, sampled every ts)
 //   state-space        A, B, C, D (inline a/b/c/d, or variables of a MATLAB file); continuous

@@ -1,5 +1,5 @@
 // The controller abstraction: how a tracking controller of the transfer system plugs into the
-// virtual RTHS loop (BENCHMARK.md §4). PI-P and SMC are built on exactly this interface.
+// virtual RTHS loop (docs/model.md §4). PI-P and SMC are built on exactly this interface.
 #pragma once
 
 #include <span>

@@ -1,4 +1,4 @@
-// A/D and D/A converters of the benchmark's PI-P loop (BENCHMARK.md §5).
+// A/D and D/A converters of the benchmark's PI-P loop (docs/model.md §5).
 #pragma once
 
 #include <cmath>

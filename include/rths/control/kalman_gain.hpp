@@ -1,5 +1,5 @@
 // Steady-state Kalman gain of a continuous-time second-order model, from the filter Riccati
-// equation. Used by the SMC's state estimator (BENCHMARK.md §6).
+// equation. Used by the SMC's state estimator (docs/model.md §6).
 #pragma once
 
 #include <Eigen/Core>

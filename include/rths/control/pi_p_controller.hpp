@@ -1,4 +1,4 @@
-// The benchmark's demo controller PI-P (BENCHMARK.md §5): a discrete phase-lead compensator on
+// The benchmark's demo controller PI-P (docs/model.md §5): a discrete phase-lead compensator on
 // the target and a discrete PI tracking controller, with A/D and D/A converters.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The sliding mode controller of Li et al. for the RTHS benchmark, as implemented in its
-// authors' model (BENCHMARK.md §6). Every block is continuous and integrated with the plant.
+// authors' model (docs/model.md §6). Every block is continuous and integrated with the plant.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Ground excitation a_g(t) (BENCHMARK.md §3): a recorded accelerogram with linear interpolation
+// Ground excitation a_g(t) (docs/model.md §3): a recorded accelerogram with linear interpolation
 // between its samples, or the benchmark's chirp; scaled by an intensity factor when sampled.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The simulated part of the partitioned structure (BENCHMARK.md §1):
+// The simulated part of the partitioned structure (docs/model.md §1):
 //   M_N x'' + C_N x' + K_N x = −M ι a_g − e₁ f_fb,
 // with M_N = M − M_E etc., where M_E, C_E, K_E are zero but for entry (1,1) = m_e, c_e, k_e.
 #pragma once

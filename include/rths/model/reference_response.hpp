@@ -1,5 +1,5 @@
 // The exact response of the unpartitioned reference structure to the same sampled a_g
-// (BENCHMARK.md §1): the 6-state model discretised exactly with a first-order hold on a_g.
+// (docs/model.md §1): the 6-state model discretised exactly with a first-order hold on a_g.
 #pragma once
 
 #include <array>

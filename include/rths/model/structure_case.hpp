@@ -1,5 +1,5 @@
 // The reference structure of one partitioning case: a 3-DOF shear frame, floor displacements
-// relative to the ground, M x'' + C x' + K x = -M ι a_g (BENCHMARK.md §1).
+// relative to the ground, M x'' + C x' + K x = -M ι a_g (docs/model.md §1).
 #pragma once
 
 #include <filesystem>

@@ -1,4 +1,4 @@
-// Parameters of the transfer system (servo valve, actuator, specimen), BENCHMARK.md §2.
+// Parameters of the transfer system (servo valve, actuator, specimen), docs/model.md §2.
 #pragma once
 
 #include <string>

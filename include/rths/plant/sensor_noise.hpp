@@ -1,4 +1,4 @@
-// Sensor noise of the benchmark (BENCHMARK.md §3): Gaussian white noise on the displacement and
+// Sensor noise of the benchmark (docs/model.md §3): Gaussian white noise on the displacement and
 // force sensors, a new value each sample, held over the sample.
 #pragma once
 

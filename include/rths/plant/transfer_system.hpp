@@ -1,5 +1,5 @@
 // The transfer system's continuous dynamics: servo valve, actuator with force limit, specimen
-// (BENCHMARK.md §2). Stateless: the simulation owns the state vector.
+// (docs/model.md §2). Stateless: the simulation owns the state vector.
 #pragma once
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The benchmark's evaluation criteria J1–J9 (BENCHMARK.md §7).
+// The benchmark's evaluation criteria J1–J9 (docs/model.md §7).
 #pragma once
 
 #include <array>

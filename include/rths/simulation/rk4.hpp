@@ -1,5 +1,5 @@
 // Classical fixed-step fourth-order Runge–Kutta: the one integrator of the virtual RTHS loop
-// (BENCHMARK.md §4), over all continuous states at once.
+// (docs/model.md §4), over all continuous states at once.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// One virtual RTHS run (BENCHMARK.md §4): numerical substructure, transfer system and controller
+// One virtual RTHS run (docs/model.md §4): numerical substructure, transfer system and controller
 // integrated together by RK4 at the loop rate, then J1–J9.
 #pragma once
 
@@ -68,7 +68,7 @@ struct SimulationResult : RunRecord {
   std::optional<TimeHistory> history;
 };
 
-/// Runs the loop of BENCHMARK.md §4 for `scenario` on the transfer system `plant` with
+/// Runs the loop of docs/model.md §4 for `scenario` on the transfer system `plant` with
 /// `controller`. Never throws for numerical trouble or controller exceptions: they come back as
 /// kDiverged / kError with a message. Throws InputError for invalid plant or options (checked
 /// before running).
