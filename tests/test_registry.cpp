@@ -3,7 +3,9 @@
 // units, and the docs table is generated from it.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <fstream>
+#include <thread>
 #include <sstream>
 #include <fmt/core.h>
 
@@ -126,8 +128,50 @@ TEST_CASE("case and motion files are part of the study's identity, and a study w
   CHECK(plain.hash() == fmt::format("{:016x}", stable_hash(plain.text)));  // unchanged from rths 0.1
 }
 
+TEST_CASE("types registered while other threads look types up are found, and lookups never see a torn list") {
+  // A reader iterating the registry while a writer appends to it was a data race (the lookup
+  // iterated the deque without the lock): under the sanitizers it crashed or read freed memory.
+  constexpr int kTypes = 3000;
+  std::atomic<int> registered{0};
+  std::atomic<bool> done{false};
+  std::atomic<long> lookups{0}, misses_after_registration{0};
+  std::thread reader([&] {
+    while (!done.load()) {
+      const int n = registered.load();
+      if (n > 0) {
+        const std::string name = "test-concurrent-" + std::to_string(n - 1);
+        if (find_controller_type(name) == nullptr) misses_after_registration.fetch_add(1);
+      }
+      const auto all = controller_types();
+      if (all.size() < 2 || all[0]->name != "pi-p") misses_after_registration.fetch_add(1);
+      (void)controller_type_list();
+      lookups.fetch_add(1);
+    }
+  });
+  ParameterSchema schema("test-concurrent");
+  for (int i = 0; i < kTypes; ++i) {
+    register_controller_type({"test-concurrent-" + std::to_string(i), "tests only", schema,
+                              [](const ControllerContext&, const ControllerParameters&) -> std::shared_ptr<Controller> {
+                                return nullptr;
+                              }});
+    registered.store(i + 1);
+    // Wait on the reader's progress, not on time, every few hundred registrations.
+    if (i % 500 == 0) {
+      const long seen = lookups.load();
+      while (lookups.load() == seen) std::this_thread::yield();
+    }
+  }
+  done.store(true);
+  reader.join();
+  CHECK(misses_after_registration.load() == 0);
+  CHECK(lookups.load() > 0);
+  CHECK(controller_types().size() >= static_cast<std::size_t>(kTypes) + 2);
+  for (int i = 0; i < kTypes; i += 97) CHECK(find_controller_type("test-concurrent-" + std::to_string(i)) != nullptr);
+}
+
 TEST_CASE("every declared parameter is documented, and its default lies in its range") {
-  for (const auto& type : controller_types()) {
+  for (const auto* t : controller_types()) {
+    const ControllerType& type = *t;
     INFO("type " << type.name);
     CHECK_FALSE(type.summary.empty());
     for (const auto& p : type.parameters.parameters()) {
@@ -155,9 +199,9 @@ TEST_CASE("the parameter tables in docs/study-format.md are the registry's") {
   REQUIRE(b != std::string::npos);
   const std::string block = doc.substr(a + begin.size(), b - a - begin.size());
   std::string expected;
-  for (const auto& t : controller_types()) {
-    if (t.name.rfind("test-", 0) == 0) continue;  // registered by these tests
-    expected += "### `type = \"" + t.name + "\"`\n\n" + t.summary + ".\n\n" + t.parameters.markdown() + "\n";
+  for (const auto* t : controller_types()) {
+    if (t->name.rfind("test-", 0) == 0) continue;  // registered by these tests
+    expected += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
   }
   // The blocks controller has no parameter schema: its entry closes the list.
   const std::string all = controller_types_markdown();

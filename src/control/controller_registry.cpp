@@ -2,6 +2,7 @@
 
 #include <deque>
 #include <mutex>
+#include <vector>
 #include <stdexcept>
 
 #include "rths/control/pi_p_controller.hpp"
@@ -26,13 +27,16 @@ std::deque<ControllerType>& registry() {
 
 }  // namespace
 
-const std::deque<ControllerType>& controller_types() {
+std::vector<const ControllerType*> controller_types() {
   std::lock_guard lock(registry_mutex());
-  return registry();
+  std::vector<const ControllerType*> out;
+  for (const auto& t : registry()) out.push_back(&t);
+  return out;
 }
 
 const ControllerType* find_controller_type(const std::string& name) {
-  for (const auto& t : controller_types()) {
+  std::lock_guard lock(registry_mutex());
+  for (const auto& t : registry()) {
     if (t.name == name) return &t;
   }
   return nullptr;
@@ -50,21 +54,21 @@ constexpr const char* kBlocksKeys =
 
 std::string controller_type_list() {
   std::string out;
-  for (const auto& t : controller_types()) out += (out.empty() ? "" : ", ") + t.name;
+  for (const auto* t : controller_types()) out += (out.empty() ? "" : ", ") + t->name;
   return out + ", blocks";
 }
 
 std::string controller_types_markdown() {
   std::string out;
-  for (const auto& t : controller_types()) {
-    out += "### `type = \"" + t.name + "\"`\n\n" + t.summary + ".\n\n" + t.parameters.markdown() + "\n";
+  for (const auto* t : controller_types()) {
+    out += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
   }
   return out + "### `type = \"blocks\"`\n\n" + kBlocksSummary + "; " + kBlocksKeys + ".\n\n";
 }
 
 std::string controller_types_text() {
   std::string out;
-  for (const auto& t : controller_types()) out += t.name + ": " + t.summary + "\n" + t.parameters.text() + "\n";
+  for (const auto* t : controller_types()) out += t->name + ": " + t->summary + "\n" + t->parameters.text() + "\n";
   return out + "blocks: " + kBlocksSummary + "\n  " + kBlocksKeys + "\n";
 }
 

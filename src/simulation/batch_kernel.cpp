@@ -23,6 +23,7 @@
 #include "rths/simulation/batch.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
+#include "util/test_hooks.hpp"
 
 #ifndef RTHS_BATCH_KERNEL_TYPES
 #define RTHS_BATCH_KERNEL_TYPES
@@ -292,6 +293,27 @@ const TargetChoice& target_choice() {
   return choice;
 }
 
+/// Throws InputError naming the option and the run when options[i] differs from options[0] in
+/// anything but the noise key: the kernel applies the first run's options to every lane.
+void check_options_agree(std::span<const SimulationOptions> options) {
+  const SimulationOptions& a = options[0];
+  for (std::size_t i = 1; i < options.size(); ++i) {
+    const SimulationOptions& b = options[i];
+    const char* differs = nullptr;
+    if (b.fidelity != a.fidelity) differs = "fidelity";
+    else if (b.tracking_signal != a.tracking_signal) differs = "tracking_signal";
+    else if (b.noise.enabled != a.noise.enabled) differs = "noise.enabled";
+    else if (b.noise.displacement_level_m2s != a.noise.displacement_level_m2s) differs = "noise.displacement_level_m2s";
+    else if (b.noise.force_level_N2s != a.noise.force_level_N2s) differs = "noise.force_level_N2s";
+    else if (b.divergence_limit_m != a.divergence_limit_m) differs = "divergence_limit_m";
+    else if (b.record_history != a.record_history) differs = "record_history";
+    if (differs) {
+      throw InputError(std::string("simulate_batch: the runs of a batch must share their options but the noise key; "
+                                   "run ") + std::to_string(i) + "'s " + differs + " differs from run 0's");
+    }
+  }
+}
+
 /// Applies RTHS_SIMD_TARGET (target_choice); throws InputError for a bad value.
 void choose_target() {
   const TargetChoice& c = target_choice();
@@ -348,6 +370,7 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
   if (!has_batched_form(controller)) {
     throw InputError("controller '" + controller.name() + "' has no batched form; simulate its runs one at a time");
   }
+  check_options_agree(options);
   const SimulationOptions& shared = options[0];
   loop::check_options(controller, shared);
   if (shared.record_history) throw InputError("simulate_batch keeps no time histories: replay the run with simulate()");
@@ -376,6 +399,7 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
     lane_keys[i] = options[from].noise_key;
   }
   choose_target();
+  if (test_hooks::active()) test_hooks::kernel_fault_point();
   const BatchJob job{&scenario, &controller, &shared, lane_plants, lane_keys};
   BatchOutput lanes;
   HWY_DYNAMIC_DISPATCH(RunBatch)(job, &lanes);

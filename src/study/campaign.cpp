@@ -117,6 +117,12 @@ void Campaign::release_scenario(std::uint32_t case_index, std::uint32_t motion) 
   s.scenario.reset();
 }
 
+bool Campaign::holds_scenario(std::uint32_t case_index, std::uint32_t motion) const {
+  ScenarioSlot& s = slot(case_index, motion);
+  const std::lock_guard<std::mutex> lock(s.mutex);
+  return s.scenario != nullptr;
+}
+
 bool Campaign::batched(std::uint32_t controller_index) const { return has_batched_form(controller(controller_index)); }
 
 std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys) const {
@@ -145,10 +151,13 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
   }
   try {
     return simulate_batch(*scenario(first.case_index, first.motion), plants, controller, options);
-  } catch (const std::exception&) {  // options the loop refuses: each run records its error, as run() does
+  } catch (const InputError&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k, controller));
     return out;
   }
+  // Anything else (std::logic_error: a kernel defect; std::bad_alloc) propagates: the runner
+  // stops the campaign with a message naming the batch, the journal keeping what was committed.
+  // Retrying run by run would hide a defect as a slowdown.
 }
 
 SimulationResult Campaign::run(const RunKey& k, bool record_history) const {

@@ -309,6 +309,19 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
         tbb::parallel_for_each(batches.begin(), batches.end(), [&](std::span<const std::uint64_t> batch) {
+          // Whatever happens to the batch (done, thrown, or skipped after a cancel), its runs no longer
+          // need the scenario: the worker that settles a scenario's last pending run releases it.
+          struct ScenarioRelease {
+            const Campaign& campaign;
+            std::atomic<std::uint64_t>& remaining;
+            std::uint64_t runs, first_run;
+            ~ScenarioRelease() {
+              if (remaining.fetch_sub(runs) == runs) {
+                const RunKey k = campaign.run_key(first_run);
+                campaign.release_scenario(k.case_index, k.motion);
+              }
+            }
+          } release{campaign, remaining[scenario_slot(campaign, batch.front())], batch.size(), batch.front()};
           if (channel.cancel.load(std::memory_order_relaxed)) return;
           try {
             std::vector<RunKey> keys;
@@ -319,9 +332,6 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
             auto results = campaign.run_batch(keys);
             for (std::size_t i = 0; i < batch.size(); ++i) {
               channel.queue.push(JournalRecord{batch[i], std::move(results[i])});
-            }
-            if (remaining[scenario_slot(campaign, batch.front())].fetch_sub(batch.size()) == batch.size()) {
-              campaign.release_scenario(keys.front().case_index, keys.front().motion);
             }
           } catch (const std::exception& e) {
             channel.fail("a worker failed on " + describe_run(campaign, batch.front()) +

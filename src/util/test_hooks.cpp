@@ -43,4 +43,9 @@ void fault_point(std::string_view point) {
   if (want && point == want) throw std::runtime_error("test fault at " + std::string(point));
 }
 
+void kernel_fault_point() {
+  const char* want = fault_env();
+  if (want && std::string_view(want) == "kernel-logic-error") throw std::logic_error("test fault: a kernel defect");
+}
+
 }  // namespace rths::test_hooks

@@ -7,6 +7,8 @@
 //   RTHS_TEST_HOLD=POINT           hold (block until killed) when POINT is reached
 //   RTHS_TEST_HOLD_NOTIFY=FILE     created when the process holds, for the test to wait on
 //   RTHS_TEST_FAULT=POINT          throw std::runtime_error("test fault at POINT") there
+//   RTHS_TEST_FAULT=kernel-logic-error
+//                                  the batched kernel throws std::logic_error (a kernel defect)
 //
 // Points: "commit-K" (after this process's K-th journal commit is on disk), "commit-K-half"
 // (half of the K-th commit's bytes written), "results-tmp" (results file written as a
@@ -22,6 +24,11 @@ void hold_point(std::string_view point);
 
 /// Throws std::runtime_error when RTHS_TEST_FAULT names `point`.
 void fault_point(std::string_view point);
+
+/// Throws std::logic_error("test fault: a kernel defect") when RTHS_TEST_FAULT is
+/// "kernel-logic-error": what a defect in the batched kernel raises, which must stop a campaign
+/// rather than be retried run by run.
+void kernel_fault_point();
 
 /// True when RTHS_TEST_HOLD or RTHS_TEST_FAULT is set at all (lets callers skip building names).
 bool active();

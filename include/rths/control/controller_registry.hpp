@@ -4,7 +4,6 @@
 // Plug-ins (rths/plugin.hpp) are not types of this registry: they are named by their file.
 #pragma once
 
-#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,9 +35,11 @@ ControllerType controller_type(std::string name, std::string summary) {
           }};
 }
 
-/// Every registered type, in registration order (built-ins first).
-const std::deque<ControllerType>& controller_types();
-/// The type called `name`, or nullptr.
+/// Every registered type, in registration order (built-ins first): a snapshot taken under the
+/// registry's lock (a type, once registered, stays where it is, so the pointers stay valid while
+/// other threads register more).
+std::vector<const ControllerType*> controller_types();
+/// The type called `name`, or nullptr. Safe while another thread registers a type.
 const ControllerType* find_controller_type(const std::string& name);
 /// "pi-p, smc": the registered names, for messages and help.
 std::string controller_type_list();

@@ -27,7 +27,9 @@ bool has_batched_form(const Controller& controller);
 /// key of options[i]; the options must agree in everything else and must not record histories.
 /// Each result equals simulate(scenario, plants[i], controller, options[i]); a plant that is not
 /// valid gives that run status kError with the reason, as a campaign records it. Throws
-/// InputError for invalid options or a controller without a batched form.
+/// InputError for invalid options, options that differ between runs in anything but the noise
+/// key (naming the option and the run), or a controller without a batched form; any other
+/// exception is a defect of the kernel or out of memory.
 std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span<const PlantParameters> plants,
                                              const Controller& controller, std::span<const SimulationOptions> options);
 

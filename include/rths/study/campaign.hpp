@@ -58,6 +58,8 @@ class Campaign {
   /// is done, so that a study holds a few of its scenarios at a time, not all); a later
   /// scenario() prepares it again, with the same values.
   void release_scenario(std::uint32_t case_index, std::uint32_t motion) const;
+  /// True while the campaign holds the scenario of (case, motion) (for tests and diagnostics).
+  bool holds_scenario(std::uint32_t case_index, std::uint32_t motion) const;
   /// Scenarios are numbered case-major (case · M + motion), 0 .. num_scenarios() − 1.
   std::size_t num_scenarios() const { return cases_.size() * motions_.size(); }
   std::size_t scenario_index(const RunKey& k) const { return static_cast<std::size_t>(k.case_index) * motions_.size() + k.motion; }
