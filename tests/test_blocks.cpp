@@ -337,6 +337,20 @@ TEST_CASE("a blocks study's errors name the file, line and key") {
                                                      "domain = \"z\"\nnum = [1.0]\nden = [1.0, -1.5]\ninput = \"x_m\"\n"), "s.toml");
   REQUIRE(discrete.warnings.size() == 1);
   CHECK_THAT(discrete.warnings[0], Catch::Contains("y: z = 1.5"));
+  // Marginal poles count (Re = 0 is not stable): an undamped oscillator 1/(s² + 100²) warns,
+  // an integrator 1/s and a discrete integrator 1/(z − 1) do not, nor does a damped pole.
+  const auto warnings_of = [&](const std::string& den, const std::string& domain = "s") {
+    return Study::from_text(study_with("[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\n"
+                                       "domain = \"" + domain + "\"\nnum = [1.0]\nden = " + den + "\ninput = \"x_m\"\n"),
+                            "s.toml").warnings;
+  };
+  const auto oscillator = warnings_of("[1.0, 0.0, 10000.0]");
+  REQUIRE(oscillator.size() == 1);
+  CHECK_THAT(oscillator[0], Catch::Contains("unstable poles (y: s = ") && Catch::Contains("+100i"));
+  CHECK(warnings_of("[1.0, 0.0]").empty());
+  CHECK(warnings_of("[1.0, -1.0]", "z").empty());
+  CHECK(warnings_of("[1.0, 20.0, 10000.0]").empty());
+  REQUIRE(warnings_of("[1.0, 1.0]", "z").size() == 1);  // z = −1: on the unit circle
 }
 
 TEST_CASE("the blocks example reads its MATLAB file and its compensator tracks the nominal plant") {

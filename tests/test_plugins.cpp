@@ -48,8 +48,8 @@ TEST_CASE("a plug-in that throws or returns NaN marks its runs, and the campaign
   test::TempDir dir;
   const std::string extra = fmt::format(
       "[controllers.THROWS]\nplugin = \"{}\"\nmode = \"throw\"\n[controllers.NAN]\nplugin = \"{}\"\nmode = \"nan\"\n"
-      "[controllers.GOOD]\nplugin = \"{}\"\n",
-      RTHS_PLUGIN_FAULTY, RTHS_PLUGIN_FAULTY, RTHS_PLUGIN_FAULTY);
+      "[controllers.GOOD]\nplugin = \"{}\"\n[controllers.ALLOC]\nplugin = \"{}\"\nmode = \"alloc\"\n",
+      RTHS_PLUGIN_FAULTY, RTHS_PLUGIN_FAULTY, RTHS_PLUGIN_FAULTY, RTHS_PLUGIN_FAULTY);
   const Campaign campaign(Study::from_text(test::small_study(dir, 2, 6.0, extra), "small.toml", dir.path()));
   CampaignRunOptions o;
   o.output = dir.path() / "r.h5";
@@ -57,14 +57,18 @@ TEST_CASE("a plug-in that throws or returns NaN marks its runs, and the campaign
   const auto s = run_campaign(campaign, o);
   CHECK(s.complete);
   const auto r = ResultsFile::read(dir.path() / "r.h5");
-  REQUIRE(r.controllers == std::vector<std::string>{"PI-P", "SMC", "THROWS", "NAN", "GOOD"});
+  REQUIRE(r.controllers == std::vector<std::string>{"PI-P", "SMC", "THROWS", "NAN", "GOOD", "ALLOC"});
   for (std::size_t k = 0; k < r.cases.size(); ++k) {
     for (std::uint64_t i = 0; i < r.num_samples; ++i) {
       CHECK(r.combinations[r.combination_index(0, k, 0)].status[i] == 0);
       CHECK(r.combinations[r.combination_index(4, k, 0)].status[i] == 0);
       const auto& thrown = r.combinations[r.combination_index(2, k, 0)];
       CHECK(thrown.status[i] == static_cast<std::int8_t>(RunStatus::kError));
-      CHECK_THAT(thrown.message[i], Catch::Contains("failed on purpose"));
+      // The message names what failed: the controller's own code, and how.
+      CHECK_THAT(thrown.message[i], Catch::StartsWith("controller 'faulty' threw: ") && Catch::Contains("failed on purpose"));
+      const auto& alloc = r.combinations[r.combination_index(5, k, 0)];
+      CHECK(alloc.status[i] == static_cast<std::int8_t>(RunStatus::kError));
+      CHECK(alloc.message[i] == "controller 'faulty' ran out of memory");
       CHECK(thrown.stop_time_s[i] == Approx(0.5).margin(0.001));
       const auto& nan = r.combinations[r.combination_index(3, k, 0)];
       CHECK(nan.status[i] == static_cast<std::int8_t>(RunStatus::kDiverged));

@@ -260,18 +260,39 @@ std::vector<std::string> BlockDiagram::order() const {
   return names;
 }
 
+namespace {
+
+// Tolerances of the pole tests, relative to the pole's magnitude: eigenvalues of an exactly
+// marginal system come out a few ulps off the axis or the circle.
+constexpr double kPoleTolerance = 1e-9;
+
+/// Re p ≥ 0 (within the tolerance): unstable or marginal (an undamped oscillator), except a pole
+/// at 0 (an integrator, on purpose in a PI law).
+bool continuous_pole_counts_unstable(std::complex<double> p) {
+  if (std::abs(p) <= kPoleTolerance) return false;
+  return p.real() >= -kPoleTolerance * (1.0 + std::abs(p));
+}
+
+/// |z| ≥ 1 (within the tolerance), except z = 1 (a discrete integrator).
+bool discrete_pole_counts_unstable(std::complex<double> z) {
+  if (std::abs(z - 1.0) <= kPoleTolerance) return false;
+  return std::abs(z) >= 1.0 - kPoleTolerance;
+}
+
+}  // namespace
+
 std::vector<std::string> BlockDiagram::unstable_poles() const {
   std::vector<std::string> out;
   for (const auto& b : blocks_) {
     if (b.kind == Kind::kTustin1) {
       const double z = -b.tustin.d1();  // y_k + d1 y_{k-1} = ...: the pole is -d1
-      if (std::fabs(z) > 1.0 + 1e-12) out.push_back(fmt::format("{}: z = {}", b.name, z));
+      if (discrete_pole_counts_unstable({z, 0.0})) out.push_back(fmt::format("{}: z = {}", b.name, z));
       continue;
     }
     if ((b.kind != Kind::kContinuous && b.kind != Kind::kDiscrete) || b.states == 0) continue;
     const Eigen::EigenSolver<Eigen::MatrixXd> eig(b.A, false);
     for (const auto& p : eig.eigenvalues()) {
-      const bool unstable = b.kind == Kind::kContinuous ? p.real() > 1e-9 * (1.0 + std::abs(p)) : std::abs(p) > 1.0 + 1e-12;
+      const bool unstable = b.kind == Kind::kContinuous ? continuous_pole_counts_unstable(p) : discrete_pole_counts_unstable(p);
       if (unstable) out.push_back(fmt::format("{}: {} = {}{:+}i", b.name, b.kind == Kind::kContinuous ? "s" : "z", p.real(), p.imag()));
     }
   }

@@ -6,8 +6,11 @@
 // functions become part of each target's code.
 #pragma once
 
+#include <new>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rths/control/batched_controller.hpp"
@@ -17,6 +20,29 @@
 
 namespace rths::loop {
 
+/// What a controller's own code raised inside the loop, with the controller named: the loop
+/// reports it as the controller's, and anything else (out of memory, the loop's own errors) as
+/// what it is.
+class ControllerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Calls f() (a call into a controller's own code: a plug-in, a blocks diagram) and turns what it
+/// throws into a ControllerError naming the controller.
+template <class F>
+decltype(auto) call_controller(const Controller& c, F&& f) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const std::bad_alloc&) {
+    throw ControllerError("controller '" + c.name() + "' ran out of memory");
+  } catch (const std::exception& e) {
+    throw ControllerError("controller '" + c.name() + "' threw: " + e.what());
+  } catch (...) {
+    throw ControllerError("controller '" + c.name() + "' threw something that is not a std::exception");
+  }
+}
+
 /// What every law shares: sizes, the initial state, the logged signals of one run.
 template <class L>
 class LawBase {
@@ -24,13 +50,15 @@ class LawBase {
   explicit LawBase(const Controller& c) : c_(c), info_(c.signal_info()), values_(info_.size(), 0.0) {}
   int num_continuous_states() const { return c_.num_continuous_states(); }
   int num_discrete_states() const { return c_.num_discrete_states(); }
-  void initialize(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
-  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { c_.initialize(xc, xd); }
+  void initialize(std::span<double> xc, std::span<double> xd) const {
+    call_controller(c_, [&] { c_.initialize(xc, xd); });
+  }
+  void initialize_scalar(std::span<double> xc, std::span<double> xd) const { initialize(xc, xd); }
   const std::vector<SignalInfo>& signal_info() const { return info_; }
   /// The logged signals of one run's tick (histories are kept only for single runs).
   const std::vector<double>& signals(const LaneInputs<double>& in, std::span<const double> xc,
                                      std::span<const double> xd) const {
-    c_.signals(to_controller_inputs(in), xc, xd, values_);
+    call_controller(c_, [&] { c_.signals(to_controller_inputs(in), xc, xd, values_); });
     return values_;
   }
   std::string name() const { return c_.name(); }
@@ -50,11 +78,11 @@ class ControllerLaw : public LawBase<double> {
   static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
   explicit ControllerLaw(const Controller& c) : LawBase<double>(c), estimate_(c.tracking_estimate_signal()) {}
   void update_discrete(const LaneInputs<double>& in, std::span<const double> xc, std::span<double> xd) const {
-    c_.update_discrete(to_controller_inputs(in), xc, xd);
+    call_controller(c_, [&] { c_.update_discrete(to_controller_inputs(in), xc, xd); });
   }
   double evaluate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd,
                   std::span<double> dxc) const {
-    return c_.evaluate(to_controller_inputs(in), xc, xd, dxc);
+    return call_controller(c_, [&] { return c_.evaluate(to_controller_inputs(in), xc, xd, dxc); });
   }
   double tracking_estimate(const LaneInputs<double>& in, std::span<const double> xc, std::span<const double> xd) const {
     return signals(in, xc, xd)[static_cast<std::size_t>(estimate_)];
@@ -111,18 +139,18 @@ class PluginBatchLaw : public LawBase<BatchLanes> {
   PluginBatchLaw(const Controller& c, const BatchedController& b) : LawBase<BatchLanes>(c), b_(b) {}
   void update_discrete(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
                        std::span<BatchLanes> xd) const {
-    b_.update_discrete(in, xc, xd);
+    call_controller(c_, [&] { b_.update_discrete(in, xc, xd); });
   }
   BatchLanes evaluate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
                       std::span<const BatchLanes> xd, std::span<BatchLanes> dxc) const {
     BatchLanes y_gc(0.0);
-    b_.evaluate(in, xc, xd, dxc, y_gc);
+    call_controller(c_, [&] { b_.evaluate(in, xc, xd, dxc, y_gc); });
     return y_gc;
   }
   BatchLanes tracking_estimate(const LaneInputs<BatchLanes>& in, std::span<const BatchLanes> xc,
                                std::span<const BatchLanes> xd) const {
     BatchLanes estimate(0.0);
-    b_.tracking_estimate(in, xc, xd, estimate);
+    call_controller(c_, [&] { b_.tracking_estimate(in, xc, xd, estimate); });
     return estimate;
   }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <new>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -30,6 +31,7 @@
 #include "rths/simulation/rk4.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "simulation/criteria_lanes.hpp"
+#include "simulation/laws.hpp"
 
 namespace rths::loop {
 
@@ -184,10 +186,12 @@ class Loop {
         ticks_done_ = k_ + 1;
         if (stop_diverged(t)) break;
       }
-    } catch (const std::exception& e) {
-      for (auto& lane : lanes_) {
-        if (lane.active) stop(lane, RunStatus::kError, std::string("controller '") + law_.name() + "' threw: " + e.what());
-      }
+    } catch (const ControllerError& e) {  // the controller's own code (laws.hpp names it)
+      stop_active_lanes(e.what());
+    } catch (const std::bad_alloc&) {
+      stop_active_lanes("out of memory while simulating (controller '" + law_.name() + "')");
+    } catch (const std::exception& e) {  // the loop's own (e.g. the noise's instruction-set dispatch)
+      stop_active_lanes(std::string("the simulation loop failed: ") + e.what());
     }
     finish();
     std::array<SimulationResult, W> out;
@@ -270,7 +274,8 @@ class Loop {
     const std::size_t count = n_ - k_ < kNoiseBlock ? n_ - k_ : kNoiseBlock;
     auto& b = noise_block_;
     if constexpr (W == 1) {  // one run: its ticks side by side in the lanes of vector code
-      static_assert(kNoiseBlock <= SensorNoise::kMaxTicksAtOnce);
+      static_assert(kNoiseBlock <= SensorNoise::kMaxTicksAtOnce, "at_ticks computes at most kMaxTicksAtOnce ticks");
+      static_assert(sizeof(b.x) / sizeof(b.x[0]) >= SensorNoise::kMaxTicksAtOnce, "at_ticks writes kMaxTicksAtOnce values");
       noise_[0].at_ticks(k_, count, b.x, b.f);
     } else {
       Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
@@ -371,6 +376,13 @@ class Loop {
     return !any_active;
   }
 
+  /// Ends every lane still running with status kError and `message`.
+  void stop_active_lanes(const std::string& message) {
+    for (auto& lane : lanes_) {
+      if (lane.active) stop(lane, RunStatus::kError, message);
+    }
+  }
+
   /// Ends a lane: its status and message, and what it had reached (ticks done, the last tick's
   /// time, force limit, peak force).
   RTHS_INLINE void stop(LaneOutcome& lane, RunStatus status, std::string message) {
@@ -469,11 +481,15 @@ class Loop {
   std::size_t ticks_done_ = 0;  // ticks completed, for the lanes that stop
   L n_x_ = L(0.0), n_f_ = L(0.0);  // the tick's sensor noise, m and N
   static constexpr std::size_t kNoiseBlock = 64;  // ticks of noise computed ahead
+  // SensorNoise::at_ticks (one run) writes whole vectors, kMaxTicksAtOnce values whatever the
+  // count asked: one run's buffers hold that many even for a smaller block.
+  static constexpr std::size_t kNoiseValues =
+      W == 1 && SensorNoise::kMaxTicksAtOnce > kNoiseBlock ? SensorNoise::kMaxTicksAtOnce : kNoiseBlock;
   std::array<std::uint64_t, W> noise_seed_{}, noise_stream_{};  // each lane's Philox key and stream
   struct NoiseBlock {
     alignas(sizeof(L)) std::uint64_t words0[kNoiseBlock][W];  // Philox's words, per tick and lane
     alignas(sizeof(L)) std::uint64_t words1[kNoiseBlock][W];
-    L x[kNoiseBlock], f[kNoiseBlock];  // displacement noise (m) and force noise (N)
+    L x[kNoiseValues], f[kNoiseValues];  // displacement noise (m) and force noise (N)
   } noise_block_;
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block

@@ -1,5 +1,6 @@
 #include "rths/study/campaign.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -141,6 +142,13 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
   }
   if (keys.size() == 1 || !has_batched_form(controller)) {
     for (const auto& k : keys) out.push_back(run(k, controller));
+    return out;
+  }
+  if (keys.size() > kBatchLanes) {  // kBatchLanes at a time
+    for (std::size_t start = 0; start < keys.size(); start += kBatchLanes) {
+      auto part = run_batch(keys.subspan(start, std::min<std::size_t>(kBatchLanes, keys.size() - start)), controller);
+      for (auto& r : part) out.push_back(std::move(r));
+    }
     return out;
   }
   std::vector<PlantParameters> plants;

@@ -69,8 +69,10 @@ class BlockDiagram {
   int num_signals() const { return kNumInputSignals + static_cast<int>(blocks_.size()); }
   /// Block names in evaluation order (for messages and tests).
   std::vector<std::string> order() const;
-  /// Eigenvalues of the blocks' dynamics that are unstable: continuous with Re ≥ 0 (except
-  /// integrators at 0), discrete with |z| > 1; as "block: value" lines, empty when none.
+  /// Eigenvalues of the blocks' dynamics that are unstable or marginal: continuous with Re ≥ 0
+  /// (an undamped oscillator too; except poles at 0, integrators), discrete with |z| ≥ 1 (except
+  /// z = 1, a discrete integrator); within a relative 1e-9; as "block: value" lines, empty when
+  /// none.
   std::vector<std::string> unstable_poles() const;
 
   /// All signals at one evaluation, in `sig` (num_signals()): the inputs, then each block's

@@ -67,8 +67,9 @@ class Campaign {
   /// Runs one (never throws for numerical trouble; see simulate()).
   SimulationResult run(const RunKey& k, bool record_history = false) const;
   /// Runs several of one (controller, case, motion) together in the batched kernel when the
-  /// controller has a batched form (at most kBatchLanes), else one by one; each result equals
-  /// run(key) bitwise. Never throws for numerical trouble or invalid plants.
+  /// controller has a batched form (kBatchLanes at a time), else one by one; each result equals
+  /// run(key) bitwise. Never throws for numerical trouble or invalid plants; a defect of the
+  /// kernel (std::logic_error) or out of memory propagates.
   std::vector<SimulationResult> run_batch(std::span<const RunKey> keys) const;
   /// The same with another controller in place of entry k.controller's (whose settings, such as
   /// fidelity and plant gain, still apply): how `rths tune` evaluates a parameter set on the
