@@ -77,6 +77,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.h
 
 add_library(rths_core SHARED
   src/util/test_hooks.cpp
+  src/util/interruption.cpp
   src/util/huge_page_allocator.cpp
   src/util/utc_time.cpp
   src/io/data_paths.cpp
@@ -109,6 +110,7 @@ add_library(rths_core SHARED
   src/simulation/single_run.cpp
   src/simulation/criteria.cpp
   src/io/run_journal.cpp
+  src/io/run_lock.cpp
   src/io/results_file.cpp
   src/io/table.cpp
   src/study/distribution.cpp

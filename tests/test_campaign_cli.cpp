@@ -13,6 +13,8 @@
 
 #include "campaign_fixture.hpp"
 #include "child_process.hpp"
+#include "rths/io/run_journal.hpp"
+#include "rths/study/campaign_runner.hpp"
 #include "rths/study/results_so_far.hpp"
 
 namespace {
@@ -64,6 +66,79 @@ TEST_CASE("kill -9 during a campaign loses nothing committed, and re-running res
   CHECK_FALSE(std::filesystem::exists(journal));
   REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "resumed.csv").string()) == 0);
   CHECK(slurp(dir.path() / "resumed.csv") == slurp(dir.path() / "ref.csv"));
+}
+
+TEST_CASE("SIGINT and SIGTERM stop rths run after the commit in progress, say what is committed, and it resumes") {
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
+  const std::string study = (dir.path() / "study.toml").string();
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
+  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    INFO("signal " << signal);
+    const auto out = dir.path() / fmt::format("sig{}.h5", signal);
+    const auto notify = dir.path() / fmt::format("held{}", signal);
+    const auto err = dir.path() / "err.txt";
+    const std::vector<std::string> args = {"run", study, "--threads", "2", "--progress", "none", "--batch-runs", "8",
+                                           "--output", out.string()};
+    // The signal arrives while the second commit is on disk and the workers go on.
+    const pid_t child = rths::test::spawn(args, rths::test::hold_env("commit-2", notify), RLIM_INFINITY, err);
+    KillAtExit guard{child};
+    int code = 0;
+    REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+    kill(child, signal);
+    CHECK(rths::test::wait_exit(child) == 128 + signal);
+    guard.pid = 0;
+    const std::string message = slurp(err);
+    INFO("stderr: " << message);
+    CHECK_THAT(message, Catch::Contains(signal == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM") &&
+                            Catch::Contains("runs are committed in") && Catch::Contains("run the same command to resume"));
+    CHECK_FALSE(std::filesystem::exists(out));
+    REQUIRE(std::filesystem::exists(rths::journal_path(out)));
+    const rths::Study parsed = rths::Study::from_file(study);
+    const rths::Campaign campaign(parsed);
+    const auto kept = rths::RunJournal::read(rths::journal_path(out), parsed.hash(), campaign.num_runs());
+    CHECK(kept.size() >= 16);  // the two commits of 8 before the signal, and whatever came after
+    // The message's count is the journal's.
+    CHECK_THAT(message, Catch::Contains(fmt::format("{} of {} runs are committed", kept.size(), campaign.num_runs())));
+    REQUIRE(rths::test::wait_exit(rths::test::spawn(args)) == 0);
+    REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "resumed.csv").string()) == 0);
+    CHECK(slurp(dir.path() / "resumed.csv") == slurp(dir.path() / "ref.csv"));
+  }
+}
+
+TEST_CASE("a second rths run of a running study is refused, naming the first, and after a kill -9 of the first it resumes") {
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
+  const std::string study = (dir.path() / "study.toml").string();
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
+  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+  const auto out = dir.path() / "twice.h5";
+  const auto notify = dir.path() / "held";
+  const std::vector<std::string> args = {"run", study, "--threads", "2", "--progress", "none", "--batch-runs", "8",
+                                         "--output", out.string()};
+  const pid_t first = rths::test::spawn(args, rths::test::hold_env("commit-1", notify));
+  KillAtExit guard{first};
+  int code = 0;
+  REQUIRE(rths::test::wait_for_hold(first, notify, &code));
+  const auto journal_before = slurp(rths::journal_path(out));
+  const auto err = dir.path() / "err.txt";
+  CHECK(rths::test::wait_exit(rths::test::spawn(args, {}, RLIM_INFINITY, err)) == 2);
+  const std::string message = slurp(err);
+  INFO("stderr: " << message);
+  CHECK_THAT(message, Catch::Contains(fmt::format("another rths process (pid {})", first)) &&
+                          Catch::Contains("is running this study") && Catch::Contains("--shard"));
+  CHECK(slurp(rths::journal_path(out)) == journal_before);  // the second touched nothing
+  // A shard of its own runs beside it.
+  CHECK(rths::test::wait_exit(rths::test::spawn({"run", study, "--progress", "none", "--shard", "0/2", "--output",
+                                                 rths::shard_path(out, 0, 2).string()})) == 0);
+  kill(first, SIGKILL);
+  CHECK(rths::test::wait_exit(first) == -SIGKILL);
+  guard.pid = 0;
+  // The kernel released the lock with the process: the same command resumes.
+  REQUIRE(rths::test::wait_exit(rths::test::spawn(args)) == 0);
+  REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "twice.csv").string()) == 0);
+  CHECK(slurp(dir.path() / "twice.csv") == slurp(dir.path() / "ref.csv"));
 }
 
 TEST_CASE("rths simulate --study replays a campaign run exactly") {

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/study/campaign_runner.hpp"
+#include "util/interruption.hpp"
 
 
 namespace rths::cli {
@@ -76,7 +77,14 @@ int run_run(const RunArgs& a) {
   fmt::print(stderr, "rths: study '{}' ({} samples x {} controllers x {} cases x {} motions); preparing...\n",
              study.name, study.num_samples(), study.controllers.size(), study.cases.size(), study.motions.size());
   const Campaign campaign(std::move(study));
+  interruption::install_handlers();  // Ctrl-C and SIGTERM end after the commit in progress
   const auto s = run_campaign(campaign, o);
+  if (s.interrupted_by_signal != 0) {
+    fmt::print(stderr, "\nrths: interrupted by {}: {} of {} runs are committed in '{}'; run the same command to resume\n",
+               interruption::signal_name(s.interrupted_by_signal), s.runs_already_done + s.runs_done_now, s.runs_total,
+               journal_path(s.output).string());
+    return 128 + s.interrupted_by_signal;
+  }
   print_summary(s, o.shard_count > 1 ? fmt::format(" (shard {}/{})", o.shard_index, o.shard_count) : "");
   fmt::print(stderr, "rths: results in {}\n", s.complete ? s.output.string() : journal_path(s.output).string());
   return s.complete ? 0 : 4;
@@ -91,8 +99,11 @@ Command add_run_command(CLI::App& app) {
       "Run a robustness study (TOML, see docs/study-format.md) on all cores; write every run's J1-J9 to "
       "one HDF5 file. Re-running the same command resumes an interrupted study. Under mpirun, each rank "
       "runs a shard and rank 0 merges them.\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops after the commit in progress and says how many runs are committed. "
+      "A second rths run of the same study and output is refused while the first runs.\n"
       "Exit status: 0 complete, 1 a failure while running (the message says where; the journal keeps every "
-      "committed run: re-run to resume), 2 bad input, 4 stopped early.");
+      "committed run: re-run to resume), 2 bad input (or the study is already running), 4 stopped early, "
+      "130 interrupted by SIGINT, 143 by SIGTERM.");
   sub->add_option("study", args->study, "Study file (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
       ->check(CLI::Range(0, 4096));

@@ -20,9 +20,11 @@
 #include "rths/io/progress_display.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
+#include "rths/io/run_lock.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/version.hpp"
 #include "util/utc_time.hpp"
+#include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
 
 namespace rths {
@@ -352,6 +354,7 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
 /// is rethrown as std::runtime_error saying where it happened.
 void simulate_pending(const Campaign& campaign, const CampaignRunOptions& options, ResumeState& state,
                       RunJournal& journal, CampaignRunSummary& summary, bool& stopped_early) {
+  bool interrupted = false;
   ProgressDisplay progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done, "runs");
   WorkerChannel channel;
   channel.queue.set_capacity(4096);
@@ -376,6 +379,10 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
     channel.queue.pop(r);
     if (r.run_index == WorkerChannel::kEndMarker) break;
     if (!main_failure.empty() || stopped_early) continue;  // drain, so that no worker blocks on a full queue
+    if (!interrupted && interruption::requested()) {  // Ctrl-C, or a scheduler's SIGTERM
+      interrupted = true;
+      channel.cancel = true;  // batches in flight finish; their results are committed below
+    }
     try {
       batch.push_back(std::move(r));
       if (batch.size() >= options.batch_runs ||
@@ -403,6 +410,11 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
       main_failure = e.what();
     }
   }
+  // A signal after the last result still stops before the results file is written.
+  if (main_failure.empty() && !stopped_early && (interrupted || interruption::requested())) {
+    summary.interrupted_by_signal = interruption::signal_number();
+    stopped_early = true;
+  }
   const std::string failure = !main_failure.empty() ? main_failure : channel.failure;
   if (!failure.empty()) {
     throw std::runtime_error(fmt::format("{}; the {} runs committed so far are kept in '{}': fix the cause and re-run "
@@ -428,9 +440,11 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
 
   const std::optional<ResultsFile> previous = previous_results(study, summary.output, options);
   std::error_code ec;
-  if (options.overwrite) std::filesystem::remove(journal_file, ec);
-  remove_stale_temporaries(summary.output);
   if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
+  // One process at a time per results file, from here to the end (released however it ends).
+  RunLock lock(journal_file);
+  if (options.overwrite) lock.truncate();
+  remove_stale_temporaries(summary.output);
 
   std::vector<JournalRecord> journaled;
   RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled,

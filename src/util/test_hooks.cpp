@@ -1,5 +1,8 @@
 #include "util/test_hooks.hpp"
 
+#include "util/interruption.hpp"
+
+#include <time.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -35,7 +38,13 @@ void hold_point(std::string_view point) {
   if (const char* notify = env("RTHS_TEST_HOLD_NOTIFY")) {
     std::ofstream(notify) << ::getpid() << ' ' << point << '\n';
   }
-  for (;;) ::pause();  // until a signal ends the process
+  // Until a signal ends the process, or SIGINT/SIGTERM asks the command to stop (it then
+  // finishes the work in progress: the interruption tests aim their signal this way). The flag
+  // is polled: the signal may be handled on any of the process's threads, not this one.
+  while (!interruption::requested()) {
+    const timespec nap{0, 10'000'000};  // 10 ms
+    ::nanosleep(&nap, nullptr);
+  }
 }
 
 void fault_point(std::string_view point) {

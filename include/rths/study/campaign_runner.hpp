@@ -39,10 +39,16 @@ struct CampaignRunSummary {
   std::uint64_t runs_not_ok = 0;        ///< over all runs: force limit, diverged or error
   double seconds = 0.0;
   bool complete = false;
+  /// SIGINT or SIGTERM stopped the run (after the commit in progress); 0 otherwise.
+  int interrupted_by_signal = 0;
   std::filesystem::path output;
 };
 
-/// Throws InputError when `output` holds another study's results and overwrite is off.
+/// Throws InputError when `output` holds another study's results and overwrite is off, or when
+/// another process is running a study into `output` (RunLock). When the process has installed
+/// the interruption handlers (util/interruption.hpp), SIGINT or SIGTERM stop the run after the
+/// commit in progress: every received result is committed, no results file is written, and the
+/// summary says which signal it was.
 CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptions& options);
 
 /// The journal that goes with a results file: "<output>.journal".
