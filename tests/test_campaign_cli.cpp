@@ -39,14 +39,20 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+/// Runs `study` uninterrupted into dir/ref.h5 and exports it to dir/ref.csv, the reference of
+/// the interrupted runs.
+void write_reference_csv(const rths::test::TempDir& dir, const std::string& study) {
+  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
+  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+}
+
 }  // namespace
 
 TEST_CASE("kill -9 during a campaign loses nothing committed, and re-running resumes to identical results") {
   rths::test::TempDir dir;
   std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
   const std::string study = (dir.path() / "study.toml").string();
-  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
-  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+  write_reference_csv(dir, study);
 
   const auto out = dir.path() / "killed.h5";
   const auto journal = dir.path() / "killed.h5.journal";
@@ -72,8 +78,7 @@ TEST_CASE("SIGINT and SIGTERM stop rths run after the commit in progress, say wh
   rths::test::TempDir dir;
   std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
   const std::string study = (dir.path() / "study.toml").string();
-  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
-  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+  write_reference_csv(dir, study);
   for (const int signal : {SIGINT, SIGTERM}) {
     INFO("signal " << signal);
     const auto out = dir.path() / fmt::format("sig{}.h5", signal);
@@ -111,8 +116,7 @@ TEST_CASE("a second rths run of a running study is refused, naming the first, an
   rths::test::TempDir dir;
   std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 15, 8.0);
   const std::string study = (dir.path() / "study.toml").string();
-  REQUIRE(run_cli("run " + study + " --threads 2 --progress none --output " + (dir.path() / "ref.h5").string()) == 0);
-  REQUIRE(run_cli("export " + (dir.path() / "ref.h5").string() + " -o " + (dir.path() / "ref.csv").string()) == 0);
+  write_reference_csv(dir, study);
   const auto out = dir.path() / "twice.h5";
   const auto notify = dir.path() / "held";
   const std::vector<std::string> args = {"run", study, "--threads", "2", "--progress", "none", "--batch-runs", "8",
