@@ -8,6 +8,7 @@
 # Usage: latex_test.sh RTHS_EXECUTABLE
 set -euo pipefail
 rths=$1
+data=$(cd "$(dirname "$0")/../data/benchmark" && pwd)
 for tool in pdflatex pdftotext; do
   command -v "$tool" > /dev/null || { echo "latex test: $tool missing (scripts/install-deps.sh installs TeX Live and poppler-utils)" >&2; exit 1; }
 done
@@ -62,6 +63,22 @@ validation_samples = 4
 lower = 1.0
 upper = 6.0
 TOML
+# At a study's scale (1,000 plants, so p-values far below any test's precision) on the first 8 s
+# of El Centro (its first 5 s are zeros; a few seconds to run): the paired comparison must still fit the page.
+awk -F, 'NR == 1 || $1 <= 8.0' "$data/el_centro_1940.csv" > quake8s.csv
+cat > scale.toml <<'TOML'
+name = "latex_scale"
+seed = 6
+samples = 1000
+cases = [1, 2, 3, 4]
+motions = ["quake8s.csv"]
+output = "scale.h5"
+[controllers.SMC]
+type = "smc"
+[controllers.PI-P]
+type = "pi-p"
+TOML
+"$rths" run scale.toml --progress none > /dev/null
 "$rths" run grid.toml --progress none > /dev/null
 "$rths" run saltelli.toml --progress none > /dev/null
 "$rths" tune tune.toml --progress none --output tune.h5 > /dev/null
@@ -69,6 +86,7 @@ TOML
 mkdir tex
 "$rths" summary grid.h5 --format latex > tex/summary.tex
 "$rths" summary grid.h5 --format latex --compare SMC,PI_P+soft --threshold J4=10 --threshold J1=5 > tex/summary-compare-threshold.tex
+"$rths" summary scale.h5 --format latex --compare SMC,PI-P --threshold J4=10 > tex/summary-scale-compare.tex
 "$rths" sensitivity saltelli.h5 --format latex --bootstrap 50 > tex/sensitivity-saltelli.tex
 "$rths" sensitivity grid.h5 --format latex --bootstrap 50 > tex/sensitivity-grid.tex
 # The report's tables (its figures are the analysis tests' business: --no-figures).

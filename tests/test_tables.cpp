@@ -221,3 +221,20 @@ TEST_CASE("exceedance counts runs above the threshold, and runs that did not fin
   CHECK_THROWS_WITH(parse_threshold("J4=ten"), Catch::Contains("not a finite number"));
   CHECK_THROWS_WITH(parse_threshold("J4"), Catch::Contains("expected J<1-9>=<value>"));
 }
+
+TEST_CASE("p-values below 1e-16 print as a bound, and CSV keeps the value") {
+  // 3.33e-165 (a Wilcoxon test over 1,000 pairs) is no precision any test statistic supports,
+  // and its $3.33\cdot 10^{-165}$ made the comparison table overflow the page.
+  const Cell tiny = Cell::p_value(3.33e-165);
+  CHECK(tiny.display(TableFormat::kText) == "< 1e-16");
+  CHECK(tiny.display(TableFormat::kMarkdown) == "< 1e-16");
+  CHECK(tiny.display(TableFormat::kLatex) == "$<10^{-16}$");
+  CHECK(std::bit_cast<std::uint64_t>(std::strtod(tiny.display(TableFormat::kCsv).c_str(), nullptr)) ==
+        std::bit_cast<std::uint64_t>(3.33e-165));
+  CHECK(Cell::p_value(0.0).display(TableFormat::kText) == "< 1e-16");
+  const Cell small = Cell::p_value(2.5e-7);
+  CHECK(small.display(TableFormat::kText) == "2.50e-07");
+  CHECK(small.display(TableFormat::kLatex) == "$2.50\\cdot 10^{-7}$");
+  CHECK(Cell::p_value(1e-16).display(TableFormat::kText) == "1.00e-16");
+  CHECK(Cell::p_value(std::nan("")).display(TableFormat::kText) == "nan");
+}

@@ -283,8 +283,11 @@ std::string Cell::display(TableFormat format) const {
     case Kind::kLatex: return text;
     case Kind::kCount: return std::to_string(count);
     case Kind::kNumber:
-      if (latex) return latex_number(value, digits, scientific) + note(latex_note);
       if (format == TableFormat::kCsv) return exact(value);
+      if (scientific && value >= 0.0 && value < kPValueFloor) {
+        return (latex ? std::string("$<10^{-16}$") + note(latex_note) : std::string("< 1e-16"));
+      }
+      if (latex) return latex_number(value, digits, scientific) + note(latex_note);
       return scientific && std::isfinite(value) ? fmt::format("{:.2e}", value) : fixed(value, digits);
     case Kind::kPlusMinus:
       if (latex) {

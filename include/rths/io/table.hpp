@@ -22,6 +22,9 @@ namespace rths {
 enum class TableFormat { kText, kMarkdown, kCsv, kLatex, kJson };
 std::optional<TableFormat> parse_table_format(std::string_view s);  // text md csv latex json
 
+/// The smallest p-value tables print as a number (statistics packages' convention).
+inline constexpr double kPValueFloor = 1e-16;
+
 /// One cell: a text, a number, a count, or a mean ± spread pair (kLatex: markup the LaTeX
 /// layout composes, e.g. an interval "[low, high]").
 struct Cell {
@@ -39,7 +42,10 @@ struct Cell {
   Cell(std::string s) : text(std::move(s)) {}  // NOLINT: text cells from strings
   Cell(const char* s) : text(s) {}            // NOLINT
   static Cell number(double v, int digits = 3);
-  static Cell p_value(double p);  ///< a probability in scientific notation, 2 decimals
+  /// A probability in scientific notation, 2 decimals; below kPValueFloor it shows as
+  /// "< 1e-16" (text, Markdown) or $<10^{-16}$ (LaTeX): no test statistic supports more
+  /// precision than that. CSV and JSON keep the value.
+  static Cell p_value(double p);
   static Cell integer(std::int64_t n);
   static Cell plus_minus(double mean, double spread, int digits);
 
