@@ -304,3 +304,33 @@ TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and 
   CHECK(rths::test::wait_exit(fourth) == 2);
   CHECK_THAT(rths::test::slurp(log3), Contains("holds the tuning of another study"));
 }
+
+TEST_CASE("the best study keeps multi-line arrays whose lines start with a bracket, and drops exactly the tune tables") {
+  // A line-by-line reading took "  [1.0, 2.0]," for a table header: inside [tune] it ended the
+  // table early and left the rest of the array behind; before the first table it put `output`
+  // in the middle of the array.
+  const std::string text =
+      "name = \"s\"\n"
+      "cases = [\n  1,\n  2,\n]\n"
+      "note = '''\n[tune]\nnot a header: a multi-line string'''\n"
+      "output = \"old.h5\"\n"
+      "[controllers.A]\ntype = \"blocks\"\n"
+      "a = [\n  [-1.0, 0.0],  # a row\n  [0.0, -2.0],\n]\n"
+      "[tune]\ncontroller = \"A\"\n"
+      "grid = [\n  [1.0, 2.0],\n  [3.0, \"]\"],\n]\n"
+      "objective = \"p95(J4)\"\n"
+      "[tune.parameters.kp]\nlower = 1.0\nupper = 2.0\n"
+      "[controllers.B]\ntype = \"pi-p\"\nrows = [\n  [5.0],\n]\n";
+  const std::string out = rths::study_text_without_tune(text, "output = \"new.h5\"");
+  CHECK(out ==
+        "name = \"s\"\n"
+        "cases = [\n  1,\n  2,\n]\n"
+        "note = '''\n[tune]\nnot a header: a multi-line string'''\n"
+        "output = \"new.h5\"\n"
+        "[controllers.A]\ntype = \"blocks\"\n"
+        "a = [\n  [-1.0, 0.0],  # a row\n  [0.0, -2.0],\n]\n"
+        "[controllers.B]\ntype = \"pi-p\"\nrows = [\n  [5.0],\n]\n");
+  // Without an output key, it goes before the first table.
+  CHECK(rths::study_text_without_tune("name = \"s\"\nm = [\n  [1],\n]\n[controllers.A]\ntype = \"pi-p\"\n", "output = \"o.h5\"") ==
+        "name = \"s\"\nm = [\n  [1],\n]\noutput = \"o.h5\"\n[controllers.A]\ntype = \"pi-p\"\n");
+}

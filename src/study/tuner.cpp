@@ -546,51 +546,89 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   return f;
 }
 
-std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output) {
-  if (!study.tune) throw std::logic_error("best_study_text: the study has no [tune]");
+namespace {
+
+/// Tracks where a TOML text's lines stand: a line starts a table header only at the top level,
+/// not inside a multi-line array or inline table (whose continuation lines may start with '[')
+/// nor inside a multi-line string.
+class TomlLineScanner {
+ public:
+  /// True when the next line starts outside any value (a header or key may begin there).
+  bool at_top_level() const { return depth_ == 0 && !in_multiline_string_; }
+
+  /// Moves past one line.
+  void feed(const std::string& line) {
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (in_multiline_string_) {
+        if (line.compare(i, 3, delimiter_) == 0) {
+          in_multiline_string_ = false;
+          i += 2;
+        } else if (delimiter_ == "\"\"\"" && line[i] == '\\') {
+          ++i;
+        }
+        continue;
+      }
+      const char c = line[i];
+      if (c == '#') return;  // a comment to the end of the line
+      if (c == '"' || c == '\'') {
+        const std::string triple(3, c);
+        if (line.compare(i, 3, triple) == 0) {
+          in_multiline_string_ = true;
+          delimiter_ = triple;
+          i += 2;
+          continue;
+        }
+        for (++i; i < line.size() && line[i] != c; ++i) {  // a one-line string
+          if (c == '"' && line[i] == '\\') ++i;
+        }
+        continue;
+      }
+      if (c == '[' || c == '{') ++depth_;
+      if ((c == ']' || c == '}') && depth_ > 0) --depth_;
+    }
+  }
+
+  /// Table headers ("[a]", "[[a.b]]") are not values: a header line leaves the depth at 0.
+  void reset_depth() { depth_ = 0; }
+
+ private:
+  int depth_ = 0;
+  bool in_multiline_string_ = false;
+  std::string delimiter_;
+};
+
+/// The name of a table header line's first key ("[tune.parameters.kp]" → "tune").
+std::string header_table_name(const std::string& line, std::size_t first) {
+  std::string name = line.substr(first);
+  name.erase(0, name.find_first_not_of("[ \t"));
+  return name.substr(0, name.find_first_of(".] \t"));
+}
+
+/// True for a top-level `output = ...` line.
+bool is_output_key(const std::string& line, std::size_t first) {
+  if (line.compare(first, 6, "output") != 0) return false;
+  const auto next = line.find_first_not_of(" \t", first + 6);
+  return next != std::string::npos && line[next] == '=';
+}
+
+/// A parameter's value as TOML (paths absolute, so that the best study reads from anywhere).
+std::string toml_parameter_value(const ControllerParameters::Value* v, const ParameterInfo* info) {
+  if (const auto* d = std::get_if<double>(v)) return toml_double(*d);
+  if (const auto* i = std::get_if<long long>(v)) return std::to_string(*i);
+  if (const auto* b = std::get_if<bool>(v)) return *b ? "true" : "false";
+  if (const auto* str = std::get_if<std::string>(v)) {
+    return toml_string(info && info->kind == ParameterKind::kPath ? std::filesystem::absolute(*str).string() : *str);
+  }
+  return "";
+}
+
+/// Step 2: the tuned entry's table, with a comment saying where it came from.
+std::string tuned_entry_text(const Study& study, const TuneFile& tuning) {
   const TuneSpec& t = *study.tune;
   const ControllerEntry& entry = study.controllers.at(t.controller_index);
   const TuneEvaluation& best = tuning.best_evaluation();
-
-  // 1. The text without the [tune] tables (a table runs from its header to the next header),
-  //    with `output` replaced (or added before the first table).
-  std::vector<std::string> lines;
-  {
-    std::istringstream in(study.text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-  }
-  std::vector<std::string> kept;
-  bool in_tune = false, seen_header = false, output_set = false;
-  const std::string output_line = "output = " + toml_string(output.string()) + "  # set by rths tune";
-  for (const auto& line : lines) {
-    const auto first = line.find_first_not_of(" \t");
-    const bool header = first != std::string::npos && line[first] == '[';
-    if (header) {
-      std::string name = line.substr(first);
-      name.erase(0, name.find_first_not_of("[ \t"));
-      name = name.substr(0, name.find_first_of(".] \t"));
-      if (!seen_header && !output_set) kept.push_back(output_line);
-      seen_header = output_set = true;
-      in_tune = name == "tune" || name == "\"tune\"";
-    }
-    if (in_tune) continue;
-    if (!seen_header && first != std::string::npos && line.compare(first, 6, "output") == 0 &&
-        line.find_first_not_of(" \t", first + 6) != std::string::npos &&
-        line[line.find_first_not_of(" \t", first + 6)] == '=') {
-      kept.push_back(output_line);
-      output_set = true;
-      continue;
-    }
-    kept.push_back(line);
-  }
-  if (!output_set) kept.insert(kept.begin(), output_line);
-  while (!kept.empty() && kept.back().find_first_not_of(" \t\r") == std::string::npos) kept.pop_back();
-
-  // 2. The tuned entry, after the others.
   const ControllerSpec spec = tuned_spec(study, best.parameters);
-  std::string text;
-  for (const auto& line : kept) text += line + "\n";
-  text += fmt::format(
+  std::string text = fmt::format(
       "\n# Added by rths tune (rths {}, {}): '{}' tuned for {} over {} plants x {} cases x {} motions;\n"
       "# evaluation {} of {} ({}), objective {}{}.\n",
       tuning.rths_version, tuning.created_utc, entry.label, tuning.objective, tuning.samples, tuning.cases.size(),
@@ -610,19 +648,19 @@ std::string best_study_text(const Study& study, const TuneFile& tuning, const st
   }
   const ControllerType* type = spec.plugin.empty() ? find_controller_type(spec.type) : nullptr;
   for (const auto& name : spec.parameters.names()) {
-    const ControllerParameters::Value* v = spec.parameters.value(name);
     const ParameterInfo* info = type ? type->parameters.find(name) : nullptr;
-    std::string value;
-    if (const auto* d = std::get_if<double>(v)) value = toml_double(*d);
-    else if (const auto* i = std::get_if<long long>(v)) value = std::to_string(*i);
-    else if (const auto* b = std::get_if<bool>(v)) value = *b ? "true" : "false";
-    else if (const auto* str = std::get_if<std::string>(v)) {
-      value = toml_string(info && info->kind == ParameterKind::kPath ? std::filesystem::absolute(*str).string() : *str);
-    }
-    text += toml_key(name) + " = " + value + "\n";
+    text += toml_key(name) + " = " + toml_parameter_value(spec.parameters.value(name), info) + "\n";
   }
+  return text;
+}
 
-  // 3. Read back as rths run will: the tuned entry must carry the best parameters' exact bits.
+/// Step 3: reads `text` back as rths run will; the tuned entry must carry the best parameters'
+/// exact bits.
+void check_best_study(const Study& study, const TuneFile& tuning, const std::string& text,
+                      const std::filesystem::path& output) {
+  const TuneSpec& t = *study.tune;
+  const ControllerEntry& entry = study.controllers.at(t.controller_index);
+  const TuneEvaluation& best = tuning.best_evaluation();
   const Study check = Study::from_text(text, output.string() + " (best study)", study.path.parent_path());
   const auto it = std::find_if(check.controllers.begin(), check.controllers.end(),
                                [&](const ControllerEntry& e) { return e.label == tuned_label(entry.label); });
@@ -633,6 +671,47 @@ std::string best_study_text(const Study& study, const TuneFile& tuning, const st
     same = d && std::memcmp(d, &best.parameters[i], sizeof(double)) == 0;
   }
   if (!same) throw std::runtime_error("rths tune: the best study's text does not read back to the tuned parameters");
+}
+
+}  // namespace
+
+std::string study_text_without_tune(const std::string& study_text, const std::string& output_line) {
+  std::vector<std::string> kept;
+  bool in_tune = false, seen_header = false, output_set = false;
+  TomlLineScanner scanner;
+  std::istringstream in(study_text);
+  for (std::string line; std::getline(in, line);) {
+    const auto first = line.find_first_not_of(" \t");
+    const bool top = scanner.at_top_level();
+    const bool header = top && first != std::string::npos && line[first] == '[';
+    scanner.feed(line);
+    if (header) {
+      scanner.reset_depth();
+      if (!seen_header && !output_set) kept.push_back(output_line);
+      seen_header = output_set = true;
+      const std::string name = header_table_name(line, first);
+      in_tune = name == "tune" || name == "\"tune\"";
+    }
+    if (in_tune) continue;
+    if (top && !seen_header && first != std::string::npos && is_output_key(line, first)) {
+      kept.push_back(output_line);
+      output_set = true;
+      continue;  // a one-line value: `output` is a string
+    }
+    kept.push_back(line);
+  }
+  if (!output_set) kept.insert(kept.begin(), output_line);
+  while (!kept.empty() && kept.back().find_first_not_of(" \t\r") == std::string::npos) kept.pop_back();
+  std::string text;
+  for (const auto& line : kept) text += line + "\n";
+  return text;
+}
+
+std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output) {
+  if (!study.tune) throw std::logic_error("best_study_text: the study has no [tune]");
+  const std::string output_line = "output = " + toml_string(output.string()) + "  # set by rths tune";
+  const std::string text = study_text_without_tune(study.text, output_line) + tuned_entry_text(study, tuning);
+  check_best_study(study, tuning, text, output);
   return text;
 }
 

@@ -62,6 +62,12 @@ CriteriaStatistics criteria_statistics(const std::vector<RunRecord>& runs);
 /// evaluation, bit for bit.
 std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output);
 
+/// The first step of best_study_text: a study's TOML text without its [tune] tables (a table runs
+/// from its header to the next header at the top level: continuation lines of multi-line arrays,
+/// which may start with '[', and multi-line strings are not headers), `output = ...` replaced by
+/// `output_line` or, if absent, added before the first table.
+std::string study_text_without_tune(const std::string& study_text, const std::string& output_line);
+
 /// The tuned entry's label: "<LABEL>-tuned".
 std::string tuned_label(const std::string& label);
 
