@@ -111,6 +111,7 @@ add_library(rths_core SHARED
   src/simulation/criteria.cpp
   src/io/run_journal.cpp
   src/io/run_lock.cpp
+  src/io/text_file.cpp
   src/io/results_file.cpp
   src/io/table.cpp
   src/study/distribution.cpp

@@ -186,15 +186,38 @@ TEST_CASE("a full disk gives a clear error and leaves the existing results file 
           out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const int code = wait_exit(pid);
-  CHECK(code != 0);
+  // Exit status 1 with the message: HDF5's clean-up at exit had crashed on the half-closed file
+  // (a segmentation fault, status 139, after the message).
+  CHECK(wait_exit(pid) == 1);
   CHECK_THAT(slurp(err), Catch::Contains("cannot write results file") && Catch::Contains("r.h5"));
   CHECK(slurp(out) == before);  // untouched
   CHECK_NOTHROW(ResultsFile::read(out));
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
-    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
-  }
+  const auto no_temporaries = [&] {
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+      CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+    }
+  };
+  no_temporaries();
   CHECK(std::filesystem::exists(journal_path(out)));  // the runs are kept for the next attempt
+  // With room again, the same command resumes from the journal and writes the file.
+  REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--output", out.string()})) == 0);
+  CHECK_FALSE(std::filesystem::exists(journal_path(out)));
+  CHECK(ResultsFile::read(out).complete);
+
+  // The other commands that write HDF5 files end the same way: rths merge of two shards, and
+  // rths export -o (CSV) too, each with status 1, its message and no temporary.
+  const auto s0 = dir.path() / "s0.h5", s1 = dir.path() / "s1.h5";
+  REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--shard", "0/2", "--output", s0.string()})) == 0);
+  REQUIRE(wait_exit(spawn({"run", study, "--progress", "none", "--shard", "1/2", "--output", s1.string()})) == 0);
+  const auto merged = dir.path() / "merged.h5";
+  CHECK(wait_exit(spawn({"merge", merged.string(), s0.string(), s1.string(), "--study", study}, {}, 200'000, err)) == 1);
+  CHECK_THAT(slurp(err), Catch::Contains("merged.h5"));
+  CHECK_FALSE(std::filesystem::exists(merged));
+  const auto csv = dir.path() / "runs.csv";
+  CHECK(wait_exit(spawn({"export", out.string(), "-o", csv.string()}, {}, 2'000, err)) == 1);
+  CHECK_THAT(slurp(err), Catch::Contains("cannot write export") && Catch::Contains("runs.csv"));
+  CHECK_FALSE(std::filesystem::exists(csv));  // no half-written CSV (it had left 2,048 bytes)
+  no_temporaries();
 }
 
 TEST_CASE("a read-only output path gives a clear error") {

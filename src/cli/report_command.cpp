@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/io/text_file.hpp"
 #include "rths/study/results_so_far.hpp"
 #include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
@@ -53,11 +54,7 @@ std::string quote(const std::string& s) {
   return out + "'";
 }
 
-void write_file(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  if (!out) throw InputError("cannot write '" + p.string() + "'");
-}
+void write_file(const std::filesystem::path& p, const std::string& text) { write_text_file(p, text, "report file"); }
 
 /// Runs an analysis script; on failure, InputError with the script's own last lines of error
 /// output. Only a missing module is reported as missing packages.

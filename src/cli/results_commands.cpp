@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/io/text_file.hpp"
 #include "rths/study/results_so_far.hpp"
 #include "rths/study/sensitivity.hpp"
 #include "rths/study/summary.hpp"
@@ -60,10 +61,7 @@ int run_export(const ExportArgs& a) {
   if (a.output.empty()) {
     fmt::print("{}", csv);
   } else {
-    std::FILE* f = std::fopen(a.output.c_str(), "w");
-    if (!f) throw InputError("cannot write '" + a.output + "'");
-    const bool ok = std::fwrite(csv.data(), 1, csv.size(), f) == csv.size();
-    if (std::fclose(f) != 0 || !ok) throw InputError("cannot write '" + a.output + "'");
+    write_text_file(a.output, csv, "export");
   }
   return 0;
 }

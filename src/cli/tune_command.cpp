@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/io/text_file.hpp"
 #include "rths/study/tune_summary.hpp"
 #include "rths/study/tuner.hpp"
 
@@ -41,18 +42,7 @@ void write_best_study(const Study& study, const TuneFile& tuning, const std::fil
   const std::filesystem::path results_dir = study.output.parent_path();
   const std::filesystem::path results = results_dir / (path.stem().string() + ".h5");
   const std::string text = best_study_text(study, tuning, results);
-  const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError("cannot write '" + path.string() + "'");
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  write_text_file(path, text, "best study");
   fmt::print(stderr, "rths: best study in {} (entry [controllers.\"{}\"]); run it with: rths run {}\n", path.string(),
              tuned_label(tuning.controller), path.string());
 }

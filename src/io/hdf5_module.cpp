@@ -22,6 +22,13 @@
 namespace rths::h5 {
 namespace {
 
+/// HDF5's clean-up at exit is turned off when the module loads, before any HDF5 call (even the
+/// flag macros such as H5F_ACC_RDONLY call H5open). rths closes every file it writes explicitly
+/// and checks the result (close_file); when that fails (a full disk), HDF5 keeps the file half
+/// closed, and its clean-up at exit tried to flush it again and crashed (H5F__close_cb from
+/// H5_term_library: a segmentation fault after the error message).
+[[maybe_unused]] const bool kNoCleanUpAtExit = H5dont_atexit() >= 0;
+
 /// Turns off HDF5's printing of its error stack; rths reports errors itself.
 void silence_hdf5() {
   static const bool done = [] {
