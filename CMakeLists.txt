@@ -93,6 +93,7 @@ add_library(rths_core SHARED
   src/model/ground_motion.cpp
   src/model/reference_response.cpp
   src/plant/plant_parameters.cpp
+  src/plant/plant_parameter_schema.cpp
   src/control/tustin_filter.cpp
   src/control/kalman_gain.cpp
   src/control/pi_p_controller.cpp
@@ -193,6 +194,7 @@ add_executable(rths
   src/cli/merge_command.cpp
   src/cli/report_command.cpp
   src/cli/controllers_command.cpp
+  src/cli/parameters_command.cpp
   src/cli/tune_command.cpp
   src/cli/mpi_loader.cpp
 )

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Each criterion against the uncertain plant parameters (a3, beta1, beta2, k_e): one figure per
+"""Each criterion against the study's varying plant parameters (as the results file lists them,
+with their symbols and units): one figure per
 J and motion, one row per controller, one column per parameter; points are samples (coloured by
 case), the nominal plant is a black cross; runs that did not finish ok are marked apart.
 
@@ -11,7 +12,7 @@ import sys
 import numpy as np
 
 import figure_style as style
-from rths_io import CRITERIA, PARAMETER_LABELS, criterion_label
+from rths_io import CRITERIA, criterion_label
 
 
 def scatter_figure(results, criterion, motion=None):
@@ -53,7 +54,7 @@ def scatter_figure(results, criterion, motion=None):
                 if nom.any():
                     ax.plot(x_all[nom], y[nom], "kx", markersize=4, gid="nominal:%s:%s:%s:%s" % (c, k, motion, p))
             if ci == nc - 1:
-                ax.set_xlabel(PARAMETER_LABELS.get(p, p))
+                ax.set_xlabel(results.parameter_labels.get(p, p))
             if pi == 0:
                 ax.set_ylabel("%s\n%s" % (c, criterion_label(criterion)))
         if params:

@@ -7,17 +7,19 @@ import numpy as np
 
 CRITERIA = ["J%d" % j for j in range(1, 10)]
 UNITS = {"J1": "ms"}
-PARAMETER_LABELS = {
-    "a3": r"$a_3$ (1/s)",
-    "beta1": r"$\beta_1$ (1/s)",
-    "beta2": r"$\beta_2$ (1/s$^2$)",
-    "ke": r"$k_e$ (N/m)",
-}
 
 
 def criterion_label(name):
     """'J4' -> 'J4 (%)', 'J1' -> 'J1 (ms)'."""
     return "%s (%s)" % (name, UNITS.get(name, "%"))
+
+
+def _latex_unit(unit):
+    """'1/s^2' -> '1/s$^2$' for matplotlib's mathtext."""
+    if "^" in unit:
+        base, power = unit.split("^", 1)
+        return "%s$^{%s}$" % (base, power)
+    return unit
 
 
 def _strings(dataset):
@@ -41,6 +43,12 @@ class Results:
             self.cases = _strings(f["index/cases"])
             self.motions = _strings(f["index/motions"])
             self.parameter_names = _strings(f["index/parameters"])
+            units = _strings(f["index/parameter_units"])
+            # The symbols are in files of rths 0.3 and later; older files are labelled by name.
+            symbols = _strings(f["index/parameter_symbols"]) if "index/parameter_symbols" in f else self.parameter_names
+            self.parameter_labels = {
+                p: "%s (%s)" % (sym, _latex_unit(u)) for p, sym, u in zip(self.parameter_names, symbols, units)
+            }
             self.parameters = {p: f["samples/" + p][()] for p in self.parameter_names}
             self.nominal = f["samples/nominal"][()].astype(bool)
             self.runs = {}

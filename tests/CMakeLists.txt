@@ -37,6 +37,7 @@ add_executable(rths_tests
   test_mat_file_check.cpp
   test_tables.cpp
   test_blocks.cpp
+  test_plant_parameters.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

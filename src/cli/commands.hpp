@@ -18,6 +18,7 @@ Command add_merge_command(CLI::App& app);
 Command add_sensitivity_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
 Command add_controllers_command(CLI::App& app);
+Command add_parameters_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
 
 /// Validator: the option's value must parse as a finite number.

@@ -168,7 +168,7 @@ int run_report(const ReportArgs& a) {
                "mean against the number of samples (was N enough?)\n";
     }
     index += "- `figures/box_J*.{png,pdf}`, `figures/ecdf_J*`: distributions of each criterion, nominal plant marked\n"
-             "- `figures/parameters_J*`: each criterion against a3, beta1, beta2, k_e\n"
+             "- `figures/parameters_J*`: each criterion against each varying plant parameter\n"
              "- `figures/<controller>_<case>_<motion>_sample_<i>_*`: kept time histories (floors, tracking, SMC)\n";
   }
   write_file(out / "README.md", index);

@@ -122,7 +122,8 @@ Command add_export_command(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* sub = app.add_subcommand(
       "export",
-      "One row per run: sample,controller,case,motion,a3,beta1,beta2,ke,J1..J9,status, sorted by sample, "
+      "One row per run: sample,controller,case,motion, the study's plant parameters (a3,beta1,beta2,ke, then any "
+      "optional one it samples; `rths parameters`), J1..J9,status, sorted by sample, "
       "controller, case, motion; numbers round-trip exactly.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
   sub->add_option("--format", args->format, "csv")->capture_default_str()->check(CLI::IsMember({"csv"}));

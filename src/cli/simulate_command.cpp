@@ -1,7 +1,9 @@
 // `rths simulate`: one virtual RTHS run, its J1–J9, and optionally its time histories.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fmt/core.h>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -10,6 +12,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
+#include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/io/history_writer.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/study/campaign.hpp"
@@ -41,7 +44,9 @@ struct SimulateArgs {
   std::string case_name = "1";
   std::string motion = "el-centro";
   double intensity = 0.4;
-  std::optional<double> a3, beta1, beta2, ke, plant_gain, kalman_q;
+  /// --a3, --beta1, --beta2, --ke, --me, ...: one flag per declared plant parameter.
+  std::map<std::string, std::optional<double>> plant_values;
+  std::optional<double> plant_gain, kalman_q;
   std::vector<std::string> params;
   std::string fidelity = "exact";
   std::string tracking = "measured";
@@ -59,9 +64,11 @@ void print_text(const SimulationResult& r, const RunMetadata& m) {
   fmt::print("controller {}  case {}  motion {} (intensity {})  fidelity {}  tracking {}\n",
              m.controller, m.case_name, m.motion, m.intensity, to_string(m.fidelity),
              to_string(m.tracking_signal));
-  fmt::print("plant: a3 = {} 1/s, beta1 = {} 1/s, beta2 = {} 1/s^2, ke = {} N/m, gain = {}\n",
-             m.plant.a3_per_s, m.plant.beta1_per_s, m.plant.beta2_per_s2,
-             m.plant.specimen_stiffness_N_per_m, m.plant.command_gain);
+  std::string plant;
+  for (const auto& p : plant_parameter_schema()) {
+    plant += fmt::format("{}{} = {} {}", plant.empty() ? "" : ", ", p.name, p.value_in(m.plant), p.unit);
+  }
+  fmt::print("plant: {}, gain = {}\n", plant, m.plant.command_gain);
   fmt::print("status: {}{}{}\n", to_string(r.status), r.message.empty() ? "" : ": ", r.message);
   fmt::print("force saturated: {}  (peak actuator force {:.1f} N)\n", r.force_saturated ? "yes" : "no",
              r.peak_force_N);
@@ -91,10 +98,7 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
   out["fidelity"] = to_string(m.fidelity);
   out["tracking_signal"] = to_string(m.tracking_signal);
   out["seed"] = m.noise_key.seed;
-  out["a3"] = m.plant.a3_per_s;
-  out["beta1"] = m.plant.beta1_per_s;
-  out["beta2"] = m.plant.beta2_per_s2;
-  out["ke"] = m.plant.specimen_stiffness_N_per_m;
+  for (const auto& p : plant_parameter_schema()) out[p.name] = p.value_in(m.plant);
   out["plant_gain"] = m.plant.command_gain;
   fmt::print("{}\n", out.dump(2));
 }
@@ -113,7 +117,8 @@ int report_run(const SimulateArgs& a, const Scenario& scenario, const Simulation
 /// Replays one run of a study exactly as the campaign ran it.
 int replay_study_run(const SimulateArgs& a) {
   // Everything but the labels comes from the study: refuse options that would be ignored.
-  const bool overridden = a.a3 || a.beta1 || a.beta2 || a.ke || a.plant_gain || a.kalman_q || a.lambda || a.eta ||
+  const bool plant_given = std::any_of(a.plant_values.begin(), a.plant_values.end(), [](const auto& v) { return v.second.has_value(); });
+  const bool overridden = plant_given || a.plant_gain || a.kalman_q || a.lambda || a.eta ||
                           a.kp || a.ki || !a.params.empty() || a.no_boundary_layer || a.no_noise ||
                           a.fidelity != "exact" || a.tracking != "measured" || a.intensity != 0.4 || a.seed != 1;
   if (overridden) {
@@ -229,12 +234,14 @@ int run_simulate(const SimulateArgs& a) {
   if (!tracking) throw InputError("--tracking-signal '" + a.tracking + "': expected measured or estimate");
 
   PlantParameters plant;
-  if (a.a3) plant.a3_per_s = *a.a3;
-  if (a.beta1) plant.beta1_per_s = *a.beta1;
-  if (a.beta2) plant.beta2_per_s2 = *a.beta2;
-  if (a.ke) plant.specimen_stiffness_N_per_m = *a.ke;
-  if (a.plant_gain) plant.command_gain = *a.plant_gain;
   std::string why;
+  for (const auto& p : plant_parameter_schema()) {
+    const auto it = a.plant_values.find(p.name);
+    if (it == a.plant_values.end() || !it->second) continue;
+    if (!p.IsValidValue(*it->second, &why)) throw InputError("--" + p.name + ": " + why);
+    p.set_in(plant, *it->second);
+  }
+  if (a.plant_gain) plant.command_gain = *a.plant_gain;
   if (!plant.IsValid(&why)) throw InputError(why);
 
   const ControllerSpec spec = controller_spec(a);
@@ -277,10 +284,11 @@ Command add_simulate_command(CLI::App& app) {
                   "two columns time s, accel m/s^2; .AT2 PEER NGA in g; .mat 2xN)")->capture_default_str();
   sub->add_option("--intensity", args->intensity, "Scale factor on the record (dimensionless)")
       ->capture_default_str()->check(finite_number());
-  sub->add_option("--a3", args->a3, "Actuator pole a3, 1/s (nominal 3.3)")->check(finite_number());
-  sub->add_option("--beta1", args->beta1, "Servo-valve beta1, 1/s (nominal 425)")->check(finite_number());
-  sub->add_option("--beta2", args->beta2, "Servo-valve beta2, 1/s^2 (nominal 9.9976e4)")->check(finite_number());
-  sub->add_option("--ke", args->ke, "Specimen stiffness k_e, N/m (nominal 1.19e6)")->check(finite_number());
+  for (const auto& p : plant_parameter_schema()) {  // `rths parameters` lists them
+    sub->add_option("--" + p.name, args->plant_values[p.name],
+                    fmt::format("Plant: {} {}, {} (nominal {})", p.description, p.symbol, p.unit, p.nominal))
+        ->check(finite_number());
+  }
   sub->add_option("--plant-gain", args->plant_gain, "Command gain of the plant (nominal 1.0261)")
       ->check(finite_number());
   sub->add_option("--fidelity", args->fidelity,

@@ -1,5 +1,7 @@
 #include "rths/io/history_writer.hpp"
 
+#include "rths/plant/plant_parameter_schema.hpp"
+
 #include <stdexcept>
 #include <system_error>
 #include <unistd.h>
@@ -25,10 +27,7 @@ void write_contents(h5::Id root, const Scenario& scenario, const SimulationResul
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(m.noise_key.seed));
   h5::write_attribute(root, "noise_stream", static_cast<std::int64_t>(m.noise_key.stream));
   h5::write_attribute(root, "dt_s", scenario.dt_s);
-  h5::write_attribute(root, "a3_per_s", m.plant.a3_per_s);
-  h5::write_attribute(root, "beta1_per_s", m.plant.beta1_per_s);
-  h5::write_attribute(root, "beta2_per_s2", m.plant.beta2_per_s2);
-  h5::write_attribute(root, "ke_N_per_m", m.plant.specimen_stiffness_N_per_m);
+  for (const auto& p : plant_parameter_schema()) h5::write_attribute(root, p.history_attribute, p.value_in(m.plant));
   h5::write_attribute(root, "plant_gain", m.plant.command_gain);
   h5::write_attribute(root, "status", std::string(to_string(result.status)));
   h5::write_attribute(root, "message", result.message);

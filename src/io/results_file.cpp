@@ -72,6 +72,9 @@ void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::Histor
     h5::Handle index = h5::create_group(root, "index");
     h5::write_string_vector(index.id(), "parameters", f.parameter_names, "uncertain plant parameters");
     h5::write_string_vector(index.id(), "parameter_units", f.parameter_units, "units of the parameters");
+    if (!f.parameter_symbols.empty()) {
+      h5::write_string_vector(index.id(), "parameter_symbols", f.parameter_symbols, "LaTeX symbols of the parameters");
+    }
     h5::write_string_vector(index.id(), "parameter_distributions", f.parameter_distributions, "how each was drawn");
     h5::write_string_vector(index.id(), "controllers", f.controllers, "controller labels, study order");
     h5::write_string_vector(index.id(), "controller_types", f.controller_types, "controller types");
@@ -256,6 +259,9 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.study_text = h5::read_string(root, "study");
     f.parameter_names = h5::read_string_vector(root, "index/parameters");
     f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
+    if (h5::exists(root, "index/parameter_symbols")) {
+      f.parameter_symbols = h5::read_string_vector(root, "index/parameter_symbols");
+    }
     f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
     f.controllers = h5::read_string_vector(root, "index/controllers");
     f.controller_types = h5::read_string_vector(root, "index/controller_types");

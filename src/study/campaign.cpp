@@ -5,17 +5,16 @@
 #include <string>
 
 #include "rths/error.hpp"
+#include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/batch.hpp"
 
 namespace rths {
 namespace {
 
 void set_parameter(PlantParameters& p, const std::string& name, double v) {
-  if (name == "a3") p.a3_per_s = v;
-  else if (name == "beta1") p.beta1_per_s = v;
-  else if (name == "beta2") p.beta2_per_s2 = v;
-  else if (name == "ke") p.specimen_stiffness_N_per_m = v;
-  else throw std::logic_error("unknown plant parameter " + name);
+  const PlantParameterInfo* info = find_plant_parameter(name);
+  if (!info) throw std::logic_error("unknown plant parameter " + name);
+  info->set_in(p, v);
 }
 
 }  // namespace
@@ -64,9 +63,11 @@ Campaign::Campaign(Study study)
   scenarios_ = std::make_unique<ScenarioSlot[]>(num_scenarios());
 }
 
-std::array<double, kNumUncertainParameters> Campaign::parameter_values(std::uint64_t sample) const {
+std::vector<double> Campaign::parameter_values(std::uint64_t sample) const {
   const auto& p = plant(sample);
-  return {p.a3_per_s, p.beta1_per_s, p.beta2_per_s2, p.specimen_stiffness_N_per_m};
+  std::vector<double> out;
+  for (const auto& spec : study_.parameters) out.push_back(find_plant_parameter(spec.name)->value_in(p));
+  return out;
 }
 
 NoiseKey Campaign::noise_key(const RunKey& k) const {

@@ -21,6 +21,7 @@
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
 #include "rths/io/run_lock.hpp"
+#include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/version.hpp"
 #include "util/utc_time.hpp"
@@ -65,6 +66,7 @@ ResultsFile results_skeleton(const Campaign& campaign) {
   for (const auto& p : s.parameters) {
     f.parameter_names.push_back(p.name);
     f.parameter_units.push_back(p.unit);
+    f.parameter_symbols.push_back(find_plant_parameter(p.name)->latex);
     f.parameter_distributions.push_back(p.distribution.describe());
   }
   for (const auto& c : s.controllers) {

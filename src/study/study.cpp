@@ -1,5 +1,7 @@
 #include "rths/study/study.hpp"
 
+#include "rths/plant/plant_parameter_schema.hpp"
+
 #include <algorithm>
 #include <fmt/core.h>
 #include <fstream>
@@ -83,11 +85,13 @@ bool valid_label(const std::string& s) {
   });
 }
 
+/// The benchmark's uncertain parameters with its distributions (rths/plant/plant_parameter_schema.hpp).
 std::vector<ParameterSpec> default_parameters() {
-  return {{"a3", "1/s", Distribution::normal(3.3, 1.3)},
-          {"beta1", "1/s", Distribution::normal(425.0, 3.3)},
-          {"beta2", "1/s^2", Distribution::normal(9.9976e4, 3.3e3)},
-          {"ke", "N/m", Distribution::normal(1.19e6, 5e4)}};
+  std::vector<ParameterSpec> out;
+  for (const auto& p : plant_parameter_schema()) {
+    if (p.in_benchmark()) out.push_back({p.name, p.unit, Distribution::normal(p.nominal, p.benchmark_std)});
+  }
+  return out;
 }
 
 Distribution read_distribution(const Reader& r, const toml::value& t, const std::string& where) {
@@ -532,12 +536,25 @@ void read_parameters(const Reader& r, const toml::value& root, const TopLevel& t
   s.parameters = default_parameters();
   if (const toml::value* v = r.find(root, "parameters")) {
     r.table(*v, "parameters");
-    r.check_keys(*v, {"a3", "beta1", "beta2", "ke"}, "parameters");
-    for (auto& p : s.parameters) {
-      if (const toml::value* t = r.find(*v, p.name)) {
-        r.table(*t, "parameters." + p.name);
-        p.distribution = read_distribution(r, *t, "parameters." + p.name);
-      }
+    std::set<std::string> known;
+    for (const auto& p : plant_parameter_schema()) known.insert(p.name);
+    r.check_keys(*v, known, "parameters");
+    // The benchmark's four keep their place; an optional parameter with a table joins after them,
+    // in the schema's order (so every existing study keeps its columns and samples).
+    for (const auto& info : plant_parameter_schema()) {
+      const toml::value* t = r.find(*v, info.name);
+      if (!t) continue;
+      if (!info.in_benchmark()) s.parameters.push_back({info.name, info.unit, Distribution::fixed(info.nominal)});
+      auto it = std::find_if(s.parameters.begin(), s.parameters.end(), [&](const ParameterSpec& p) { return p.name == info.name; });
+      r.table(*t, "parameters." + info.name);
+      it->distribution = read_distribution(r, *t, "parameters." + info.name);
+      const Distribution& d = it->distribution;
+      std::string why;
+      const bool bad_fixed = d.kind == Distribution::Kind::kFixed && !info.IsValidValue(d.value, &why);
+      const bool bad_lower = info.positive &&
+                             (d.kind == Distribution::Kind::kUniform || d.kind == Distribution::Kind::kTruncatedNormal) &&
+                             !info.IsValidValue(d.lower, &why);
+      if (bad_fixed || bad_lower) r.fail(*t, "parameters." + info.name, why);
     }
   }
   if (s.method != SamplingMethod::kSaltelli) return;

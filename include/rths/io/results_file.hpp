@@ -40,8 +40,10 @@ struct ResultsFile {
   std::vector<std::string> warnings;
 
   // What was run (/index).
-  std::vector<std::string> parameter_names;   ///< a3, beta1, beta2, ke
+  std::vector<std::string> parameter_names;   ///< the study's parameters: a3, beta1, beta2, ke, then optional ones
   std::vector<std::string> parameter_units;
+  /// LaTeX symbols of the parameters ("$a_3$"), for figures; empty in files of rths 0.2 and older.
+  std::vector<std::string> parameter_symbols;
   std::vector<std::string> parameter_distributions;
   std::vector<std::string> controllers;       ///< labels, study order
   std::vector<std::string> controller_types;  ///< "pi-p", "smc", ...
@@ -53,7 +55,7 @@ struct ResultsFile {
 
   // Samples (/samples).
   std::uint64_t num_samples = 0;
-  std::vector<double> sample_values;    ///< num_samples × 4, row-major (a3, beta1, beta2, ke)
+  std::vector<double> sample_values;    ///< num_samples × parameter_names.size(), row-major
   std::vector<std::int8_t> nominal;     ///< 1 for the nominal sample
 
   /// Per (controller, case, motion), per sample (/runs/<controller>/case<c>/<motion>/).

@@ -20,7 +20,6 @@
 
 namespace rths {
 
-inline constexpr int kNumUncertainParameters = 4;  // a3, beta1, beta2, ke
 
 class Campaign {
  public:
@@ -39,8 +38,9 @@ class Campaign {
   /// The plant of sample i: nominal for sample 0 when the study has a nominal sample;
   /// otherwise the study's distributions at design point i (− 1).
   const PlantParameters& plant(std::uint64_t sample) const { return plants_.at(sample); }
-  /// a3, beta1, beta2, ke of sample i (the values stored in the results file).
-  std::array<double, kNumUncertainParameters> parameter_values(std::uint64_t sample) const;
+  /// The values of the study's parameters (Study::parameters: a3, beta1, beta2, ke, then any
+  /// optional one the study samples) in sample i, as the results file stores them.
+  std::vector<double> parameter_values(std::uint64_t sample) const;
   bool is_nominal(std::uint64_t sample) const { return study_.nominal_sample && sample == 0; }
 
   /// Sensor-noise realisation of a run: depends on (seed, sample, case label, motion label),

@@ -18,11 +18,13 @@
 
 namespace rths {
 
-/// One uncertain plant parameter. The four are, in this order: a3 (1/s), beta1 (1/s),
-/// beta2 (1/s^2), ke (N/m); by default each has the benchmark's normal distribution.
+/// One uncertain plant parameter of a study (declared in rths/plant/plant_parameter_schema.hpp).
+/// Every study has the benchmark's four, in this order: a3 (1/s), beta1 (1/s), beta2 (1/s^2),
+/// ke (N/m), by default with the benchmark's normal distributions; then the optional ones the
+/// study gives a distribution (me, zeta_e, a2, a1beta0), in the schema's order.
 struct ParameterSpec {
-  std::string name;  ///< "a3", "beta1", "beta2", "ke"
-  std::string unit;  ///< "1/s", "1/s^2", "N/m"
+  std::string name;  ///< a plant parameter's name ("a3", ..., "me")
+  std::string unit;  ///< its unit ("1/s", ...)
   Distribution distribution;
 };
 

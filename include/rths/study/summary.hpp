@@ -51,7 +51,8 @@ std::vector<Table> convergence_tables(const ResultsFile& results, int criterion)
 /// The same for every criterion J1–J9 in one table (the report's convergence.csv).
 Table convergence_table_all(const ResultsFile& results);
 
-/// One row per run: sample, controller, case, motion, a3, beta1, beta2, ke, J1..J9, status,
+/// One row per run: sample, controller, case, motion, the study's plant parameters (a3, beta1,
+/// beta2, ke, then the optional ones it samples), J1..J9, status,
 /// sorted by sample, controller, case, motion; numbers printed to round-trip exactly.
 std::string export_csv(const ResultsFile& results);
 
