@@ -113,6 +113,8 @@ add_library(rths_core SHARED
   src/io/run_journal.cpp
   src/io/run_lock.cpp
   src/io/text_file.cpp
+  src/io/output_format.cpp
+  src/io/run_export.cpp
   src/io/results_file.cpp
   src/io/table.cpp
   src/study/distribution.cpp

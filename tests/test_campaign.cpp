@@ -8,6 +8,7 @@
 #include "rths/error.hpp"
 #include "rths/io/hdf5_file.hpp"
 #include "rths/io/results_file.hpp"
+#include "rths/io/run_export.hpp"
 #include "rths/study/campaign_runner.hpp"
 #include "rths/study/summary.hpp"
 

@@ -4,6 +4,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+#include <fmt/core.h>
+#include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 
 #include "test_util.hpp"
@@ -78,7 +82,13 @@ TEST_CASE("bad input gives a message naming the problem and exit status 2") {
       {"simulate --controller pi-p --ke inf", "finite"},
       {"simulate --controller pi-p --beta2 nan", "finite"},
       {"simulate --controller pi-p --intensity 1e999", "--intensity"},
-      {"simulate --controller pi-p --ke -5", "specimen_stiffness_N_per_m"},
+      {"simulate --controller pi-p --ke -5", "--ke: plant parameter 'ke' = -5: expected a finite number > 0"},
+      {"simulate --controller pi-p --me 0", "'me' = 0"},
+      {"simulate --controller pi-p --format latex", "--format: 'latex': this command does not write latex; expected text or json"},
+      {"controllers --format json", "expected text or markdown"},
+      {"summary nothing.h5 --format xml", "--format: 'xml': expected text, markdown, latex, csv or json"},
+      {"export nothing.h5 --format latex", "expected csv or json"},
+      {"parameters --format csv", "expected text, markdown or json"},
       {"simulate --controller pi-p --fidelity best", "--fidelity"},
       {"simulate --controller pi-p --tracking-signal estimate", "reports no tracking estimate"},
       {"simulate --controller smc --kalman-q -1", "kalman_q"},
@@ -135,4 +145,50 @@ TEST_CASE("without its HDF5 module rths says so and writes no file") {
                            Catch::Contains("does not load"));
   CHECK_FALSE(std::filesystem::exists(h5));
   CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), std::filesystem::directory_iterator()) == 1);
+}
+
+TEST_CASE("every --format takes the same names: md and markdown alike, and export honours json") {
+  const auto study = std::string(RTHS_SOURCE_DIR) + "/studies/quickstart.toml";
+  rths::test::TempDir dir;
+  const std::string out = (dir.path() / "q.h5").string();
+  // A small slice of the quickstart: 3 plants.
+  {
+    std::ifstream in(study);
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string text = s.str();
+    const auto at = text.find("samples = ");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, text.find("\n", at) - at, "samples = 2");
+    std::ofstream(dir.path() / "q.toml") << text;
+  }
+  REQUIRE(run("run " + (dir.path() / "q.toml").string() + " --progress none --output " + out).exit_code == 0);
+  for (const std::string& command : {"summary " + out, "sensitivity " + out + " --bootstrap 20", std::string("controllers"),
+                                    std::string("parameters")}) {
+    INFO(command);
+    const auto md = run(command + " --format md"), markdown = run(command + " --format markdown");
+    CHECK(md.exit_code == 0);
+    CHECK(md.text == markdown.text);
+    CHECK_THAT(md.text, Catch::Contains("|---") || Catch::Contains("| --"));
+  }
+  const auto csv = run("export " + out + " --format csv");
+  const auto json = run("export " + out + " --format json");
+  REQUIRE(csv.exit_code == 0);
+  REQUIRE(json.exit_code == 0);
+  const auto rows = nlohmann::json::parse(json.text);
+  std::vector<std::string> lines;
+  std::stringstream in(csv.text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  REQUIRE(lines.size() == rows.size() + 1);
+  CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    std::string line = fmt::format("{},{},{},{}", r["sample"].get<int>(), r["controller"].get<std::string>(),
+                                   r["case"].get<std::string>(), r["motion"].get<std::string>());
+    for (const char* key : {"a3", "beta1", "beta2", "ke", "J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8", "J9"}) {
+      line += r[key].is_null() ? std::string(",nan") : fmt::format(",{}", r[key].get<double>());
+    }
+    line += "," + r["status"].get<std::string>();
+    CHECK(line == lines[i + 1]);  // the same values, to the bit
+  }
 }

@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "format_option.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 
@@ -14,18 +15,19 @@ struct ControllersArgs {
 };
 
 int run_controllers(const ControllersArgs& a) {
+  const bool markdown = format_of(a.format) == OutputFormat::kMarkdown;
   if (a.type.empty()) {
-    fmt::print("{}", a.format == "markdown" ? controller_types_markdown() : controller_types_text());
+    fmt::print("{}", markdown ? controller_types_markdown() : controller_types_text());
     return 0;
   }
   if (a.type == "blocks") {  // no parameter schema: the last entry of the full list
-    const std::string all = a.format == "markdown" ? controller_types_markdown() : controller_types_text();
-    fmt::print("{}", all.substr(all.rfind(a.format == "markdown" ? "### `type = \"blocks\"`" : "blocks: ")));
+    const std::string all = markdown ? controller_types_markdown() : controller_types_text();
+    fmt::print("{}", all.substr(all.rfind(markdown ? "### `type = \"blocks\"`" : "blocks: ")));
     return 0;
   }
   const ControllerType* t = find_controller_type(a.type);
   if (!t) throw InputError("unknown controller type '" + a.type + "': expected " + controller_type_list());
-  if (a.format == "markdown") {
+  if (markdown) {
     fmt::print("{}", t->parameters.markdown());
   } else {
     fmt::print("{}: {}\n{}", t->name, t->summary, t->parameters.text());
@@ -42,8 +44,7 @@ Command add_controllers_command(CLI::App& app) {
       "List the controller types (" + controller_type_list() +
           ") with every parameter they take: kind, default, range, unit and meaning. Plug-ins document their own.");
   sub->add_option("type", args->type, "Only this type");
-  sub->add_option("--format", args->format, "Output: text or markdown")
-      ->capture_default_str()->check(CLI::IsMember({"text", "markdown"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown});
   return [args] { return run_controllers(*args); };
 }
 

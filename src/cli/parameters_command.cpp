@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "format_option.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 
 namespace rths::cli {
@@ -13,9 +14,10 @@ struct ParametersArgs {
 };
 
 int run_parameters(const ParametersArgs& a) {
-  if (a.format == "markdown") {
+  const OutputFormat format = format_of(a.format);
+  if (format == OutputFormat::kMarkdown) {
     fmt::print("{}", plant_parameters_markdown());
-  } else if (a.format == "json") {
+  } else if (format == OutputFormat::kJson) {
     fmt::print("{}", plant_parameters_json());
   } else {
     fmt::print("{}", plant_parameters_text());
@@ -33,8 +35,7 @@ Command add_parameters_command(CLI::App& app) {
       "unit, nominal value, the benchmark's distribution and where each enters the model (docs/model.md §2). "
       "a3, beta1, beta2 and ke are sampled by every study; the others are fixed at their nominal values unless "
       "a study gives them a distribution.");
-  sub->add_option("--format", args->format, "Output: text, markdown or json")
-      ->capture_default_str()->check(CLI::IsMember({"text", "markdown", "json"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kJson});
   return [args] { return run_parameters(*args); };
 }
 

@@ -2,7 +2,9 @@
 #include <fmt/core.h>
 
 #include "commands.hpp"
+#include "format_option.hpp"
 #include "rths/error.hpp"
+#include "rths/io/run_export.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/study/results_so_far.hpp"
 #include "rths/study/sensitivity.hpp"
@@ -21,7 +23,7 @@ struct SummaryArgs {
 
 int run_summary(const SummaryArgs& a) {
   const ResultsFile r = read_results_so_far(a.results);
-  const auto format = *parse_table_format(a.format);
+  const auto format = format_of(a.format);
   std::vector<Table> tables = summary_tables(r, format);
   if (!a.compare.empty()) {
     const auto comma = a.compare.find(',');
@@ -53,7 +55,7 @@ struct ExportArgs {
 
 int run_export(const ExportArgs& a) {
   const ResultsFile r = read_results_so_far(a.results);
-  const std::string csv = export_csv(r);
+  const std::string csv = export_runs(r, format_of(a.format));
   if (!r.complete) {
     fmt::print(stderr, "rths: partial: {} of {} runs (the others have status 'pending')\n", r.runs_done(),
                r.run_index().num_runs());
@@ -74,7 +76,7 @@ struct SensitivityArgs {
 
 int run_sensitivity(const SensitivityArgs& a) {
   const ResultsFile r = read_results_so_far(a.results);
-  fmt::print("{}", render(sensitivity_tables(r, a.bootstrap), *parse_table_format(a.format)));
+  fmt::print("{}", render(sensitivity_tables(r, a.bootstrap), format_of(a.format)));
   return 0;
 }
 
@@ -88,8 +90,7 @@ Command add_sensitivity_command(CLI::App& app) {
       "partial rank correlation (PRCC) of every varying parameter, with p-values; for studies with "
       "method = \"saltelli\", first-order and total Sobol indices with bootstrap 95 % intervals.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
-  sub->add_option("--format", args->format, "text, md, csv, latex or json")->capture_default_str()
-      ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
   sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for the Sobol intervals")
       ->capture_default_str()->check(CLI::Range(10, 100000));
   return [args] { return run_sensitivity(*args); };
@@ -102,8 +103,7 @@ Command add_summary_command(CLI::App& app) {
       "Statistics of J1-J9 per controller x case x motion: mean, std, min, 5/50/95th percentiles, max, "
       "non-ok runs, 95 % CI of the mean. LaTeX adds the paper-layout tables (booktabs).");
   sub->add_option("results", args->results, "Results file (.h5) written by rths run")->required();
-  sub->add_option("--format", args->format, "text, md, csv, latex or json")->capture_default_str()
-      ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
   sub->add_option("--compare", args->compare,
                   "A,B: paired comparison of controllers A and B (share of samples where A has the lower J, "
                   "mean and median difference with 95 % CIs, Wilcoxon signed-rank p-value)");
@@ -126,7 +126,7 @@ Command add_export_command(CLI::App& app) {
       "optional one it samples; `rths parameters`), J1..J9,status, sorted by sample, "
       "controller, case, motion; numbers round-trip exactly.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
-  sub->add_option("--format", args->format, "csv")->capture_default_str()->check(CLI::IsMember({"csv"}));
+  add_format_option(sub, args->format, {OutputFormat::kCsv, OutputFormat::kJson}, "Rows");
   sub->add_option("--output,-o", args->output, "Write to this file instead of standard output");
   return [args] { return run_export(*args); };
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "format_option.hpp"
 #include "rths/control/controller_factory.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
@@ -106,7 +107,7 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
 /// Writes the history file if asked, prints the result; the exit status of `rths simulate`.
 int report_run(const SimulateArgs& a, const Scenario& scenario, const SimulationResult& result, const RunMetadata& meta) {
   if (!a.history.empty()) write_history_file(a.history, scenario, result, meta);
-  if (a.format == "json") {
+  if (format_of(a.format) == OutputFormat::kJson) {
     print_json(result, meta);
   } else {
     print_text(result, meta);
@@ -322,8 +323,7 @@ Command add_simulate_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--sample", args->sample, "With --study: the sample index (0 = nominal when the study has one)")
       ->capture_default_str();
-  sub->add_option("--format", args->format, "Output: text or json")
-      ->capture_default_str()->check(CLI::IsMember({"text", "json"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kJson});
   return [args] { return run_simulate(*args); };
 }
 

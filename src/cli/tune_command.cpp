@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "format_option.hpp"
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/study/tune_summary.hpp"
@@ -66,7 +67,7 @@ int run_tune_command(const TuneArgs& a) {
              study.num_samples() * study.cases.size() * study.motions.size(), study.num_samples(), study.cases.size(),
              study.motions.size(), t.algorithm());
   const TuneFile result = run_tune(study, o);
-  const auto format = *parse_table_format(a.format);
+  const auto format = format_of(a.format);
   fmt::print("{}", render(tune_tables(result, format), format));
   const std::filesystem::path output = a.output.empty() ? default_tune_output(study) : std::filesystem::path(a.output);
   fmt::print(stderr, "rths: tuning in {}\n", output.string());
@@ -96,8 +97,7 @@ Command add_tune_command(CLI::App& app) {
   sub->add_flag("--overwrite", args->overwrite, "Replace another study's tuning (and journal) at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (bar on a terminal), bar, log, none")
       ->capture_default_str()->check(CLI::IsMember({"auto", "bar", "log", "none"}));
-  sub->add_option("--format", args->format, "Tables on stdout: text, md, csv, latex, json")->capture_default_str()
-      ->check(CLI::IsMember({"text", "md", "csv", "latex", "json"}));
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson}, "Tables on stdout");
   return [args] { return run_tune_command(*args); };
 }
 

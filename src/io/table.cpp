@@ -304,14 +304,6 @@ int decimals_for_uncertainty(double u, int fallback) {
   return std::clamp(-static_cast<int>(std::floor(std::log10(u))), 0, 6);
 }
 
-std::optional<TableFormat> parse_table_format(std::string_view s) {
-  if (s == "text") return TableFormat::kText;
-  if (s == "md") return TableFormat::kMarkdown;
-  if (s == "csv") return TableFormat::kCsv;
-  if (s == "latex") return TableFormat::kLatex;
-  if (s == "json") return TableFormat::kJson;
-  return std::nullopt;
-}
 
 std::string latex_escape(std::string_view s) {
   static const std::pair<std::string_view, std::string_view> symbols[] = {

@@ -16,11 +16,6 @@ std::vector<double> column(const ResultsFile::Combination& c, int j, std::size_t
   return out;
 }
 
-std::string status_name(std::int8_t s) {
-  if (s == kPendingStatus) return "pending";
-  return std::string(to_string(static_cast<RunStatus>(s)));
-}
-
 std::size_t index_of(const std::vector<std::string>& v, const std::string& label, const char* what) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (v[i] == label) return i;
@@ -348,26 +343,5 @@ Table convergence_table_all(const ResultsFile& r) {
   return t;
 }
 
-std::string export_csv(const ResultsFile& r) {
-  std::string out = "sample,controller,case,motion";
-  for (const auto& p : r.parameter_names) out += "," + p;
-  for (int j = 1; j <= kNumCriteria; ++j) out += fmt::format(",J{}", j);
-  out += ",status\n";
-  const std::size_t np = r.parameter_names.size();
-  for (std::uint64_t i = 0; i < r.num_samples; ++i) {
-    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
-      for (std::size_t k = 0; k < r.cases.size(); ++k) {
-        for (std::size_t m = 0; m < r.motions.size(); ++m) {
-          const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-          out += fmt::format("{},{},{},{}", i, r.controllers[ci], r.cases[k], r.motions[m]);
-          for (std::size_t p = 0; p < np; ++p) out += fmt::format(",{}", r.sample_values[i * np + p]);
-          for (int j = 0; j < kNumCriteria; ++j) out += fmt::format(",{}", comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
-          out += "," + status_name(comb.status[i]) + "\n";
-        }
-      }
-    }
-  }
-  return out;
-}
 
 }  // namespace rths

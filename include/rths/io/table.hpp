@@ -11,6 +11,8 @@
 // mean ± std as `$m \pm s$`; every text (labels, titles, headers) is escaped.
 #pragma once
 
+#include "rths/io/output_format.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -19,8 +21,8 @@
 
 namespace rths {
 
-enum class TableFormat { kText, kMarkdown, kCsv, kLatex, kJson };
-std::optional<TableFormat> parse_table_format(std::string_view s);  // text md csv latex json
+/// The tables' formats are rths's output formats (rths/io/output_format.hpp).
+using TableFormat = OutputFormat;
 
 /// The smallest p-value tables print as a number (statistics packages' convention).
 inline constexpr double kPValueFloor = 1e-16;

@@ -51,10 +51,6 @@ std::vector<Table> convergence_tables(const ResultsFile& results, int criterion)
 /// The same for every criterion J1–J9 in one table (the report's convergence.csv).
 Table convergence_table_all(const ResultsFile& results);
 
-/// One row per run: sample, controller, case, motion, the study's plant parameters (a3, beta1,
-/// beta2, ke, then the optional ones it samples), J1..J9, status,
-/// sorted by sample, controller, case, motion; numbers printed to round-trip exactly.
-std::string export_csv(const ResultsFile& results);
 
 /// "Study S (n = 64, monte-carlo sampling, seed 1)" and, for partial files, "; partial: X of Y
 /// runs": the provenance every table title carries.
