@@ -229,7 +229,7 @@ TEST_CASE("summary tables and the paired comparison") {
   const auto text = render(summary_tables(r, TableFormat::kText), TableFormat::kText);
   CHECK_THAT(text, Catch::Contains("PI-P") && Catch::Contains("J9") && Catch::Contains("CI95"));
   const auto latex = render(summary_tables(r, TableFormat::kLatex), TableFormat::kLatex);
-  CHECK_THAT(latex, Catch::Contains("\\toprule") && Catch::Contains("\\midrule") && Catch::Contains("$J_1$ (ms)"));
+  CHECK_THAT(latex, Catch::Contains("\\toprule") && Catch::Contains("\\midrule") && Catch::Contains("$J_{1}$ (ms)"));
   CHECK_THAT(latex, Catch::Contains("J1-J9 on the nominal plant"));
   const auto tables = comparison_tables(r, "SMC", "PI-P");
   REQUIRE(tables.size() == 1);

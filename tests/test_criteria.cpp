@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "rths/simulation/criteria.hpp"
@@ -81,4 +82,29 @@ TEST_CASE("criteria reject mismatched or too-short signals") {
   CHECK_THROWS(nrms_error_percent(a, b));
   std::vector<double> tiny(10, 1.0);
   CHECK_THROWS(best_correlation_lag(tiny, tiny));
+}
+
+TEST_CASE("criteria are declared once: names, units, groups, and a parser for any number of digits") {
+  const auto& schema = criteria_schema();
+  REQUIRE(schema.size() == static_cast<std::size_t>(kNumCriteria));
+  for (int i = 0; i < kNumCriteria; ++i) {
+    const auto& c = schema[static_cast<std::size_t>(i)];
+    INFO(c.name);
+    CHECK(c.name == "J" + std::to_string(i + 1));
+    CHECK(c.unit == (i == 0 ? "ms" : "%"));
+    CHECK(c.paper_group == (i < 5 ? 0 : 1));
+    CHECK_FALSE(c.measures.empty());
+    CHECK(parse_criterion(c.name) == i);
+    CHECK(parse_criterion("j" + std::string(c.name.substr(1))) == i);
+  }
+  CHECK(criterion_label(0) == "J1 (ms)");
+  CHECK(criterion_label(3) == "J4 (%)");
+  CHECK(criterion_latex(3) == "$J_{4}$ (\\%)");
+  CHECK_FALSE(parse_criterion("J0").has_value());
+  CHECK_FALSE(parse_criterion("J10").has_value());  // multi-digit names parse; J10 is not declared (yet)
+  CHECK_FALSE(parse_criterion("J04").has_value());
+  CHECK_FALSE(parse_criterion("J").has_value());
+  CHECK_FALSE(parse_criterion("K4").has_value());
+  CHECK_FALSE(parse_criterion("J4x").has_value());
+  CHECK(criterion_range_text() == "J1 ... J9");
 }

@@ -219,7 +219,7 @@ TEST_CASE("exceedance counts runs above the threshold, and runs that did not fin
 
   CHECK_THROWS_WITH(parse_threshold("J10=3"), Catch::Contains("--threshold 'J10=3'"));
   CHECK_THROWS_WITH(parse_threshold("J4=ten"), Catch::Contains("not a finite number"));
-  CHECK_THROWS_WITH(parse_threshold("J4"), Catch::Contains("expected J<1-9>=<value>"));
+  CHECK_THROWS_WITH(parse_threshold("J4"), Catch::Contains("expected CRITERION=VALUE with a criterion J1 ... J9"));
 }
 
 TEST_CASE("p-values below 1e-16 print as a bound, and CSV keeps the value") {

@@ -40,7 +40,7 @@ int run_summary(const SummaryArgs& a) {
     tables.insert(tables.end(), more.begin(), more.end());
   }
   if (!a.convergence.empty()) {
-    auto more = convergence_tables(r, parse_criterion(a.convergence, "--convergence"));
+    auto more = convergence_tables(r, parse_criterion_option(a.convergence, "--convergence"));
     tables.insert(tables.end(), more.begin(), more.end());
   }
   fmt::print("{}", render(tables, format));

@@ -10,6 +10,44 @@
 #include <vector>
 
 namespace rths {
+
+const std::array<CriterionInfo, kNumCriteria>& criteria_schema() {
+  static const std::array<CriterionInfo, kNumCriteria> schema = {{
+      {"J1", "ms", 1, "x_meas vs x_t", "time delay of the tracking (lag of the best correlation)", 0},
+      {"J2", "%", 1, "x_meas vs x_t", "tracking error, normalised RMS", 0},
+      {"J3", "%", 1, "x_meas vs x_t", "tracking error, peak", 0},
+      {"J4", "%", 1, "x_meas vs x_r1", "floor-1 error against the reference structure, normalised RMS", 0},
+      {"J5", "%", 1, "x_meas vs x_r1", "floor-1 error against the reference structure, peak", 0},
+      {"J6", "%", 2, "x2 vs x_r2", "floor-2 error, normalised RMS", 1},
+      {"J7", "%", 3, "x3 vs x_r3", "floor-3 error, normalised RMS", 1},
+      {"J8", "%", 2, "x2 vs x_r2", "floor-2 error, peak", 1},
+      {"J9", "%", 3, "x3 vs x_r3", "floor-3 error, peak", 1},
+  }};
+  return schema;
+}
+
+std::optional<int> parse_criterion(std::string_view name) {
+  if (name.size() < 2 || (name[0] != 'J' && name[0] != 'j')) return std::nullopt;
+  for (std::size_t i = 0; i < criteria_schema().size(); ++i) {
+    if (name.substr(1) == criteria_schema()[i].name.substr(1)) return static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
+std::string criterion_range_text() {
+  return std::string(criteria_schema().front().name) + " ... " + std::string(criteria_schema().back().name);
+}
+
+std::string criterion_label(int index) {
+  const auto& c = criteria_schema().at(static_cast<std::size_t>(index));
+  return std::string(c.name) + " (" + std::string(c.unit) + ")";
+}
+
+std::string criterion_latex(int index) {
+  const auto& c = criteria_schema().at(static_cast<std::size_t>(index));
+  const std::string unit = c.unit == "%" ? "\\%" : std::string(c.unit);
+  return "$J_{" + std::string(c.name.substr(1)) + "}$ (" + unit + ")";
+}
 namespace {
 
 void require_same_length(std::span<const double> a, std::span<const double> b, const char* what) {

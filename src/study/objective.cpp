@@ -43,9 +43,9 @@ class Parser {
  private:
   [[noreturn]] void fail(const std::string& expected) const {
     throw InputError(fmt::format("objective '{}': expected {} at character {}; objectives are mean(J), pNN(J), "
-                                 "max(J), cvarNN(J) of one of J1..J9, or a weighted sum such as "
+                                 "max(J), cvarNN(J) of one of {}, or a weighted sum such as "
                                  "\"mean(J2) + 0.5*p95(J4)\"",
-                                 text_, expected, pos_ + 1));
+                                 text_, expected, pos_ + 1, criterion_range_text()));
   }
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   void skip_space() {
@@ -98,11 +98,14 @@ class Parser {
     }
     expect('(');
     skip_space();
-    if (peek() != 'J') fail("J1 ... J9");
-    ++pos_;
-    double j = 0.0;
-    if (!number(j) || j != std::floor(j) || j < 1 || j > kNumCriteria) fail("J1 ... J9");
-    t.criterion = static_cast<int>(j) - 1;
+    const std::size_t name_start = pos_;
+    while (pos_ < text_.size() && std::isalnum(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    const auto criterion = parse_criterion(text_.substr(name_start, pos_ - name_start));
+    if (!criterion || text_[name_start] != 'J') {
+      pos_ = name_start;
+      fail("a criterion " + criterion_range_text());
+    }
+    t.criterion = *criterion;
     expect(')');
     return t;
   }

@@ -686,10 +686,9 @@ void read_histories(const Reader& r, const toml::value& root, Study& s) {
   }
   if (const toml::value* c = r.find(*v, "criterion")) {
     const std::string j = r.string(*c, "histories.criterion");
-    if (j.size() != 2 || j[0] != 'J' || j[1] < '1' || j[1] > '0' + kNumCriteria) {
-      r.fail(*c, "histories.criterion", "expected J1 ... J9");
-    }
-    s.histories.criterion = j[1] - '1';
+    const auto criterion = parse_criterion(j);
+    if (!criterion || j[0] != 'J') r.fail(*c, "histories.criterion", "got '" + j + "', expected " + criterion_range_text());
+    s.histories.criterion = *criterion;
   }
   if (s.histories.keep == HistoryPolicy::Keep::kNominal && !s.nominal_sample) {
     r.fail(*k, "histories.keep", "'nominal' needs nominal_sample = true");

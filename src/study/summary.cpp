@@ -25,8 +25,8 @@ std::size_t index_of(const std::vector<std::string>& v, const std::string& label
   throw InputError(fmt::format("unknown {} '{}': the file has {}", what, label, known));
 }
 
-std::string j_latex(int j) { return j == 0 ? "$J_1$ (ms)" : fmt::format("$J_{{{}}}$ (\\%)", j + 1); }
-std::string j_text(int j) { return j == 0 ? "J1 (ms)" : fmt::format("J{} (%)", j + 1); }
+std::string j_latex(int j) { return criterion_latex(j); }
+std::string j_text(int j) { return criterion_label(j); }
 
 /// Runs of a combination that are done (not pending) and, of those, not ok.
 std::pair<std::size_t, std::size_t> done_and_not_ok(const ResultsFile::Combination& c) {
@@ -102,13 +102,26 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
   // tracking and accuracy) and of J6–J9 (floors 2 and 3), then the nominal sample's J1–J9.
   const bool has_nominal = n > 0 && r.nominal[0] == 1;
   struct Part {
-    const char* what;
+    std::string what;
     int first, last;  // criteria first..last (0-based, inclusive)
     bool nominal;
   };
-  const Part parts[] = {{"J1-J5 (floor 1: tracking and accuracy)", 0, 4, false},
-                        {"J6-J9 (floors 2 and 3)", 5, 8, false},
-                        {"J1-J9 on the nominal plant", 0, 8, true}};
+  // The papers' groups (CriterionInfo::paper_group), then all on the nominal plant.
+  const auto group_part = [](int group, const char* what) {
+    int first = kNumCriteria, last = -1;
+    for (int j = 0; j < kNumCriteria; ++j) {
+      if (criteria_schema()[static_cast<std::size_t>(j)].paper_group != group) continue;
+      first = std::min(first, j);
+      last = std::max(last, j);
+    }
+    return Part{fmt::format("{}-{} ({})", criteria_schema()[static_cast<std::size_t>(first)].name,
+                            criteria_schema()[static_cast<std::size_t>(last)].name, what),
+                first, last, false};
+  };
+  const Part parts[] = {group_part(0, "floor 1: tracking and accuracy"), group_part(1, "floors 2 and 3"),
+                        {fmt::format("{}-{} on the nominal plant", criteria_schema().front().name,
+                                     criteria_schema().back().name),
+                         0, kNumCriteria - 1, true}};
   for (std::size_t m = 0; m < r.motions.size(); ++m) {
     for (const Part& part : parts) {
       if (part.nominal && !has_nominal) continue;
@@ -149,14 +162,14 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
 
 Threshold parse_threshold(const std::string& text) {
   const auto bad = [&](const char* why) {
-    return InputError("--threshold '" + text + "': " + why + " (expected J<1-9>=<value>, e.g. J4=10)");
+    return InputError("--threshold '" + text + "': " + why + " (expected CRITERION=VALUE with a criterion " +
+                      criterion_range_text() + ", e.g. J4=10)");
   };
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq != 2 || (text[0] != 'J' && text[0] != 'j') || text[1] < '1' || text[1] > '9') {
-    throw bad("not a criterion and a value");
-  }
+  const auto criterion = eq == std::string::npos ? std::nullopt : rths::parse_criterion(std::string_view(text).substr(0, eq));
+  if (!criterion) throw bad("not a criterion and a value");
   Threshold t;
-  t.criterion = text[1] - '1';
+  t.criterion = *criterion;
   const char* first = text.data() + eq + 1;
   const char* last = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(first, last, t.value);
@@ -164,18 +177,17 @@ Threshold parse_threshold(const std::string& text) {
   return t;
 }
 
-int parse_criterion(const std::string& text, const std::string& option) {
-  if (text.size() != 2 || (text[0] != 'J' && text[0] != 'j') || text[1] < '1' || text[1] > '9') {
-    throw InputError(option + " '" + text + "': expected a criterion J1 ... J9");
-  }
-  return text[1] - '1';
+int parse_criterion_option(const std::string& text, const std::string& option) {
+  const auto criterion = rths::parse_criterion(text);
+  if (!criterion) throw InputError(option + " '" + text + "': expected a criterion " + criterion_range_text());
+  return *criterion;
 }
 
 std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Threshold>& thresholds) {
   std::vector<Table> out;
   for (const Threshold& th : thresholds) {
     Table t;
-    const std::string unit = th.criterion == 0 ? "ms" : "%";
+    const std::string unit(criteria_schema()[static_cast<std::size_t>(th.criterion)].unit);
     t.title = fmt::format("Exceedance of J{} > {} {}: share of runs above the threshold with its exact Clopper-Pearson 95 % "
                           "interval; runs that did not finish (diverged, error) count as above; {}",
                           th.criterion + 1, th.value, unit, provenance(r));

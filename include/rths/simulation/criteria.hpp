@@ -2,13 +2,41 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 
 namespace rths {
 
 inline constexpr int kNumCriteria = 9;
 
-/// J[0] = J1 (ms), J[1..8] = J2..J9 (%).
+/// One evaluation criterion, declared once (docs/model.md §7): the loop computes them in this
+/// order, the results file stores them so, and tables, objectives, thresholds and docs read
+/// their names, units and groups from here.
+struct CriterionInfo {
+  std::string_view name;      ///< "J1" .. "J9"
+  std::string_view unit;      ///< "ms" or "%"
+  int floor = 1;              ///< the floor it concerns (1: the specimen's DOF)
+  std::string_view compares;  ///< which signals: "x_meas vs x_t"
+  std::string_view measures;  ///< what it measures, one line
+  /// The papers' split: group 0 (J1–J5, floor 1: tracking and accuracy) or 1 (J6–J9, floors 2, 3).
+  int paper_group = 0;
+};
+
+/// J1 … J9, in the order of Criteria::j.
+const std::array<CriterionInfo, kNumCriteria>& criteria_schema();
+/// The index (0-based) of the criterion named `name` ("J4", "j4", "J10" for a future J10: any
+/// number of digits), or std::nullopt.
+std::optional<int> parse_criterion(std::string_view name);
+/// "J1 ... J9", for messages.
+std::string criterion_range_text();
+/// "J4 (%)", "J1 (ms)".
+std::string criterion_label(int index);
+/// "$J_{4}$ (\%)", "$J_{1}$ (ms)".
+std::string criterion_latex(int index);
+
+/// J[0] = J1 (ms), J[1..8] = J2..J9 (%): criteria_schema() says each one's unit.
 struct Criteria {
   std::array<double, kNumCriteria> j{};
   double& operator[](int i) { return j[static_cast<std::size_t>(i)]; }

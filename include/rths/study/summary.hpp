@@ -28,7 +28,7 @@ struct Threshold {
 /// Parses "J<1-9>=<finite number>"; InputError naming the text otherwise.
 Threshold parse_threshold(const std::string& text);
 /// Parses "J<1-9>" into 0..8; InputError naming `option` and the text otherwise.
-int parse_criterion(const std::string& text, const std::string& option);
+int parse_criterion_option(const std::string& text, const std::string& option);
 
 /// One table per threshold: per controller × case × motion, n runs done, how many have J above
 /// the threshold (a run that did not finish — diverged or error — counts as above), their share
