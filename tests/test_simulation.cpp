@@ -5,6 +5,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
 #include "rths/simulation/simulation.hpp"
 
 using namespace rths;
@@ -222,4 +223,27 @@ TEST_CASE("signals are logged after the discrete update and before RK4, as contr
     CHECK(h.signals[1][k] == static_cast<double>(k + 1));        // xd after tick k's update
     CHECK(h.signals[0][k] == Approx(h.t_s[k]).margin(1e-12));    // xc(t_k), not xc(t_k+1)
   }
+}
+
+TEST_CASE("a controller built for another loop step than the scenario's is refused, alone and in a batch") {
+  // PI-P's Tustin filters and SMC's lead filters are discretised at the context's step: run at
+  // another step they would compute a different controller without a word.
+  const Scenario scenario = short_scenario();
+  for (const char* type : {"pi-p", "smc"}) {
+    INFO(type);
+    ControllerSpec spec;
+    spec.type = type;
+    const auto wrong = make_controller(spec, ControllerContext{.dt_s = 1.0 / 2048.0});
+    CHECK_THROWS_WITH(simulate(scenario, {}, *wrong, {}),
+                      Catch::Contains(std::string("controller '") + type + "' was built for a loop step of 0.00048828125 s") &&
+                          Catch::Contains("the scenario's step is 0.000244140625 s"));
+    const std::vector<PlantParameters> plants(2);
+    const std::vector<SimulationOptions> options(2);
+    CHECK_THROWS_AS(simulate_batch(scenario, plants, *wrong, options), InputError);
+    const auto right = make_controller(spec, ControllerContext{});
+    CHECK(simulate(scenario, {}, *right, {}).status == RunStatus::kOk);
+  }
+  // A controller that does not say what it was built for (a test's own) is not checked.
+  const ClockController clock;
+  CHECK_NOTHROW(simulate(scenario, {}, clock, {}));
 }

@@ -33,7 +33,7 @@ ControllerType PiPController::type() {
 }
 
 PiPController::PiPController(const ControllerContext& context, const Options& options)
-    : options_(options) {
+    : options_(options), dt_s_(context.dt_s) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   converter_ = Converter(options.converters);

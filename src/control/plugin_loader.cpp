@@ -12,11 +12,11 @@ namespace {
 
 /// A plug-in's controller as rths holds it: every call goes to the plug-in's object; the library
 /// stays loaded while it lives; and it knows the plug-in's batched form, if any.
-class PluginController final : public Controller {
+class PluginController final : public Controller, public BuiltForLoopStep {
  public:
   PluginController(Controller* inner, rths_plugin_destroy_fn destroy, std::shared_ptr<void> library,
-                   const BatchedController* batched)
-      : inner_(inner), destroy_(destroy), library_(std::move(library)), batched_(batched) {}
+                   const BatchedController* batched, double dt_s)
+      : inner_(inner), destroy_(destroy), library_(std::move(library)), batched_(batched), dt_s_(dt_s) {}
   ~PluginController() override { destroy_(inner_); }
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
@@ -39,12 +39,14 @@ class PluginController final : public Controller {
   }
   int tracking_estimate_signal() const override { return inner_->tracking_estimate_signal(); }
   const BatchedController* batched() const { return batched_; }
+  double built_for_dt_s() const override { return dt_s_; }
 
  private:
   Controller* inner_;
   rths_plugin_destroy_fn destroy_;
   std::shared_ptr<void> library_;  // released after the object is destroyed
   const BatchedController* batched_;
+  double dt_s_;  // the context's loop step the plug-in was created with, s
 };
 
 }  // namespace
@@ -98,7 +100,7 @@ std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& 
   auto* layout = reinterpret_cast<rths_plugin_batched_layout_fn>(symbol("rths_plugin_batched_layout"));
   const bool same_lanes = layout && layout() == batched_layout();
   const BatchedController* batched = batched_of && same_lanes ? batched_of(raw) : nullptr;
-  return std::make_shared<PluginController>(raw, destroy, std::move(library), batched);
+  return std::make_shared<PluginController>(raw, destroy, std::move(library), batched, context.dt_s);
 }
 
 }  // namespace rths

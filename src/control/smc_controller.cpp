@@ -41,7 +41,7 @@ ControllerType SmcController::type() {
 }
 
 SmcController::SmcController(const ControllerContext& context, const Options& options)
-    : options_(options), tau_s_(options.lead_tau_s > 0.0 ? options.lead_tau_s : context.dt_s) {
+    : options_(options), dt_s_(context.dt_s), tau_s_(options.lead_tau_s > 0.0 ? options.lead_tau_s : context.dt_s) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   b_tilde_ = options.b_uncertainty * options.b_bar_per_s;

@@ -371,6 +371,7 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
     throw InputError("controller '" + controller.name() + "' has no batched form; simulate its runs one at a time");
   }
   check_options_agree(options);
+  loop::check_loop_step(controller, scenario);
   const SimulationOptions& shared = options[0];
   loop::check_options(controller, shared);
   if (shared.record_history) throw InputError("simulate_batch keeps no time histories: replay the run with simulate()");

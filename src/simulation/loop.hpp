@@ -20,6 +20,8 @@
 #include <type_traits>
 #include <vector>
 
+#include <fmt/core.h>
+
 #include "rths/control/controller.hpp"
 #include "rths/error.hpp"
 #include "rths/huge_page_allocator.hpp"
@@ -50,6 +52,17 @@ inline void check_options(const Controller& controller, const SimulationOptions&
   if (options.tracking_signal == TrackingSignal::kEstimate && (estimate < 0 || estimate >= n_signals)) {
     throw InputError("tracking signal 'estimate' asked, but controller '" + controller.name() +
                      "' reports no tracking estimate");
+  }
+}
+
+/// Throws InputError when the controller was built for another loop step than the scenario's
+/// (BuiltForLoopStep; controllers that do not say are not checked).
+inline void check_loop_step(const Controller& controller, const Scenario& scenario) {
+  const auto* built = dynamic_cast<const BuiltForLoopStep*>(&controller);
+  if (built && built->built_for_dt_s() != scenario.dt_s) {
+    throw InputError(fmt::format("controller '{}' was built for a loop step of {} s, but the scenario's step is {} s: "
+                                 "build it with ControllerContext{{.dt_s = {}}}",
+                                 controller.name(), built->built_for_dt_s(), scenario.dt_s, scenario.dt_s));
   }
 }
 

@@ -71,6 +71,7 @@ void check_run_inputs(const PlantParameters& plant, const Controller& controller
 SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant_parameters,
                           const Controller& controller, const SimulationOptions& options) {
   check_run_inputs(plant_parameters, controller, options);
+  loop::check_loop_step(controller, scenario);
   const std::span<const PlantParameters> plant(&plant_parameters, 1);
   const std::span<const NoiseKey> key(&options.noise_key, 1);
   // The built-in laws without a virtual call per stage, in the best instruction set (the

@@ -17,7 +17,7 @@
 
 namespace rths {
 
-class BlocksController final : public Controller, public BatchedController {
+class BlocksController final : public Controller, public BatchedController, public BuiltForLoopStep {
  public:
   /// Compiles the diagram at the context's loop step; InputError as BlockDiagram.
   BlocksController(const ControllerContext& context, const BlockDiagramSpec& spec);
@@ -35,6 +35,8 @@ class BlocksController final : public Controller, public BatchedController {
                 std::span<BatchLanes> dxc, BatchLanes& y_gc_m) const override;
 
   const BlockDiagram& diagram() const { return diagram_; }
+
+  double built_for_dt_s() const override { return dt_s_; }
 
  private:
   /// The command after one evaluation of the diagram (kUpdate: step 1 at t_k; else a stage).

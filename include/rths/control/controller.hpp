@@ -46,6 +46,18 @@ struct ControllerContext {
   PlantParameters nominal_plant{};  ///< the benchmark's nominal transfer system
 };
 
+/// The loop step a controller was built for, from the controllers rths builds itself (PI-P,
+/// SMC, blocks, and the wrapper of every loaded plug-in): simulate() and simulate_batch()
+/// refuse a scenario whose step differs, since discretised filters and sampled blocks would
+/// otherwise run at the wrong rate. Not part of the plug-in ABI: plug-ins never implement it
+/// (their wrapper does), so Controller's layout is unchanged.
+class BuiltForLoopStep {
+ public:
+  virtual ~BuiltForLoopStep() = default;
+  /// The context's dt_s the controller was built with, s.
+  virtual double built_for_dt_s() const = 0;
+};
+
 /// One signal a controller reports for the time histories (logged once per tick).
 struct SignalInfo {
   std::string name;         ///< HDF5 dataset name: lowercase, digits, '_' (e.g. "x_hat1")

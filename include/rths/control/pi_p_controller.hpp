@@ -18,7 +18,7 @@ namespace rths {
 ///   y_gc = DA( PI( AD(y_p − x_m) ) ), PI(s) = Kp + Ki/s
 /// y_gc is held over the step. No continuous states; discrete states: the lead filter's state,
 /// the PI's state, y_p and the held command y_gc. Logged signal: y_p (the compensated target).
-class PiPController final : public Controller {
+class PiPController final : public Controller, public BuiltForLoopStep {
  public:
   struct Options {
     double kp = 2.0;                          ///< proportional gain, dimensionless
@@ -53,6 +53,7 @@ class PiPController final : public Controller {
                std::span<const double> xd, std::span<double> out) const override;
 
   const Options& options() const { return options_; }
+  double built_for_dt_s() const override { return dt_s_; }
 
   /// The control law for any lane type (rths/simulation/lanes.hpp): update_discrete and the
   /// batched kernel both run it, so a lane of a batch computes what one run computes.
@@ -76,6 +77,7 @@ class PiPController final : public Controller {
   static constexpr int kCompensatedTarget = 2;
   static constexpr int kCommand = 3;
   Options options_;
+  double dt_s_;  // the loop step the Tustin filters were discretised at, s
   Converter converter_;
   TustinFilter lead_;
   TustinFilter pi_;

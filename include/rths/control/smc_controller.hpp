@@ -27,7 +27,7 @@ namespace rths {
 /// Continuous states (7): the three lead-filter states, x̂1 (m), x̂2 (m/s), Φ (m/s) and the
 /// command filter's state. No discrete states. Logged: x̂1, x̂2, u, Φ, E, x1d; x̂1 is the
 /// tracking estimate.
-class SmcController final : public Controller {
+class SmcController final : public Controller, public BuiltForLoopStep {
  public:
   struct Options {
     double a = 53354.0;             ///< reduced-plant gain a, s⁻² (DC gain a/c̄ = 0.98 m/m)
@@ -68,6 +68,7 @@ class SmcController final : public Controller {
   int tracking_estimate_signal() const override { return 0; }
 
   const Options& options() const { return options_; }
+  double built_for_dt_s() const override { return dt_s_; }
   const Eigen::Vector2d& estimator_gain() const { return l_; }
 
   /// The law's intermediate values at one evaluation (for signals and tests).
@@ -145,6 +146,7 @@ class SmcController final : public Controller {
   static constexpr int kLeadX = 0, kLeadV = 1, kLeadA = 2, kXhat1 = 3, kXhat2 = 4, kPhi = 5,
                        kCommandFilter = 6;
   Options options_;
+  double dt_s_;         // the loop step it was built for (τ = dt unless lead_tau), s
   ExactDivisor tau_s_;  // the lead filters' time constant τ, s (lead_tau, else dt)
   double b_tilde_, c_tilde_;
   double filter_ratio_, filter_rest_;  // the command filter's e/d and 1 − e/d
