@@ -16,9 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rths/control/pi_p_controller.hpp"
 #include "rths/control/plugin_loader.hpp"
-#include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
 #include "simulation/laws.hpp"
@@ -39,7 +37,7 @@ struct BatchJob {
 
 using BatchOutput = std::array<SimulationResult, kBatchLanes>;
 
-/// The batched form of a controller other than PI-P and SMC: a plug-in's (checked layout), or
+/// The batched form of a controller without a fast law (laws.hpp): a plug-in's (checked layout), or
 /// a built-in controller that derives from BatchedController (the blocks controller); or null.
 inline const BatchedController* batched_interface(const Controller& controller) {
   if (const BatchedController* plugin = plugin_batched_form(controller)) return plugin;
@@ -213,11 +211,11 @@ void NoiseOfTicks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, st
 const char* DispatchedTarget() { return hwy::TargetName(HWY_TARGET); }
 
 void RunBatch(const BatchJob& job, BatchOutput* out) {
-  if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
-    *out = run_loops<loop::PiPLaw>(job, *pip);
-  } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
-    *out = run_loops<loop::SmcLaw>(job, *smc);
-  } else if (const BatchedController* batched = batched_interface(*job.controller)) {
+  const bool fast = loop::with_fast_law(*job.controller, loop::BuiltInFastLaws{}, [&](auto entry, const auto& c) {
+    *out = run_loops<decltype(entry)::template Law>(job, c);
+  });
+  if (fast) return;
+  if (const BatchedController* batched = batched_interface(*job.controller)) {
     *out = run_loop(job, loop::PluginBatchLaw(*job.controller, *batched));
   } else {
     throw std::logic_error("RunBatch: controller '" + job.controller->name() + "' has no batched form");
@@ -337,8 +335,7 @@ void SensorNoise::at_ticks(std::uint64_t k0, std::size_t count, double* displace
 }
 
 bool has_batched_form(const Controller& controller) {
-  return dynamic_cast<const PiPController*>(&controller) || dynamic_cast<const SmcController*>(&controller) ||
-         batched_interface(controller) != nullptr;
+  return loop::has_fast_law(controller) || batched_interface(controller) != nullptr;
 }
 
 std::vector<std::string> simd_targets_compiled() {

@@ -158,4 +158,37 @@ class PluginBatchLaw : public LawBase<BatchLanes> {
   const BatchedController& b_;
 };
 
+/// The built-in controller types whose law the loop runs without a virtual call, for one run
+/// (single_run.cpp) and for a batch (batch_kernel.cpp): each entry pairs the controller class
+/// with its law template, compiled into every instruction set the kernel dispatches to. A new
+/// built-in type's fast path is its law above plus one entry here; a type without an entry runs
+/// through its virtual interface (and batches only through a BatchedController form).
+template <class C, template <class> class LawOf>
+struct FastLaw {
+  using Controller = C;
+  template <class L>
+  using Law = LawOf<L>;
+};
+template <class... Entries>
+struct FastLaws {};
+using BuiltInFastLaws = FastLaws<FastLaw<PiPController, PiPLaw>, FastLaw<SmcController, SmcLaw>>;
+
+/// Calls run(entry, controller-as-its-class) for the first entry of `laws` whose class
+/// `controller` is, and returns true; false when none is.
+template <class Run, class... Entries>
+bool with_fast_law(const Controller& controller, FastLaws<Entries...>, Run&& run) {
+  const auto try_entry = [&](auto entry) {
+    using Entry = decltype(entry);
+    const auto* c = dynamic_cast<const typename Entry::Controller*>(&controller);
+    if (c) run(entry, *c);
+    return c != nullptr;
+  };
+  return (try_entry(Entries{}) || ...);
+}
+
+/// True when the loop has a fast law for `controller` (BuiltInFastLaws).
+inline bool has_fast_law(const Controller& controller) {
+  return with_fast_law(controller, BuiltInFastLaws{}, [](auto, const auto&) {});
+}
+
 }  // namespace rths::loop

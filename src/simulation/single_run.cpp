@@ -13,8 +13,6 @@
 #include <span>
 #include <utility>
 
-#include "rths/control/pi_p_controller.hpp"
-#include "rths/control/smc_controller.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 #include "simulation/single_run.hpp"
@@ -49,14 +47,10 @@ SimulationResult run_single(const SingleJob& job, const Law& law) {
 
 /// The run in this target's instructions; *done = false for a controller other than PI-P and SMC.
 void RunSingle(const SingleJob& job, SimulationResult* out, bool* done) {
-  *done = true;
-  if (const auto* pip = dynamic_cast<const PiPController*>(job.controller)) {
-    *out = run_single(job, loop::PiPLaw<double>(*pip));
-  } else if (const auto* smc = dynamic_cast<const SmcController*>(job.controller)) {
-    *out = run_single(job, loop::SmcLaw<double>(*smc));
-  } else {
-    *done = false;
-  }
+  *done = loop::with_fast_law(*job.controller, loop::BuiltInFastLaws{}, [&](auto entry, const auto& c) {
+    using Law = typename decltype(entry)::template Law<double>;
+    *out = run_single(job, Law(c));
+  });
 }
 
 }  // namespace HWY_NAMESPACE
