@@ -118,18 +118,19 @@ add_library(rths_core SHARED
   src/io/results_file.cpp
   src/io/table.cpp
   src/study/distribution.cpp
-  src/study/results_so_far.cpp
+  src/campaign/results_so_far.cpp
   src/study/sampler.cpp
   src/study/study.cpp
-  src/study/campaign.cpp
-  src/study/campaign_runner.cpp
-  src/study/statistics.cpp
-  src/study/summary.cpp
-  src/study/shard_merge.cpp
-  src/study/sensitivity.cpp
+  src/campaign/campaign.cpp
+  src/campaign/campaign_runner.cpp
+  src/stats/counter_random.cpp
+  src/stats/statistics.cpp
+  src/stats/summary.cpp
+  src/campaign/shard_merge.cpp
+  src/stats/sensitivity.cpp
   src/study/objective.cpp
-  src/study/tuner.cpp
-  src/study/tune_summary.cpp
+  src/tune/tuner.cpp
+  src/tune/tune_summary.cpp
   src/io/progress_display.cpp
   src/io/journal_file.cpp
   src/io/tune_journal.cpp

@@ -15,10 +15,10 @@
 #include "rths/control/blocks_controller.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
-#include "rths/study/campaign.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/study/study.hpp"
-#include "rths/study/summary.hpp"
+#include "rths/stats/summary.hpp"
 #include "rths/types.hpp"
 #include "test_util.hpp"
 

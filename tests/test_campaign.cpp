@@ -9,8 +9,8 @@
 #include "rths/io/hdf5_file.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_export.hpp"
-#include "rths/study/campaign_runner.hpp"
-#include "rths/study/summary.hpp"
+#include "rths/campaign/campaign_runner.hpp"
+#include "rths/stats/summary.hpp"
 
 using namespace rths;
 

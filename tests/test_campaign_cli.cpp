@@ -14,8 +14,8 @@
 #include "campaign_fixture.hpp"
 #include "child_process.hpp"
 #include "rths/io/run_journal.hpp"
-#include "rths/study/campaign_runner.hpp"
-#include "rths/study/results_so_far.hpp"
+#include "rths/campaign/campaign_runner.hpp"
+#include "rths/campaign/results_so_far.hpp"
 
 namespace {
 

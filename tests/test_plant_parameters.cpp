@@ -13,7 +13,7 @@
 #include "child_process.hpp"
 #include "rths/error.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
-#include "rths/study/campaign.hpp"
+#include "rths/campaign/campaign.hpp"
 #include "rths/study/study.hpp"
 
 using namespace rths;

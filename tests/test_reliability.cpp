@@ -14,7 +14,7 @@
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 
 using namespace rths;
 

@@ -6,7 +6,7 @@
 #include "campaign_fixture.hpp"
 #include "child_process.hpp"
 #include "rths/io/run_journal.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/error.hpp"
 

@@ -3,9 +3,9 @@
 #include <numbers>
 
 #include "campaign_fixture.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/study/sampler.hpp"
-#include "rths/study/sensitivity.hpp"
+#include "rths/stats/sensitivity.hpp"
 
 using namespace rths;
 

@@ -2,8 +2,8 @@
 #include <cstring>
 
 #include "campaign_fixture.hpp"
-#include "rths/study/campaign_runner.hpp"
-#include "rths/study/shard_merge.hpp"
+#include "rths/campaign/campaign_runner.hpp"
+#include "rths/campaign/shard_merge.hpp"
 
 using namespace rths;
 

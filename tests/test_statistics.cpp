@@ -2,7 +2,7 @@
 #include <cmath>
 #include <limits>
 
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 
 using namespace rths;
 

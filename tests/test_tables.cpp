@@ -13,8 +13,8 @@
 
 #include "rths/error.hpp"
 #include "rths/io/table.hpp"
-#include "rths/study/statistics.hpp"
-#include "rths/study/summary.hpp"
+#include "rths/stats/statistics.hpp"
+#include "rths/stats/summary.hpp"
 
 using namespace rths;
 

@@ -14,9 +14,9 @@
 #include "rths/io/results_file.hpp"
 #include "rths/io/tune_file.hpp"
 #include "rths/study/objective.hpp"
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 #include "rths/study/study.hpp"
-#include "rths/study/tuner.hpp"
+#include "rths/tune/tuner.hpp"
 
 using Catch::Matchers::Contains;
 

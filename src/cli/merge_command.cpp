@@ -4,8 +4,8 @@
 
 #include "commands.hpp"
 #include "rths/error.hpp"
-#include "rths/study/campaign_runner.hpp"
-#include "rths/study/shard_merge.hpp"
+#include "rths/campaign/campaign_runner.hpp"
+#include "rths/campaign/shard_merge.hpp"
 
 namespace rths::cli {
 namespace {

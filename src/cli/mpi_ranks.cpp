@@ -17,8 +17,8 @@
 
 #include "cli/mpi_ranks.hpp"
 #include "rths/error.hpp"
-#include "rths/study/campaign.hpp"
-#include "rths/study/shard_merge.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/campaign/shard_merge.hpp"
 
 extern "C" int rths_run_under_mpi(rths::cli::MpiRunRequest* request) {
   using namespace rths;

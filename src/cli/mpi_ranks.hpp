@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths::cli {

@@ -12,10 +12,10 @@
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
-#include "rths/study/results_so_far.hpp"
-#include "rths/study/sensitivity.hpp"
-#include "rths/study/summary.hpp"
-#include "rths/study/tune_summary.hpp"
+#include "rths/campaign/results_so_far.hpp"
+#include "rths/stats/sensitivity.hpp"
+#include "rths/stats/summary.hpp"
+#include "rths/tune/tune_summary.hpp"
 
 namespace rths::cli {
 namespace {

@@ -6,9 +6,9 @@
 #include "rths/error.hpp"
 #include "rths/io/run_export.hpp"
 #include "rths/io/text_file.hpp"
-#include "rths/study/results_so_far.hpp"
-#include "rths/study/sensitivity.hpp"
-#include "rths/study/summary.hpp"
+#include "rths/campaign/results_so_far.hpp"
+#include "rths/stats/sensitivity.hpp"
+#include "rths/stats/summary.hpp"
 
 namespace rths::cli {
 namespace {

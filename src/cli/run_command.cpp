@@ -6,7 +6,7 @@
 #include "cli/mpi_ranks.hpp"
 #include "commands.hpp"
 #include "rths/error.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "util/interruption.hpp"
 
 

@@ -16,7 +16,7 @@
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/io/history_writer.hpp"
 #include "rths/simulation/simulation.hpp"
-#include "rths/study/campaign.hpp"
+#include "rths/campaign/campaign.hpp"
 
 namespace rths::cli {
 

@@ -10,8 +10,8 @@
 #include "format_option.hpp"
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
-#include "rths/study/tune_summary.hpp"
-#include "rths/study/tuner.hpp"
+#include "rths/tune/tune_summary.hpp"
+#include "rths/tune/tuner.hpp"
 
 namespace rths::cli {
 namespace {

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "rths/error.hpp"
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 
 namespace rths {
 namespace {

@@ -13,12 +13,6 @@ constexpr std::uint64_t kPermutationTag = 0x9e3779b97f4a7c15ull;
 constexpr std::uint64_t kJitterTag = 0xbf58476d1ce4e5b9ull;
 constexpr std::uint64_t kShiftTag = 0x94d049bb133111ebull;
 
-std::uint64_t counter_bits(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
-  const r123::Philox2x64::key_type key = {{seed}};
-  const r123::Philox2x64::ctr_type ctr = {{a, b}};
-  return r123::Philox2x64{}(ctr, key)[0];
-}
-
 /// Uniform integer in [0, m) from 64 random bits: floor(u·m) with a 53-bit u in [0, 1)
 /// (exact in double arithmetic for the design sizes rths allows; bias below m·2⁻⁵³).
 std::uint64_t below(std::uint64_t bits, std::uint64_t m) {
@@ -44,19 +38,6 @@ std::optional<SamplingMethod> parse_sampling_method(std::string_view s) {
   if (s == "sobol") return SamplingMethod::kSobol;
   if (s == "saltelli") return SamplingMethod::kSaltelli;
   return std::nullopt;
-}
-
-double counter_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
-  return (static_cast<double>(counter_bits(seed, a, b) >> 11) + 0.5) * 0x1p-53;
-}
-
-std::uint64_t stable_hash(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ull;
-  }
-  return h;
 }
 
 UnitCubeSampler::UnitCubeSampler(SamplingMethod method, std::uint64_t seed, std::uint64_t n,

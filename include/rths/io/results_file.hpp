@@ -13,7 +13,7 @@
 
 #include "rths/simulation/run_record.hpp"
 #include "rths/simulation/simulation.hpp"
-#include "rths/study/run_index.hpp"
+#include "rths/io/run_index.hpp"
 
 namespace rths {
 

@@ -2,6 +2,8 @@
 // (seed, method, design size n, sample index, dimension): never of thread or rank scheduling.
 #pragma once
 
+#include "rths/stats/counter_random.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -19,11 +21,6 @@ enum class SamplingMethod {
 std::string_view to_string(SamplingMethod m);
 std::optional<SamplingMethod> parse_sampling_method(std::string_view s);
 
-/// A uniform in (0, 1) from (seed, a, b): Philox 2×64 keyed by the seed, counter (a, b), 53 bits.
-double counter_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
-
-/// FNV-1a 64-bit hash: stable identifiers for streams (parameter, case and motion names).
-std::uint64_t stable_hash(std::string_view text);
 
 class UnitCubeSampler {
  public:

@@ -1,3 +1,8 @@
+// Room study/ (study.hpp, distribution.hpp, sampler.hpp, objective.hpp): what a study is — its
+// file, read and checked, the plant parameters' distributions and the sampling designs — before
+// anything runs. Below it: model, plant, control, simulation, io and stats; above it: campaign,
+// tune and the command line.
+//
 // A robustness study as read from its TOML file (docs/study-format.md): which controllers,
 // cases and motions, how many perturbed plants and how they are drawn.
 #pragma once

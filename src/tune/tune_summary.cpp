@@ -1,11 +1,11 @@
-#include "rths/study/tune_summary.hpp"
+#include "rths/tune/tune_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fmt/core.h>
 
 #include "rths/study/objective.hpp"
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 
 namespace rths {
 namespace {

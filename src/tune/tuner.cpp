@@ -1,4 +1,4 @@
-#include "rths/study/tuner.hpp"
+#include "rths/tune/tuner.hpp"
 
 #include <tbb/parallel_for_each.h>
 #include <tbb/task_arena.h>
@@ -21,8 +21,8 @@
 #include "rths/error.hpp"
 #include "rths/io/tune_journal.hpp"
 #include "rths/simulation/lanes.hpp"
-#include "rths/study/campaign_runner.hpp"
-#include "rths/study/statistics.hpp"
+#include "rths/campaign/campaign_runner.hpp"
+#include "rths/stats/statistics.hpp"
 #include "rths/version.hpp"
 #include "util/utc_time.hpp"
 

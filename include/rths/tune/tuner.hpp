@@ -1,3 +1,6 @@
+// Room tune/ (tuner.hpp, tune_summary.hpp): robust tuning of a controller entry over a
+// study's plants, on top of campaign/ and study/.
+//
 // Robust tuning (`rths tune`, the study's [tune] table): NLopt searches a controller's parameters
 // for the lowest objective over all of the study's runs of that controller (every sample, case
 // and motion), with common random numbers: every evaluation meets the same plants and the same
@@ -19,7 +22,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/io/progress_display.hpp"
 #include "rths/io/tune_file.hpp"
-#include "rths/study/campaign.hpp"
+#include "rths/campaign/campaign.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths {

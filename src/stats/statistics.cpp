@@ -1,4 +1,4 @@
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/binomial.hpp>

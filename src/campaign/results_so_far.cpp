@@ -1,9 +1,9 @@
-#include "rths/study/results_so_far.hpp"
+#include "rths/campaign/results_so_far.hpp"
 
 #include "rths/error.hpp"
 #include "rths/io/run_journal.hpp"
-#include "rths/study/campaign.hpp"
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths {

@@ -1,3 +1,9 @@
+// Room stats/ (statistics.hpp, summary.hpp, sensitivity.hpp, counter_random.hpp): the numbers a
+// paper reports from a results file — descriptive statistics, paired comparisons, exceedance
+// shares, sensitivity indices — and the content of `rths summary`'s tables; plus the
+// counter-based randomness that sampling and the bootstrap draw from. It reads io's results
+// files and uses no room above it.
+//
 // Descriptive statistics of J over a campaign's samples, and paired comparisons of controllers.
 #pragma once
 

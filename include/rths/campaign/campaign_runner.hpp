@@ -9,7 +9,7 @@
 
 #include "rths/io/progress_display.hpp"
 #include "rths/io/results_file.hpp"
-#include "rths/study/campaign.hpp"
+#include "rths/campaign/campaign.hpp"
 
 namespace rths {
 

@@ -1,4 +1,4 @@
-#include "rths/study/sensitivity.hpp"
+#include "rths/stats/sensitivity.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -8,9 +8,9 @@
 #include <limits>
 #include <numeric>
 
-#include "rths/study/sampler.hpp"
-#include "rths/study/statistics.hpp"
-#include "rths/study/summary.hpp"
+#include "rths/stats/counter_random.hpp"
+#include "rths/stats/statistics.hpp"
+#include "rths/stats/summary.hpp"
 
 namespace rths {
 namespace {

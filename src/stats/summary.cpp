@@ -1,11 +1,11 @@
-#include "rths/study/summary.hpp"
+#include "rths/stats/summary.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
-#include "rths/study/statistics.hpp"
+#include "rths/stats/statistics.hpp"
 
 namespace rths {
 namespace {

@@ -1,4 +1,4 @@
-#include "rths/study/shard_merge.hpp"
+#include "rths/campaign/shard_merge.hpp"
 
 #include <algorithm>
 #include <fmt/core.h>

@@ -1,4 +1,4 @@
-#include "rths/study/campaign.hpp"
+#include "rths/campaign/campaign.hpp"
 
 #include <algorithm>
 #include <stdexcept>

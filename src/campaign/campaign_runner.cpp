@@ -1,4 +1,4 @@
-#include "rths/study/campaign_runner.hpp"
+#include "rths/campaign/campaign_runner.hpp"
 
 #include <tbb/concurrent_queue.h>
 #include <tbb/global_control.h>

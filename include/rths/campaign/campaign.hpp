@@ -1,3 +1,8 @@
+// Room campaign/ (campaign.hpp, campaign_runner.hpp, shard_merge.hpp, results_so_far.hpp): a
+// study run — its runs numbered and batched, executed in parallel, journalled and resumed,
+// sharded over processes and merged, and read back while it runs. It uses study/ and the rooms
+// below; tune/ and the command line use it.
+//
 // A study turned into runs: every (sample, controller, case, motion), each a pure function of
 // the study and its indices. The runner executes these in any order on any thread; replaying
 // one (`rths simulate --study`) gives the same numbers bit for bit.
@@ -15,7 +20,7 @@
 #include "rths/model/structure_case.hpp"
 #include "rths/simulation/scenario.hpp"
 #include "rths/simulation/simulation.hpp"
-#include "rths/study/run_index.hpp"
+#include "rths/io/run_index.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths {
