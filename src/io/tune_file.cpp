@@ -182,6 +182,107 @@ bool TuneFile::is_tune_file(const std::filesystem::path& path) {
   }
 }
 
+namespace {
+
+/// The root attributes and datasets: what was tuned, how, by which rths.
+void read_identity(h5::Id root, TuneFile& f) {
+  f.study_name = h5::read_string_attribute(root, "study_name");
+  f.study_hash = h5::read_string_attribute(root, "study_hash");
+  f.controller = h5::read_string_attribute(root, "controller");
+  f.objective = h5::read_string_attribute(root, "objective");
+  f.budget = static_cast<std::uint64_t>(h5::read_int_attribute(root, "budget"));
+  f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
+  f.algorithm = h5::read_string_attribute(root, "algorithm");
+  f.global_share = h5::read_double_attribute(root, "global_share");
+  f.samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "samples"));
+  f.validation_samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_samples"));
+  f.validation_seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_seed"));
+  f.rths_version = h5::read_string_attribute(root, "rths_version");
+  f.git_commit = h5::read_string_attribute(root, "git_commit");
+  f.created_utc = h5::read_string_attribute(root, "created_utc");
+  f.seconds = h5::read_double_attribute(root, "seconds");
+  f.best = static_cast<std::size_t>(h5::read_int_attribute(root, "best_evaluation"));
+  f.study_text = h5::read_string(root, "study_text");
+  f.cases = h5::read_string_vector(root, "cases");
+  f.motions = h5::read_string_vector(root, "motions");
+}
+
+/// /parameters: the searched parameters, their bounds, scales and original values.
+void read_searched_parameters(h5::Id root, TuneFile& f) {
+  h5::Handle g = h5::open_group(root, "parameters");
+  f.parameter_names = h5::read_string_vector(g.id(), "names");
+  f.lower = h5::read_vector(g.id(), "lower");
+  f.upper = h5::read_vector(g.id(), "upper");
+  f.original = h5::read_vector(g.id(), "original");
+  for (auto l : h5::read_int8_vector(g.id(), "log")) f.log_scale.push_back(l != 0);
+}
+
+/// /evaluations: every evaluated parameter set, in order.
+void read_evaluations(h5::Id root, TuneFile& f) {
+  const std::size_t p = f.parameter_names.size();
+  h5::Handle g = h5::open_group(root, "evaluations");
+  std::size_t rows = 0, cols = 0;
+  const auto x = h5::read_matrix(g.id(), "parameters", rows, cols);
+  const auto objective = h5::read_vector(g.id(), "objective");
+  const auto feasible = h5::read_int8_vector(g.id(), "feasible");
+  const auto stage = h5::read_int8_vector(g.id(), "stage");
+  const auto runs = h5::read_int64_vector(g.id(), "runs");
+  const auto not_ok = h5::read_int64_vector(g.id(), "runs_not_ok");
+  if ((rows != 0 && cols != p) || objective.size() != rows || feasible.size() != rows || stage.size() != rows ||
+      runs.size() != rows || not_ok.size() != rows) {
+    throw InputError("the evaluations' datasets disagree in size");
+  }
+  const auto stats = read_statistics(g.id(), rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    TuneEvaluation e;
+    e.index = static_cast<std::uint32_t>(i);
+    e.stage = static_cast<std::uint8_t>(stage[i]);
+    e.parameters.assign(x.begin() + static_cast<long>(i * p), x.begin() + static_cast<long>((i + 1) * p));
+    e.objective = objective[i];
+    e.feasible = feasible[i] != 0;
+    e.runs = static_cast<std::uint64_t>(runs[i]);
+    e.runs_not_ok = static_cast<std::uint64_t>(not_ok[i]);
+    e.statistics = stats[i];
+    f.evaluations.push_back(std::move(e));
+  }
+}
+
+/// /validation: the original and the tuned entry (and the study's others) on fresh plants.
+void read_validation(h5::Id root, TuneFile& f) {
+  h5::Handle v = h5::open_group(root, "validation");
+  for (const auto& label : h5::read_string_vector(v.id(), "labels")) {
+    h5::Handle g = h5::open_group(v.id(), label);
+    TuneValidation e;
+    e.label = label;
+    e.role = h5::read_string_attribute(g.id(), "role");
+    e.objective = h5::read_double_attribute(g.id(), "objective");
+    e.feasible = h5::read_int_attribute(g.id(), "feasible") != 0;
+    e.runs = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs"));
+    e.runs_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs_not_ok"));
+    e.plants = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants"));
+    e.plants_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants_not_ok"));
+    e.plants_not_ok_upper95 = h5::read_double_attribute(g.id(), "plants_not_ok_upper95");
+    e.parameters = h5::read_vector(g.id(), "parameters");
+    std::size_t rows = 0, cols = 0;
+    const auto criteria = h5::read_matrix(g.id(), "criteria", rows, cols);
+    const auto status = h5::read_int8_vector(g.id(), "status");
+    if (status.size() != rows || (rows && cols != kNumCriteria)) throw InputError("validation '" + label + "' is inconsistent");
+    for (std::size_t r = 0; r < rows; ++r) {
+      RunRecord rec;
+      if (status[r] < 0 || status[r] > static_cast<std::int8_t>(RunStatus::kError)) {
+        throw InputError("validation '" + label + "' has an unknown run status");
+      }
+      rec.status = static_cast<RunStatus>(status[r]);
+      std::copy_n(criteria.begin() + static_cast<long>(r * cols), cols, rec.criteria.j.begin());
+      e.run_records.push_back(std::move(rec));
+    }
+    e.statistics = read_statistics(g.id(), 1).front();
+    f.validation.push_back(std::move(e));
+  }
+}
+
+}  // namespace
+
 TuneFile TuneFile::read(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError("tuning file '" + path.string() + "' does not exist");
@@ -199,92 +300,11 @@ TuneFile TuneFile::read(const std::filesystem::path& path) {
   }
   try {
     TuneFile f;
-    f.study_name = h5::read_string_attribute(root, "study_name");
-    f.study_hash = h5::read_string_attribute(root, "study_hash");
-    f.controller = h5::read_string_attribute(root, "controller");
-    f.objective = h5::read_string_attribute(root, "objective");
-    f.budget = static_cast<std::uint64_t>(h5::read_int_attribute(root, "budget"));
-    f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
-    f.algorithm = h5::read_string_attribute(root, "algorithm");
-    f.global_share = h5::read_double_attribute(root, "global_share");
-    f.samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "samples"));
-    f.validation_samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_samples"));
-    f.validation_seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_seed"));
-    f.rths_version = h5::read_string_attribute(root, "rths_version");
-    f.git_commit = h5::read_string_attribute(root, "git_commit");
-    f.created_utc = h5::read_string_attribute(root, "created_utc");
-    f.seconds = h5::read_double_attribute(root, "seconds");
-    f.best = static_cast<std::size_t>(h5::read_int_attribute(root, "best_evaluation"));
-    f.study_text = h5::read_string(root, "study_text");
-    f.cases = h5::read_string_vector(root, "cases");
-    f.motions = h5::read_string_vector(root, "motions");
-    {
-      h5::Handle g = h5::open_group(root, "parameters");
-      f.parameter_names = h5::read_string_vector(g.id(), "names");
-      f.lower = h5::read_vector(g.id(), "lower");
-      f.upper = h5::read_vector(g.id(), "upper");
-      f.original = h5::read_vector(g.id(), "original");
-      for (auto l : h5::read_int8_vector(g.id(), "log")) f.log_scale.push_back(l != 0);
-    }
-    const std::size_t p = f.parameter_names.size();
-    {
-      h5::Handle g = h5::open_group(root, "evaluations");
-      std::size_t rows = 0, cols = 0;
-      const auto x = h5::read_matrix(g.id(), "parameters", rows, cols);
-      const auto objective = h5::read_vector(g.id(), "objective");
-      const auto feasible = h5::read_int8_vector(g.id(), "feasible");
-      const auto stage = h5::read_int8_vector(g.id(), "stage");
-      const auto runs = h5::read_int64_vector(g.id(), "runs");
-      const auto not_ok = h5::read_int64_vector(g.id(), "runs_not_ok");
-      if ((rows != 0 && cols != p) || objective.size() != rows || feasible.size() != rows || stage.size() != rows ||
-          runs.size() != rows || not_ok.size() != rows) {
-        throw InputError("the evaluations' datasets disagree in size");
-      }
-      const auto stats = read_statistics(g.id(), rows);
-      for (std::size_t i = 0; i < rows; ++i) {
-        TuneEvaluation e;
-        e.index = static_cast<std::uint32_t>(i);
-        e.stage = static_cast<std::uint8_t>(stage[i]);
-        e.parameters.assign(x.begin() + static_cast<long>(i * p), x.begin() + static_cast<long>((i + 1) * p));
-        e.objective = objective[i];
-        e.feasible = feasible[i] != 0;
-        e.runs = static_cast<std::uint64_t>(runs[i]);
-        e.runs_not_ok = static_cast<std::uint64_t>(not_ok[i]);
-        e.statistics = stats[i];
-        f.evaluations.push_back(std::move(e));
-      }
-    }
+    read_identity(root, f);
+    read_searched_parameters(root, f);
+    read_evaluations(root, f);
     if (!f.evaluations.empty() && f.best >= f.evaluations.size()) throw InputError("best_evaluation out of range");
-    h5::Handle v = h5::open_group(root, "validation");
-    for (const auto& label : h5::read_string_vector(v.id(), "labels")) {
-      h5::Handle g = h5::open_group(v.id(), label);
-      TuneValidation e;
-      e.label = label;
-      e.role = h5::read_string_attribute(g.id(), "role");
-      e.objective = h5::read_double_attribute(g.id(), "objective");
-      e.feasible = h5::read_int_attribute(g.id(), "feasible") != 0;
-      e.runs = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs"));
-      e.runs_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "runs_not_ok"));
-      e.plants = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants"));
-      e.plants_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants_not_ok"));
-      e.plants_not_ok_upper95 = h5::read_double_attribute(g.id(), "plants_not_ok_upper95");
-      e.parameters = h5::read_vector(g.id(), "parameters");
-      std::size_t rows = 0, cols = 0;
-      const auto criteria = h5::read_matrix(g.id(), "criteria", rows, cols);
-      const auto status = h5::read_int8_vector(g.id(), "status");
-      if (status.size() != rows || (rows && cols != kNumCriteria)) throw InputError("validation '" + label + "' is inconsistent");
-      for (std::size_t r = 0; r < rows; ++r) {
-        RunRecord rec;
-        if (status[r] < 0 || status[r] > static_cast<std::int8_t>(RunStatus::kError)) {
-          throw InputError("validation '" + label + "' has an unknown run status");
-        }
-        rec.status = static_cast<RunStatus>(status[r]);
-        std::copy_n(criteria.begin() + static_cast<long>(r * cols), cols, rec.criteria.j.begin());
-        e.run_records.push_back(std::move(rec));
-      }
-      e.statistics = read_statistics(g.id(), 1).front();
-      f.validation.push_back(std::move(e));
-    }
+    read_validation(root, f);
     return f;
   } catch (const InputError& e) {
     throw InputError("tuning file '" + path.string() + "': " + e.what());
