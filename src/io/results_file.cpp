@@ -44,7 +44,8 @@ h5::Handle ensure_groups(h5::Id root, const std::string& path) {
 
 void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHistory& k);
 
-void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::HistorySource& more) {
+/// The root attributes (identity, provenance, progress) and the study's text.
+void write_root(h5::Id root, const ResultsFile& f) {
   h5::write_attribute(root, "format", std::string(kFormat));
   h5::write_attribute(root, "format_version", kFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
@@ -67,35 +68,42 @@ void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::Histor
   h5::write_attribute(root, "runs_total", static_cast<std::int64_t>(f.num_samples * f.num_combinations()));
   h5::write_attribute(root, "runs_done", static_cast<std::int64_t>(f.runs_done()));
   h5::write_string(root, "study", f.study_text);
+}
 
-  {
-    h5::Handle index = h5::create_group(root, "index");
-    h5::write_string_vector(index.id(), "parameters", f.parameter_names, "uncertain plant parameters");
-    h5::write_string_vector(index.id(), "parameter_units", f.parameter_units, "units of the parameters");
-    if (!f.parameter_symbols.empty()) {
-      h5::write_string_vector(index.id(), "parameter_symbols", f.parameter_symbols, "LaTeX symbols of the parameters");
-    }
-    h5::write_string_vector(index.id(), "parameter_distributions", f.parameter_distributions, "how each was drawn");
-    h5::write_string_vector(index.id(), "controllers", f.controllers, "controller labels, study order");
-    h5::write_string_vector(index.id(), "controller_types", f.controller_types, "controller types");
-    h5::write_string_vector(index.id(), "cases", f.cases, "case labels");
-    h5::write_string_vector(index.id(), "motions", f.motions, "motion labels");
-    h5::write_vector(index.id(), "motion_intensities", f.motion_intensities, "1", "scale on each motion");
-    h5::write_string_vector(index.id(), "design_parameters", f.design_parameters,
-                            "saltelli: the design's dimensions (blocks A, B, AB_1..AB_d of saltelli_base samples)");
-    h5::write_attribute(index.id(), "saltelli_base", static_cast<std::int64_t>(f.saltelli_base));
+/// /index: the labels, the parameters with their units, symbols and distributions.
+void write_index(h5::Id root, const ResultsFile& f) {
+  h5::Handle index = h5::create_group(root, "index");
+  h5::write_string_vector(index.id(), "parameters", f.parameter_names, "uncertain plant parameters");
+  h5::write_string_vector(index.id(), "parameter_units", f.parameter_units, "units of the parameters");
+  if (!f.parameter_symbols.empty()) {
+    h5::write_string_vector(index.id(), "parameter_symbols", f.parameter_symbols, "LaTeX symbols of the parameters");
   }
-  {
-    h5::Handle samples = h5::create_group(root, "samples");
-    const std::size_t n = f.num_samples;
-    for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
-      std::vector<double> column(n);
-      for (std::size_t i = 0; i < n; ++i) column[i] = f.sample_values[i * f.parameter_names.size() + p];
-      h5::write_vector(samples.id(), f.parameter_names[p], column, f.parameter_units[p],
-                       "sampled " + f.parameter_names[p] + ": " + f.parameter_distributions[p]);
-    }
-    h5::write_int8_vector(samples.id(), "nominal", f.nominal, "1 for the nominal plant (sample 0)");
+  h5::write_string_vector(index.id(), "parameter_distributions", f.parameter_distributions, "how each was drawn");
+  h5::write_string_vector(index.id(), "controllers", f.controllers, "controller labels, study order");
+  h5::write_string_vector(index.id(), "controller_types", f.controller_types, "controller types");
+  h5::write_string_vector(index.id(), "cases", f.cases, "case labels");
+  h5::write_string_vector(index.id(), "motions", f.motions, "motion labels");
+  h5::write_vector(index.id(), "motion_intensities", f.motion_intensities, "1", "scale on each motion");
+  h5::write_string_vector(index.id(), "design_parameters", f.design_parameters,
+                          "saltelli: the design's dimensions (blocks A, B, AB_1..AB_d of saltelli_base samples)");
+  h5::write_attribute(index.id(), "saltelli_base", static_cast<std::int64_t>(f.saltelli_base));
+}
+
+/// /samples: each parameter's sampled values, one column per parameter, and the nominal flags.
+void write_samples(h5::Id root, const ResultsFile& f) {
+  h5::Handle samples = h5::create_group(root, "samples");
+  const std::size_t n = f.num_samples;
+  for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
+    std::vector<double> column(n);
+    for (std::size_t i = 0; i < n; ++i) column[i] = f.sample_values[i * f.parameter_names.size() + p];
+    h5::write_vector(samples.id(), f.parameter_names[p], column, f.parameter_units[p],
+                     "sampled " + f.parameter_names[p] + ": " + f.parameter_distributions[p]);
   }
+  h5::write_int8_vector(samples.id(), "nominal", f.nominal, "1 for the nominal plant (sample 0)");
+}
+
+/// /runs/CONTROLLER/CASE/MOTION: every combination's J1-J9, statuses, stop times and messages.
+void write_runs(h5::Id root, const ResultsFile& f) {
   h5::create_group(root, "runs");
   for (std::size_t c = 0; c < f.combinations.size(); ++c) {
     const auto& r = f.combinations[c];
@@ -108,6 +116,13 @@ void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::Histor
     h5::write_int8_vector(g.id(), "force_saturated", r.force_saturated, "1 if the force limit was reached");
     h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
   }
+}
+
+void write_contents(h5::Id root, const ResultsFile& f, const ResultsFile::HistorySource& more) {
+  write_root(root, f);
+  write_index(root, f);
+  write_samples(root, f);
+  write_runs(root, f);
   h5::create_group(root, "histories");
   for (const auto& k : f.histories) write_history(root, f, k);
   if (more) {
