@@ -124,6 +124,7 @@ add_library(rths_core SHARED
   src/campaign/campaign.cpp
   src/campaign/campaign_runner.cpp
   src/stats/counter_random.cpp
+  src/stats/statistic.cpp
   src/stats/statistics.cpp
   src/stats/summary.cpp
   src/campaign/shard_merge.cpp
@@ -133,8 +134,8 @@ add_library(rths_core SHARED
   src/tune/tune_summary.cpp
   src/io/progress_display.cpp
   src/io/journal_file.cpp
-  src/io/tune_journal.cpp
-  src/io/tune_file.cpp
+  src/tune/tune_journal.cpp
+  src/tune/tune_file.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.

@@ -43,3 +43,61 @@ TEST_CASE("statistics of an empty or single sample") {
   CHECK(one.mean == 3.0);
   CHECK(std::isnan(one.std));
 }
+
+TEST_CASE("statistics are declared once: names parse back, objectives and tables read the declaration") {
+  for (const StatisticInfo& info : statistic_schema()) {
+    const Statistic s{info.kind, info.has_level ? (info.kind == StatisticKind::kCvar ? 90.0 : 2.5) : 0.0};
+    INFO(s.name());
+    const auto parsed = parse_statistic(s.name());
+    REQUIRE(parsed.has_value());
+    CHECK(*parsed == s);
+    CHECK_FALSE(s.description().empty());
+  }
+  CHECK(Statistic{StatisticKind::kPercentile, 95.0}.name() == "p95");
+  CHECK(Statistic{StatisticKind::kCvar, 95.0}.name() == "cvar95");
+  CHECK(Statistic{StatisticKind::kCi95Low, 0.0}.header() == "CI95 low");
+  std::string why;
+  CHECK_FALSE(parse_statistic("median", &why));
+  CHECK(why == "mean, std, min, pNN, max or cvarNN");
+  CHECK_FALSE(parse_statistic("p101", &why));
+  CHECK(why == "a percentile in [0, 100]");
+  CHECK_FALSE(parse_statistic("cvar100", &why));
+  CHECK(why == "a cvar level in (0, 100)");
+  CHECK_FALSE(parse_statistic("p9x", &why));
+  CHECK(why == "a number after 'p', e.g. p95");
+  // The tuning file's names, in the journal's record order.
+  std::vector<std::string> recorded;
+  for (const Statistic& s : recorded_statistics()) recorded.push_back(s.name());
+  CHECK(recorded == std::vector<std::string>{"mean", "p50", "p95", "max", "cvar95"});
+  // rths summary's columns are the declared ones, the interval's two ends last.
+  const auto columns = summary_statistics();
+  REQUIRE(columns.size() >= 2);
+  CHECK(columns[columns.size() - 2].kind == StatisticKind::kCi95Low);
+  CHECK(columns.back().kind == StatisticKind::kCi95High);
+}
+
+TEST_CASE("one formula per statistic: describe, the objective's statistic and the recorded statistics agree") {
+  const std::vector<double> v = {7, 2, 9, 4, std::numeric_limits<double>::quiet_NaN(), 1, 10, 3, 8, 5, 6};
+  const auto d = describe(v);
+  const SampleValues values(v);
+  CHECK(values.count() == 10);
+  CHECK(values.statistic({StatisticKind::kMean}) == d.mean);
+  CHECK(values.statistic({StatisticKind::kStd}) == d.std);
+  CHECK(values.statistic({StatisticKind::kPercentile, 95.0}) == d.p95);
+  CHECK(values.statistic({StatisticKind::kCi95High}) == d.ci95_high);
+  CHECK(values.statistic({StatisticKind::kCvar, 80.0}) == Approx(9.5));  // the worst ceil(0.2·10) = 2
+  CHECK(std::isnan(SampleValues(std::vector<double>{}).statistic({StatisticKind::kMax})));
+  CHECK(SampleValues(std::vector<double>{}).statistic({StatisticKind::kCount}) == 0.0);
+  // The tuner's recorded statistics: over finished runs (ok and force limit), not the others.
+  std::vector<RunRecord> runs(4);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    runs[i].criteria[3] = static_cast<double>(i + 1);
+    runs[i].criteria[0] = std::numeric_limits<double>::quiet_NaN();
+  }
+  runs[1].status = RunStatus::kForceLimit;
+  runs[3].status = RunStatus::kDiverged;
+  const CriteriaStatistics s = criteria_statistics(runs);
+  CHECK(s.values[0][3] == Approx(2.0));  // mean of 1, 2, 3
+  CHECK(s.values[3][3] == 3.0);          // max
+  CHECK(std::isnan(s.values[0][0]));     // J1 NaN in every run: skipped, none left
+}

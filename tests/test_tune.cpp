@@ -12,7 +12,7 @@
 #include "child_process.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
-#include "rths/io/tune_file.hpp"
+#include "rths/tune/tune_file.hpp"
 #include "rths/study/objective.hpp"
 #include "rths/stats/statistics.hpp"
 #include "rths/study/study.hpp"
@@ -85,12 +85,12 @@ void require_same_path(const rths::TuneFile& a, const rths::TuneFile& b) {
 TEST_CASE("objectives parse into weighted statistics of single criteria") {
   const auto o = rths::Objective::parse("mean(J2) + 0.5*p95(J4) - 2*cvar90(J4) + max(J9)");
   REQUIRE(o.terms().size() == 4);
-  CHECK(o.terms()[0].statistic == rths::ObjectiveTerm::Statistic::kMean);
+  CHECK(o.terms()[0].statistic.kind == rths::StatisticKind::kMean);
   CHECK(o.terms()[0].criterion == 1);
   CHECK(o.terms()[1].weight == 0.5);
-  CHECK(o.terms()[1].level == 95.0);
+  CHECK(o.terms()[1].statistic.level == 95.0);
   CHECK(o.terms()[2].weight == -2.0);
-  CHECK(o.terms()[2].statistic == rths::ObjectiveTerm::Statistic::kCvar);
+  CHECK(o.terms()[2].statistic.kind == rths::StatisticKind::kCvar);
   CHECK(o.terms()[3].criterion == 8);
   CHECK(o.criteria() == std::vector<int>{1, 3, 8});
   CHECK(rths::Objective::parse("p95(J4)").terms()[0].statistic_text() == "p95(J4)");
@@ -99,7 +99,7 @@ TEST_CASE("objectives parse into weighted statistics of single criteria") {
     INFO(bad);
     CHECK_THROWS_AS(rths::Objective::parse(bad), rths::InputError);
   }
-  CHECK_THROWS_WITH(rths::Objective::parse("median(J4)"), Contains("expected mean, pNN, max or cvarNN"));
+  CHECK_THROWS_WITH(rths::Objective::parse("median(J4)"), Contains("expected mean, std, min, pNN, max or cvarNN"));
 }
 
 TEST_CASE("objective statistics: mean, percentiles as rths summary computes them, max, cvar") {
@@ -147,7 +147,7 @@ TEST_CASE("bad [tune] tables are refused with the key named") {
   expect_error("[tune]\ncontroller = \"PI-P\"\nobjective = \"p95(J4)\"\nbudget = 10\n[tune.parameters.kp]\nlower = 4.0\nupper = 1.0\n",
                "key 'tune.parameters.kp.lower': lower = 4 must be < upper = 1");
   expect_error("[tune]\ncontroller = \"PI-P\"\nobjective = \"median(J4)\"\nbudget = 10\n" + params,
-               "key 'tune.objective': objective 'median(J4)': expected mean, pNN, max or cvarNN");
+               "key 'tune.objective': objective 'median(J4)': expected mean, std, min, pNN, max or cvarNN");
   expect_error("[tune]\ncontroller = \"PI-P\"\nobjective = \"p95(J4)\"\nbudget = 0\n" + params,
                "key 'tune.budget': got 0, expected 1..100000");
   expect_error("[tune]\ncontroller = \"SMC\"\nobjective = \"p95(J4)\"\nbudget = 10\n[tune.parameters.boundary_layer]\nlower = 0.0\nupper = 1.0\n",

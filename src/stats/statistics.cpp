@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "rths/stats/statistic.hpp"
+
 namespace rths {
 
 double t_quantile_975(double dof) {
@@ -40,38 +42,36 @@ double percentile_sorted(std::span<const double> sorted, double p) {
   return sorted[lo] + w * (sorted[hi] - sorted[lo]);
 }
 
-SampleStatistics describe(std::span<const double> values) {
+CriteriaStatistics criteria_statistics(std::span<const RunRecord> runs) {
+  CriteriaStatistics s;
   std::vector<double> v;
-  for (double x : values) {
-    if (std::isfinite(x)) v.push_back(x);
+  for (int j = 0; j < kNumCriteria; ++j) {
+    v.clear();
+    for (const auto& r : runs) {
+      if (r.finished()) v.push_back(r.criteria[j]);
+    }
+    const SampleValues values(v);
+    for (std::size_t k = 0; k < kRecordedStatistics; ++k) {
+      s.values[k][static_cast<std::size_t>(j)] = values.statistic(recorded_statistics()[k]);
+    }
   }
+  return s;
+}
+
+SampleStatistics describe(std::span<const double> values) {
+  const SampleValues v(values);
+  const auto at = [&v](StatisticKind kind, double level = 0.0) { return v.statistic({kind, level}); };
   SampleStatistics s;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  s.count = v.size();
-  if (v.empty()) {
-    s.mean = s.std = s.min = s.p5 = s.p50 = s.p95 = s.max = s.ci95_low = s.ci95_high = nan;
-    return s;
-  }
-  std::sort(v.begin(), v.end());
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  s.mean = sum / static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.min = v.front();
-  s.max = v.back();
-  s.p5 = percentile_sorted(v, 5.0);
-  s.p50 = percentile_sorted(v, 50.0);
-  s.p95 = percentile_sorted(v, 95.0);
-  if (v.size() < 2) {
-    s.std = s.ci95_low = s.ci95_high = nan;
-    return s;
-  }
-  const double n = static_cast<double>(v.size());
-  s.std = std::sqrt(ss / (n - 1.0));
-  const double half = t_quantile_975(n - 1.0) * s.std / std::sqrt(n);
-  s.ci95_low = s.mean - half;
-  s.ci95_high = s.mean + half;
+  s.count = v.count();
+  s.mean = at(StatisticKind::kMean);
+  s.std = at(StatisticKind::kStd);
+  s.min = at(StatisticKind::kMin);
+  s.p5 = at(StatisticKind::kPercentile, 5.0);
+  s.p50 = at(StatisticKind::kPercentile, 50.0);
+  s.p95 = at(StatisticKind::kPercentile, 95.0);
+  s.max = at(StatisticKind::kMax);
+  s.ci95_low = at(StatisticKind::kCi95Low);
+  s.ci95_high = at(StatisticKind::kCi95High);
   return s;
 }
 

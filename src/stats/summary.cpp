@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
+#include "rths/stats/statistic.hpp"
 #include "rths/stats/statistics.hpp"
 
 namespace rths {
@@ -71,10 +72,12 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
   t.title = "J statistics per controller, case and motion, " + from +
             "; CI95: Student-t interval of the mean; decimals follow its half-width";
   t.label = "tab:" + r.study_name + "-statistics";
-  t.headers = {"controller", "case", "motion", "J", "n", "not ok", "mean", "std", "min", "p5", "p50", "p95", "max",
-               "CI95 low", "CI95 high"};
+  t.headers = {"controller", "case", "motion", "J", "n", "not ok"};
+  for (const Statistic& stat : summary_statistics()) {
+    if (stat.kind == StatisticKind::kCi95Low) t.latex_intervals = {{t.headers.size(), "95 \\% CI"}};
+    t.headers.push_back(stat.header());
+  }
   t.latex_group_columns = 3;
-  t.latex_intervals = {{13, "95 \\% CI"}};
   t.partial = !r.complete;
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {
@@ -83,13 +86,14 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
         const auto not_ok = done_and_not_ok(comb).second;
         t.group_starts.push_back(t.rows.size());
         for (int j = 0; j < kNumCriteria; ++j) {
-          const auto s = describe(column(comb, j, n));
-          const int d = decimals_for_uncertainty(half_width(s));
-          t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", j + 1),
-                            Cell::integer(static_cast<std::int64_t>(s.count)), Cell::integer(static_cast<std::int64_t>(not_ok)),
-                            Cell::number(s.mean, d), Cell::number(s.std, d), Cell::number(s.min, d), Cell::number(s.p5, d),
-                            Cell::number(s.p50, d), Cell::number(s.p95, d), Cell::number(s.max, d),
-                            Cell::number(s.ci95_low, d), Cell::number(s.ci95_high, d)});
+          const SampleValues values(column(comb, j, n));
+          const double half = 0.5 * (values.statistic({StatisticKind::kCi95High}) - values.statistic({StatisticKind::kCi95Low}));
+          const int d = decimals_for_uncertainty(half);
+          std::vector<Cell> row = {r.controllers[ci], r.cases[k], r.motions[m], std::string(criteria_schema()[static_cast<std::size_t>(j)].name),
+                                   Cell::integer(static_cast<std::int64_t>(values.count())),
+                                   Cell::integer(static_cast<std::int64_t>(not_ok))};
+          for (const Statistic& stat : summary_statistics()) row.push_back(Cell::number(values.statistic(stat), d));
+          t.rows.push_back(std::move(row));
         }
       }
     }

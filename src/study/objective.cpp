@@ -42,10 +42,10 @@ class Parser {
 
  private:
   [[noreturn]] void fail(const std::string& expected) const {
-    throw InputError(fmt::format("objective '{}': expected {} at character {}; objectives are mean(J), pNN(J), "
-                                 "max(J), cvarNN(J) of one of {}, or a weighted sum such as "
+    throw InputError(fmt::format("objective '{}': expected {} at character {}; an objective is a statistic ({}) of "
+                                 "one criterion ({}), e.g. p95(J4), or a weighted sum such as "
                                  "\"mean(J2) + 0.5*p95(J4)\"",
-                                 text_, expected, pos_ + 1, criterion_range_text()));
+                                 text_, expected, pos_ + 1, objective_statistics_text(), criterion_range_text()));
   }
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   void skip_space() {
@@ -67,7 +67,9 @@ class Parser {
   std::string word() {
     skip_space();
     std::string w;
-    while (pos_ < text_.size() && std::isalpha(static_cast<unsigned char>(text_[pos_]))) w += text_[pos_++];
+    while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '.')) {
+      w += text_[pos_++];
+    }
     return w;
   }
 
@@ -80,22 +82,13 @@ class Parser {
     }
     const std::size_t at = pos_;
     const std::string name = word();
-    if (name == "mean") {
-      t.statistic = ObjectiveTerm::Statistic::kMean;
-    } else if (name == "max") {
-      t.statistic = ObjectiveTerm::Statistic::kMax;
-    } else if (name == "p" || name == "cvar") {
-      t.statistic = name == "p" ? ObjectiveTerm::Statistic::kPercentile : ObjectiveTerm::Statistic::kCvar;
-      if (!number(t.level)) fail("a level after '" + name + "', e.g. " + name + "95");
-      const bool ok = name == "p" ? t.level >= 0.0 && t.level <= 100.0 : t.level > 0.0 && t.level < 100.0;
-      if (!ok) {
-        pos_ = at;
-        fail(name == "p" ? "a percentile in [0, 100]" : "a cvar level in (0, 100)");
-      }
-    } else {
+    std::string why;
+    const auto statistic = parse_statistic(name, &why);
+    if (!statistic || !statistic_info(statistic->kind).in_objectives) {
       pos_ = at;
-      fail("mean, pNN, max or cvarNN");
+      fail(statistic ? objective_statistics_text() : why);
     }
+    t.statistic = *statistic;
     expect('(');
     skip_space();
     const std::size_t name_start = pos_;
@@ -114,44 +107,9 @@ class Parser {
   std::size_t pos_ = 0;
 };
 
-std::string level_text(double level) { return fmt::format("{}", level); }
-
 }  // namespace
 
-std::string ObjectiveTerm::statistic_text() const {
-  const std::string j = fmt::format("(J{})", criterion + 1);
-  switch (statistic) {
-    case Statistic::kMean: return "mean" + j;
-    case Statistic::kMax: return "max" + j;
-    case Statistic::kPercentile: return "p" + level_text(level) + j;
-    case Statistic::kCvar: return "cvar" + level_text(level) + j;
-  }
-  return j;
-}
-
-double objective_statistic(const ObjectiveTerm& term, std::span<const double> values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  if (term.statistic == ObjectiveTerm::Statistic::kMean) {
-    double sum = 0.0;
-    for (double v : values) sum += v;
-    return sum / static_cast<double>(values.size());
-  }
-  std::vector<double> sorted(values.begin(), values.end());
-  std::sort(sorted.begin(), sorted.end());
-  switch (term.statistic) {
-    case ObjectiveTerm::Statistic::kMax: return sorted.back();
-    case ObjectiveTerm::Statistic::kPercentile: return percentile_sorted(sorted, term.level);
-    case ObjectiveTerm::Statistic::kCvar: {
-      const double n = static_cast<double>(sorted.size());
-      const auto tail = static_cast<std::size_t>(std::max(1.0, std::ceil((1.0 - term.level / 100.0) * n - 1e-9)));
-      double sum = 0.0;
-      for (std::size_t i = sorted.size() - tail; i < sorted.size(); ++i) sum += sorted[i];
-      return sum / static_cast<double>(tail);
-    }
-    case ObjectiveTerm::Statistic::kMean: break;
-  }
-  return std::numeric_limits<double>::quiet_NaN();
-}
+std::string ObjectiveTerm::statistic_text() const { return fmt::format("{}(J{})", statistic.name(), criterion + 1); }
 
 Objective Objective::parse(std::string_view text) {
   Objective o;
@@ -165,7 +123,7 @@ double Objective::evaluate(std::span<const Criteria> runs) const {
   std::vector<double> values(runs.size());
   for (const auto& t : terms_) {
     for (std::size_t i = 0; i < runs.size(); ++i) values[i] = runs[i][t.criterion];
-    total += t.weight * objective_statistic(t, values);
+    total += t.weight * compute_statistic(t.statistic, values);
   }
   return total;
 }

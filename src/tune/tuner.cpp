@@ -19,7 +19,7 @@
 
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
-#include "rths/io/tune_journal.hpp"
+#include "rths/tune/tune_journal.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/campaign/campaign_runner.hpp"
 #include "rths/stats/statistics.hpp"
@@ -439,31 +439,6 @@ TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<d
   const std::vector<RunRecord> records = RunSet(campaign, static_cast<std::uint32_t>(t.controller_index)).run(*controller);
   record_summary(summarize(t.objective, records), e);
   return e;
-}
-
-CriteriaStatistics criteria_statistics(const std::vector<RunRecord>& runs) {
-  CriteriaStatistics s;
-  ObjectiveTerm term;
-  for (int j = 0; j < kNumCriteria; ++j) {
-    std::vector<double> v;
-    for (const auto& r : runs) {
-      if (r.finished() && std::isfinite(r.criteria[j])) v.push_back(r.criteria[j]);
-    }
-    const auto at = static_cast<std::size_t>(j);
-    term.criterion = j;
-    term.statistic = ObjectiveTerm::Statistic::kMean;
-    s.mean[at] = objective_statistic(term, v);
-    term.statistic = ObjectiveTerm::Statistic::kPercentile;
-    term.level = 50.0;
-    s.p50[at] = objective_statistic(term, v);
-    term.level = 95.0;
-    s.p95[at] = objective_statistic(term, v);
-    term.statistic = ObjectiveTerm::Statistic::kMax;
-    s.max[at] = objective_statistic(term, v);
-    term.statistic = ObjectiveTerm::Statistic::kCvar;
-    s.cvar95[at] = objective_statistic(term, v);
-  }
-  return s;
 }
 
 TuneFile run_tune(const Study& study, const TuneOptions& options) {

@@ -1,5 +1,5 @@
-// Room stats/ (statistics.hpp, summary.hpp, sensitivity.hpp, counter_random.hpp): the numbers a
-// paper reports from a results file — descriptive statistics, paired comparisons, exceedance
+// Room stats/ (statistic.hpp, statistics.hpp, summary.hpp, sensitivity.hpp, counter_random.hpp):
+// the numbers a paper reports from a results file — descriptive statistics, paired comparisons, exceedance
 // shares, sensitivity indices — and the content of `rths summary`'s tables; plus the
 // counter-based randomness that sampling and the bootstrap draw from. It reads io's results
 // files and uses no room above it.
@@ -7,9 +7,14 @@
 // Descriptive statistics of J over a campaign's samples, and paired comparisons of controllers.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
+
+#include "rths/simulation/run_record.hpp"
+#include "rths/stats/statistic.hpp"
 
 namespace rths {
 
@@ -18,6 +23,26 @@ struct SampleStatistics {
   double mean = 0.0, std = 0.0, min = 0.0, p5 = 0.0, p50 = 0.0, p95 = 0.0, max = 0.0;
   double ci95_low = 0.0, ci95_high = 0.0;  ///< 95 % confidence interval of the mean (Student t)
 };
+
+/// The recorded statistics (recorded_statistics(): mean, p50, p95, max, cvar95) of every
+/// criterion over a set of runs, the finished ones pooled: what the tuning file and its journal
+/// keep per evaluation.
+struct CriteriaStatistics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  /// values[s][j]: recorded_statistics()[s] of criterion j (0 = J1).
+  std::array<std::array<double, kNumCriteria>, kRecordedStatistics> values = nan_values();
+
+ private:
+  static constexpr std::array<std::array<double, kNumCriteria>, kRecordedStatistics> nan_values() {
+    std::array<std::array<double, kNumCriteria>, kRecordedStatistics> v{};
+    for (auto& row : v) row.fill(kNaN);
+    return v;
+  }
+};
+
+/// The recorded statistics of each criterion over the runs that finished (ok or force limit),
+/// their finite values in the order given.
+CriteriaStatistics criteria_statistics(std::span<const RunRecord> runs);
 
 /// Percentile p in [0, 100] of sorted values, linear interpolation between order statistics
 /// (the "linear" / type-7 definition, numpy's default).

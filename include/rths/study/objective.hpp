@@ -4,10 +4,11 @@
 //     "p95(J4)"                     the 95th percentile of J4
 //     "mean(J2) + 0.5*p95(J4)"      a weighted sum
 //
-// Statistics: mean(J), pNN(J) (percentile NN in [0, 100], as `rths summary` computes them:
-// linear interpolation between order statistics), max(J), cvarNN(J) (the mean of the worst
-// ceil((1 − NN/100)·n) values, the conditional value at risk at level NN). Weights are finite
-// numbers written before the statistic with '*'; terms are joined with '+' or '-'.
+// Statistics: those of stats/statistic.hpp marked for objectives — mean(J), std(J), min(J),
+// pNN(J) (percentile NN in [0, 100], as `rths summary` computes them: linear interpolation
+// between order statistics), max(J), cvarNN(J) (the mean of the worst ceil((1 − NN/100)·n)
+// values, the conditional value at risk at level NN). Weights are finite numbers written before
+// the statistic with '*'; terms are joined with '+' or '-'.
 #pragma once
 
 #include <span>
@@ -16,21 +17,17 @@
 #include <vector>
 
 #include "rths/simulation/criteria.hpp"
+#include "rths/stats/statistic.hpp"
 
 namespace rths {
 
 struct ObjectiveTerm {
-  enum class Statistic { kMean, kPercentile, kMax, kCvar };
   double weight = 1.0;
-  Statistic statistic = Statistic::kMean;
-  double level = 0.0;  ///< kPercentile: p in [0, 100]; kCvar: the level in (0, 100)
-  int criterion = 0;   ///< 0 = J1 … 8 = J9
+  Statistic statistic;  ///< of those with StatisticInfo::in_objectives
+  int criterion = 0;    ///< 0 = J1 … 8 = J9
   /// "p95(J4)", "cvar95(J4)", "mean(J2)" (without the weight).
   std::string statistic_text() const;
 };
-
-/// The statistic of a term over values (all finite; none is skipped). Empty values give NaN.
-double objective_statistic(const ObjectiveTerm& term, std::span<const double> values);
 
 class Objective {
  public:

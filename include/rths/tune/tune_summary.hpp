@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "rths/io/table.hpp"
-#include "rths/io/tune_file.hpp"
+#include "rths/tune/tune_file.hpp"
 
 namespace rths {
 

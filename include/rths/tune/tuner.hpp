@@ -1,5 +1,6 @@
-// Room tune/ (tuner.hpp, tune_summary.hpp): robust tuning of a controller entry over a
-// study's plants, on top of campaign/ and study/.
+// Room tune/ (tuner.hpp, tune_summary.hpp, tune_file.hpp, tune_journal.hpp): robust tuning of
+// a controller entry over a study's plants, on top of campaign/ and study/, and the tuning file
+// and journal it writes.
 //
 // Robust tuning (`rths tune`, the study's [tune] table): NLopt searches a controller's parameters
 // for the lowest objective over all of the study's runs of that controller (every sample, case
@@ -21,7 +22,7 @@
 
 #include "rths/control/controller_factory.hpp"
 #include "rths/io/progress_display.hpp"
-#include "rths/io/tune_file.hpp"
+#include "rths/tune/tune_file.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/study/study.hpp"
 
@@ -55,9 +56,6 @@ std::uint64_t validation_seed(const Study& study);
 
 /// The tuned entry's specification: the study entry's, with the tuned parameters set to `values`.
 ControllerSpec tuned_spec(const Study& study, const std::vector<double>& values);
-
-/// Statistics of the finished runs' J1..J9 (mean, p50, p95, max, cvar95).
-CriteriaStatistics criteria_statistics(const std::vector<RunRecord>& runs);
 
 /// The text of a study for `rths run`: `study`'s text without its [tune] tables, its output
 /// set to `output`, and the entry "[controllers.<LABEL>-tuned]" (the tuned entry with the best

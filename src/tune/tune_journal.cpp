@@ -1,4 +1,4 @@
-#include "rths/io/tune_journal.hpp"
+#include "rths/tune/tune_journal.hpp"
 
 #include "io/journal_file.hpp"
 #include "rths/error.hpp"
@@ -11,7 +11,8 @@ using journal::put;
 
 constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '1'};
 constexpr std::size_t kHeaderBytes = 8 + 16 + 2 + 8;
-constexpr std::size_t kStatistics = 5 * kNumCriteria;
+/// The recorded statistics (stats/statistic.hpp) of J1..J9, in their declared order.
+constexpr std::size_t kStatistics = kRecordedStatistics * kNumCriteria;
 
 std::string header(const std::string& hash, std::size_t parameters, std::uint64_t budget) {
   std::string h(kMagic, 8);
@@ -27,10 +28,6 @@ std::size_t record_bytes(std::size_t parameters) {
   return 4 + 1 + 1 + 8 + 8 + 8 + 8 * parameters + 8 * kStatistics + 4;
 }
 
-std::array<std::array<double, kNumCriteria>*, 5> statistics_fields(CriteriaStatistics& s) {
-  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
-}
-
 std::string encode(const TuneEvaluation& e) {
   std::string out;
   put(out, e.index);
@@ -40,9 +37,8 @@ std::string encode(const TuneEvaluation& e) {
   put(out, e.runs_not_ok);
   put(out, e.objective);
   for (double x : e.parameters) put(out, x);
-  CriteriaStatistics s = e.statistics;
-  for (auto* field : statistics_fields(s)) {
-    for (double v : *field) put(out, v);
+  for (const auto& statistic : e.statistics.values) {
+    for (double v : statistic) put(out, v);
   }
   put(out, journal::crc(out.data(), out.size()));
   return out;
@@ -77,8 +73,8 @@ TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& s
         e.objective = get<double>(p);
         e.parameters.resize(parameters);
         for (auto& x : e.parameters) x = get<double>(p);
-        for (auto* field : statistics_fields(e.statistics)) {
-          for (auto& v : *field) v = get<double>(p);
+        for (auto& statistic : e.statistics.values) {
+          for (auto& v : statistic) v = get<double>(p);
         }
         if (e.index != existing.size()) break;  // records are written in order
         existing.push_back(std::move(e));

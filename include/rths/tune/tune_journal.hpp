@@ -3,8 +3,8 @@
 // the same parameter sets in the same order, and every evaluation found in the journal is taken
 // from it instead of simulated again. Header: magic "RTHSTUN1", study hash (16 hex digits),
 // parameter count u16, budget u64. Record: index u32, stage u8, feasible u8, runs u64, runs not
-// ok u64, objective f64, the parameters f64 × P, the statistics f64 × 5 × 9 (mean, p50, p95,
-// max, cvar95 of J1..J9), CRC-32 u32.
+// ok u64, objective f64, the parameters f64 × P, the statistics f64 × 5 × 9 (the recorded
+// statistics of stats/statistic.hpp — mean, p50, p95, max, cvar95 — of J1..J9), CRC-32 u32.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "rths/io/tune_file.hpp"
+#include "rths/tune/tune_file.hpp"
 
 namespace rths {
 namespace journal {

@@ -1,4 +1,4 @@
-#include "rths/io/tune_file.hpp"
+#include "rths/tune/tune_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,41 +13,28 @@ namespace {
 constexpr const char* kFormat = "rths-tune";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr const char* kStatusMeaning = "0 ok, 1 force_limit, 2 diverged, 3 error";
-constexpr std::array<const char*, 5> kStatisticNames = {"mean", "p50", "p95", "max", "cvar95"};
 
-std::array<const std::array<double, kNumCriteria>*, 5> fields(const CriteriaStatistics& s) {
-  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
-}
-std::array<std::array<double, kNumCriteria>*, 5> fields(CriteriaStatistics& s) {
-  return {&s.mean, &s.p50, &s.p95, &s.max, &s.cvar95};
-}
-
-const char* statistic_description(std::size_t i) {
-  static constexpr std::array<const char*, 5> d = {
-      "mean of J1..J9 over the finished runs", "median (p50) of J1..J9 over the finished runs",
-      "95th percentile of J1..J9 over the finished runs", "maximum of J1..J9 over the finished runs",
-      "mean of the worst 5 % (cvar95) of J1..J9 over the finished runs"};
-  return d[i];
-}
-
-/// statistics/<name>: rows × 9 matrices, one row per entry of `rows`.
+/// statistics/<name>: rows × 9 matrices, one per recorded statistic, one row per entry of `rows`.
 void write_statistics(h5::Id parent, const std::vector<const CriteriaStatistics*>& rows) {
   h5::Handle g = h5::create_group(parent, "statistics");
-  for (std::size_t f = 0; f < kStatisticNames.size(); ++f) {
+  for (std::size_t k = 0; k < kRecordedStatistics; ++k) {
+    const Statistic& stat = recorded_statistics()[k];
     std::vector<double> m;
-    for (const auto* r : rows) m.insert(m.end(), fields(*r)[f]->begin(), fields(*r)[f]->end());
-    h5::write_matrix(g.id(), kStatisticNames[f], m, rows.size(), kNumCriteria, "as J1..J9", statistic_description(f));
+    for (const auto* r : rows) m.insert(m.end(), r->values[k].begin(), r->values[k].end());
+    h5::write_matrix(g.id(), stat.name(), m, rows.size(), kNumCriteria, "as J1..J9",
+                     stat.description() + " of J1..J9 over the finished runs");
   }
 }
 
 std::vector<CriteriaStatistics> read_statistics(h5::Id parent, std::size_t count) {
   std::vector<CriteriaStatistics> out(count);
   h5::Handle g = h5::open_group(parent, "statistics");
-  for (std::size_t f = 0; f < kStatisticNames.size(); ++f) {
+  for (std::size_t k = 0; k < kRecordedStatistics; ++k) {
+    const std::string name = recorded_statistics()[k].name();
     std::size_t rows = 0, cols = 0;
-    const auto m = h5::read_matrix(g.id(), kStatisticNames[f], rows, cols);
-    if (rows != count || cols != kNumCriteria) throw InputError(std::string("statistics/") + kStatisticNames[f] + " has the wrong shape");
-    for (std::size_t r = 0; r < rows; ++r) std::copy_n(m.begin() + static_cast<long>(r * cols), cols, fields(out[r])[f]->begin());
+    const auto m = h5::read_matrix(g.id(), name, rows, cols);
+    if (rows != count || cols != kNumCriteria) throw InputError("statistics/" + name + " has the wrong shape");
+    for (std::size_t r = 0; r < rows; ++r) std::copy_n(m.begin() + static_cast<long>(r * cols), cols, out[r].values[k].begin());
   }
   return out;
 }

@@ -11,14 +11,9 @@
 #include <vector>
 
 #include "rths/simulation/run_record.hpp"
+#include "rths/stats/statistics.hpp"
 
 namespace rths {
-
-/// Per-criterion statistics of a set of runs (the finished ones, pooled), indexed J1..J9.
-struct CriteriaStatistics {
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::array<double, kNumCriteria> mean{}, p50{}, p95{}, max{}, cvar95{};
-};
 
 /// One evaluation of the objective at one parameter set, on the tuning plants.
 struct TuneEvaluation {
