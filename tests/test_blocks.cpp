@@ -322,7 +322,8 @@ TEST_CASE("a blocks study's errors name the file, line and key") {
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\nnum = [1.0]\ninput = \"x_m\"\n", "controllers.B.block[1]");
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\ninput = \"x_m\"\n[tune]\ncontroller = \"B\"\nobjective = \"p95(J4)\"\n"
           "budget = 10\n[tune.parameters.gain]\nlower = 0.5\nupper = 2.0\n",
-          "key 'tune.parameters.gain': controller 'B' is a blocks controller");
+          "key 'tune.parameters.gain': controller 'B' (blocks) has no parameter 'gain'; it takes output, block; the "
+          "numbers of its [[...block]] tables cannot be searched");
   // A strictly proper block breaks a loop: this one runs.
   const std::string loop_ok = "[[controllers.B.block]]\nname = \"y\"\ntype = \"transfer-function\"\nnum = [100.0]\nden = [1.0, 100.0]\n"
                               "input = \"e\"\n[[controllers.B.block]]\nname = \"e\"\ntype = \"sum\"\ninputs = [\"x_d\", \"-y\"]\n";

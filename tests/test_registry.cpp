@@ -50,7 +50,8 @@ void register_test_type() {
                                 schema.check_known(p);
                                 (void)p.text("table", "");
                                 return std::make_shared<GainController>(p.number("gain", 0.5, ParameterBounds::between(0.0, 2.0)));
-                              }});
+                              },
+                              {}});
     return true;
   }();
   (void)done;
@@ -153,7 +154,8 @@ TEST_CASE("types registered while other threads look types up are found, and loo
     register_controller_type({"test-concurrent-" + std::to_string(i), "tests only", schema,
                               [](const ControllerContext&, const ControllerParameters&) -> std::shared_ptr<Controller> {
                                 return nullptr;
-                              }});
+                              },
+                              {}});
     registered.store(i + 1);
     // Wait on the reader's progress, not on time, every few hundred registrations.
     if (i % 500 == 0) {
@@ -203,10 +205,8 @@ TEST_CASE("the parameter tables in docs/study-format.md are the registry's") {
     if (t->name.rfind("test-", 0) == 0) continue;  // registered by these tests
     expected += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
   }
-  // The blocks controller has no parameter schema: its entry closes the list.
-  const std::string all = controller_types_markdown();
-  REQUIRE(all.rfind("### `type = \"blocks\"`") != std::string::npos);
-  expected += all.substr(all.rfind("### `type = \"blocks\"`"));
+  // blocks is an ordinary entry, with its parameters (output, block) in the same table.
+  CHECK_THAT(expected, Catch::Contains("### `type = \"blocks\"`") && Catch::Contains("| `block` | block tables |"));
   INFO("regenerate with: build/rths controllers --format markdown");
   CHECK(block == expected);
 }

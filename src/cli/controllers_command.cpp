@@ -20,11 +20,6 @@ int run_controllers(const ControllersArgs& a) {
     fmt::print("{}", markdown ? controller_types_markdown() : controller_types_text());
     return 0;
   }
-  if (a.type == "blocks") {  // no parameter schema: the last entry of the full list
-    const std::string all = markdown ? controller_types_markdown() : controller_types_text();
-    fmt::print("{}", all.substr(all.rfind(markdown ? "### `type = \"blocks\"`" : "blocks: ")));
-    return 0;
-  }
   const ControllerType* t = find_controller_type(a.type);
   if (!t) throw InputError("unknown controller type '" + a.type + "': expected " + controller_type_list());
   if (markdown) {

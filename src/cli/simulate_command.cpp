@@ -202,9 +202,11 @@ ControllerSpec controller_spec(const SimulateArgs& a) {
   if (is_plugin) spec.plugin = a.controller;
   else spec.type = a.controller;
   const ControllerType* type = is_plugin ? nullptr : find_controller_type(a.controller);
-  if (a.controller == "blocks") {
-    throw InputError("--controller 'blocks': a blocks controller is described in a study file; replay one of its runs "
-                     "with --study STUDY.toml --controller LABEL");
+  for (const auto& p : type ? type->parameters.parameters() : std::vector<ParameterInfo>{}) {
+    if (p.kind != ParameterKind::kBlocks) continue;
+    throw InputError("--controller '" + a.controller + "': its diagram ([[controllers.LABEL." + p.name +
+                     "]] tables) is described in a study file; replay one of its runs with --study STUDY.toml "
+                     "--controller LABEL");
   }
   if (!is_plugin && !type) {
     throw InputError("--controller '" + a.controller + "': expected " + controller_type_list() +

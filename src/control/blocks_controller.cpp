@@ -2,12 +2,55 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace rths {
 
-BlocksController::BlocksController(const ControllerContext& context, const BlockDiagramSpec& spec)
-    : diagram_(spec, context.dt_s), dt_s_(context.dt_s) {}
+namespace {
+
+/// The diagram to compile: the given blocks with the command signal `output`.
+BlockDiagramSpec spec_of(const BlocksController::Options& options) {
+  if (!options.block) {
+    throw std::invalid_argument("a blocks controller needs its diagram: [[controllers.LABEL.block]] tables (name, "
+                                "type, input, ...)");
+  }
+  BlockDiagramSpec spec = *options.block;
+  spec.output = options.output;
+  return spec;
+}
+
+}  // namespace
+
+const OptionsSchema<BlocksController::Options>& BlocksController::schema() {
+  static const auto s =
+      OptionsSchema<Options>("blocks")
+          .text("output", &Options::output, {}, "required: the signal that is the command y_gc (m), a block's name")
+          .diagram("block", &Options::block,
+                   "the blocks: [[controllers.LABEL.block]] tables (name, type, input or inputs, and the type's "
+                   "keys); see \"Blocks controllers\" in docs/study-format.md");
+  return s;
+}
+
+ControllerType BlocksController::type() {
+  ControllerType t = controller_type<BlocksController>(
+      "blocks",
+      "Linear blocks wired by named signals (gain, sum, saturation, ad, da, transfer-function, state-space), from "
+      "the study file or a MATLAB .mat file");
+  t.design_warnings = [](const Controller& c) {
+    std::vector<std::string> out;
+    const auto poles = static_cast<const BlocksController&>(c).diagram().unstable_poles();
+    if (poles.empty()) return out;
+    std::string list;
+    for (const auto& p : poles) list += (list.empty() ? "" : "; ") + p;
+    out.push_back("has unstable poles (" + list + "); it runs, but check the design");
+    return out;
+  };
+  return t;
+}
+
+BlocksController::BlocksController(const ControllerContext& context, const Options& options)
+    : diagram_(spec_of(options), context.dt_s), dt_s_(context.dt_s) {}
 
 template <bool kUpdate, class L>
 L BlocksController::run(const LaneInputs<L>& in, const L* xc, std::conditional_t<kUpdate, L*, const L*> xd,

@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include "rths/control/blocks_controller.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/control/plugin_loader.hpp"
 #include "rths/error.hpp"
@@ -14,10 +13,6 @@ std::shared_ptr<Controller> make_controller(const ControllerSpec& spec, const Co
     auto controller = load_plugin_controller(spec.plugin, context, spec.parameters);
     spec.parameters.require_all_read();  // a plug-in reads its parameters itself
     return controller;
-  }
-  if (spec.type == "blocks") {
-    if (!spec.blocks) throw InputError(spec.parameters.owner() + ": a blocks controller needs its [[...block]] tables");
-    return std::make_shared<BlocksController>(context, *spec.blocks);
   }
   const ControllerType* type = find_controller_type(spec.type);
   if (!type) {

@@ -79,6 +79,15 @@ std::string ControllerParameters::text(const std::string& name, const std::strin
   return *v;
 }
 
+std::shared_ptr<const BlockDiagramSpec> ControllerParameters::diagram(
+    const std::string& name, std::shared_ptr<const BlockDiagramSpec> fallback) const {
+  const Entry* e = find(name);
+  if (!e) return fallback;
+  const auto* v = std::get_if<std::shared_ptr<const BlockDiagramSpec>>(&e->value);
+  if (!v || !*v) fail(name, "expected [[...." + name + "]] tables (a block diagram)");
+  return *v;
+}
+
 std::vector<std::string> ControllerParameters::unread() const {
   std::vector<std::string> out;
   for (const auto& [name, e] : values_) {

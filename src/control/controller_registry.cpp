@@ -5,6 +5,7 @@
 #include <vector>
 #include <stdexcept>
 
+#include "rths/control/blocks_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
 
@@ -21,6 +22,7 @@ std::deque<ControllerType>& registry() {
   static std::deque<ControllerType> types = {
       PiPController::type(),
       SmcController::type(),
+      BlocksController::type(),
   };
   return types;
 }
@@ -42,20 +44,10 @@ const ControllerType* find_controller_type(const std::string& name) {
   return nullptr;
 }
 
-namespace {
-// The blocks controller has no parameter schema: its diagram is the study's [[...block]] tables.
-constexpr const char* kBlocksSummary =
-    "Linear blocks wired by named signals (gain, sum, saturation, ad, da, transfer-function, state-space), "
-    "from the study file or a MATLAB .mat file";
-constexpr const char* kBlocksKeys =
-    "keys: output (the command signal) and [[controllers.LABEL.block]] tables; see \"Blocks controllers\" in "
-    "docs/study-format.md";
-}  // namespace
-
 std::string controller_type_list() {
   std::string out;
   for (const auto* t : controller_types()) out += (out.empty() ? "" : ", ") + t->name;
-  return out + ", blocks";
+  return out;
 }
 
 std::string controller_types_markdown() {
@@ -63,13 +55,13 @@ std::string controller_types_markdown() {
   for (const auto* t : controller_types()) {
     out += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
   }
-  return out + "### `type = \"blocks\"`\n\n" + kBlocksSummary + "; " + kBlocksKeys + ".\n\n";
+  return out;
 }
 
 std::string controller_types_text() {
   std::string out;
   for (const auto* t : controller_types()) out += t->name + ": " + t->summary + "\n" + t->parameters.text() + "\n";
-  return out + "blocks: " + kBlocksSummary + "\n  " + kBlocksKeys + "\n";
+  return out;
 }
 
 void register_controller_type(ControllerType type) {

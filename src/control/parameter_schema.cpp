@@ -14,6 +14,7 @@ std::string_view to_string(ParameterKind k) {
     case ParameterKind::kFlag: return "flag";
     case ParameterKind::kString: return "string";
     case ParameterKind::kPath: return "path";
+    case ParameterKind::kBlocks: return "block tables";
   }
   return "number";
 }
@@ -24,6 +25,7 @@ std::string ParameterInfo::default_text() const {
     std::string operator()(long long v) const { return fmt::format("{}", v); }
     std::string operator()(bool v) const { return v ? "true" : "false"; }
     std::string operator()(const std::string& v) const { return "\"" + v + "\""; }
+    std::string operator()(const std::shared_ptr<const BlockDiagramSpec>& v) const { return v ? "(given)" : "required"; }
   };
   return std::visit(Visitor{}, default_value);
 }
@@ -80,7 +82,7 @@ std::string ParameterSchema::text() const {
   std::string out;
   for (const auto& p : parameters_) {
     const std::string range = p.range_text();
-    out += fmt::format("  {:<22} {:<7} default {}{}{}\n  {:<22} {}\n", p.name, to_string(p.kind), p.default_text(),
+    out += fmt::format("  {:<22} {:<12} default {}{}{}\n  {:<22} {}\n", p.name, to_string(p.kind), p.default_text(),
                        p.unit.empty() || p.unit == "1" ? "" : " " + p.unit, range.empty() ? "" : ", " + range, "",
                        p.description);
   }

@@ -144,24 +144,6 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
   return (path.is_absolute() || base.empty() ? path : base / path).string();
 }
 
-/// One controller parameter from the study: stored with its FILE:LINE; a `path` parameter of
-/// the type's schema is resolved against the study's folder.
-void read_controller_parameter(const Reader& r, const ParameterSchema* schema, const std::string& name,
-                               const toml::value& v, const std::string& key, const std::filesystem::path& base_dir,
-                               ControllerParameters& out) {
-  const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
-  const ParameterInfo* info = schema ? schema->find(name) : nullptr;
-  if (info && info->kind == ParameterKind::kPath) {
-    out.set(name, resolve(base_dir, r.string(v, key)), at);
-    return;
-  }
-  if (v.is_floating()) out.set(name, v.as_floating(), at);
-  else if (v.is_integer()) out.set(name, static_cast<long long>(v.as_integer()), at);
-  else if (v.is_boolean()) out.set(name, v.as_boolean(), at);
-  else if (v.is_string()) out.set(name, v.as_string().str, at);
-  else r.fail(v, key, "controller parameters are numbers, booleans or strings");
-}
-
 /// A TOML array of numbers (`num = [1.0, 2.0]`), or one number as a 1-vector.
 std::vector<double> read_numbers(const Reader& r, const toml::value& v, const std::string& key) {
   if (!v.is_array()) return {r.number(v, key)};
@@ -190,15 +172,14 @@ Eigen::MatrixXd read_matrix(const Reader& r, const toml::value& v, const std::st
   return m;
 }
 
-/// [[controllers.LABEL.block]] tables of a `type = "blocks"` entry, and its `output`.
-std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::string& where, const toml::value& t,
-                                                    const std::filesystem::path& base_dir) {
+/// A block-diagram parameter (ParameterKind::kBlocks): the [[KEY]] tables at `blocks`, e.g.
+/// [[controllers.LABEL.block]]; `entry_where` is the controller entry's FILE:LINE.
+std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::string& key, const toml::value& blocks,
+                                                    const std::string& entry_where, const std::filesystem::path& base_dir) {
   auto spec = std::make_shared<BlockDiagramSpec>();
-  spec->where = fmt::format("{}:{}", r.source(), t.location().line());
-  if (const toml::value* o = r.find(t, "output")) spec->output = r.string(*o, where + ".output");
-  const toml::value* blocks = r.find(t, "block");
-  if (!blocks || !blocks->is_array() || blocks->as_array().empty()) {
-    r.fail(t, where, "a blocks controller needs [[" + where + ".block]] tables (name, type, input, ...)");
+  spec->where = entry_where;
+  if (!blocks.is_array() || blocks.as_array().empty()) {
+    r.fail(blocks, key, "expected [[" + key + "]] tables (name, type, input, ...)");
   }
   const std::map<std::string, std::set<std::string>> keys = {
       {"gain", {"gain"}},
@@ -210,8 +191,8 @@ std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::
       {"state-space", {"a", "b", "c", "d", "file", "ts"}},
   };
   std::size_t index = 0;
-  for (const auto& bt : blocks->as_array()) {
-    const std::string at = fmt::format("{}.block[{}]", where, ++index);
+  for (const auto& bt : blocks.as_array()) {
+    const std::string at = fmt::format("{}[{}]", key, ++index);
     r.table(bt, at);
     BlockSpec b;
     b.where = fmt::format("{}:{}", r.source(), bt.location().line());
@@ -288,6 +269,29 @@ std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::
   return spec;
 }
 
+/// One controller parameter from the study: stored with its FILE:LINE; a `path` parameter of
+/// the type's schema is resolved against the study's folder, a `block tables` one read as a
+/// block diagram.
+void read_controller_parameter(const Reader& r, const ControllerEntry& entry, const ParameterSchema* schema,
+                               const std::string& name, const toml::value& v, const std::string& key,
+                               const std::filesystem::path& base_dir, ControllerParameters& out) {
+  const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
+  const ParameterInfo* info = schema ? schema->find(name) : nullptr;
+  if (info && info->kind == ParameterKind::kPath) {
+    out.set(name, resolve(base_dir, r.string(v, key)), at);
+    return;
+  }
+  if (info && info->kind == ParameterKind::kBlocks) {
+    out.set(name, read_blocks(r, key, v, entry.where, base_dir), at);
+    return;
+  }
+  if (v.is_floating()) out.set(name, v.as_floating(), at);
+  else if (v.is_integer()) out.set(name, static_cast<long long>(v.as_integer()), at);
+  else if (v.is_boolean()) out.set(name, v.as_boolean(), at);
+  else if (v.is_string()) out.set(name, v.as_string().str, at);
+  else r.fail(v, key, "controller parameters are numbers, booleans or strings");
+}
+
 ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t,
                                 const std::filesystem::path& base_dir) {
   const std::string where = "controllers." + label;
@@ -309,21 +313,6 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
       r.fail(t, where, "missing key 'type' (" + controller_type_list() + ") or 'plugin' (path of a plug-in .so)");
     }
     e.spec.type = r.string(*type_v, where + ".type");
-    if (e.spec.type == "blocks") {
-      e.spec.parameters = ControllerParameters(fmt::format("controller '{}' (blocks)", label));
-      e.spec.blocks = read_blocks(r, where, t, base_dir);
-      for (const auto& [k, v] : t.as_table()) {
-        const std::string key = where + "." + k;
-        if (k == "type" || k == "output" || k == "block") continue;
-        if (k == "plant_gain") {
-          e.plant_gain = r.number(v, key);
-          if (!(*e.plant_gain > 0.0)) r.fail(v, key, "expected > 0");
-        } else {
-          r.fail(v, key, "unknown key for a blocks controller; expected type, output, block, plant_gain");
-        }
-      }
-      return e;
-    }
     const ControllerType* type = find_controller_type(e.spec.type);
     if (!type) {
       r.fail(*type_v, where + ".type",
@@ -349,7 +338,7 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
       e.tracking_where = fmt::format("{}:{}", r.source(), v.location().line());
     } else {
       // Everything else is the controller's own parameter, checked against its schema when built.
-      read_controller_parameter(r, schema, k, v, key, base_dir, e.spec.parameters);
+      read_controller_parameter(r, e, schema, k, v, key, base_dir, e.spec.parameters);
     }
   }
   return e;
@@ -359,14 +348,10 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
 /// message; the campaign uses this object for every run.
 void build_controller(Study& s, const std::string& study_tracking_where, ControllerEntry& c) {
   c.controller = make_controller(c.spec, ControllerContext{});
-  if (const auto* blocks = dynamic_cast<const BlocksController*>(c.controller.get())) {
-    const auto poles = blocks->diagram().unstable_poles();
-    if (!poles.empty()) {
-      std::string list;
-      for (const auto& p : poles) list += (list.empty() ? "" : "; ") + p;
-      s.warnings.push_back(fmt::format("{}: controller '{}' (blocks) has unstable poles ({}); it runs, but check the "
-                                       "design",
-                                       c.where, c.label, list));
+  const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
+  if (type && type->design_warnings) {
+    for (const auto& w : type->design_warnings(*c.controller)) {
+      s.warnings.push_back(fmt::format("{}: controller '{}' ({}) {}", c.where, c.label, c.spec.type, w));
     }
   }
   const auto tracking = c.tracking_signal.value_or(s.tracking_signal);
@@ -737,18 +722,18 @@ TuneParameter read_tune_parameter(const Reader& r, const std::string& name, cons
   if (!(p.lower < p.upper)) r.fail(*lower, where + ".lower", fmt::format("lower = {} must be < upper = {}", p.lower, p.upper));
   if (p.log && !(p.lower > 0.0)) r.fail(*lower, where + ".lower", "log = true needs lower > 0");
   if (!entry.spec.plugin.empty()) return p;  // a plug-in checks its own parameters when built
-  if (entry.spec.blocks) {
-    r.fail(v, where, fmt::format("controller '{}' is a blocks controller, whose numbers live in its blocks: rths tune "
-                                 "cannot search them yet (tune a built-in type or a plug-in)",
-                                 entry.label));
-  }
   const ControllerType* type = find_controller_type(entry.spec.type);
   const ParameterInfo* info = type ? type->parameters.find(name) : nullptr;
   if (!info) {
-    std::string known;
-    for (const auto& q : type->parameters.parameters()) known += (known.empty() ? "" : ", ") + q.name;
-    r.fail(v, where, fmt::format("controller '{}' ({}) has no parameter '{}'; it takes {}", entry.label,
-                                 entry.spec.type, name, known));
+    std::string known, diagram;
+    for (const auto& q : type->parameters.parameters()) {
+      known += (known.empty() ? "" : ", ") + q.name;
+      if (q.kind == ParameterKind::kBlocks) diagram = q.name;
+    }
+    r.fail(v, where, fmt::format("controller '{}' ({}) has no parameter '{}'; it takes {}{}", entry.label,
+                                 entry.spec.type, name, known,
+                                 diagram.empty() ? "" : "; the numbers of its [[..." + diagram + "]] tables cannot be "
+                                                        "searched by rths tune yet (tune a built-in type or a plug-in)"));
   }
   if (info->kind != ParameterKind::kNumber) {
     r.fail(v, where, fmt::format("'{}' is a {} parameter; rths tune searches number parameters only (for now)", name,
@@ -837,16 +822,14 @@ std::vector<std::filesystem::path> Study::named_files() const {
   }
   for (const auto& c : s.controllers) {
     if (!c.spec.plugin.empty()) files.push_back(c.spec.plugin);
-    if (c.spec.blocks) {
-      for (const auto& b : c.spec.blocks->blocks) {
-        if (!b.file.empty()) files.push_back(b.file);
-      }
-    }
     const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
     if (!type) continue;
     for (const auto& p : type->parameters.parameters()) {
-      if (p.kind == ParameterKind::kPath && c.spec.parameters.has(p.name)) {
-        files.push_back(c.spec.parameters.text(p.name, ""));
+      if (!c.spec.parameters.has(p.name)) continue;
+      if (p.kind == ParameterKind::kPath) files.push_back(c.spec.parameters.text(p.name, ""));
+      if (p.kind != ParameterKind::kBlocks) continue;
+      for (const auto& b : c.spec.parameters.diagram(p.name, nullptr)->blocks) {
+        if (!b.file.empty()) files.push_back(b.file);
       }
     }
   }

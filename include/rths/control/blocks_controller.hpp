@@ -1,4 +1,6 @@
-// A controller built from linear blocks (block_diagram.hpp): `type = "blocks"` in a study.
+// A controller built from linear blocks (block_diagram.hpp): `type = "blocks"` in a study, a
+// registry entry like the others whose parameters are the command signal (`output`) and the
+// diagram (`block`, the entry's [[controllers.LABEL.block]] tables).
 //
 // Control law: the diagram's `output` signal is the command y_gc (m). States: the continuous
 // blocks' states are the controller's continuous states (integrated by the loop's RK4, the
@@ -14,13 +16,26 @@
 #include "rths/control/batched_controller.hpp"
 #include "rths/control/block_diagram.hpp"
 #include "rths/control/controller.hpp"
+#include "rths/control/controller_registry.hpp"
+#include "rths/control/parameter_schema.hpp"
 
 namespace rths {
 
 class BlocksController final : public Controller, public BatchedController, public BuiltForLoopStep {
  public:
-  /// Compiles the diagram at the context's loop step; InputError as BlockDiagram.
-  BlocksController(const ControllerContext& context, const BlockDiagramSpec& spec);
+  struct Options {
+    /// The signal that is the command y_gc (m): a block's name.
+    std::string output;
+    /// The diagram's blocks (block_diagram.hpp); required.
+    std::shared_ptr<const BlockDiagramSpec> block;
+  };
+  static const OptionsSchema<Options>& schema();
+  /// The registry entry "blocks"; its design_warnings lists unstable poles.
+  static ControllerType type();
+
+  /// Compiles the diagram at the context's loop step; InputError as BlockDiagram, and
+  /// std::invalid_argument without a diagram.
+  BlocksController(const ControllerContext& context, const Options& options);
 
   std::string name() const override { return "blocks"; }
   int num_continuous_states() const override { return diagram_.num_continuous_states(); }

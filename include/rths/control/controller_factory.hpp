@@ -7,17 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "rths/control/block_diagram.hpp"
 #include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
 
 namespace rths {
 
 struct ControllerSpec {
-  std::string type = "pi-p";        ///< a registered type (controller_registry.hpp), or "blocks"; ignored when `plugin` is set
+  std::string type = "pi-p";        ///< a registered type (controller_registry.hpp); ignored when `plugin` is set
   std::filesystem::path plugin;     ///< shared library of a plug-in controller (see rths/plugin.hpp)
-  ControllerParameters parameters;  ///< e.g. kp, ki (pi-p); lambda, eta, kalman_q … (smc)
-  std::shared_ptr<const BlockDiagramSpec> blocks = nullptr;  ///< type "blocks": the diagram (block_diagram.hpp)
+  ControllerParameters parameters;  ///< e.g. kp, ki (pi-p); lambda, eta, kalman_q … (smc); output, block (blocks)
 };
 
 /// Builds the controller; every parameter given must be one it takes. Throws InputError for an

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -10,6 +11,8 @@
 #include <vector>
 
 namespace rths {
+
+struct BlockDiagramSpec;  // block_diagram.hpp
 
 /// Allowed range of a numeric parameter.
 struct ParameterBounds {
@@ -23,7 +26,7 @@ struct ParameterBounds {
   static ParameterBounds between(double lo, double hi) { return {lo, hi, false, false}; }
 };
 
-/// Name → value (number, integer, bool or string), each remembering where it was given
+/// Name → value (number, integer, bool, string, or a block diagram's tables), each remembering where it was given
 /// (e.g. "studies/mine.toml:12") for messages.
 ///
 /// A controller reads its parameters in its factory:
@@ -37,7 +40,7 @@ struct ParameterBounds {
 /// reported as unknown.
 class ControllerParameters {
  public:
-  using Value = std::variant<double, long long, bool, std::string>;
+  using Value = std::variant<double, long long, bool, std::string, std::shared_ptr<const BlockDiagramSpec>>;
 
   using Bounds = ParameterBounds;
 
@@ -57,6 +60,9 @@ class ControllerParameters {
   /// A string; when `choices` is not empty, one of them.
   std::string text(const std::string& name, const std::string& fallback,
                    const std::vector<std::string>& choices = {}) const;
+  /// A block diagram's tables (a blocks controller's `block`); `fallback` when absent.
+  std::shared_ptr<const BlockDiagramSpec> diagram(const std::string& name,
+                                                  std::shared_ptr<const BlockDiagramSpec> fallback) const;
 
   /// Names given but never read.
   std::vector<std::string> unread() const;

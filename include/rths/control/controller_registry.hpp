@@ -23,6 +23,9 @@ struct ControllerType {
   /// Builds a controller from given parameters (checked against `parameters` by the builder).
   /// Throws InputError for bad parameters.
   std::function<std::shared_ptr<Controller>(const ControllerContext&, const ControllerParameters&)> build;
+  /// Optional: what a controller this type built asks its user to check (e.g. "has unstable
+  /// poles (...); it runs, but check the design"); the study reports them as warnings.
+  std::function<std::vector<std::string>(const Controller&)> design_warnings;
 };
 
 /// The registry entry of a built-in controller class C: C::schema() (an OptionsSchema of
@@ -32,7 +35,8 @@ ControllerType controller_type(std::string name, std::string summary) {
   return {std::move(name), std::move(summary), C::schema().schema(),
           [](const ControllerContext& context, const ControllerParameters& given) -> std::shared_ptr<Controller> {
             return std::make_shared<C>(context, C::schema().read(given));
-          }};
+          },
+          {}};
 }
 
 /// Every registered type, in registration order (built-ins first): a snapshot taken under the

@@ -28,6 +28,8 @@ enum class ParameterKind {
   kFlag,     ///< true or false
   kString,   ///< text, optionally one of a list of choices
   kPath,     ///< a file, resolved against the study file's folder; its content is part of the study's identity
+  kBlocks,   ///< a block diagram: the entry's [[controllers.LABEL.NAME]] tables (block_diagram.hpp); its
+             ///< files are part of the study's identity
 };
 
 std::string_view to_string(ParameterKind k);
@@ -145,6 +147,17 @@ class OptionsSchema {
     auto get = accessor<std::string>(field);
     ParameterInfo info{std::move(name), ParameterKind::kPath, get(defaults_), {}, {}, {}, std::move(description)};
     readers_.push_back([get, info](const ControllerParameters& p, Options& o) { get(o) = p.text(info.name, get(o)); });
+    schema_.add(std::move(info));
+    return *this;
+  }
+
+  /// A block diagram, given as [[controllers.LABEL.NAME]] tables (block_diagram.hpp); the field
+  /// is a std::shared_ptr<const BlockDiagramSpec>, null when not given.
+  template <class Field>
+  OptionsSchema& diagram(std::string name, Field field, std::string description) {
+    auto get = accessor<std::shared_ptr<const BlockDiagramSpec>>(field);
+    ParameterInfo info{std::move(name), ParameterKind::kBlocks, get(defaults_), {}, {}, {}, std::move(description)};
+    readers_.push_back([get, info](const ControllerParameters& p, Options& o) { get(o) = p.diagram(info.name, get(o)); });
     schema_.add(std::move(info));
     return *this;
   }
