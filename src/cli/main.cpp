@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
+#include "rths/simulation/criteria.hpp"
 #include "rths/version.hpp"
 
 int main(int argc, char** argv) {
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"rths: virtual real-time hybrid simulation (RTHS) benchmark engine.\n"
                "Simulates the RTHS benchmark of Silva et al. (2020) with the PI-P and sliding mode "
-               "controllers, and reports the benchmark's criteria J1-J9."};
+               "controllers, and reports the benchmark's criteria " + rths::criteria_span_text() + "."};
   app.set_version_flag("--version", [] {
     std::string targets;
     for (const auto& t : rths::simd_targets_compiled()) targets += (targets.empty() ? "" : ", ") + t;

@@ -14,6 +14,7 @@
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/sensitivity.hpp"
+#include "rths/simulation/criteria.hpp"
 #include "rths/stats/summary.hpp"
 #include "rths/tune/tune_summary.hpp"
 
@@ -146,12 +147,12 @@ int run_report(const ReportArgs& a) {
   write_file(out / "sensitivity.tex", render(sensitivity, TableFormat::kLatex));
   std::string index = fmt::format(
       "# Report: study {}{}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}).\n\n"
-      "- `summary.md`, `summary.tex`, `summary.csv`: statistics of J1-J9 per controller, case and motion "
+      "- `summary.md`, `summary.tex`, `summary.csv`: statistics of {} per controller, case and motion "
       "(the .tex adds the paper-layout tables; booktabs)\n"
       "- `sensitivity.md`, `sensitivity.tex`: Spearman and partial rank correlations{}\n",
       r.study_name,
       r.complete ? "" : fmt::format(" (partial: {} of {} runs; runs so far in `results-so-far.h5`)", r.runs_done(), r.run_index().num_runs()),
-      a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit,
+      a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit, criteria_span_text(),
       r.saltelli_base ? ", Sobol indices" : "");
   if (!a.no_figures) {
     const auto dir = analysis_directory();

@@ -8,6 +8,8 @@
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/sensitivity.hpp"
+#include "rths/simulation/criteria.hpp"
+#include "rths/stats/statistic.hpp"
 #include "rths/stats/summary.hpp"
 
 namespace rths::cli {
@@ -100,8 +102,8 @@ Command add_summary_command(CLI::App& app) {
   auto args = std::make_shared<SummaryArgs>();
   CLI::App* sub = app.add_subcommand(
       "summary",
-      "Statistics of J1-J9 per controller x case x motion: mean, std, min, 5/50/95th percentiles, max, "
-      "non-ok runs, 95 % CI of the mean. LaTeX adds the paper-layout tables (booktabs).");
+      "Statistics of " + criteria_span_text() + " per controller x case x motion: n, runs not ok, " +
+          summary_statistics_text() + ". LaTeX adds the paper-layout tables (booktabs).");
   sub->add_option("results", args->results, "Results file (.h5) written by rths run")->required();
   add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
   sub->add_option("--compare", args->compare,
@@ -123,7 +125,7 @@ Command add_export_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "export",
       "One row per run: sample,controller,case,motion, the study's plant parameters (a3,beta1,beta2,ke, then any "
-      "optional one it samples; `rths parameters`), J1..J9,status, sorted by sample, "
+      "optional one it samples; `rths parameters`), " + criteria_span_text() + ",status, sorted by sample, "
       "controller, case, motion; numbers round-trip exactly.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
   add_format_option(sub, args->format, {OutputFormat::kCsv, OutputFormat::kJson}, "Rows");

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "rths/error.hpp"
 #include "rths/campaign/campaign_runner.hpp"
+#include "rths/simulation/criteria.hpp"
 #include "util/interruption.hpp"
 
 
@@ -96,8 +97,8 @@ Command add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand(
       "run",
-      "Run a robustness study (TOML, see docs/study-format.md) on all cores; write every run's J1-J9 to "
-      "one HDF5 file. Re-running the same command resumes an interrupted study. Under mpirun, each rank "
+      "Run a robustness study (TOML, see docs/study-format.md) on all cores; write every run's " + criteria_span_text() +
+          " to one HDF5 file. Re-running the same command resumes an interrupted study. Under mpirun, each rank "
       "runs a shard and rank 0 merges them.\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the commit in progress and says how many runs are committed. "
       "A second rths run of the same study and output is refused while the first runs.\n"

@@ -272,7 +272,7 @@ Command add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand(
       "simulate",
-      "Run one virtual RTHS simulation and print J1-J9 (J1 in ms, J2-J9 in %).\n"
+      "Run one virtual RTHS simulation and print " + criteria_span_text() + " (" + criteria_units_text() + ").\n"
       "Exit status: 0 finished, 3 the run diverged or failed, 2 bad input.");
   sub->add_option("--controller", args->controller,
                   "Controller: " + controller_type_list() +

@@ -82,7 +82,21 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
   if (static_cast<int>(spec.blocks.size()) > kMaxBlocks) {
     throw InputError(fmt::format("{}: {} blocks; at most {}", spec.where, spec.blocks.size(), kMaxBlocks));
   }
-  std::map<std::string, int> signal;  // name → index in the study's order (inputs, then blocks)
+  const SignalIndex signal = signal_index(spec);
+  std::string known;
+  for (const auto& [name, index] : signal) known += (known.empty() ? "" : ", ") + name;
+  std::vector<Block> compiled;
+  for (const BlockSpec& s : spec.blocks) compiled.push_back(compile_block(s, signal, known, dt_s));
+  const std::vector<std::size_t> order = evaluation_order(compiled, spec.where);
+  const std::vector<int> renumbered = lay_out(compiled, order);
+  if (spec.output.empty()) throw InputError(spec.where + ": missing key 'output' (the signal that is the command y_gc)");
+  const auto out = signal.find(spec.output);
+  if (out == signal.end()) throw InputError(spec.where + ": key 'output': unknown signal '" + spec.output + "'; the signals are " + known);
+  output_ = renumbered[static_cast<std::size_t>(out->second)];
+}
+
+BlockDiagram::SignalIndex BlockDiagram::signal_index(const BlockDiagramSpec& spec) {
+  SignalIndex signal;
   for (int i = 0; i < kNumInputSignals; ++i) signal[kInputNames[i]] = i;
   for (std::size_t i = 0; i < spec.blocks.size(); ++i) {
     const BlockSpec& b = spec.blocks[i];
@@ -93,114 +107,122 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
     }
     signal[b.name] = kNumInputSignals + static_cast<int>(i);
   }
-  std::string known;
-  for (const auto& [name, index] : signal) known += (known.empty() ? "" : ", ") + name;
+  return signal;
+}
 
-  // Compile each block (study order).
-  std::vector<Block> compiled;
-  for (const BlockSpec& s : spec.blocks) {
-    Block b;
-    b.name = s.name;
-    b.where = s.where;
-    for (const auto& raw : s.inputs) {
-      std::string name = raw;
-      bool negate = false;
-      if (!name.empty() && (name[0] == '-' || name[0] == '+')) {
-        if (s.type != "sum") fail(s, "a sign before an input ('" + raw + "') is for sum blocks");
-        negate = name[0] == '-';
-        name = name.substr(1);
-      }
-      const auto it = signal.find(name);
-      if (it == signal.end()) fail(s, "unknown signal '" + name + "'; the signals are " + known);
-      b.in.push_back(it->second);
-      b.negate.push_back(negate);
+BlockDiagram::Block BlockDiagram::compile_block(const BlockSpec& s, const SignalIndex& signal, const std::string& known,
+                                                double dt_s) {
+  Block b;
+  b.name = s.name;
+  b.where = s.where;
+  for (const auto& raw : s.inputs) {
+    std::string name = raw;
+    bool negate = false;
+    if (!name.empty() && (name[0] == '-' || name[0] == '+')) {
+      if (s.type != "sum") fail(s, "a sign before an input ('" + raw + "') is for sum blocks");
+      negate = name[0] == '-';
+      name = name.substr(1);
     }
-    auto single_input = [&] {
-      if (b.in.size() != 1) fail(s, fmt::format("takes one input (input = \"...\"), got {}", b.in.size()));
-    };
-    if (s.type == "gain") {
-      single_input();
-      if (!std::isfinite(s.gain)) fail(s, "gain must be finite");
-      b.kind = Kind::kGain;
-      b.gain = s.gain;
-    } else if (s.type == "sum") {
-      if (b.in.empty()) fail(s, "needs inputs, e.g. inputs = [\"lead\", \"-x_m\"]");
-      b.kind = Kind::kSum;
-    } else if (s.type == "saturation") {
-      single_input();
-      if (!(s.lower < s.upper) || !std::isfinite(s.lower) || !std::isfinite(s.upper)) {
-        fail(s, fmt::format("needs finite lower < upper, got lower = {}, upper = {}", s.lower, s.upper));
-      }
-      b.kind = Kind::kSaturation;
-      b.lower = s.lower;
-      b.upper = s.upper;
-    } else if (s.type == "ad" || s.type == "da") {
-      single_input();
-      if (!(s.converters.range > 0.0) || !(s.converters.resolution > 0.0) || !std::isfinite(s.converters.range) ||
-          !std::isfinite(s.converters.resolution)) {
-        fail(s, "range and resolution must be > 0");
-      }
-      b.kind = s.type == "ad" ? Kind::kAd : Kind::kDa;
-      b.converter = Converter(s.converters);
-    } else if (s.type == "transfer-function") {
-      single_input();
-      if (s.domain != "s" && s.domain != "z") fail(s, "domain must be \"s\" or \"z\", got '" + s.domain + "'");
-      if (!s.discretize.empty() && (s.discretize != "tustin" || s.domain != "s")) {
-        fail(s, "discretize = \"tustin\" applies to s-domain transfer functions only");
-      }
-      if (s.domain == "s" && s.has_ts) fail(s, "ts is for z-domain transfer functions and discrete state-space blocks");
-      canonical_form(s, b.A, b.B, b.C, b.D);
-      if (s.domain == "z") {
-        b.kind = Kind::kDiscrete;
-        b.period_ticks = period_of(s, dt_s);
-      } else if (s.discretize == "tustin" && b.A.rows() == 1) {
-        // First order: the benchmark's own Tustin filter (tustin_filter.hpp), so that PI-P
-        // written as blocks runs the same arithmetic as the built-in PI-P.
-        std::vector<double> num(2, 0.0);
-        for (std::size_t i = 0; i < s.num.size(); ++i) num[2 - s.num.size() + i] = s.num[i];
-        try {
-          b.tustin = TustinFilter(num[0], num[1], s.den[0], s.den[1], dt_s);
-        } catch (const std::invalid_argument&) {
-          fail(s, "Tustin's rule is singular here (a pole at s = 2/dt)");
-        }
-        b.kind = Kind::kTustin1;
-      } else if (s.discretize == "tustin") {
-        tustin(b.A, b.B, b.C, b.D, dt_s, s);
-        b.kind = Kind::kDiscrete;
-      } else {
-        b.kind = Kind::kContinuous;
-      }
-    } else if (s.type == "state-space") {
-      const long n = s.a.rows(), m = static_cast<long>(b.in.size());
-      if (m == 0) fail(s, "needs inputs (input = \"x_m\" or inputs = [\"lead\", \"x_m\"])");
-      if (s.a.rows() != s.a.cols()) fail(s, fmt::format("A is {}x{}; it must be square", s.a.rows(), s.a.cols()));
-      if (s.b.rows() != n || s.b.cols() != m) fail(s, fmt::format("B is {}x{}; expected {}x{} ({} states, {} inputs)", s.b.rows(), s.b.cols(), n, m, n, m));
-      if (s.c.rows() != 1 || s.c.cols() != n) fail(s, fmt::format("C is {}x{}; expected 1x{} (one output)", s.c.rows(), s.c.cols(), n));
-      if (s.d.rows() != 1 || s.d.cols() != m) fail(s, fmt::format("D is {}x{}; expected 1x{}", s.d.rows(), s.d.cols(), m));
-      if (!all_finite(s.a) || !all_finite(s.b) || !all_finite(s.c) || !all_finite(s.d)) fail(s, "A, B, C and D must be finite");
-      b.A = s.a;
-      b.B = s.b;
-      b.C = s.c;
-      b.D = s.d;
-      if (s.has_ts) {
-        b.kind = Kind::kDiscrete;
-        b.period_ticks = period_of(s, dt_s);
-      } else {
-        b.kind = Kind::kContinuous;
-      }
-    } else {
-      fail(s, "unknown block type; expected gain, sum, saturation, ad, da, transfer-function or state-space");
-    }
-    if (b.kind == Kind::kContinuous || b.kind == Kind::kDiscrete) {
-      b.states = static_cast<int>(b.A.rows());
-      if (b.states > kMaxStates) fail(s, fmt::format("{} states; at most {} per block", b.states, kMaxStates));
-      b.feedthrough = b.D.cwiseAbs().maxCoeff() != 0.0;
-    }
-    compiled.push_back(std::move(b));
+    const auto it = signal.find(name);
+    if (it == signal.end()) fail(s, "unknown signal '" + name + "'; the signals are " + known);
+    b.in.push_back(it->second);
+    b.negate.push_back(negate);
   }
+  auto single_input = [&] {
+    if (b.in.size() != 1) fail(s, fmt::format("takes one input (input = \"...\"), got {}", b.in.size()));
+  };
+  if (s.type == "gain") {
+    single_input();
+    if (!std::isfinite(s.gain)) fail(s, "gain must be finite");
+    b.kind = Kind::kGain;
+    b.gain = s.gain;
+  } else if (s.type == "sum") {
+    if (b.in.empty()) fail(s, "needs inputs, e.g. inputs = [\"lead\", \"-x_m\"]");
+    b.kind = Kind::kSum;
+  } else if (s.type == "saturation") {
+    single_input();
+    if (!(s.lower < s.upper) || !std::isfinite(s.lower) || !std::isfinite(s.upper)) {
+      fail(s, fmt::format("needs finite lower < upper, got lower = {}, upper = {}", s.lower, s.upper));
+    }
+    b.kind = Kind::kSaturation;
+    b.lower = s.lower;
+    b.upper = s.upper;
+  } else if (s.type == "ad" || s.type == "da") {
+    single_input();
+    if (!(s.converters.range > 0.0) || !(s.converters.resolution > 0.0) || !std::isfinite(s.converters.range) ||
+        !std::isfinite(s.converters.resolution)) {
+      fail(s, "range and resolution must be > 0");
+    }
+    b.kind = s.type == "ad" ? Kind::kAd : Kind::kDa;
+    b.converter = Converter(s.converters);
+  } else if (s.type == "transfer-function") {
+    single_input();
+    compile_transfer_function(s, dt_s, b);
+  } else if (s.type == "state-space") {
+    compile_state_space(s, dt_s, b);
+  } else {
+    fail(s, "unknown block type; expected gain, sum, saturation, ad, da, transfer-function or state-space");
+  }
+  if (b.kind == Kind::kContinuous || b.kind == Kind::kDiscrete) {
+    b.states = static_cast<int>(b.A.rows());
+    if (b.states > kMaxStates) fail(s, fmt::format("{} states; at most {} per block", b.states, kMaxStates));
+    b.feedthrough = b.D.cwiseAbs().maxCoeff() != 0.0;
+  }
+  return b;
+}
 
-  // Evaluation order: a block after every block whose output it passes through at the same
-  // instant (Kahn's algorithm); what is left is an algebraic loop.
+void BlockDiagram::compile_transfer_function(const BlockSpec& s, double dt_s, Block& b) {
+  if (s.domain != "s" && s.domain != "z") fail(s, "domain must be \"s\" or \"z\", got '" + s.domain + "'");
+  if (!s.discretize.empty() && (s.discretize != "tustin" || s.domain != "s")) {
+    fail(s, "discretize = \"tustin\" applies to s-domain transfer functions only");
+  }
+  if (s.domain == "s" && s.has_ts) fail(s, "ts is for z-domain transfer functions and discrete state-space blocks");
+  canonical_form(s, b.A, b.B, b.C, b.D);
+  if (s.domain == "z") {
+    b.kind = Kind::kDiscrete;
+    b.period_ticks = period_of(s, dt_s);
+  } else if (s.discretize == "tustin" && b.A.rows() == 1) {
+    // First order: the benchmark's own Tustin filter (tustin_filter.hpp), so that PI-P
+    // written as blocks runs the same arithmetic as the built-in PI-P.
+    std::vector<double> num(2, 0.0);
+    for (std::size_t i = 0; i < s.num.size(); ++i) num[2 - s.num.size() + i] = s.num[i];
+    try {
+      b.tustin = TustinFilter(num[0], num[1], s.den[0], s.den[1], dt_s);
+    } catch (const std::invalid_argument&) {
+      fail(s, "Tustin's rule is singular here (a pole at s = 2/dt)");
+    }
+    b.kind = Kind::kTustin1;
+  } else if (s.discretize == "tustin") {
+    tustin(b.A, b.B, b.C, b.D, dt_s, s);
+    b.kind = Kind::kDiscrete;
+  } else {
+    b.kind = Kind::kContinuous;
+  }
+}
+
+void BlockDiagram::compile_state_space(const BlockSpec& s, double dt_s, Block& b) {
+  const long n = s.a.rows(), m = static_cast<long>(b.in.size());
+  if (m == 0) fail(s, "needs inputs (input = \"x_m\" or inputs = [\"lead\", \"x_m\"])");
+  if (s.a.rows() != s.a.cols()) fail(s, fmt::format("A is {}x{}; it must be square", s.a.rows(), s.a.cols()));
+  if (s.b.rows() != n || s.b.cols() != m) fail(s, fmt::format("B is {}x{}; expected {}x{} ({} states, {} inputs)", s.b.rows(), s.b.cols(), n, m, n, m));
+  if (s.c.rows() != 1 || s.c.cols() != n) fail(s, fmt::format("C is {}x{}; expected 1x{} (one output)", s.c.rows(), s.c.cols(), n));
+  if (s.d.rows() != 1 || s.d.cols() != m) fail(s, fmt::format("D is {}x{}; expected 1x{}", s.d.rows(), s.d.cols(), m));
+  if (!all_finite(s.a) || !all_finite(s.b) || !all_finite(s.c) || !all_finite(s.d)) fail(s, "A, B, C and D must be finite");
+  b.A = s.a;
+  b.B = s.b;
+  b.C = s.c;
+  b.D = s.d;
+  if (s.has_ts) {
+    b.kind = Kind::kDiscrete;
+    b.period_ticks = period_of(s, dt_s);
+  } else {
+    b.kind = Kind::kContinuous;
+  }
+}
+
+std::vector<std::size_t> BlockDiagram::evaluation_order(const std::vector<Block>& compiled, const std::string& where) {
+  // A block after every block whose output it passes through at the same instant (Kahn's
+  // algorithm); what is left is an algebraic loop.
   const std::size_t nb = compiled.size();
   std::vector<int> pending(nb, 0);
   std::vector<std::vector<std::size_t>> users(nb);
@@ -225,18 +247,23 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
   if (order.size() != nb) {
     std::string loop;
     for (std::size_t i = 0; i < nb; ++i) if (pending[i] > 0) loop += (loop.empty() ? "" : ", ") + compiled[i].name;
-    throw InputError(spec.where + ": algebraic loop through blocks " + loop +
+    throw InputError(where + ": algebraic loop through blocks " + loop +
                      ": each passes its input to its output at the same instant (gain, sum, saturation, ad, da, or D "
                      "!= 0); put a block without direct feedthrough (D = 0, e.g. a strictly proper transfer "
                      "function) in the loop");
   }
-  // Renumber signals to evaluation order, lay out the states.
-  std::vector<int> position(nb);
-  for (std::size_t k = 0; k < nb; ++k) position[order[k]] = static_cast<int>(k);
-  auto renumber = [&](int s) { return s < kNumInputSignals ? s : kNumInputSignals + position[static_cast<std::size_t>(s - kNumInputSignals)]; };
+  return order;
+}
+
+std::vector<int> BlockDiagram::lay_out(const std::vector<Block>& compiled, const std::vector<std::size_t>& order) {
+  const std::size_t nb = compiled.size();
+  // Signal s of the study's order (inputs, then blocks as written) → its index in evaluation order.
+  std::vector<int> renumbered(static_cast<std::size_t>(kNumInputSignals) + nb);
+  for (int i = 0; i < kNumInputSignals; ++i) renumbered[static_cast<std::size_t>(i)] = i;
+  for (std::size_t k = 0; k < nb; ++k) renumbered[static_cast<std::size_t>(kNumInputSignals) + order[k]] = kNumInputSignals + static_cast<int>(k);
   for (std::size_t k = 0; k < nb; ++k) {
     Block b = compiled[order[k]];
-    for (int& s : b.in) s = renumber(s);
+    for (int& s : b.in) s = renumbered[static_cast<std::size_t>(s)];
     if (b.kind == Kind::kContinuous) {
       b.state_at = num_continuous_;
       num_continuous_ += b.states;
@@ -248,10 +275,7 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
     }
     blocks_.push_back(std::move(b));
   }
-  const auto out = signal.find(spec.output);
-  if (spec.output.empty()) throw InputError(spec.where + ": missing key 'output' (the signal that is the command y_gc)");
-  if (out == signal.end()) throw InputError(spec.where + ": key 'output': unknown signal '" + spec.output + "'; the signals are " + known);
-  output_ = renumber(out->second);
+  return renumbered;
 }
 
 std::vector<std::string> BlockDiagram::order() const {

@@ -108,8 +108,8 @@ void write_runs(h5::Id root, const ResultsFile& f) {
   for (std::size_t c = 0; c < f.combinations.size(); ++c) {
     const auto& r = f.combinations[c];
     h5::Handle g = ensure_groups(root, combination_path(f, c));
-    h5::write_matrix(g.id(), "J", r.criteria, f.num_samples, kJ, "J1 ms, J2-J9 %",
-                     "criteria J1-J9 per sample (rows), NaN where the run has none");
+    h5::write_matrix(g.id(), "J", r.criteria, f.num_samples, kJ, criteria_units_text(),
+                     "criteria " + criteria_span_text() + " per sample (rows), NaN where the run has none");
     h5::write_int8_vector(g.id(), "status", r.status, kStatusMeaning);
     h5::write_vector(g.id(), "stop_time", r.stop_time_s, "s", "time of the last tick simulated");
     h5::write_vector(g.id(), "peak_force", r.peak_force_N, "N", "peak actuator force");

@@ -38,6 +38,23 @@ std::string criterion_range_text() {
   return std::string(criteria_schema().front().name) + " ... " + std::string(criteria_schema().back().name);
 }
 
+std::string criteria_span_text() {
+  return std::string(criteria_schema().front().name) + "-" + std::string(criteria_schema().back().name);
+}
+
+std::string criteria_units_text() {
+  std::string out;
+  const auto& c = criteria_schema();
+  for (std::size_t first = 0; first < c.size();) {
+    std::size_t last = first;
+    while (last + 1 < c.size() && c[last + 1].unit == c[first].unit) ++last;
+    out += (out.empty() ? "" : ", ") + std::string(c[first].name) + (last > first ? "-" + std::string(c[last].name) : "") +
+           " " + std::string(c[first].unit);
+    first = last + 1;
+  }
+  return out;
+}
+
 std::string criterion_label(int index) {
   const auto& c = criteria_schema().at(static_cast<std::size_t>(index));
   return std::string(c.name) + " (" + std::string(c.unit) + ")";

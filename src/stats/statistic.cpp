@@ -165,6 +165,12 @@ std::span<const Statistic> summary_statistics() {
   return columns;
 }
 
+std::string summary_statistics_text() {
+  std::string out;
+  for (const Statistic& s : summary_statistics()) out += (out.empty() ? "" : ", ") + s.header();
+  return out;
+}
+
 std::span<const Statistic> recorded_statistics() {
   static const std::array<Statistic, kRecordedStatistics> recorded = {{{StatisticKind::kMean, 0.0},
                                                                        {StatisticKind::kPercentile, 50.0},

@@ -56,20 +56,23 @@ std::string provenance(const ResultsFile& r) {
   return s + ")";
 }
 
-std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
-  std::vector<Table> out;
-  if (!r.warnings.empty()) {  // e.g. a blocks controller with unstable poles: said first
-    Table w;
-    w.title = "Warnings from the study file; " + provenance(r);
-    w.headers = {"warning"};
-    for (const auto& text : r.warnings) w.rows.push_back({text});
-    w.partial = !r.complete;
-    out.push_back(std::move(w));
-  }
+namespace {
+
+/// What the study file asked its user to check (e.g. a blocks controller's unstable poles).
+Table warnings_table(const ResultsFile& r) {
+  Table w;
+  w.title = "Warnings from the study file; " + provenance(r);
+  w.headers = {"warning"};
+  for (const auto& text : r.warnings) w.rows.push_back({text});
+  w.partial = !r.complete;
+  return w;
+}
+
+/// One row per controller, case, motion and criterion: n, not ok and summary_statistics().
+Table statistics_table(const ResultsFile& r) {
   const std::size_t n = r.num_samples;
-  const std::string from = provenance(r);
   Table t;
-  t.title = "J statistics per controller, case and motion, " + from +
+  t.title = "J statistics per controller, case and motion, " + provenance(r) +
             "; CI95: Student-t interval of the mean; decimals follow its half-width";
   t.label = "tab:" + r.study_name + "-statistics";
   t.headers = {"controller", "case", "motion", "J", "n", "not ok"};
@@ -89,7 +92,8 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
           const SampleValues values(column(comb, j, n));
           const double half = 0.5 * (values.statistic({StatisticKind::kCi95High}) - values.statistic({StatisticKind::kCi95Low}));
           const int d = decimals_for_uncertainty(half);
-          std::vector<Cell> row = {r.controllers[ci], r.cases[k], r.motions[m], std::string(criteria_schema()[static_cast<std::size_t>(j)].name),
+          std::vector<Cell> row = {r.controllers[ci], r.cases[k], r.motions[m],
+                                   std::string(criteria_schema()[static_cast<std::size_t>(j)].name),
                                    Cell::integer(static_cast<std::int64_t>(values.count())),
                                    Cell::integer(static_cast<std::int64_t>(not_ok))};
           for (const Statistic& stat : summary_statistics()) row.push_back(Cell::number(values.statistic(stat), d));
@@ -98,19 +102,20 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
       }
     }
   }
-  if (format != TableFormat::kLatex) {
-    out.push_back(std::move(t));
-    return out;
-  }
-  // LaTeX: the benchmark papers' layout, per motion: mean ± std of J1–J5 (the specimen's floor:
-  // tracking and accuracy) and of J6–J9 (floors 2 and 3), then the nominal sample's J1–J9.
-  const bool has_nominal = n > 0 && r.nominal[0] == 1;
-  struct Part {
-    std::string what;
-    int first, last;  // criteria first..last (0-based, inclusive)
-    bool nominal;
-  };
-  // The papers' groups (CriterionInfo::paper_group), then all on the nominal plant.
+  return t;
+}
+
+/// A table of the benchmark papers' layout: criteria first..last (0-based, inclusive) as mean ±
+/// std, or on the nominal plant.
+struct PaperPart {
+  std::string what;
+  int first, last;
+  bool nominal;
+};
+
+/// The papers' groups (CriterionInfo::paper_group: J1–J5, the specimen's floor, tracking and
+/// accuracy; J6–J9, floors 2 and 3), then all criteria on the nominal plant.
+std::vector<PaperPart> paper_parts() {
   const auto group_part = [](int group, const char* what) {
     int first = kNumCriteria, last = -1;
     for (int j = 0; j < kNumCriteria; ++j) {
@@ -118,49 +123,64 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
       first = std::min(first, j);
       last = std::max(last, j);
     }
-    return Part{fmt::format("{}-{} ({})", criteria_schema()[static_cast<std::size_t>(first)].name,
-                            criteria_schema()[static_cast<std::size_t>(last)].name, what),
-                first, last, false};
+    return PaperPart{fmt::format("{}-{} ({})", criteria_schema()[static_cast<std::size_t>(first)].name,
+                                 criteria_schema()[static_cast<std::size_t>(last)].name, what),
+                     first, last, false};
   };
-  const Part parts[] = {group_part(0, "floor 1: tracking and accuracy"), group_part(1, "floors 2 and 3"),
-                        {fmt::format("{}-{} on the nominal plant", criteria_schema().front().name,
-                                     criteria_schema().back().name),
-                         0, kNumCriteria - 1, true}};
-  for (std::size_t m = 0; m < r.motions.size(); ++m) {
-    for (const Part& part : parts) {
-      if (part.nominal && !has_nominal) continue;
-      Table p;
-      p.title = part.nominal ? fmt::format("{}, {}; {}", part.what, r.motions[m], from)
-                             : fmt::format("Mean ± standard deviation of {}, {}; {}; decimals follow the 95 % CI of the mean",
-                                           part.what, r.motions[m], from);
-      p.label = fmt::format("tab:{}-{}-{}-{}", r.study_name, r.motions[m], part.nominal ? "nominal" : "mean", part.first + 1);
-      p.headers = {"Case", "Controller"};
-      p.latex_headers = {"Case", "Controller"};
+  return {group_part(0, "floor 1: tracking and accuracy"), group_part(1, "floors 2 and 3"),
+          {fmt::format("{}-{} on the nominal plant", criteria_schema().front().name, criteria_schema().back().name), 0,
+           kNumCriteria - 1, true}};
+}
+
+/// One part for motion m: a row per case and controller.
+Table paper_table(const ResultsFile& r, std::size_t m, const PaperPart& part) {
+  const std::string from = provenance(r);
+  Table p;
+  p.title = part.nominal ? fmt::format("{}, {}; {}", part.what, r.motions[m], from)
+                         : fmt::format("Mean ± standard deviation of {}, {}; {}; decimals follow the 95 % CI of the mean",
+                                       part.what, r.motions[m], from);
+  p.label = fmt::format("tab:{}-{}-{}-{}", r.study_name, r.motions[m], part.nominal ? "nominal" : "mean", part.first + 1);
+  p.headers = {"Case", "Controller"};
+  p.latex_headers = {"Case", "Controller"};
+  for (int j = part.first; j <= part.last; ++j) {
+    p.headers.push_back(j_text(j));
+    p.latex_headers.push_back(j_latex(j));
+  }
+  p.latex_group_columns = 1;
+  p.partial = !r.complete;
+  for (std::size_t k = 0; k < r.cases.size(); ++k) {
+    for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+      const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+      std::vector<Cell> row = {"Case " + r.cases[k], r.controllers[ci]};
       for (int j = part.first; j <= part.last; ++j) {
-        p.headers.push_back(j_text(j));
-        p.latex_headers.push_back(j_latex(j));
-      }
-      p.latex_group_columns = 1;
-      p.partial = !r.complete;
-      for (std::size_t k = 0; k < r.cases.size(); ++k) {
-        for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
-          const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-          std::vector<Cell> row = {"Case " + r.cases[k], r.controllers[ci]};
-          for (int j = part.first; j <= part.last; ++j) {
-            if (part.nominal) {
-              row.push_back(Cell::number(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
-            } else {
-              const auto s = describe(column(comb, j, n));
-              row.push_back(Cell::plus_minus(s.mean, s.std, decimals_for_uncertainty(half_width(s), 2)));
-            }
-          }
-          p.rows.push_back(std::move(row));
+        if (part.nominal) {
+          row.push_back(Cell::number(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
+        } else {
+          const auto s = describe(column(comb, j, r.num_samples));
+          row.push_back(Cell::plus_minus(s.mean, s.std, decimals_for_uncertainty(half_width(s), 2)));
         }
       }
-      out.push_back(std::move(p));
+      p.rows.push_back(std::move(row));
     }
   }
-  out.push_back(std::move(t));
+  return p;
+}
+
+}  // namespace
+
+std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
+  std::vector<Table> out;
+  if (!r.warnings.empty()) out.push_back(warnings_table(r));  // said first
+  Table statistics = statistics_table(r);
+  if (format == TableFormat::kLatex) {  // the papers' layout per motion, then the full table
+    const bool has_nominal = r.num_samples > 0 && r.nominal[0] == 1;
+    for (std::size_t m = 0; m < r.motions.size(); ++m) {
+      for (const PaperPart& part : paper_parts()) {
+        if (!part.nominal || has_nominal) out.push_back(paper_table(r, m, part));
+      }
+    }
+  }
+  out.push_back(std::move(statistics));
   return out;
 }
 
@@ -347,7 +367,7 @@ std::vector<Table> convergence_tables(const ResultsFile& r, int criterion) {
 }
 
 Table convergence_table_all(const ResultsFile& r) {
-  Table t = convergence_skeleton(r, "J1-J9");
+  Table t = convergence_skeleton(r, criteria_span_text());
   if (!partial_means_invalid(r).empty()) return t;
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {

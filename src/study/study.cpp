@@ -172,6 +172,96 @@ Eigen::MatrixXd read_matrix(const Reader& r, const toml::value& v, const std::st
   return m;
 }
 
+/// A state-space block's A, B, C, D: from a MATLAB file (with its optional ts) or inline.
+void read_state_space(const Reader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir,
+                      BlockSpec& b) {
+  const toml::value* file = r.find(bt, "file");
+  const bool inline_abcd = r.find(bt, "a") || r.find(bt, "b") || r.find(bt, "c") || r.find(bt, "d");
+  if (file && inline_abcd) r.fail(*file, at + ".file", "give either file or inline a, b, c, d, not both");
+  if (file) {
+    b.file = resolve(base_dir, r.string(*file, at + ".file"));
+    try {
+      auto m = read_mat_matrices(b.file, {"A", "B", "C", "D"}, {"ts"});
+      b.a = m["A"];
+      b.b = m["B"];
+      b.c = m["C"];
+      b.d = m["D"];
+      if (m.count("ts") && !b.has_ts) {
+        if (m["ts"].size() != 1) r.fail(*file, at + ".file", "variable ts must be a scalar (s)");
+        b.ts_s = m["ts"](0, 0);
+        b.has_ts = true;
+      }
+    } catch (const InputError& e) {
+      r.fail(*file, at + ".file", e.what());
+    }
+  } else {
+    for (const char* k : {"a", "b", "c", "d"}) {
+      if (!r.find(bt, k)) r.fail(bt, at, std::string("missing key '") + k + "' (or file = \"....mat\" with A, B, C, D)");
+    }
+    b.a = read_matrix(r, *r.find(bt, "a"), at + ".a");
+    b.b = read_matrix(r, *r.find(bt, "b"), at + ".b");
+    b.c = read_matrix(r, *r.find(bt, "c"), at + ".c");
+    b.d = read_matrix(r, *r.find(bt, "d"), at + ".d");
+    // A column of B for one input may be written as a row: b = [1.0, 0.0] for 2 states.
+    if (b.b.rows() == 1 && b.b.cols() == b.a.rows() && b.inputs.size() == 1 && b.a.rows() > 1) b.b.transposeInPlace();
+  }
+}
+
+/// One [[...block]] table; `at` is its key ("controllers.B.block[2]").
+BlockSpec read_block(const Reader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir) {
+  // The keys of each block type, beyond name, type, input and inputs.
+  static const std::map<std::string, std::set<std::string>> keys = {
+      {"gain", {"gain"}},
+      {"sum", {}},
+      {"saturation", {"lower", "upper"}},
+      {"ad", {"range", "resolution"}},
+      {"da", {"range", "resolution"}},
+      {"transfer-function", {"num", "den", "domain", "discretize", "ts"}},
+      {"state-space", {"a", "b", "c", "d", "file", "ts"}},
+  };
+  r.table(bt, at);
+  BlockSpec b;
+  b.where = fmt::format("{}:{}", r.source(), bt.location().line());
+  const toml::value* name = r.find(bt, "name");
+  const toml::value* type = r.find(bt, "type");
+  if (!name) r.fail(bt, at, "missing key 'name' (its output signal is named after it)");
+  if (!type) r.fail(bt, at, "missing key 'type' (gain, sum, saturation, ad, da, transfer-function, state-space)");
+  b.name = r.string(*name, at + ".name");
+  b.type = r.string(*type, at + ".type");
+  const auto allowed = keys.find(b.type);
+  if (allowed == keys.end()) {
+    r.fail(*type, at + ".type", "unknown block type '" + b.type + "'; expected gain, sum, saturation, ad, da, "
+                                "transfer-function or state-space");
+  }
+  std::set<std::string> ok = allowed->second;
+  ok.insert({"name", "type", "input", "inputs"});
+  r.check_keys(bt, ok, at);
+  if (const toml::value* v = r.find(bt, "input")) b.inputs.push_back(r.string(*v, at + ".input"));
+  if (const toml::value* v = r.find(bt, "inputs")) {
+    if (!v->is_array()) r.fail(*v, at + ".inputs", "expected an array of signal names, e.g. [\"lead\", \"-x_m\"]");
+    for (const auto& x : v->as_array()) b.inputs.push_back(r.string(x, at + ".inputs"));
+  }
+  auto number = [&](const char* key, double& out) {
+    if (const toml::value* v = r.find(bt, key)) out = r.number(*v, at + "." + key);
+  };
+  number("gain", b.gain);
+  number("lower", b.lower);
+  number("upper", b.upper);
+  number("range", b.converters.range);
+  number("resolution", b.converters.resolution);
+  if (const toml::value* v = r.find(bt, "ts")) {
+    b.ts_s = r.number(*v, at + ".ts");
+    b.has_ts = true;
+  }
+  if (const toml::value* v = r.find(bt, "domain")) b.domain = r.string(*v, at + ".domain");
+  if (const toml::value* v = r.find(bt, "discretize")) b.discretize = r.string(*v, at + ".discretize");
+  if (const toml::value* v = r.find(bt, "num")) b.num = read_numbers(r, *v, at + ".num");
+  if (const toml::value* v = r.find(bt, "den")) b.den = read_numbers(r, *v, at + ".den");
+  if (b.type == "transfer-function" && (b.num.empty() || b.den.empty())) r.fail(bt, at, "needs num and den");
+  if (b.type == "state-space") read_state_space(r, bt, at, base_dir, b);
+  return b;
+}
+
 /// A block-diagram parameter (ParameterKind::kBlocks): the [[KEY]] tables at `blocks`, e.g.
 /// [[controllers.LABEL.block]]; `entry_where` is the controller entry's FILE:LINE.
 std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::string& key, const toml::value& blocks,
@@ -181,91 +271,8 @@ std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::
   if (!blocks.is_array() || blocks.as_array().empty()) {
     r.fail(blocks, key, "expected [[" + key + "]] tables (name, type, input, ...)");
   }
-  const std::map<std::string, std::set<std::string>> keys = {
-      {"gain", {"gain"}},
-      {"sum", {}},
-      {"saturation", {"lower", "upper"}},
-      {"ad", {"range", "resolution"}},
-      {"da", {"range", "resolution"}},
-      {"transfer-function", {"num", "den", "domain", "discretize", "ts"}},
-      {"state-space", {"a", "b", "c", "d", "file", "ts"}},
-  };
   std::size_t index = 0;
-  for (const auto& bt : blocks.as_array()) {
-    const std::string at = fmt::format("{}[{}]", key, ++index);
-    r.table(bt, at);
-    BlockSpec b;
-    b.where = fmt::format("{}:{}", r.source(), bt.location().line());
-    const toml::value* name = r.find(bt, "name");
-    const toml::value* type = r.find(bt, "type");
-    if (!name) r.fail(bt, at, "missing key 'name' (its output signal is named after it)");
-    if (!type) r.fail(bt, at, "missing key 'type' (gain, sum, saturation, ad, da, transfer-function, state-space)");
-    b.name = r.string(*name, at + ".name");
-    b.type = r.string(*type, at + ".type");
-    const auto allowed = keys.find(b.type);
-    if (allowed == keys.end()) {
-      r.fail(*type, at + ".type", "unknown block type '" + b.type + "'; expected gain, sum, saturation, ad, da, "
-                                  "transfer-function or state-space");
-    }
-    std::set<std::string> ok = allowed->second;
-    ok.insert({"name", "type", "input", "inputs"});
-    r.check_keys(bt, ok, at);
-    if (const toml::value* v = r.find(bt, "input")) b.inputs.push_back(r.string(*v, at + ".input"));
-    if (const toml::value* v = r.find(bt, "inputs")) {
-      if (!v->is_array()) r.fail(*v, at + ".inputs", "expected an array of signal names, e.g. [\"lead\", \"-x_m\"]");
-      for (const auto& x : v->as_array()) b.inputs.push_back(r.string(x, at + ".inputs"));
-    }
-    auto number = [&](const char* key, double& out) {
-      if (const toml::value* v = r.find(bt, key)) out = r.number(*v, at + "." + key);
-    };
-    number("gain", b.gain);
-    number("lower", b.lower);
-    number("upper", b.upper);
-    number("range", b.converters.range);
-    number("resolution", b.converters.resolution);
-    if (const toml::value* v = r.find(bt, "ts")) {
-      b.ts_s = r.number(*v, at + ".ts");
-      b.has_ts = true;
-    }
-    if (const toml::value* v = r.find(bt, "domain")) b.domain = r.string(*v, at + ".domain");
-    if (const toml::value* v = r.find(bt, "discretize")) b.discretize = r.string(*v, at + ".discretize");
-    if (const toml::value* v = r.find(bt, "num")) b.num = read_numbers(r, *v, at + ".num");
-    if (const toml::value* v = r.find(bt, "den")) b.den = read_numbers(r, *v, at + ".den");
-    if (b.type == "transfer-function" && (b.num.empty() || b.den.empty())) r.fail(bt, at, "needs num and den");
-    if (b.type == "state-space") {
-      const toml::value* file = r.find(bt, "file");
-      const bool inline_abcd = r.find(bt, "a") || r.find(bt, "b") || r.find(bt, "c") || r.find(bt, "d");
-      if (file && inline_abcd) r.fail(*file, at + ".file", "give either file or inline a, b, c, d, not both");
-      if (file) {
-        b.file = resolve(base_dir, r.string(*file, at + ".file"));
-        try {
-          auto m = read_mat_matrices(b.file, {"A", "B", "C", "D"}, {"ts"});
-          b.a = m["A"];
-          b.b = m["B"];
-          b.c = m["C"];
-          b.d = m["D"];
-          if (m.count("ts") && !b.has_ts) {
-            if (m["ts"].size() != 1) r.fail(*file, at + ".file", "variable ts must be a scalar (s)");
-            b.ts_s = m["ts"](0, 0);
-            b.has_ts = true;
-          }
-        } catch (const InputError& e) {
-          r.fail(*file, at + ".file", e.what());
-        }
-      } else {
-        for (const char* k : {"a", "b", "c", "d"}) {
-          if (!r.find(bt, k)) r.fail(bt, at, std::string("missing key '") + k + "' (or file = \"....mat\" with A, B, C, D)");
-        }
-        b.a = read_matrix(r, *r.find(bt, "a"), at + ".a");
-        b.b = read_matrix(r, *r.find(bt, "b"), at + ".b");
-        b.c = read_matrix(r, *r.find(bt, "c"), at + ".c");
-        b.d = read_matrix(r, *r.find(bt, "d"), at + ".d");
-        // A column of B for one input may be written as a row: b = [1.0, 0.0] for 2 states.
-        if (b.b.rows() == 1 && b.b.cols() == b.a.rows() && b.inputs.size() == 1 && b.a.rows() > 1) b.b.transposeInPlace();
-      }
-    }
-    spec->blocks.push_back(std::move(b));
-  }
+  for (const auto& bt : blocks.as_array()) spec->blocks.push_back(read_block(r, bt, fmt::format("{}[{}]", key, ++index), base_dir));
   return spec;
 }
 

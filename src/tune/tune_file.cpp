@@ -21,8 +21,8 @@ void write_statistics(h5::Id parent, const std::vector<const CriteriaStatistics*
     const Statistic& stat = recorded_statistics()[k];
     std::vector<double> m;
     for (const auto* r : rows) m.insert(m.end(), r->values[k].begin(), r->values[k].end());
-    h5::write_matrix(g.id(), stat.name(), m, rows.size(), kNumCriteria, "as J1..J9",
-                     stat.description() + " of J1..J9 over the finished runs");
+    h5::write_matrix(g.id(), stat.name(), m, rows.size(), kNumCriteria, "as " + criteria_span_text(),
+                     stat.description() + " of " + criteria_span_text() + " over the finished runs");
   }
 }
 
@@ -125,8 +125,8 @@ void write_contents(h5::Id root, const TuneFile& f) {
       criteria.insert(criteria.end(), r.criteria.j.begin(), r.criteria.j.end());
       status.push_back(static_cast<std::int8_t>(r.status));
     }
-    h5::write_matrix(g.id(), "criteria", criteria, e.run_records.size(), kNumCriteria, "as J1..J9",
-                     "runs x J1..J9; run (case * motions + motion) * validation_samples + sample");
+    h5::write_matrix(g.id(), "criteria", criteria, e.run_records.size(), kNumCriteria, criteria_units_text(),
+                     "runs x " + criteria_span_text() + "; run (case * motions + motion) * validation_samples + sample");
     h5::write_int8_vector(g.id(), "status", status, kStatusMeaning);
     write_statistics(g.id(), {&e.statistics});
   }

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <map>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -102,6 +103,19 @@ class BlockDiagram {
     long long period_ticks = 1;  ///< discrete: sampled when tick % period == 0
     bool feedthrough = true;     ///< output depends on the inputs at the same instant
   };
+  // The constructor's steps.
+  using SignalIndex = std::map<std::string, int>;  ///< name → index in the study's order (inputs, then blocks)
+  static SignalIndex signal_index(const BlockDiagramSpec& spec);
+  static Block compile_block(const BlockSpec& s, const SignalIndex& signal, const std::string& known, double dt_s);
+  static void compile_transfer_function(const BlockSpec& s, double dt_s, Block& b);
+  static void compile_state_space(const BlockSpec& s, double dt_s, Block& b);
+  /// Blocks in an order where each comes after those it passes through at the same instant;
+  /// InputError naming the blocks of an algebraic loop.
+  static std::vector<std::size_t> evaluation_order(const std::vector<Block>& compiled, const std::string& where);
+  /// Fills blocks_ in `order` with their states laid out; returns the study-order → evaluation-
+  /// order renumbering of signals.
+  std::vector<int> lay_out(const std::vector<Block>& compiled, const std::vector<std::size_t>& order);
+
   std::vector<Block> blocks_;  ///< in evaluation order; block i's output is signal 5 + i
   int output_ = 0;
   int num_continuous_ = 0, num_discrete_ = 0;

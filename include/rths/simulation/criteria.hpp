@@ -31,6 +31,10 @@ const std::array<CriterionInfo, kNumCriteria>& criteria_schema();
 std::optional<int> parse_criterion(std::string_view name);
 /// "J1 ... J9", for messages.
 std::string criterion_range_text();
+/// "J1-J9", for help texts and descriptions.
+std::string criteria_span_text();
+/// "J1 ms, J2-J9 %": the units, runs of one unit joined.
+std::string criteria_units_text();
 /// "J4 (%)", "J1 (ms)".
 std::string criterion_label(int index);
 /// "$J_{4}$ (\%)", "$J_{1}$ (ms)".

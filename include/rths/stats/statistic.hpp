@@ -84,6 +84,9 @@ double compute_statistic(const Statistic& s, std::span<const double> values);
 /// The columns of `rths summary`'s statistics table, after n and not ok, in order.
 std::span<const Statistic> summary_statistics();
 
+/// "mean, std, min, p5, p50, p95, max, CI95 low, CI95 high": the columns, for help texts.
+std::string summary_statistics_text();
+
 /// The statistics a tuning file records per criterion, in the order of its `statistics/` group
 /// and of the tuning journal's records (mean, p50, p95, max, cvar95).
 std::span<const Statistic> recorded_statistics();
