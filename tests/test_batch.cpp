@@ -74,6 +74,9 @@ void require_equal(const SimulationResult& batched, const SimulationResult& alon
   CHECK(same_bits(batched.stop_time_s, alone.stop_time_s));
   CHECK(batched.force_saturated == alone.force_saturated);
   CHECK(same_bits(batched.peak_force_N, alone.peak_force_N));
+  CHECK(same_bits(batched.force_margin, alone.force_margin));
+  CHECK(same_bits(batched.peak_command_m, alone.peak_command_m));
+  CHECK(same_bits(batched.command_margin, alone.command_margin));
   for (int j = 0; j < kNumCriteria; ++j) {
     INFO("J" << j + 1 << ": " << batched.criteria[j] << " vs " << alone.criteria[j]);
     CHECK(same_bits(batched.criteria[j], alone.criteria[j]));

@@ -212,7 +212,7 @@ TEST_CASE("summary, export and report read a running study from its journal, say
   const std::uint64_t total = partial.run_index().num_runs();
   CHECK(done >= 2);
   CHECK(done < total);
-  REQUIRE(tables.size() == 2);
+  REQUIRE(tables.size() == 3);  // statistics, run outcomes, the threshold
   for (const auto& t : tables) {
     CHECK(t["partial"] == true);
     CHECK_THAT(t["title"].get<std::string>(), Catch::Contains(fmt::format("partial: {} of {} runs", done, total)));

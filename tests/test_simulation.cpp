@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "rths/control/controller_factory.hpp"
@@ -128,6 +129,8 @@ TEST_CASE("a diverging run is a recorded status with its stop time, not a crash"
   CHECK(r.ticks < short_scenario().num_ticks());
   CHECK(std::isnan(r.criteria[1]));
   CHECK_THAT(r.message, Catch::Contains("ran away"));
+  CHECK(r.force_margin <= -1.0);
+  CHECK(r.force_margin == graded_margin(0.0, 1.0, static_cast<std::size_t>(r.ticks), short_scenario().num_ticks()));
 }
 
 TEST_CASE("a controller that throws marks the run as an error") {
@@ -149,6 +152,30 @@ TEST_CASE("reaching the force limit is flagged and the run still has criteria") 
   const auto nominal = simulate(short_scenario(), {}, *pip, {});
   CHECK_FALSE(nominal.force_saturated);
   CHECK(nominal.peak_force_N < 8900.0);
+  // Graded margins: positive within the limit, at most 0 at it; the peak over the ticks and the
+  // stages is at least the ticks' peak.
+  CHECK(nominal.force_margin > 0.0);
+  CHECK(nominal.force_margin < 1.0);
+  CHECK(nominal.force_margin <= 1.0 - nominal.peak_force_N / PlantParameters{}.force_limit_N);
+  CHECK(r.force_margin <= 0.0);
+  CHECK(r.force_margin > -1.0);
+  CHECK(nominal.peak_command_m > 0.0);
+  CHECK(nominal.command_margin == 1.0 - nominal.peak_command_m / kCommandRange_m);
+  // A smaller limit, a smaller margin: the margin orders plants continuously.
+  PlantParameters tighter;
+  tighter.force_limit_N = 0.9 * PlantParameters{}.force_limit_N;
+  const auto closer = simulate(short_scenario(), tighter, *pip, {});
+  CHECK(closer.force_margin < nominal.force_margin);
+}
+
+TEST_CASE("graded margins: 1 - peak/limit at the end, below -1 and lower the earlier a run stopped") {
+  CHECK(graded_margin(50.0, 100.0, 10, 10) == 0.5);
+  CHECK(graded_margin(200.0, 100.0, 10, 10) == -0.5);
+  CHECK(graded_margin(1e9, 100.0, 10, 10) > -1.0);
+  CHECK(graded_margin(100.0, 100.0, 10, 10) == 0.0);
+  CHECK(graded_margin(std::numeric_limits<double>::quiet_NaN(), 100.0, 10, 10) == 0.0);
+  CHECK(graded_margin(50.0, 100.0, 9, 10) == Approx(-1.1));
+  CHECK(graded_margin(50.0, 100.0, 2, 10) < graded_margin(50.0, 100.0, 9, 10));
 }
 
 TEST_CASE("the estimate as tracking signal needs a controller that reports one") {

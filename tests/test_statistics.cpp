@@ -101,3 +101,14 @@ TEST_CASE("one formula per statistic: describe, the objective's statistic and th
   CHECK(s.values[3][3] == 3.0);          // max
   CHECK(std::isnan(s.values[0][0]));     // J1 NaN in every run: skipped, none left
 }
+
+TEST_CASE("a paired comparison without pairs has no estimates and no p-value") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> a = {1.0, nan}, b = {nan, 2.0};
+  const auto c = compare_paired(a, b);
+  CHECK(c.count == 0);
+  CHECK(std::isnan(c.mean_difference));
+  CHECK(std::isnan(c.median_difference.median));
+  CHECK(std::isnan(c.median_difference.low));
+  CHECK(std::isnan(c.wilcoxon.p_value));
+}

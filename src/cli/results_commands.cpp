@@ -21,18 +21,20 @@ struct SummaryArgs {
   std::string compare;
   std::vector<std::string> thresholds;
   std::string convergence;
+  bool include_not_ok = false;
 };
 
 int run_summary(const SummaryArgs& a) {
   const ResultsFile r = read_results_so_far(a.results);
   const auto format = format_of(a.format);
-  std::vector<Table> tables = summary_tables(r, format);
+  const StatisticsRule rule{a.include_not_ok};
+  std::vector<Table> tables = summary_tables(r, format, rule);
   if (!a.compare.empty()) {
     const auto comma = a.compare.find(',');
     if (comma == std::string::npos || comma == 0 || comma + 1 == a.compare.size()) {
       throw InputError("--compare '" + a.compare + "': expected two controller labels, A,B");
     }
-    auto more = comparison_tables(r, a.compare.substr(0, comma), a.compare.substr(comma + 1));
+    auto more = comparison_tables(r, a.compare.substr(0, comma), a.compare.substr(comma + 1), rule);
     tables.insert(tables.end(), more.begin(), more.end());
   }
   if (!a.thresholds.empty()) {
@@ -103,7 +105,10 @@ Command add_summary_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "summary",
       "Statistics of " + criteria_span_text() + " per controller x case x motion: n, runs not ok, " +
-          summary_statistics_text() + ". LaTeX adds the paper-layout tables (booktabs).");
+          summary_statistics_text() +
+          "; J statistics are over the runs that finished ok, the others counted in the run outcomes table "
+          "(force limit, diverged, error, failure share with its interval, smallest margins). LaTeX adds the "
+          "paper-layout tables (booktabs).");
   sub->add_option("results", args->results, "Results file (.h5) written by rths run")->required();
   add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
   sub->add_option("--compare", args->compare,
@@ -112,8 +117,10 @@ Command add_summary_command(CLI::App& app) {
   sub->add_option("--threshold", args->thresholds,
                   "J=VALUE (repeatable, e.g. --threshold J4=10): per controller x case x motion, the share of runs "
                   "with J above VALUE (ms for J1, % otherwise) and its exact Clopper-Pearson 95 % interval; runs that "
-                  "did not finish count as above")
+                  "did not finish count as above. A margin (force_margin=0.1, command_margin=0.2): the share below")
       ->allow_extra_args(false);
+  sub->add_flag("--include-not-ok", args->include_not_ok,
+                "Pool the runs that reached the force limit with the ok ones in the J statistics and comparisons");
   sub->add_option("--convergence", args->convergence,
                   "J (e.g. J4): running mean of J and its 95 % CI half-width at n = 8, 16, 32, ... and all samples, per "
                   "controller x case x motion (Monte Carlo designs; for others, why not)");

@@ -17,8 +17,11 @@ namespace {
 
 constexpr const char* kFormat = "rths-results";
 // Version 2 (rths 0.2): runs numbered combination-major (run_index.hpp), which changes which runs
-// a shard file holds; the layout is that of version 1, which is still read.
-constexpr std::int64_t kFormatVersion = 2;
+// a shard file holds; the layout is that of version 1, which is still read. Version 3 (rths
+// 0.3): every combination adds force_margin, peak_command and command_margin; files of versions
+// 1 and 2 are read with NaN margins.
+constexpr std::int64_t kFormatVersion = 3;
+constexpr std::int64_t kFirstVersionWithMargins = 3;
 constexpr std::int64_t kOldestReadableVersion = 1;
 constexpr std::size_t kJ = kNumCriteria;
 constexpr const char* kStatusMeaning = "-1 pending, 0 ok, 1 force_limit, 2 diverged, 3 error";
@@ -114,6 +117,12 @@ void write_runs(h5::Id root, const ResultsFile& f) {
     h5::write_vector(g.id(), "stop_time", r.stop_time_s, "s", "time of the last tick simulated");
     h5::write_vector(g.id(), "peak_force", r.peak_force_N, "N", "peak actuator force");
     h5::write_int8_vector(g.id(), "force_saturated", r.force_saturated, "1 if the force limit was reached");
+    h5::write_vector(g.id(), "force_margin", r.force_margin, "1",
+                     "1 - peak |f| / F_limit over the ticks and RK4 stages; a run that stopped early: -1 - the share "
+                     "of the motion not simulated (docs/model.md section 9)");
+    h5::write_vector(g.id(), "peak_command", r.peak_command_m, "m", "peak |command y_gc| at the ticks");
+    h5::write_vector(g.id(), "command_margin", r.command_margin, "1",
+                     "1 - peak |y_gc| / 3.8 m (the D/A range); graded as force_margin");
     h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
   }
 }
@@ -178,6 +187,9 @@ void ResultsFile::allocate_runs() {
     c.stop_time_s.assign(num_samples, nan);
     c.peak_force_N.assign(num_samples, nan);
     c.force_saturated.assign(num_samples, 0);
+    c.force_margin.assign(num_samples, nan);
+    c.peak_command_m.assign(num_samples, nan);
+    c.command_margin.assign(num_samples, nan);
     c.message.assign(num_samples, "");
   }
 }
@@ -190,6 +202,9 @@ void ResultsFile::store(std::size_t combination, std::uint64_t sample, const Run
   comb.stop_time_s[sample] = r.stop_time_s;
   comb.peak_force_N[sample] = r.peak_force_N;
   comb.force_saturated[sample] = r.force_saturated ? 1 : 0;
+  comb.force_margin[sample] = r.force_margin;
+  comb.peak_command_m[sample] = r.peak_command_m;
+  comb.command_margin[sample] = r.command_margin;
   comb.message[sample] = r.message;
 }
 
@@ -206,6 +221,9 @@ RunRecord ResultsFile::record(std::size_t combination, std::uint64_t sample) con
   r.stop_time_s = comb.stop_time_s[sample];
   r.peak_force_N = comb.peak_force_N[sample];
   r.force_saturated = comb.force_saturated[sample] != 0;
+  r.force_margin = comb.force_margin[sample];
+  r.peak_command_m = comb.peak_command_m[sample];
+  r.command_margin = comb.command_margin[sample];
   r.message = comb.message[sample];
   return r;
 }
@@ -315,6 +333,19 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
       comb.peak_force_N = h5::read_vector(root, p + "/peak_force");
       comb.force_saturated = h5::read_int8_vector(root, p + "/force_saturated");
       comb.message = h5::read_string_vector(root, p + "/message");
+      if (f.format_version >= kFirstVersionWithMargins) {
+        comb.force_margin = h5::read_vector(root, p + "/force_margin");
+        comb.peak_command_m = h5::read_vector(root, p + "/peak_command");
+        comb.command_margin = h5::read_vector(root, p + "/command_margin");
+      } else {
+        for (auto* v : {&comb.force_margin, &comb.peak_command_m, &comb.command_margin}) {
+          v->assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+        }
+      }
+      if (comb.force_margin.size() != f.num_samples || comb.peak_command_m.size() != f.num_samples ||
+          comb.command_margin.size() != f.num_samples) {
+        throw InputError(p + ": margin datasets do not have num_samples rows");
+      }
       if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||
           comb.stop_time_s.size() != f.num_samples || comb.peak_force_N.size() != f.num_samples ||
           comb.force_saturated.size() != f.num_samples || comb.message.size() != f.num_samples) {

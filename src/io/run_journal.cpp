@@ -1,5 +1,6 @@
 #include "rths/io/run_journal.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 #include "rths/error.hpp"
@@ -11,11 +12,14 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '4'};
+constexpr char kMagicVersion3[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
 constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
 constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
 constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
-constexpr std::size_t kFixedRecordBytes = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
+constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
+constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
+std::size_t fixed_record_bytes(int version) { return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0); }
 constexpr std::size_t kMaxMessage = 1000;
 
 /// Magic, study hash and run count: the part of the header a journal must match.
@@ -38,10 +42,12 @@ std::string header(const std::string& hash, std::uint64_t runs, const std::strin
   return h;
 }
 
-/// The parsed header: its length (0 while it is not complete), and the study it names (v3).
+/// The parsed header: its length (0 while it is not complete), the study it names (v3, v4) and
+/// the version of its records (2, 3: without margins; 4).
 struct Header {
   std::size_t bytes = 0;
   std::optional<JournalStudy> study;
+  int version = 4;
 };
 
 Header parse_header(const std::string& data, const std::filesystem::path& path) {
@@ -52,7 +58,9 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
                      "finish it with that version, or use --overwrite to start again");
   }
   const bool v2 = data.compare(0, 8, kMagicVersion2, 8) == 0;
-  if (!v2 && data.compare(0, 8, kMagic, 8) != 0) throw InputError("'" + path.string() + "' is not an rths journal");
+  const bool v3 = data.compare(0, 8, kMagicVersion3, 8) == 0;
+  if (!v2 && !v3 && data.compare(0, 8, kMagic, 8) != 0) throw InputError("'" + path.string() + "' is not an rths journal");
+  h.version = v2 ? 2 : v3 ? 3 : 4;
   const char* p = data.data() + 24;
   JournalStudy study;
   study.study_hash = data.substr(8, 16);
@@ -80,7 +88,7 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
   return h;
 }
 
-std::string encode(const JournalRecord& record) {
+std::string encode(const JournalRecord& record, int version) {
   const RunRecord& r = record.run;
   const std::string_view message = std::string_view(r.message).substr(0, kMaxMessage);
   std::string out;
@@ -91,6 +99,11 @@ std::string encode(const JournalRecord& record) {
   put(out, r.stop_time_s);
   put(out, r.peak_force_N);
   for (double j : r.criteria.j) put(out, j);
+  if (version >= 4) {
+    put(out, r.force_margin);
+    put(out, r.peak_command_m);
+    put(out, r.command_margin);
+  }
   out += message;
   put(out, journal::crc(out.data(), out.size()));
   return out;
@@ -99,7 +112,7 @@ std::string encode(const JournalRecord& record) {
 }  // namespace
 
 std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
-                                        std::uint64_t num_runs, std::uint64_t* good_bytes) {
+                                        std::uint64_t num_runs, std::uint64_t* good_bytes, int* version) {
   const std::string data = journal::read_all(path);
   std::vector<JournalRecord> out;
   const Header h = parse_header(data, path);
@@ -107,12 +120,14 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     if (good_bytes) *good_bytes = 0;
     return out;
   }
+  if (version) *version = h.version;
   if (data.compare(8, 24, prefix(kMagic, study_hash, num_runs), 8, 24) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
                      "this study file); use --overwrite to discard it");
   }
   std::size_t pos = h.bytes;
-  while (pos + kFixedRecordBytes + 4 <= data.size()) {
+  const std::size_t fixed = fixed_record_bytes(h.version);
+  while (pos + fixed + 4 <= data.size()) {
     const char* p = data.data() + pos;
     JournalRecord record;
     RunRecord& r = record.run;
@@ -120,14 +135,21 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     const auto status = get<std::uint8_t>(p);
     r.force_saturated = get<std::uint8_t>(p) != 0;
     const auto msg_len = get<std::uint16_t>(p);
-    if (msg_len > kMaxMessage || pos + kFixedRecordBytes + msg_len + 4 > data.size()) break;
+    if (msg_len > kMaxMessage || pos + fixed + msg_len + 4 > data.size()) break;
     r.stop_time_s = get<double>(p);
     r.peak_force_N = get<double>(p);
     for (auto& j : r.criteria.j) j = get<double>(p);
+    if (h.version >= 4) {
+      r.force_margin = get<double>(p);
+      r.peak_command_m = get<double>(p);
+      r.command_margin = get<double>(p);
+    } else {  // journaled before margins were recorded
+      r.force_margin = r.peak_command_m = r.command_margin = std::numeric_limits<double>::quiet_NaN();
+    }
     r.message.assign(p, msg_len);
     p += msg_len;
     const auto crc = get<std::uint32_t>(p);
-    const std::size_t body = kFixedRecordBytes + msg_len;
+    const std::size_t body = fixed + msg_len;
     const auto want = journal::crc(data.data() + pos, body);
     if (crc != want || status > static_cast<std::uint8_t>(RunStatus::kError) || record.run_index >= num_runs) break;
     r.status = static_cast<RunStatus>(status);
@@ -143,8 +165,11 @@ RunJournal::RunJournal(const std::filesystem::path& path, const std::string& stu
                        const std::string& study_text) {
   std::error_code ec;
   std::uint64_t good = 0;
-  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good);
-  if (good == 0) existing.clear();
+  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good, &version_);
+  if (good == 0) {
+    existing.clear();
+    version_ = 4;  // a new journal: the current layout
+  }
   file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs, study_path, study_text));
 }
 
@@ -158,7 +183,7 @@ const std::filesystem::path& RunJournal::path() const { return file_->path(); }
 
 void RunJournal::append(std::span<const JournalRecord> records) {
   std::string data;
-  for (const auto& r : records) data += encode(r);
+  for (const auto& r : records) data += encode(r, version_);
   file_->append(std::move(data), "commit");
 }
 

@@ -331,6 +331,7 @@ class Loop {
     } else {
       y_gc_tick_ = law_.evaluate(in, xc(), xd_, scratch_);
     }
+    peak_command_m_ = larger_of(peak_command_m_, abs_of(y_gc_tick_));
   }
 
   /// dy/dt at one RK4 stage of [t_k, t_k+1]: structure, sensors, controller, plant.
@@ -411,8 +412,12 @@ class Loop {
     r.ticks = static_cast<int>(ticks_done_);
     r.stop_time_s = ticks_done_ > 0 ? static_cast<double>(ticks_done_ - 1) * dt_ : 0.0;
     // |f| ≥ limit at some tick or stage (NaN forces never reach the limit, and larger_of skips them).
-    r.force_saturated = lane_of(plant_.at_force_limit(larger_of(peak_force_N_, stage_peak_force_N_)), i);
+    const L peak_force_N = larger_of(peak_force_N_, stage_peak_force_N_);
+    r.force_saturated = lane_of(plant_.at_force_limit(peak_force_N), i);
     r.peak_force_N = lane_of(peak_force_N_, i);
+    r.peak_command_m = lane_of(peak_command_m_, i);
+    r.force_margin = graded_margin(lane_of(peak_force_N, i), lane_of(plant_.force_limit_N(), i), ticks_done_, n_);
+    r.command_margin = graded_margin(r.peak_command_m, kCommandRange_m, ticks_done_, n_);
   }
 
   /// After the last tick: status and J1–J9 of every lane still running.
@@ -511,6 +516,7 @@ class Loop {
   L y_gc_tick_ = L(0.0);           // command at stage 0, for the log
   L peak_force_N_ = L(0.0);        // max |f| at the ticks
   L stage_peak_force_N_ = L(0.0);  // max |f| at RK4's stages 1–3 (the force limit is reached when max |f| ≥ limit)
+  L peak_command_m_ = L(0.0);      // max |y_gc| at the ticks
 
   std::array<LaneOutcome, W> lanes_{};
 };

@@ -28,6 +28,13 @@ std::string_view to_string(RunStatus s) {
   }
   return "error";
 }
+double graded_margin(double peak, double limit, std::size_t ticks_done, std::size_t ticks) {
+  if (ticks_done < ticks) return -1.0 - static_cast<double>(ticks - ticks_done) / static_cast<double>(ticks);
+  if (!(peak == peak)) return 0.0;  // NaN: counts as reaching the limit
+  if (peak <= limit) return 1.0 - peak / limit;
+  return limit / peak - 1.0;  // beyond the limit: in (−1, 0), continuous and smooth at the limit
+}
+
 std::optional<Fidelity> parse_fidelity(std::string_view s) {
   if (s == "exact") return Fidelity::kExact;
   if (s == "simulink") return Fidelity::kSimulink;

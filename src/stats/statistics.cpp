@@ -168,6 +168,8 @@ PairedComparison compare_paired(std::span<const double> a, std::span<const doubl
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (d.empty()) {
     c.share_a_better = c.mean_difference = c.ci95_low = c.ci95_high = nan;
+    c.median_difference = {nan, nan, nan};
+    c.wilcoxon.p_value = nan;  // no pair: no test (a p-value of 0 would read as "certainly different")
     return c;
   }
   const SampleStatistics s = describe(d);

@@ -1,7 +1,9 @@
 #include "rths/stats/summary.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
@@ -11,10 +13,22 @@
 namespace rths {
 namespace {
 
-std::vector<double> column(const ResultsFile::Combination& c, int j, std::size_t n) {
+/// Criterion j of every sample, NaN where the rule leaves the run out (not ok, unless pooled).
+std::vector<double> column(const ResultsFile::Combination& c, int j, std::size_t n, StatisticsRule rule) {
   std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = c.criteria[i * kNumCriteria + static_cast<std::size_t>(j)];
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool used = c.status[i] == static_cast<std::int8_t>(RunStatus::kOk) ||
+                      (rule.include_not_ok && c.status[i] == static_cast<std::int8_t>(RunStatus::kForceLimit));
+    out[i] = used ? c.criteria[i * kNumCriteria + static_cast<std::size_t>(j)] : std::numeric_limits<double>::quiet_NaN();
+  }
   return out;
+}
+
+/// "over the runs that finished ok (...)": the rule, for captions.
+std::string rule_text(StatisticsRule rule) {
+  return rule.include_not_ok ? "J over the runs that finished (ok and force limit pooled, --include-not-ok)"
+                             : "J over the runs that finished ok; runs not ok are counted apart (rths summary's run "
+                               "outcomes table)";
 }
 
 std::size_t index_of(const std::vector<std::string>& v, const std::string& label, const char* what) {
@@ -68,12 +82,57 @@ Table warnings_table(const ResultsFile& r) {
   return w;
 }
 
+/// Per controller, case and motion: runs done, their outcomes, the failure share (runs not ok)
+/// with its exact interval, and the smallest margins.
+Table outcomes_table(const ResultsFile& r) {
+  Table t;
+  t.title = "Run outcomes per controller, case and motion, " + provenance(r) +
+            "; failure share: runs not ok (force limit, diverged, error) with its exact Clopper-Pearson 95 % interval; "
+            "smallest graded margins (docs/model.md section 9)";
+  t.label = "tab:" + r.study_name + "-outcomes";
+  t.headers = {"controller", "case", "motion", "n", "ok", "force limit", "diverged", "error", "failure share",
+               "CI95 low", "CI95 high", "min force_margin", "min command_margin"};
+  t.latex_headers = {"controller", "case", "motion", "$n$", "ok", "$F_{\\max}$", "div.", "err.", "failed",
+                     "", "", "min $g_f$", "min $g_c$"};
+  t.latex_group_columns = 3;
+  t.latex_intervals = {{9, "95 \\% CI"}};
+  t.partial = !r.complete;
+  for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+    t.group_starts.push_back(t.rows.size());
+    for (std::size_t k = 0; k < r.cases.size(); ++k) {
+      for (std::size_t m = 0; m < r.motions.size(); ++m) {
+        const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+        std::array<std::uint64_t, 4> count{};
+        std::vector<double> force, command;
+        for (std::size_t i = 0; i < r.num_samples; ++i) {
+          if (comb.status[i] == kPendingStatus) continue;
+          ++count.at(static_cast<std::size_t>(comb.status[i]));
+          force.push_back(comb.force_margin[i]);
+          command.push_back(comb.command_margin[i]);
+        }
+        const std::uint64_t done = count[0] + count[1] + count[2] + count[3];
+        const std::uint64_t failed = done - count[0];
+        const auto ci95 = clopper_pearson_interval(failed, done);
+        const double share = done ? static_cast<double>(failed) / static_cast<double>(done) : std::nan("");
+        const StatisticKind min = StatisticKind::kMin;
+        t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], Cell::integer(static_cast<std::int64_t>(done)),
+                          Cell::integer(static_cast<std::int64_t>(count[0])), Cell::integer(static_cast<std::int64_t>(count[1])),
+                          Cell::integer(static_cast<std::int64_t>(count[2])), Cell::integer(static_cast<std::int64_t>(count[3])),
+                          Cell::number(share, 3), Cell::number(ci95.low, 3), Cell::number(ci95.high, 3),
+                          Cell::number(compute_statistic({min}, force), 4), Cell::number(compute_statistic({min}, command), 4)});
+      }
+    }
+  }
+  return t;
+}
+
 /// One row per controller, case, motion and criterion: n, not ok and summary_statistics().
-Table statistics_table(const ResultsFile& r) {
+Table statistics_table(const ResultsFile& r, StatisticsRule rule) {
   const std::size_t n = r.num_samples;
   Table t;
-  t.title = "J statistics per controller, case and motion, " + provenance(r) +
-            "; CI95: Student-t interval of the mean; decimals follow its half-width";
+  t.title = "J statistics per controller, case and motion, " + provenance(r) + "; " + rule_text(rule) +
+            "; n: runs used, not ok: runs left out or without J; CI95: Student-t interval of the mean; decimals "
+            "follow its half-width";
   t.label = "tab:" + r.study_name + "-statistics";
   t.headers = {"controller", "case", "motion", "J", "n", "not ok"};
   for (const Statistic& stat : summary_statistics()) {
@@ -89,7 +148,7 @@ Table statistics_table(const ResultsFile& r) {
         const auto not_ok = done_and_not_ok(comb).second;
         t.group_starts.push_back(t.rows.size());
         for (int j = 0; j < kNumCriteria; ++j) {
-          const SampleValues values(column(comb, j, n));
+          const SampleValues values(column(comb, j, n, rule));
           const double half = 0.5 * (values.statistic({StatisticKind::kCi95High}) - values.statistic({StatisticKind::kCi95Low}));
           const int d = decimals_for_uncertainty(half);
           std::vector<Cell> row = {r.controllers[ci], r.cases[k], r.motions[m],
@@ -133,12 +192,12 @@ std::vector<PaperPart> paper_parts() {
 }
 
 /// One part for motion m: a row per case and controller.
-Table paper_table(const ResultsFile& r, std::size_t m, const PaperPart& part) {
+Table paper_table(const ResultsFile& r, std::size_t m, const PaperPart& part, StatisticsRule rule) {
   const std::string from = provenance(r);
   Table p;
   p.title = part.nominal ? fmt::format("{}, {}; {}", part.what, r.motions[m], from)
-                         : fmt::format("Mean ± standard deviation of {}, {}; {}; decimals follow the 95 % CI of the mean",
-                                       part.what, r.motions[m], from);
+                         : fmt::format("Mean ± standard deviation of {}, {}; {}; {}; decimals follow the 95 % CI of the mean",
+                                       part.what, r.motions[m], from, rule_text(rule));
   p.label = fmt::format("tab:{}-{}-{}-{}", r.study_name, r.motions[m], part.nominal ? "nominal" : "mean", part.first + 1);
   p.headers = {"Case", "Controller"};
   p.latex_headers = {"Case", "Controller"};
@@ -156,7 +215,7 @@ Table paper_table(const ResultsFile& r, std::size_t m, const PaperPart& part) {
         if (part.nominal) {
           row.push_back(Cell::number(comb.criteria[static_cast<std::size_t>(j)], j == 0 ? 1 : 2));
         } else {
-          const auto s = describe(column(comb, j, r.num_samples));
+          const auto s = describe(column(comb, j, r.num_samples, rule));
           row.push_back(Cell::plus_minus(s.mean, s.std, decimals_for_uncertainty(half_width(s), 2)));
         }
       }
@@ -168,32 +227,33 @@ Table paper_table(const ResultsFile& r, std::size_t m, const PaperPart& part) {
 
 }  // namespace
 
-std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format) {
+std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format, StatisticsRule rule) {
   std::vector<Table> out;
   if (!r.warnings.empty()) out.push_back(warnings_table(r));  // said first
-  Table statistics = statistics_table(r);
+  Table statistics = statistics_table(r, rule);
   if (format == TableFormat::kLatex) {  // the papers' layout per motion, then the full table
     const bool has_nominal = r.num_samples > 0 && r.nominal[0] == 1;
     for (std::size_t m = 0; m < r.motions.size(); ++m) {
       for (const PaperPart& part : paper_parts()) {
-        if (!part.nominal || has_nominal) out.push_back(paper_table(r, m, part));
+        if (!part.nominal || has_nominal) out.push_back(paper_table(r, m, part, rule));
       }
     }
   }
   out.push_back(std::move(statistics));
+  out.push_back(outcomes_table(r));
   return out;
 }
 
 Threshold parse_threshold(const std::string& text) {
   const auto bad = [&](const char* why) {
     return InputError("--threshold '" + text + "': " + why + " (expected CRITERION=VALUE with a criterion " +
-                      criterion_range_text() + ", e.g. J4=10)");
+                      criterion_range_text() + ", e.g. J4=10, or a margin, e.g. force_margin=0.1)");
   };
   const auto eq = text.find('=');
-  const auto criterion = eq == std::string::npos ? std::nullopt : rths::parse_criterion(std::string_view(text).substr(0, eq));
-  if (!criterion) throw bad("not a criterion and a value");
+  const auto quantity = eq == std::string::npos ? std::nullopt : parse_run_quantity(std::string_view(text).substr(0, eq));
+  if (!quantity) throw bad("not a criterion and a value");
   Threshold t;
-  t.criterion = *criterion;
+  t.quantity = *quantity;
   const char* first = text.data() + eq + 1;
   const char* last = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(first, last, t.value);
@@ -210,13 +270,20 @@ int parse_criterion_option(const std::string& text, const std::string& option) {
 std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Threshold>& thresholds) {
   std::vector<Table> out;
   for (const Threshold& th : thresholds) {
+    const RunQuantity& q = th.quantity;
+    const bool criterion = q.higher_is_worse();
+    const std::string beyond = criterion ? "above" : "below";
     Table t;
-    const std::string unit(criteria_schema()[static_cast<std::size_t>(th.criterion)].unit);
-    t.title = fmt::format("Exceedance of J{} > {} {}: share of runs above the threshold with its exact Clopper-Pearson 95 % "
-                          "interval; runs that did not finish (diverged, error) count as above; {}",
-                          th.criterion + 1, th.value, unit, provenance(r));
-    t.label = fmt::format("tab:{}-exceedance-J{}", r.study_name, th.criterion + 1);
-    t.headers = {"controller", "case", "motion", "J", "threshold", "n", "above", "share above", "CI95 low", "CI95 high"};
+    t.title = criterion ? fmt::format("Exceedance of {} > {} {}: share of runs above the threshold with its exact "
+                                      "Clopper-Pearson 95 % interval; runs that did not finish (diverged, error) count "
+                                      "as above; {}",
+                                      q.name(), th.value, q.unit(), provenance(r))
+                        : fmt::format("Shortfall of {} < {}: share of runs below the threshold with its exact "
+                                      "Clopper-Pearson 95 % interval; runs that stopped early have margins below -1; {}",
+                                      q.name(), th.value, provenance(r));
+    t.label = fmt::format("tab:{}-exceedance-{}", r.study_name, q.name());
+    t.headers = {"controller", "case", "motion", criterion ? "J" : "quantity", "threshold", "n", beyond,
+                 "share " + beyond, "CI95 low", "CI95 high"};
     t.latex_group_columns = 1;
     t.latex_hidden_columns = {3, 4};
     t.latex_intervals = {{8, "95 \\% CI"}};
@@ -225,22 +292,21 @@ std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Thr
       t.group_starts.push_back(t.rows.size());
       for (std::size_t k = 0; k < r.cases.size(); ++k) {
         for (std::size_t m = 0; m < r.motions.size(); ++m) {
-          const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-          std::uint64_t done = 0, above = 0;
+          const std::size_t c = r.combination_index(ci, k, m);
+          std::uint64_t done = 0, count = 0;
           for (std::size_t i = 0; i < r.num_samples; ++i) {
-            const std::int8_t s = comb.status[i];
-            if (s == kPendingStatus) continue;
+            if (!r.has_run(c, i)) continue;
             ++done;
-            const bool finished = s == static_cast<std::int8_t>(RunStatus::kOk) || s == static_cast<std::int8_t>(RunStatus::kForceLimit);
-            const double j = comb.criteria[i * kNumCriteria + static_cast<std::size_t>(th.criterion)];
-            above += !finished || !(j <= th.value);  // NaN J of a finished run: above too
+            const RunRecord run = r.record(c, i);
+            const double v = q.of(run);
+            // NaN counts as beyond: a J of a run that did not finish, a margin never recorded.
+            count += criterion ? !run.finished() || !(v <= th.value) : !(v >= th.value);
           }
-          const auto ci95 = clopper_pearson_interval(above, done);
-          const double share = done ? static_cast<double>(above) / static_cast<double>(done) : std::nan("");
-          t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], fmt::format("J{}", th.criterion + 1),
-                            Cell::number(th.value, 2), Cell::integer(static_cast<std::int64_t>(done)),
-                            Cell::integer(static_cast<std::int64_t>(above)), Cell::number(share, 3),
-                            Cell::number(ci95.low, 3), Cell::number(ci95.high, 3)});
+          const auto ci95 = clopper_pearson_interval(count, done);
+          const double share = done ? static_cast<double>(count) / static_cast<double>(done) : std::nan("");
+          t.rows.push_back({r.controllers[ci], r.cases[k], r.motions[m], q.name(), Cell::number(th.value, 2),
+                            Cell::integer(static_cast<std::int64_t>(done)), Cell::integer(static_cast<std::int64_t>(count)),
+                            Cell::number(share, 3), Cell::number(ci95.low, 3), Cell::number(ci95.high, 3)});
         }
       }
     }
@@ -249,16 +315,17 @@ std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Thr
   return out;
 }
 
-std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a, const std::string& b) {
+std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a, const std::string& b,
+                                     StatisticsRule rule) {
   const std::size_t ia = index_of(r.controllers, a, "controller");
   const std::size_t ib = index_of(r.controllers, b, "controller");
   Table t;
-  t.title = fmt::format("Paired comparison {} vs {} (lower J is better; pairs where both finished): share of samples "
+  t.title = fmt::format("Paired comparison {} vs {} (lower J is better; pairs where both finished ok{}): share of samples "
                         "where {} is better, mean difference with its paired-t 95 % CI, median difference with its "
                         "order-statistic 95 % CI, two-sided Wilcoxon signed-rank p-value (exact without ties for at most "
                         "{} nonzero differences (LaTeX: marked e), otherwise normal approximation with tie and continuity "
                         "corrections); {}",
-                        a, b, a, kWilcoxonExactMax, provenance(r));
+                        a, b, rule.include_not_ok ? ", force limit pooled" : "", a, kWilcoxonExactMax, provenance(r));
   t.label = "tab:" + r.study_name + "-compare";
   t.headers = {"case", "motion", "J", "pairs", "share " + a + " better", "mean " + a + " - " + b, "CI95 low", "CI95 high",
                "median " + a + " - " + b, "median CI95 low", "median CI95 high", "Wilcoxon p", "Wilcoxon method"};
@@ -273,8 +340,8 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
       const auto& ca = r.combinations[r.combination_index(ia, k, m)];
       const auto& cb = r.combinations[r.combination_index(ib, k, m)];
       for (int j = 0; j < kNumCriteria; ++j) {
-        const auto c = compare_paired(column(ca, j, r.num_samples), column(cb, j, r.num_samples));
-        const int d = decimals_for_uncertainty(0.5 * (c.ci95_high - c.ci95_low), 4);
+        const auto c = compare_paired(column(ca, j, r.num_samples, rule), column(cb, j, r.num_samples, rule));
+        const int d = decimals_for_uncertainty(0.5 * (c.ci95_high - c.ci95_low), 2);
         t.rows.push_back({r.cases[k], r.motions[m], fmt::format("J{}", j + 1), Cell::integer(static_cast<std::int64_t>(c.count)),
                           Cell::number(c.share_a_better, 3), Cell::number(c.mean_difference, d), Cell::number(c.ci95_low, d),
                           Cell::number(c.ci95_high, d), Cell::number(c.median_difference.median, d),
@@ -321,7 +388,8 @@ void convergence_rows(const ResultsFile& r, std::size_t ci, std::size_t k, std::
   for (std::size_t i = 0; i < r.num_samples; ++i) {
     if (r.nominal[i] == 1 || comb.status[i] == kPendingStatus) continue;
     ++taken;
-    values.push_back(comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
+    const bool ok = comb.status[i] == static_cast<std::int8_t>(RunStatus::kOk);  // the rule of the J statistics
+    values.push_back(ok ? comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)] : std::nan(""));
     if (taken == next) {
       row();
       next *= 2;
@@ -333,10 +401,10 @@ void convergence_rows(const ResultsFile& r, std::size_t ci, std::size_t k, std::
 Table convergence_skeleton(const ResultsFile& r, const std::string& what) {
   Table t;
   t.title = fmt::format("Convergence of {}: running mean over the first n random samples (nominal sample left out, "
-                        "runs that did not finish skipped) and the half-width of its Student-t 95 % CI; {}",
+                        "runs not ok skipped) and the half-width of its Student-t 95 % CI; {}",
                         what, provenance(r));
   t.label = "tab:" + r.study_name + "-convergence";
-  t.headers = {"controller", "case", "motion", "J", "n", "finished", "mean", "CI95 half-width", "half-width (% of mean)"};
+  t.headers = {"controller", "case", "motion", "J", "n", "ok", "mean", "CI95 half-width", "half-width (% of mean)"};
   t.latex_group_columns = 3;
   t.partial = !r.complete;
   return t;

@@ -32,7 +32,7 @@ struct ResultsFile {
   std::string started_at;   ///< ISO 8601 UTC
   std::string finished_at;  ///< ISO 8601 UTC; empty while incomplete
   bool complete = false;      ///< every run (of this shard) is done
-  std::int64_t format_version = 2;  ///< as read (1: written by rths 0.1, other shard membership)
+  std::int64_t format_version = 3;  ///< as read (1: rths 0.1, other shard membership; 2: without margins)
   std::uint32_t shard_index = 0;  ///< a shard file holds the runs ≡ shard_index (mod shard_count)
   std::uint32_t shard_count = 1;  ///< 1 for a whole study
   /// What the study reader noticed but accepted (Study::warnings, e.g. a blocks controller with
@@ -65,6 +65,9 @@ struct ResultsFile {
     std::vector<double> stop_time_s;
     std::vector<double> peak_force_N;
     std::vector<std::int8_t> force_saturated;
+    std::vector<double> force_margin;    ///< RunRecord::force_margin; NaN in files before version 3
+    std::vector<double> peak_command_m;
+    std::vector<double> command_margin;
     std::vector<std::string> message;
   };
   std::vector<Combination> combinations;  ///< index (controller · K + case) · M + motion

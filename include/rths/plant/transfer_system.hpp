@@ -52,6 +52,8 @@ class BasicTransferSystem {
   /// Force acting on the specimen, N: the actuator force clipped to ±force_limit_N.
   RTHS_INLINE L clipped_force(const L& f_N) const { return clamp_between(f_N, minus_limit_, limit_); }
   RTHS_INLINE auto at_force_limit(const L& f_N) const { return f_N >= limit_ || f_N <= minus_limit_; }
+  /// F_limit (N), per lane.
+  const L& force_limit_N() const { return limit_; }
   /// a2 (N/m), so that callers can form the a2·x' term (exactly or as Simulink does).
   const L& a2_N_per_m() const { return a2_; }
 

@@ -11,21 +11,32 @@
 
 #include "rths/io/results_file.hpp"
 #include "rths/io/table.hpp"
+#include "rths/simulation/run_quantity.hpp"
 
 namespace rths {
+
+/// Which runs the J statistics are over. The rule (docs/results-format.md, every table's
+/// caption): over the runs that finished ok; runs not ok are counted in their own columns
+/// (force limit, diverged, error) and as the failure share with its interval.
+struct StatisticsRule {
+  /// `--include-not-ok`: pool the runs that reached the force limit (the only runs not ok that
+  /// have J) with the ok ones, as rths before 0.3 did.
+  bool include_not_ok = false;
+};
 
 /// Long table (one row per controller, case, motion, J: n, non-ok, mean, std, min, p5, p50,
 /// p95, max, 95 % CI of the mean; decimals from the CI's half-width), and for LaTeX first the
 /// paper-layout tables (per motion, rows case × controller: mean ± std of J1–J5, of J6–J9, and
 /// the nominal sample's J1–J9).
-std::vector<Table> summary_tables(const ResultsFile& results, TableFormat format);
+std::vector<Table> summary_tables(const ResultsFile& results, TableFormat format, StatisticsRule rule = {});
 
 /// `--threshold J4=10`: criterion index 0..8 and the value (J1 in ms, the others in %).
 struct Threshold {
-  int criterion = 0;
+  RunQuantity quantity;  ///< a criterion (share above the value) or a margin (share below it)
   double value = 0.0;
 };
-/// Parses "J<1-9>=<finite number>"; InputError naming the text otherwise.
+/// Parses "J<1-9>=<finite number>" or "force_margin=0.1", "command_margin=0.2"; InputError
+/// naming the text otherwise.
 Threshold parse_threshold(const std::string& text);
 /// Parses "J<1-9>" into 0..8; InputError naming `option` and the text otherwise.
 int parse_criterion_option(const std::string& text, const std::string& option);
@@ -33,14 +44,16 @@ int parse_criterion_option(const std::string& text, const std::string& option);
 /// One table per threshold: per controller × case × motion, n runs done, how many have J above
 /// the threshold (a run that did not finish — diverged or error — counts as above), their share
 /// and its exact Clopper–Pearson 95 % interval. Columns (the JSON keys): controller, case,
-/// motion, J, threshold, n, above, share above, CI95 low, CI95 high.
+/// motion, J, threshold, n, above, share above, CI95 low, CI95 high. For a margin the columns
+/// are quantity, below and share below (a run that stopped early has a margin below −1).
 std::vector<Table> exceedance_tables(const ResultsFile& results, const std::vector<Threshold>& thresholds);
 
 /// Per case, motion and J: pairs, share of samples where A has the lower J, mean difference
 /// A − B with its paired-t 95 % CI, median difference with its order-statistic 95 % CI, and
 /// the two-sided Wilcoxon signed-rank p-value (exact or normal, said per row). Throws
 /// InputError when a label is not in the file.
-std::vector<Table> comparison_tables(const ResultsFile& results, const std::string& a, const std::string& b);
+std::vector<Table> comparison_tables(const ResultsFile& results, const std::string& a, const std::string& b,
+                                     StatisticsRule rule = {});
 
 /// `--convergence J4`: per controller × case × motion, the running mean of J over the first n
 /// random samples (the nominal sample left out; runs that did not finish skipped) and its 95 %
