@@ -220,7 +220,7 @@ TEST_CASE("summary, export and report read a running study from its journal, say
   REQUIRE(run_cli("export " + out.string() + " -o " + (dir.path() / "partial.csv").string()) == 0);
   const std::string csv = slurp(dir.path() / "partial.csv");
   std::size_t pending = 0;
-  for (std::size_t p = csv.find(",pending\n"); p != std::string::npos; p = csv.find(",pending\n", p + 1)) ++pending;
+  for (std::size_t p = csv.find(",pending,"); p != std::string::npos; p = csv.find(",pending,", p + 1)) ++pending;
   CHECK(pending == total - done);
   REQUIRE(run_cli("report " + out.string() + " --out " + (dir.path() / "report").string() + " --no-figures") == 0);
   CHECK_THAT(slurp(dir.path() / "report" / "README.md"), Catch::Contains(fmt::format("partial: {} of {} runs", done, total)));

@@ -32,14 +32,15 @@ std::string csv_rows(const ResultsFile& r) {
   std::string out = "sample,controller,case,motion";
   for (const auto& p : r.parameter_names) out += "," + p;
   for (int j = 1; j <= kNumCriteria; ++j) out += fmt::format(",J{}", j);
-  out += ",status\n";
+  out += ",status,force_margin,peak_command,command_margin\n";
   const std::size_t np = r.parameter_names.size();
   for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
     const auto& comb = r.combinations[r.combination_index(ci, k, m)];
     out += fmt::format("{},{},{},{}", i, r.controllers[ci], r.cases[k], r.motions[m]);
     for (std::size_t p = 0; p < np; ++p) out += fmt::format(",{}", r.sample_values[i * np + p]);
     for (int j = 0; j < kNumCriteria; ++j) out += fmt::format(",{}", comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
-    out += "," + status_name(comb.status[i]) + "\n";
+    out += fmt::format(",{},{},{},{}\n", status_name(comb.status[i]), comb.force_margin[i], comb.peak_command_m[i],
+                       comb.command_margin[i]);
   });
   return out;
 }
@@ -61,6 +62,9 @@ std::string json_rows(const ResultsFile& r) {
       row[fmt::format("J{}", j + 1)] = number_or_null(comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
     }
     row["status"] = status_name(comb.status[i]);
+    row["force_margin"] = number_or_null(comb.force_margin[i]);
+    row["peak_command"] = number_or_null(comb.peak_command_m[i]);
+    row["command_margin"] = number_or_null(comb.command_margin[i]);
     rows.push_back(std::move(row));
   });
   return rows.dump(1) + "\n";

@@ -1,5 +1,5 @@
 // `rths export`: every run of a results file as one row — sample, controller, case, motion, the
-// study's plant parameters, J1..J9, status — in CSV or JSON, every double to the bit.
+// study's plant parameters, J1..J9, status, force_margin, peak_command, command_margin — in CSV or JSON, every double to the bit.
 #pragma once
 
 #include <string>
