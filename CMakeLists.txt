@@ -137,6 +137,12 @@ add_library(rths_core SHARED
   src/io/journal_file.cpp
   src/tune/tune_journal.cpp
   src/tune/tune_file.cpp
+  src/reliability/failure_event.cpp
+  src/reliability/standard_normal.cpp
+  src/reliability/monte_carlo.cpp
+  src/reliability/subset_simulation.cpp
+  src/reliability/design_point.cpp
+  src/reliability/worst_case.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.

@@ -1,0 +1,78 @@
+#include "rths/reliability/failure_event.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fmt/core.h>
+#include <limits>
+
+namespace rths {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+double or_minus_one(double v) { return std::isnan(v) ? -1.0 : v; }
+
+}  // namespace
+
+std::string FailureEvent::text() const {
+  if (kind == Kind::kNotOk) return "not-ok";
+  return fmt::format("{} {} {}", quantity.name(), quantity.higher_is_worse() ? ">" : "<", value);
+}
+
+double FailureEvent::margin(const RunRecord& run) const {
+  if (kind == Kind::kNotOk) {
+    const double g = or_minus_one(run.force_margin);
+    return run.status == RunStatus::kOk ? g : std::min(g, 0.0);
+  }
+  if (quantity.higher_is_worse()) {
+    if (!run.finished()) return std::min(or_minus_one(run.force_margin), -1.0);
+    return or_minus_one(1.0 - quantity.of(run) / value);
+  }
+  return or_minus_one(quantity.of(run) - value);
+}
+
+std::optional<FailureEvent> parse_failure_event(std::string_view text, std::string* why) {
+  const std::string_view t = trim(text);
+  FailureEvent e;
+  if (t == "not-ok") return e;
+  const std::size_t op = t.find_first_of("<>");
+  const auto fail = [&](const std::string& what) -> std::optional<FailureEvent> {
+    if (why) *why = what;
+    return std::nullopt;
+  };
+  const std::string expected = "expected \"not-ok\", \"J4 > 20\" (a criterion above a positive value) or "
+                               "\"force_margin < 0.1\" (a margin below a value), with one of " + run_quantity_names_text();
+  if (op == std::string_view::npos) return fail(expected);
+  const auto quantity = parse_run_quantity(trim(t.substr(0, op)));
+  if (!quantity) return fail("unknown quantity '" + std::string(trim(t.substr(0, op))) + "'; " + expected);
+  const std::string_view number = trim(t.substr(op + 1));
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
+  if (number.empty() || ec != std::errc() || end != number.data() + number.size() || !std::isfinite(value)) {
+    return fail("'" + std::string(number) + "' is not a finite number; " + expected);
+  }
+  const bool above = t[op] == '>';
+  if (quantity->higher_is_worse() != above) {
+    return fail(quantity->higher_is_worse() ? "a criterion fails above its threshold: write '" + quantity->name() + " > ...'"
+                                            : "a margin fails below its threshold: write '" + quantity->name() + " < ...'");
+  }
+  if (above && !(value > 0.0)) return fail("the threshold of a criterion must be > 0 (its margin is 1 - J/threshold)");
+  e.kind = FailureEvent::Kind::kThreshold;
+  e.quantity = *quantity;
+  e.value = value;
+  return e;
+}
+
+double limit_state_value(std::span<const FailureEvent> events, const RunRecord& run) {
+  double g = std::numeric_limits<double>::infinity();
+  for (const auto& e : events) g = std::min(g, e.margin(run));
+  return g;
+}
+
+}  // namespace rths

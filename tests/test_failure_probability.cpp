@@ -1,0 +1,225 @@
+// The reliability estimators on analytic limit states in standard normal space, through the
+// same code the engine's model runs (LimitStateModel): subset simulation's mean over independent
+// repetitions against the exact P_f and its reported CoV against the repetitions' spread; FORM's
+// β of a linear limit state; Monte Carlo's exact interval; the worst case in a box; failure
+// events and their margins.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "rths/error.hpp"
+#include "rths/reliability/design_point.hpp"
+#include "rths/reliability/failure_event.hpp"
+#include "rths/reliability/monte_carlo.hpp"
+#include "rths/reliability/standard_normal.hpp"
+#include "rths/reliability/subset_simulation.hpp"
+#include "rths/reliability/worst_case.hpp"
+
+using namespace rths;
+
+namespace {
+
+/// g(u) = f(u) for d variables, counting its evaluations and the calls (batches).
+class AnalyticModel final : public LimitStateModel {
+ public:
+  AnalyticModel(std::size_t d, std::function<double(const double*)> f) : d_(d), f_(std::move(f)) {}
+  std::size_t dimension() const override { return d_; }
+  void evaluate(std::span<const double> u, std::span<double> g) override {
+    REQUIRE(u.size() == g.size() * d_);
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] = f_(u.data() + i * d_);
+    evaluations += g.size();
+    ++calls;
+  }
+  std::uint64_t evaluations = 0, calls = 0;
+
+ private:
+  std::size_t d_;
+  std::function<double(const double*)> f_;
+};
+
+/// β − (u1 + … + ud)/√d: P_f = Φ(−β) exactly.
+AnalyticModel linear(double beta, std::size_t d) {
+  return AnalyticModel(d, [beta, d](const double* u) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < d; ++k) s += u[k];
+    return beta - s / std::sqrt(static_cast<double>(d));
+  });
+}
+
+struct Repetitions {
+  double mean = 0.0, spread = 0.0, mean_reported_cov = 0.0;
+};
+
+Repetitions repeat_subset(const std::function<AnalyticModel()>& make, int count, const SubsetOptions& base) {
+  std::vector<double> p, cov;
+  for (int i = 0; i < count; ++i) {
+    SubsetOptions o = base;
+    o.seed = 1000 + static_cast<std::uint64_t>(i) * 7919;
+    AnalyticModel m = make();
+    const SubsetResult r = subset_simulation(m, o);
+    REQUIRE(r.converged);
+    REQUIRE(r.runs == m.evaluations);
+    p.push_back(r.probability);
+    cov.push_back(r.cov);
+  }
+  Repetitions out;
+  for (double x : p) out.mean += x / count;
+  for (double x : p) out.spread += (x - out.mean) * (x - out.mean) / (count - 1);
+  out.spread = std::sqrt(out.spread);
+  for (double c : cov) out.mean_reported_cov += c / count;
+  return out;
+}
+
+void check_subset(const std::function<AnalyticModel()>& make, double exact) {
+  const int count = 50;
+  SubsetOptions o;
+  o.samples_per_level = 1000;
+  o.conditional_probability = 0.1;
+  const Repetitions rep = repeat_subset(make, count, o);
+  const double standard_error = rep.spread / std::sqrt(static_cast<double>(count));
+  INFO("exact " << exact << ", mean " << rep.mean << ", spread " << rep.spread << ", mean reported CoV "
+                << rep.mean_reported_cov << ", CoV of the repetitions " << rep.spread / rep.mean);
+  CHECK(std::fabs(rep.mean - exact) <= 3.0 * standard_error);
+  const double ratio = rep.mean_reported_cov / (rep.spread / rep.mean);
+  CHECK(ratio >= 1.0 / 1.5);
+  CHECK(ratio <= 1.5);
+}
+
+}  // namespace
+
+TEST_CASE("subset simulation on a linear limit state with beta = 3.5: 50 repetitions") {
+  check_subset([] { return linear(3.5, 2); }, normal_upper_tail(3.5));  // 2.33e-4
+}
+
+TEST_CASE("subset simulation on a linear limit state with beta = 4.5: 50 repetitions") {
+  check_subset([] { return linear(4.5, 2); }, normal_upper_tail(4.5));  // 3.40e-6
+}
+
+TEST_CASE("subset simulation on a series system of two linear limit states: 50 repetitions") {
+  // g = min(3.5 − u1, 3.5 − u2) with independent u: P_f = 1 − (1 − Φ(−3.5))².
+  const double q = normal_upper_tail(3.5);
+  check_subset([] { return AnalyticModel(2, [](const double* u) { return std::min(3.5 - u[0], 3.5 - u[1]); }); },
+               1.0 - (1.0 - q) * (1.0 - q));
+}
+
+TEST_CASE("subset simulation: the same seed gives the same bits however the model is called") {
+  SubsetOptions o;
+  o.samples_per_level = 200;
+  o.seed = 42;
+  AnalyticModel a = linear(3.0, 3), b = linear(3.0, 3);
+  const SubsetResult ra = subset_simulation(a, o), rb = subset_simulation(b, o);
+  CHECK(ra.probability == rb.probability);
+  CHECK(ra.levels.size() == rb.levels.size());
+  // Chains advance in lockstep: one call per chain step, N·p0 points each.
+  CHECK(a.calls == 1 + (ra.levels.size() - 1) * 9);
+  for (std::size_t j = 1; j < ra.levels.size(); ++j) {
+    CHECK(ra.levels[j].acceptance_rate > 0.1);
+    CHECK(ra.levels[j].acceptance_rate < 1.0);
+    CHECK(ra.levels[j].threshold < ra.levels[j - 1].threshold);
+  }
+  CHECK(ra.levels.back().threshold == 0.0);
+}
+
+TEST_CASE("subset options are checked with the key's value named") {
+  std::string why;
+  SubsetOptions o;
+  o.conditional_probability = 0.6;
+  CHECK_FALSE(o.IsValid(&why));
+  CHECK_THAT(why, Catch::Contains("conditional_probability = 0.6: expected a value in (0, 0.5]"));
+  o = {};
+  o.samples_per_level = 0;
+  CHECK_FALSE(o.IsValid(&why));
+  CHECK_THAT(why, Catch::Contains("samples_per_level = 0"));
+  o = {};
+  o.samples_per_level = 1005;
+  CHECK_FALSE(o.IsValid(&why));
+  CHECK_THAT(why, Catch::Contains("whole numbers"));
+}
+
+TEST_CASE("FORM finds the exact beta and design point of a linear limit state") {
+  for (double beta : {2.0, 3.5, -1.5}) {
+    AnalyticModel m = linear(beta, 3);
+    const DesignPointResult r = design_point(m, {});
+    INFO("beta " << beta << " found " << r.beta << " after " << r.runs << " runs: " << r.message);
+    CHECK(r.beta == Approx(beta).margin(1e-4));
+    CHECK(r.probability == Approx(normal_upper_tail(beta)).epsilon(1e-3));
+    for (double x : r.u) CHECK(x == Approx(beta / std::sqrt(3.0)).margin(1e-3));
+  }
+}
+
+TEST_CASE("Monte Carlo: its exact interval covers the truth, zero failures give the one-sided bound") {
+  AnalyticModel m = linear(2.0, 2);
+  MonteCarloOptions o;
+  o.samples = 20000;
+  o.batch = 3000;
+  const MonteCarloResult r = monte_carlo(m, o);
+  CHECK(r.runs == 20000);
+  CHECK(m.calls == 7);
+  CHECK(r.cov == Approx(std::sqrt((1 - r.probability) / (20000 * r.probability))));
+  // The exact 95 % interval covers P_f = Φ(−2) in at least 34 of 40 independent estimates
+  // (expected: 38 or more; Clopper–Pearson is conservative).
+  int covered = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    AnalyticModel each = linear(2.0, 2);
+    o.samples = 2000;
+    o.seed = seed;
+    const MonteCarloResult e = monte_carlo(each, o);
+    covered += e.ci95_low <= normal_upper_tail(2.0) && normal_upper_tail(2.0) <= e.ci95_high;
+  }
+  CHECK(covered >= 34);
+  AnalyticModel safe = linear(10.0, 2);
+  o.samples = 1000;
+  const MonteCarloResult none = monte_carlo(safe, o);
+  CHECK(none.failures == 0);
+  CHECK(none.upper95 == Approx(1.0 - std::pow(0.05, 1.0 / 1000.0)));
+}
+
+TEST_CASE("the worst case in a box is its corner for a linear limit state") {
+  AnalyticModel m = linear(10.0, 2);
+  WorstCaseOptions o;
+  o.half_width = 3.0;
+  const WorstCaseResult r = worst_case(m, o);
+  REQUIRE(r.u.size() == 2);
+  CHECK(r.u[0] == Approx(3.0).margin(1e-3));
+  CHECK(r.u[1] == Approx(3.0).margin(1e-3));
+  CHECK(r.g == Approx(10.0 - 6.0 / std::sqrt(2.0)).margin(1e-3));
+  CHECK(r.runs <= o.budget);
+}
+
+TEST_CASE("failure events parse, and their margins are positive exactly when the event did not happen") {
+  std::string why;
+  const auto j4 = parse_failure_event("J4 > 20", &why);
+  REQUIRE(j4);
+  const auto fm = parse_failure_event(" force_margin < 0.1 ", &why);
+  REQUIRE(fm);
+  const auto not_ok = parse_failure_event("not-ok", &why);
+  REQUIRE(not_ok);
+  CHECK(j4->text() == "J4 > 20");
+  CHECK(fm->text() == "force_margin < 0.1");
+  RunRecord ok;
+  ok.criteria[3] = 10.0;
+  ok.force_margin = 0.3;
+  CHECK(j4->margin(ok) == Approx(0.5));
+  CHECK(fm->margin(ok) == Approx(0.2));
+  CHECK(not_ok->margin(ok) == Approx(0.3));
+  const FailureEvent events[] = {*j4, *fm, *not_ok};
+  CHECK(limit_state_value(events, ok) == Approx(0.2));
+  RunRecord limit = ok;
+  limit.status = RunStatus::kForceLimit;
+  limit.force_margin = -0.01;
+  CHECK(not_ok->margin(limit) <= 0.0);
+  RunRecord diverged;
+  diverged.status = RunStatus::kDiverged;
+  diverged.force_margin = -1.5;
+  diverged.criteria[3] = std::numeric_limits<double>::quiet_NaN();
+  CHECK(j4->margin(diverged) <= -1.0);
+  RunRecord error_at_end = ok;  // an error after the last tick: a positive force margin, still a failure
+  error_at_end.status = RunStatus::kError;
+  CHECK(not_ok->margin(error_at_end) == 0.0);
+  for (const char* bad : {"J4 < 20", "force_margin > 0.1", "J4 > 0", "J4 > x", "J12 > 3", "speed < 3", "J4"}) {
+    INFO(bad);
+    CHECK_FALSE(parse_failure_event(bad, &why));
+    CHECK_FALSE(why.empty());
+  }
+}
