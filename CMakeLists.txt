@@ -137,12 +137,16 @@ add_library(rths_core SHARED
   src/io/journal_file.cpp
   src/tune/tune_journal.cpp
   src/tune/tune_file.cpp
-  src/reliability/failure_event.cpp
+  src/study/failure_event.cpp
   src/reliability/standard_normal.cpp
   src/reliability/monte_carlo.cpp
   src/reliability/subset_simulation.cpp
   src/reliability/design_point.cpp
   src/reliability/worst_case.cpp
+  src/reliability/engine_limit_state.cpp
+  src/reliability/reliability_file.cpp
+  src/reliability/reliability_study.cpp
+  src/reliability/reliability_tables.cpp
 )
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.
@@ -207,6 +211,7 @@ add_executable(rths
   src/cli/controllers_command.cpp
   src/cli/parameters_command.cpp
   src/cli/tune_command.cpp
+  src/cli/reliability_command.cpp
   src/cli/mpi_loader.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

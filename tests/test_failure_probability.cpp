@@ -10,7 +10,7 @@
 
 #include "rths/error.hpp"
 #include "rths/reliability/design_point.hpp"
-#include "rths/reliability/failure_event.hpp"
+#include "rths/study/failure_event.hpp"
 #include "rths/reliability/monte_carlo.hpp"
 #include "rths/reliability/standard_normal.hpp"
 #include "rths/reliability/subset_simulation.hpp"

@@ -63,8 +63,64 @@ Campaign::Campaign(Study study)
   scenarios_ = std::make_unique<ScenarioSlot[]>(num_scenarios());
 }
 
-std::vector<double> Campaign::parameter_values(std::uint64_t sample) const {
-  const auto& p = plant(sample);
+std::vector<double> Campaign::parameter_values(std::uint64_t sample) const { return parameter_values_of(plant(sample)); }
+
+PlantParameters Campaign::plant_at(std::span<const double> unit) const {
+  PlantParameters p;
+  std::size_t d = 0;
+  for (const auto& spec : study_.parameters) {
+    if (!spec.distribution.varies()) {
+      set_parameter(p, spec.name, spec.distribution.quantile(0.5));
+      continue;
+    }
+    if (d >= unit.size()) throw std::logic_error("Campaign::plant_at: fewer coordinates than varying parameters");
+    set_parameter(p, spec.name, spec.distribution.quantile(unit[d++]));
+  }
+  return p;
+}
+
+std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_index, std::uint32_t case_index,
+                                                   std::uint32_t motion, std::span<const PlantParameters> plants,
+                                                   const NoiseKey& noise) const {
+  const auto& entry = study_.controllers.at(controller_index);
+  const Controller& c = controller(controller_index);
+  SimulationOptions o = options(RunKey{0, controller_index, case_index, motion}, false);
+  o.noise_key = noise;
+  std::vector<PlantParameters> with_gain(plants.begin(), plants.end());
+  if (entry.plant_gain) {
+    for (auto& p : with_gain) p.command_gain = *entry.plant_gain;
+  }
+  const auto scene = scenario(case_index, motion);
+  std::vector<SimulationResult> out;
+  const auto alone = [&](const PlantParameters& p) {
+    try {
+      return simulate(*scene, p, c, o);
+    } catch (const std::exception& e) {  // e.g. a plant that is not physical
+      SimulationResult r;
+      r.status = RunStatus::kError;
+      r.message = e.what();
+      r.force_margin = r.command_margin = -2.0;  // stopped before the first tick
+      for (auto& j : r.criteria.j) j = std::numeric_limits<double>::quiet_NaN();
+      return r;
+    }
+  };
+  for (std::size_t start = 0; start < with_gain.size(); start += kBatchLanes) {
+    const std::size_t count = std::min<std::size_t>(kBatchLanes, with_gain.size() - start);
+    const std::span<const PlantParameters> part(with_gain.data() + start, count);
+    if (count == 1 || !has_batched_form(c)) {
+      for (const auto& p : part) out.push_back(alone(p));
+      continue;
+    }
+    try {
+      for (auto& r : simulate_batch(*scene, part, c, std::vector<SimulationOptions>(count, o))) out.push_back(std::move(r));
+    } catch (const InputError&) {  // a plant the loop refuses: each run records its error
+      for (const auto& p : part) out.push_back(alone(p));
+    }
+  }
+  return out;
+}
+
+std::vector<double> Campaign::parameter_values_of(const PlantParameters& p) const {
   std::vector<double> out;
   for (const auto& spec : study_.parameters) out.push_back(find_plant_parameter(spec.name)->value_in(p));
   return out;

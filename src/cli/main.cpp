@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
   for (auto add : {rths::cli::add_run_command, rths::cli::add_summary_command, rths::cli::add_export_command, rths::cli::add_merge_command,
                    rths::cli::add_sensitivity_command, rths::cli::add_report_command,
                    rths::cli::add_simulate_command, rths::cli::add_reproduce_command,
-                   rths::cli::add_controllers_command, rths::cli::add_parameters_command, rths::cli::add_tune_command}) {
+                   rths::cli::add_controllers_command, rths::cli::add_parameters_command, rths::cli::add_tune_command,
+                   rths::cli::add_reliability_command}) {
     auto command = add(app);
     commands[app.get_subcommands({}).back()] = std::move(command);
   }

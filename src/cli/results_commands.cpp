@@ -8,6 +8,7 @@
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/sensitivity.hpp"
+#include "rths/reliability/reliability_tables.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "rths/stats/statistic.hpp"
 #include "rths/stats/summary.hpp"
@@ -25,6 +26,11 @@ struct SummaryArgs {
 };
 
 int run_summary(const SummaryArgs& a) {
+  if (ReliabilityFile::is_reliability_file(a.results)) {  // rths reliability's file: its own tables
+    const auto format = format_of(a.format);
+    fmt::print("{}", render(reliability_tables(ReliabilityFile::read(a.results)), format));
+    return 0;
+  }
   const ResultsFile r = read_results_so_far(a.results);
   const auto format = format_of(a.format);
   const StatisticsRule rule{a.include_not_ok};

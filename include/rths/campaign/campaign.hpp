@@ -81,6 +81,19 @@ class Campaign {
   /// study's plants and noise.
   SimulationResult run(const RunKey& k, const Controller& controller, bool record_history = false) const;
   std::vector<SimulationResult> run_batch(std::span<const RunKey> keys, const Controller& controller) const;
+  /// Runs plants that are not the study's samples — up to kBatchLanes of them together in the
+  /// batched kernel — for entry `controller` (its settings apply: fidelity, tracking signal,
+  /// plant gain) on (case, motion), all with the sensor noise of `noise`: how `rths
+  /// reliability` evaluates the points its estimators ask for. Each result equals the run of
+  /// that plant alone, bitwise.
+  std::vector<SimulationResult> run_plants(std::uint32_t controller, std::uint32_t case_index, std::uint32_t motion,
+                                           std::span<const PlantParameters> plants, const NoiseKey& noise) const;
+  /// The values of the study's parameters in `plant` (as parameter_values for a sample).
+  std::vector<double> parameter_values_of(const PlantParameters& plant) const;
+  /// The plant whose varying parameters (Study::varying_parameters, in order) are the
+  /// distributions' quantiles at `unit` (points of (0, 1)); the fixed ones at their values.
+  PlantParameters plant_at(std::span<const double> unit) const;
+
   /// Whether the runs of controller i go through the batched kernel.
   bool batched(std::uint32_t controller) const;
 

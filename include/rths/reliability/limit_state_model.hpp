@@ -1,3 +1,12 @@
+// Room reliability/ (limit_state_model.hpp, standard_normal.hpp,
+// monte_carlo.hpp, subset_simulation.hpp, design_point.hpp, worst_case.hpp,
+// engine_limit_state.hpp, reliability_file.hpp, reliability_study.hpp): how likely a controller
+// makes the test fail, and on which plants. The estimators are generic over the model they
+// sample (LimitStateModel), so the analytic tests run the code the engine runs; the engine's
+// model maps standard normal points to plants through the study's distributions. It uses
+// campaign/ and the rooms below (the failure events are the study's: study/failure_event.hpp);
+// the command line uses it.
+//
 // What the reliability estimators sample: a limit-state function g(u) of a point u in the
 // d-dimensional standard normal space, failure where g(u) ≤ 0. The engine's model
 // (engine_limit_state.hpp) runs the RTHS loop for the plant of u; the tests' analytic models

@@ -18,6 +18,7 @@
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/study/distribution.hpp"
+#include "rths/study/failure_event.hpp"
 #include "rths/study/objective.hpp"
 #include "rths/study/sampler.hpp"
 
@@ -96,6 +97,28 @@ struct TuneSpec {
   std::string algorithm() const;
 };
 
+/// The [reliability] table: what `rths reliability` estimates (docs/study-format.md,
+/// "Reliability").
+struct ReliabilitySpec {
+  enum class Method { kMonteCarlo, kSubset, kForm, kWorstCase };
+  std::vector<FailureEvent> failure;       ///< any of these is a failure; at least one
+  Method method = Method::kSubset;
+  std::uint64_t samples_per_level = 1000;  ///< subset: N per level
+  double conditional_probability = 0.1;    ///< subset: p0, in (0, 0.5]
+  std::uint32_t max_levels = 10;           ///< subset: levels beyond level 0
+  std::uint64_t samples = 10000;           ///< monte-carlo: N
+  std::uint32_t budget = 0;                ///< form, worst-case: evaluations (0: 200 and 300)
+  /// worst-case: the box's half-width in standard normal space: 3 for box = "3-sigma" (any
+  /// "K-sigma"), Φ⁻¹(1 − q) for box = [q, 1 − q].
+  double box_half_width = 3.0;
+  std::string box_text = "3-sigma";        ///< as written
+  std::uint64_t seed = 1;                  ///< of the estimator's points and chains
+  std::string where;                       ///< "FILE:LINE" of [reliability]
+
+  /// "monte-carlo", "subset", "form", "worst-case".
+  static std::string_view method_name(Method m);
+};
+
 struct Study {
   std::filesystem::path path;  ///< the file it was read from (empty for text)
   std::string text;            ///< the file's exact text (stored in results; hashed)
@@ -114,6 +137,8 @@ struct Study {
   std::filesystem::path output;  ///< results file (relative to the working directory)
   HistoryPolicy histories;
   std::optional<TuneSpec> tune;  ///< [tune], read by `rths tune` (`rths run` ignores it)
+  /// [reliability], read by `rths reliability` (`rths run` and `rths tune` ignore it).
+  std::optional<ReliabilitySpec> reliability;
   /// See hash(); set by the reader (empty: the hash of `text` alone).
   std::string identity_hash;
   /// What the reader noticed but accepted, "FILE:LINE: ..." each (e.g. a blocks controller with

@@ -1,4 +1,4 @@
-#include "rths/reliability/failure_event.hpp"
+#include "rths/study/failure_event.hpp"
 
 #include <algorithm>
 #include <cctype>

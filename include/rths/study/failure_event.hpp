@@ -1,11 +1,3 @@
-// Room reliability/ (failure_event.hpp, limit_state_model.hpp, standard_normal.hpp,
-// monte_carlo.hpp, subset_simulation.hpp, design_point.hpp, worst_case.hpp,
-// engine_limit_state.hpp, reliability_file.hpp, reliability_study.hpp): how likely a controller
-// makes the test fail, and on which plants. The estimators are generic over the model they
-// sample (LimitStateModel), so the analytic tests run the code the engine runs; the engine's
-// model maps standard normal points to plants through the study's distributions. It uses
-// campaign/ and the rooms below; the command line uses it.
-//
 // A failure event of the study's [reliability] table ("not-ok", "J4 > 20", "force_margin < 0.1")
 // and its margin: continuous in the plant where the run is ok, ≤ 0 exactly when the event
 // happened. A run's limit-state value is the minimum of its events' margins (docs/model.md §9).

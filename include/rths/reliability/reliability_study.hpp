@@ -1,0 +1,44 @@
+// `rths reliability`: for every controller entry × case × motion of a study, the probability of
+// failure over the study's parameter distributions by the [reliability] table's method, into a
+// reliability file (reliability_file.hpp). Deterministic (the same study and seed give the same
+// file for any thread count) and resumable: every evaluation of the limit state is journalled
+// ("<REL.h5>.journal") before the estimator goes on, and the same command after a kill replays
+// the journalled values — the estimators are deterministic, so they ask for the same points in
+// the same order — and simulates only what is missing.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "rths/reliability/reliability_file.hpp"
+#include "rths/study/study.hpp"
+
+namespace rths {
+
+struct ReliabilityProgress {
+  std::size_t combination = 0, combinations = 0;  ///< which estimate, of how many
+  std::string label;                              ///< "PI-P, case 1, el-centro"
+  std::uint64_t runs = 0;                         ///< evaluations of this estimate so far
+  std::uint64_t replayed = 0;                     ///< of those, taken from the journal
+  double seconds = 0.0;                           ///< since the command started
+};
+
+struct ReliabilityOptions {
+  std::filesystem::path output;  ///< empty: the study's output with ".reliability.h5"
+  int threads = 0;               ///< 0: all cores; else ≥ 1
+  bool overwrite = false;        ///< discard an existing journal or file of another study
+  /// Called after every evaluation batch (from the calling thread).
+  std::function<void(const ReliabilityProgress&)> progress;
+  bool IsValid(std::string* why) const;
+};
+
+std::filesystem::path default_reliability_output(const Study& study);
+
+/// Throws InputError without [reliability], for bad options, or when the output or its
+/// journal belongs to another study (unless overwrite); InterruptedError-like std::runtime_error
+/// "interrupted" when SIGINT/SIGTERM arrived (the journal kept).
+ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& options);
+
+}  // namespace rths

@@ -1,0 +1,307 @@
+#include "rths/reliability/reliability_study.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <fmt/core.h>
+#include <map>
+#include <memory>
+#include <system_error>
+
+#include "io/journal_file.hpp"
+#include "rths/error.hpp"
+#include "rths/plant/plant_parameter_schema.hpp"
+#include "rths/reliability/design_point.hpp"
+#include "rths/reliability/engine_limit_state.hpp"
+#include "rths/reliability/monte_carlo.hpp"
+#include "rths/reliability/standard_normal.hpp"
+#include "rths/reliability/subset_simulation.hpp"
+#include "rths/reliability/worst_case.hpp"
+#include "rths/version.hpp"
+#include "util/interruption.hpp"
+#include "util/test_hooks.hpp"
+#include "util/utc_time.hpp"
+
+namespace rths {
+namespace {
+
+using journal::get;
+using journal::put;
+
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '1'};
+constexpr std::size_t kHeaderBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
+
+/// The journal of limit-state values: header, then records (estimate u32, count u32, g f64 ×
+/// count, CRC-32 u32), each flushed to disk before the estimator uses its values.
+class ValueJournal {
+ public:
+  ValueJournal(const std::filesystem::path& path, const std::string& identity, bool overwrite) {
+    std::string head(kMagic, 8);
+    head += identity;
+    head.resize(kHeaderBytes, '0');
+    std::uint64_t good = 0;
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !overwrite) {
+      const std::string data = journal::read_all(path);
+      if (data.size() >= kHeaderBytes) {
+        if (data.compare(0, kHeaderBytes, head) != 0) {
+          throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
+                           "use --overwrite to discard it");
+        }
+        std::size_t pos = kHeaderBytes;
+        while (pos + 8 <= data.size()) {
+          const char* p = data.data() + pos;
+          const auto estimate = get<std::uint32_t>(p);
+          const auto count = get<std::uint32_t>(p);
+          const std::size_t bytes = 8 + 8 * static_cast<std::size_t>(count) + 4;
+          if (pos + bytes > data.size()) break;
+          const char* crc_at = data.data() + pos + bytes - 4;
+          if (get<std::uint32_t>(crc_at) != journal::crc(data.data() + pos, bytes - 4)) break;
+          auto& values = values_[estimate];
+          for (std::uint32_t i = 0; i < count; ++i) values.push_back(get<double>(p));
+          pos += bytes;
+        }
+        good = pos;
+      }
+    }
+    file_ = std::make_unique<journal::AppendFile>(path, good, head);
+  }
+
+  /// The journalled values of an estimate, in evaluation order.
+  const std::vector<double>& values(std::uint32_t estimate) { return values_[estimate]; }
+
+  void append(std::uint32_t estimate, std::span<const double> g) {
+    std::string out;
+    put(out, estimate);
+    put(out, static_cast<std::uint32_t>(g.size()));
+    for (double v : g) put(out, v);
+    put(out, journal::crc(out.data(), out.size()));
+    file_->append(std::move(out), "reliability-commit");
+  }
+
+ private:
+  std::map<std::uint32_t, std::vector<double>> values_;
+  std::unique_ptr<journal::AppendFile> file_;
+};
+
+/// The engine's model with the journal in front: values already journalled are replayed, the
+/// others simulated and journalled. Counts the runs and reports progress.
+class JournalledModel final : public LimitStateModel {
+ public:
+  JournalledModel(EngineLimitState& engine, ValueJournal& journal, std::uint32_t estimate, tbb::task_arena& arena,
+                  std::function<void(std::uint64_t runs, std::uint64_t replayed)> progress)
+      : engine_(engine), journal_(journal), estimate_(estimate), arena_(arena), progress_(std::move(progress)),
+        replay_(journal.values(estimate)) {}
+  std::size_t dimension() const override { return engine_.dimension(); }
+  void evaluate(std::span<const double> u, std::span<double> g) override {
+    if (interruption::requested()) throw std::runtime_error("interrupted");
+    if (next_ + g.size() <= replay_.size()) {
+      std::copy_n(replay_.begin() + static_cast<long>(next_), g.size(), g.begin());
+      replayed_ += g.size();
+    } else {
+      arena_.execute([&] { engine_.evaluate(u, g); });
+      journal_.append(estimate_, g);
+      replay_.clear();  // a partial replay cannot be: what follows is simulated anew
+    }
+    next_ += g.size();
+    runs_ += g.size();
+    if (progress_) progress_(runs_, replayed_);
+  }
+  std::uint64_t runs() const { return runs_; }
+
+ private:
+  EngineLimitState& engine_;
+  ValueJournal& journal_;
+  std::uint32_t estimate_;
+  tbb::task_arena& arena_;
+  std::function<void(std::uint64_t, std::uint64_t)> progress_;
+  std::vector<double> replay_;
+  std::size_t next_ = 0;
+  std::uint64_t runs_ = 0, replayed_ = 0;
+};
+
+std::string journal_identity(const Study& study) {
+  const ReliabilitySpec& r = *study.reliability;
+  std::string text = std::string(ReliabilitySpec::method_name(r.method));
+  for (const auto& e : r.failure) text += "|" + e.text();
+  text += fmt::format("|{}|{}|{}|{}|{}|{}|{}", r.samples_per_level, r.conditional_probability, r.max_levels, r.samples,
+                      r.budget, r.box_half_width, r.seed);
+  return study.hash() + fmt::format("{:016x}", stable_hash(text));
+}
+
+/// β from a probability: −Φ⁻¹(P_f), NaN when P_f is 0 or 1.
+double beta_of(double p) { return p > 0.0 && p < 1.0 ? -normal_quantile(p) : std::nan(""); }
+
+void record_point(const EngineLimitState& engine, const Campaign& campaign, std::span<const double> u,
+                  ReliabilityEstimate& e) {
+  e.point_u.assign(u.begin(), u.end());
+  const SimulationResult run = engine.run(u);
+  const PlantParameters plant = engine.plant(u);
+  e.point.clear();
+  for (const auto& spec : campaign.study().parameters) {
+    if (spec.distribution.varies()) e.point.push_back(find_plant_parameter(spec.name)->value_in(plant));
+  }
+  e.point_status = std::string(to_string(run.status));
+  e.point_criteria = run.criteria;
+}
+
+ReliabilityEstimate estimate(const Campaign& campaign, EngineLimitState& engine, JournalledModel& model) {
+  const ReliabilitySpec& spec = *campaign.study().reliability;
+  ReliabilityEstimate e;
+  e.method = std::string(ReliabilitySpec::method_name(spec.method));
+  const double nan = std::nan("");
+  e.cov = e.ci95_low = e.ci95_high = e.beta = nan;
+  std::string why;
+  switch (spec.method) {
+    case ReliabilitySpec::Method::kSubset: {
+      SubsetOptions o;
+      o.samples_per_level = spec.samples_per_level;
+      o.conditional_probability = spec.conditional_probability;
+      o.max_levels = spec.max_levels;
+      o.seed = spec.seed;
+      if (!o.IsValid(&why)) throw InputError(spec.where + ": [reliability] " + why);
+      const SubsetResult r = subset_simulation(model, o);
+      e.probability = r.probability;
+      e.cov = r.cov;
+      e.runs = r.runs;
+      e.levels = static_cast<std::uint32_t>(r.levels.size());
+      e.beta = beta_of(r.probability);
+      e.converged = r.converged;
+      e.message = r.message;
+      for (const auto& level : r.levels) {
+        e.level_threshold.push_back(level.threshold);
+        e.level_probability.push_back(level.conditional_probability);
+        e.level_acceptance.push_back(level.acceptance_rate);
+        e.level_gamma.push_back(level.gamma);
+        e.level_u.push_back(level.u);
+        e.level_g.push_back(level.g);
+      }
+      break;
+    }
+    case ReliabilitySpec::Method::kMonteCarlo: {
+      MonteCarloOptions o;
+      o.samples = spec.samples;
+      o.seed = spec.seed;
+      const MonteCarloResult r = monte_carlo(model, o);
+      e.probability = r.probability;
+      e.cov = r.cov;
+      e.ci95_low = r.ci95_low;
+      e.ci95_high = r.ci95_high;
+      e.runs = r.runs;
+      e.beta = beta_of(r.probability);
+      e.message = r.failures ? fmt::format("{} failures in {} runs", r.failures, r.runs)
+                             : fmt::format("no failure in {} runs: P_f < {:.3g} (one-sided 95 %)", r.runs, r.upper95);
+      break;
+    }
+    case ReliabilitySpec::Method::kForm: {
+      DesignPointOptions o;
+      if (spec.budget) o.budget = spec.budget;
+      const DesignPointResult r = design_point(model, o);
+      e.probability = r.probability;
+      e.beta = r.beta;
+      e.runs = r.runs;
+      e.converged = r.converged;
+      e.message = r.message;
+      e.point_g = r.g;
+      record_point(engine, campaign, r.u, e);
+      break;
+    }
+    case ReliabilitySpec::Method::kWorstCase: {
+      WorstCaseOptions o;
+      o.half_width = spec.box_half_width;
+      if (spec.budget) o.budget = spec.budget;
+      const WorstCaseResult r = worst_case(model, o);
+      e.probability = nan;
+      e.runs = r.runs;
+      e.point_g = r.g;
+      e.message = fmt::format("worst of the box {}: g = {:.4g}{}", spec.box_text, r.g,
+                              r.g <= 0.0 ? " (a failing plant)" : " (no failing plant found)");
+      record_point(engine, campaign, r.u, e);
+      break;
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+bool ReliabilityOptions::IsValid(std::string* why) const {
+  if (threads < 0) {
+    if (why) *why = fmt::format("threads = {}: expected 0 (all cores) or more", threads);
+    return false;
+  }
+  return true;
+}
+
+std::filesystem::path default_reliability_output(const Study& study) {
+  std::filesystem::path p = study.output;
+  if (p.extension() == ".h5") p.replace_extension();
+  p += ".reliability.h5";
+  return p;
+}
+
+ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& options) {
+  if (!study.reliability) {
+    throw InputError("study '" + study.name + "' has no [reliability] table (see docs/study-format.md, \"Reliability\")");
+  }
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("reliability options: " + why);
+  const auto start = std::chrono::steady_clock::now();
+  const std::filesystem::path output = options.output.empty() ? default_reliability_output(study) : options.output;
+  std::error_code ec;
+  if (std::filesystem::exists(output, ec) && !options.overwrite && !ReliabilityFile::is_reliability_file(output)) {
+    throw InputError("'" + output.string() + "' exists and is not a reliability file; choose another --output or use --overwrite");
+  }
+  const Campaign campaign(study);
+  ValueJournal journal(output.string() + ".journal", journal_identity(study), options.overwrite);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  ReliabilityFile f;
+  f.study_name = study.name;
+  f.study_hash = study.hash();
+  f.study_text = study.text;
+  f.method = std::string(ReliabilitySpec::method_name(study.reliability->method));
+  for (const auto& e : study.reliability->failure) f.failure.push_back(e.text());
+  f.seed = study.reliability->seed;
+  for (const auto& p : study.parameters) {
+    if (!p.distribution.varies()) continue;
+    f.parameter_names.push_back(p.name);
+    f.parameter_units.push_back(p.unit);
+    f.parameter_distributions.push_back(p.distribution.describe());
+  }
+  const std::size_t combinations = study.controllers.size() * study.cases.size() * study.motions.size();
+  std::uint32_t index = 0;
+  for (std::uint32_t ci = 0; ci < study.controllers.size(); ++ci) {
+    for (std::uint32_t k = 0; k < study.cases.size(); ++k) {
+      for (std::uint32_t m = 0; m < study.motions.size(); ++m, ++index) {
+        EngineLimitState engine(campaign, ci, k, m, study.reliability->failure, reliability_noise(study, k, m));
+        ReliabilityProgress progress;
+        progress.combination = index;
+        progress.combinations = combinations;
+        progress.label = fmt::format("{}, case {}, {}", study.controllers[ci].label, study.cases[k].label,
+                                     study.motions[m].label);
+        JournalledModel model(engine, journal, index, arena, [&](std::uint64_t runs, std::uint64_t replayed) {
+          progress.runs = runs;
+          progress.replayed = replayed;
+          progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (options.progress) options.progress(progress);
+        });
+        ReliabilityEstimate e = arena.execute([&] { return estimate(campaign, engine, model); });
+        e.controller = study.controllers[ci].label;
+        e.case_label = study.cases[k].label;
+        e.motion = study.motions[m].label;
+        f.estimates.push_back(std::move(e));
+        campaign.release_scenario(k, m);
+      }
+    }
+  }
+  f.rths_version = kVersion;
+  f.git_commit = kGitCommit;
+  f.created_utc = utc_now();
+  f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  f.write(output);
+  std::filesystem::remove(output.string() + ".journal", ec);
+  return f;
+}
+
+}  // namespace rths

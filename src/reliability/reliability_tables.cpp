@@ -1,0 +1,79 @@
+#include "rths/reliability/reliability_tables.hpp"
+
+#include <cmath>
+#include <fmt/core.h>
+
+namespace rths {
+namespace {
+
+Cell probability(double p) {
+  if (p == 0.0) return Cell::number(0.0, 0);  // no failure found: 0, not "below the p-value floor"
+  Cell c = Cell::number(p, 2);
+  c.scientific = true;
+  return c;
+}
+
+std::string provenance(const ReliabilityFile& f) {
+  std::string events;
+  for (const auto& e : f.failure) events += (events.empty() ? "" : ", ") + e;
+  return fmt::format("study {}, failure = any of {}; over {} (seed {})", f.study_name, events,
+                     [&] {
+                       std::string axes;
+                       for (std::size_t k = 0; k < f.parameter_names.size(); ++k) {
+                         axes += (axes.empty() ? "" : ", ") + f.parameter_names[k] + " ~ " + f.parameter_distributions[k];
+                       }
+                       return axes;
+                     }(),
+                     f.seed);
+}
+
+}  // namespace
+
+std::vector<Table> reliability_tables(const ReliabilityFile& f) {
+  std::vector<Table> out;
+  Table t;
+  t.title = "Probability of failure per controller, case and motion, " + provenance(f) +
+            "; CoV: subset simulation (Au & Beck) or Monte Carlo; CI95: exact Clopper-Pearson (Monte Carlo); beta: "
+            "FORM's reliability index, otherwise -Phi^-1(P_f)";
+  t.label = "tab:" + f.study_name + "-reliability";
+  t.headers = {"controller", "case", "motion", "method", "failure probability", "CoV", "CI95 low", "CI95 high",
+               "runs", "levels", "beta"};
+  t.latex_headers = {"controller", "case", "motion", "method", "$P_f$", "CoV", "", "", "runs", "levels", "$\\beta$"};
+  t.latex_group_columns = 1;
+  t.latex_intervals = {{6, "95 \\% CI"}};
+  const double nan = std::nan("");
+  for (const auto& e : f.estimates) {
+    const bool subset = e.method == "subset";
+    t.rows.push_back({e.controller, e.case_label, e.motion, e.method, probability(e.probability),
+                      Cell::number(e.cov, 2), probability(e.ci95_low), probability(e.ci95_high),
+                      Cell::integer(static_cast<std::int64_t>(e.runs)),
+                      subset ? Cell::integer(e.levels) : Cell::number(nan), Cell::number(e.beta, 2)});
+  }
+  out.push_back(std::move(t));
+  bool points = false;
+  for (const auto& e : f.estimates) points = points || !e.point_u.empty();
+  if (points) {
+    Table p;
+    p.title = std::string(f.method == "form" ? "Design points (the most probable failing plants)" : "Worst plants of the box") +
+              ", in the parameters' units, with the run there; " + provenance(f);
+    p.label = "tab:" + f.study_name + "-points";
+    p.headers = {"controller", "case", "motion"};
+    for (std::size_t k = 0; k < f.parameter_names.size(); ++k) p.headers.push_back(f.parameter_names[k] + " (" + f.parameter_units[k] + ")");
+    for (const char* h : {"g", "status", "J2", "J4"}) p.headers.push_back(h);
+    p.latex_group_columns = 1;
+    for (const auto& e : f.estimates) {
+      if (e.point_u.empty()) continue;
+      std::vector<Cell> row = {e.controller, e.case_label, e.motion};
+      for (double x : e.point) row.push_back(Cell::number(x, 4));
+      row.push_back(Cell::number(e.point_g, 3));
+      row.push_back(e.point_status);
+      row.push_back(Cell::number(e.point_criteria[1], 2));
+      row.push_back(Cell::number(e.point_criteria[3], 2));
+      p.rows.push_back(std::move(row));
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace rths
