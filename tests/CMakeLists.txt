@@ -29,6 +29,7 @@ add_executable(rths_tests
   test_sensitivity.cpp
   test_reliability.cpp
   test_failure_probability.cpp
+  test_reliability_study.cpp
   test_registry.cpp
   test_runner_faults.cpp
   test_batch.cpp

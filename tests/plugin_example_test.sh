@@ -41,7 +41,7 @@ ki = 150.0
 TOML
 "$rths" run "$tmp/feedforward-plugin/small.toml" --progress none
 "$rths" export "$tmp/small.h5" -o "$tmp/small.csv"
-rows=$(grep -c ',FF-PI,1,el-centro,.*,ok$' "$tmp/small.csv") || true
+rows=$(grep -c ',FF-PI,1,el-centro,.*,ok,' "$tmp/small.csv") || true
 [ "$rows" = 3 ] || fail "expected 3 ok FF-PI runs, found $rows"
 # The feedforward controller tracks better than PI-P on the nominal plant (J2, column 10).
 ff=$(awk -F, '$1==0 && $2=="FF-PI" {print $10}' "$tmp/small.csv")

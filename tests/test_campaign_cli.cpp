@@ -163,7 +163,7 @@ TEST_CASE("rths simulate --study replays a campaign run exactly") {
   std::vector<std::string> cells;
   std::stringstream ss(row);
   for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 18);
+  REQUIRE(cells.size() == 21);  // ..., J9, status, force_margin, peak_command, command_margin
   for (int j = 0; j < 9; ++j) {
     // The JSON holds the same double (printed with round-trip precision).
     const std::string key = "\"J" + std::to_string(j + 1) + "\": ";

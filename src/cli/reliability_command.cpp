@@ -81,6 +81,7 @@ int run_reliability_command(const ReliabilityArgs& a) {
   o.overwrite = a.overwrite;
   ProgressLine line(a.progress);
   o.progress = [&line](const ReliabilityProgress& p) { line(p); };
+  o.resuming = [](std::uint64_t n) { fmt::print(stderr, "rths: resuming: {} evaluations in the journal\n", n); };
   ReliabilityFile result;
   try {
     result = run_reliability(study, o);

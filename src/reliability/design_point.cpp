@@ -1,36 +1,18 @@
 #include "rths/reliability/design_point.hpp"
 
 #include <cmath>
-#include <exception>
 #include <fmt/core.h>
-#include <nlopt.hpp>
 
 #include "rths/reliability/standard_normal.hpp"
 
 namespace rths {
 namespace {
 
-/// The search's state for NLopt's callbacks: g evaluated one point at a time, errors kept.
-struct Search {
-  explicit Search(LimitStateModel& m) : model(m) {}
-  LimitStateModel& model;
-  double sign = 1.0;  ///< +1: min ‖u‖² s.t. g ≤ 0; −1 (the mean point fails): s.t. g ≥ 0
-  std::uint64_t runs = 0;
-  std::uint32_t budget = 0;
-  std::exception_ptr error;
-  double g(const double* x, std::size_t d) {
-    if (runs >= budget) throw nlopt::forced_stop();
-    double value = 0.0;
-    try {
-      model.evaluate(std::span<const double>(x, d), std::span<double>(&value, 1));
-    } catch (...) {
-      error = std::current_exception();
-      throw nlopt::forced_stop();
-    }
-    ++runs;
-    return std::isnan(value) ? -sign : value;
-  }
-};
+double norm_of(const std::vector<double>& u) {
+  double s = 0.0;
+  for (double x : u) s += x * x;
+  return std::sqrt(s);
+}
 
 }  // namespace
 
@@ -39,8 +21,8 @@ bool DesignPointOptions::IsValid(std::string* why) const {
     if (why) *why = fmt::format("budget = {}: expected at least 10 evaluations", budget);
     return false;
   }
-  if (!(tolerance > 0.0)) {
-    if (why) *why = "tolerance must be > 0";
+  if (!(tolerance > 0.0) || !(step > 0.0)) {
+    if (why) *why = "tolerance and step must be > 0";
     return false;
   }
   return true;
@@ -49,51 +31,78 @@ bool DesignPointOptions::IsValid(std::string* why) const {
 DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions& options) {
   const std::size_t d = model.dimension();
   DesignPointResult r;
-  Search s(model);
-  s.budget = options.budget;
-  std::vector<double> u(d, 0.0);
-  const double g0 = s.g(u.data(), d);
-  s.sign = g0 > 0.0 ? 1.0 : -1.0;
-  nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(d));
-  opt.set_min_objective(
-      [](unsigned n, const double* x, double*, void*) {
-        double sum = 0.0;
-        for (unsigned i = 0; i < n; ++i) sum += x[i] * x[i];
-        return sum;
-      },
-      nullptr);
-  // NLopt's constraints are c(u) ≤ 0: g(u) ≤ 0 when the mean point is safe, −g(u) ≤ 0 otherwise.
-  opt.add_inequality_constraint(
-      [](unsigned n, const double* x, double*, void* self) {
-        auto* search = static_cast<Search*>(self);
-        return search->sign * search->g(x, n);
-      },
-      &s, 0.0);
-  opt.set_lower_bounds(std::vector<double>(d, -10.0));
-  opt.set_upper_bounds(std::vector<double>(d, 10.0));
-  opt.set_xtol_rel(options.tolerance);
-  opt.set_initial_step(0.5);
-  opt.set_maxeval(static_cast<int>(options.budget));
-  double f = 0.0;
-  nlopt::result how = nlopt::FAILURE;
-  try {
-    how = opt.optimize(u, f);
-  } catch (const nlopt::forced_stop&) {
-  } catch (const nlopt::roundoff_limited&) {
-    how = nlopt::ROUNDOFF_LIMITED;
+  std::vector<double> u(d, 0.0), points((d + 1) * d), g(d + 1);
+  std::vector<double> best;
+  double best_norm = INFINITY, best_g = NAN;
+  double g_origin = NAN;
+  for (;;) {
+    if (r.runs + d + 1 > options.budget) {
+      r.message = fmt::format("stopped after {} evaluations (budget {})", r.runs, options.budget);
+      break;
+    }
+    // g at u and at u + h e_k, in one call: the forward-difference gradient.
+    for (std::size_t i = 0; i <= d; ++i) {
+      for (std::size_t k = 0; k < d; ++k) points[i * d + k] = u[k] + (i == k + 1 ? options.step : 0.0);
+    }
+    model.evaluate(points, g);
+    r.runs += d + 1;
+    for (double& v : g) {
+      if (std::isnan(v)) v = -1.0;  // a run without a margin failed
+    }
+    if (std::isnan(g_origin)) g_origin = g[0];
+    const double side = g_origin > 0.0 ? 1.0 : -1.0;  // the origin's side; u* is on the other
+    for (std::size_t i = 0; i <= d; ++i) {  // the nearest point found across the limit state
+      if (side * g[i] > 0.0) continue;
+      std::vector<double> p(points.begin() + static_cast<long>(i * d), points.begin() + static_cast<long>((i + 1) * d));
+      if (norm_of(p) < best_norm) {
+        best_norm = norm_of(p);
+        best = p;
+        best_g = g[i];
+      }
+    }
+    std::vector<double> grad(d);
+    double grad2 = 0.0, grad_u = 0.0;
+    for (std::size_t k = 0; k < d; ++k) {
+      grad[k] = (g[k + 1] - g[0]) / options.step;
+      grad2 += grad[k] * grad[k];
+      grad_u += grad[k] * u[k];
+    }
+    if (!(grad2 > 0.0)) {
+      r.message = "the limit state does not change near the current point (zero gradient)";
+      break;
+    }
+    // HL-RF: the point of the linearised limit state nearest the origin; steps limited to 1.
+    std::vector<double> next(d);
+    for (std::size_t k = 0; k < d; ++k) next[k] = (grad_u - g[0]) / grad2 * grad[k];
+    double move = 0.0;
+    for (std::size_t k = 0; k < d; ++k) move += (next[k] - u[k]) * (next[k] - u[k]);
+    move = std::sqrt(move);
+    if (move > 1.0) {
+      for (std::size_t k = 0; k < d; ++k) next[k] = u[k] + (next[k] - u[k]) / move;
+    }
+    u = next;
+    if (move < options.tolerance * std::max(1.0, norm_of(u)) &&
+        std::fabs(g[0]) <= 1e-3 * std::max(1e-12, std::fabs(g_origin))) {
+      // Converged: the last evaluated point is on the limit state (to the tolerance).
+      best.assign(points.begin(), points.begin() + static_cast<long>(d));
+      best_norm = norm_of(best);
+      best_g = g[0];
+      r.converged = true;
+      r.message = fmt::format("converged after {} evaluations", r.runs);
+      break;
+    }
   }
-  if (s.error) std::rethrow_exception(s.error);
-  r.u = u;
-  double norm = 0.0;
-  for (double x : u) norm += x * x;
-  r.beta = s.sign * std::sqrt(norm);
+  if (best.empty()) {
+    r.u = u;
+    r.beta = r.probability = r.g = NAN;
+    r.converged = false;
+    r.message = fmt::format("no point on the failure side found in {} evaluations", r.runs);
+    return r;
+  }
+  r.u = best;
+  r.g = best_g;
+  r.beta = (g_origin > 0.0 ? 1.0 : -1.0) * best_norm;
   r.probability = normal_upper_tail(r.beta);
-  r.runs = s.runs;
-  r.converged = how == nlopt::XTOL_REACHED || how == nlopt::FTOL_REACHED || how == nlopt::ROUNDOFF_LIMITED;
-  // g at u*, for the record (one more evaluation unless the budget is spent).
-  if (s.runs < s.budget) r.g = s.g(u.data(), d);
-  r.runs = s.runs;
-  r.message = r.converged ? "converged" : fmt::format("stopped after {} evaluations (budget {})", s.runs, options.budget);
   return r;
 }
 

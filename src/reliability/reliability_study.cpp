@@ -68,6 +68,11 @@ class ValueJournal {
     file_ = std::make_unique<journal::AppendFile>(path, good, head);
   }
 
+  std::uint64_t size() const {
+    std::uint64_t n = 0;
+    for (const auto& [estimate, values] : values_) n += values.size();
+    return n;
+  }
   /// The journalled values of an estimate, in evaluation order.
   const std::vector<double>& values(std::uint32_t estimate) { return values_[estimate]; }
 
@@ -255,6 +260,7 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   }
   const Campaign campaign(study);
   ValueJournal journal(output.string() + ".journal", journal_identity(study), options.overwrite);
+  if (journal.size() > 0 && options.resuming) options.resuming(journal.size());
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   ReliabilityFile f;
   f.study_name = study.name;

@@ -1,6 +1,9 @@
 // The design point (FORM): the most probable failure point, u* = argmin ‖u‖ subject to
-// g(u) ≤ 0 (NLopt's COBYLA, derivative-free: g is a simulation), its reliability index β = ‖u*‖
-// (negative when the mean point fails) and the first-order estimate P_f ≈ Φ(−β).
+// g(u) ≤ 0, by the Hasofer–Lind–Rackwitz–Fiessler iteration (u ← the point of the linearised
+// limit state nearest the origin, steps at most 1) with forward-difference gradients — the d + 1
+// points of an iteration in one call of the model, so the engine runs them in parallel. Its
+// reliability index β = ‖u*‖ (negative when the mean point fails) and the first-order estimate
+// P_f ≈ Φ(−β). u* is the nearest evaluated point on the failure side.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +16,11 @@ namespace rths {
 
 struct DesignPointOptions {
   std::uint32_t budget = 200;  ///< evaluations of g, ≥ 10
-  double tolerance = 1e-6;     ///< relative tolerance on u*
+  double tolerance = 1e-4;     ///< stop when a step moves u by less than this (relative to ‖u‖, at least 1)
+  /// Forward-difference step in u, > 0: large enough that the converters' quantisation and the
+  /// loop's discrete events do not dominate the difference (the engine's g is smooth only at
+  /// scales well above them).
+  double step = 0.5;
   bool IsValid(std::string* why) const;
 };
 
@@ -23,7 +30,7 @@ struct DesignPointResult {
   double probability = 0.0;  ///< Φ(−β)
   double g = 0.0;            ///< g(u*)
   std::uint64_t runs = 0;
-  bool converged = false;    ///< NLopt stopped on its tolerance, not its budget
+  bool converged = false;    ///< the iteration met its tolerance with g(u) ≈ 0, within the budget
   std::string message;
 };
 

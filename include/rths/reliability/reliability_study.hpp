@@ -31,6 +31,8 @@ struct ReliabilityOptions {
   bool overwrite = false;        ///< discard an existing journal or file of another study
   /// Called after every evaluation batch (from the calling thread).
   std::function<void(const ReliabilityProgress&)> progress;
+  /// Called once when a journal holds evaluations of an interrupted run: how many.
+  std::function<void(std::uint64_t evaluations)> resuming;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,0 +1,139 @@
+// rths reliability on the engine: subset simulation against a Monte Carlo of 20,000 runs where
+// P_f is between 1e-3 and 1e-2; the same file for 1 and 2 threads; resume after kill -9 at a
+// held journal commit; bad [reliability] tables; the summary of a reliability file.
+#include <catch2/catch.hpp>
+#include <csignal>
+#include <cstdlib>
+#include <sys/wait.h>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "campaign_fixture.hpp"
+#include "child_process.hpp"
+#include "rths/error.hpp"
+#include "rths/reliability/reliability_study.hpp"
+#include "test_util.hpp"
+
+using Catch::Matchers::Contains;
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
+  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// PI-P on case 1, 6 s of El Centro: J4 above 28.75 % on about 0.4 % of the benchmark's plants.
+std::string reliability_study(const rths::test::TempDir& dir, const std::string& method_lines) {
+  std::string text = rths::test::small_study(dir, 0);
+  text.replace(text.find("cases = [1, 3]"), 14, "cases = [1]");
+  text.replace(text.find("[controllers.SMC]\ntype = \"smc\"\n"), 30, "");
+  return text + "[reliability]\nfailure = [\"not-ok\", \"J4 > 28.75\"]\nseed = 11\n" + method_lines;
+}
+
+rths::ReliabilityFile run(const rths::test::TempDir& dir, const std::string& name, const std::string& text, int threads) {
+  const auto path = dir.path() / (name + ".toml");
+  std::ofstream(path) << text;
+  rths::ReliabilityOptions o;
+  o.threads = threads;
+  o.output = dir.path() / (name + ".h5");
+  return rths::run_reliability(rths::Study::from_file(path), o);
+}
+
+}  // namespace
+
+TEST_CASE("subset simulation on the engine agrees with a Monte Carlo of 20,000 runs, for any thread count") {
+  const rths::test::TempDir dir;
+  const std::string subset = "method = \"subset\"\nsamples_per_level = 500\nconditional_probability = 0.1\n";
+  const auto s1 = run(dir, "subset1", reliability_study(dir, subset), 1);
+  const auto s2 = run(dir, "subset2", reliability_study(dir, subset), 2);
+  REQUIRE(s1.estimates.size() == 1);
+  const auto& e = s1.estimates[0];
+  CHECK(same_bits(e.probability, s2.estimates[0].probability));
+  CHECK(same_bits(e.cov, s2.estimates[0].cov));
+  CHECK(e.level_g == s2.estimates[0].level_g);
+  const auto mc = run(dir, "mc", reliability_study(dir, "method = \"monte-carlo\"\nsamples = 20000\n"), 2).estimates[0];
+  INFO("subset P_f " << e.probability << " (CoV " << e.cov << ", " << e.runs << " runs, " << e.levels << " levels); Monte Carlo "
+                     << mc.probability << " [" << mc.ci95_low << ", " << mc.ci95_high << "]");
+  CHECK(mc.runs == 20000);
+  CHECK(mc.probability > 1e-3);
+  CHECK(mc.probability < 1e-2);
+  CHECK(e.runs < 2000);
+  // The two intervals overlap: subset's ± 2 CoV, Monte Carlo's exact 95 %.
+  CHECK(e.probability * (1.0 - 2.0 * e.cov) <= mc.ci95_high);
+  CHECK(e.probability * (1.0 + 2.0 * e.cov) >= mc.ci95_low);
+  // FORM and the worst case on the same limit state.
+  const auto form = run(dir, "form", reliability_study(dir, "method = \"form\"\nbudget = 150\n"), 2).estimates[0];
+  CHECK(form.beta > 1.5);
+  CHECK(form.beta < 4.0);
+  REQUIRE(form.point.size() == 4);
+  CHECK(form.point_g == Approx(0.0).margin(0.02));
+  const auto worst = run(dir, "worst", reliability_study(dir, "method = \"worst-case\"\nbox = \"3-sigma\"\nbudget = 120\n"), 2)
+                         .estimates[0];
+  CHECK(worst.point_g < 0.0);  // three sigmas hold a failing plant when beta is below 3
+  CHECK(worst.point_status == "ok");
+}
+
+TEST_CASE("rths reliability resumes after kill -9 to the same estimate, and rths summary reads its file") {
+  const rths::test::TempDir dir;
+  const auto study = (dir.path() / "rel.toml").string();
+  std::ofstream(study) << reliability_study(dir, "method = \"subset\"\nsamples_per_level = 200\nconditional_probability = 0.1\n");
+  const auto ref = dir.path() / "ref.h5";
+  REQUIRE(run_cli("reliability " + study + " --progress none --output " + ref.string()) == 0);
+  const auto reference = rths::ReliabilityFile::read(ref);
+  const auto out = dir.path() / "killed.h5";
+  const auto notify = dir.path() / "held";
+  const pid_t child = rths::test::spawn({"reliability", study, "--progress", "none", "--output", out.string()},
+                                        rths::test::hold_env("reliability-commit-5", notify));
+  int code = 0;
+  REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+  kill(child, SIGKILL);
+  CHECK(rths::test::wait_exit(child) == -SIGKILL);
+  CHECK_FALSE(std::filesystem::exists(out));
+  REQUIRE(std::filesystem::exists(out.string() + ".journal"));
+  const auto log = dir.path() / "resume.log";
+  const pid_t again = rths::test::spawn({"reliability", study, "--threads", "1", "--progress", "none", "--output", out.string()},
+                                        {}, RLIM_INFINITY, log);
+  REQUIRE(rths::test::wait_exit(again) == 0);
+  CHECK_THAT(rths::test::slurp(log), Contains("resuming: "));
+  CHECK_FALSE(std::filesystem::exists(out.string() + ".journal"));
+  const auto resumed = rths::ReliabilityFile::read(out);
+  CHECK(same_bits(resumed.estimates[0].probability, reference.estimates[0].probability));
+  CHECK(resumed.estimates[0].runs == reference.estimates[0].runs);
+  // rths summary REL.h5 --format json: the keys, null where the method has no such figure.
+  const auto json_path = dir.path() / "rel.json";
+  REQUIRE(run_cli("summary " + out.string() + " --format json", json_path.string()) == 0);
+  const auto tables = nlohmann::ordered_json::parse(rths::test::slurp(json_path));
+  REQUIRE(tables.size() == 1);
+  const auto& row = tables[0]["rows"][0];
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : row.items()) keys.push_back(k);
+  CHECK(keys == std::vector<std::string>{"controller", "case", "motion", "method", "failure probability", "CoV", "CI95 low",
+                                         "CI95 high", "runs", "levels", "beta"});
+  CHECK(row["CI95 low"].is_null());
+  CHECK(row["failure probability"].get<double>() == resumed.estimates[0].probability);
+}
+
+TEST_CASE("bad [reliability] tables are refused with the key named") {
+  const rths::test::TempDir dir;
+  const auto refused = [&](const std::string& lines, const std::string& message) {
+    INFO(lines);
+    std::string text = rths::test::small_study(dir, 0) + "[reliability]\n" + lines;
+    CHECK_THROWS_WITH(rths::Study::from_text(text, "s.toml", dir.path()), Contains(message));
+  };
+  refused("failure = [\"J4 > 20\", \"speed < 3\"]\n", "key 'reliability.failure': 'speed < 3': unknown quantity 'speed'");
+  refused("failure = [\"J4 < 20\"]\n", "a criterion fails above its threshold");
+  refused("failure = []\n", "key 'reliability.failure': expected a non-empty array");
+  refused("method = \"subset\"\n", "missing key 'failure'");
+  refused("failure = [\"not-ok\"]\nconditional_probability = 0.6\n",
+          "key 'reliability.conditional_probability': got 0.6, expected a value in (0, 0.5]");
+  refused("failure = [\"not-ok\"]\nsamples_per_level = 0\n", "key 'reliability.samples_per_level': got 0, expected 10..10000000");
+  refused("failure = [\"not-ok\"]\nsamples = 0\n", "key 'reliability.samples': got 0");
+  refused("failure = [\"not-ok\"]\nmethod = \"importance\"\n", "expected monte-carlo, subset, form or worst-case");
+  refused("failure = [\"not-ok\"]\nbox = \"three sigma\"\n", "key 'reliability.box'");
+  refused("failure = [\"not-ok\"]\nbox = [0.1, 0.8]\n", "expected [q, 1 - q]");
+  refused("failure = [\"not-ok\"]\nlevels = 3\n", "reliability.levels");
+}
