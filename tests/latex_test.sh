@@ -80,6 +80,28 @@ type = "pi-p"
 TOML
 "$rths" run scale.toml --progress none > /dev/null
 "$rths" run grid.toml --progress none > /dev/null
+# Reliability tables: a Monte Carlo (intervals) and a design point (the points' table).
+for method in monte-carlo form; do
+  cat > "rel-$method.toml" <<TOML
+name = "latex_reliability_$method"
+seed = 5
+samples = 0
+cases = [1, 3]
+motions = ["el-centro"]
+output = "rel.h5"
+[controllers.PI-P]
+type = "pi-p"
+[controllers.SMC]
+type = "smc"
+[reliability]
+failure = ["not-ok", "J4 > 40"]
+method = "$method"
+samples = 200
+budget = 30
+TOML
+  "$rths" reliability "rel-$method.toml" --progress none --output "rel-$method.h5" > /dev/null 2>&1 ||
+    { echo "latex test: rths reliability rel-$method.toml failed" >&2; exit 1; }
+done
 "$rths" run saltelli.toml --progress none > /dev/null
 "$rths" tune tune.toml --progress none --output tune.h5 > /dev/null
 
@@ -88,6 +110,8 @@ mkdir tex
 "$rths" summary grid.h5 --format latex --compare SMC,PI_P+soft --threshold J4=10 --threshold J1=5 > tex/summary-compare-threshold.tex
 "$rths" summary scale.h5 --format latex --compare SMC,PI-P --threshold J4=10 > tex/summary-scale-compare.tex
 "$rths" sensitivity saltelli.h5 --format latex --bootstrap 50 > tex/sensitivity-saltelli.tex
+"$rths" summary rel-monte-carlo.h5 --format latex > tex/reliability-monte-carlo.tex
+"$rths" summary rel-form.h5 --format latex > tex/reliability-form.tex
 "$rths" sensitivity grid.h5 --format latex --bootstrap 50 > tex/sensitivity-grid.tex
 # The report's tables (its figures are the analysis tests' business: --no-figures).
 "$rths" report grid.h5 --out report-grid --bootstrap 20 --no-figures > /dev/null 2>&1 || { echo "latex test: rths report grid.h5 failed" >&2; exit 1; }

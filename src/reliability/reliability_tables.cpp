@@ -32,19 +32,27 @@ std::string provenance(const ReliabilityFile& f) {
 std::vector<Table> reliability_tables(const ReliabilityFile& f) {
   std::vector<Table> out;
   Table t;
-  t.title = "Probability of failure per controller, case and motion, " + provenance(f) +
+  t.title = "Probability of failure per controller, case and motion by " + f.method + ", " + provenance(f) +
             "; CoV: subset simulation (Au & Beck) or Monte Carlo; CI95: exact Clopper-Pearson (Monte Carlo); beta: "
             "FORM's reliability index, otherwise -Phi^-1(P_f)";
   t.label = "tab:" + f.study_name + "-reliability";
   t.headers = {"controller", "case", "motion", "method", "failure probability", "CoV", "CI95 low", "CI95 high",
                "runs", "levels", "beta"};
   t.latex_headers = {"controller", "case", "motion", "method", "$P_f$", "CoV", "", "", "runs", "levels", "$\\beta$"};
-  t.latex_group_columns = 1;
+  t.latex_group_columns = 3;
+  t.latex_hidden_columns = {3};  // the method: in the caption
   t.latex_intervals = {{6, "95 \\% CI"}};
   const double nan = std::nan("");
   for (const auto& e : f.estimates) {
     const bool subset = e.method == "subset";
-    t.rows.push_back({e.controller, e.case_label, e.motion, e.method, probability(e.probability),
+    Cell p = probability(e.probability);
+    if (subset && e.probability == 0.0 && e.level_probability.size() > 1) {
+      // No failure at the last level: P_f is below that level's event's probability.
+      double bound = 1.0;
+      for (std::size_t j = 0; j + 1 < e.level_probability.size(); ++j) bound *= e.level_probability[j];
+      p = Cell(fmt::format("< {:.1e}", bound));
+    }
+    t.rows.push_back({e.controller, e.case_label, e.motion, e.method, p,
                       Cell::number(e.cov, 2), probability(e.ci95_low), probability(e.ci95_high),
                       Cell::integer(static_cast<std::int64_t>(e.runs)),
                       subset ? Cell::integer(e.levels) : Cell::number(nan), Cell::number(e.beta, 2)});
@@ -60,7 +68,10 @@ std::vector<Table> reliability_tables(const ReliabilityFile& f) {
     p.headers = {"controller", "case", "motion"};
     for (std::size_t k = 0; k < f.parameter_names.size(); ++k) p.headers.push_back(f.parameter_names[k] + " (" + f.parameter_units[k] + ")");
     for (const char* h : {"g", "status", "J2", "J4"}) p.headers.push_back(h);
-    p.latex_group_columns = 1;
+    p.latex_headers = {"controller", "case", "motion"};
+    for (std::size_t k = 0; k < f.parameter_names.size(); ++k) p.latex_headers.push_back(f.parameter_names[k]);
+    for (const char* h : {"$g$", "status", "$J_2$", "$J_4$"}) p.latex_headers.push_back(h);
+    p.latex_group_columns = 3;
     for (const auto& e : f.estimates) {
       if (e.point_u.empty()) continue;
       std::vector<Cell> row = {e.controller, e.case_label, e.motion};

@@ -103,6 +103,7 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
       for (std::size_t i = 0; i < n; ++i) indicator[i] = !(level.g[i] > threshold);
       level.gamma = chain_correlation_factor(indicator, chains, length, p);
     }
+    const double prior = probability;  // P of this level's conditioning event
     probability *= p;
     if (p > 0.0) cov2 += (1.0 - p) / (static_cast<double>(n) * p) * (1.0 + level.gamma);
     r.levels.push_back(level);
@@ -110,8 +111,9 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
       r.converged = !(b > 0.0);
       r.message = r.converged ? fmt::format("converged after {} levels", j + 1)
                               : fmt::format("max_levels = {} reached before the threshold reached 0 (b = {:.4g}): "
-                                            "P_f is the probability of the last level's event g <= 0",
-                                            o.max_levels, b);
+                                            "P_f is the last level's share of g <= 0 times {:.3g}; with none, P_f is "
+                                            "below {:.3g}",
+                                            o.max_levels, b, prior, prior);
       break;
     }
     // Seeds: the Nc points with the smallest g (all ≤ b).
