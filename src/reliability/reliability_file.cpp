@@ -123,87 +123,98 @@ bool ReliabilityFile::is_reliability_file(const std::filesystem::path& path) {
   }
 }
 
+namespace {
+
+void read_identity(h5::Id root, ReliabilityFile& f) {
+  if (h5::read_string_attribute(root, "format") != kFormat) throw InputError("not a reliability file");
+  f.study_name = h5::read_string_attribute(root, "study_name");
+  f.study_hash = h5::read_string_attribute(root, "study_hash");
+  f.method = h5::read_string_attribute(root, "method");
+  f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
+  f.rths_version = h5::read_string_attribute(root, "rths_version");
+  f.git_commit = h5::read_string_attribute(root, "git_commit");
+  f.created_utc = h5::read_string_attribute(root, "created_utc");
+  f.seconds = h5::read_double_attribute(root, "seconds");
+  f.study_text = h5::read_string(root, "study_text");
+  f.failure = h5::read_string_vector(root, "index/failure");
+  f.parameter_names = h5::read_string_vector(root, "index/parameter_names");
+  f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
+  f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
+}
+
+/// /estimates: the columns, checked to have one length and the file's dimensions.
+void read_estimates(h5::Id root, ReliabilityFile& f) {
+  const auto text = [&](const char* name) { return h5::read_string_vector(root, std::string("estimates/") + name); };
+  const auto number = [&](const char* name) { return h5::read_vector(root, std::string("estimates/") + name); };
+  const auto controller = text("controller"), case_label = text("case"), motion = text("motion"), method = text("method"),
+             message = text("message"), status = text("point_status");
+  const auto p = number("failure_probability"), cov = number("cov"), lo = number("ci95_low"), hi = number("ci95_high"),
+             runs = number("runs"), levels = number("levels"), beta = number("beta"), converged = number("converged"),
+             point_g = number("point_g");
+  std::size_t rows = 0, cols = 0, jr = 0, jc = 0, xr = 0, xc = 0;
+  const auto u = h5::read_matrix(root, "estimates/point_u", rows, cols);
+  const auto x = h5::read_matrix(root, "estimates/point", xr, xc);
+  const auto criteria = h5::read_matrix(root, "estimates/point_J", jr, jc);
+  const std::size_t n = controller.size();
+  for (const std::size_t size : {case_label.size(), motion.size(), method.size(), message.size(), status.size(), p.size(),
+                                 cov.size(), lo.size(), hi.size(), runs.size(), levels.size(), beta.size(),
+                                 converged.size(), point_g.size(), rows, xr, jr}) {
+    if (size != n) throw InputError("the /estimates datasets differ in length");
+  }
+  if (jc != kNumCriteria || cols != f.parameter_names.size() || xc != cols) throw InputError("/estimates has the wrong shape");
+  for (std::size_t i = 0; i < n; ++i) {
+    ReliabilityEstimate e;
+    e.controller = controller[i];
+    e.case_label = case_label[i];
+    e.motion = motion[i];
+    e.method = method[i];
+    e.message = message[i] == " " ? "" : message[i];
+    e.point_status = status[i] == "-" ? "" : status[i];
+    e.probability = p[i];
+    e.cov = cov[i];
+    e.ci95_low = lo[i];
+    e.ci95_high = hi[i];
+    e.runs = static_cast<std::uint64_t>(runs[i]);
+    e.levels = static_cast<std::uint32_t>(levels[i]);
+    e.beta = beta[i];
+    e.converged = converged[i] != 0.0;
+    e.point_g = point_g[i];
+    if (e.method == "form" || e.method == "worst-case") {
+      e.point_u.assign(u.begin() + static_cast<long>(i * cols), u.begin() + static_cast<long>((i + 1) * cols));
+      e.point.assign(x.begin() + static_cast<long>(i * cols), x.begin() + static_cast<long>((i + 1) * cols));
+    }
+    std::copy_n(criteria.begin() + static_cast<long>(i * kNumCriteria), kNumCriteria, e.point_criteria.j.begin());
+    f.estimates.push_back(std::move(e));
+  }
+}
+
+/// /levels/estimate_<i>: subset simulation's levels.
+void read_levels(h5::Id root, ReliabilityFile& f) {
+  for (std::size_t i = 0; i < f.estimates.size(); ++i) {
+    auto& e = f.estimates[i];
+    const std::string group = fmt::format("levels/estimate_{}", i);
+    if (!h5::exists(root, group)) continue;
+    e.level_threshold = h5::read_vector(root, group + "/threshold");
+    e.level_probability = h5::read_vector(root, group + "/conditional_probability");
+    e.level_acceptance = h5::read_vector(root, group + "/acceptance_rate");
+    e.level_gamma = h5::read_vector(root, group + "/gamma");
+    for (std::size_t j = 0; j < e.level_threshold.size(); ++j) {
+      std::size_t r = 0, c = 0;
+      e.level_u.push_back(h5::read_matrix(root, fmt::format("{}/u_{}", group, j), r, c));
+      e.level_g.push_back(h5::read_vector(root, fmt::format("{}/g_{}", group, j)));
+    }
+  }
+}
+
+}  // namespace
+
 ReliabilityFile ReliabilityFile::read(const std::filesystem::path& path) {
   h5::Handle file = h5::open_file_read(path);
-  const h5::Id root = file.id();
   ReliabilityFile f;
   try {
-    if (h5::read_string_attribute(root, "format") != kFormat) throw InputError("not a reliability file");
-    f.study_name = h5::read_string_attribute(root, "study_name");
-    f.study_hash = h5::read_string_attribute(root, "study_hash");
-    f.method = h5::read_string_attribute(root, "method");
-    f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
-    f.rths_version = h5::read_string_attribute(root, "rths_version");
-    f.git_commit = h5::read_string_attribute(root, "git_commit");
-    f.created_utc = h5::read_string_attribute(root, "created_utc");
-    f.seconds = h5::read_double_attribute(root, "seconds");
-    f.study_text = h5::read_string(root, "study_text");
-    f.failure = h5::read_string_vector(root, "index/failure");
-    f.parameter_names = h5::read_string_vector(root, "index/parameter_names");
-    f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
-    f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
-    const auto controller = h5::read_string_vector(root, "estimates/controller");
-    const auto case_label = h5::read_string_vector(root, "estimates/case");
-    const auto motion = h5::read_string_vector(root, "estimates/motion");
-    const auto method = h5::read_string_vector(root, "estimates/method");
-    const auto message = h5::read_string_vector(root, "estimates/message");
-    const auto status = h5::read_string_vector(root, "estimates/point_status");
-    const auto p = h5::read_vector(root, "estimates/failure_probability");
-    const auto cov = h5::read_vector(root, "estimates/cov");
-    const auto lo = h5::read_vector(root, "estimates/ci95_low");
-    const auto hi = h5::read_vector(root, "estimates/ci95_high");
-    const auto runs = h5::read_vector(root, "estimates/runs");
-    const auto levels = h5::read_vector(root, "estimates/levels");
-    const auto beta = h5::read_vector(root, "estimates/beta");
-    const auto converged = h5::read_vector(root, "estimates/converged");
-    const auto point_g = h5::read_vector(root, "estimates/point_g");
-    std::size_t rows = 0, cols = 0, jr = 0, jc = 0, xr = 0, xc = 0;
-    const auto u = h5::read_matrix(root, "estimates/point_u", rows, cols);
-    const auto x = h5::read_matrix(root, "estimates/point", xr, xc);
-    const auto criteria = h5::read_matrix(root, "estimates/point_J", jr, jc);
-    const std::size_t n = controller.size();
-    for (const std::size_t size : {case_label.size(), motion.size(), method.size(), message.size(), status.size(),
-                                   p.size(), cov.size(), lo.size(), hi.size(), runs.size(), levels.size(), beta.size(),
-                                   converged.size(), point_g.size(), rows, xr, jr}) {
-      if (size != n) throw InputError("the /estimates datasets differ in length");
-    }
-    if (jc != kNumCriteria || cols != f.parameter_names.size() || xc != cols) throw InputError("/estimates has the wrong shape");
-    for (std::size_t i = 0; i < n; ++i) {
-      ReliabilityEstimate e;
-      e.controller = controller[i];
-      e.case_label = case_label[i];
-      e.motion = motion[i];
-      e.method = method[i];
-      e.message = message[i] == " " ? "" : message[i];
-      e.point_status = status[i] == "-" ? "" : status[i];
-      e.probability = p[i];
-      e.cov = cov[i];
-      e.ci95_low = lo[i];
-      e.ci95_high = hi[i];
-      e.runs = static_cast<std::uint64_t>(runs[i]);
-      e.levels = static_cast<std::uint32_t>(levels[i]);
-      e.beta = beta[i];
-      e.converged = converged[i] != 0.0;
-      e.point_g = point_g[i];
-      if (e.method == "form" || e.method == "worst-case") {
-        e.point_u.assign(u.begin() + static_cast<long>(i * cols), u.begin() + static_cast<long>((i + 1) * cols));
-        e.point.assign(x.begin() + static_cast<long>(i * cols), x.begin() + static_cast<long>((i + 1) * cols));
-      }
-      std::copy_n(criteria.begin() + static_cast<long>(i * kNumCriteria), kNumCriteria, e.point_criteria.j.begin());
-      const std::string level_group = fmt::format("levels/estimate_{}", i);
-      if (h5::exists(root, level_group)) {
-        e.level_threshold = h5::read_vector(root, level_group + "/threshold");
-        e.level_probability = h5::read_vector(root, level_group + "/conditional_probability");
-        e.level_acceptance = h5::read_vector(root, level_group + "/acceptance_rate");
-        e.level_gamma = h5::read_vector(root, level_group + "/gamma");
-        for (std::size_t j = 0; j < e.level_threshold.size(); ++j) {
-          std::size_t r = 0, c = 0;
-          e.level_u.push_back(h5::read_matrix(root, fmt::format("{}/u_{}", level_group, j), r, c));
-          e.level_g.push_back(h5::read_vector(root, fmt::format("{}/g_{}", level_group, j)));
-        }
-      }
-      f.estimates.push_back(std::move(e));
-    }
+    read_identity(file.id(), f);
+    read_estimates(file.id(), f);
+    read_levels(file.id(), f);
   } catch (const InputError& e) {
     throw InputError("reliability file '" + path.string() + "': " + e.what());
   }

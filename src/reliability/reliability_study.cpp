@@ -151,82 +151,108 @@ void record_point(const EngineLimitState& engine, const Campaign& campaign, std:
   e.point_criteria = run.criteria;
 }
 
+void estimate_subset(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e) {
+  SubsetOptions o;
+  o.samples_per_level = spec.samples_per_level;
+  o.conditional_probability = spec.conditional_probability;
+  o.max_levels = spec.max_levels;
+  o.seed = spec.seed;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(spec.where + ": [reliability] " + why);
+  const SubsetResult r = subset_simulation(model, o);
+  e.probability = r.probability;
+  e.cov = r.cov;
+  e.runs = r.runs;
+  e.levels = static_cast<std::uint32_t>(r.levels.size());
+  e.beta = beta_of(r.probability);
+  e.converged = r.converged;
+  e.message = r.message;
+  for (const auto& level : r.levels) {
+    e.level_threshold.push_back(level.threshold);
+    e.level_probability.push_back(level.conditional_probability);
+    e.level_acceptance.push_back(level.acceptance_rate);
+    e.level_gamma.push_back(level.gamma);
+    e.level_u.push_back(level.u);
+    e.level_g.push_back(level.g);
+  }
+}
+
+void estimate_monte_carlo(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e) {
+  MonteCarloOptions o;
+  o.samples = spec.samples;
+  o.seed = spec.seed;
+  const MonteCarloResult r = monte_carlo(model, o);
+  e.probability = r.probability;
+  e.cov = r.cov;
+  e.ci95_low = r.ci95_low;
+  e.ci95_high = r.ci95_high;
+  e.runs = r.runs;
+  e.beta = beta_of(r.probability);
+  e.message = r.failures ? fmt::format("{} failures in {} runs", r.failures, r.runs)
+                         : fmt::format("no failure in {} runs: P_f < {:.3g} (one-sided 95 %)", r.runs, r.upper95);
+}
+
+void estimate_design_point(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e,
+                           std::vector<double>& point) {
+  DesignPointOptions o;
+  if (spec.budget) o.budget = spec.budget;
+  const DesignPointResult r = design_point(model, o);
+  e.probability = r.probability;
+  e.beta = r.beta;
+  e.runs = r.runs;
+  e.converged = r.converged;
+  e.message = r.message;
+  e.point_g = r.g;
+  point = r.u;
+}
+
+void estimate_worst_case(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e,
+                         std::vector<double>& point) {
+  WorstCaseOptions o;
+  o.half_width = spec.box_half_width;
+  if (spec.budget) o.budget = spec.budget;
+  const WorstCaseResult r = worst_case(model, o);
+  e.runs = r.runs;
+  e.point_g = r.g;
+  e.message = fmt::format("worst of the box {}: g = {:.4g}{}", spec.box_text, r.g,
+                          r.g <= 0.0 ? " (a failing plant)" : " (no failing plant found)");
+  point = r.u;
+}
+
+/// One estimate by the [reliability] table's method; the design or worst point recorded with
+/// its run.
 ReliabilityEstimate estimate(const Campaign& campaign, EngineLimitState& engine, JournalledModel& model) {
   const ReliabilitySpec& spec = *campaign.study().reliability;
   ReliabilityEstimate e;
   e.method = std::string(ReliabilitySpec::method_name(spec.method));
-  const double nan = std::nan("");
-  e.cov = e.ci95_low = e.ci95_high = e.beta = nan;
-  std::string why;
+  e.probability = e.cov = e.ci95_low = e.ci95_high = e.beta = std::nan("");
+  std::vector<double> point;
   switch (spec.method) {
-    case ReliabilitySpec::Method::kSubset: {
-      SubsetOptions o;
-      o.samples_per_level = spec.samples_per_level;
-      o.conditional_probability = spec.conditional_probability;
-      o.max_levels = spec.max_levels;
-      o.seed = spec.seed;
-      if (!o.IsValid(&why)) throw InputError(spec.where + ": [reliability] " + why);
-      const SubsetResult r = subset_simulation(model, o);
-      e.probability = r.probability;
-      e.cov = r.cov;
-      e.runs = r.runs;
-      e.levels = static_cast<std::uint32_t>(r.levels.size());
-      e.beta = beta_of(r.probability);
-      e.converged = r.converged;
-      e.message = r.message;
-      for (const auto& level : r.levels) {
-        e.level_threshold.push_back(level.threshold);
-        e.level_probability.push_back(level.conditional_probability);
-        e.level_acceptance.push_back(level.acceptance_rate);
-        e.level_gamma.push_back(level.gamma);
-        e.level_u.push_back(level.u);
-        e.level_g.push_back(level.g);
-      }
-      break;
-    }
-    case ReliabilitySpec::Method::kMonteCarlo: {
-      MonteCarloOptions o;
-      o.samples = spec.samples;
-      o.seed = spec.seed;
-      const MonteCarloResult r = monte_carlo(model, o);
-      e.probability = r.probability;
-      e.cov = r.cov;
-      e.ci95_low = r.ci95_low;
-      e.ci95_high = r.ci95_high;
-      e.runs = r.runs;
-      e.beta = beta_of(r.probability);
-      e.message = r.failures ? fmt::format("{} failures in {} runs", r.failures, r.runs)
-                             : fmt::format("no failure in {} runs: P_f < {:.3g} (one-sided 95 %)", r.runs, r.upper95);
-      break;
-    }
-    case ReliabilitySpec::Method::kForm: {
-      DesignPointOptions o;
-      if (spec.budget) o.budget = spec.budget;
-      const DesignPointResult r = design_point(model, o);
-      e.probability = r.probability;
-      e.beta = r.beta;
-      e.runs = r.runs;
-      e.converged = r.converged;
-      e.message = r.message;
-      e.point_g = r.g;
-      record_point(engine, campaign, r.u, e);
-      break;
-    }
-    case ReliabilitySpec::Method::kWorstCase: {
-      WorstCaseOptions o;
-      o.half_width = spec.box_half_width;
-      if (spec.budget) o.budget = spec.budget;
-      const WorstCaseResult r = worst_case(model, o);
-      e.probability = nan;
-      e.runs = r.runs;
-      e.point_g = r.g;
-      e.message = fmt::format("worst of the box {}: g = {:.4g}{}", spec.box_text, r.g,
-                              r.g <= 0.0 ? " (a failing plant)" : " (no failing plant found)");
-      record_point(engine, campaign, r.u, e);
-      break;
-    }
+    case ReliabilitySpec::Method::kSubset: estimate_subset(spec, model, e); break;
+    case ReliabilitySpec::Method::kMonteCarlo: estimate_monte_carlo(spec, model, e); break;
+    case ReliabilitySpec::Method::kForm: estimate_design_point(spec, model, e, point); break;
+    case ReliabilitySpec::Method::kWorstCase: estimate_worst_case(spec, model, e, point); break;
   }
+  if (!point.empty()) record_point(engine, campaign, point, e);
   return e;
+}
+
+/// The file's identity: the study, the method and events, the space's axes.
+ReliabilityFile file_identity(const Study& study) {
+  ReliabilityFile f;
+  f.study_name = study.name;
+  f.study_hash = study.hash();
+  f.study_text = study.text;
+  f.method = std::string(ReliabilitySpec::method_name(study.reliability->method));
+  for (const auto& e : study.reliability->failure) f.failure.push_back(e.text());
+  f.seed = study.reliability->seed;
+  for (const auto& p : study.parameters) {
+    if (!p.distribution.varies()) continue;
+    f.parameter_names.push_back(p.name);
+    f.parameter_units.push_back(p.unit);
+    f.parameter_distributions.push_back(p.distribution.describe());
+  }
+  return f;
 }
 
 }  // namespace
@@ -262,19 +288,7 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   ValueJournal journal(output.string() + ".journal", journal_identity(study), options.overwrite);
   if (journal.size() > 0 && options.resuming) options.resuming(journal.size());
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  ReliabilityFile f;
-  f.study_name = study.name;
-  f.study_hash = study.hash();
-  f.study_text = study.text;
-  f.method = std::string(ReliabilitySpec::method_name(study.reliability->method));
-  for (const auto& e : study.reliability->failure) f.failure.push_back(e.text());
-  f.seed = study.reliability->seed;
-  for (const auto& p : study.parameters) {
-    if (!p.distribution.varies()) continue;
-    f.parameter_names.push_back(p.name);
-    f.parameter_units.push_back(p.unit);
-    f.parameter_distributions.push_back(p.distribution.describe());
-  }
+  ReliabilityFile f = file_identity(study);
   const std::size_t combinations = study.controllers.size() * study.cases.size() * study.motions.size();
   std::uint32_t index = 0;
   for (std::uint32_t ci = 0; ci < study.controllers.size(); ++ci) {
