@@ -15,6 +15,7 @@
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/sensitivity.hpp"
 #include "rths/simulation/criteria.hpp"
+#include "rths/reliability/reliability_tables.hpp"
 #include "rths/stats/summary.hpp"
 #include "rths/tune/tune_summary.hpp"
 
@@ -123,9 +124,38 @@ int run_tune_report(const ReportArgs& a) {
   return 0;
 }
 
+/// The report of a reliability file (rths reliability): its tables and figures.
+int run_reliability_report(const ReportArgs& a) {
+  const ReliabilityFile f = ReliabilityFile::read(a.results);
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  for (const auto& [name, format] : {std::pair{"reliability.md", TableFormat::kMarkdown}, {"reliability.tex", TableFormat::kLatex},
+                                     {"reliability.csv", TableFormat::kCsv}}) {
+    write_file(out / name, render(reliability_tables(f), format));
+  }
+  std::string index = fmt::format(
+      "# Report: reliability of study {} by {}\n\nFrom `{}` ({} estimates; rths {} {}).\n\n"
+      "- `reliability.md`, `reliability.tex`, `reliability.csv`: P_f per controller, case and motion with its CoV or "
+      "interval, runs and beta\n",
+      f.study_name, f.method, a.results, f.estimates.size(), f.rths_version, f.git_commit);
+  if (!a.no_figures) {
+    run_script(analysis_directory(), "plot_reliability.py", quote(a.results) + " --out " + quote((out / "figures").string()));
+    index += "- `figures/reliability_probability.{png,pdf}`: P_f per controller on a log axis, with its uncertainty\n"
+             "- `figures/reliability_levels_<i>.{png,pdf}`: subset simulation's levels of estimate i over the two "
+             "parameters its chains moved most\n"
+             "- `figures/reliability_points.{png,pdf}`: FORM's design points or the worst points (when computed)\n";
+  }
+  write_file(out / "README.md", index);
+  fmt::print(stderr, "rths: report of the reliability of study '{}' in {}\n", f.study_name, out.string());
+  return 0;
+}
+
 int run_report(const ReportArgs& a) {
   std::error_code ec;
   if (std::filesystem::exists(a.results, ec) && TuneFile::is_tune_file(a.results)) return run_tune_report(a);
+  if (std::filesystem::exists(a.results, ec) && ReliabilityFile::is_reliability_file(a.results)) {
+    return run_reliability_report(a);
+  }
   const ResultsFile r = read_results_so_far(a.results);
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);

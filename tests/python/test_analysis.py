@@ -22,6 +22,7 @@ import plot_convergence  # noqa: E402
 import plot_distributions  # noqa: E402
 import plot_history  # noqa: E402
 import plot_parameters  # noqa: E402
+import plot_reliability  # noqa: E402
 import plot_tune  # noqa: E402
 from rths_io import History, Results  # noqa: E402
 
@@ -133,7 +134,7 @@ class Histories(unittest.TestCase):
 
 class CommandLine(unittest.TestCase):
     def test_every_script_has_help(self):
-        for script in ("plot_distributions.py", "plot_parameters.py", "plot_history.py"):
+        for script in ("plot_distributions.py", "plot_parameters.py", "plot_history.py", "plot_reliability.py"):
             p = subprocess.run([sys.executable, os.path.join(ANALYSIS, script), "--help"], capture_output=True, text=True)
             self.assertEqual(p.returncode, 0, script)
             self.assertIn("--out", p.stdout)
@@ -147,6 +148,44 @@ class CommandLine(unittest.TestCase):
                      "figures/convergence_J4.png", "figures/convergence_J2.pdf"):
             self.assertTrue(os.path.exists(os.path.join(out, name)), name)
         self.assertIn("\\toprule", open(os.path.join(out, "summary.tex")).read())
+
+
+class ReliabilityFigures(unittest.TestCase):
+    """rths reliability's file: P_f with its uncertainty, the subset levels, the report."""
+
+    @classmethod
+    def setUpClass(cls):
+        with open(os.path.join(TMP.name, "rel.toml"), "w") as f:
+            f.write('name = "rel-test"\nseed = 5\nsamples = 0\ncases = [1]\nmotions = ["%s"]\noutput = "%s"\n'
+                    '[controllers.PI-P]\ntype = "pi-p"\n[reliability]\nfailure = ["not-ok", "J4 > 24"]\n'
+                    'samples_per_level = 100\nmax_levels = 3\nseed = 3\n'
+                    % (os.path.join(TMP.name, "quake.csv"), os.path.join(TMP.name, "rel.h5")))
+        cls.path = os.path.join(TMP.name, "rel.reliability.h5")
+        subprocess.run([RTHS, "reliability", os.path.join(TMP.name, "rel.toml"), "--progress", "none", "--output",
+                        cls.path], check=True, stdout=subprocess.DEVNULL)
+
+    def test_probability_and_levels_hold_the_file(self):
+        r = plot_reliability.Reliability(self.path)
+        fig = plot_reliability.probability_figure(r)
+        with h5py.File(self.path, "r") as f:
+            p = f["estimates/failure_probability"][0]
+            levels = len(f["levels/estimate_0/threshold"][()])
+            u0 = f["levels/estimate_0/u_0"][()]
+        self.assertGreater(p, 0)  # J4 > 24 % fails on about 2 % of of the benchmark's plants here
+        line = lines_by_gid(fig)["estimate:PI-P"]
+        self.assertEqual(list(line.get_ydata()), [p])
+        fig = plot_reliability.levels_figure(r, 0)
+        lines = lines_by_gid(fig)
+        self.assertEqual(len([g for g in lines if g.startswith("level:")]), levels)
+        self.assertEqual(len(lines["level:0"].get_xdata()), len(u0))
+
+    def test_rths_report_of_a_reliability_file(self):
+        out = os.path.join(TMP.name, "rel-report")
+        subprocess.run([RTHS, "report", self.path, "--out", out], check=True,
+                       env=dict(os.environ, RTHS_PYTHON=sys.executable), stderr=subprocess.DEVNULL)
+        for name in ("reliability.md", "reliability.tex", "README.md", "figures/reliability_probability.png",
+                     "figures/reliability_levels_0.pdf"):
+            self.assertTrue(os.path.exists(os.path.join(out, name)), name)
 
 
 class CaseNames(unittest.TestCase):
