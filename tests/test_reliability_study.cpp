@@ -81,7 +81,7 @@ TEST_CASE("rths reliability resumes after kill -9 to the same estimate, and rths
   const rths::test::TempDir dir;
   const auto study = (dir.path() / "rel.toml").string();
   std::ofstream(study) << reliability_study(dir, "method = \"subset\"\nsamples_per_level = 200\nconditional_probability = 0.1\n");
-  const auto ref = dir.path() / "ref.h5";
+  const auto ref = dir.path() / "not-yet" / "ref.h5";  // a folder that does not exist yet is created
   REQUIRE(run_cli("reliability " + study + " --progress none --output " + ref.string()) == 0);
   const auto reference = rths::ReliabilityFile::read(ref);
   const auto out = dir.path() / "killed.h5";

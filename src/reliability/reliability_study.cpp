@@ -284,6 +284,7 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   if (std::filesystem::exists(output, ec) && !options.overwrite && !ReliabilityFile::is_reliability_file(output)) {
     throw InputError("'" + output.string() + "' exists and is not a reliability file; choose another --output or use --overwrite");
   }
+  if (!output.parent_path().empty()) std::filesystem::create_directories(output.parent_path());
   const Campaign campaign(study);
   ValueJournal journal(output.string() + ".journal", journal_identity(study), options.overwrite);
   if (journal.size() > 0 && options.resuming) options.resuming(journal.size());
