@@ -112,4 +112,15 @@ std::string read_string_attribute(Id object, const std::string& name) {
 bool has_attribute(Id object, const std::string& name) { return hdf5().has_attribute(object, name); }
 double read_double_attribute(Id object, const std::string& name) { return hdf5().read_double_attribute(object, name); }
 
+std::string file_format(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "";
+  try {
+    Handle file = open_file_read(path);
+    return read_string_attribute(file.id(), "format");
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 }  // namespace rths::h5

@@ -159,14 +159,7 @@ void TuneFile::write(const std::filesystem::path& path) const {
 }
 
 bool TuneFile::is_tune_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return false;
-  try {
-    h5::Handle file = h5::open_file_read(path);
-    return h5::read_string_attribute(file.id(), "format") == kFormat;
-  } catch (const std::exception&) {
-    return false;
-  }
+  return h5::file_format(path) == kFormat;
 }
 
 namespace {

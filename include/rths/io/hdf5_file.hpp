@@ -56,6 +56,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 
 /// Opens an existing file read-only. Throws InputError naming the path.
 Handle open_file_read(const std::filesystem::path& path);
+/// The root attribute `format` of the HDF5 file at `path` ("rths-results", "rths-tune", ...), or
+/// "" when it is not a regular file, not HDF5, or has no such attribute.
+std::string file_format(const std::filesystem::path& path);
 
 Handle create_group(Id parent, const std::string& name);
 
