@@ -131,6 +131,7 @@ add_library(rths_core SHARED
   src/campaign/shard_merge.cpp
   src/stats/sensitivity.cpp
   src/study/objective.cpp
+  src/study/tune_constraint.cpp
   src/tune/tuner.cpp
   src/tune/tune_summary.cpp
   src/io/progress_display.cpp

@@ -88,17 +88,18 @@ TEST_CASE("one formula per statistic: describe, the objective's statistic and th
   CHECK(values.statistic({StatisticKind::kCvar, 80.0}) == Approx(9.5));  // the worst ceil(0.2·10) = 2
   CHECK(std::isnan(SampleValues(std::vector<double>{}).statistic({StatisticKind::kMax})));
   CHECK(SampleValues(std::vector<double>{}).statistic({StatisticKind::kCount}) == 0.0);
-  // The tuner's recorded statistics: over finished runs (ok and force limit), not the others.
+  // The tuner's recorded statistics: over the runs that finished ok, not those that reached the
+  // force limit (which have criteria) nor those that stopped.
   std::vector<RunRecord> runs(4);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     runs[i].criteria[3] = static_cast<double>(i + 1);
     runs[i].criteria[0] = std::numeric_limits<double>::quiet_NaN();
   }
-  runs[1].status = RunStatus::kForceLimit;
+  runs[2].status = RunStatus::kForceLimit;
   runs[3].status = RunStatus::kDiverged;
   const CriteriaStatistics s = criteria_statistics(runs);
-  CHECK(s.values[0][3] == Approx(2.0));  // mean of 1, 2, 3
-  CHECK(s.values[3][3] == 3.0);          // max
+  CHECK(s.values[0][3] == Approx(1.5));  // mean of 1 and 2 (3 reached the force limit)
+  CHECK(s.values[3][3] == 2.0);          // max
   CHECK(std::isnan(s.values[0][0]));     // J1 NaN in every run: skipped, none left
 }
 

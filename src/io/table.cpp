@@ -262,6 +262,13 @@ Cell Cell::p_value(double p) {
   return c;
 }
 
+Cell Cell::probability(double p) {
+  if (p == 0.0) return number(0.0, 0);
+  Cell c = number(p, 2);
+  c.scientific = true;
+  return c;
+}
+
 Cell Cell::integer(std::int64_t n) {
   Cell c;
   c.kind = Kind::kCount;

@@ -6,13 +6,6 @@
 namespace rths {
 namespace {
 
-Cell probability(double p) {
-  if (p == 0.0) return Cell::number(0.0, 0);  // no failure found: 0, not "below the p-value floor"
-  Cell c = Cell::number(p, 2);
-  c.scientific = true;
-  return c;
-}
-
 std::string provenance(const ReliabilityFile& f) {
   std::string events;
   for (const auto& e : f.failure) events += (events.empty() ? "" : ", ") + e;
@@ -45,7 +38,7 @@ std::vector<Table> reliability_tables(const ReliabilityFile& f) {
   const double nan = std::nan("");
   for (const auto& e : f.estimates) {
     const bool subset = e.method == "subset";
-    Cell p = probability(e.probability);
+    Cell p = Cell::probability(e.probability);
     if (subset && e.probability == 0.0 && e.level_probability.size() > 1) {
       // No failure at the last level: P_f is below that level's event's probability.
       double bound = 1.0;
@@ -53,7 +46,7 @@ std::vector<Table> reliability_tables(const ReliabilityFile& f) {
       p = Cell(fmt::format("< {:.1e}", bound));
     }
     t.rows.push_back({e.controller, e.case_label, e.motion, e.method, p,
-                      Cell::number(e.cov, 2), probability(e.ci95_low), probability(e.ci95_high),
+                      Cell::number(e.cov, 2), Cell::probability(e.ci95_low), Cell::probability(e.ci95_high),
                       Cell::integer(static_cast<std::int64_t>(e.runs)),
                       subset ? Cell::integer(e.levels) : Cell::number(nan), Cell::number(e.beta, 2)});
   }

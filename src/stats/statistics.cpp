@@ -48,7 +48,7 @@ CriteriaStatistics criteria_statistics(std::span<const RunRecord> runs) {
   for (int j = 0; j < kNumCriteria; ++j) {
     v.clear();
     for (const auto& r : runs) {
-      if (r.finished()) v.push_back(r.criteria[j]);
+      if (r.status == RunStatus::kOk) v.push_back(r.criteria[j]);
     }
     const SampleValues values(v);
     for (std::size_t k = 0; k < kRecordedStatistics; ++k) {

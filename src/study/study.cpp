@@ -755,13 +755,25 @@ TuneParameter read_tune_parameter(const Reader& r, const std::string& name, cons
   return p;
 }
 
+/// [tune] constraints: an array of "STATISTIC(QUANTITY) >= BOUND" (or <=), possibly empty.
+void read_tune_constraints(const Reader& r, const toml::value& x, TuneSpec& t) {
+  if (!x.is_array()) r.fail(x, "tune.constraints", "expected an array of strings, e.g. [\"min(force_margin) >= 0.2\"]");
+  for (const auto& c : x.as_array()) {
+    const std::string text = r.string(c, "tune.constraints");
+    std::string why;
+    const auto constraint = parse_tune_constraint(text, &why);
+    if (!constraint) r.fail(c, "tune.constraints", "'" + text + "': " + why);
+    t.constraints.push_back(*constraint);
+  }
+}
+
 /// [tune]: which controller, objective, budget, seed, validation, algorithm, parameters.
 void read_tune(const Reader& r, const toml::value& root, Study& s) {
   const toml::value* v = r.find(root, "tune");
   if (!v) return;
   r.table(*v, "tune");
   r.check_keys(*v, {"controller", "objective", "budget", "seed", "validation_samples", "algorithm", "global_share",
-                    "parameters"},
+                    "parameters", "constraints", "validation_reliability"},
                "tune");
   TuneSpec t;
   t.where = fmt::format("{}:{}", r.source(), v->location().line());
@@ -798,6 +810,10 @@ void read_tune(const Reader& r, const toml::value& root, Study& s) {
   if (const toml::value* x = r.find(*v, "global_share")) {
     t.global_share = r.number(*x, "tune.global_share");
     if (!(t.global_share > 0.0 && t.global_share < 1.0)) r.fail(*x, "tune.global_share", "expected a share in (0, 1)");
+  }
+  if (const toml::value* x = r.find(*v, "constraints")) read_tune_constraints(r, *x, t);
+  if (const toml::value* x = r.find(*v, "validation_reliability")) {
+    t.validation_reliability = r.boolean(*x, "tune.validation_reliability");
   }
   const toml::value* ps = r.find(*v, "parameters");
   if (!ps || !ps->is_table() || ps->as_table().empty()) {

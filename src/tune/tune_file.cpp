@@ -11,7 +11,8 @@ namespace rths {
 namespace {
 
 constexpr const char* kFormat = "rths-tune";
-constexpr std::int64_t kFormatVersion = 1;
+/// 2: constraints, violations, validation margins and subset simulation; 1 still reads.
+constexpr std::int64_t kFormatVersion = 2;
 constexpr const char* kStatusMeaning = "0 ok, 1 force_limit, 2 diverged, 3 error";
 
 /// statistics/<name>: rows × 9 matrices, one per recorded statistic, one row per entry of `rows`.
@@ -22,7 +23,7 @@ void write_statistics(h5::Id parent, const std::vector<const CriteriaStatistics*
     std::vector<double> m;
     for (const auto* r : rows) m.insert(m.end(), r->values[k].begin(), r->values[k].end());
     h5::write_matrix(g.id(), stat.name(), m, rows.size(), kNumCriteria, "as " + criteria_span_text(),
-                     stat.description() + " of " + criteria_span_text() + " over the finished runs");
+                     stat.description() + " of " + criteria_span_text() + " over the runs that finished ok");
   }
 }
 
@@ -37,6 +38,27 @@ std::vector<CriteriaStatistics> read_statistics(h5::Id parent, std::size_t count
     for (std::size_t r = 0; r < rows; ++r) std::copy_n(m.begin() + static_cast<long>(r * cols), cols, out[r].values[k].begin());
   }
   return out;
+}
+
+/// A validation entry's subset simulation, as attributes of its group (NaN and 0 when not run).
+void write_validation_reliability(h5::Id g, const ValidationReliability& r) {
+  h5::write_attribute(g, "failure_estimated", std::int64_t{r.estimated ? 1 : 0});
+  h5::write_attribute(g, "failure_probability", r.probability);
+  h5::write_attribute(g, "failure_cov", r.cov);
+  h5::write_attribute(g, "failure_plants", static_cast<std::int64_t>(r.plants));
+  h5::write_attribute(g, "failure_levels", static_cast<std::int64_t>(r.levels));
+  h5::write_attribute(g, "failure_converged", std::int64_t{r.converged ? 1 : 0});
+}
+
+ValidationReliability read_validation_reliability(h5::Id g) {
+  ValidationReliability r;
+  r.estimated = h5::read_int_attribute(g, "failure_estimated") != 0;
+  r.probability = h5::read_double_attribute(g, "failure_probability");
+  r.cov = h5::read_double_attribute(g, "failure_cov");
+  r.plants = static_cast<std::uint64_t>(h5::read_int_attribute(g, "failure_plants"));
+  r.levels = static_cast<std::uint32_t>(h5::read_int_attribute(g, "failure_levels"));
+  r.converged = h5::read_int_attribute(g, "failure_converged") != 0;
+  return r;
 }
 
 void write_contents(h5::Id root, const TuneFile& f) {
@@ -61,6 +83,13 @@ void write_contents(h5::Id root, const TuneFile& f) {
   h5::write_string(root, "study_text", f.study_text);
   h5::write_string_vector(root, "cases", f.cases, "case labels of the study");
   h5::write_string_vector(root, "motions", f.motions, "motion labels of the study");
+  h5::write_string_vector(root, "constraints", f.constraints, "the [tune] constraints, in order");
+  h5::write_string_vector(root, "validation_failure", f.validation_failure,
+                          "failure events of the validation's subset simulation (empty: not run)");
+  h5::write_attribute(root, "validation_samples_per_level", static_cast<std::int64_t>(f.validation_samples_per_level));
+  h5::write_attribute(root, "validation_conditional_probability", f.validation_conditional_probability);
+  h5::write_attribute(root, "validation_max_levels", static_cast<std::int64_t>(f.validation_max_levels));
+  h5::write_attribute(root, "validation_reliability_seed", static_cast<std::int64_t>(f.validation_reliability_seed));
 
   {
     h5::Handle g = h5::create_group(root, "parameters");
@@ -74,13 +103,16 @@ void write_contents(h5::Id root, const TuneFile& f) {
   {
     h5::Handle g = h5::create_group(root, "evaluations");
     const std::size_t n = f.evaluations.size(), p = f.parameter_names.size();
-    std::vector<double> x, objective;
+    const std::size_t k = f.constraints.size();
+    std::vector<double> x, objective, constraint_values, violation;
     std::vector<std::int8_t> feasible, stage;
     std::vector<std::int64_t> runs, not_ok;
     std::vector<const CriteriaStatistics*> stats;
     for (const auto& e : f.evaluations) {
       x.insert(x.end(), e.parameters.begin(), e.parameters.end());
       objective.push_back(e.objective);
+      constraint_values.insert(constraint_values.end(), e.constraint_values.begin(), e.constraint_values.end());
+      violation.push_back(e.violation);
       feasible.push_back(e.feasible ? 1 : 0);
       stage.push_back(static_cast<std::int8_t>(e.stage));
       runs.push_back(static_cast<std::int64_t>(e.runs));
@@ -89,8 +121,12 @@ void write_contents(h5::Id root, const TuneFile& f) {
     }
     h5::write_matrix(g.id(), "parameters", x, n, p, "parameter units", "evaluations x parameters (parameters/names)");
     h5::write_vector(g.id(), "objective", objective, "as the objective",
-                     "the objective over all runs (infeasible: over the finished runs, for information)");
-    h5::write_int8_vector(g.id(), "feasible", feasible, "1 if every run finished ok");
+                     "the objective over the runs that finished ok (all of them when feasible)");
+    h5::write_int8_vector(g.id(), "feasible", feasible, "1 if every run finished ok and every constraint is met");
+    h5::write_matrix(g.id(), "constraint_values", constraint_values, n, k, "as each constraint's quantity",
+                     "evaluations x constraints (/constraints): each constraint's statistic over the runs");
+    h5::write_vector(g.id(), "violation", violation, "1",
+                     "share of runs not ok + each constraint's miss in units of its bound; 0 when feasible");
     h5::write_int8_vector(g.id(), "stage", stage, "0 global, 1 local optimiser stage");
     h5::write_int64_vector(g.id(), "runs", runs, "runs of the evaluation");
     h5::write_int64_vector(g.id(), "runs_not_ok", not_ok, "runs that reached the force limit, diverged or failed");
@@ -118,13 +154,21 @@ void write_contents(h5::Id root, const TuneFile& f) {
     h5::write_attribute(g.id(), "plants", static_cast<std::int64_t>(e.plants));
     h5::write_attribute(g.id(), "plants_not_ok", static_cast<std::int64_t>(e.plants_not_ok));
     h5::write_attribute(g.id(), "plants_not_ok_upper95", e.plants_not_ok_upper95);
+    h5::write_attribute(g.id(), "violation", e.violation);
+    h5::write_vector(g.id(), "constraint_values", e.constraint_values, "as each constraint's quantity",
+                     "each constraint's statistic over the validation runs");
+    write_validation_reliability(g.id(), e.reliability);
     h5::write_vector(g.id(), "parameters", e.parameters, "parameter units", "values of parameters/names (empty for others)");
-    std::vector<double> criteria;
+    std::vector<double> criteria, force_margin, command_margin;
     std::vector<std::int8_t> status;
     for (const auto& r : e.run_records) {
       criteria.insert(criteria.end(), r.criteria.j.begin(), r.criteria.j.end());
       status.push_back(static_cast<std::int8_t>(r.status));
+      force_margin.push_back(r.force_margin);
+      command_margin.push_back(r.command_margin);
     }
+    h5::write_vector(g.id(), "force_margin", force_margin, "1", "each run's force margin (docs/model.md 9)");
+    h5::write_vector(g.id(), "command_margin", command_margin, "1", "each run's command margin (docs/model.md 9)");
     h5::write_matrix(g.id(), "criteria", criteria, e.run_records.size(), kNumCriteria, criteria_units_text(),
                      "runs x " + criteria_span_text() + "; run (case * motions + motion) * validation_samples + sample");
     h5::write_int8_vector(g.id(), "status", status, kStatusMeaning);
@@ -141,7 +185,7 @@ std::uint64_t TuneFile::infeasible_count() const {
 
 bool better_evaluation(const TuneEvaluation& a, const TuneEvaluation& b) {
   if (a.feasible != b.feasible) return a.feasible;
-  if (!a.feasible && a.runs_not_ok != b.runs_not_ok) return a.runs_not_ok < b.runs_not_ok;
+  if (!a.feasible && a.violation != b.violation) return a.violation < b.violation;
   if (std::isnan(b.objective)) return !std::isnan(a.objective);
   return a.objective < b.objective;
 }
@@ -185,6 +229,14 @@ void read_identity(h5::Id root, TuneFile& f) {
   f.study_text = h5::read_string(root, "study_text");
   f.cases = h5::read_string_vector(root, "cases");
   f.motions = h5::read_string_vector(root, "motions");
+  if (f.format_version >= 2) {
+    f.constraints = h5::read_string_vector(root, "constraints");
+    f.validation_failure = h5::read_string_vector(root, "validation_failure");
+    f.validation_samples_per_level = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_samples_per_level"));
+    f.validation_conditional_probability = h5::read_double_attribute(root, "validation_conditional_probability");
+    f.validation_max_levels = static_cast<std::uint32_t>(h5::read_int_attribute(root, "validation_max_levels"));
+    f.validation_reliability_seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "validation_reliability_seed"));
+  }
 }
 
 /// /parameters: the searched parameters, their bounds, scales and original values.
@@ -213,6 +265,16 @@ void read_evaluations(h5::Id root, TuneFile& f) {
     throw InputError("the evaluations' datasets disagree in size");
   }
   const auto stats = read_statistics(g.id(), rows);
+  const std::size_t k = f.constraints.size();
+  std::vector<double> constraint_values, violation;
+  if (f.format_version >= 2) {
+    std::size_t crows = 0, ccols = 0;
+    constraint_values = h5::read_matrix(g.id(), "constraint_values", crows, ccols);
+    violation = h5::read_vector(g.id(), "violation");
+    if (crows != rows || ccols != k || violation.size() != rows) {
+      throw InputError("the evaluations' constraint datasets disagree in size");
+    }
+  }
   for (std::size_t i = 0; i < rows; ++i) {
     TuneEvaluation e;
     e.index = static_cast<std::uint32_t>(i);
@@ -222,6 +284,13 @@ void read_evaluations(h5::Id root, TuneFile& f) {
     e.feasible = feasible[i] != 0;
     e.runs = static_cast<std::uint64_t>(runs[i]);
     e.runs_not_ok = static_cast<std::uint64_t>(not_ok[i]);
+    if (f.format_version >= 2) {
+      e.constraint_values.assign(constraint_values.begin() + static_cast<long>(i * k),
+                                 constraint_values.begin() + static_cast<long>((i + 1) * k));
+      e.violation = violation[i];
+    } else {  // version 1 had no constraints: the violation is the share of runs not ok
+      e.violation = e.runs ? static_cast<double>(e.runs_not_ok) / static_cast<double>(e.runs) : 0.0;
+    }
     e.statistics = stats[i];
     f.evaluations.push_back(std::move(e));
   }
@@ -243,10 +312,21 @@ void read_validation(h5::Id root, TuneFile& f) {
     e.plants_not_ok = static_cast<std::uint64_t>(h5::read_int_attribute(g.id(), "plants_not_ok"));
     e.plants_not_ok_upper95 = h5::read_double_attribute(g.id(), "plants_not_ok_upper95");
     e.parameters = h5::read_vector(g.id(), "parameters");
+    std::vector<double> force_margin, command_margin;
+    if (f.format_version >= 2) {
+      e.violation = h5::read_double_attribute(g.id(), "violation");
+      e.constraint_values = h5::read_vector(g.id(), "constraint_values");
+      e.reliability = read_validation_reliability(g.id());
+      force_margin = h5::read_vector(g.id(), "force_margin");
+      command_margin = h5::read_vector(g.id(), "command_margin");
+    }
     std::size_t rows = 0, cols = 0;
     const auto criteria = h5::read_matrix(g.id(), "criteria", rows, cols);
     const auto status = h5::read_int8_vector(g.id(), "status");
-    if (status.size() != rows || (rows && cols != kNumCriteria)) throw InputError("validation '" + label + "' is inconsistent");
+    if (status.size() != rows || (rows && cols != kNumCriteria) ||
+        (f.format_version >= 2 && (force_margin.size() != rows || command_margin.size() != rows))) {
+      throw InputError("validation '" + label + "' is inconsistent");
+    }
     for (std::size_t r = 0; r < rows; ++r) {
       RunRecord rec;
       if (status[r] < 0 || status[r] > static_cast<std::int8_t>(RunStatus::kError)) {
@@ -254,6 +334,9 @@ void read_validation(h5::Id root, TuneFile& f) {
       }
       rec.status = static_cast<RunStatus>(status[r]);
       std::copy_n(criteria.begin() + static_cast<long>(r * cols), cols, rec.criteria.j.begin());
+      const double nan = CriteriaStatistics::kNaN;
+      rec.force_margin = force_margin.empty() ? nan : force_margin[r];
+      rec.command_margin = command_margin.empty() ? nan : command_margin[r];
       e.run_records.push_back(std::move(rec));
     }
     e.statistics = read_statistics(g.id(), 1).front();
@@ -274,12 +357,14 @@ TuneFile TuneFile::read(const std::filesystem::path& path) {
   } catch (const InputError&) {
   }
   if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths tuning file");
-  if (h5::read_int_attribute(root, "format_version") != kFormatVersion) {
-    throw InputError("'" + path.string() + "' has tuning format version " +
-                     std::to_string(h5::read_int_attribute(root, "format_version")) + "; this rths reads version 1");
+  const std::int64_t version = h5::read_int_attribute(root, "format_version");
+  if (version < 1 || version > kFormatVersion) {
+    throw InputError("'" + path.string() + "' has tuning format version " + std::to_string(version) +
+                     "; this rths reads versions 1 and 2");
   }
   try {
     TuneFile f;
+    f.format_version = version;
     read_identity(root, f);
     read_searched_parameters(root, f);
     read_evaluations(root, f);

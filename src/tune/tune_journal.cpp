@@ -9,23 +9,24 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '1'};
-constexpr std::size_t kHeaderBytes = 8 + 16 + 2 + 8;
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '2'};
+constexpr std::size_t kHeaderBytes = 8 + 16 + 2 + 2 + 8;
 /// The recorded statistics (stats/statistic.hpp) of J1..J9, in their declared order.
 constexpr std::size_t kStatistics = kRecordedStatistics * kNumCriteria;
 
-std::string header(const std::string& hash, std::size_t parameters, std::uint64_t budget) {
+std::string header(const std::string& hash, std::size_t parameters, std::size_t constraints, std::uint64_t budget) {
   std::string h(kMagic, 8);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
   put(h, static_cast<std::uint16_t>(parameters));
+  put(h, static_cast<std::uint16_t>(constraints));
   put(h, budget);
   return h;
 }
 
-std::size_t record_bytes(std::size_t parameters) {
-  return 4 + 1 + 1 + 8 + 8 + 8 + 8 * parameters + 8 * kStatistics + 4;
+std::size_t record_bytes(std::size_t parameters, std::size_t constraints) {
+  return 4 + 1 + 1 + 8 + 8 + 8 + 8 * parameters + 8 + 8 * constraints + 8 * kStatistics + 4;
 }
 
 std::string encode(const TuneEvaluation& e) {
@@ -37,6 +38,8 @@ std::string encode(const TuneEvaluation& e) {
   put(out, e.runs_not_ok);
   put(out, e.objective);
   for (double x : e.parameters) put(out, x);
+  put(out, e.violation);
+  for (double x : e.constraint_values) put(out, x);
   for (const auto& statistic : e.statistics.values) {
     for (double v : statistic) put(out, v);
   }
@@ -47,18 +50,22 @@ std::string encode(const TuneEvaluation& e) {
 }  // namespace
 
 TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
-                         std::uint64_t budget, std::vector<TuneEvaluation>& existing) {
-  const std::string head = header(study_hash, parameters, budget);
+                         std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing) {
+  const std::string head = header(study_hash, parameters, constraints, budget);
   std::uint64_t good = 0;
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     const std::string data = journal::read_all(path);
+    if (data.size() >= 8 && data.compare(0, 7, kMagic, 7) == 0 && data.compare(0, 8, kMagic, 8) != 0) {
+      throw InputError("tuning journal '" + path.string() + "' was written by another rths version (its records "
+                       "have another layout); use --overwrite to discard it");
+    }
     if (data.size() >= kHeaderBytes) {
       if (data.compare(0, kHeaderBytes, head) != 0) {
         throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of "
                          "this study file); use --overwrite to discard it");
       }
-      const std::size_t bytes = record_bytes(parameters);
+      const std::size_t bytes = record_bytes(parameters, constraints);
       std::size_t pos = kHeaderBytes;
       while (pos + bytes <= data.size()) {
         const char* crc_at = data.data() + pos + bytes - 4;
@@ -73,6 +80,9 @@ TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& s
         e.objective = get<double>(p);
         e.parameters.resize(parameters);
         for (auto& x : e.parameters) x = get<double>(p);
+        e.violation = get<double>(p);
+        e.constraint_values.resize(constraints);
+        for (auto& x : e.constraint_values) x = get<double>(p);
         for (auto& statistic : e.statistics.values) {
           for (auto& v : statistic) v = get<double>(p);
         }

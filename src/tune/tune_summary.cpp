@@ -25,6 +25,29 @@ std::string parameters_text(const TuneFile& f, const std::vector<double>& values
   return s.empty() ? "-" : s;
 }
 
+/// "min(force_margin) = 0.23, max(J4) = 31.2": each constraint's statistic (its text up to the
+/// operator) with its value.
+std::string constraint_values_text(const TuneFile& f, const std::vector<double>& values, bool full) {
+  std::string s;
+  for (std::size_t i = 0; i < f.constraints.size() && i < values.size(); ++i) {
+    const std::string& c = f.constraints[i];
+    const std::string statistic = c.substr(0, c.find_first_of("<>"));
+    s += (s.empty() ? "" : ", ") + statistic.substr(0, statistic.find_last_not_of(' ') + 1) + " = " +
+         (full ? fmt::format("{}", values[i]) : number(values[i]).display(TableFormat::kText));
+  }
+  return s;
+}
+
+/// "failure = any of not-ok; subset simulation, 1000 plants per level, p0 = 0.1, seed 11".
+std::string validation_failure_text(const TuneFile& f) {
+  std::string events;
+  for (const auto& e : f.validation_failure) events += (events.empty() ? "" : ", ") + e;
+  return fmt::format("P_f: probability that a plant drawn from the study's distributions fails (any of {}) in any "
+                     "case and motion, by subset simulation ({} plants per level, p0 = {}, at most {} levels, seed {})",
+                     events, f.validation_samples_per_level, f.validation_conditional_probability,
+                     f.validation_max_levels, f.validation_reliability_seed);
+}
+
 }  // namespace
 
 std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
@@ -45,30 +68,59 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
   search.rows = {
       {"evaluations (global + local)", fmt::format("{} ({} + {}) of budget {}", f.evaluations.size(), global,
                                                    f.evaluations.size() - global, f.budget)},
-      {"infeasible (a run not ok)", std::to_string(f.infeasible_count())},
+      {f.constraints.empty() ? "infeasible (a run not ok)" : "infeasible (a run not ok or a constraint missed)",
+       std::to_string(f.infeasible_count())},
       {"original", parameters_text(f, f.original, full)},
       {"best", fmt::format("evaluation {}: {}", best.index, parameters_text(f, best.parameters, full))},
       {"best " + f.objective, (full ? fmt::format("{}", best.objective) : number(best.objective).display(TableFormat::kText)) +
                                   (best.feasible ? "" : " (infeasible: no feasible set found)")},
-      {"time", fmt::format("{:.1f} s", f.seconds)},
   };
+  if (!f.constraints.empty()) {
+    std::string constraints;
+    for (const auto& c : f.constraints) constraints += (constraints.empty() ? "" : "; ") + c;
+    search.rows.push_back({"constraints", constraints});
+    search.rows.push_back({"best's constraint values", constraint_values_text(f, best.constraint_values, full)});
+  }
+  search.rows.push_back({"time", fmt::format("{:.1f} s", f.seconds)});
   out.push_back(search);
 
   if (!f.validation.empty()) {
     Table v;
-    v.title = fmt::format("Validation on {} fresh plants (Monte Carlo, seed {}; no part in the search): {} over all runs; "
-                          "plants on which any run was not ok, with the exact one-sided 95 % (Clopper-Pearson) upper "
-                          "bound of their share",
-                          f.validation_samples, f.validation_seed, f.objective);
+    const bool subset = !f.validation_failure.empty();
+    v.title = fmt::format("Validation on {} fresh plants (Monte Carlo, seed {}; no part in the search): {} over the runs "
+                          "that finished ok{}; plants on which any run was not ok, with the exact one-sided 95 % "
+                          "(Clopper-Pearson) upper bound of their share{}",
+                          f.validation_samples, f.validation_seed, f.objective,
+                          f.constraints.empty() ? "" : ", the constraints' statistics over the validation runs",
+                          subset ? "; " + validation_failure_text(f) + ", with its CoV and the plants it simulated" : "");
     v.label = "tab:tune-validation";
     v.headers = {"controller", "role", "parameters", f.objective, "feasible", "runs not ok", "plants not ok",
                  "share not ok, 95 % upper bound"};
     v.latex_headers = {"controller", "role", "parameters", latex_escape(f.objective), "feasible",
                        "\\shortstack{runs\\\\not ok}", "\\shortstack{plants\\\\not ok}", "\\shortstack{95 \\% upper\\\\bound}"};
+    for (const auto& c : f.constraints) {
+      v.headers.push_back(c.substr(0, c.find_first_of("<>") - 1));
+      v.latex_headers.push_back(latex_escape(v.headers.back()));
+    }
+    if (subset) {
+      for (const char* h : {"P_f (subset)", "CoV", "plants simulated"}) v.headers.push_back(h);
+      for (const char* h : {"$P_f$", "CoV", "\\shortstack{plants\\\\simulated}"}) v.latex_headers.push_back(h);
+    }
     for (const auto& e : f.validation) {
-      v.rows.push_back({e.label, e.role, e.role == "other" ? "-" : parameters_text(f, e.parameters, full),
-                        number(e.objective), e.feasible ? "yes" : "no", Cell::integer(static_cast<std::int64_t>(e.runs_not_ok)),
-                        fmt::format("{}/{}", e.plants_not_ok, e.plants), Cell::number(e.plants_not_ok_upper95, 4)});
+      std::vector<Cell> row = {e.label, e.role, e.role == "other" ? "-" : parameters_text(f, e.parameters, full),
+                               number(e.objective), e.feasible ? "yes" : "no",
+                               Cell::integer(static_cast<std::int64_t>(e.runs_not_ok)),
+                               fmt::format("{}/{}", e.plants_not_ok, e.plants), Cell::number(e.plants_not_ok_upper95, 4)};
+      for (std::size_t i = 0; i < f.constraints.size(); ++i) {
+        row.push_back(number(i < e.constraint_values.size() ? e.constraint_values[i] : CriteriaStatistics::kNaN));
+      }
+      if (subset) {
+        const auto& r = e.reliability;
+        row.push_back(r.estimated ? Cell::probability(r.probability) : Cell::number(CriteriaStatistics::kNaN));
+        row.push_back(Cell::number(r.estimated ? r.cov : CriteriaStatistics::kNaN, 2));
+        row.push_back(Cell::integer(static_cast<std::int64_t>(r.plants)));
+      }
+      v.rows.push_back(std::move(row));
     }
     out.push_back(v);
 
@@ -81,7 +133,7 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
     if (tuned) {
       Table p;
       p.title = fmt::format("Paired comparison on the validation runs: {} against each controller (same plant, case, "
-                            "motion and noise; lower J is better; runs that did not finish are left out; mean difference with its paired-t 95 % interval)",
+                            "motion and noise; lower J is better; pairs with a run not ok are left out; mean difference with its paired-t 95 % interval)",
                             tuned->label);
       p.label = "tab:tune-paired";
       p.headers = {"against", "J", "pairs", "share tuned better", "median difference", "mean difference", "CI95 low",
@@ -92,9 +144,12 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
         if (&e == tuned || e.run_records.size() != tuned->run_records.size()) continue;
         for (const int j : objective.criteria()) {
           std::vector<double> a, b;
+          const auto ok_value = [j](const RunRecord& r) {
+            return r.status == RunStatus::kOk ? r.criteria[j] : CriteriaStatistics::kNaN;
+          };
           for (std::size_t i = 0; i < e.run_records.size(); ++i) {
-            a.push_back(tuned->run_records[i].criteria[j]);
-            b.push_back(e.run_records[i].criteria[j]);
+            a.push_back(ok_value(tuned->run_records[i]));
+            b.push_back(ok_value(e.run_records[i]));
           }
           const PairedComparison c = compare_paired(a, b);
           p.rows.push_back({e.label, fmt::format("J{}", j + 1), Cell::integer(static_cast<std::int64_t>(c.count)),

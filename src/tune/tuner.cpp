@@ -19,6 +19,8 @@
 
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
+#include "rths/reliability/engine_limit_state.hpp"
+#include "rths/reliability/subset_simulation.hpp"
 #include "rths/tune/tune_journal.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/campaign/campaign_runner.hpp"
@@ -32,8 +34,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// What the optimiser sees for an infeasible set: above any feasible objective it will meet in
-/// practice, growing with the share of runs not ok so that it still points towards feasibility.
-/// (The ranking of TuneFile::best does not rely on it: feasible sets always rank first.)
+/// practice, times 1 + the set's violation (share of runs not ok plus the constraints' misses),
+/// so that it still points towards feasibility. (The ranking of TuneFile::best does not rely on
+/// it: feasible sets always rank first.)
 constexpr double kInfeasiblePenalty = 1e9;
 
 
@@ -83,23 +86,33 @@ class RunSet {
 /// What an evaluation and a validation entry both record of a set of runs.
 struct RunsSummary {
   std::uint64_t runs = 0, runs_not_ok = 0;
-  bool feasible = false;  ///< every run ok
-  /// The objective over all runs when every one is ok, else over the finished ones (NaN if none).
+  bool feasible = false;  ///< every run ok and every constraint met
+  /// The objective over the runs that finished ok (NaN if none).
   double objective = CriteriaStatistics::kNaN;
+  std::vector<double> constraint_values;
+  double violation = 0.0;  ///< share of runs not ok + the constraints' violations
   CriteriaStatistics statistics;
 };
 
-RunsSummary summarize(const Objective& objective, const std::vector<RunRecord>& runs) {
+RunsSummary summarize(const TuneSpec& t, const std::vector<RunRecord>& runs) {
   RunsSummary s;
   s.runs = runs.size();
-  std::vector<Criteria> finished;
+  std::vector<Criteria> ok;
   for (const auto& r : runs) {
-    if (r.status != RunStatus::kOk) ++s.runs_not_ok;
-    if (r.finished()) finished.push_back(r.criteria);
+    if (r.status == RunStatus::kOk) ok.push_back(r.criteria);
+    else ++s.runs_not_ok;
   }
-  s.feasible = s.runs_not_ok == 0;
-  if (!finished.empty()) s.objective = objective.evaluate(finished);
+  if (!ok.empty()) s.objective = t.objective.evaluate(ok);
   s.statistics = criteria_statistics(runs);
+  s.feasible = s.runs_not_ok == 0;
+  s.violation = s.runs ? static_cast<double>(s.runs_not_ok) / static_cast<double>(s.runs) : 0.0;
+  for (const auto& c : t.constraints) {
+    const double value = c.value(runs);
+    const double miss = c.violation(value);
+    s.constraint_values.push_back(value);
+    s.violation += miss;
+    if (miss > 0.0) s.feasible = false;
+  }
   return s;
 }
 
@@ -109,6 +122,8 @@ void record_summary(const RunsSummary& s, Record& r) {
   r.runs_not_ok = s.runs_not_ok;
   r.feasible = s.feasible;
   r.objective = s.objective;
+  r.constraint_values = s.constraint_values;
+  r.violation = s.violation;
   r.statistics = s.statistics;
 }
 
@@ -256,7 +271,7 @@ class Search {
       auto it = seen_.find(x);
       const TuneEvaluation& e = it != seen_.end() ? evaluations_[it->second] : evaluate(x);
       if (!e.feasible || !std::isfinite(e.objective)) {
-        return kInfeasiblePenalty * (1.0 + static_cast<double>(e.runs_not_ok) / static_cast<double>(std::max<std::uint64_t>(e.runs, 1)));
+        return kInfeasiblePenalty * (1.0 + e.violation);
       }
       return e.objective;
     } catch (...) {
@@ -310,14 +325,35 @@ class Search {
   std::exception_ptr error_;
 };
 
+/// The validation's subset simulation of one entry: P_f of a plant failing in any of the
+/// campaign's cases and motions.
+ValidationReliability validation_failure_probability(const Campaign& campaign, std::uint32_t controller,
+                                                     const ReliabilitySpec& spec, tbb::task_arena& arena) {
+  ValidationReliability out;
+  EngineLimitState engine(campaign, controller, every_scenario(campaign.study()), spec.failure);
+  SubsetOptions o;
+  o.samples_per_level = spec.samples_per_level;
+  o.conditional_probability = spec.conditional_probability;
+  o.max_levels = spec.max_levels;
+  o.seed = spec.seed;
+  const SubsetResult r = arena.execute([&] { return subset_simulation(engine, o); });
+  out.estimated = true;
+  out.probability = r.probability;
+  out.cov = r.cov;
+  out.plants = r.runs;
+  out.levels = r.levels.empty() ? 0 : static_cast<std::uint32_t>(r.levels.size() - 1);
+  out.converged = r.converged;
+  return out;
+}
+
 /// One controller on the validation campaign.
-TuneValidation validate(const Campaign& campaign, std::uint32_t controller, const Objective& objective,
-                        tbb::task_arena& arena) {
+TuneValidation validate(const Campaign& campaign, std::uint32_t controller, const TuneSpec& t, tbb::task_arena& arena,
+                        bool show_progress) {
   TuneValidation v;
   const ControllerEntry& entry = campaign.study().controllers.at(controller);
   v.label = entry.label;
   arena.execute([&] { v.run_records = RunSet(campaign, controller).run(*entry.controller); });
-  record_summary(summarize(objective, v.run_records), v);
+  record_summary(summarize(t, v.run_records), v);
   const std::uint64_t samples = campaign.num_samples();
   v.plants = samples;
   std::vector<bool> bad(samples, false);
@@ -326,12 +362,22 @@ TuneValidation validate(const Campaign& campaign, std::uint32_t controller, cons
   }
   v.plants_not_ok = static_cast<std::uint64_t>(std::count(bad.begin(), bad.end(), true));
   v.plants_not_ok_upper95 = clopper_pearson_upper(v.plants_not_ok, v.plants, 0.95);
+  if (t.validation_reliability && campaign.study().reliability) {
+    if (show_progress) fmt::print(stderr, "rths: validation: probability of failure of {} by subset simulation...\n", v.label);
+    v.reliability = validation_failure_probability(campaign, controller, *campaign.study().reliability, arena);
+    if (show_progress) {
+      fmt::print(stderr, "rths: validation: {}: P_f {:.3g} (CoV {:.2f}), {} plants x {} runs\n", v.label,
+                 v.reliability.probability, v.reliability.cov, v.reliability.plants,
+                 campaign.study().cases.size() * campaign.study().motions.size());
+    }
+  }
   return v;
 }
 
 /// The original entry, the tuned one and the study's other controllers on fresh plants.
 std::vector<TuneValidation> run_validation(const Study& study, const std::vector<double>& original,
-                                           const std::vector<double>& tuned, tbb::task_arena& arena) {
+                                           const std::vector<double>& tuned, tbb::task_arena& arena,
+                                           bool show_progress) {
   const TuneSpec& t = *study.tune;
   Study v = study;
   v.seed = validation_seed(study);
@@ -340,6 +386,7 @@ std::vector<TuneValidation> run_validation(const Study& study, const std::vector
   v.perturbed_samples = t.validation_samples;
   v.saltelli_base = 0;
   v.histories = HistoryPolicy{};
+  v.reliability = validation_reliability_spec(study);
   v.tune.reset();
   ControllerEntry tuned_entry = study.controllers.at(t.controller_index);
   tuned_entry.label = tuned_label(tuned_entry.label);
@@ -349,15 +396,15 @@ std::vector<TuneValidation> run_validation(const Study& study, const std::vector
   const Campaign campaign(std::move(v));
   const auto tuned_index = static_cast<std::uint32_t>(campaign.study().controllers.size() - 1);
   std::vector<TuneValidation> out;
-  out.push_back(validate(campaign, static_cast<std::uint32_t>(t.controller_index), t.objective, arena));
+  out.push_back(validate(campaign, static_cast<std::uint32_t>(t.controller_index), t, arena, show_progress));
   out.back().role = "original";
   out.back().parameters = original;
-  out.push_back(validate(campaign, tuned_index, t.objective, arena));
+  out.push_back(validate(campaign, tuned_index, t, arena, show_progress));
   out.back().role = "tuned";
   out.back().parameters = tuned;
   for (std::uint32_t i = 0; i < tuned_index; ++i) {
     if (i == t.controller_index) continue;
-    out.push_back(validate(campaign, i, t.objective, arena));
+    out.push_back(validate(campaign, i, t, arena, show_progress));
     out.back().role = "other";
   }
   return out;
@@ -422,6 +469,15 @@ std::uint64_t validation_seed(const Study& study) {
 
 std::string tuned_label(const std::string& label) { return label + "-tuned"; }
 
+ReliabilitySpec validation_reliability_spec(const Study& study) {
+  if (study.reliability) return *study.reliability;
+  ReliabilitySpec spec;
+  spec.failure = {FailureEvent{}};  // "not-ok"
+  spec.seed = validation_seed(study);
+  spec.where = "rths tune validation";
+  return spec;
+}
+
 ControllerSpec tuned_spec(const Study& study, const std::vector<double>& values) {
   const TuneSpec& t = *study.tune;
   ControllerSpec spec = study.controllers.at(t.controller_index).spec;
@@ -437,7 +493,7 @@ TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<d
   e.parameters = values;
   const auto controller = make_controller(tuned_spec(study, values), ControllerContext{});
   const std::vector<RunRecord> records = RunSet(campaign, static_cast<std::uint32_t>(t.controller_index)).run(*controller);
-  record_summary(summarize(t.objective, records), e);
+  record_summary(summarize(t, records), e);
   return e;
 }
 
@@ -470,7 +526,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   tbb::task_arena arena(std::max(1, threads));
   const Campaign campaign(study);
   std::vector<TuneEvaluation> journaled;
-  TuneJournal journal(journal_file, study.hash(), t.parameters.size(), t.budget, journaled);
+  TuneJournal journal(journal_file, study.hash(), t.parameters.size(), t.constraints.size(), t.budget, journaled);
   if (!journaled.empty()) {
     fmt::print(stderr, "rths: resuming: {} evaluations from {}\n", journaled.size(), journal_file.string());
   }
@@ -488,8 +544,17 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   f.samples = study.num_samples();
   for (const auto& c : study.cases) f.cases.push_back(c.label);
   for (const auto& m : study.motions) f.motions.push_back(m.label);
+  for (const auto& c : t.constraints) f.constraints.push_back(c.text());
   f.validation_samples = t.validation_samples;
   f.validation_seed = validation_seed(study);
+  const ReliabilitySpec reliability = validation_reliability_spec(study);
+  if (t.validation_reliability) {
+    for (const auto& e : reliability.failure) f.validation_failure.push_back(e.text());
+    f.validation_samples_per_level = reliability.samples_per_level;
+    f.validation_conditional_probability = reliability.conditional_probability;
+    f.validation_max_levels = reliability.max_levels;
+    f.validation_reliability_seed = reliability.seed;
+  }
   f.rths_version = kVersion;
   f.git_commit = kGitCommit;
   f.created_utc = utc_now();
@@ -514,7 +579,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
     fmt::print(stderr, "rths: validating on {} fresh plants ({} controllers x {} runs)...\n", t.validation_samples,
                study.controllers.size() + 1, t.validation_samples * study.cases.size() * study.motions.size());
   }
-  f.validation = run_validation(study, f.original, best.parameters, arena);
+  f.validation = run_validation(study, f.original, best.parameters, arena, options.progress != ProgressMode::kNone);
   f.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   f.write(output);
   std::filesystem::remove(journal_file, ec);

@@ -48,6 +48,9 @@ struct Cell {
   /// "< 1e-16" (text, Markdown) or $<10^{-16}$ (LaTeX): no test statistic supports more
   /// precision than that. CSV and JSON keep the value.
   static Cell p_value(double p);
+  /// A probability of failure in scientific notation, 2 decimals ("8.4e-03"), and a plain 0 when
+  /// it is 0 (no failure found). CSV and JSON keep the value.
+  static Cell probability(double p);
   static Cell integer(std::int64_t n);
   static Cell plus_minus(double mean, double spread, int digits);
 

@@ -25,8 +25,8 @@ struct SampleStatistics {
 };
 
 /// The recorded statistics (recorded_statistics(): mean, p50, p95, max, cvar95) of every
-/// criterion over a set of runs, the finished ones pooled: what the tuning file and its journal
-/// keep per evaluation.
+/// criterion over a set of runs, the ones that finished ok pooled: what the tuning file and its
+/// journal keep per evaluation.
 struct CriteriaStatistics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   /// values[s][j]: recorded_statistics()[s] of criterion j (0 = J1).
@@ -40,8 +40,8 @@ struct CriteriaStatistics {
   }
 };
 
-/// The recorded statistics of each criterion over the runs that finished (ok or force limit),
-/// their finite values in the order given.
+/// The recorded statistics of each criterion over the runs that finished ok (the rule of every
+/// table: docs/model.md §9), their finite values in the order given.
 CriteriaStatistics criteria_statistics(std::span<const RunRecord> runs);
 
 /// Percentile p in [0, 100] of sorted values, linear interpolation between order statistics

@@ -20,6 +20,7 @@
 #include "rths/study/distribution.hpp"
 #include "rths/study/failure_event.hpp"
 #include "rths/study/objective.hpp"
+#include "rths/study/tune_constraint.hpp"
 #include "rths/study/sampler.hpp"
 
 namespace rths {
@@ -91,6 +92,12 @@ struct TuneSpec {
   std::string local_algorithm = "bobyqa";
   double global_share = 0.6;         ///< share of the budget for the global stage, (0, 1)
   std::vector<TuneParameter> parameters;
+  /// A set is feasible when every run is ok and it meets every constraint; infeasible sets rank
+  /// by their violation (TuneEvaluation::violation).
+  std::vector<TuneConstraint> constraints;
+  /// The validation also estimates each entry's probability of failure by subset simulation
+  /// (the study's [reliability] failure events and subset settings, else "not-ok" and defaults).
+  bool validation_reliability = true;
   std::string where;                 ///< "FILE:LINE" of [tune]
 
   /// "crs2+bobyqa", "direct-l", "bobyqa": the stages, as `algorithm` spells them.

@@ -20,13 +20,30 @@ struct TuneEvaluation {
   std::uint32_t index = 0;          ///< 0, 1, ... in the order the optimiser asked
   std::uint8_t stage = 0;           ///< 0 global, 1 local
   std::vector<double> parameters;   ///< in the order of TuneFile::parameter_names, their units
-  /// The objective over all runs when feasible; when not, over the finished runs (for
-  /// information: an infeasible set ranks below every feasible one whatever its value).
+  /// The objective over the runs that finished ok (all of them when feasible; for an infeasible
+  /// set for information only: it ranks below every feasible one whatever its value). NaN when
+  /// no run finished ok.
   double objective = CriteriaStatistics::kNaN;
-  bool feasible = false;            ///< every run finished ok
+  bool feasible = false;            ///< every run finished ok and every constraint is met
   std::uint64_t runs = 0;
   std::uint64_t runs_not_ok = 0;    ///< force limit, diverged or error
-  CriteriaStatistics statistics;
+  /// Each [tune] constraint's statistic over the runs (TuneConstraint::value), in their order.
+  std::vector<double> constraint_values;
+  /// How far from feasible: the share of runs not ok plus every constraint's violation
+  /// (TuneConstraint::violation); 0 exactly when feasible. Infeasible sets rank by it.
+  double violation = 0.0;
+  CriteriaStatistics statistics;    ///< over the runs that finished ok
+};
+
+/// Subset simulation of a validation entry's probability of failure over the study's plant
+/// distributions, a plant failing when any of its runs (case × motion) meets a failure event.
+struct ValidationReliability {
+  bool estimated = false;           ///< false: not asked for ([tune] validation_reliability) or an older file
+  double probability = CriteriaStatistics::kNaN;  ///< P_f; 0 when no level reached a failure
+  double cov = CriteriaStatistics::kNaN;          ///< its coefficient of variation (NaN when P_f = 0)
+  std::uint64_t plants = 0;         ///< plants simulated (each on every case and motion)
+  std::uint32_t levels = 0;         ///< subset levels beyond level 0
+  bool converged = false;           ///< a level reached the failure region
 };
 
 /// One controller on the validation plants.
@@ -34,19 +51,24 @@ struct TuneValidation {
   std::string label;                ///< the study's entry, or "<LABEL>-tuned"
   std::string role;                 ///< "original", "tuned" or "other"
   std::vector<double> parameters;   ///< original and tuned: the tuned parameters' values
-  double objective = CriteriaStatistics::kNaN;
-  bool feasible = false;
+  double objective = CriteriaStatistics::kNaN;  ///< over the runs that finished ok
+  bool feasible = false;            ///< every run ok and every constraint met, as in the search
   std::uint64_t runs = 0, runs_not_ok = 0;
+  std::vector<double> constraint_values;  ///< as TuneEvaluation's, on the validation runs
+  double violation = 0.0;
   std::uint64_t plants = 0;         ///< validation plants
   std::uint64_t plants_not_ok = 0;  ///< plants on which any run was not ok
   /// One-sided 95 % exact (Clopper–Pearson) upper bound of the share of plants not ok.
   double plants_not_ok_upper95 = CriteriaStatistics::kNaN;
-  CriteriaStatistics statistics;
+  ValidationReliability reliability;
+  CriteriaStatistics statistics;    ///< over the runs that finished ok
   /// Every run, sample-minor within (case, motion): index (case · M + motion) · V + sample.
+  /// Status, criteria and margins (the margins NaN in a version-1 file).
   std::vector<RunRecord> run_records;
 };
 
 struct TuneFile {
+  std::int64_t format_version = 2;  ///< of the file read (1: before constraints and margins)
   // Identity and settings.
   std::string study_name, study_hash, study_text;
   std::string controller;           ///< the tuned entry's label
@@ -56,7 +78,15 @@ struct TuneFile {
   double global_share = 0.0;
   std::uint64_t samples = 0;        ///< tuning plants (the study's samples)
   std::vector<std::string> cases, motions;
+  std::vector<std::string> constraints;  ///< as [tune] constraints reads back, in order
   std::uint64_t validation_samples = 0, validation_seed = 0;
+  /// The validation's subset simulation: its failure events (empty when not run), N per level,
+  /// p0, the most levels and the seed.
+  std::vector<std::string> validation_failure;
+  std::uint64_t validation_samples_per_level = 0;
+  double validation_conditional_probability = 0.0;
+  std::uint32_t validation_max_levels = 0;
+  std::uint64_t validation_reliability_seed = 0;
   std::string rths_version, git_commit, created_utc;
   // Parameters searched.
   std::vector<std::string> parameter_names;
@@ -65,7 +95,7 @@ struct TuneFile {
   // Results.
   std::vector<TuneEvaluation> evaluations;
   /// Index into evaluations of the best (lowest objective among the feasible; if none is
-  /// feasible, fewest runs not ok, then lowest objective).
+  /// feasible, the smallest violation, then the lowest objective).
   std::size_t best = 0;
   std::vector<TuneValidation> validation;
   double seconds = 0.0;             ///< wall time of the tuning (this process)
@@ -81,8 +111,8 @@ struct TuneFile {
   static bool is_tune_file(const std::filesystem::path& path);
 };
 
-/// True when a ranks above b by the rule of TuneFile::best (feasible first, then fewer runs not
-/// ok, then the lower objective).
+/// True when a ranks above b by the rule of TuneFile::best (feasible first, then the smaller
+/// violation, then the lower objective).
 bool better_evaluation(const TuneEvaluation& a, const TuneEvaluation& b);
 
 /// The position of the best evaluation by the rule of TuneFile::best (evaluations not empty).

@@ -1,9 +1,10 @@
 // The append-only journal of a tuning's evaluations ("<TUNE.h5>.journal") that makes
 // `rths tune` resumable: after a kill, the same command replays the optimiser, which asks for
 // the same parameter sets in the same order, and every evaluation found in the journal is taken
-// from it instead of simulated again. Header: magic "RTHSTUN1", study hash (16 hex digits),
-// parameter count u16, budget u64. Record: index u32, stage u8, feasible u8, runs u64, runs not
-// ok u64, objective f64, the parameters f64 × P, the statistics f64 × 5 × 9 (the recorded
+// from it instead of simulated again. Header: magic "RTHSTUN2", study hash (16 hex digits),
+// parameter count u16, constraint count u16, budget u64. Record: index u32, stage u8, feasible
+// u8, runs u64, runs not ok u64, objective f64, the parameters f64 × P, the violation f64, the
+// constraint values f64 × K, the statistics f64 × 5 × 9 (the recorded
 // statistics of stats/statistic.hpp — mean, p50, p95, max, cvar95 — of J1..J9), CRC-32 u32.
 #pragma once
 
@@ -22,10 +23,11 @@ class AppendFile;
 
 class TuneJournal {
  public:
-  /// Opens (creating) `path`; a journal of another study (or parameter count, or budget) is an
-  /// InputError. Whole records already in it are returned through `existing`; a torn tail is cut.
+  /// Opens (creating) `path`; a journal of another study (or parameter or constraint count, or
+  /// budget, or of another rths version) is an InputError. Whole records already in it are
+  /// returned through `existing`; a torn tail is cut.
   TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
-              std::uint64_t budget, std::vector<TuneEvaluation>& existing);
+              std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing);
   ~TuneJournal();
   /// Appends one evaluation and flushes it to disk (test hook points "tune-commit-K").
   void append(const TuneEvaluation& evaluation);

@@ -6,9 +6,12 @@
 // for the lowest objective over all of the study's runs of that controller (every sample, case
 // and motion), with common random numbers: every evaluation meets the same plants and the same
 // sensor noise, so that two evaluations differ by their parameters alone. A parameter set is
-// feasible only if every run finishes ok; infeasible sets rank below every feasible one. After
-// the budget, the original and the tuned parameters (and the study's other controllers) are
-// checked on fresh plants that took no part in the search.
+// feasible only if every run finishes ok and it meets every [tune] constraint (e.g.
+// "min(force_margin) >= 0.2"); infeasible sets rank below every feasible one, among themselves
+// by how far they are from feasible. After the budget, the original and the tuned parameters
+// (and the study's other controllers) are checked on fresh plants that took no part in the
+// search: the objective, the constraints, the share of plants not ok with its exact bound, and
+// the probability of failure by subset simulation.
 //
 // Deterministic: the optimiser is seeded by [tune] seed, the runs are bitwise independent of
 // threads and batches, so the same study gives the same evaluations in the same order, for any
@@ -53,6 +56,11 @@ TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<d
 
 /// The seed of the validation plants and noise: derived from the study's seed alone.
 std::uint64_t validation_seed(const Study& study);
+
+/// What the validation's subset simulation estimates and how: the study's [reliability] table
+/// (its failure events, N per level, p0, most levels and seed) or, without one, failure =
+/// "not-ok" with the table's defaults and the validation seed.
+ReliabilitySpec validation_reliability_spec(const Study& study);
 
 /// The tuned entry's specification: the study entry's, with the tuned parameters set to `values`.
 ControllerSpec tuned_spec(const Study& study, const std::vector<double>& values);
