@@ -53,7 +53,7 @@ def objective_figure(t):
     bad = ~t.feasible & np.isfinite(t.objective)
     if bad.any():
         ax.plot(n[bad], t.objective[bad], "x", markersize=4, color=style.COLORS[1],
-                label="infeasible (%d; over finished runs)" % (~t.feasible).sum(), gid="infeasible")
+                label="infeasible (%d; objective over the ok runs)" % (~t.feasible).sum(), gid="infeasible")
     best = np.where(t.feasible, t.objective, np.inf)
     running = np.minimum.accumulate(best)
     if np.isfinite(running).any():

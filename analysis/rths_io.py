@@ -77,15 +77,16 @@ class Results:
                 "stopped": int(np.count_nonzero(status >= 2))}
 
     def values(self, controller, case, motion, criterion):
-        """J values of the finished runs (NaN dropped) and the nominal run's value (or None)."""
+        """J values of the runs that finished ok (the rule of every table: runs not ok are counted
+        apart) and the nominal run's value when it finished ok (or None)."""
         j = CRITERIA.index(criterion)
         run = self.runs[(controller, case, motion)]
         col = run["J"][:, j]
-        finite = np.isfinite(col)
+        ok = np.isfinite(col) & (run["status"] == 0)
         nominal = None
-        if self.nominal.any() and finite[self.nominal].all():
+        if self.nominal.any() and ok[self.nominal].all():
             nominal = float(col[self.nominal][0])
-        return col[finite], nominal
+        return col[ok], nominal
 
 
 def _attr(f, name):

@@ -59,9 +59,14 @@ controller = "PI-P"
 objective = "p95(J4)"
 budget = 8
 validation_samples = 4
+constraints = ["min(force_margin) >= 0.2", "max(J4) <= 40"]  # the widest validation table
 [tune.parameters.kp]
 lower = 1.0
 upper = 6.0
+[reliability]
+failure = ["not-ok"]
+samples_per_level = 100
+max_levels = 2
 TOML
 # At a study's scale (1,000 plants, so p-values far below any test's precision) on the first 8 s
 # of El Centro (its first 5 s are zeros; a few seconds to run): the paired comparison must still fit the page.

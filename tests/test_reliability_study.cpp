@@ -8,10 +8,13 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tbb/task_arena.h>
 
 #include "campaign_fixture.hpp"
 #include "child_process.hpp"
 #include "rths/error.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/reliability/engine_limit_state.hpp"
 #include "rths/reliability/reliability_study.hpp"
 #include "test_util.hpp"
 
@@ -75,6 +78,53 @@ TEST_CASE("subset simulation on the engine agrees with a Monte Carlo of 20,000 r
                          .estimates[0];
   CHECK(worst.point_g < 0.0);  // three sigmas hold a failing plant when beta is below 3
   CHECK(worst.point_status == "ok");
+}
+
+TEST_CASE("a plant's limit state over every case and motion is the smallest of its single-test values") {
+  const rths::test::TempDir dir;
+  std::string text = rths::test::small_study(dir, 0);  // cases 1 and 3
+  std::ofstream(dir.path() / "second.csv") << rths::test::slurp(dir.path() / "quake.csv");
+  text.replace(text.find("motions = [\"quake.csv\"]"), 23, "motions = [\"quake.csv\", \"second.csv\"]");
+  text += "[reliability]\nfailure = [\"not-ok\", \"J4 > 30\"]\nseed = 4\n";
+  const rths::Study study = rths::Study::from_text(text, (dir.path() / "s.toml").string(), dir.path());
+  const rths::Campaign campaign(study);
+  const auto scenarios = rths::every_scenario(study);
+  REQUIRE(scenarios.size() == 4);
+  CHECK(scenarios[1].case_index == 0);
+  CHECK(scenarios[1].motion == 1);
+  CHECK(scenarios[2].case_index == 1);
+  CHECK(scenarios[2].motion == 0);
+  rths::EngineLimitState series(campaign, 0, scenarios, study.reliability->failure);
+  CHECK(series.runs_per_point() == 4);
+  const std::size_t d = series.dimension(), n = 11;  // more than one batch of lanes
+  std::vector<double> u(n * d);
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = 2.5 * std::sin(1.7 * static_cast<double>(i) + 0.3);
+  std::vector<double> g(n);
+  tbb::task_arena(2).execute([&] { series.evaluate(u, g); });
+  std::vector<double> smallest(n, std::numeric_limits<double>::infinity());
+  std::vector<double> largest(n, -std::numeric_limits<double>::infinity());
+  std::vector<int> argmin(n, -1);
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    rths::EngineLimitState single(campaign, 0, scenarios[k].case_index, scenarios[k].motion, study.reliability->failure,
+                                  scenarios[k].noise);
+    std::vector<double> gk(n);
+    tbb::task_arena(1).execute([&] { single.evaluate(u, gk); });
+    for (std::size_t i = 0; i < n; ++i) {
+      largest[i] = std::max(largest[i], gk[i]);
+      if (gk[i] < smallest[i]) {
+        smallest[i] = gk[i];
+        argmin[i] = static_cast<int>(k);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    INFO("point " << i << ": the smallest in scenario " << argmin[i] << ": " << g[i] << ", largest " << largest[i]);
+    CHECK(same_bits(g[i], smallest[i]));
+  }
+  // The scenarios differ, so the smallest is a choice: some point's value is above its minimum elsewhere.
+  std::size_t chosen = 0;
+  for (std::size_t i = 0; i < n; ++i) chosen += largest[i] > smallest[i] ? 1 : 0;
+  CHECK(chosen > 0);
 }
 
 TEST_CASE("rths reliability resumes after kill -9 to the same estimate, and rths summary reads its file") {

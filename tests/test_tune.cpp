@@ -31,7 +31,8 @@ rths::Criteria with_j(int j, double v) {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
 /// A small tuning study: 6 s of El Centro, case 1, 6 plants; PI-P's kp up to 6 reaches the
-/// actuator's force limit on some plants, so the search meets an infeasible region.
+/// actuator's force limit on some plants, so the search meets an infeasible region. Its
+/// [reliability] table keeps the validation's subset simulation small (100 plants per level).
 std::string tune_study(const rths::test::TempDir& dir, const std::string& tune_extra = "", int budget = 40) {
   std::string text = rths::test::small_study(dir, 6, 6.0);
   const auto at = text.find("cases = [1, 3]");
@@ -51,6 +52,11 @@ upper = 6.0
 lower = 20.0
 upper = 500.0
 log = true
+[reliability]
+failure = ["not-ok"]
+samples_per_level = 100
+max_levels = 2
+seed = 3
 )T",
                       budget, tune_extra);
   return text;
@@ -74,10 +80,17 @@ void require_same_path(const rths::TuneFile& a, const rths::TuneFile& b) {
     CHECK(same_bits(x.objective, y.objective));
     CHECK(x.feasible == y.feasible);
     CHECK(x.runs_not_ok == y.runs_not_ok);
+    CHECK(same_bits(x.violation, y.violation));
+    REQUIRE(x.constraint_values.size() == y.constraint_values.size());
+    for (std::size_t k = 0; k < x.constraint_values.size(); ++k) CHECK(same_bits(x.constraint_values[k], y.constraint_values[k]));
   }
   CHECK(a.best == b.best);
   REQUIRE(a.validation.size() == b.validation.size());
-  for (std::size_t i = 0; i < a.validation.size(); ++i) CHECK(same_bits(a.validation[i].objective, b.validation[i].objective));
+  for (std::size_t i = 0; i < a.validation.size(); ++i) {
+    CHECK(same_bits(a.validation[i].objective, b.validation[i].objective));
+    CHECK(same_bits(a.validation[i].reliability.probability, b.validation[i].reliability.probability));
+    CHECK(a.validation[i].reliability.plants == b.validation[i].reliability.plants);
+  }
 }
 
 }  // namespace
@@ -168,6 +181,85 @@ TEST_CASE("bad [tune] tables are refused with the key named") {
   CHECK(ok.tune->global_algorithm == "direct-l");
   CHECK(ok.tune->local_algorithm.empty());
   CHECK(ok.tune->parameters.at(0).log);
+  CHECK(ok.tune->constraints.empty());
+  CHECK(ok.tune->validation_reliability);
+
+  // Constraints: an array of STATISTIC(QUANTITY) >= or <= a number.
+  const std::string head = "[tune]\ncontroller = \"PI-P\"\nobjective = \"p95(J4)\"\nbudget = 10\n";
+  expect_error(head + "constraints = \"min(force_margin) >= 0.2\"\n" + params, "key 'tune.constraints': expected an array");
+  expect_error(head + "constraints = [\"min(force_margin) > 0.2\"]\n" + params,
+               "key 'tune.constraints': 'min(force_margin) > 0.2': expected '>=' or '<=' after 'min(force_margin)'");
+  expect_error(head + "constraints = [\"median(J4) <= 40\"]\n" + params,
+               "key 'tune.constraints': 'median(J4) <= 40': unknown statistic 'median'");
+  expect_error(head + "constraints = [\"max(J10) <= 40\"]\n" + params, "unknown quantity 'J10'");
+  expect_error(head + "constraints = [\"max(J4) <= forty\"]\n" + params, "'forty' is not a finite number");
+  expect_error(head + "constraints = [\"cvar95(force_margin) >= 0.1\"]\n" + params, "bound min(force_margin)");
+  expect_error(head + "constraints = [\"max(J4)\"]\n" + params, "expected '>=' or '<='");
+  expect_error(head + "validation_reliability = 1\n" + params, "key 'tune.validation_reliability'");
+  const auto constrained = rths::Study::from_text(
+      base + head + "constraints = [\"min(force_margin) >= 0.2\", \" max( J4 )<=40 \", \"p95(J2) <= 5\"]\n"
+                    "validation_reliability = false\n" + params,
+      "s.toml", dir.path());
+  REQUIRE(constrained.tune);
+  REQUIRE(constrained.tune->constraints.size() == 3);
+  CHECK(constrained.tune->constraints[0].text() == "min(force_margin) >= 0.2");
+  CHECK(constrained.tune->constraints[1].text() == "max(J4) <= 40");
+  CHECK(constrained.tune->constraints[2].text() == "p95(J2) <= 5");
+  CHECK(constrained.tune->constraints[0].at_least);
+  CHECK_FALSE(constrained.tune->constraints[1].at_least);
+  CHECK_FALSE(constrained.tune->validation_reliability);
+}
+
+TEST_CASE("a constraint takes criteria over the ok runs and margins over every run, and misses in units of its bound") {
+  std::vector<rths::RunRecord> runs(4);
+  for (std::size_t i = 0; i < 3; ++i) {
+    runs[i].criteria[3] = 10.0 * static_cast<double>(i + 1);  // J4 = 10, 20, 30
+    runs[i].force_margin = 0.5 - 0.1 * static_cast<double>(i);  // 0.5, 0.4, 0.3
+  }
+  runs[3].status = rths::RunStatus::kForceLimit;  // finished, with criteria, but not ok
+  runs[3].criteria[3] = 100.0;
+  runs[3].force_margin = -0.1;
+  std::string why;
+  const auto parse = [&](const char* text) {
+    const auto c = rths::parse_tune_constraint(text, &why);
+    INFO(text << ": " << why);
+    REQUIRE(c);
+    return *c;
+  };
+  const auto max_j4 = parse("max(J4) <= 40");
+  CHECK(max_j4.value(runs) == 30.0);  // not 100: that run reached the force limit
+  CHECK(max_j4.violation(30.0) == 0.0);
+  CHECK(parse("max(J4) <= 20").violation(30.0) == Approx(0.5));  // (30 - 20) / 20
+  const auto margin = parse("min(force_margin) >= 0.2");
+  CHECK(margin.value(runs) == -0.1);  // every run's margin, the stopped one's too
+  CHECK(margin.violation(-0.1) == Approx(1.5));  // (0.2 + 0.1) / 0.2
+  CHECK(margin.violation(0.2) == 0.0);
+  CHECK(parse("mean(J4) <= 0").violation(20.0) == Approx(20.0));  // a bound of 0: in the quantity's unit
+  CHECK(parse("p50(J4) >= 25").value(runs) == Approx(20.0));
+  // No ok run: a criterion's statistic cannot be taken, which is worse than any measured miss.
+  std::vector<rths::RunRecord> stopped(2);
+  for (auto& r : stopped) r.status = rths::RunStatus::kDiverged;
+  CHECK(std::isnan(max_j4.value(stopped)));
+  CHECK(max_j4.violation(max_j4.value(stopped)) == rths::TuneConstraint::kUnmeasured);
+}
+
+TEST_CASE("feasible sets rank by objective, infeasible ones below them by violation") {
+  const auto evaluation = [](bool feasible, double violation, double objective) {
+    rths::TuneEvaluation e;
+    e.feasible = feasible;
+    e.violation = violation;
+    e.objective = objective;
+    return e;
+  };
+  const auto feasible = evaluation(true, 0.0, 50.0);
+  const auto near = evaluation(false, 0.1, 5.0);  // misses a constraint by a little, excellent objective
+  const auto far = evaluation(false, 2.0, 1.0);
+  CHECK(rths::better_evaluation(feasible, near));
+  CHECK(rths::better_evaluation(near, far));  // the smaller violation first, whatever the objective
+  CHECK_FALSE(rths::better_evaluation(far, near));
+  CHECK(rths::better_evaluation(evaluation(false, 0.1, 4.0), near));  // equal violation: the objective
+  CHECK(rths::best_evaluation_index({far, near, feasible, evaluation(true, 0.0, 60.0)}) == 2);
+  CHECK(rths::best_evaluation_index({far, near}) == 1);
 }
 
 TEST_CASE("rths tune respects bounds, avoids the force-limit region, and is deterministic for any thread count") {
@@ -223,9 +315,83 @@ TEST_CASE("rths tune respects bounds, avoids the force-limit region, and is dete
   }
 }
 
+TEST_CASE("rths tune with a margin constraint keeps the margin, ranks misses by violation, and validates with P_f") {
+  rths::test::TempDir dir;
+  // First without a binding constraint ("min(force_margin) >= -10" holds for every run: a stopped
+  // run's margin is in [-2, -1]), to learn the best set's margin; then asking for more than that.
+  std::ofstream(dir.path() / "free.toml") << tune_study(dir, "constraints = [\"min(force_margin) >= -10\"]\n", 30);
+  const rths::TuneFile free = tune_in_process(rths::Study::from_file(dir.path() / "free.toml"), dir.path() / "free.tune.h5", 2);
+  REQUIRE(free.best_evaluation().feasible);
+  const double free_margin = free.best_evaluation().constraint_values.at(0);
+  double widest = free_margin;  // the largest margin an evaluated all-ok set kept
+  for (const auto& e : free.evaluations) {
+    if (e.feasible) widest = std::max(widest, e.constraint_values.at(0));
+  }
+  const double bound = 0.5 * (free_margin + widest);  // the best set misses it, some evaluated set meets it
+  INFO("unconstrained best margin " << free_margin << ", widest " << widest << ", bound " << bound);
+  REQUIRE(widest > free_margin + 1e-3);
+
+  std::ofstream(dir.path() / "kept.toml")
+      << tune_study(dir, fmt::format("constraints = [\"min(force_margin) >= {}\", \"max(J4) <= 1000\"]\n", bound), 30);
+  const rths::Study study = rths::Study::from_file(dir.path() / "kept.toml");
+  const rths::TuneFile kept = tune_in_process(study, dir.path() / "kept.tune.h5", 2);
+  CHECK(kept.constraints == std::vector<std::string>{fmt::format("min(force_margin) >= {}", bound), "max(J4) <= 1000"});
+  const auto& best = kept.best_evaluation();
+  CHECK(best.feasible);
+  CHECK(best.constraint_values.at(0) >= bound);
+  // Every evaluation: feasible exactly when every run is ok and both constraints hold; the
+  // violation is the share not ok plus the margin's miss in units of the bound.
+  std::uint64_t missed_margin_only = 0;
+  for (const auto& e : kept.evaluations) {
+    REQUIRE(e.constraint_values.size() == 2);
+    const double miss = std::max(0.0, bound - e.constraint_values[0]) / bound;
+    const double share = static_cast<double>(e.runs_not_ok) / static_cast<double>(e.runs);
+    // max(J4) is over the ok runs: unmeasured when none is ok, else within its loose bound.
+    const bool none_ok = e.runs_not_ok == e.runs;
+    CHECK(none_ok == std::isnan(e.constraint_values[1]));
+    if (!none_ok) CHECK(e.constraint_values[1] <= 1000.0);
+    const double unmeasured = none_ok ? rths::TuneConstraint::kUnmeasured : 0.0;
+    CHECK(e.violation == Approx(share + miss + unmeasured).margin(1e-12));
+    CHECK(e.feasible == (e.runs_not_ok == 0 && e.constraint_values[0] >= bound));
+    if (e.runs_not_ok == 0 && !e.feasible) ++missed_margin_only;
+    if (e.feasible) CHECK(best.objective <= e.objective);
+  }
+  CHECK(missed_margin_only > 0);  // the constraint was active: it made all-ok sets infeasible
+  // The unconstrained best point is infeasible here: the tuned set differs.
+  CHECK(best.parameters != free.best_evaluation().parameters);
+
+  // The validation: the constraints on fresh plants, and P_f by subset simulation for each entry.
+  REQUIRE(kept.validation.size() == 3);
+  CHECK(kept.validation_failure == std::vector<std::string>{"not-ok"});
+  CHECK(kept.validation_samples_per_level == 100);
+  for (const auto& v : kept.validation) {
+    INFO(v.label);
+    CHECK(v.constraint_values.size() == 2);
+    const auto& r = v.reliability;
+    CHECK(r.estimated);
+    CHECK(r.plants >= 100);
+    CHECK(r.plants <= 100 + 2 * 90);
+    if (r.probability > 0.0) CHECK(std::isfinite(r.cov));
+    else CHECK(r.bound == Approx(0.01));  // no failure in 2 levels of p0 = 0.1
+    // The margins of the validation runs are kept: the constraint's value is their minimum.
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const auto& run : v.run_records) smallest = std::min(smallest, run.force_margin);
+    CHECK(same_bits(smallest, v.constraint_values[0]));
+  }
+  const rths::TuneFile read = rths::TuneFile::read(dir.path() / "kept.tune.h5");
+  require_same_path(kept, read);
+  CHECK(same_bits(read.validation.at(1).reliability.bound, kept.validation.at(1).reliability.bound));
+
+  // validation_reliability = false: no subset simulation.
+  std::ofstream(dir.path() / "plain.toml") << tune_study(dir, "validation_reliability = false\n", 4);
+  const rths::TuneFile plain = tune_in_process(rths::Study::from_file(dir.path() / "plain.toml"), dir.path() / "plain.tune.h5", 2);
+  CHECK(plain.validation_failure.empty());
+  for (const auto& v : plain.validation) CHECK_FALSE(v.reliability.estimated);
+}
+
 TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and a kill -9 resumes to the same path") {
   rths::test::TempDir dir;
-  std::ofstream(dir.path() / "tune.toml") << tune_study(dir, "", 24);
+  std::ofstream(dir.path() / "tune.toml") << tune_study(dir, "constraints = [\"min(force_margin) >= 0.3\"]\n", 24);
   const std::string study = (dir.path() / "tune.toml").string();
   const auto ref = dir.path() / "ref.tune.h5";
   const auto best_study = dir.path() / "best.toml";
@@ -256,6 +422,14 @@ TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and 
   }
   const double recomputed = rths::Objective::parse("p95(J4)").evaluate(runs);
   CHECK(same_bits(recomputed, reference.best_evaluation().objective));
+  // The constraint's value is the smallest force margin of those runs, as the results file has them.
+  double smallest_margin = std::numeric_limits<double>::infinity();
+  for (std::uint64_t s = 0; s < results.num_samples; ++s) {
+    smallest_margin = std::min(smallest_margin, results.record(results.run_index().combination(controller, 0, 0), s).force_margin);
+  }
+  REQUIRE(reference.best_evaluation().constraint_values.size() == 1);
+  CHECK(same_bits(smallest_margin, reference.best_evaluation().constraint_values[0]));
+  CHECK(smallest_margin >= 0.3);
 
   // Kill -9 once the 7th evaluation is in the journal, and with the 5th half written (a torn
   // record, cut off on resume); each time the same command resumes to the same path.

@@ -45,6 +45,7 @@ void write_validation_reliability(h5::Id g, const ValidationReliability& r) {
   h5::write_attribute(g, "failure_estimated", std::int64_t{r.estimated ? 1 : 0});
   h5::write_attribute(g, "failure_probability", r.probability);
   h5::write_attribute(g, "failure_cov", r.cov);
+  h5::write_attribute(g, "failure_bound", r.bound);
   h5::write_attribute(g, "failure_plants", static_cast<std::int64_t>(r.plants));
   h5::write_attribute(g, "failure_levels", static_cast<std::int64_t>(r.levels));
   h5::write_attribute(g, "failure_converged", std::int64_t{r.converged ? 1 : 0});
@@ -55,6 +56,7 @@ ValidationReliability read_validation_reliability(h5::Id g) {
   r.estimated = h5::read_int_attribute(g, "failure_estimated") != 0;
   r.probability = h5::read_double_attribute(g, "failure_probability");
   r.cov = h5::read_double_attribute(g, "failure_cov");
+  r.bound = h5::read_double_attribute(g, "failure_bound");
   r.plants = static_cast<std::uint64_t>(h5::read_int_attribute(g, "failure_plants"));
   r.levels = static_cast<std::uint32_t>(h5::read_int_attribute(g, "failure_levels"));
   r.converged = h5::read_int_attribute(g, "failure_converged") != 0;

@@ -116,7 +116,9 @@ std::vector<Table> tune_tables(const TuneFile& f, TableFormat format) {
       }
       if (subset) {
         const auto& r = e.reliability;
-        row.push_back(r.estimated ? Cell::probability(r.probability) : Cell::number(CriteriaStatistics::kNaN));
+        Cell p = r.estimated ? Cell::probability(r.probability) : Cell::number(CriteriaStatistics::kNaN);
+        if (r.estimated && r.probability == 0.0 && std::isfinite(r.bound) && !full) p = Cell(fmt::format("< {:.1e}", r.bound));
+        row.push_back(p);
         row.push_back(Cell::number(r.estimated ? r.cov : CriteriaStatistics::kNaN, 2));
         row.push_back(Cell::integer(static_cast<std::int64_t>(r.plants)));
       }

@@ -343,6 +343,10 @@ ValidationReliability validation_failure_probability(const Campaign& campaign, s
   out.plants = r.runs;
   out.levels = r.levels.empty() ? 0 : static_cast<std::uint32_t>(r.levels.size() - 1);
   out.converged = r.converged;
+  if (r.probability == 0.0 && r.levels.size() > 1) {
+    out.bound = 1.0;
+    for (std::size_t j = 0; j + 1 < r.levels.size(); ++j) out.bound *= r.levels[j].conditional_probability;
+  }
   return out;
 }
 
@@ -366,9 +370,11 @@ TuneValidation validate(const Campaign& campaign, std::uint32_t controller, cons
     if (show_progress) fmt::print(stderr, "rths: validation: probability of failure of {} by subset simulation...\n", v.label);
     v.reliability = validation_failure_probability(campaign, controller, *campaign.study().reliability, arena);
     if (show_progress) {
-      fmt::print(stderr, "rths: validation: {}: P_f {:.3g} (CoV {:.2f}), {} plants x {} runs\n", v.label,
-                 v.reliability.probability, v.reliability.cov, v.reliability.plants,
-                 campaign.study().cases.size() * campaign.study().motions.size());
+      const ValidationReliability& r = v.reliability;
+      fmt::print(stderr, "rths: validation: {}: {}, {} plants x {} runs\n", v.label,
+                 r.probability > 0.0 ? fmt::format("P_f {:.3g} (CoV {:.2f})", r.probability, r.cov)
+                                     : fmt::format("no failure found, P_f < {:.1e}", r.bound),
+                 r.plants, campaign.study().cases.size() * campaign.study().motions.size());
     }
   }
   return v;

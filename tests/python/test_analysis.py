@@ -306,6 +306,19 @@ class AtScale(unittest.TestCase):
                 self.assertIn("diverged or error (no J): %d runs" % total_stopped, legend)
             style_close(fig)
 
+    def test_ecdf_lines_hold_the_ok_runs_only(self):
+        """The rule of every table: J over the runs that finished ok; force-limit runs, which have
+        J values, are not in the CDF."""
+        fig = plot_distributions.ecdf_figure(self.r, "J4")
+        lines = lines_by_gid(fig)
+        checked_limit = False
+        for (c, k, m), run in self.r.runs.items():
+            ok = np.sort(run["J"][(run["status"] == 0) & np.isfinite(run["J"][:, 3]), 3])
+            np.testing.assert_array_equal(lines["ecdf:%s:%s:%s" % (c, k, m)].get_xdata(), ok)
+            checked_limit = checked_limit or self.not_ok[(c, k, m)][0] > 0
+        self.assertTrue(checked_limit, "some combination should have force-limit runs")
+        style_close(fig)
+
     def test_a_panel_spanning_decades_gets_a_log_axis(self):
         fig = plot_distributions.box_figure(self.r, "J4")
         for ax, m in zip(fig.axes, self.r.motions):

@@ -41,6 +41,9 @@ struct ValidationReliability {
   bool estimated = false;           ///< false: not asked for ([tune] validation_reliability) or an older file
   double probability = CriteriaStatistics::kNaN;  ///< P_f; 0 when no level reached a failure
   double cov = CriteriaStatistics::kNaN;          ///< its coefficient of variation (NaN when P_f = 0)
+  /// When P_f = 0: the estimated probability of the last level's event, which holds the
+  /// failure region (P_f is below it, as far as subset simulation can tell); else NaN.
+  double bound = CriteriaStatistics::kNaN;
   std::uint64_t plants = 0;         ///< plants simulated (each on every case and motion)
   std::uint32_t levels = 0;         ///< subset levels beyond level 0
   bool converged = false;           ///< a level reached the failure region
