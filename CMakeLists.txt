@@ -15,6 +15,7 @@ option(RTHS_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(RTHS_WITH_MPI "Distribute `rths run` over MPI ranks when MPI is found" ON)
 option(RTHS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RTHS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(RTHS_WITH_PYTHON "Build the Python module (pybind11) when pybind11 is found" ON)
 
 if(RTHS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -80,6 +81,7 @@ add_library(rths_core SHARED
   src/util/interruption.cpp
   src/util/huge_page_allocator.cpp
   src/util/utc_time.cpp
+  src/util/toml_text.cpp
   src/io/data_paths.cpp
   src/io/mat_file_check.cpp
   src/io/mat_matrices.cpp
@@ -144,6 +146,7 @@ add_library(rths_core SHARED
   src/reliability/subset_simulation.cpp
   src/reliability/design_point.cpp
   src/reliability/worst_case.cpp
+  src/api/engine.cpp
   src/reliability/engine_limit_state.cpp
   src/reliability/reliability_file.cpp
   src/reliability/reliability_study.cpp
@@ -264,6 +267,38 @@ if(RTHS_BUILD_BENCHMARKS)
     target_link_libraries(${name} PRIVATE rths_core fmt::fmt)
     target_compile_options(${name} PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -Wno-psabi ${flags})
   endforeach()
+endif()
+
+# The Python module: rths._rths (src/python/module.cpp) and the package around it (python/rths),
+# importable from the build tree with PYTHONPATH=build/python. Debian's Python (python3-dev,
+# python3-numpy, python3-pandas): the interpreter the analysis scripts use too.
+set(RTHS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with h5py, numpy, pandas and matplotlib")
+if(RTHS_WITH_PYTHON AND NOT RTHS_SANITIZE AND EXISTS ${RTHS_PYTHON})
+  set(Python_EXECUTABLE ${RTHS_PYTHON})
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  message(STATUS "rths: Python module for ${RTHS_PYTHON} (pybind11 ${pybind11_VERSION})")
+  pybind11_add_module(rths_python MODULE NO_EXTRAS src/python/module.cpp)
+  target_link_libraries(rths_python PRIVATE rths_core toml11::toml11 fmt::fmt)
+  target_include_directories(rths_python PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(rths_python PRIVATE ${RTHS_WARNINGS})
+  set(RTHS_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+      "Where cmake --install puts the Python package rths (relative to the prefix)")
+  set_target_properties(rths_python PROPERTIES OUTPUT_NAME _rths
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/rths
+                        INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
+  file(GLOB RTHS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/rths/*.py ${CMAKE_SOURCE_DIR}/python/rths/*.pyi
+       ${CMAKE_SOURCE_DIR}/python/rths/py.typed)
+  foreach(f IN LISTS RTHS_PYTHON_SOURCES)
+    get_filename_component(name ${f} NAME)
+    configure_file(${f} ${CMAKE_BINARY_DIR}/python/rths/${name} COPYONLY)
+  endforeach()
+  install(TARGETS rths_python LIBRARY DESTINATION ${RTHS_PYTHON_INSTALL_DIR}/rths)
+  install(FILES ${RTHS_PYTHON_SOURCES} DESTINATION ${RTHS_PYTHON_INSTALL_DIR}/rths)
+else()
+  message(STATUS "rths: built without the Python module (needs pybind11-dev and ${RTHS_PYTHON})")
 endif()
 
 if(RTHS_BUILD_TESTS)

@@ -100,7 +100,6 @@ if(MPI_C_FOUND)
 endif()
 
 # The analysis scripts, with Debian's Python 3 (python3-h5py, python3-numpy, python3-matplotlib).
-set(RTHS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with h5py, numpy and matplotlib")
 execute_process(COMMAND ${RTHS_PYTHON} -c "import h5py, numpy, matplotlib" RESULT_VARIABLE RTHS_PYTHON_MISSING
                 OUTPUT_QUIET ERROR_QUIET)
 if(RTHS_PYTHON_MISSING EQUAL 0)
@@ -116,6 +115,21 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
                        PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 12)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
+endif()
+
+# The Python module (pytest), run from the build tree.
+if(TARGET rths_python)
+  execute_process(COMMAND ${RTHS_PYTHON} -c "import pytest, pandas, h5py" RESULT_VARIABLE RTHS_PYTEST_MISSING
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(RTHS_PYTEST_MISSING EQUAL 0)
+    add_test(NAME "the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
+             COMMAND ${RTHS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+    set_tests_properties("the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
+                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
+                         TIMEOUT 600 LABELS no-sanitizer COST 10)
+  else()
+    message(WARNING "rths: ${RTHS_PYTHON} lacks pytest, pandas or h5py: the Python module's tests are skipped")
+  endif()
 endif()
 
 # The repository's own specification (docs/model.md) is what code and docs cite; README is a user's page.

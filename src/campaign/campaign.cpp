@@ -81,11 +81,13 @@ PlantParameters Campaign::plant_at(std::span<const double> unit) const {
 
 std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_index, std::uint32_t case_index,
                                                    std::uint32_t motion, std::span<const PlantParameters> plants,
-                                                   const NoiseKey& noise) const {
+                                                   const NoiseKey& noise, bool record_history) const {
   const auto& entry = study_.controllers.at(controller_index);
   const Controller& c = controller(controller_index);
   SimulationOptions o = options(RunKey{0, controller_index, case_index, motion}, false);
   o.noise_key = noise;
+  SimulationOptions with_history = o;
+  with_history.record_history = true;
   std::vector<PlantParameters> with_gain(plants.begin(), plants.end());
   if (entry.plant_gain) {
     for (auto& p : with_gain) p.command_gain = *entry.plant_gain;
@@ -94,7 +96,7 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
   std::vector<SimulationResult> out;
   const auto alone = [&](const PlantParameters& p) {
     try {
-      return simulate(*scene, p, c, o);
+      return simulate(*scene, p, c, record_history ? with_history : o);
     } catch (const std::exception& e) {  // e.g. a plant that is not physical
       SimulationResult r;
       r.status = RunStatus::kError;
@@ -107,7 +109,7 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
   for (std::size_t start = 0; start < with_gain.size(); start += kBatchLanes) {
     const std::size_t count = std::min<std::size_t>(kBatchLanes, with_gain.size() - start);
     const std::span<const PlantParameters> part(with_gain.data() + start, count);
-    if (count == 1 || !has_batched_form(c)) {
+    if (count == 1 || record_history || !has_batched_form(c)) {
       for (const auto& p : part) out.push_back(alone(p));
       continue;
     }

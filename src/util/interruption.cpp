@@ -29,6 +29,13 @@ void install_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+void request(int signal) {
+  int none = 0;
+  g_signal.compare_exchange_strong(none, signal);
+}
+
+void clear() { g_signal.store(0); }
+
 bool requested() { return g_signal.load(std::memory_order_relaxed) != 0; }
 
 int signal_number() { return g_signal.load(std::memory_order_relaxed); }

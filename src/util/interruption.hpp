@@ -11,7 +11,15 @@ namespace rths::interruption {
 /// user who presses Ctrl-C twice is never ignored.
 void install_handlers();
 
-/// True once SIGINT or SIGTERM arrived after install_handlers().
+/// Records `signal` as if it had arrived: for a host that keeps its own handlers (the Python
+/// module, whose interpreter owns SIGINT) and passes the interruption on.
+void request(int signal);
+
+/// Forgets a recorded signal, so that the next long command runs (the Python module, after it
+/// raised KeyboardInterrupt).
+void clear();
+
+/// True once SIGINT or SIGTERM arrived after install_handlers() (or request()).
 bool requested();
 
 /// The signal that arrived (SIGINT or SIGTERM), 0 if none.

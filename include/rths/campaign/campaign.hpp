@@ -84,10 +84,12 @@ class Campaign {
   /// Runs plants that are not the study's samples — up to kBatchLanes of them together in the
   /// batched kernel — for entry `controller` (its settings apply: fidelity, tracking signal,
   /// plant gain) on (case, motion), all with the sensor noise of `noise`: how `rths
-  /// reliability` evaluates the points its estimators ask for. Each result equals the run of
-  /// that plant alone, bitwise.
+  /// reliability` evaluates the points its estimators ask for, and the Python and MATLAB
+  /// interfaces run theirs. Each result equals the run of that plant alone, bitwise; with
+  /// `record_history` each is run alone and keeps its time histories.
   std::vector<SimulationResult> run_plants(std::uint32_t controller, std::uint32_t case_index, std::uint32_t motion,
-                                           std::span<const PlantParameters> plants, const NoiseKey& noise) const;
+                                           std::span<const PlantParameters> plants, const NoiseKey& noise,
+                                           bool record_history = false) const;
   /// The values of the study's parameters in `plant` (as parameter_values for a sample).
   std::vector<double> parameter_values_of(const PlantParameters& plant) const;
   /// The plant whose varying parameters (Study::varying_parameters, in order) are the

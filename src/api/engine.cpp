@@ -1,0 +1,242 @@
+#include "rths/api/engine.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/core.h>
+#include <limits>
+#include <list>
+#include <mutex>
+#include <thread>
+#include <variant>
+
+#include "rths/campaign/campaign.hpp"
+#include "rths/error.hpp"
+#include "rths/plant/plant_parameter_schema.hpp"
+#include "rths/simulation/lanes.hpp"
+#include "rths/study/study.hpp"
+#include "util/interruption.hpp"
+#include "util/test_hooks.hpp"
+#include "util/toml_text.hpp"
+
+namespace rths::api {
+namespace {
+
+constexpr std::uint32_t kOnly = 0;  // the study's one controller, case and motion
+
+std::string toml_value(const ControllerParameters::Value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return toml_double(*d);
+  if (const auto* i = std::get_if<long long>(&v)) return std::to_string(*i);
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return toml_string(std::get<std::string>(v));
+}
+
+/// A case number as an integer (the reader checks it is 1..4), anything else as a case file.
+std::string case_value(const std::string& c) {
+  const bool number = !c.empty() && c.size() < 10 && std::all_of(c.begin(), c.end(), [](char d) { return d >= '0' && d <= '9'; });
+  return number ? c : toml_string(c);
+}
+
+/// The study the settings describe (a type or plug-in entry; a study file's entry is copied in
+/// after reading).
+std::string settings_as_study(const RunSettings& s, const std::string& label) {
+  std::string text = fmt::format(
+      "name = \"api\"\nsamples = 0\ncases = [{}]\nmotions = [{}]\nintensity = {}\nfidelity = {}\n"
+      "tracking_signal = {}\noutput = \"api.h5\"\n[controllers.{}]\n",
+      case_value(s.case_name), toml_string(s.motion), toml_double(s.intensity), toml_string(s.fidelity),
+      toml_string(s.tracking_signal), toml_key(label));
+  const ControllerChoice& c = s.controller;
+  if (!c.study.empty()) return text + "type = \"pi-p\"  # replaced by the study file's entry\n";
+  if (!c.plugin.empty()) text += "plugin = " + toml_string(std::filesystem::absolute(c.plugin).string()) + "\n";
+  else text += "type = " + toml_string(c.type) + "\n";
+  for (const auto& [name, value] : c.parameters) text += toml_key(name) + " = " + toml_value(value) + "\n";
+  return text;
+}
+
+std::string choice_label(const ControllerChoice& c) {
+  const int given = (c.type.empty() ? 0 : 1) + (c.plugin.empty() ? 0 : 1) + (c.study.empty() ? 0 : 1);
+  if (given != 1) {
+    throw InputError("controller: give exactly one of a type (\"pi-p\", \"smc\", ...), a plug-in (\"plugin\": "
+                     "\"lib.so\") or a study file's entry (\"study\": \"s.toml\", \"label\": \"PI-P\")");
+  }
+  if (!c.study.empty()) {
+    if (c.label.empty()) throw InputError("controller: a study file's entry needs its label (\"label\": \"...\")");
+    if (!c.parameters.empty()) {
+      throw InputError("controller: a study file's entry takes its parameters from the study; edit the study instead");
+    }
+    return c.label;
+  }
+  return c.plugin.empty() ? c.type : c.plugin.stem().string();
+}
+
+/// The settings' study, read by the study reader; its messages lose the position in a text the
+/// user never wrote ("rths settings:12: key 'controllers.smc.lamda': ..." → "key ...").
+Study read_settings(const std::string& text) {
+  constexpr const char* kSource = "rths settings";
+  try {
+    return Study::from_text(text, kSource, std::filesystem::current_path());
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    const std::string quoted = "study file '" + std::string(kSource) + "': ";
+    if (message.rfind(quoted, 0) == 0) message = message.substr(quoted.size());
+    if (message.rfind(kSource, 0) == 0) {
+      const auto colon = message.find(": ", std::string(kSource).size());
+      if (colon != std::string::npos) message = message.substr(colon + 2);
+    }
+    throw InputError(message);
+  }
+}
+
+}  // namespace
+
+std::vector<Output> parse_outputs(const std::vector<std::string>& names) {
+  if (names.empty()) throw InputError("outputs: expected at least one of " + run_quantity_names_text() + " or status");
+  std::vector<Output> out;
+  for (const auto& n : names) {
+    Output o;
+    o.name = n;
+    if (n != "status") {
+      o.quantity = parse_run_quantity(n);
+      if (!o.quantity) throw InputError("outputs: '" + n + "' is not " + run_quantity_names_text() + " or status");
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+double output_value(const Output& output, const RunRecord& run) {
+  if (!output.quantity) return static_cast<double>(static_cast<int>(run.status));
+  return output.quantity->of(run);
+}
+
+Engine::Engine(const RunSettings& settings) : plant_gain_(settings.plant_gain) {
+  label_ = choice_label(settings.controller);
+  text_ = settings_as_study(settings, label_);
+  Study study = read_settings(text_);
+  if (!settings.controller.study.empty()) {
+    const Study source = Study::from_file(settings.controller.study);
+    std::string labels;
+    bool found = false;
+    for (const auto& e : source.controllers) {
+      if (e.label == settings.controller.label) {
+        study.controllers.front() = e;
+        found = true;
+      }
+      labels += (labels.empty() ? "" : ", ") + e.label;
+    }
+    if (!found) {
+      throw InputError("controller: study '" + settings.controller.study.string() + "' has no entry '" +
+                       settings.controller.label + "'; its entries are " + labels);
+    }
+  }
+  campaign_ = std::make_unique<Campaign>(std::move(study));
+}
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+
+const std::string& Engine::controller_label() const { return label_; }
+const std::string& Engine::study_text() const { return text_; }
+
+PlantParameters Engine::plant(std::span<const std::pair<std::string, double>> values) const {
+  PlantParameters p;
+  if (plant_gain_) p.command_gain = *plant_gain_;
+  std::string why;
+  for (const auto& [name, value] : values) {
+    const PlantParameterInfo* info = find_plant_parameter(name);
+    if (!info) throw InputError("plant: unknown parameter '" + name + "'; expected " + plant_parameter_names());
+    if (!info->IsValidValue(value, &why)) throw InputError("plant: " + name + ": " + why);
+    info->set_in(p, value);
+  }
+  if (!p.IsValid(&why)) throw InputError("plant: " + why);
+  return p;
+}
+
+SimulationResult Engine::simulate(const PlantParameters& plant, std::uint64_t seed, bool history) const {
+  const NoiseKey noise{seed, 0};
+  return campaign_->run_plants(kOnly, kOnly, kOnly, std::span<const PlantParameters>(&plant, 1), noise, history).front();
+}
+
+std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows, const std::vector<std::string>& parameters,
+                                     const std::vector<Output>& outputs, std::uint64_t seed, int threads,
+                                     const std::atomic<bool>* cancel) const {
+  const std::size_t d = parameters.size();
+  if (x.size() != rows * d) {
+    throw InputError(fmt::format("X: {} values for {} rows of {} parameters", x.size(), rows, d));
+  }
+  std::vector<const PlantParameterInfo*> info;
+  for (const auto& name : parameters) {
+    info.push_back(find_plant_parameter(name));
+    if (!info.back()) throw InputError("parameters: unknown parameter '" + name + "'; expected " + plant_parameter_names());
+    for (std::size_t k = 0; k + 1 < info.size(); ++k) {
+      if (info[k] == info.back()) throw InputError("parameters: '" + name + "' is given twice");
+    }
+  }
+  // Rows whose plant is not physical become error runs, as in a campaign.
+  std::vector<PlantParameters> plants(rows);
+  std::vector<std::string> invalid(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (plant_gain_) plants[i].command_gain = *plant_gain_;
+    for (std::size_t k = 0; k < d; ++k) {
+      std::string why;
+      const double v = x[i * d + k];
+      if (invalid[i].empty() && !info[k]->IsValidValue(v, &why)) invalid[i] = parameters[k] + ": " + why;
+      info[k]->set_in(plants[i], v);
+    }
+  }
+  const NoiseKey noise{seed, 0};
+  std::vector<double> out(rows * outputs.size(), std::numeric_limits<double>::quiet_NaN());
+  const std::size_t chunks = (rows + kBatchLanes - 1) / kBatchLanes;
+  tbb::task_arena arena(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+      if ((cancel && cancel->load(std::memory_order_relaxed)) || interruption::requested()) return;
+      const std::size_t first = c * kBatchLanes, count = std::min<std::size_t>(kBatchLanes, rows - first);
+      const auto runs = campaign_->run_plants(kOnly, kOnly, kOnly,
+                                              std::span<const PlantParameters>(plants.data() + first, count), noise);
+      for (std::size_t i = 0; i < count; ++i) {
+        RunRecord r = runs[i];
+        if (!invalid[first + i].empty()) {  // the loop may also refuse it; say which parameter
+          r.status = RunStatus::kError;
+          for (auto& j : r.criteria.j) j = std::numeric_limits<double>::quiet_NaN();
+        }
+        for (std::size_t k = 0; k < outputs.size(); ++k) out[(first + i) * outputs.size() + k] = output_value(outputs[k], r);
+      }
+      if (c == 0) test_hooks::hold_point("evaluate-chunk-1");  // tests interrupt a running evaluate here
+    });
+  });
+  if ((cancel && cancel->load()) || interruption::requested()) throw Cancelled{};
+  return out;
+}
+
+std::shared_ptr<const Engine> shared_engine(const RunSettings& settings) {
+  static std::mutex mutex;
+  static std::list<std::pair<std::string, std::shared_ptr<const Engine>>> cache;  // most recent first
+  constexpr std::size_t kCapacity = 16;
+  const ControllerChoice& c = settings.controller;
+  std::string key = settings_as_study(settings, choice_label(c));
+  std::error_code ec;
+  for (const auto* file : {&c.plugin, &c.study}) {
+    if (file->empty()) continue;
+    const auto when = std::filesystem::last_write_time(*file, ec);
+    key += "\n# " + std::filesystem::absolute(*file).string() + " " +
+           std::to_string(ec ? 0 : static_cast<long long>(when.time_since_epoch().count())) + " " + c.label;
+  }
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = cache.begin(); it != cache.end(); ++it) {
+      if (it->first != key) continue;
+      cache.splice(cache.begin(), cache, it);
+      return cache.front().second;
+    }
+  }
+  auto engine = std::make_shared<const Engine>(settings);  // outside the lock: it may take a while
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace_front(key, engine);
+  if (cache.size() > kCapacity) cache.pop_back();
+  return engine;
+}
+
+}  // namespace rths::api

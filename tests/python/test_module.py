@@ -1,0 +1,279 @@
+"""The Python module rths (pytest): the same bits as the command line for the same runs, the
+checks and messages of bad arguments, the GIL released during engine calls, and Ctrl-C (SIGINT
+sent at a held point of progress, never after a sleep) leaving a study resumable.
+
+Run by ctest with PYTHONPATH=build/python and RTHS_EXECUTABLE=build/rths.
+"""
+
+import json
+import math
+import os
+import signal
+import struct
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+
+import rths
+
+RTHS = os.environ.get("RTHS_EXECUTABLE", "rths")
+
+
+def bits(x):
+    return struct.pack("<d", float(x))
+
+
+def cli_simulate(*args):
+    out = subprocess.run([RTHS, "simulate", "--format", "json", *args], check=False, capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def wait_for(path, process, what):
+    """Waits on progress: until `path` exists (the process reached its held point) or it ended."""
+    while not os.path.exists(path):
+        if process.poll() is not None:
+            raise AssertionError("%s ended (%s) before %s:\n%s" % (process.args, process.returncode, what,
+                                                                     process.stderr.read()))
+        time.sleep(0.02)
+
+
+@pytest.fixture(scope="module")
+def quake(tmp_path_factory):
+    """The first 8 s of El Centro: runs of a few milliseconds."""
+    d = tmp_path_factory.mktemp("quake")
+    data = os.path.join(os.path.dirname(RTHS), "..", "data", "benchmark", "el_centro_1940.csv")
+    if not os.path.exists(data):
+        data = os.path.join(os.path.dirname(__file__), "..", "..", "data", "benchmark", "el_centro_1940.csv")
+    lines = open(data).read().splitlines()
+    path = d / "quake8.csv"
+    path.write_text("\n".join([lines[0]] + [l for l in lines[1:] if float(l.split(",")[0]) <= 8.0]) + "\n")
+    return str(path)
+
+
+def test_simulate_gives_the_command_lines_bits():
+    r = rths.simulate(controller="smc", case=2, motion="kobe", plant={"a3": 2.1}, params={"lambda": 150}, seed=3)
+    cli = cli_simulate("--controller", "smc", "--case", "2", "--motion", "kobe", "--a3", "2.1", "--param",
+                       "lambda=150", "--seed", "3")
+    assert r.status == cli["status"] == "ok"
+    for j in range(1, 10):
+        assert bits(r.criteria["J%d" % j]) == bits(cli["J%d" % j]), "J%d" % j
+    assert r.plant["a3"] == 2.1 and r.plant["ke"] == cli["ke"]
+    assert r.history is None
+    assert "smc" in repr(r)
+
+
+def test_history_views_the_engines_buffers_and_outlives_the_result(quake):
+    r = rths.simulate(controller="pi-p", motion=quake, history=True)
+    h = r.history
+    assert set(["t_s", "x1_m", "x_m_m", "f_m_N", "y_gc_m"]) <= set(h)
+    assert h["t_s"].shape == (r.ticks,)
+    assert not h["x_m_m"].flags.writeable and not h["x_m_m"].flags.owndata  # a view, not a copy
+    x = h["x_m_m"]
+    expected = x.copy()
+    del r, h
+    again = rths.simulate(controller="pi-p", motion=quake, history=True)
+    np.testing.assert_array_equal(x, expected)  # still valid: the array holds the result
+    np.testing.assert_array_equal(again.history["x_m_m"], expected)
+    # Histories do not change the run: the same criteria as without.
+    plain = rths.simulate(controller="pi-p", motion=quake)
+    assert [bits(v) for v in plain.criteria.values()] == [bits(v) for v in again.criteria.values()]
+
+
+def test_evaluate_rows_equal_simulate_bit_for_bit_for_any_thread_count(quake):
+    rng = np.random.default_rng(7)
+    X = np.column_stack([rng.normal(3.3, 1.3, 21), rng.normal(1.19e6, 5e4, 21)])
+    X[5, 1] = -1.0e6  # ke must be > 0: an error row, not an exception
+    outputs = ["J2", "J4", "force_margin", "status"]
+    Y2 = rths.evaluate(X, ["a3", "ke"], controller={"type": "smc", "lambda": 120}, case=3, motion=quake,
+                       outputs=outputs, threads=2)
+    Y1 = rths.evaluate(X, ["a3", "ke"], controller="smc", params={"lambda": 120}, case=3, motion=quake,
+                       outputs=outputs, threads=1)
+    assert Y2.shape == (21, 4) and Y2.dtype == np.float64
+    assert Y2.tobytes() == Y1.tobytes()
+    for i in (0, 7, 20):
+        r = rths.simulate(controller="smc", params={"lambda": 120}, case=3, motion=quake,
+                          plant={"a3": X[i, 0], "ke": X[i, 1]})
+        assert [bits(Y2[i, 0]), bits(Y2[i, 1]), bits(Y2[i, 2])] == \
+               [bits(r.criteria["J2"]), bits(r.criteria["J4"]), bits(r.force_margin)]
+        assert Y2[i, 3] == 0.0
+    assert Y2[5, 3] == 3.0 and math.isnan(Y2[5, 1])
+    # Integer arrays are numbers too.
+    Yi = rths.evaluate(np.array([[1, 2]]), ["a3", "ke"], controller="pi-p", motion=quake, outputs=["status"])
+    assert Yi.shape == (1, 1)
+
+
+def test_a_study_file_entry_is_a_controller(tmp_path, quake):
+    study = tmp_path / "s.toml"
+    study.write_text('name = "s"\nsamples = 1\nmotions = ["%s"]\n[controllers.soft]\ntype = "pi-p"\nkp = 1.5\n' % quake)
+    a = rths.simulate(controller={"study": str(study), "label": "soft"}, motion=quake)
+    b = rths.simulate(controller="pi-p", params={"kp": 1.5}, motion=quake)
+    assert bits(a.criteria["J4"]) == bits(b.criteria["J4"])
+    with pytest.raises(rths.InputError, match="has no entry 'hard'; its entries are soft"):
+        rths.simulate(controller={"study": str(study), "label": "hard"})
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: rths.simulate(controller="pid"), "unknown controller type 'pid'"),
+    (lambda: rths.simulate(controller="smc", params={"lamda": 2.0}), "unknown parameter 'lamda'"),
+    (lambda: rths.simulate(controller="pi-p", params={"kp": "fast"}), "kp"),
+    (lambda: rths.simulate(controller="pi-p", plant={"a4": 1.0}), "plant: unknown parameter 'a4'"),
+    (lambda: rths.simulate(controller="pi-p", plant={"ke": -1.0}), "plant: ke"),
+    (lambda: rths.simulate(controller="pi-p", case=7), "unknown benchmark case 7"),
+    (lambda: rths.simulate(controller=3), "controller: expected a type name"),
+    (lambda: rths.evaluate(np.zeros(3), ["a3"], controller="pi-p"), "X: expected a 2-D array"),
+    (lambda: rths.evaluate(np.zeros((2, 3)), ["a3", "ke"], controller="pi-p"), "X: 3 columns for 2 parameters"),
+    (lambda: rths.evaluate(np.zeros((2, 1), dtype=complex), ["a3"], controller="pi-p"), "X: expected real numbers"),
+    (lambda: rths.evaluate(np.array([["a"], ["b"]]), ["a3"], controller="pi-p"), "X: expected real numbers"),
+    (lambda: rths.evaluate(np.zeros((2, 1)), ["a33"], controller="pi-p"), "parameters: unknown parameter 'a33'"),
+    (lambda: rths.evaluate(np.zeros((2, 1)), ["a3"], controller="pi-p", outputs=["J10"]), "outputs: 'J10'"),
+    (lambda: rths.evaluate(np.zeros((2, 1)), ["a3"], controller="pi-p", threads=-1), "threads"),
+])
+def test_bad_arguments_raise_input_error_naming_the_argument(call, message):
+    with pytest.raises(rths.InputError, match=message) as e:
+        call()
+    assert isinstance(e.value, ValueError)
+
+
+def study_keys(quake, output):
+    return {"name": "py", "seed": 4, "samples": 6, "cases": [1, 3], "motions": [quake], "output": output,
+            "controllers": {"PI-P": {"type": "pi-p"}, "SMC": {"type": "smc"}}}
+
+
+def test_a_study_runs_to_the_results_file_rths_run_writes(tmp_path, quake):
+    # The same study by the command line and by Python: the same runs, bit for bit.
+    keys = study_keys(quake, str(tmp_path / "py.h5"))
+    study = rths.Study(keys)
+    assert study.num_runs == 7 * 2 * 2
+    summary = study.run(threads=2, progress=False)
+    assert summary["complete"] and summary["runs"] == 28 and summary["runs_done_now"] == 28
+    (tmp_path / "cli.toml").write_text(study.text.replace(str(tmp_path / "py.h5"), str(tmp_path / "cli.h5")))
+    subprocess.run([RTHS, "run", str(tmp_path / "cli.toml"), "--progress", "none"], check=True)
+    with h5py.File(tmp_path / "py.h5") as a, h5py.File(tmp_path / "cli.h5") as b:
+        for c in ("PI-P", "SMC"):
+            for k in ("case1", "case3"):
+                group = "runs/%s/%s/quake8" % (c, k)
+                assert a[group + "/J"][()].tobytes() == b[group + "/J"][()].tobytes()
+    # read_results: one row per run, the columns of rths export, the file's doubles.
+    df = rths.read_results(tmp_path / "py.h5")
+    assert len(df) == 28
+    assert list(df.columns[:4]) == ["sample", "controller", "case", "motion"]
+    with h5py.File(tmp_path / "py.h5") as f:
+        j4 = f["runs/SMC/case3/quake8/J"][:, 3]
+    rows = df[(df.controller == "SMC") & (df.case == "3")].sort_values("sample")
+    assert rows["J4"].to_numpy().tobytes() == j4.tobytes()
+    export = subprocess.run([RTHS, "export", str(tmp_path / "py.h5")], check=True, capture_output=True, text=True).stdout
+    assert export.splitlines()[0].split(",") == list(df.columns)
+    # summary: the statistics rths summary prints.
+    s = rths.summary(tmp_path / "py.h5")
+    cli = json.loads(subprocess.run([RTHS, "summary", str(tmp_path / "py.h5"), "--format", "json"], check=True,
+                                    capture_output=True, text=True).stdout)
+    stats = [t for t in cli if "mean" in t["columns"]][0]
+    assert len(s) == len(stats["rows"]) and list(s.columns) == stats["columns"]
+    assert s["mean"].tolist() == [r["mean"] for r in stats["rows"]]
+
+
+def test_study_dicts_are_checked_as_study_files_are(tmp_path, quake):
+    keys = study_keys(quake, str(tmp_path / "x.h5"))
+    keys["samples"] = -1
+    with pytest.raises(rths.InputError, match="samples"):
+        rths.Study(keys)
+    keys = study_keys(quake, str(tmp_path / "x.h5"))
+    keys["controllers"]["PI-P"]["kq"] = 1.0
+    with pytest.raises(rths.InputError, match="unknown parameter 'kq'"):
+        rths.Study(keys)
+    with pytest.raises(rths.InputError):
+        rths.Study.from_file(tmp_path / "missing.toml")
+
+
+def test_registry_and_plant_parameters():
+    types = {c["type"]: c for c in rths.controllers()}
+    assert {"pi-p", "smc", "blocks"} <= set(types)
+    kp = [p for p in types["pi-p"]["parameters"] if p["name"] == "kp"][0]
+    assert kp["default"] == "2" and kp["kind"] == "number"
+    names = [p["name"] for p in rths.parameters()]
+    assert names[:4] == ["a3", "beta1", "beta2", "ke"]
+
+
+HELD_EVALUATE = textwrap.dedent("""
+    import sys, threading, numpy as np, rths
+    X = np.tile([[3.3, 1.19e6]], (64, 1))
+    if sys.argv[1] == "thread":
+        # evaluate on a worker thread; the main thread runs Python while the engine holds, then
+        # stops the call with rths.interrupt().
+        caught = []
+        def work():
+            try:
+                rths.evaluate(X, ["a3", "ke"], controller="pi-p", motion=sys.argv[2], threads=1)
+            except KeyboardInterrupt:
+                caught.append("KeyboardInterrupt")
+        t = threading.Thread(target=work)
+        t.start()
+        import os, time
+        while not os.path.exists(sys.argv[3]):
+            time.sleep(0.01)   # the GIL is free: this loop runs while the engine is held
+        print("main thread ran while held", flush=True)
+        rths.interrupt()
+        t.join()
+        print("worker:", caught, flush=True)
+    else:
+        rths.evaluate(X, ["a3", "ke"], controller="pi-p", motion=sys.argv[2], threads=1)
+        print("not interrupted", flush=True)
+""")
+
+
+def held(tmp_path, name, point):
+    notify = tmp_path / ("held-" + name)
+    env = dict(os.environ, RTHS_TEST_HOLD=point, RTHS_TEST_HOLD_NOTIFY=str(notify))
+    return notify, env
+
+
+def test_the_gil_is_released_and_interrupt_stops_evaluate_on_another_thread(tmp_path, quake):
+    notify, env = held(tmp_path, "thread", "evaluate-chunk-1")
+    script = tmp_path / "held.py"
+    script.write_text(HELD_EVALUATE)
+    p = subprocess.run([sys.executable, str(script), "thread", quake, str(notify)], env=env, capture_output=True,
+                       text=True, timeout=300)
+    assert "main thread ran while held" in p.stdout, p.stderr
+    assert "worker: ['KeyboardInterrupt']" in p.stdout, p.stderr
+
+
+def test_ctrl_c_stops_evaluate_with_keyboard_interrupt(tmp_path, quake):
+    notify, env = held(tmp_path, "main", "evaluate-chunk-1")
+    script = tmp_path / "held.py"
+    script.write_text(HELD_EVALUATE)
+    p = subprocess.Popen([sys.executable, str(script), "main", quake, str(notify)], env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_for(notify, p, "the held point")
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=300)
+    assert "KeyboardInterrupt" in err and "not interrupted" not in out
+
+
+def test_ctrl_c_during_study_run_leaves_it_resumable(tmp_path, quake):
+    keys = study_keys(quake, str(tmp_path / "r.h5"))
+    keys["samples"] = 40
+    script = tmp_path / "run.py"
+    script.write_text("import json, sys, rths\nkeys = json.loads(sys.argv[1])\n"
+                      "print(rths.Study(keys).run(threads=2, progress=False), flush=True)\n")
+    notify, env = held(tmp_path, "run", "commit-1")
+    p = subprocess.Popen([sys.executable, str(script), json.dumps(keys)], env=env, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    wait_for(notify, p, "its first commit")
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=300)
+    assert "KeyboardInterrupt" in err, err
+    assert not (tmp_path / "r.h5").exists() and (tmp_path / "r.h5.journal").exists()
+    resumed = rths.Study(keys).run(threads=1, progress=False)
+    assert resumed["complete"] and resumed["runs_already_done"] > 0
+    assert resumed["runs_already_done"] + resumed["runs_done_now"] == 41 * 4
+    (tmp_path / "whole.toml").write_text(rths.Study(keys).text.replace(str(tmp_path / "r.h5"), str(tmp_path / "w.h5")))
+    subprocess.run([RTHS, "run", str(tmp_path / "whole.toml"), "--progress", "none"], check=True)
+    a, b = rths.read_results(tmp_path / "r.h5"), rths.read_results(tmp_path / "w.h5")
+    pd.testing.assert_frame_equal(a, b)
