@@ -141,6 +141,7 @@ add_library(rths_core SHARED
   src/tune/tune_journal.cpp
   src/tune/tune_file.cpp
   src/study/failure_event.cpp
+  src/study/design_file.cpp
   src/reliability/standard_normal.cpp
   src/reliability/monte_carlo.cpp
   src/reliability/subset_simulation.cpp
@@ -299,6 +300,30 @@ if(pybind11_FOUND)
   install(FILES ${RTHS_PYTHON_SOURCES} DESTINATION ${RTHS_PYTHON_INSTALL_DIR}/rths)
 else()
   message(STATUS "rths: built without the Python module (needs pybind11-dev and ${RTHS_PYTHON})")
+endif()
+
+# The MATLAB/Octave gateway (matlab/rths_mex.cpp, the C MEX API with interleaved complex), built
+# for GNU Octave when its mkoctfile is there (Debian octave, liboctave-dev): build/matlab/rths_mex.mex,
+# used by the +rths package in matlab/. MATLAB builds the same source with matlab/build_mex.m.
+option(RTHS_WITH_OCTAVE "Build the MEX gateway for GNU Octave when mkoctfile is found" ON)
+if(RTHS_WITH_OCTAVE AND NOT RTHS_SANITIZE)
+  find_program(RTHS_MKOCTFILE mkoctfile)
+  find_program(RTHS_OCTAVE_CLI octave-cli)
+endif()
+if(RTHS_MKOCTFILE AND RTHS_OCTAVE_CLI)
+  execute_process(COMMAND ${RTHS_MKOCTFILE} -p OCTINCLUDEDIR OUTPUT_VARIABLE RTHS_OCTAVE_INCLUDE OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${RTHS_MKOCTFILE} -p OCTLIBDIR OUTPUT_VARIABLE RTHS_OCTAVE_LIBDIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+  message(STATUS "rths: MEX gateway for Octave (${RTHS_OCTAVE_INCLUDE})")
+  add_library(rths_mex MODULE matlab/rths_mex.cpp)
+  target_include_directories(rths_mex SYSTEM PRIVATE ${RTHS_OCTAVE_INCLUDE})
+  target_compile_definitions(rths_mex PRIVATE MX_HAS_INTERLEAVED_COMPLEX=1)
+  target_link_directories(rths_mex PRIVATE ${RTHS_OCTAVE_LIBDIR})
+  target_link_libraries(rths_mex PRIVATE rths_core octinterp octave)
+  target_compile_options(rths_mex PRIVATE ${RTHS_WARNINGS})
+  set_target_properties(rths_mex PROPERTIES PREFIX "" SUFFIX ".mex" OUTPUT_NAME rths_mex
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/matlab)
+else()
+  message(STATUS "rths: built without the Octave MEX gateway (needs octave and liboctave-dev)")
 endif()
 
 if(RTHS_BUILD_TESTS)

@@ -40,6 +40,7 @@ add_executable(rths_tests
   test_tables.cpp
   test_blocks.cpp
   test_plant_parameters.cpp
+  test_design_file.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -127,9 +128,36 @@ if(TARGET rths_python)
     set_tests_properties("the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
                          PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
                          TIMEOUT 600 LABELS no-sanitizer COST 10)
+    # The examples run as written, and check their numbers against the engine's own.
+    add_test(NAME "examples/python/compare_controllers.py agrees with rths summary"
+             COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/compare_controllers.py
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/example-compare --samples 8 --check)
+    set_tests_properties("examples/python/compare_controllers.py agrees with rths summary"
+                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
+                         TIMEOUT 300 LABELS no-sanitizer)
+    execute_process(COMMAND ${RTHS_PYTHON} -c "import openturns" RESULT_VARIABLE RTHS_OPENTURNS_MISSING
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(RTHS_OPENTURNS_MISSING EQUAL 0)
+      add_test(NAME "examples/python/openturns_sobol.py runs rths.evaluate as its model, with rths simulate's bits"
+               COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/openturns_sobol.py --size 64 --check)
+      set_tests_properties("examples/python/openturns_sobol.py runs rths.evaluate as its model, with rths simulate's bits"
+                           PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
+                           TIMEOUT 300 LABELS no-sanitizer)
+    else()
+      message(WARNING "rths: ${RTHS_PYTHON} lacks openturns (python3-openturns): its example is not tested")
+    endif()
   else()
     message(WARNING "rths: ${RTHS_PYTHON} lacks pytest, pandas or h5py: the Python module's tests are skipped")
   endif()
+endif()
+
+# The MEX gateway under GNU Octave (octave-cli).
+if(TARGET rths_mex)
+  add_test(NAME "the MEX interface under octave-cli gives the command line's bits and rths summary's numbers"
+           COMMAND ${RTHS_OCTAVE_CLI} --no-gui --norc --quiet --eval
+                   "addpath('${CMAKE_SOURCE_DIR}/matlab', '${CMAKE_BINARY_DIR}/matlab', '${CMAKE_CURRENT_SOURCE_DIR}/matlab'); d = tempname(); mkdir(d); try, test_rths('$<TARGET_FILE:rths>', d); confirm_recursive_rmdir(false); rmdir(d, 's'); catch e, disp(e.message); for k = 1:numel(e.stack), printf('  at %s line %d\\n', e.stack(k).name, e.stack(k).line); end; exit(1); end")
+  set_tests_properties("the MEX interface under octave-cli gives the command line's bits and rths summary's numbers"
+                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 10)
 endif()
 
 # The repository's own specification (docs/model.md) is what code and docs cite; README is a user's page.

@@ -29,7 +29,15 @@ Campaign::Campaign(Study study)
 
   // Plants: one unit-cube point per perturbed sample, mapped by each parameter's inverse CDF.
   plants_.resize(study_.num_samples());
-  if (study_.method == SamplingMethod::kSaltelli) {
+  if (study_.method == SamplingMethod::kFile) {
+    // A design file's rows, as they are; the parameters it does not name stay nominal.
+    const DesignFile& design = study_.design_plants;
+    for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {
+      if (is_nominal(i)) continue;
+      const auto& row = design.rows.at(study_.nominal_sample ? i - 1 : i);
+      for (std::size_t k = 0; k < design.columns.size(); ++k) set_parameter(plants_[i], design.columns[k], row[k]);
+    }
+  } else if (study_.method == SamplingMethod::kSaltelli) {
     // The design spans the varying parameters only; fixed ones keep their value.
     const SaltelliDesign design(study_.seed, study_.saltelli_base, study_.varying_parameters().size());
     for (std::uint64_t i = 0; i < study_.num_samples(); ++i) {

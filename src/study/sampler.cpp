@@ -28,6 +28,7 @@ std::string_view to_string(SamplingMethod m) {
     case SamplingMethod::kLatinHypercube: return "latin-hypercube";
     case SamplingMethod::kSobol: return "sobol";
     case SamplingMethod::kSaltelli: return "saltelli";
+    case SamplingMethod::kFile: return "file";
   }
   return "monte-carlo";
 }
@@ -37,6 +38,7 @@ std::optional<SamplingMethod> parse_sampling_method(std::string_view s) {
   if (s == "latin-hypercube") return SamplingMethod::kLatinHypercube;
   if (s == "sobol") return SamplingMethod::kSobol;
   if (s == "saltelli") return SamplingMethod::kSaltelli;
+  if (s == "file") return SamplingMethod::kFile;
   return std::nullopt;
 }
 
@@ -75,6 +77,8 @@ std::vector<double> UnitCubeSampler::point(std::uint64_t i) const {
       break;
     case SamplingMethod::kSaltelli:
       throw std::logic_error("UnitCubeSampler: use SaltelliDesign for the Saltelli method");
+    case SamplingMethod::kFile:
+      throw std::logic_error("UnitCubeSampler: a design file's plants are not sampled");
     case SamplingMethod::kSobol: {
       // Boost's engine starts after the all-zero point; point 0 of the sequence is that point,
       // so the first 2^k points of the design form a (t, k, s)-net as Sobol's do.

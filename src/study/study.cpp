@@ -502,7 +502,9 @@ TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
   if (s.perturbed_samples > 10'000'000) r.fail(*samples, "samples", "at most 10000000");
   if ((v = r.find(root, "method"))) {
     const auto m = parse_sampling_method(r.string(*v, "method"));
-    if (!m) r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube, sobol or saltelli");
+    if (!m) {
+      r.fail(*v, "method", "got '" + v->as_string().str + "', expected monte-carlo, latin-hypercube, sobol, saltelli or file");
+    }
     s.method = *m;
     top.method_line = v->location().line();
   }
@@ -525,9 +527,53 @@ TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
   return top;
 }
 
+/// method = "file", design = "plants.csv": the plants of a design file, one sample per row; the
+/// parameters it names are the study's columns beside the benchmark's four (those it does not
+/// name keep their nominal values, so every parameter is fixed for the sampler).
+void read_design(const Reader& r, const toml::value& root, const TopLevel& top, const std::filesystem::path& base_dir,
+                 Study& s) {
+  const toml::value* d = r.find(root, "design");
+  if (s.method != SamplingMethod::kFile) {
+    if (d) r.fail(*d, "design", "a design file needs method = \"file\"");
+    return;
+  }
+  if (!d) r.fail_at(top.method_line, "method", "method = \"file\" needs design = \"plants.csv\" (one row per plant)");
+  if (const toml::value* v = r.find(root, "samples")) {
+    r.fail(*v, "samples", "method = \"file\" has one sample per row of its design file; remove samples");
+  }
+  if (const toml::value* v = r.find(root, "parameters")) {
+    r.fail(*v, "parameters", "method = \"file\" takes the plants from its design file; remove [parameters.*]");
+  }
+  s.design = resolve(base_dir, r.string(*d, "design"));
+  try {
+    s.design_plants = DesignFile::read(s.design);
+  } catch (const InputError& e) {
+    r.fail(*d, "design", e.what());
+  }
+  s.perturbed_samples = s.design_plants.rows.size();
+  if (!r.find(root, "nominal_sample")) s.nominal_sample = false;  // the file's rows are the samples
+}
+
+/// The parameters of a study with a design file: the benchmark's four and any other the file
+/// names, each fixed at its nominal value for the sampler (the campaign sets the file's values).
+std::vector<ParameterSpec> design_parameters(const Study& s) {
+  std::vector<ParameterSpec> out;
+  for (const auto& info : plant_parameter_schema()) {
+    const auto& cols = s.design_plants.columns;
+    if (info.in_benchmark() || std::find(cols.begin(), cols.end(), info.name) != cols.end()) {
+      out.push_back({info.name, info.unit, Distribution::fixed(info.nominal)});
+    }
+  }
+  return out;
+}
+
 /// [parameters.*]: the benchmark's normals unless the study says otherwise; then the Saltelli
 /// design's size.
 void read_parameters(const Reader& r, const toml::value& root, const TopLevel& top, Study& s) {
+  if (s.method == SamplingMethod::kFile) {
+    s.parameters = design_parameters(s);
+    return;
+  }
   s.parameters = default_parameters();
   if (const toml::value* v = r.find(root, "parameters")) {
     r.table(*v, "parameters");
@@ -946,6 +992,7 @@ std::vector<std::filesystem::path> Study::named_files() const {
   for (const auto& m : s.motions) {
     if (!GroundMotion::is_benchmark_name(m.source)) files.push_back(m.source);
   }
+  if (!s.design.empty()) files.push_back(s.design);
   for (const auto& c : s.controllers) {
     if (!c.spec.plugin.empty()) files.push_back(c.spec.plugin);
     const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
@@ -986,13 +1033,14 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
                        const std::filesystem::path& base_dir) {
   const Reader r(source_name);
   const toml::value root = parse_toml(text, source_name);
-  r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "cases", "motions", "intensity",
-                      "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories", "tune",
-                      "reliability"},
+  r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "design", "cases", "motions",
+                      "intensity", "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories",
+                      "tune", "reliability"},
                "");
   Study s;
   s.text = text;
   const TopLevel top = read_top_level(r, root, s);
+  read_design(r, root, top, base_dir, s);
   read_parameters(r, root, top, s);
   read_controllers(r, root, base_dir, s);
   read_cases(r, root, base_dir, s);

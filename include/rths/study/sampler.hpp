@@ -16,6 +16,7 @@ enum class SamplingMethod {
   kLatinHypercube,  ///< each dimension's n strata hit once (random permutation per dimension)
   kSobol,           ///< Sobol points (Boost.Random) with a random digital shift (XOR)
   kSaltelli,        ///< Saltelli's design for Sobol indices: A, B and the d matrices AB_i
+  kFile,            ///< the plants of a design file (design_file.hpp): no sampling
 };
 
 std::string_view to_string(SamplingMethod m);

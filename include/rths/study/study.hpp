@@ -17,6 +17,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/study/design_file.hpp"
 #include "rths/study/distribution.hpp"
 #include "rths/study/failure_event.hpp"
 #include "rths/study/objective.hpp"
@@ -135,6 +136,10 @@ struct Study {
   std::uint64_t saltelli_base = 0;      ///< saltelli: the base size N (key `samples`)
   bool nominal_sample = true;           ///< sample 0 is the nominal plant
   SamplingMethod method = SamplingMethod::kMonteCarlo;
+  /// method = "file": the design file (resolved against the study's folder) and its plants,
+  /// sample i = row i (after the nominal sample when nominal_sample = true).
+  std::filesystem::path design;
+  DesignFile design_plants;
   std::vector<ParameterSpec> parameters;
   std::vector<ControllerEntry> controllers;
   std::vector<CaseEntry> cases;

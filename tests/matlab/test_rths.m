@@ -1,0 +1,139 @@
+function test_rths(rths_exe, work_dir)
+% TEST_RTHS  The MEX interface under octave-cli (ctest): the bits of the command line, evaluate
+% rows equal to simulate, the checks and messages of bad input, a study run and its results
+% against `rths summary`. Any failure is an error (octave-cli then exits non-zero).
+  more off;
+
+  % simulate: J1..J9 bit for bit those of `rths simulate`.
+  r = rths.simulate('controller', 'smc', 'case', 2, 'motion', 'kobe', 'plant', struct('a3', 2.1), ...
+                    'params', struct('lambda', 150), 'seed', 3);
+  [status, json] = system([rths_exe ' simulate --controller smc --case 2 --motion kobe --a3 2.1 ' ...
+                           '--param lambda=150 --seed 3 --format json']);
+  assert(status == 0, 'rths simulate failed');
+  for j = 1:9
+    token = regexp(json, sprintf('"J%d": ([-0-9.eE+]+)', j), 'tokens', 'once');
+    assert(~isempty(token), sprintf('J%d not in the CLI output', j));
+    assert(r.(sprintf('J%d', j)) == str2double(token{1}), sprintf('J%d differs from rths simulate', j));
+  end
+  assert(strcmp(r.status, 'ok'));
+  assert(r.plant.a3 == 2.1);
+  assert(~isfield(r, 'history'));
+
+  % A short motion for the rest: the first 8 s of El Centro.
+  data = fullfile(fileparts(mfilename('fullpath')), '..', '..', 'data', 'benchmark', 'el_centro_1940.csv');
+  lines = strsplit(fileread(data), "\n");
+  quake = fullfile(work_dir, 'quake8.csv');
+  f = fopen(quake, 'w');
+  fprintf(f, '%s\n', lines{1});
+  for i = 2:numel(lines)
+    if isempty(lines{i}), continue; end
+    t = sscanf(lines{i}, '%f,', 1);
+    if t <= 8.0, fprintf(f, '%s\n', lines{i}); end
+  end
+  fclose(f);
+
+  h = rths.simulate('controller', 'pi-p', 'motion', quake, 'history', true);
+  assert(numel(h.history.t_s) == h.ticks && numel(h.history.x_m_m) == h.ticks);
+
+  % evaluate: rows equal simulate, the same for 1 and 2 threads, errors as rows.
+  X = [3.3 1.19e6; 2.1 1.1e6; 4.5 1.25e6; 3.0 -1e6];
+  Y2 = rths.evaluate(X, 'parameters', {'a3', 'ke'}, 'controller', 'smc', 'case', 3, 'motion', quake, ...
+                     'outputs', {'J2', 'J4', 'force_margin', 'status'}, 'threads', 2);
+  Y1 = rths.evaluate(X, 'parameters', {'a3', 'ke'}, 'controller', 'smc', 'case', 3, 'motion', quake, ...
+                     'outputs', {'J2', 'J4', 'force_margin', 'status'}, 'threads', 1);
+  assert(isequal(size(Y2), [4 4]));
+  assert(isequaln(Y1, Y2), 'evaluate depends on the thread count');
+  for i = 1:3
+    s = rths.simulate('controller', 'smc', 'case', 3, 'motion', quake, 'plant', struct('a3', X(i, 1), 'ke', X(i, 2)));
+    assert(Y2(i, 1) == s.J2 && Y2(i, 2) == s.J4 && Y2(i, 3) == s.force_margin, sprintf('row %d differs from simulate', i));
+  end
+  assert(Y2(4, 4) == 3 && isnan(Y2(4, 2)), 'a plant with ke < 0 is an error row');
+
+  % Bad input: error('rths:input', ...) naming the argument.
+  expect_error(@() rths.simulate('controller', 'pid'), 'unknown controller type ''pid''');
+  expect_error(@() rths.simulate('controller', 'smc', 'params', struct('lamda', 2)), 'unknown parameter ''lamda''');
+  expect_error(@() rths.simulate('controller', 'pi-p', 'plant', struct('a4', 1)), 'plant: unknown parameter ''a4''');
+  expect_error(@() rths.simulate('controller', 'pi-p', 'case', 7), 'unknown benchmark case 7');
+  expect_error(@() rths.simulate('controler', 'pi-p'), 'unknown option ''controler''');
+  expect_error(@() rths.simulate('controller'), 'expected name/value pairs');
+  expect_error(@() rths.evaluate(zeros(2, 3), 'parameters', {'a3', 'ke'}, 'controller', 'pi-p'), ...
+               'X: 3 columns for 2 parameters');
+  expect_error(@() rths.evaluate(zeros(2, 1), 'parameters', {'a33'}, 'controller', 'pi-p'), ...
+               'parameters: unknown parameter ''a33''');
+  expect_error(@() rths.evaluate(zeros(2, 1), 'parameters', {'a3'}, 'controller', 'pi-p', 'outputs', {'J10'}), ...
+               'outputs: ''J10''');
+  expect_error(@() rths.evaluate('x', 'parameters', {'a3'}, 'controller', 'pi-p'), 'X: expected a real double matrix');
+  expect_error(@() rths.run(fullfile(work_dir, 'missing.toml')), 'missing.toml');
+
+  % A study: run, read back, and the mean J4 of the ok runs against rths summary's.
+  study = fullfile(work_dir, 'm.toml');
+  out = fullfile(work_dir, 'm.h5');
+  f = fopen(study, 'w');
+  fprintf(f, 'name = "m"\nseed = 2\nsamples = 7\ncases = [1, 3]\nmotions = ["%s"]\noutput = "%s"\n', quake, out);
+  fprintf(f, '[controllers.PI-P]\ntype = "pi-p"\n[controllers.SMC]\ntype = "smc"\n');
+  fclose(f);
+  s = rths.run(study, 'threads', 2);
+  assert(s.complete && s.runs == 32 && s.runs_done_now == 32);
+  T = rths.read_results(out);
+  assert(numel(T.J4) == 32 && iscellstr(T.controller) && numel(T.controller) == 32);
+  [status, json] = system([rths_exe ' summary ' out ' --format json']);
+  assert(status == 0);
+  rows = first_table_rows(json);
+  checked = 0;
+  for i = 1:numel(rows)
+    row = rows(i);
+    if iscell(rows), row = rows{i}; end
+    if ~strcmp(row.J, 'J4'), continue; end
+    pick = strcmp(T.controller, row.controller) & strcmp(T.case, case_of(row)) & strcmp(T.status, 'ok');
+    assert(abs(mean(T.J4(pick)) - row.mean) <= 1e-12 * abs(row.mean), 'mean J4 differs from rths summary');
+    checked = checked + 1;
+  end
+  assert(checked == 4, sprintf('%d combinations checked, expected 4', checked));
+
+  % examples/matlab/compare_controllers.m: its means are rths summary's.
+  addpath(fullfile(fileparts(mfilename('fullpath')), '..', '..', 'examples', 'matlab'));
+  example_dir = fullfile(work_dir, 'example');
+  mkdir(example_dir);
+  means = compare_controllers(quake, 4, example_dir);
+  [status, json] = system([rths_exe ' summary ' fullfile(example_dir, 'compare.h5') ' --format json']);
+  assert(status == 0);
+  rows = first_table_rows(json);
+  controllers = {'PI-P', 'SMC'};
+  checked = 0;
+  for i = 1:numel(rows)
+    row = rows(i);
+    if iscell(rows), row = rows{i}; end
+    if ~strcmp(row.J, 'J4'), continue; end
+    c = find(strcmp(controllers, row.controller));
+    k = str2double(case_of(row));
+    assert(abs(means(c, k) - row.mean) <= 1e-12 * abs(row.mean), 'the example''s mean differs from rths summary');
+    checked = checked + 1;
+  end
+  assert(checked == 8, sprintf('%d example combinations checked, expected 8', checked));
+  disp('test_rths: all checks passed');
+end
+
+function rows = first_table_rows(json)
+% The statistics table of `rths summary --format json` (the first), whichever way jsondecode
+% shapes the list of tables.
+  tables = jsondecode(json);
+  if iscell(tables), t = tables{1}; else, t = tables(1); end
+  rows = t.rows;
+end
+
+function c = case_of(row)
+% The row's case label: jsondecode renames the key "case", a keyword (Octave: xCase).
+  names = fieldnames(row);
+  c = row.(names{find(strcmpi(names, 'case') | strcmpi(names, 'xCase') | strcmpi(names, 'x_case'), 1)});
+end
+
+function expect_error(f, fragment)
+  try
+    f();
+  catch e
+    assert(strcmp(e.identifier, 'rths:input'), sprintf('identifier %s for: %s', e.identifier, e.message));
+    assert(~isempty(strfind(e.message, fragment)), sprintf('message "%s" lacks "%s"', e.message, fragment));
+    return;
+  end
+  error('test:noerror', 'expected an error containing "%s"', fragment);
+end
