@@ -213,6 +213,7 @@ add_executable(rths
   src/cli/results_commands.cpp
   src/cli/merge_command.cpp
   src/cli/report_command.cpp
+  src/cli/report_html.cpp
   src/cli/controllers_command.cpp
   src/cli/parameters_command.cpp
   src/cli/tune_command.cpp

@@ -71,6 +71,22 @@ def main():
     call, run = float(np.median(calls)), float(np.median(runs))
     print("simulate (PI-P, El Centro, no history): %.2f ms per call, the run itself %.2f ms: overhead %.1f %%"
           % (1e3 * call, 1e3 * run, 100.0 * (call - run) / run))
+
+    # A controller written in Python: its cost per tick against the built-in PI-P's.
+    class Proportional:
+        states = 0
+
+        def update(self, t_s, x_d_m, v_d_mps, a_d_mps2, x_m_m, f_m_N, state):
+            return 2.0 * (x_d_m - x_m_m) + x_d_m
+
+    builtin, python = [], []
+    for _ in range(a.repeats):
+        r = rths.simulate(controller="pi-p")
+        builtin.append(r.run_seconds / r.ticks)
+        r = rths.simulate(controller=Proportional())
+        python.append(r.run_seconds / r.ticks)
+    print("a controller in Python: %.2f us per tick against %.3f us for the built-in PI-P (%.0f times)"
+          % (1e6 * min(python), 1e6 * min(builtin), min(python) / min(builtin)))
     return 0
 
 

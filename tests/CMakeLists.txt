@@ -109,6 +109,16 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
   set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
                        ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
                        LABELS no-sanitizer COST 70)
+  # The report's index.html in headless Chromium (Debian chromium).
+  find_program(RTHS_CHROMIUM NAMES chromium chromium-browser)
+  if(RTHS_CHROMIUM)
+    add_test(NAME "rths report's index.html renders in Chromium with every figure, and markup from a file stays text"
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.sh $<TARGET_FILE:rths> ${RTHS_PYTHON})
+    set_tests_properties("rths report's index.html renders in Chromium with every figure, and markup from a file stays text"
+                         PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 600 LABELS no-sanitizer COST 20)
+  else()
+    message(WARNING "rths: chromium not found: the HTML report test is skipped")
+  endif()
   # Every LaTeX table rths writes compiles cleanly in a plain article (TeX Live, poppler-utils).
   add_test(NAME "every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)

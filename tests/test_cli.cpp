@@ -86,7 +86,7 @@ TEST_CASE("bad input gives a message naming the problem and exit status 2") {
       {"simulate --controller pi-p --me 0", "'me' = 0"},
       {"simulate --controller pi-p --format latex", "--format: 'latex': this command does not write latex; expected text or json"},
       {"controllers --format json", "expected text or markdown"},
-      {"summary nothing.h5 --format xml", "--format: 'xml': expected text, markdown, latex, csv or json"},
+      {"summary nothing.h5 --format xml", "--format: 'xml': expected text, markdown, latex, csv, json or html"},
       {"export nothing.h5 --format latex", "expected csv or json"},
       {"parameters --format csv", "expected text, markdown or json"},
       {"simulate --controller pi-p --fidelity best", "--fidelity"},

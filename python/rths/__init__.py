@@ -28,7 +28,8 @@ def simulate(controller, case=1, motion="el-centro", plant=None, params=None, se
 
     controller: a type name ("pi-p", "smc", "blocks" needs a study), or a dict: {"type": "smc",
         "lambda": 150}, {"plugin": "path/libname.so", ...its parameters}, or a study file's entry
-        {"study": "study.toml", "label": "PI-P"} (with that entry's settings).
+        {"study": "study.toml", "label": "PI-P"} (with that entry's settings), or an object with
+        update() and `states`: a controller written in Python (docs/python.md).
     case: 1..4 or a case file (JSON). motion: "el-centro", "kobe", "morgan-hill", "chirp" or a
         motion file. plant: plant parameters by name (`rths.parameters()`), the others nominal.
     params: controller parameters (`rths.controllers()`). seed: the sensor-noise seed.

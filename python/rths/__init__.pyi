@@ -7,7 +7,7 @@ import pandas as pd
 
 __version__: str
 
-Controller = Union[str, Mapping[str, Any]]
+Controller = Union[str, Mapping[str, Any], Any]  # a type name, a dict, or an object with update()
 Case = Union[int, str, PathLike]
 Motion = Union[str, PathLike]
 Path = Union[str, PathLike]

@@ -48,7 +48,7 @@ std::string settings_as_study(const RunSettings& s, const std::string& label) {
       case_value(s.case_name), toml_string(s.motion), toml_double(s.intensity), toml_string(s.fidelity),
       toml_string(s.tracking_signal), toml_key(label));
   const ControllerChoice& c = s.controller;
-  if (!c.study.empty()) return text + "type = \"pi-p\"  # replaced by the study file's entry\n";
+  if (!c.study.empty() || c.object) return text + "type = \"pi-p\"  # replaced by the chosen controller\n";
   if (!c.plugin.empty()) text += "plugin = " + toml_string(std::filesystem::absolute(c.plugin).string()) + "\n";
   else text += "type = " + toml_string(c.type) + "\n";
   for (const auto& [name, value] : c.parameters) text += toml_key(name) + " = " + toml_value(value) + "\n";
@@ -56,6 +56,12 @@ std::string settings_as_study(const RunSettings& s, const std::string& label) {
 }
 
 std::string choice_label(const ControllerChoice& c) {
+  if (c.object) {
+    if (!c.type.empty() || !c.plugin.empty() || !c.study.empty() || !c.parameters.empty()) {
+      throw InputError("controller: an object takes no type, plug-in, study or parameters");
+    }
+    return c.object->name();
+  }
   const int given = (c.type.empty() ? 0 : 1) + (c.plugin.empty() ? 0 : 1) + (c.study.empty() ? 0 : 1);
   if (given != 1) {
     throw InputError("controller: give exactly one of a type (\"pi-p\", \"smc\", ...), a plug-in (\"plugin\": "
@@ -113,7 +119,7 @@ double output_value(const Output& output, const RunRecord& run) {
 
 Engine::Engine(const RunSettings& settings) : plant_gain_(settings.plant_gain) {
   label_ = choice_label(settings.controller);
-  text_ = settings_as_study(settings, label_);
+  text_ = settings_as_study(settings, settings.controller.object ? std::string("controller") : label_);
   Study study = read_settings(text_);
   if (!settings.controller.study.empty()) {
     const Study source = Study::from_file(settings.controller.study);
@@ -131,6 +137,7 @@ Engine::Engine(const RunSettings& settings) : plant_gain_(settings.plant_gain) {
                        settings.controller.label + "'; its entries are " + labels);
     }
   }
+  if (settings.controller.object) study.controllers.front().controller = settings.controller.object;
   campaign_ = std::make_unique<Campaign>(std::move(study));
 }
 
@@ -212,6 +219,7 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
 }
 
 std::shared_ptr<const Engine> shared_engine(const RunSettings& settings) {
+  if (settings.controller.object) return std::make_shared<const Engine>(settings);
   static std::mutex mutex;
   static std::list<std::pair<std::string, std::shared_ptr<const Engine>>> cache;  // most recent first
   constexpr std::size_t kCapacity = 16;

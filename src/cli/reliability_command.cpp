@@ -115,7 +115,8 @@ Command add_reliability_command(CLI::App& app) {
   sub->add_flag("--overwrite", args->overwrite, "Discard another study's journal or file at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (a line on a terminal), bar, log, none")
       ->capture_default_str()->check(CLI::IsMember({"auto", "bar", "log", "none"}));
-  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson}, "Table on stdout");
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson,
+                                        OutputFormat::kHtml}, "Table on stdout");
   return [args] { return run_reliability_command(*args); };
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "report_html.hpp"
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
@@ -119,6 +120,18 @@ int run_tune_report(const ReportArgs& a) {
     index += "- `figures/tune_objective.{png,pdf}`: the objective by evaluation (infeasible sets marked, best so far)\n"
              "- `figures/tune_parameters.{png,pdf}`: the evaluated parameter sets over the parameter plane\n";
   }
+  HtmlReport html;
+  html.title = fmt::format("Tuning of {} (study {})", t.controller, t.study_name);
+  html.facts = {{"tuning file", a.results},
+                {"objective", t.objective},
+                {"search", fmt::format("{} evaluations, {} (seed {}), {} plants x {} cases x {} motions", t.evaluations.size(),
+                                       t.algorithm, t.seed, t.samples, t.cases.size(), t.motions.size())},
+                {"study hash", t.study_hash},
+                {"made by", fmt::format("rths {} ({}), {}", t.rths_version, t.git_commit, t.created_utc)}};
+  html.tables = {{"Tables", tune_tables(t, TableFormat::kHtml)}};
+  html.settings = t.study_text;
+  write_html_report(out, html);
+  index += "- `index.html`: all of it on one page, for a browser\n";
   write_file(out / "README.md", index);
   fmt::print(stderr, "rths: report of the tuning of '{}' (study '{}') in {}\n", t.controller, t.study_name, out.string());
   return 0;
@@ -145,6 +158,16 @@ int run_reliability_report(const ReportArgs& a) {
              "parameters its chains moved most\n"
              "- `figures/reliability_points.{png,pdf}`: FORM's design points or the worst points (when computed)\n";
   }
+  HtmlReport html;
+  html.title = fmt::format("Reliability of study {} by {}", f.study_name, f.method);
+  html.facts = {{"reliability file", a.results},
+                {"estimates", std::to_string(f.estimates.size())},
+                {"study hash", f.study_hash},
+                {"made by", fmt::format("rths {} ({}), {}", f.rths_version, f.git_commit, f.created_utc)}};
+  html.tables = {{"Probability of failure", reliability_tables(f)}};
+  html.settings = f.study_text;
+  write_html_report(out, html);
+  index += "- `index.html`: all of it on one page, for a browser\n";
   write_file(out / "README.md", index);
   fmt::print(stderr, "rths: report of the reliability of study '{}' in {}\n", f.study_name, out.string());
   return 0;
@@ -202,6 +225,20 @@ int run_report(const ReportArgs& a) {
              "- `figures/parameters_J*`: each criterion against each varying plant parameter\n"
              "- `figures/<controller>_<case>_<motion>_sample_<i>_*`: kept time histories (floors, tracking, SMC)\n";
   }
+  HtmlReport html;
+  html.title = "Study " + r.study_name;
+  html.facts = {{"results file", a.results},
+                {"runs", r.complete ? fmt::format("{} (complete)", r.run_index().num_runs())
+                                    : fmt::format("{} of {} (partial)", r.runs_done(), r.run_index().num_runs())},
+                {"plants", fmt::format("{} samples, {} sampling, seed {}", r.num_samples, r.method, r.seed)},
+                {"study hash", r.study_hash},
+                {"run by", fmt::format("rths {} ({}), started {}{}", r.rths_version, r.git_commit, r.started_at,
+                                       r.finished_at.empty() ? "" : ", finished " + r.finished_at)}};
+  for (const auto& w : r.warnings) html.facts.emplace_back("warning", w);
+  html.tables = {{"Statistics", summary_tables(r, TableFormat::kHtml)}, {"Sensitivity", sensitivity}};
+  html.settings = r.study_text;
+  write_html_report(out, html);
+  index += "- `index.html`: all of it on one page, for a browser\n";
   write_file(out / "README.md", index);
   fmt::print(stderr, "rths: report of study '{}' in {}\n", r.study_name, out.string());
   return 0;

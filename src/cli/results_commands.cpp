@@ -100,7 +100,8 @@ Command add_sensitivity_command(CLI::App& app) {
       "partial rank correlation (PRCC) of every varying parameter, with p-values; for studies with "
       "method = \"saltelli\", first-order and total Sobol indices with bootstrap 95 % intervals.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
-  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson,
+                                        OutputFormat::kHtml});
   sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for the Sobol intervals")
       ->capture_default_str()->check(CLI::Range(10, 100000));
   return [args] { return run_sensitivity(*args); };
@@ -116,7 +117,8 @@ Command add_summary_command(CLI::App& app) {
           "(force limit, diverged, error, failure share with its interval, smallest margins). LaTeX adds the "
           "paper-layout tables (booktabs).");
   sub->add_option("results", args->results, "Results file (.h5) written by rths run")->required();
-  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson});
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson,
+                                        OutputFormat::kHtml});
   sub->add_option("--compare", args->compare,
                   "A,B: paired comparison of controllers A and B (share of samples where A has the lower J, "
                   "mean and median difference with 95 % CIs, Wilcoxon signed-rank p-value)");

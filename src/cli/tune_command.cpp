@@ -97,7 +97,8 @@ Command add_tune_command(CLI::App& app) {
   sub->add_flag("--overwrite", args->overwrite, "Replace another study's tuning (and journal) at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (bar on a terminal), bar, log, none")
       ->capture_default_str()->check(CLI::IsMember({"auto", "bar", "log", "none"}));
-  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson}, "Tables on stdout");
+  add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv, OutputFormat::kJson,
+                                        OutputFormat::kHtml}, "Tables on stdout");
   return [args] { return run_tune_command(*args); };
 }
 

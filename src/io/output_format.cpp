@@ -13,13 +13,14 @@ std::string_view to_string(OutputFormat f) {
     case OutputFormat::kLatex: return "latex";
     case OutputFormat::kCsv: return "csv";
     case OutputFormat::kJson: return "json";
+    case OutputFormat::kHtml: return "html";
   }
   return "text";
 }
 
 std::optional<OutputFormat> parse_output_format(std::string_view s) {
   for (const auto f : {OutputFormat::kText, OutputFormat::kMarkdown, OutputFormat::kLatex, OutputFormat::kCsv,
-                       OutputFormat::kJson}) {
+                       OutputFormat::kJson, OutputFormat::kHtml}) {
     if (s == to_string(f)) return f;
   }
   if (s == "md") return OutputFormat::kMarkdown;

@@ -346,8 +346,50 @@ std::string latex_escape(std::string_view s) {
   return out;
 }
 
+std::string html_escape(std::string_view s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+/// One table as an HTML <table>: the title as caption, numbers right-aligned (class "num"),
+/// rounded as the text tables round them; every text escaped.
+std::string render_html(const Table& t) {
+  std::string out = "<table>\n<caption>" + html_escape(t.title) + "</caption>\n<thead><tr>";
+  for (std::size_t c = 0; c < t.headers.size(); ++c) {
+    out += std::string(numeric_column(t, c) ? "<th class=\"num\">" : "<th>") + html_escape(t.headers[c]) + "</th>";
+  }
+  out += "</tr></thead>\n<tbody>\n";
+  for (const auto& row : t.rows) {
+    out += "<tr>";
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      out += std::string(row[c].is_numeric() ? "<td class=\"num\">" : "<td>") + html_escape(row[c].display(TableFormat::kText)) +
+             "</td>";
+    }
+    out += "</tr>\n";
+  }
+  return out + "</tbody>\n</table>\n";
+}
+
+}  // namespace
+
 std::string render(const std::vector<Table>& tables, TableFormat format) {
   std::string out;
+  if (format == TableFormat::kHtml) {
+    for (const auto& t : tables) out += render_html(t);
+    return out;
+  }
   if (format == TableFormat::kJson) {
     nlohmann::ordered_json all = nlohmann::ordered_json::array();
     for (const auto& t : tables) {
@@ -388,7 +430,8 @@ std::string render(const std::vector<Table>& tables, TableFormat format) {
         if (i + 1 < tables.size()) out += "\n";
         break;
       }
-      case TableFormat::kJson: break;
+      case TableFormat::kJson:
+      case TableFormat::kHtml: break;
     }
   }
   return out;

@@ -277,3 +277,66 @@ def test_ctrl_c_during_study_run_leaves_it_resumable(tmp_path, quake):
     subprocess.run([RTHS, "run", str(tmp_path / "whole.toml"), "--progress", "none"], check=True)
     a, b = rths.read_results(tmp_path / "r.h5"), rths.read_results(tmp_path / "w.h5")
     pd.testing.assert_frame_equal(a, b)
+
+
+class FollowTarget:
+    """A controller written in Python: the command is the target displacement, with a gain kept
+    in its state (so the state round-trips), one update per tick."""
+    states = 2
+
+    def __init__(self, gain=1.0):
+        self.gain = gain
+        self.calls = 0
+        self.commands = []
+
+    def initialize(self):
+        return [self.gain, 0.0]
+
+    def update(self, t_s, x_d_m, v_d_mps, a_d_mps2, x_m_m, f_m_N, state):
+        self.calls += 1
+        state[1] += 1.0  # ticks seen, kept by the engine between calls
+        y = state[0] * x_d_m
+        self.commands.append(y)
+        return y
+
+
+def test_a_python_controller_runs_one_update_per_tick_and_its_command_is_held(quake):
+    c = FollowTarget(1.0)
+    r = rths.simulate(controller=c, motion=quake, history=True)
+    assert r.status == "ok" and r.controller == "FollowTarget"
+    assert c.calls == r.ticks
+    # The command the loop applied at each tick is the one update returned for it.
+    np.testing.assert_array_equal(r.history["y_gc_m"], np.array(c.commands))
+    assert math.isfinite(r.criteria["J4"])
+    # evaluate with the object: one run at a time, rows equal simulate.
+    X = np.array([[3.3], [2.0]])
+    Y = rths.evaluate(X, ["a3"], controller=FollowTarget(1.0), motion=quake, outputs=["J4"], threads=2)
+    for i in range(2):
+        s = rths.simulate(controller=FollowTarget(1.0), motion=quake, plant={"a3": X[i, 0]})
+        assert bits(Y[i, 0]) == bits(s.criteria["J4"])
+    # A different gain changes the run: the state carries it.
+    assert rths.simulate(controller=FollowTarget(0.5), motion=quake).criteria["J4"] != r.criteria["J4"]
+
+
+def test_a_python_controller_that_raises_is_an_error_run_with_its_message(quake):
+    class Broken:
+        states = 0
+
+        def update(self, *args):
+            raise ZeroDivisionError("the controller divided by zero")
+
+    r = rths.simulate(controller=Broken(), motion=quake)
+    assert r.status == "error"
+    assert "the controller divided by zero" in r.message
+
+    class WrongState:
+        states = 1
+
+        def update(self, t, xd, vd, ad, xm, fm, state):
+            state.append(1.0)
+            return 0.0
+
+    r = rths.simulate(controller=WrongState(), motion=quake)
+    assert r.status == "error" and "expected states = 1" in r.message
+    with pytest.raises(rths.InputError, match="a controller object takes its parameters itself"):
+        rths.simulate(controller=FollowTarget(), params={"kp": 1.0})

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/run_quantity.hpp"
@@ -40,6 +41,9 @@ struct ControllerChoice {
   std::string label;                   ///< ... and the label of its [controllers.LABEL] entry
   /// Parameters of the type or plug-in, checked by the study reader (names, kinds, ranges).
   std::vector<std::pair<std::string, ControllerParameters::Value>> parameters;
+  /// A controller object built by the binding (a controller written in Python), instead of all
+  /// of the above; run one plant at a time (it has no batched form).
+  std::shared_ptr<const Controller> object;
 };
 
 struct RunSettings {
@@ -99,7 +103,8 @@ class Engine {
 };
 
 /// An Engine for `settings` from a cache of the last 16 (keyed by the settings, and by the
-/// modification time of a plug-in or study file they name); thread-safe.
+/// modification time of a plug-in or study file they name); thread-safe. A controller object
+/// is not cached: each call builds its engine.
 std::shared_ptr<const Engine> shared_engine(const RunSettings& settings);
 
 /// The value of one output in a run.

@@ -16,9 +16,10 @@ enum class OutputFormat {
   kLatex,     ///< booktabs tables that compile in a plain article
   kCsv,       ///< every double to the bit, counts as integers
   kJson,      ///< every double to the bit, null for NaN
+  kHtml,      ///< <table> elements, rounded as text, every text escaped (the report's index.html)
 };
 
-/// "text", "markdown", "latex", "csv", "json".
+/// "text", "markdown", "latex", "csv", "json", "html".
 std::string_view to_string(OutputFormat f);
 /// The format named `s` (to_string's names, and "md" for markdown); std::nullopt otherwise.
 std::optional<OutputFormat> parse_output_format(std::string_view s);

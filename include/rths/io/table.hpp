@@ -101,5 +101,7 @@ std::string render(const std::vector<Table>& tables, TableFormat format);
 /// Escapes LaTeX specials (_ % & # $ { } ~ ^ \ < > |) for text mode, and writes the few non-ASCII
 /// symbols rths puts in titles (± × · ≤ ≥ − ² μ) as math.
 std::string latex_escape(std::string_view s);
+/// Text for HTML element content or a quoted attribute: & < > " ' as entities.
+std::string html_escape(std::string_view s);
 
 }  // namespace rths

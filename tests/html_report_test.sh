@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# rths report's index.html in a real browser (headless Chromium): the page renders to a PNG, every
+# figure on it loaded (the page's own count, data-images-loaded = data-images), the tables are
+# there; and a results file whose study name and controller label were set by hand (h5py) to
+# markup renders that markup as text, never as elements.
+#   html_report_test.sh RTHS PYTHON
+set -euo pipefail
+rths=$1
+python=$2
+browser=$(command -v chromium || command -v chromium-browser || true)
+[ -n "$browser" ] || { echo "html report test: chromium not found (apt-get install chromium)"; exit 1; }
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+cd "$dir"
+render() {  # $1: page; prints the DOM after the page's load handlers ran
+  "$browser" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --allow-file-access-from-files \
+    --virtual-time-budget=20000 --dump-dom "file://$1" 2>/dev/null
+}
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; fi; }
+
+cat > s.toml <<TOML
+name = "html"
+seed = 3
+samples = 5
+cases = [1, 3]
+motions = ["el-centro"]
+output = "s.h5"
+[controllers.PI-P]
+type = "pi-p"
+[controllers.SMC]
+type = "smc"
+TOML
+"$rths" run s.toml --progress none 2>/dev/null
+"$rths" report s.h5 --out report --bootstrap 20 2>/dev/null
+check "index.html written" "[ -f report/index.html ]"
+dom=$(render "$dir/report/index.html")
+images=$(printf '%s' "$dom" | grep -o 'data-images="[0-9]*"' | head -n1 | grep -o '[0-9]*' || echo 0)
+loaded=$(printf '%s' "$dom" | grep -o 'data-images-loaded="[0-9]*"' | head -n1 | grep -o '[0-9]*' || echo -1)
+pngs=$(ls report/figures/*.png | wc -l)
+check "the page has every figure ($images images, $pngs PNG files)" "[ '$images' -eq '$pngs' ] && [ '$pngs' -gt 0 ]"
+check "every figure loaded ($loaded of $images)" "[ '$loaded' -eq '$images' ]"
+tables=$(printf '%s' "$dom" | grep -o '<table>' | wc -l)
+check "the tables are there ($tables)" "[ '$tables' -ge 2 ]"
+check "the statistics caption is there" "printf '%s' \"\$dom\" | grep -q 'J statistics per controller, case and motion'"
+check "the study text is there" "printf '%s' \"\$dom\" | grep -q 'type = \"smc\"'"
+"$browser" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --allow-file-access-from-files \
+  --virtual-time-budget=20000 --window-size=1280,4000 --screenshot="$dir/page.png" "file://$dir/report/index.html" \
+  >/dev/null 2>&1 || true
+check "the page renders to a PNG" "[ -s page.png ] && [ \$(stat -c %s page.png) -gt 20000 ]"
+# A moved page without its figures says so.
+mkdir moved && cp report/index.html moved/
+moved=$(render "$dir/moved/index.html")
+check "a page without its figures says they did not load" "printf '%s' \"\$moved\" | grep -q 'figures did not load'"
+
+# Markup in a results file is text on the page.
+evil='<img src=x onerror=alert(1)>'
+"$python" - "$evil" <<'PY'
+import sys, h5py, numpy as np
+evil = sys.argv[1]
+with h5py.File("s.h5", "r+") as f:  # the string types rths writes: fixed-length attributes
+    f.attrs["study_name"] = np.bytes_(evil)
+    labels = [c.decode() if isinstance(c, bytes) else c for c in f["index/controllers"][()]]
+    labels[labels.index("SMC")] = evil
+    old = f["index/controllers"]
+    attrs, kw = dict(old.attrs), dict(chunks=old.chunks, compression=old.compression, fletcher32=old.fletcher32)
+    del f["index/controllers"]
+    width = max(len(l.encode()) for l in labels)
+    utf8 = h5py.string_dtype("utf-8", width)
+    d = f.create_dataset("index/controllers", data=np.array([l.encode() for l in labels], dtype=utf8), **kw)
+    for k, v in attrs.items():
+        d.attrs[k] = v
+    f.move("runs/SMC", "runs/" + evil)
+PY
+"$rths" report s.h5 --out evil --bootstrap 20 --no-figures
+edom=$(render "$dir/evil/index.html")
+check "the markup is shown as text" "printf '%s' \"\$edom\" | grep -q '&lt;img src=x onerror=alert(1)&gt;'"
+check "no element came from the file" "! printf '%s' \"\$edom\" | grep -q '<img src=\"x\"'"
+check "no image at all on a page without figures" "printf '%s' \"\$edom\" | grep -q 'data-images=\"0\"'"
+[ "$fail" -eq 0 ] && echo "html report: all checks passed"
+exit "$fail"
