@@ -181,17 +181,11 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
       if (info[k] == info.back()) throw InputError("parameters: '" + name + "' is given twice");
     }
   }
-  // Rows whose plant is not physical become error runs, as in a campaign.
+  // A plant outside the physical ranges is refused by the loop: run_plants records an error run.
   std::vector<PlantParameters> plants(rows);
-  std::vector<std::string> invalid(rows);
   for (std::size_t i = 0; i < rows; ++i) {
     if (plant_gain_) plants[i].command_gain = *plant_gain_;
-    for (std::size_t k = 0; k < d; ++k) {
-      std::string why;
-      const double v = x[i * d + k];
-      if (invalid[i].empty() && !info[k]->IsValidValue(v, &why)) invalid[i] = parameters[k] + ": " + why;
-      info[k]->set_in(plants[i], v);
-    }
+    for (std::size_t k = 0; k < d; ++k) info[k]->set_in(plants[i], x[i * d + k]);
   }
   const NoiseKey noise{seed, 0};
   std::vector<double> out(rows * outputs.size(), std::numeric_limits<double>::quiet_NaN());
@@ -204,12 +198,7 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
       const auto runs = campaign_->run_plants(kOnly, kOnly, kOnly,
                                               std::span<const PlantParameters>(plants.data() + first, count), noise);
       for (std::size_t i = 0; i < count; ++i) {
-        RunRecord r = runs[i];
-        if (!invalid[first + i].empty()) {  // the loop may also refuse it; say which parameter
-          r.status = RunStatus::kError;
-          for (auto& j : r.criteria.j) j = std::numeric_limits<double>::quiet_NaN();
-        }
-        for (std::size_t k = 0; k < outputs.size(); ++k) out[(first + i) * outputs.size() + k] = output_value(outputs[k], r);
+        for (std::size_t k = 0; k < outputs.size(); ++k) out[(first + i) * outputs.size() + k] = output_value(outputs[k], runs[i]);
       }
       if (c == 0) test_hooks::hold_point("evaluate-chunk-1");  // tests interrupt a running evaluate here
     });

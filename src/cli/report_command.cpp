@@ -59,6 +59,13 @@ std::string quote(const std::string& s) {
 
 void write_file(const std::filesystem::path& p, const std::string& text) { write_text_file(p, text, "report file"); }
 
+/// The end of every report: index.html, and README.md listing the files (it among them).
+void finish_report(const std::filesystem::path& out, std::string index, const HtmlReport& html) {
+  write_html_report(out, html);
+  index += "- `index.html`: all of it on one page, for a browser\n";
+  write_file(out / "README.md", index);
+}
+
 /// Runs an analysis script; on failure, InputError with the script's own last lines of error
 /// output. Only a missing module is reported as missing packages.
 void run_script(const std::filesystem::path& dir, const std::string& script, const std::string& args) {
@@ -130,9 +137,7 @@ int run_tune_report(const ReportArgs& a) {
                 {"made by", fmt::format("rths {} ({}), {}", t.rths_version, t.git_commit, t.created_utc)}};
   html.tables = {{"Tables", tune_tables(t, TableFormat::kHtml)}};
   html.settings = t.study_text;
-  write_html_report(out, html);
-  index += "- `index.html`: all of it on one page, for a browser\n";
-  write_file(out / "README.md", index);
+  finish_report(out, index, html);
   fmt::print(stderr, "rths: report of the tuning of '{}' (study '{}') in {}\n", t.controller, t.study_name, out.string());
   return 0;
 }
@@ -166,9 +171,7 @@ int run_reliability_report(const ReportArgs& a) {
                 {"made by", fmt::format("rths {} ({}), {}", f.rths_version, f.git_commit, f.created_utc)}};
   html.tables = {{"Probability of failure", reliability_tables(f)}};
   html.settings = f.study_text;
-  write_html_report(out, html);
-  index += "- `index.html`: all of it on one page, for a browser\n";
-  write_file(out / "README.md", index);
+  finish_report(out, index, html);
   fmt::print(stderr, "rths: report of the reliability of study '{}' in {}\n", f.study_name, out.string());
   return 0;
 }
@@ -237,9 +240,7 @@ int run_report(const ReportArgs& a) {
   for (const auto& w : r.warnings) html.facts.emplace_back("warning", w);
   html.tables = {{"Statistics", summary_tables(r, TableFormat::kHtml)}, {"Sensitivity", sensitivity}};
   html.settings = r.study_text;
-  write_html_report(out, html);
-  index += "- `index.html`: all of it on one page, for a browser\n";
-  write_file(out / "README.md", index);
+  finish_report(out, index, html);
   fmt::print(stderr, "rths: report of study '{}' in {}\n", r.study_name, out.string());
   return 0;
 }

@@ -152,14 +152,7 @@ void record_point(const EngineLimitState& engine, const Campaign& campaign, std:
 }
 
 void estimate_subset(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e) {
-  SubsetOptions o;
-  o.samples_per_level = spec.samples_per_level;
-  o.conditional_probability = spec.conditional_probability;
-  o.max_levels = spec.max_levels;
-  o.seed = spec.seed;
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError(spec.where + ": [reliability] " + why);
-  const SubsetResult r = subset_simulation(model, o);
+  const SubsetResult r = subset_simulation(model, subset_options(spec));
   e.probability = r.probability;
   e.cov = r.cov;
   e.runs = r.runs;
@@ -270,6 +263,17 @@ std::filesystem::path default_reliability_output(const Study& study) {
   if (p.extension() == ".h5") p.replace_extension();
   p += ".reliability.h5";
   return p;
+}
+
+SubsetOptions subset_options(const ReliabilitySpec& spec) {
+  SubsetOptions o;
+  o.samples_per_level = spec.samples_per_level;
+  o.conditional_probability = spec.conditional_probability;
+  o.max_levels = spec.max_levels;
+  o.seed = spec.seed;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(spec.where + ": [reliability] " + why);
+  return o;
 }
 
 ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& options) {

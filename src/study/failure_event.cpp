@@ -1,20 +1,15 @@
 #include "rths/study/failure_event.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fmt/core.h>
 #include <limits>
 
+#include "util/text_trim.hpp"
+
 namespace rths {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
 
 double or_minus_one(double v) { return std::isnan(v) ? -1.0 : v; }
 
@@ -38,7 +33,7 @@ double FailureEvent::margin(const RunRecord& run) const {
 }
 
 std::optional<FailureEvent> parse_failure_event(std::string_view text, std::string* why) {
-  const std::string_view t = trim(text);
+  const std::string_view t = trim_blanks(text);
   FailureEvent e;
   if (t == "not-ok") return e;
   const std::size_t op = t.find_first_of("<>");
@@ -49,9 +44,9 @@ std::optional<FailureEvent> parse_failure_event(std::string_view text, std::stri
   const std::string expected = "expected \"not-ok\", \"J4 > 20\" (a criterion above a positive value) or "
                                "\"force_margin < 0.1\" (a margin below a value), with one of " + run_quantity_names_text();
   if (op == std::string_view::npos) return fail(expected);
-  const auto quantity = parse_run_quantity(trim(t.substr(0, op)));
-  if (!quantity) return fail("unknown quantity '" + std::string(trim(t.substr(0, op))) + "'; " + expected);
-  const std::string_view number = trim(t.substr(op + 1));
+  const auto quantity = parse_run_quantity(trim_blanks(t.substr(0, op)));
+  if (!quantity) return fail("unknown quantity '" + std::string(trim_blanks(t.substr(0, op))) + "'; " + expected);
+  const std::string_view number = trim_blanks(t.substr(op + 1));
   double value = 0.0;
   const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
   if (number.empty() || ec != std::errc() || end != number.data() + number.size() || !std::isfinite(value)) {

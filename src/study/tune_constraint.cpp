@@ -1,21 +1,13 @@
 #include "rths/study/tune_constraint.hpp"
 
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fmt/core.h>
 #include <vector>
 
+#include "util/text_trim.hpp"
+
 namespace rths {
-namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-}  // namespace
 
 std::string TuneConstraint::text() const {
   return fmt::format("{}({}) {} {}", statistic.name(), quantity.name(), at_least ? ">=" : "<=", bound);
@@ -46,29 +38,29 @@ std::optional<TuneConstraint> parse_tune_constraint(std::string_view text, std::
     }
     return std::nullopt;
   };
-  const std::string_view t = trim(text);
+  const std::string_view t = trim_blanks(text);
   const std::size_t open = t.find('('), close = t.find(')');
   if (open == std::string_view::npos || close == std::string_view::npos || close < open) {
     return fail("'" + std::string(t) + "' has no STATISTIC(QUANTITY)");
   }
   TuneConstraint c;
   std::string problem;
-  const auto statistic = parse_statistic(trim(t.substr(0, open)), &problem);
+  const auto statistic = parse_statistic(trim_blanks(t.substr(0, open)), &problem);
   if (!statistic || !statistic_info(statistic->kind).in_objectives) {
-    return fail("unknown statistic '" + std::string(trim(t.substr(0, open))) + "'" +
+    return fail("unknown statistic '" + std::string(trim_blanks(t.substr(0, open))) + "'" +
                 (problem.empty() || problem == objective_statistics_text() ? "" : " (expected " + problem + ")"));
   }
-  const auto quantity = parse_run_quantity(trim(t.substr(open + 1, close - open - 1)));
-  if (!quantity) return fail("unknown quantity '" + std::string(trim(t.substr(open + 1, close - open - 1))) + "'");
+  const auto quantity = parse_run_quantity(trim_blanks(t.substr(open + 1, close - open - 1)));
+  if (!quantity) return fail("unknown quantity '" + std::string(trim_blanks(t.substr(open + 1, close - open - 1))) + "'");
   if (statistic->kind == StatisticKind::kCvar && !quantity->higher_is_worse()) {
     return fail("cvarNN is the mean of the highest values, the good end of a margin: bound min(" + quantity->name() +
                 ") or a low percentile such as p5(" + quantity->name() + ") instead");
   }
-  const std::string_view rest = trim(t.substr(close + 1));
+  const std::string_view rest = trim_blanks(t.substr(close + 1));
   if (rest.size() < 2 || (rest.substr(0, 2) != ">=" && rest.substr(0, 2) != "<=")) {
     return fail("expected '>=' or '<=' after '" + std::string(t.substr(0, close + 1)) + "'");
   }
-  const std::string_view number = trim(rest.substr(2));
+  const std::string_view number = trim_blanks(rest.substr(2));
   double bound = 0.0;
   const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), bound);
   if (number.empty() || ec != std::errc() || end != number.data() + number.size() || !std::isfinite(bound)) {

@@ -20,7 +20,7 @@
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/reliability/engine_limit_state.hpp"
-#include "rths/reliability/subset_simulation.hpp"
+#include "rths/reliability/reliability_study.hpp"
 #include "rths/tune/tune_journal.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/campaign/campaign_runner.hpp"
@@ -332,11 +332,7 @@ ValidationReliability validation_failure_probability(const Campaign& campaign, s
                                                      const ReliabilitySpec& spec, tbb::task_arena& arena) {
   ValidationReliability out;
   EngineLimitState engine(campaign, controller, every_scenario(campaign.study()), spec.failure);
-  SubsetOptions o;
-  o.samples_per_level = spec.samples_per_level;
-  o.conditional_probability = spec.conditional_probability;
-  o.max_levels = spec.max_levels;
-  o.seed = spec.seed;
+  const SubsetOptions o = subset_options(spec);
   const SubsetResult r = arena.execute([&] { return subset_simulation(engine, o); });
   out.estimated = true;
   out.probability = r.probability;

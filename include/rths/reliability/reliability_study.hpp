@@ -13,6 +13,7 @@
 #include <string>
 
 #include "rths/reliability/reliability_file.hpp"
+#include "rths/reliability/subset_simulation.hpp"
 #include "rths/study/study.hpp"
 
 namespace rths {
@@ -42,5 +43,9 @@ std::filesystem::path default_reliability_output(const Study& study);
 /// journal belongs to another study (unless overwrite); InterruptedError-like std::runtime_error
 /// "interrupted" when SIGINT/SIGTERM arrived (the journal kept).
 ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& options);
+
+/// Subset simulation's options from a [reliability] table (N per level, p0, most levels, seed);
+/// InputError naming the table when they are not valid.
+SubsetOptions subset_options(const ReliabilitySpec& spec);
 
 }  // namespace rths
