@@ -22,15 +22,20 @@ plt.rcParams.update({
 })
 
 
-def save(fig, out_dir, name, formats=("png", "pdf")):
-    """Writes fig as out_dir/name.<format> for each format; returns the paths."""
+def save(fig, out_dir, name, formats=("png", "pdf"), crop=True):
+    """Writes fig as out_dir/name.<format> for each format; returns the paths.
+
+    crop=True cuts the page to what was drawn (savefig.bbox "tight"), which takes one more
+    rendering per format: needed by figures with legends placed outside their axes. A figure that
+    lays itself out inside its page (tight_layout with a rect that leaves room for its legend and
+    title) passes crop=False and is saved as laid out, about twice as fast."""
     import os
 
     os.makedirs(out_dir, exist_ok=True)
     paths = []
     for fmt in formats:
         path = os.path.join(out_dir, "%s.%s" % (name, fmt))
-        fig.savefig(path, dpi=200)
+        fig.savefig(path, dpi=200, bbox_inches="tight" if crop else fig.bbox_inches)
         paths.append(path)
     plt.close(fig)
     return paths
@@ -54,7 +59,7 @@ def per_criterion_main(argv, doc, figures):
         if criterion not in CRITERIA:
             parser.error("unknown criterion %r; expected J1..J9" % criterion)
         for stem, fig in figures(results, criterion).items():
-            save(fig, args.out, stem, args.formats.split(","))
+            save(fig, args.out, stem, args.formats.split(","), crop=False)
     return 0
 
 

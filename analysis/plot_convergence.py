@@ -73,7 +73,8 @@ def main(argv=None):
     if not table:
         parser.error("%s holds no convergence rows" % args.table)
     for criterion in args.criteria.split(","):
-        style.save(convergence_figure(table, criterion), args.out, "convergence_" + criterion, args.formats.split(","))
+        style.save(convergence_figure(table, criterion), args.out, "convergence_" + criterion, args.formats.split(","),
+                   crop=False)
     return 0
 
 

@@ -97,9 +97,13 @@ def ecdf_figure(results, criterion):
     return fig
 
 
+def figures(results, criterion):
+    """{file stem: figure}: box_<J> and ecdf_<J>."""
+    return {"box_" + criterion: box_figure(results, criterion), "ecdf_" + criterion: ecdf_figure(results, criterion)}
+
+
 def main(argv=None):
-    return style.per_criterion_main(argv, __doc__, lambda r, c: {"box_" + c: box_figure(r, c),
-                                                                  "ecdf_" + c: ecdf_figure(r, c)})
+    return style.per_criterion_main(argv, __doc__, figures)
 
 
 if __name__ == "__main__":

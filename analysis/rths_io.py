@@ -2,6 +2,8 @@
 --history, or the histories kept inside a results file). Layouts: docs/results-format.md and
 docs/history-format.md."""
 
+from collections.abc import Mapping
+
 import h5py
 import numpy as np
 
@@ -95,24 +97,58 @@ def _attr(f, name):
 
 
 class History:
-    """One run's time histories: from a history file, or a results file and a group path."""
+    """One run's time histories: from a history file, or a results file and a group path. Each
+    series is read when first used (t, x[i], x_ref[i], x_m, f_m, y_gc, signals[name]), so a
+    figure reads only the series it draws."""
 
     def __init__(self, path, group=None):
+        self.path, self.group = path, group or "/"
         with h5py.File(path, "r") as f:
-            g = f[group] if group else f
-            self.t = g["t"][()]
-            self.x = [g["x%d" % i][()] for i in (1, 2, 3)]
-            self.x_ref = [g["x%d_ref" % i][()] for i in (1, 2, 3)]
-            self.x_m = g["x_m"][()]
-            self.f_m = g["f_m"][()]
-            self.y_gc = g["y_gc"][()]
-            self.signals = {}
-            if "controller" in g:
-                for name, ds in g["controller"].items():
-                    self.signals[name] = ds[()]
+            g = f[self.group]
+            names = list(g["controller"].keys()) if "controller" in g else []
             if group:  # histories/<controller>/<case>/<motion>/sample_<i>
                 parts = group.strip("/").split("/")[-4:]
                 self.title = "%s, %s, %s, sample %s" % (parts[0], parts[1].replace("case", "case "), parts[2],
                                                          parts[3].replace("sample_", ""))
             else:
                 self.title = "%s, case %s, %s" % (_attr(f, "controller"), _attr(f, "case"), _attr(f, "motion"))
+        self.signals = _Series(self, ["controller/" + n for n in names], prefix="controller/")
+        self._series = _Series(self, ["t", "x_m", "f_m", "y_gc"] + ["x%d" % i for i in (1, 2, 3)] +
+                               ["x%d_ref" % i for i in (1, 2, 3)])
+
+    def read(self, name):
+        """The series `name` (a dataset path inside the run's group) as a NumPy array."""
+        with h5py.File(self.path, "r") as f:
+            return f[self.group][name][()]
+
+    t = property(lambda self: self._series["t"])
+    x_m = property(lambda self: self._series["x_m"])
+    f_m = property(lambda self: self._series["f_m"])
+    y_gc = property(lambda self: self._series["y_gc"])
+    x = property(lambda self: [self._series["x%d" % i] for i in (1, 2, 3)])
+    x_ref = property(lambda self: [self._series["x%d_ref" % i] for i in (1, 2, 3)])
+
+
+class _Series(Mapping):
+    """name -> array, each read from the history on first access and kept."""
+
+    def __init__(self, history, paths, prefix=""):
+        self._history, self._prefix = history, prefix
+        self._names = [p[len(prefix):] for p in paths]
+        self._read = {}
+
+    def __getitem__(self, name):
+        if name not in self._names:
+            raise KeyError(name)
+        if name not in self._read:
+            self._read[name] = self._history.read(self._prefix + name)
+        return self._read[name]
+
+    def __contains__(self, name):
+        return name in self._names
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self):
+        return len(self._names)

@@ -145,6 +145,12 @@ if(TARGET rths_python)
     set_tests_properties("examples/python/compare_controllers.py agrees with rths summary"
                          PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
                          TIMEOUT 300 LABELS no-sanitizer)
+    add_test(NAME "examples/python/python_controller.py: PI-P written in Python gives the built-in's bits and statistics"
+             COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/python_controller.py
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/example-python-controller --samples 4 --check)
+    set_tests_properties("examples/python/python_controller.py: PI-P written in Python gives the built-in's bits and statistics"
+                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
+                         TIMEOUT 300 LABELS no-sanitizer)
     execute_process(COMMAND ${RTHS_PYTHON} -c "import openturns" RESULT_VARIABLE RTHS_OPENTURNS_MISSING
                     OUTPUT_QUIET ERROR_QUIET)
     if(RTHS_OPENTURNS_MISSING EQUAL 0)

@@ -27,6 +27,7 @@ struct ReportArgs {
   std::string results;
   std::string out;
   int bootstrap = 1000;
+  int jobs = 0;  // figure processes at once; 0: one per core
   bool no_figures = false;
 };
 
@@ -211,16 +212,14 @@ int run_report(const ReportArgs& a) {
       a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit, criteria_span_text(),
       r.saltelli_base ? ", Sobol indices" : "");
   if (!a.no_figures) {
-    const auto dir = analysis_directory();
-    const auto figures = (out / "figures").string();
-    run_script(dir, "plot_distributions.py", quote(source) + " --out " + quote(figures));
-    run_script(dir, "plot_parameters.py", quote(source) + " --out " + quote(figures));
+    // One script draws them all, a.jobs figures at a time (analysis/report_figures.py).
+    std::string args = quote(source) + " --out " + quote((out / "figures").string());
+    if (a.jobs > 0) args += fmt::format(" --jobs {}", a.jobs);
     // Histories are written with the complete results (replayed at the end of the run).
-    if (r.complete && r.study_text.find("[histories]") != std::string::npos && r.study_text.find("keep = \"none\"") == std::string::npos) {
-      run_script(dir, "plot_history.py", quote(source) + " --all --out " + quote(figures));
-    }
+    if (r.complete) args += " --histories";
+    if (monte_carlo) args += " --convergence " + quote((out / "convergence.csv").string());
+    run_script(analysis_directory(), "report_figures.py", args);
     if (monte_carlo) {
-      run_script(dir, "plot_convergence.py", quote((out / "convergence.csv").string()) + " --out " + quote(figures));
       index += "- `convergence.csv`, `figures/convergence_J2`, `figures/convergence_J4`: the 95 % CI half-width of each "
                "mean against the number of samples (was N enough?)\n";
     }
@@ -257,6 +256,8 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for Sobol intervals")->capture_default_str()
       ->check(CLI::Range(10, 100000));
   sub->add_flag("--no-figures", args->no_figures, "Tables only (no Python needed)");
+  sub->add_option("--jobs", args->jobs, "Figures drawn at once, one process each (default: one per core)")
+      ->check(CLI::Range(1, 1024));
   return [args] { return run_report(*args); };
 }
 

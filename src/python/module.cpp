@@ -29,6 +29,7 @@
 #include "rths/stats/summary.hpp"
 #include "rths/study/study.hpp"
 #include "rths/version.hpp"
+#include "python/python_controller.hpp"
 #include "util/interruption.hpp"
 
 namespace py = pybind11;
@@ -86,86 +87,13 @@ ControllerParameters::Value parameter_value(const std::string& name, const py::h
                    ": expected a number, an integer, true/false or a text");
 }
 
-/// A controller written in Python (docs/python.md): an object with `states` (the size of its
-/// discrete state, default 0), optionally `initialize()` (the initial state, default zeros) and
-/// `update(t_s, x_d_m, v_d_mps, a_d_mps2, x_m_m, f_m_N, state)`, called once per tick with the
-/// samples of the tick and the state as a list it may change in place, returning the command
-/// y_gc (m), held over the step. It runs on the 1-lane path with the GIL taken for each call.
-class PythonController final : public Controller {
- public:
-  explicit PythonController(py::object object) : object_(std::move(object)) {
-    update_ = object_.attr("update");
-    if (!PyCallable_Check(update_.ptr())) throw InputError("controller: its update is not callable");
-    if (py::hasattr(object_, "states")) {
-      const long long n = object_.attr("states").cast<long long>();
-      if (n < 0 || n > 100000) throw InputError("controller: states = " + std::to_string(n) + ", expected 0..100000");
-      states_ = static_cast<int>(n);
-    }
-    name_ = py::str(py::type::of(object_).attr("__name__"));
-  }
-  ~PythonController() override {
-    py::gil_scoped_acquire gil;  // the last reference may go from a thread without the GIL
-    update_ = py::object();
-    object_ = py::object();
-  }
-  std::string name() const override { return name_; }
-  int num_discrete_states() const override { return states_ + 1; }  // the user's state, then the held command
-  void initialize(std::span<double> xc, std::span<double> xd) const override {
-    (void)xc;
-    py::gil_scoped_acquire gil;
-    try {
-      if (!py::hasattr(object_, "initialize")) return;
-      const auto x0 = object_.attr("initialize")().cast<py::sequence>();
-      if (static_cast<int>(py::len(x0)) != states_) {
-        throw std::runtime_error(fmt_size("initialize() returned", py::len(x0)));
-      }
-      for (int i = 0; i < states_; ++i) xd[static_cast<std::size_t>(i)] = x0[static_cast<std::size_t>(i)].cast<double>();
-    } catch (py::error_already_set& e) {
-      throw std::runtime_error(name_ + ".initialize: " + e.what());  // the Python error, as text, under the GIL
-    } catch (py::cast_error& e) {
-      throw std::runtime_error(name_ + ".initialize: " + e.what());
-    }
-  }
-  void update_discrete(const ControllerInputs& in, std::span<const double> xc, std::span<double> xd) const override {
-    (void)xc;
-    py::gil_scoped_acquire gil;
-    try {
-      py::list state(static_cast<std::size_t>(states_));
-      for (int i = 0; i < states_; ++i) state[static_cast<std::size_t>(i)] = py::float_(xd[static_cast<std::size_t>(i)]);
-      const py::object y = update_(in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N, state);
-      if (static_cast<int>(py::len(state)) != states_) throw std::runtime_error(fmt_size("update() left the state with", py::len(state)));
-      for (int i = 0; i < states_; ++i) xd[static_cast<std::size_t>(i)] = state[static_cast<std::size_t>(i)].cast<double>();
-      xd[static_cast<std::size_t>(states_)] = y.cast<double>();
-    } catch (py::error_already_set& e) {
-      throw std::runtime_error(name_ + ".update: " + e.what());
-    } catch (py::cast_error& e) {
-      throw std::runtime_error(name_ + ".update: expected a number (the command, m): " + e.what());
-    }
-  }
-  double evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
-                  std::span<double> dxc) const override {
-    (void)in;
-    (void)xc;
-    (void)dxc;
-    return xd[static_cast<std::size_t>(states_)];
-  }
-
- private:
-  std::string fmt_size(const char* what, std::size_t n) const {
-    return std::string(what) + " " + std::to_string(n) + " values, expected states = " + std::to_string(states_);
-  }
-  py::object object_, update_;
-  int states_ = 0;
-  std::string name_;
-};
-
 /// controller="smc" | {"type": "smc", ...params} | {"plugin": "lib.so", ...} | {"study": "s.toml", "label": "X"}
 /// | an object with update() (a controller written in Python).
 api::ControllerChoice controller_choice(const py::object& controller, const py::dict& params) {
   api::ControllerChoice c;
   if (!py::isinstance<py::str>(controller) && !py::isinstance<py::dict>(controller) && py::hasattr(controller, "update")) {
     if (py::len(params) != 0) throw InputError("params: a controller object takes its parameters itself");
-    c.object = std::make_shared<const PythonController>(controller);
+    c.object = std::make_shared<const python::PythonController>(controller);
     return c;
   }
   if (py::isinstance<py::str>(controller)) {
@@ -354,6 +282,8 @@ PYBIND11_MODULE(_rths, m) {
   m.doc() = "The rths engine (see the rths package and docs/python.md).";
   m.attr("__version__") = std::string(kVersion);
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  // Studies may name controllers written in Python (type = "python"): known from now on.
+  if (!find_controller_type(kPythonControllerType)) register_controller_type(python::python_controller_type());
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <string>
 
 #include "rths/error.hpp"
@@ -86,6 +87,10 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
   SimulationResult result;
   if (simulate_built_in(scenario, plant_parameters, controller, options, result)) return result;
   const loop::ControllerLaw law(controller);
+  std::unique_lock<std::mutex> one_at_a_time;
+  if (const auto* serial = dynamic_cast<const OneRunAtATime*>(&controller)) {
+    one_at_a_time = std::unique_lock<std::mutex>(serial->run_mutex());
+  }
   return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
 }
 

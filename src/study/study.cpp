@@ -324,6 +324,11 @@ ControllerEntry read_controller(const Reader& r, const std::string& label, const
     }
     e.spec.type = r.string(*type_v, where + ".type");
     const ControllerType* type = find_controller_type(e.spec.type);
+    if (!type && e.spec.type == kPythonControllerType) {
+      r.fail(*type_v, where + ".type",
+             "a controller written in Python runs from the Python module only: rths.Study.from_file(\"" +
+                 r.source() + "\").run() (docs/python.md)");
+    }
     if (!type) {
       r.fail(*type_v, where + ".type",
              "unknown controller type '" + e.spec.type + "'; expected " + controller_type_list() + " or a plugin");

@@ -105,23 +105,60 @@ class Parameters(unittest.TestCase):
 
 
 class Histories(unittest.TestCase):
+    def assert_envelope_of(self, line, t, y):
+        """The line is drawn through samples of (t, y) (envelope): the points are the data's own,
+        in time order, with the first, last, largest and smallest sample among them."""
+        xs, ys = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
+        self.assertLessEqual(len(xs), 2 * plot_history.ENVELOPE_BINS + 2)
+        at = np.searchsorted(t, xs)
+        np.testing.assert_array_equal(t[at], xs)
+        np.testing.assert_allclose(ys, y[at])
+        self.assertTrue(np.all(np.diff(xs) > 0))
+        for i in (0, len(y) - 1, int(np.argmax(y)), int(np.argmin(y))):
+            self.assertIn(t[i], xs)
+
+    def test_envelope_keeps_each_bins_extremes(self):
+        rng = np.random.default_rng(3)
+        t = np.arange(10007) * 0.5
+        y = rng.standard_normal(10007)
+        xs, ys = plot_history.envelope(t, y, bins=100)
+        width = -(-10007 // 100)
+        for b in range(0, 10007, width):
+            chunk = slice(b, min(b + width, 10007))
+            self.assertIn(t[chunk][np.argmax(y[chunk])], xs)
+            self.assertIn(t[chunk][np.argmin(y[chunk])], xs)
+        self.assertLessEqual(len(xs), 2 * 100 + 2)
+        short_t, short_y = plot_history.envelope(t[:150], y[:150], bins=100)
+        np.testing.assert_array_equal(short_y, y[:150])  # short series are drawn as they are
+
     def test_history_file_figures(self):
         h = History(HISTORY)
         figs = plot_history.figures(h)
         self.assertEqual(set(figs), {"floors", "tracking", "smc"})
         with h5py.File(HISTORY) as f:
-            np.testing.assert_allclose(lines_by_gid(figs["floors"])["reference:2"].get_ydata(), 1e3 * f["x2_ref"][()])
-            np.testing.assert_allclose(lines_by_gid(figs["floors"])["rths:3"].get_ydata(), 1e3 * f["x3"][()])
-            np.testing.assert_allclose(lines_by_gid(figs["tracking"])["measured"].get_ydata(), 1e3 * f["x_m"][()])
-            np.testing.assert_allclose(lines_by_gid(figs["tracking"])["error"].get_ydata(),
-                                       1e3 * (f["x_m"][()] - f["x1"][()]))
+            t = f["t"][()]
+            self.assertGreater(len(t), 2 * plot_history.ENVELOPE_BINS + 2)  # the envelope is exercised
+            self.assert_envelope_of(lines_by_gid(figs["floors"])["reference:2"], t, 1e3 * f["x2_ref"][()])
+            self.assert_envelope_of(lines_by_gid(figs["floors"])["rths:3"], t, 1e3 * f["x3"][()])
+            self.assert_envelope_of(lines_by_gid(figs["tracking"])["measured"], t, 1e3 * f["x_m"][()])
+            self.assert_envelope_of(lines_by_gid(figs["tracking"])["error"], t, 1e3 * (f["x_m"][()] - f["x1"][()]))
             t0, t1 = plot_history.strongest_window(h)
-            sel = (f["t"][()] >= t0) & (f["t"][()] <= t1)
+            sel = (t >= t0) & (t <= t1)
             smc = lines_by_gid(figs["smc"])
-            np.testing.assert_allclose(smc["E"].get_ydata(), f["controller/e"][()][sel])
-            np.testing.assert_allclose(smc["-phi"].get_ydata(), -f["controller/phi"][()][sel])
-            np.testing.assert_allclose(smc["u"].get_ydata(), f["controller/u"][()][sel])
-            np.testing.assert_allclose(smc["y_gc"].get_ydata(), 1e3 * f["y_gc"][()][sel])
+            self.assert_envelope_of(smc["E"], t[sel], f["controller/e"][()][sel])
+            self.assert_envelope_of(smc["-phi"], t[sel], -f["controller/phi"][()][sel])
+            self.assert_envelope_of(smc["u"], t[sel], f["controller/u"][()][sel])
+            self.assert_envelope_of(smc["y_gc"], t[sel], 1e3 * f["y_gc"][()][sel])
+
+    def test_a_history_reads_only_the_series_it_is_asked_for(self):
+        h = History(HISTORY)
+        self.assertIn("u", h.signals)
+        self.assertEqual(h._series._read, {})  # nothing read yet
+        with h5py.File(HISTORY) as f:
+            np.testing.assert_array_equal(h.x_m, f["x_m"][()])
+            np.testing.assert_array_equal(h.signals["phi"], f["controller/phi"][()])
+        self.assertEqual(set(h._series._read), {"x_m"})
+        self.assertEqual(set(h.signals._read), {"phi"})
 
     def test_kept_histories_of_a_results_file(self):
         out = os.path.join(TMP.name, "hist")
@@ -138,6 +175,34 @@ class CommandLine(unittest.TestCase):
             p = subprocess.run([sys.executable, os.path.join(ANALYSIS, script), "--help"], capture_output=True, text=True)
             self.assertEqual(p.returncode, 0, script)
             self.assertIn("--out", p.stdout)
+
+    def test_report_figures_draws_the_same_files_with_any_number_of_workers(self):
+        import report_figures
+        names = {}
+        for jobs in (1, 3):
+            out = os.path.join(TMP.name, "figures-%d" % jobs)
+            self.assertEqual(report_figures.main([RESULTS, "--out", out, "--jobs", str(jobs), "--histories",
+                                                  "--formats", "png"]), 0)
+            names[jobs] = sorted(os.listdir(out))
+        self.assertEqual(names[1], names[3])
+        r = Results(RESULTS)
+        self.assertEqual(len(names[1]), 2 * 9 + 9 + sum(3 if "SMC" in h else 2 for h in r.histories))
+        self.assertIn("PI-P_case2_quake_sample_0_tracking.png", names[1])
+        self.assertIn("parameters_J9.png", names[1])
+
+    def test_report_figures_names_the_figure_that_failed(self):
+        import shutil
+        broken = os.path.join(TMP.name, "broken.h5")
+        shutil.copy(RESULTS, broken)
+        with h5py.File(broken, "a") as f:
+            del f["histories/SMC/case2/quake/sample_0/x_m"]
+        p = subprocess.run([sys.executable, os.path.join(ANALYSIS, "report_figures.py"), broken, "--out",
+                            os.path.join(TMP.name, "broken-figures"), "--jobs", "2", "--histories", "--formats", "png"],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("history histories/SMC/case2/quake/sample_0", p.stderr)
+        self.assertIn("KeyError", p.stderr)
+        self.assertTrue(os.path.exists(os.path.join(TMP.name, "broken-figures", "box_J4.png")))  # the rest drawn
 
     def test_rths_report_writes_tables_and_figures(self):
         out = os.path.join(TMP.name, "report")

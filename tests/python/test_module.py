@@ -340,3 +340,78 @@ def test_a_python_controller_that_raises_is_an_error_run_with_its_message(quake)
     assert r.status == "error" and "expected states = 1" in r.message
     with pytest.raises(rths.InputError, match="a controller object takes its parameters itself"):
         rths.simulate(controller=FollowTarget(), params={"kp": 1.0})
+
+
+FOLLOW_SCRIPT = '''
+class Follow:
+    """The command is the target scaled by GAIN, plus the error's running sum kept in the state."""
+    states = 1
+    GAIN = %r
+
+    def update(self, t_s, x_d_m, v_d_mps, a_d_mps2, x_m_m, f_m_N, state):
+        state[0] += 1e-3 * (x_d_m - x_m_m)
+        return self.GAIN * x_d_m + state[0]
+'''
+
+
+def python_study(tmp_path, quake, gain=1.0, output="py.h5"):
+    (tmp_path / "follow.py").write_text(FOLLOW_SCRIPT % gain)
+    return {"name": "python-entry", "seed": 4, "samples": 3, "cases": [1, 2], "motions": [quake],
+            "output": str(tmp_path / output),
+            "controllers": {"PI-P": {"type": "pi-p"},
+                            "mine": {"type": "python", "script": str(tmp_path / "follow.py"), "class": "Follow"}}}
+
+
+PI_P_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "python",
+                           "pi_p_controller.py")
+
+
+def test_a_study_runs_a_python_controller_with_the_bits_of_the_law_it_rewrites(tmp_path, quake):
+    """examples/python/pi_p_controller.py does PI-P's operations in PI-P's order: in one study, its
+    entry and the built-in's give the same bits in every run, on 1 and 2 threads."""
+    keys = {"name": "python-pi-p", "seed": 4, "samples": 3, "cases": [1, 2], "motions": [quake],
+            "output": str(tmp_path / "py.h5"),
+            "controllers": {"PI-P": {"type": "pi-p"},
+                            "PI-P-python": {"type": "python", "script": PI_P_SCRIPT, "class": "PiP"}}}
+    assert rths.Study(keys).run(threads=2, progress=False)["runs_not_ok"] == 0
+    runs = rths.read_results(tmp_path / "py.h5")
+    built_in = runs[runs.controller == "PI-P"].set_index(["case", "sample"]).sort_index()
+    python = runs[runs.controller == "PI-P-python"].set_index(["case", "sample"]).sort_index()
+    assert len(python) == 4 * 2 and set(python.status) == {"ok"}
+    criteria = ["J%d" % j for j in range(1, 10)] + ["force_margin", "command_margin"]
+    for column in criteria:
+        assert [bits(v) for v in python[column]] == [bits(v) for v in built_in[column]], column
+    keys["output"] = str(tmp_path / "py1.h5")
+    rths.Study(keys).run(threads=1, progress=False)
+    pd.testing.assert_frame_equal(runs, rths.read_results(tmp_path / "py1.h5"))
+
+
+def test_a_python_entrys_script_is_part_of_the_study_identity(tmp_path, quake):
+    a = rths.Study(python_study(tmp_path, quake, gain=1.0))
+    b = rths.Study(python_study(tmp_path, quake, gain=0.5))
+    assert a.text == b.text and a.hash != b.hash
+    a.run(threads=1, progress=False)
+    runs = rths.read_results(tmp_path / "py.h5")
+    assert set(runs[runs.controller == "mine"].status) == {"ok"}
+
+
+def test_a_python_entry_is_refused_by_the_command_line_and_bad_entries_are_named(tmp_path, quake):
+    keys = python_study(tmp_path, quake)
+    (tmp_path / "s.toml").write_text(rths.Study(keys).text)
+    p = subprocess.run([RTHS, "run", str(tmp_path / "s.toml")], capture_output=True, text=True)
+    assert p.returncode != 0 and not (tmp_path / "py.h5").exists()
+    assert "s.toml" in p.stderr and "controllers.mine.type" in p.stderr, p.stderr
+    assert "rths.Study.from_file" in p.stderr, p.stderr
+    keys["controllers"]["mine"]["class"] = "Missing"
+    with pytest.raises(rths.InputError, match=r"class 'Missing' is not defined in .*follow.py \(its classes: Follow\)"):
+        rths.Study(keys)
+    keys["controllers"]["mine"]["script"] = str(tmp_path / "absent.py")
+    with pytest.raises(rths.InputError, match=r"absent.py' is not a file"):
+        rths.Study(keys)
+    (tmp_path / "broken.py").write_text("class Follow:\n    def update(self\n")
+    keys["controllers"]["mine"].update(script=str(tmp_path / "broken.py"), **{"class": "Follow"})
+    with pytest.raises(rths.InputError, match="SyntaxError"):
+        rths.Study(keys)
+    keys["controllers"]["mine"]["gain"] = 2
+    with pytest.raises(rths.InputError, match="gain"):
+        rths.Study(keys)

@@ -2,6 +2,7 @@
 // virtual RTHS loop (docs/model.md §4). PI-P and SMC are built on exactly this interface.
 #pragma once
 
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -56,6 +57,17 @@ class BuiltForLoopStep {
   virtual ~BuiltForLoopStep() = default;
   /// The context's dt_s the controller was built with, s.
   virtual double built_for_dt_s() const = 0;
+};
+
+/// A controller whose runs must not overlap: simulate() holds run_mutex() for the whole of each
+/// of its runs, so they go one at a time while other controllers' runs go on in parallel. A
+/// controller written in Python says so: each tick takes the interpreter's lock, and two of its
+/// runs at once would hand that lock back and forth every tick, slower than one after the other.
+/// Like BuiltForLoopStep, not part of the plug-in ABI.
+class OneRunAtATime {
+ public:
+  virtual ~OneRunAtATime() = default;
+  virtual std::mutex& run_mutex() const = 0;
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).

@@ -53,6 +53,10 @@ std::string controller_types_markdown();
 /// The same as plain text, for `rths controllers`.
 std::string controller_types_text();
 
+/// The type of controllers written in Python ("python"): registered by the Python module when
+/// it is imported, unknown to the rths program, whose study reader says where it runs.
+inline constexpr const char* kPythonControllerType = "python";
+
 /// Adds a type (e.g. from a test or an embedding program) before any study is read. Throws
 /// std::logic_error when the name is taken.
 void register_controller_type(ControllerType type);
