@@ -1,12 +1,15 @@
 // Speed of the virtual RTHS loop on one core: El Centro, case 1, per controller, the 1-lane path
 // (one run, simulate()) and the batched kernel (kBatchLanes runs on kBatchLanes plants at once,
 // simulate_batch()), measured in the same process, with their ratio.
-// Targets on the 2-core CI machine kind (issue 10): batched >= 8x the 1-lane path and >= 40 M
-// ticks/s per core.
+// Every instruction set this machine runs, one after the other (each in its own process), unless
+// RTHS_SIMD_TARGET names one. Targets on the 2-core CI machine kind: batched PI-P >= 3.5x the
+// 1-lane path and >= 20 M ticks/s with AVX2, >= 50 M ticks/s with AVX-512.
 // Usage: rths_bench_simulation [repetitions (default 7)]
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 #include <string>
@@ -27,7 +30,21 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+/// Without RTHS_SIMD_TARGET: this program again for each instruction set the machine runs (the
+/// choice is made once per process), so that one run prints them all.
+int run_every_target(const char* repetitions) {
+  int failed = 0;
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  for (const auto& target : rths::simd_targets_supported()) {
+    std::fflush(stdout);
+    const std::string cmd = fmt::format("RTHS_SIMD_TARGET={} '{}' {}", target, self, repetitions);
+    if (std::system(cmd.c_str()) != 0) ++failed;
+  }
+  return failed == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
+  if (!std::getenv("RTHS_SIMD_TARGET")) return run_every_target(argc > 1 ? argv[1] : "7");
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
   const auto t0 = Clock::now();
   const rths::Scenario scenario = rths::Scenario::make(rths::StructureCase::benchmark(1),

@@ -51,15 +51,18 @@ HWY_BEFORE_NAMESPACE();
 namespace rths {
 namespace HWY_NAMESPACE {
 
-/// Lanes of the loop in this target: 8 with AVX-512 (one register), 2 otherwise (one 128-bit
-/// register; 4 per AVX2 register stop GCC 12 with an internal compiler error). A batch of kBatchLanes runs of a built-in controller is simulated as
-/// kBatchLanes / kLoopLanes loops of that width, one after the other: GCC compiles a vector type
-/// wider than the target's registers into spills to the stack, and 8 lanes as two AVX2 vectors
-/// ran no faster than 8 runs alone (measured: 289 ms per batch vs 37.6 ms with AVX-512). Each
-/// lane computes the same bits in any width, so the split changes no result. Also the ticks
-/// per vector of SensorNoise::at_ticks.
+/// Lanes of the loop in this target, its register's width: 8 with AVX-512, 4 with AVX2, 2 with
+/// SSE4, SSSE3 and the baseline. A batch of kBatchLanes runs of a built-in controller is simulated
+/// as kBatchLanes / kLoopLanes loops of that width, one after the other: GCC compiles a vector type
+/// wider than the target's registers into spills to the stack (8 lanes as two AVX2 vectors ran
+/// no faster than 8 runs alone). Each lane computes the same bits in any width, so the split
+/// changes no result. Also the ticks per vector of SensorNoise::at_ticks. (4 lanes with AVX2 had
+/// met a GCC 12 internal compiler error: the loop's arrays of lanes are now LaneArray, and its
+/// constructor is inlined into this target's code.)
 #if HWY_TARGET <= HWY_AVX3
 inline constexpr std::size_t kLoopLanes = 8;
+#elif HWY_TARGET <= HWY_AVX2
+inline constexpr std::size_t kLoopLanes = 4;
 #else
 inline constexpr std::size_t kLoopLanes = 2;
 #endif

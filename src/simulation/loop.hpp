@@ -29,6 +29,7 @@
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/plant/transfer_system.hpp"
 #include "rths/simulation/criteria.hpp"
+#include "rths/simulation/lane_array.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/simulation/rk4.hpp"
 #include "rths/simulation/simulation.hpp"
@@ -78,15 +79,15 @@ class TickLogs {
   /// run reads it has written first, so nothing carries over from an earlier run.
   void reserve(std::size_t n) {
     if (n <= capacity_) return;
-    buffer_ = std::vector<L, HugePageAllocator<L>>();  // the old one goes before the new one comes
-    buffer_.resize(kSignals * n, L(0.0));
+    buffer_ = LaneArray<L, HugePageAllocator<L>>();  // the old one goes before the new one comes
+    buffer_ = LaneArray<L, HugePageAllocator<L>>(kSignals * n);
     capacity_ = n;
   }
   /// Signal j (0–2: x1–x3, 3: tracking), one value per tick.
   L* operator[](std::size_t j) { return buffer_.data() + j * capacity_; }
 
  private:
-  std::vector<L, HugePageAllocator<L>> buffer_;
+  LaneArray<L, HugePageAllocator<L>> buffer_;
   std::size_t capacity_ = 0;
 };
 
@@ -143,11 +144,11 @@ class Loop {
   static constexpr std::size_t kStates = Law::kFixedContinuousStates == std::dynamic_extent
                                              ? std::dynamic_extent
                                              : kControllerOffset + Law::kFixedContinuousStates;
-  using StateVector = std::conditional_t<kStates == std::dynamic_extent, std::vector<L>, std::array<L, kStates>>;
+  using StateVector = std::conditional_t<kStates == std::dynamic_extent, LaneArray<L>, std::array<L, kStates>>;
 
   /// plants and noise_keys: one per lane (a shorter list repeats its first entry in the other
   /// lanes, whose results are then to be ignored). The options' noise key is not used.
-  Loop(const Scenario& scenario, std::span<const PlantParameters> plants, std::span<const NoiseKey> noise_keys,
+  RTHS_INLINE Loop(const Scenario& scenario, std::span<const PlantParameters> plants, std::span<const NoiseKey> noise_keys,
        const Law& law, const SimulationOptions& options)
       : scenario_(scenario),
         law_(law),
@@ -160,8 +161,8 @@ class Loop {
         simulink_derivative_(options.fidelity == Fidelity::kSimulink),
         n_xc_(static_cast<std::size_t>(law.num_continuous_states())),
         y_(make_states(kControllerOffset + n_xc_)),
-        xd_(static_cast<std::size_t>(law.num_discrete_states()), L(0.0)),
-        scratch_(n_xc_, L(0.0)),
+        xd_(static_cast<std::size_t>(law.num_discrete_states())),
+        scratch_(n_xc_),
         workspace_(kStates == std::dynamic_extent ? y_.size() : 0) {
     for (std::size_t i = 0; i < W; ++i) {
       noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
@@ -223,9 +224,9 @@ class Loop {
     }
   };
 
-  static StateVector make_states(std::size_t n) {
+  RTHS_INLINE static StateVector make_states(std::size_t n) {
     if constexpr (kStates == std::dynamic_extent) {
-      return StateVector(n, L(0.0));
+      return StateVector(n);
     } else {
       if (n != kStates) {
         throw std::logic_error("loop: the controller has " + std::to_string(n - kControllerOffset) +
@@ -487,7 +488,7 @@ class Loop {
   // States: every continuous state in one vector for RK4 (structure, plant, controller), and the
   // controller's discrete states.
   StateVector y_;
-  std::vector<L> xd_, scratch_;
+  LaneArray<L> xd_, scratch_;
   BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
   TickLogs<L>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "rths/simulation/lane_array.hpp"
 #include "rths/simulation/lanes.hpp"
 
 namespace rths {
@@ -44,7 +45,7 @@ class BasicRk4Workspace {
  public:
   explicit BasicRk4Workspace(std::size_t n) : k1(n), k2(n), k3(n), k4(n), ys(n) {}
   std::size_t size() const { return k1.size(); }
-  std::vector<L> k1, k2, k3, k4, ys;
+  LaneArray<L> k1, k2, k3, k4, ys;
 };
 using Rk4Workspace = BasicRk4Workspace<double>;
 
