@@ -3,14 +3,17 @@
 // noise, logs or criteria; the command is the target x1), for 1, 2, 4 and 8 lanes in the lane
 // types of the batched kernel (rths/simulation/lanes.hpp). The program is built three times, for
 // the baseline (SSE2), AVX2 and AVX-512 (rths_bench_lane_width, _avx2, _avx512), and prints the
-// instruction set it was built for; on a machine without it, it says so and exits.
+// instruction set it was built for; on a machine without it, it says so and exits. The baseline
+// build then runs the other two, so that `rths_bench_lane_width` alone prints every width.
 // It answers: does a wider vector make a lane-tick cheaper here? (On the CI machine kind a
 // 512-bit operation costs about as much as two 256-bit ones.)
 // Usage: rths_bench_lane_width[_avx2|_avx512] [repetitions (default 5)]
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/core.h>
 #include <span>
 #include <vector>
@@ -98,5 +101,15 @@ int main(int argc, char** argv) {
   measure<rths::Lanes<2>>(scenario, repetitions);
   measure<rths::Lanes<4>>(scenario, repetitions);
   measure<rths::Lanes<8>>(scenario, repetitions);
+#if !defined(__AVX2__)
+  // The baseline build runs the builds for AVX2 and AVX-512 beside it, so that one run prints all.
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  for (const char* suffix : {"_avx2", "_avx512"}) {
+    const auto other = self.parent_path() / (self.filename().string() + suffix);
+    if (!std::filesystem::exists(other)) continue;
+    std::fflush(stdout);
+    if (std::system(fmt::format("'{}' {}", other.string(), repetitions).c_str()) != 0) return 1;
+  }
+#endif
   return 0;
 }
