@@ -16,6 +16,17 @@ render() {  # $1: page; prints the DOM after the page's load handlers ran
   "$browser" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --allow-file-access-from-files \
     --virtual-time-budget=20000 --dump-dom "file://$1" 2>/dev/null
 }
+# The DOM once the page's load handler has run (it sets data-images): a headless Chromium under a
+# loaded machine now and then dumps the page before that (seen once in CI), so up to 3 renders.
+render_loaded() {
+  local dom=""
+  for attempt in 1 2 3; do
+    dom=$(render "$1")
+    if printf '%s' "$dom" | grep -q 'data-images='; then break; fi
+    echo "html report test: render $attempt of $1 ended before the page's load handler ran" >&2
+  done
+  printf '%s' "$dom"
+}
 fail=0
 check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; fi; }
 
@@ -34,7 +45,7 @@ TOML
 "$rths" run s.toml --progress none 2>/dev/null
 "$rths" report s.h5 --out report --bootstrap 20 2>/dev/null
 check "index.html written" "[ -f report/index.html ]"
-dom=$(render "$dir/report/index.html")
+dom=$(render_loaded "$dir/report/index.html")
 images=$(printf '%s' "$dom" | grep -o 'data-images="[0-9]*"' | head -n1 | grep -o '[0-9]*' || echo 0)
 loaded=$(printf '%s' "$dom" | grep -o 'data-images-loaded="[0-9]*"' | head -n1 | grep -o '[0-9]*' || echo -1)
 pngs=$(ls report/figures/*.png | wc -l)
@@ -50,7 +61,7 @@ check "the study text is there" "printf '%s' \"\$dom\" | grep -q 'type = \"smc\"
 check "the page renders to a PNG" "[ -s page.png ] && [ \$(stat -c %s page.png) -gt 20000 ]"
 # A moved page without its figures says so.
 mkdir moved && cp report/index.html moved/
-moved=$(render "$dir/moved/index.html")
+moved=$(render_loaded "$dir/moved/index.html")
 check "a page without its figures says they did not load" "printf '%s' \"\$moved\" | grep -q 'figures did not load'"
 
 # Markup in a results file is text on the page.
@@ -73,7 +84,7 @@ with h5py.File("s.h5", "r+") as f:  # the string types rths writes: fixed-length
     f.move("runs/SMC", "runs/" + evil)
 PY
 "$rths" report s.h5 --out evil --bootstrap 20 --no-figures
-edom=$(render "$dir/evil/index.html")
+edom=$(render_loaded "$dir/evil/index.html")
 check "the markup is shown as text" "printf '%s' \"\$edom\" | grep -q '&lt;img src=x onerror=alert(1)&gt;'"
 check "no element came from the file" "! printf '%s' \"\$edom\" | grep -q '<img src=\"x\"'"
 check "no image at all on a page without figures" "printf '%s' \"\$edom\" | grep -q 'data-images=\"0\"'"

@@ -481,7 +481,9 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   summary.complete = results.complete;
   results.finished_at = results.complete ? utc_now() : "";
   // Shards keep no histories: the merge replays them over the whole study.
+  const auto writing = Clock::now();
   results.write(summary.output, sharded ? ResultsFile::HistorySource{} : history_source(campaign, results));
+  summary.write_seconds = std::chrono::duration<double>(Clock::now() - writing).count();
   std::filesystem::remove(journal_file, ec);
   return summary;
 }

@@ -12,27 +12,6 @@
 namespace py = pybind11;
 
 namespace rths::python {
-namespace {
-
-/// The GIL for a call from one of the engine's threads. pybind11 makes a Python thread state for
-/// a thread that has none, and frees it when the GIL is let go: per tick, that cost some 20 us,
-/// twenty times the call itself. Here the thread state of each engine thread is made once and
-/// kept for the thread's life (one extra reference), so a tick only takes and gives back the GIL.
-class EngineThreadGil {
- public:
-  EngineThreadGil() {
-    thread_local bool kept = false;
-    if (!kept) {
-      acquire_.inc_ref();
-      kept = true;
-    }
-  }
-
- private:
-  py::gil_scoped_acquire acquire_;
-};
-
-}  // namespace
 
 PythonController::PythonController(py::object object) : object_(std::move(object)) {
   if (!py::hasattr(object_, "update")) throw InputError("controller: the object has no update() method");
@@ -53,7 +32,7 @@ PythonController::~PythonController() {
 }
 
 void PythonController::initialize(std::span<double>, std::span<double> xd) const {
-  EngineThreadGil gil;
+  py::gil_scoped_acquire gil;
   try {
     if (!py::hasattr(object_, "initialize")) return;
     const auto x0 = object_.attr("initialize")().cast<py::sequence>();
@@ -67,7 +46,7 @@ void PythonController::initialize(std::span<double>, std::span<double> xd) const
 }
 
 void PythonController::update_discrete(const ControllerInputs& in, std::span<const double>, std::span<double> xd) const {
-  EngineThreadGil gil;
+  py::gil_scoped_acquire gil;
   try {
     py::list state(static_cast<std::size_t>(states_));
     for (int i = 0; i < states_; ++i) state[static_cast<std::size_t>(i)] = py::float_(xd[static_cast<std::size_t>(i)]);
@@ -85,6 +64,20 @@ void PythonController::update_discrete(const ControllerInputs& in, std::span<con
 double PythonController::evaluate(const ControllerInputs&, std::span<const double>, std::span<const double> xd,
                                   std::span<double>) const {
   return xd[static_cast<std::size_t>(states_)];
+}
+
+// pybind11 makes a Python thread state for a thread that has none when it takes the GIL, and
+// frees it when it lets the GIL go: per tick, that cost some 20 us, twenty times the call. A run
+// keeps its thread's state instead (one more reference from begin_run to end_run), so each tick
+// only takes and gives back the GIL, and nothing is left behind when the run's thread ends.
+void PythonController::begin_run() const {
+  py::gil_scoped_acquire gil;
+  gil.inc_ref();
+}
+
+void PythonController::end_run() const {
+  py::gil_scoped_acquire gil;
+  gil.dec_ref();  // the reference begin_run kept; the state goes with this scope's own
 }
 
 std::string PythonController::size_message(const char* what, std::size_t n) const {

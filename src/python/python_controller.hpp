@@ -37,6 +37,8 @@ class PythonController final : public Controller, public OneRunAtATime {
   double evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double> xd,
                   std::span<double> dxc) const override;
   std::mutex& run_mutex() const override { return run_mutex_; }
+  void begin_run() const override;
+  void end_run() const override;
 
  private:
   std::string size_message(const char* what, std::size_t n) const;

@@ -87,10 +87,14 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
   SimulationResult result;
   if (simulate_built_in(scenario, plant_parameters, controller, options, result)) return result;
   const loop::ControllerLaw law(controller);
-  std::unique_lock<std::mutex> one_at_a_time;
-  if (const auto* serial = dynamic_cast<const OneRunAtATime*>(&controller)) {
-    one_at_a_time = std::unique_lock<std::mutex>(serial->run_mutex());
-  }
+  const auto* serial = dynamic_cast<const OneRunAtATime*>(&controller);
+  if (!serial) return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
+  const std::lock_guard<std::mutex> one_at_a_time(serial->run_mutex());
+  serial->begin_run();
+  struct EndRun {
+    const OneRunAtATime* controller;
+    ~EndRun() { controller->end_run(); }
+  } end_run{serial};
   return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
 }
 

@@ -415,3 +415,30 @@ def test_a_python_entry_is_refused_by_the_command_line_and_bad_entries_are_named
     keys["controllers"]["mine"]["gain"] = 2
     with pytest.raises(rths.InputError, match="gain"):
         rths.Study(keys)
+
+
+def test_python_controller_runs_leave_no_thread_state_behind(tmp_path):
+    """A run keeps its thread's Python thread state from its start to its end (not one per tick,
+    not one per thread for ever): after many evaluate calls, each on a thread of its own, the
+    interpreter holds as many thread states as before."""
+    import ctypes
+    api = ctypes.pythonapi
+    api.PyInterpreterState_Get.restype = ctypes.c_void_p
+    api.PyInterpreterState_ThreadHead.restype = ctypes.c_void_p
+    api.PyInterpreterState_ThreadHead.argtypes = [ctypes.c_void_p]
+    api.PyThreadState_Next.restype = ctypes.c_void_p
+    api.PyThreadState_Next.argtypes = [ctypes.c_void_p]
+
+    def thread_states():
+        t, n = api.PyInterpreterState_ThreadHead(api.PyInterpreterState_Get()), 0
+        while t:
+            n, t = n + 1, api.PyThreadState_Next(t)
+        return n
+
+    motion = tmp_path / "half_second.csv"
+    motion.write_text("time_s,accel_m_per_s2\n" + "".join("%g,%g\n" % (k / 100.0, 0.1 * (k % 7)) for k in range(51)))
+    before = thread_states()
+    for _ in range(40):
+        rths.evaluate(np.array([[3.3], [2.9]]), ["a3"], controller=FollowTarget(1.0), motion=str(motion),
+                      outputs=["J4"], threads=2)
+    assert thread_states() == before

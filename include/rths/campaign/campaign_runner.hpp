@@ -37,7 +37,8 @@ struct CampaignRunSummary {
   std::uint64_t runs_already_done = 0;  ///< found in the journal or results file at start
   std::uint64_t runs_done_now = 0;
   std::uint64_t runs_not_ok = 0;        ///< over all runs: force limit, diverged or error
-  double seconds = 0.0;
+  double seconds = 0.0;        ///< from the start to the last run's commit, s
+  double write_seconds = 0.0;  ///< then writing the results file, the kept histories' replays included, s
   bool complete = false;
   /// SIGINT or SIGTERM stopped the run (after the commit in progress); 0 otherwise.
   int interrupted_by_signal = 0;

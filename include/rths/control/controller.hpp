@@ -68,6 +68,11 @@ class OneRunAtATime {
  public:
   virtual ~OneRunAtATime() = default;
   virtual std::mutex& run_mutex() const = 0;
+  /// Called by simulate() on the run's thread once it holds run_mutex(), and end_run() when the
+  /// run is over (also when it throws): what a run needs on its thread (a Python controller: the
+  /// thread's Python thread state, made once per run rather than once per tick).
+  virtual void begin_run() const {}
+  virtual void end_run() const {}
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).
