@@ -68,11 +68,17 @@ def scatter_figure(results, criterion, motion=None):
     return fig
 
 
-def figures(results, criterion):
-    """{file stem: figure}: parameters_J4 for a study of one motion, parameters_J4_<motion> each otherwise."""
+def figure_stems(results, criterion):
+    """{file stem: motion}: parameters_J4 for a study of one motion, parameters_J4_<motion> each
+    otherwise."""
     if len(results.motions) == 1:
-        return {"parameters_" + criterion: scatter_figure(results, criterion)}
-    return {"parameters_%s_%s" % (criterion, m): scatter_figure(results, criterion, m) for m in results.motions}
+        return {"parameters_" + criterion: results.motions[0]}
+    return {"parameters_%s_%s" % (criterion, m): m for m in results.motions}
+
+
+def figures(results, criterion):
+    """{file stem: figure} (figure_stems)."""
+    return {stem: scatter_figure(results, criterion, m) for stem, m in figure_stems(results, criterion).items()}
 
 
 def main(argv=None):

@@ -65,8 +65,8 @@ def tasks(results, criteria, histories, convergence):
     panels, a history draws some 10^5 points per line."""
     out = []
     for c in criteria:
-        for m in results.motions if len(results.motions) > 1 else [None]:
-            out.append((3.0, "parameters", (c, m)))
+        for stem, m in plot_parameters.figure_stems(results, c).items():
+            out.append((3.0, "parameters", (c, m, stem)))
         out.append((2.5, "distributions", c))
     if histories:
         out += [(2.0, "history", group) for group in results.histories]
@@ -82,8 +82,7 @@ def draw(task):
     out, formats = _OPTIONS["out"], _OPTIONS["formats"]
     try:
         if kind == "parameters":
-            criterion, motion = arg
-            stem = "parameters_" + criterion + ("_" + motion if motion else "")
+            criterion, motion, stem = arg
             style.save(plot_parameters.scatter_figure(_RESULTS, criterion, motion), out, stem, formats, crop=False)
         elif kind == "distributions":
             for stem, fig in plot_distributions.figures(_RESULTS, arg).items():

@@ -112,7 +112,7 @@ class History:
                                                          parts[3].replace("sample_", ""))
             else:
                 self.title = "%s, case %s, %s" % (_attr(f, "controller"), _attr(f, "case"), _attr(f, "motion"))
-        self.signals = _Series(self, ["controller/" + n for n in names], prefix="controller/")
+        self.signals = _Series(self, names, prefix="controller/")
         self._series = _Series(self, ["t", "x_m", "f_m", "y_gc"] + ["x%d" % i for i in (1, 2, 3)] +
                                ["x%d_ref" % i for i in (1, 2, 3)])
 
@@ -132,9 +132,8 @@ class History:
 class _Series(Mapping):
     """name -> array, each read from the history on first access and kept."""
 
-    def __init__(self, history, paths, prefix=""):
-        self._history, self._prefix = history, prefix
-        self._names = [p[len(prefix):] for p in paths]
+    def __init__(self, history, names, prefix=""):
+        self._history, self._prefix, self._names = history, prefix, list(names)
         self._read = {}
 
     def __getitem__(self, name):
