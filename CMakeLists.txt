@@ -113,6 +113,7 @@ add_library(rths_core SHARED
   src/simulation/single_run.cpp
   src/simulation/criteria.cpp
   src/simulation/run_quantity.cpp
+  src/simulation/numerics_version.cpp
   src/io/run_journal.cpp
   src/io/run_lock.cpp
   src/io/text_file.cpp

@@ -41,10 +41,11 @@ add_executable(rths_tests
   test_blocks.cpp
   test_plant_parameters.cpp
   test_design_file.cpp
+  test_numerics_version.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(rths_tests PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(rths_tests PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 target_compile_options(rths_tests PRIVATE ${RTHS_WARNINGS})
 target_compile_definitions(rths_tests PRIVATE
   RTHS_EXECUTABLE="$<TARGET_FILE:rths>"

@@ -18,8 +18,11 @@ from . import _rths
 from ._rths import InputError, Result
 
 __version__ = _rths.__version__
+#: The numerics version of this build (docs/model.md §12): files record theirs as the root
+#: attribute `numerics_version` (absent: 1).
+numerics_version = _rths.numerics_version
 __all__ = ["simulate", "evaluate", "Study", "read_results", "summary", "controllers", "parameters", "interrupt",
-           "InputError", "Result", "__version__"]
+           "InputError", "Result", "__version__", "numerics_version"]
 
 
 def simulate(controller, case=1, motion="el-centro", plant=None, params=None, seed=1, history=False,

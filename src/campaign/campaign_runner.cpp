@@ -23,6 +23,7 @@
 #include "rths/io/run_lock.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/lanes.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
 #include "util/utc_time.hpp"
 #include "util/interruption.hpp"
@@ -95,6 +96,10 @@ ResultsFile results_skeleton(const Campaign& campaign) {
 ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& f) {
   const HistoryPolicy& policy = campaign.study().histories;
   if (policy.keep == HistoryPolicy::Keep::kNone) return {};
+  require_numerics_version(f.numerics_version, f.rths_version,
+                           "the results of study '" + f.study_name + "' whose time histories are to be kept",
+                           "this rths would replay runs other than those; merge them without --study, or with the "
+                           "rths that ran them");
   struct Request {
     std::uint64_t sample;
     std::size_t combination;
@@ -200,6 +205,9 @@ std::optional<ResultsFile> previous_results(const Study& study, const std::files
                                  output.string(), shard_index, shard_count, options.shard_index, options.shard_count));
   }
   ResultsFile previous = ResultsFile::read(output);
+  require_numerics_version(previous.numerics_version, previous.rths_version, "'" + output.string() + "'",
+                           "its runs cannot be resumed or completed with other runs; use --overwrite to run the "
+                           "study again, or finish it with the rths that started it");
   if (previous.format_version < 2 && shard_count > 1) {
     throw InputError("'" + output.string() + "' is a shard written by an older rths, whose shards hold other runs; "
                      "use --overwrite to run this shard again");

@@ -28,6 +28,12 @@ void check_shards(const std::vector<ResultsFile>& files, const std::vector<std::
                                    shards[i].string(), f.study_name, f.study_hash, shards[0].string(),
                                    first.study_name, first.study_hash));
     }
+    if (f.numerics_version != first.numerics_version) {
+      throw InputError(fmt::format("merge: '{}' holds values of numerics version {} (rths {}), but '{}' of numerics "
+                                   "version {} (rths {}) (docs/model.md §12); run every shard with one rths",
+                                   shards[i].string(), f.numerics_version, f.rths_version, shards[0].string(),
+                                   first.numerics_version, first.rths_version));
+    }
     if (f.shard_count != count) {
       throw InputError(fmt::format("merge: '{}' is shard {} of {}, but '{}' is one of {}", shards[i].string(),
                                    f.shard_index, f.shard_count, shards[0].string(), count));

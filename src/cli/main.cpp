@@ -10,6 +10,7 @@
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/simulation/criteria.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
 
 int main(int argc, char** argv) {
@@ -31,7 +32,8 @@ int main(int argc, char** argv) {
       in_use = std::string("none: ") + e.what();
     }
     const auto mpi = rths::cli::find_mpi_module();
-    return std::string(rths::kVersion) + " (" + rths::kGitCommit + ")\nbatched kernel: " +
+    return std::string(rths::kVersion) + " (" + rths::kGitCommit + "), numerics version " +
+           std::to_string(rths::kNumericsVersion) + "\nbatched kernel: " +
            std::to_string(rths::kBatchLanes) + " lanes; SIMD targets compiled: " + targets + "; in use: " + in_use +
            " (RTHS_SIMD_TARGET=baseline pins the lowest)\nMPI: " +
            (mpi.empty() ? std::string("no module (built without MPI): use --shard K/N on a cluster")

@@ -203,13 +203,13 @@ int run_report(const ReportArgs& a) {
   write_file(out / "sensitivity.md", render(sensitivity, TableFormat::kMarkdown));
   write_file(out / "sensitivity.tex", render(sensitivity, TableFormat::kLatex));
   std::string index = fmt::format(
-      "# Report: study {}{}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}).\n\n"
+      "# Report: study {}{}\n\nFrom `{}` ({} samples, {} sampling, seed {}; rths {} {}, numerics version {}).\n\n"
       "- `summary.md`, `summary.tex`, `summary.csv`: statistics of {} per controller, case and motion "
       "(the .tex adds the paper-layout tables; booktabs)\n"
       "- `sensitivity.md`, `sensitivity.tex`: Spearman and partial rank correlations{}\n",
       r.study_name,
       r.complete ? "" : fmt::format(" (partial: {} of {} runs; runs so far in `results-so-far.h5`)", r.runs_done(), r.run_index().num_runs()),
-      a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit, criteria_span_text(),
+      a.results, r.num_samples, r.method, r.seed, r.rths_version, r.git_commit, r.numerics_version, criteria_span_text(),
       r.saltelli_base ? ", Sobol indices" : "");
   if (!a.no_figures) {
     // One script draws them all, a.jobs figures at a time (analysis/report_figures.py).
@@ -234,7 +234,8 @@ int run_report(const ReportArgs& a) {
                                     : fmt::format("{} of {} (partial)", r.runs_done(), r.run_index().num_runs())},
                 {"plants", fmt::format("{} samples, {} sampling, seed {}", r.num_samples, r.method, r.seed)},
                 {"study hash", r.study_hash},
-                {"run by", fmt::format("rths {} ({}), started {}{}", r.rths_version, r.git_commit, r.started_at,
+                {"run by", fmt::format("rths {} ({}, numerics version {}), started {}{}", r.rths_version, r.git_commit,
+                                       r.numerics_version, r.started_at,
                                        r.finished_at.empty() ? "" : ", finished " + r.finished_at)}};
   for (const auto& w : r.warnings) html.facts.emplace_back("warning", w);
   html.tables = {{"Statistics", summary_tables(r, TableFormat::kHtml)}, {"Sensitivity", sensitivity}};

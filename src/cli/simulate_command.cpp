@@ -14,7 +14,10 @@
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
+#include "rths/io/hdf5_file.hpp"
 #include "rths/io/history_writer.hpp"
+#include "rths/io/results_file.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/campaign/campaign.hpp"
 
@@ -115,6 +118,16 @@ int report_run(const SimulateArgs& a, const Scenario& scenario, const Simulation
   return result.finished() ? 0 : 3;
 }
 
+/// When the study's results file is there, its runs must be of this build's numerics version:
+/// else the replay would not be the run the file holds.
+void refuse_other_numerics(const Study& st) {
+  if (h5::file_format(st.output) != "rths-results" || ResultsFile::read_identity(st.output).first != st.hash()) return;
+  const auto [numerics, written_by] = ResultsFile::read_numerics(st.output);
+  require_numerics_version(numerics, written_by, "the study's results file '" + st.output.string() + "'",
+                           "this replay would not be the run it holds; run the study again (rths run --overwrite), "
+                           "or replay with the rths that ran it");
+}
+
 /// Replays one run of a study exactly as the campaign ran it.
 int replay_study_run(const SimulateArgs& a) {
   // Everything but the labels comes from the study: refuse options that would be ignored.
@@ -146,6 +159,7 @@ int replay_study_run(const SimulateArgs& a) {
                      std::to_string(campaign.num_samples() - 1));
   }
   key.sample = a.sample;
+  refuse_other_numerics(st);
   const auto options = campaign.options(key, !a.history.empty());
   const auto result = campaign.run(key, !a.history.empty());
   const auto scenario_ptr = campaign.scenario(key.case_index, key.motion);

@@ -106,6 +106,9 @@ std::vector<std::string> read_string_vector(Id parent, const std::string& name) 
 }
 std::string read_string(Id parent, const std::string& name) { return hdf5().read_string(parent, name); }
 std::int64_t read_int_attribute(Id object, const std::string& name) { return hdf5().read_int_attribute(object, name); }
+std::int64_t read_int_attribute_or(Id object, const std::string& name, std::int64_t if_absent) {
+  return has_attribute(object, name) ? read_int_attribute(object, name) : if_absent;
+}
 std::string read_string_attribute(Id object, const std::string& name) {
   return hdf5().read_string_attribute(object, name);
 }

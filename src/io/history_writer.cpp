@@ -8,6 +8,7 @@
 
 #include "io/history_datasets.hpp"
 #include "rths/io/hdf5_file.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
 
 namespace rths {
@@ -17,6 +18,7 @@ void write_contents(h5::Id root, const Scenario& scenario, const SimulationResul
   h5::write_attribute(root, "format", std::string("rths-history"));
   h5::write_attribute(root, "format_version", std::int64_t{1});
   h5::write_attribute(root, "rths_version", std::string(kVersion));
+  h5::write_attribute(root, "numerics_version", kNumericsVersion);
   h5::write_attribute(root, "git_commit", std::string(kGitCommit));
   h5::write_attribute(root, "controller", m.controller);
   h5::write_attribute(root, "case", m.case_name);

@@ -56,6 +56,7 @@ void write_root(h5::Id root, const ResultsFile& f) {
   h5::write_attribute(root, "method", f.method);
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
   h5::write_attribute(root, "rths_version", f.rths_version);
+  h5::write_attribute(root, "numerics_version", f.numerics_version);
   h5::write_attribute(root, "git_commit", f.git_commit);
   h5::write_attribute(root, "started_at", f.started_at);
   h5::write_attribute(root, "finished_at", f.finished_at);
@@ -260,6 +261,11 @@ std::pair<std::string, std::string> ResultsFile::read_identity(const std::filesy
   return {h5::read_string_attribute(file.id(), "study_hash"), h5::read_string_attribute(file.id(), "study_name")};
 }
 
+std::pair<std::int64_t, std::string> ResultsFile::read_numerics(const std::filesystem::path& path) {
+  h5::Handle file = open_results(path);
+  return {h5::read_int_attribute_or(file.id(), "numerics_version", kUnrecordedNumericsVersion), h5::read_string_attribute(file.id(), "rths_version")};
+}
+
 ResultsFile ResultsFile::read(const std::filesystem::path& path) {
   h5::Handle file = open_results(path);
   const h5::Id root = file.id();
@@ -270,6 +276,7 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
     f.method = h5::read_string_attribute(root, "method");
     f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
     f.rths_version = h5::read_string_attribute(root, "rths_version");
+    f.numerics_version = h5::read_int_attribute_or(root, "numerics_version", kUnrecordedNumericsVersion);
     f.git_commit = h5::read_string_attribute(root, "git_commit");
     f.started_at = h5::read_string_attribute(root, "started_at");
     f.finished_at = h5::read_string_attribute(root, "finished_at");

@@ -5,6 +5,7 @@
 
 #include "rths/error.hpp"
 #include "io/journal_file.hpp"
+#include "rths/simulation/numerics_version.hpp"
 
 namespace rths {
 namespace {
@@ -12,13 +13,15 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '4'};
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '5'};
+constexpr char kMagicVersion4[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '4'};
 constexpr char kMagicVersion3[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
 constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
 constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
 constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
+constexpr std::size_t kNumericsBytes = 4;    // version 5: the numerics version, after the run count
 std::size_t fixed_record_bytes(int version) { return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0); }
 constexpr std::size_t kMaxMessage = 1000;
 
@@ -34,6 +37,7 @@ std::string prefix(const char* magic, const std::string& hash, std::uint64_t run
 
 std::string header(const std::string& hash, std::uint64_t runs, const std::string& study_path, const std::string& text) {
   std::string h = prefix(kMagic, hash, runs);
+  put(h, static_cast<std::uint32_t>(kNumericsVersion));
   put(h, static_cast<std::uint32_t>(study_path.size()));
   h += study_path;
   put(h, static_cast<std::uint32_t>(text.size()));
@@ -42,12 +46,14 @@ std::string header(const std::string& hash, std::uint64_t runs, const std::strin
   return h;
 }
 
-/// The parsed header: its length (0 while it is not complete), the study it names (v3, v4) and
-/// the version of its records (2, 3: without margins; 4).
+/// The parsed header: its length (0 while it is not complete), the study it names (v3–v5), the
+/// version of its layout (2, 3: records without margins; 4; 5: the numerics version recorded)
+/// and the numerics version of its records.
 struct Header {
   std::size_t bytes = 0;
   std::optional<JournalStudy> study;
-  int version = 4;
+  int version = 5;
+  std::int64_t numerics_version = kUnrecordedNumericsVersion;
 };
 
 Header parse_header(const std::string& data, const std::filesystem::path& path) {
@@ -59,8 +65,11 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
   }
   const bool v2 = data.compare(0, 8, kMagicVersion2, 8) == 0;
   const bool v3 = data.compare(0, 8, kMagicVersion3, 8) == 0;
-  if (!v2 && !v3 && data.compare(0, 8, kMagic, 8) != 0) throw InputError("'" + path.string() + "' is not an rths journal");
-  h.version = v2 ? 2 : v3 ? 3 : 4;
+  const bool v4 = data.compare(0, 8, kMagicVersion4, 8) == 0;
+  if (!v2 && !v3 && !v4 && data.compare(0, 8, kMagic, 8) != 0) {
+    throw InputError("'" + path.string() + "' is not an rths journal");
+  }
+  h.version = v2 ? 2 : v3 ? 3 : v4 ? 4 : 5;
   const char* p = data.data() + 24;
   JournalStudy study;
   study.study_hash = data.substr(8, 16);
@@ -70,6 +79,12 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
     return h;
   }
   std::size_t pos = kPrefixBytes;
+  if (h.version >= 5) {
+    if (pos + kNumericsBytes > data.size()) return h;
+    h.numerics_version = get<std::uint32_t>(p);
+    pos += kNumericsBytes;
+  }
+  study.numerics_version = h.numerics_version;
   for (std::string* field : {&study.study_path, &study.study_text}) {
     if (pos + 4 > data.size()) return h;
     p = data.data() + pos;
@@ -112,7 +127,8 @@ std::string encode(const JournalRecord& record, int version) {
 }  // namespace
 
 std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
-                                        std::uint64_t num_runs, std::uint64_t* good_bytes, int* version) {
+                                        std::uint64_t num_runs, std::uint64_t* good_bytes, int* version,
+                                        std::int64_t* numerics_version) {
   const std::string data = journal::read_all(path);
   std::vector<JournalRecord> out;
   const Header h = parse_header(data, path);
@@ -121,6 +137,7 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     return out;
   }
   if (version) *version = h.version;
+  if (numerics_version) *numerics_version = h.numerics_version;
   if (data.compare(8, 24, prefix(kMagic, study_hash, num_runs), 8, 24) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
                      "this study file); use --overwrite to discard it");
@@ -165,10 +182,15 @@ RunJournal::RunJournal(const std::filesystem::path& path, const std::string& stu
                        const std::string& study_text) {
   std::error_code ec;
   std::uint64_t good = 0;
-  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good, &version_);
+  std::int64_t numerics = kNumericsVersion;
+  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good, &version_, &numerics);
   if (good == 0) {
     existing.clear();
-    version_ = 4;  // a new journal: the current layout
+    version_ = 5;  // a new journal: the current layout
+  } else {
+    require_numerics_version(numerics, "", "journal '" + path.string() + "'",
+                             "its runs cannot be resumed with new ones; finish the study with the rths that "
+                             "started it, or use --overwrite to run it again");
   }
   file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs, study_path, study_text));
 }

@@ -27,6 +27,7 @@
 #include "rths/io/table.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/stats/summary.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/study/study.hpp"
 #include "rths/version.hpp"
 #include "python/python_controller.hpp"
@@ -281,6 +282,7 @@ py::list controllers_list() {
 PYBIND11_MODULE(_rths, m) {
   m.doc() = "The rths engine (see the rths package and docs/python.md).";
   m.attr("__version__") = std::string(kVersion);
+  m.attr("numerics_version") = kNumericsVersion;
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   // Studies may name controllers written in Python (type = "python"): known from now on.
   if (!find_controller_type(kPythonControllerType)) register_controller_type(python::python_controller_type());

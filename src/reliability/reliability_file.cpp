@@ -93,6 +93,7 @@ void write_contents(h5::Id root, const ReliabilityFile& f) {
   h5::write_attribute(root, "method", f.method);
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
   h5::write_attribute(root, "rths_version", f.rths_version);
+  h5::write_attribute(root, "numerics_version", f.numerics_version);
   h5::write_attribute(root, "git_commit", f.git_commit);
   h5::write_attribute(root, "created_utc", f.created_utc);
   h5::write_attribute(root, "seconds", f.seconds);
@@ -125,6 +126,7 @@ void read_identity(h5::Id root, ReliabilityFile& f) {
   f.method = h5::read_string_attribute(root, "method");
   f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
   f.rths_version = h5::read_string_attribute(root, "rths_version");
+  f.numerics_version = h5::read_int_attribute_or(root, "numerics_version", kUnrecordedNumericsVersion);
   f.git_commit = h5::read_string_attribute(root, "git_commit");
   f.created_utc = h5::read_string_attribute(root, "created_utc");
   f.seconds = h5::read_double_attribute(root, "seconds");

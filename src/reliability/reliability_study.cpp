@@ -18,6 +18,7 @@
 #include "rths/reliability/standard_normal.hpp"
 #include "rths/reliability/subset_simulation.hpp"
 #include "rths/reliability/worst_case.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
@@ -29,27 +30,41 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '1'};
-constexpr std::size_t kHeaderBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '2'};
+/// Version 1: no numerics version in the header (numerics version 1).
+constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '1'};
+constexpr std::size_t kIdentityBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
+constexpr std::size_t kNumericsBytes = 4;            // version 2: the numerics version u32
 
-/// The journal of limit-state values: header, then records (estimate u32, count u32, g f64 ×
+/// The journal of limit-state values: header (identity, numerics version), then records (estimate u32, count u32, g f64 ×
 /// count, CRC-32 u32), each flushed to disk before the estimator uses its values.
 class ValueJournal {
  public:
   ValueJournal(const std::filesystem::path& path, const std::string& identity, bool overwrite) {
-    std::string head(kMagic, 8);
-    head += identity;
-    head.resize(kHeaderBytes, '0');
+    auto head_of = [&](const char* magic) {
+      std::string h(magic, 8);
+      h += identity;
+      h.resize(kIdentityBytes, '0');
+      return h;
+    };
+    std::string head = head_of(kMagic);
+    put(head, static_cast<std::uint32_t>(kNumericsVersion));
     std::uint64_t good = 0;
     std::error_code ec;
     if (std::filesystem::exists(path, ec) && !overwrite) {
       const std::string data = journal::read_all(path);
-      if (data.size() >= kHeaderBytes) {
-        if (data.compare(0, kHeaderBytes, head) != 0) {
+      const bool v1 = data.compare(0, 8, kMagicVersion1, 8) == 0;
+      const std::size_t header_bytes = kIdentityBytes + (v1 ? 0 : kNumericsBytes);
+      if (data.size() >= header_bytes) {
+        if (data.compare(0, kIdentityBytes, head_of(v1 ? kMagicVersion1 : kMagic)) != 0) {
           throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
                            "use --overwrite to discard it");
         }
-        std::size_t pos = kHeaderBytes;
+        const char* numerics_at = data.data() + kIdentityBytes;
+        require_numerics_version(v1 ? kUnrecordedNumericsVersion : get<std::uint32_t>(numerics_at), "",
+                                 "reliability journal '" + path.string() + "'",
+                                 "its values cannot be resumed with new ones; use --overwrite to estimate again");
+        std::size_t pos = header_bytes;
         while (pos + 8 <= data.size()) {
           const char* p = data.data() + pos;
           const auto estimate = get<std::uint32_t>(p);

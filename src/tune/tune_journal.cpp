@@ -2,6 +2,7 @@
 
 #include "io/journal_file.hpp"
 #include "rths/error.hpp"
+#include "rths/simulation/numerics_version.hpp"
 
 namespace rths {
 namespace {
@@ -9,13 +10,20 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '2'};
-constexpr std::size_t kHeaderBytes = 8 + 16 + 2 + 2 + 8;
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '3'};
+/// Version 2: the same records, no numerics version in the header (numerics version 1).
+constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '2'};
+/// magic, study hash (hex), parameters u16, constraints u16, budget u64; version 3 adds the
+/// numerics version u32.
+constexpr std::size_t kIdentityBytes = 8 + 16 + 2 + 2 + 8;
+constexpr std::size_t kNumericsBytes = 4;
 /// The recorded statistics (stats/statistic.hpp) of J1..J9, in their declared order.
 constexpr std::size_t kStatistics = kRecordedStatistics * kNumCriteria;
 
-std::string header(const std::string& hash, std::size_t parameters, std::size_t constraints, std::uint64_t budget) {
-  std::string h(kMagic, 8);
+/// The header's identity part, after `magic`.
+std::string identity(const char* magic, const std::string& hash, std::size_t parameters, std::size_t constraints,
+                     std::uint64_t budget) {
+  std::string h(magic, 8);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
@@ -51,22 +59,30 @@ std::string encode(const TuneEvaluation& e) {
 
 TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
                          std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing) {
-  const std::string head = header(study_hash, parameters, constraints, budget);
+  std::string head = identity(kMagic, study_hash, parameters, constraints, budget);
+  put(head, static_cast<std::uint32_t>(kNumericsVersion));
   std::uint64_t good = 0;
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     const std::string data = journal::read_all(path);
-    if (data.size() >= 8 && data.compare(0, 7, kMagic, 7) == 0 && data.compare(0, 8, kMagic, 8) != 0) {
+    const bool v2 = data.size() >= 8 && data.compare(0, 8, kMagicVersion2, 8) == 0;
+    if (!v2 && data.size() >= 8 && data.compare(0, 7, kMagic, 7) == 0 && data.compare(0, 8, kMagic, 8) != 0) {
       throw InputError("tuning journal '" + path.string() + "' was written by another rths version (its records "
                        "have another layout); use --overwrite to discard it");
     }
-    if (data.size() >= kHeaderBytes) {
-      if (data.compare(0, kHeaderBytes, head) != 0) {
+    const std::size_t header_bytes = kIdentityBytes + (v2 ? 0 : kNumericsBytes);
+    if (data.size() >= header_bytes) {
+      const std::string expected = identity(v2 ? kMagicVersion2 : kMagic, study_hash, parameters, constraints, budget);
+      if (data.compare(0, kIdentityBytes, expected) != 0) {
         throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of "
                          "this study file); use --overwrite to discard it");
       }
+      const char* numerics_at = data.data() + kIdentityBytes;
+      require_numerics_version(v2 ? kUnrecordedNumericsVersion : get<std::uint32_t>(numerics_at), "",
+                               "tuning journal '" + path.string() + "'",
+                               "its evaluations cannot be resumed with new ones; use --overwrite to tune again");
       const std::size_t bytes = record_bytes(parameters, constraints);
-      std::size_t pos = kHeaderBytes;
+      std::size_t pos = header_bytes;
       while (pos + bytes <= data.size()) {
         const char* crc_at = data.data() + pos + bytes - 4;
         if (get<std::uint32_t>(crc_at) != journal::crc(data.data() + pos, bytes - 4)) break;

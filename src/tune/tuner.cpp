@@ -21,6 +21,7 @@
 #include "rths/error.hpp"
 #include "rths/reliability/engine_limit_state.hpp"
 #include "rths/reliability/reliability_study.hpp"
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/tune/tune_journal.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/campaign/campaign_runner.hpp"
@@ -721,6 +722,9 @@ std::string study_text_without_tune(const std::string& study_text, const std::st
 
 std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output) {
   if (!study.tune) throw std::logic_error("best_study_text: the study has no [tune]");
+  require_numerics_version(tuning.numerics_version, tuning.rths_version, "the tuning of study '" + study.name + "'",
+                           "this rths would not reproduce its best evaluation; tune again (--overwrite), or write "
+                           "the best study with the rths that tuned");
   const std::string output_line = "output = " + toml_string(output.string()) + "  # set by rths tune";
   const std::string text = study_text_without_tune(study.text, output_line) + tuned_entry_text(study, tuning);
   check_best_study(study, tuning, text, output);

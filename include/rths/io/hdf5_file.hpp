@@ -100,6 +100,8 @@ std::vector<std::int64_t> read_int64_vector(Id parent, const std::string& name);
 std::vector<std::string> read_string_vector(Id parent, const std::string& name);
 std::string read_string(Id parent, const std::string& name);
 std::int64_t read_int_attribute(Id object, const std::string& name);
+/// The attribute, or `if_absent` when the object has none (an attribute newer than the file).
+std::int64_t read_int_attribute_or(Id object, const std::string& name, std::int64_t if_absent);
 std::string read_string_attribute(Id object, const std::string& name);
 /// True when the object has the attribute (files of older versions may lack newer ones).
 bool has_attribute(Id object, const std::string& name);

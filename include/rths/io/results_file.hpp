@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/simulation/run_record.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/io/run_index.hpp"
@@ -28,6 +29,9 @@ struct ResultsFile {
   std::string method;
   std::uint64_t seed = 0;
   std::string rths_version;
+  /// The numerics version that computed the runs (numerics_version.hpp); 1 in files before it
+  /// was recorded.
+  std::int64_t numerics_version = kNumericsVersion;
   std::string git_commit;
   std::string started_at;   ///< ISO 8601 UTC
   std::string finished_at;  ///< ISO 8601 UTC; empty while incomplete
@@ -112,6 +116,8 @@ struct ResultsFile {
   static ResultsFile read(const std::filesystem::path& path);
   /// Reads only the study hash and name (cheap), or throws InputError.
   static std::pair<std::string, std::string> read_identity(const std::filesystem::path& path);
+  /// Reads only the numerics version and the rths version that wrote the file (cheap).
+  static std::pair<std::int64_t, std::string> read_numerics(const std::filesystem::path& path);
   /// Reads only (shard_index, shard_count).
   static std::pair<std::uint32_t, std::uint32_t> read_shard(const std::filesystem::path& path);
 };

@@ -1,12 +1,13 @@
 // The append-only journal of completed runs that makes campaigns resumable. While a study
 // runs, each batch of results is appended and flushed to disk (fdatasync) before it counts as
 // committed; after a kill, the next start reads every whole record back and drops a torn tail.
-// Header: magic "RTHSJNL4" (runs numbered combination-major, run_index.hpp), study hash (16 hex
-// digits), run count u64, then the study file's path and text (u32 length + bytes each) and a
-// CRC-32 of the header, so that `rths summary`, `export` and `report` can read the results of a
-// study that is still running or was interrupted without its study file. Version 2 journals
-// (no path and text) and version 3 ones (records without margins) are still read and appended
-// to in their own layout. Record layout (little-endian): run index u64, status u8, force flag
+// Header: magic "RTHSJNL5" (runs numbered combination-major, run_index.hpp), study hash (16 hex
+// digits), run count u64, numerics version u32 (numerics_version.hpp), then the study file's
+// path and text (u32 length + bytes each) and a CRC-32 of the header, so that `rths summary`,
+// `export` and `report` can read the results of a study that is still running or was
+// interrupted without its study file. Older journals are still read: version 2 (no path and
+// text), 3 (records without margins) and 4 (no numerics version: numerics version 1); a run
+// resumes only from a journal of this build's numerics version, appending in its layout. Record layout (little-endian): run index u64, status u8, force flag
 // u8, message length u16, stop time f64, peak force f64, J1..J9 f64, force margin f64, peak
 // command f64, command margin f64 (version 4), message bytes, CRC-32 of all of it u32.
 #pragma once
@@ -39,12 +40,13 @@ struct JournalStudy {
   std::uint64_t num_runs = 0;
   std::string study_path;  ///< the study file as the run named it (absolute)
   std::string study_text;  ///< its exact text
+  std::int64_t numerics_version = 1;  ///< of its records (numerics_version.hpp)
 };
 
 class RunJournal {
  public:
   /// Opens `path` for appending, creating it when absent. An existing journal must carry the
-  /// same study hash and run count, else InputError. Whole records already in it are returned
+  /// same study hash and run count and this build's numerics version, else InputError. Whole records already in it are returned
   /// through `existing`; a torn or corrupted tail is cut off.
   /// `study_path` and `study_text` go into the header of a new journal.
   RunJournal(const std::filesystem::path& path, const std::string& study_hash, std::uint64_t num_runs,
@@ -59,18 +61,19 @@ class RunJournal {
   const std::filesystem::path& path() const;
 
   /// Reads a journal without opening it for writing (header checked as above).
-  /// `version` (when given) receives the records' layout: 2 or 3 (without margins, read as NaN)
-  /// or 4.
+  /// `version` (when given) receives the layout: 2 or 3 (records without margins, read as NaN),
+  /// 4 or 5; `numerics_version` the numerics version of the records (of any version: reading is
+  /// not resuming).
   static std::vector<JournalRecord> read(const std::filesystem::path& path, const std::string& study_hash,
                                      std::uint64_t num_runs, std::uint64_t* good_bytes = nullptr,
-                                     int* version = nullptr);
+                                     int* version = nullptr, std::int64_t* numerics_version = nullptr);
   /// The study named in a journal's header; nullopt for a version 2 journal or one whose header
   /// is not complete yet. InputError when the file is not a journal.
   static std::optional<JournalStudy> read_study(const std::filesystem::path& path);
 
  private:
   std::unique_ptr<journal::AppendFile> file_;
-  int version_ = 4;  ///< the layout appended records take: that of the journal's existing records
+  int version_ = 5;  ///< the layout appended records take: that of the journal's existing records
 };
 
 }  // namespace rths

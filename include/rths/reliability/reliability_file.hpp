@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rths/simulation/criteria.hpp"
+#include "rths/simulation/numerics_version.hpp"
 
 namespace rths {
 
@@ -45,6 +46,8 @@ struct ReliabilityFile {
   std::vector<std::string> parameter_units;
   std::vector<std::string> parameter_distributions;
   std::string rths_version, git_commit, created_utc;
+  /// The numerics version that computed its estimates (numerics_version.hpp); 1 when absent.
+  std::int64_t numerics_version = kNumericsVersion;
   double seconds = 0.0;
   std::vector<ReliabilityEstimate> estimates;  ///< controller-major, then case, then motion
 

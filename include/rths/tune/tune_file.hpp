@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rths/simulation/numerics_version.hpp"
 #include "rths/simulation/run_record.hpp"
 #include "rths/stats/statistics.hpp"
 
@@ -91,6 +92,8 @@ struct TuneFile {
   std::uint32_t validation_max_levels = 0;
   std::uint64_t validation_reliability_seed = 0;
   std::string rths_version, git_commit, created_utc;
+  /// The numerics version that computed its evaluations (numerics_version.hpp); 1 when absent.
+  std::int64_t numerics_version = kNumericsVersion;
   // Parameters searched.
   std::vector<std::string> parameter_names;
   std::vector<double> lower, upper, original;

@@ -1,8 +1,10 @@
 // The append-only journal of a tuning's evaluations ("<TUNE.h5>.journal") that makes
 // `rths tune` resumable: after a kill, the same command replays the optimiser, which asks for
 // the same parameter sets in the same order, and every evaluation found in the journal is taken
-// from it instead of simulated again. Header: magic "RTHSTUN2", study hash (16 hex digits),
-// parameter count u16, constraint count u16, budget u64. Record: index u32, stage u8, feasible
+// from it instead of simulated again. Header: magic "RTHSTUN3", study hash (16 hex digits),
+// parameter count u16, constraint count u16, budget u64, numerics version u32
+// (numerics_version.hpp; a "RTHSTUN2" journal has none: version 1); a journal of another
+// numerics version is refused. Record: index u32, stage u8, feasible
 // u8, runs u64, runs not ok u64, objective f64, the parameters f64 × P, the violation f64, the
 // constraint values f64 × K, the statistics f64 × 5 × 9 (the recorded
 // statistics of stats/statistic.hpp — mean, p50, p95, max, cvar95 — of J1..J9), CRC-32 u32.

@@ -68,7 +68,8 @@ ControllerSpec tuned_spec(const Study& study, const std::vector<double>& values)
 /// The text of a study for `rths run`: `study`'s text without its [tune] tables, its output
 /// set to `output`, and the entry "[controllers.<LABEL>-tuned]" (the tuned entry with the best
 /// parameters) added after the others. Its runs of the tuned entry are those of the best
-/// evaluation, bit for bit.
+/// evaluation, bit for bit: InputError when the tuning is of another numerics version
+/// (numerics_version.hpp), whose runs this build cannot reproduce.
 std::string best_study_text(const Study& study, const TuneFile& tuning, const std::filesystem::path& output);
 
 /// The first step of best_study_text: a study's TOML text without its [tune] tables (a table runs
