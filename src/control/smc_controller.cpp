@@ -46,8 +46,10 @@ SmcController::SmcController(const ControllerContext& context, const Options& op
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   b_tilde_ = options.b_uncertainty * options.b_bar_per_s;
   c_tilde_ = options.c_uncertainty * options.c_bar_per_s2;
-  filter_ratio_ = options.e_s / options.d_s;
-  filter_rest_ = 1.0 - filter_ratio_;
+  const double ratio = options.e_s / options.d_s;  // e/d
+  inv_d_per_s_ = 1.0 / options.d_s;
+  u_gain_ = ratio / options.a;
+  filter_gain_ = (1.0 - ratio) / options.a;
   Eigen::Matrix2d a;
   a << 0.0, 1.0, -options.c_bar_per_s2, -options.b_bar_per_s;
   l_ = steady_state_kalman_gain(a, Eigen::Vector2d(0.0, 1.0), Eigen::RowVector2d(1.0, 0.0),

@@ -21,7 +21,7 @@ namespace rths {
 ///              Φ' = b̃|x2d| + c̃|x1d| + η − λΦ,  k̄ = k − Φ',  E = x̂2 − x2d + λ(x̂1 − x1d)
 ///              sat = sign(E) if |E| ≥ Φ else E/Φ,  u = ū − k̄·sat
 ///              (no boundary layer: sat = sign(E), Φ' = 0, k̄ = k)
-///   command:   y_gc = (1 + e s)/(a (1 + d s)) · u
+///   command:   y_gc = (1 + e s)/(a (1 + d s)) · u = (e/(d a)) u + ((1 − e/d)/a) w,  w' = (u − w)/d
 /// L is the steady-state Kalman gain for process noise Q on u and measurement noise R
 /// (L = 0 at Q = 0, the paper's choice).
 /// Continuous states (7): the three lead-filter states, x̂1 (m), x̂2 (m/s), Φ (m/s) and the
@@ -123,9 +123,10 @@ class SmcController final : public Controller, public BuiltForLoopStep {
     const L innovation = in.x_m_m - xc[kXhat1];
     const L xhat1 = xc[kXhat2] + l_(0) * innovation;
     const L xhat2 = -o.c_bar_per_s2 * xc[kXhat1] - o.b_bar_per_s * xc[kXhat2] + t.u + l_(1) * innovation;
-    // (1 + e s)/(a (1 + d s)) = (1/a)[(e/d) + (1 − e/d)/(1 + d s)].
-    const L command_filter = (t.u - xc[kCommandFilter]) / o.d_s;
-    const L y_gc = (filter_ratio_ * t.u + filter_rest_ * xc[kCommandFilter]) / o.a;
+    // (1 + e s)/(a (1 + d s)) = (e/(d a)) + ((1 − e/d)/a)/(1 + d s): multiplications by
+    // coefficients computed once (numerics version 2), no division in the chain.
+    const L command_filter = (t.u - xc[kCommandFilter]) * inv_d_per_s_;
+    const L y_gc = u_gain_ * t.u + filter_gain_ * xc[kCommandFilter];
     dxc[kLeadX] = lead_x;
     dxc[kLeadV] = lead_v;
     dxc[kLeadA] = lead_a;
@@ -149,7 +150,8 @@ class SmcController final : public Controller, public BuiltForLoopStep {
   double dt_s_;         // the loop step it was built for (τ = dt unless lead_tau), s
   ExactDivisor tau_s_;  // the lead filters' time constant τ, s (lead_tau, else dt)
   double b_tilde_, c_tilde_;
-  double filter_ratio_, filter_rest_;  // the command filter's e/d and 1 − e/d
+  double inv_d_per_s_;               // 1/d, 1/s
+  double u_gain_, filter_gain_;       // the command's e/(d·a) and (1 − e/d)/a, s²
   Eigen::Vector2d l_;
 };
 

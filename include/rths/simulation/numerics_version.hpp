@@ -18,7 +18,9 @@ namespace rths {
 
 /// The numerics version of this build. History (docs/model.md §12):
 ///   1  rths 0.1 – 0.3.0-dev: files without a `numerics_version` attribute.
-inline constexpr std::int64_t kNumericsVersion = 1;
+///   2  SMC's command filter multiplies by 1/d, e/(d·a) and (1 − e/d)/a, computed once, instead
+///      of dividing by d and a at every RK4 stage.
+inline constexpr std::int64_t kNumericsVersion = 2;
 
 /// The version of a file or journal that records none: written before versions were recorded.
 inline constexpr std::int64_t kUnrecordedNumericsVersion = 1;
