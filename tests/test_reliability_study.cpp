@@ -29,12 +29,12 @@ int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// PI-P on case 1, 6 s of El Centro: J4 above 28.75 % on about 0.4 % of the benchmark's plants.
+/// PI-P on case 1, 6 s of El Centro: J4 above 28.55 % on about 0.4 % of the benchmark's plants (numerics version 3; 28.75 % before).
 std::string reliability_study(const rths::test::TempDir& dir, const std::string& method_lines) {
   std::string text = rths::test::small_study(dir, 0);
   text.replace(text.find("cases = [1, 3]"), 14, "cases = [1]");
   text.replace(text.find("[controllers.SMC]\ntype = \"smc\"\n"), 30, "");
-  return text + "[reliability]\nfailure = [\"not-ok\", \"J4 > 28.75\"]\nseed = 11\n" + method_lines;
+  return text + "[reliability]\nfailure = [\"not-ok\", \"J4 > 28.55\"]\nseed = 11\n" + method_lines;
 }
 
 rths::ReliabilityFile run(const rths::test::TempDir& dir, const std::string& name, const std::string& text, int threads) {

@@ -81,3 +81,65 @@ TEST_CASE("SensorNoise::at_ticks gives at_tick's bits, for any start and count")
   CHECK_THROWS_AS(SensorNoise({3, 4}, {}, kDt_s).at_ticks(0, SensorNoise::kMaxTicksAtOnce + 1, x, f),
                   std::invalid_argument);
 }
+
+TEST_CASE("the noise's normal variates have the normal law's first four moments and its tails to 5 sigma") {
+  // 4·10⁷ ticks of one realisation, both noises (8·10⁷ standard normals), through at_ticks as the
+  // 1-lane loop takes them. Standard errors for n = 8·10⁷: mean 1.1e-4, variance 1.6e-4,
+  // skewness 2.7e-4, kurtosis 1.1e-3; counts beyond 4σ (p = 6.334e-5) and 5σ (p = 5.733e-7) are
+  // Poisson: 5067 ± 71 and 45.9 ± 6.8. Bounds at about 5 standard errors.
+  const SensorNoise noise({2020, 7}, {}, kDt_s);
+  const double sx = noise.displacement_sigma_m(), sf = noise.force_sigma_N();
+  constexpr std::uint64_t kTicks = 40'000'000;
+  double m1 = 0, m2 = 0, m3 = 0, m4 = 0, largest = 0;
+  std::uint64_t beyond4 = 0, beyond5 = 0;
+  double x[SensorNoise::kMaxTicksAtOnce], f[SensorNoise::kMaxTicksAtOnce];
+  for (std::uint64_t k0 = 0; k0 < kTicks; k0 += SensorNoise::kMaxTicksAtOnce) {
+    noise.at_ticks(k0, SensorNoise::kMaxTicksAtOnce, x, f);
+    for (std::size_t j = 0; j < SensorNoise::kMaxTicksAtOnce; ++j) {
+      for (const double z : {x[j] / sx, f[j] / sf}) {
+        const double z2 = z * z;
+        m1 += z;
+        m2 += z2;
+        m3 += z2 * z;
+        m4 += z2 * z2;
+        beyond4 += std::abs(z) > 4.0;
+        beyond5 += std::abs(z) > 5.0;
+        largest = std::fmax(largest, std::abs(z));
+      }
+    }
+  }
+  const double n = 2.0 * kTicks;
+  CHECK(std::abs(m1 / n) < 6e-4);
+  CHECK(std::abs(m2 / n - 1.0) < 8e-4);
+  CHECK(std::abs(m3 / n) < 1.4e-3);
+  CHECK(std::abs(m4 / n - 3.0) < 6e-3);
+  CHECK(beyond4 > 4710);
+  CHECK(beyond4 < 5420);
+  CHECK(beyond5 > 15);
+  CHECK(beyond5 < 80);
+  // The radius's resolution (2⁻³², smallest 2⁻³³) bounds |z| at √(66 ln 2) = 6.77.
+  CHECK(largest < 6.77);
+  CHECK(largest > 5.0);
+}
+
+TEST_CASE("the noise's uniforms are exact and symmetric, and the words are Random123's Philox 4x32") {
+  double angle = 0, radius = 0;
+  uniforms_of_words<double>(0, 0, angle, radius);
+  CHECK(angle == -1.0 + 0x1p-32);
+  CHECK(radius == 0x1p-33);
+  uniforms_of_words<double>(0xffffffffULL, 0xffffffffULL, angle, radius);
+  CHECK(angle == 1.0 - 0x1p-32);
+  CHECK(radius == 1.0 - 0x1p-33);
+  uniforms_of_words<double>(0x80000000ULL, 0x80000000ULL, angle, radius);
+  CHECK(angle == 0x1p-32);
+  CHECK(radius == 0.5 + 0x1p-33);
+  // Tick 2p's words are the pair's first two, tick 2p + 1's its last two.
+  const std::uint64_t seed = 0x0123456789abcdefULL, stream = 0xfedcba9876543210ULL, p = 0x1122334455ULL;
+  const r123::Philox4x32::key_type key = {{0x89abcdefU, 0x01234567U}};
+  const r123::Philox4x32::ctr_type counter = {{0x22334455U, 0x11U, 0x76543210U, 0xfedcba98U}};
+  const auto w = r123::Philox4x32{}(counter, key);
+  CHECK(tick_words(seed, stream, 2 * p).angle == w[0]);
+  CHECK(tick_words(seed, stream, 2 * p).radius == w[1]);
+  CHECK(tick_words(seed, stream, 2 * p + 1).angle == w[2]);
+  CHECK(tick_words(seed, stream, 2 * p + 1).radius == w[3]);
+}

@@ -75,87 +75,103 @@ using KernelPhilox = loop::ScalarPhilox;
 #else
 namespace hn = hwy::HWY_NAMESPACE;
 
-/// Random123's Philox 2×64 (10 rounds) on a vector of lanes at a time, in this target's
-/// instructions: the same words as loop::ScalarPhilox (test: a batch's runs equal the runs
-/// alone). The 64×64 → 128-bit product of a round is put together from four 32×32 → 64-bit
-/// multiplications (MulEven), which every target has; a scalar mulx per lane was a fifth of the
-/// batched kernel's time.
+/// Random123's Philox 4×32 (10 rounds) on a vector of lanes at a time, in this target's
+/// instructions: the same words as loop::ScalarPhilox (tick_words; test: at_ticks and a batch's
+/// runs equal the runs alone). Each 64-bit lane holds one 32-bit word of the counter, so that a
+/// round's two 32×32 → 64-bit products are one MulEven each, which every target has; one
+/// evaluation gives the words of two ticks (Philox 2×64, before numerics version 3, built each
+/// tick's 64×64 → 128-bit product from four).
 struct VectorPhilox {
-  static constexpr std::uint64_t kMultiplier = PHILOX_M2x64_0;  // Random123's constants
-  static constexpr std::uint64_t kKeyBump = PHILOX_W64_0;
+  static constexpr std::uint64_t kMultiplier0 = PHILOX_M4x32_0, kMultiplier1 = PHILOX_M4x32_1;  // Random123's
+  static constexpr std::uint64_t kKeyBump0 = PHILOX_W32_0, kKeyBump1 = PHILOX_W32_1;
 
-  /// hi:lo = kMultiplier · a (each lane's 128-bit product), from the four 32×32-bit products
-  /// of a = a_hi·2³² + a_lo and M = m_hi·2³² + m_lo. With t = lh + (ll >> 32) and
-  /// u = hl + (t mod 2³²) (neither overflows: each product is at most 2⁶⁴ − 2³³ + 1),
-  /// a·M = (hh + (t >> 32) + (u >> 32))·2⁶⁴ + (u mod 2³²)·2³² + ll mod 2³². The low word is
-  /// one multiplication where the target has it (AVX-512's vpmullq).
-  template <class D, class V>
-  static HWY_INLINE void multiply(D d, V a, V& hi, V& lo) {
-    const hn::Repartition<std::uint32_t, D> d32;
-    const V low_half = hn::Set(d, 0xffffffffULL);
-    const auto m_lo = hn::BitCast(d32, hn::Set(d, kMultiplier & 0xffffffffULL));
-    const auto m_hi = hn::BitCast(d32, hn::Set(d, kMultiplier >> 32));
-    const auto a_lo = hn::BitCast(d32, a);
-    const auto a_hi = hn::BitCast(d32, hn::ShiftRight<32>(a));
-    const V ll = hn::MulEven(a_lo, m_lo), lh = hn::MulEven(a_lo, m_hi);
-    const V hl = hn::MulEven(a_hi, m_lo), hh = hn::MulEven(a_hi, m_hi);
-    const V t = lh + hn::ShiftRight<32>(ll);
-    const V u = hl + hn::And(t, low_half);
-    hi = hh + hn::ShiftRight<32>(t) + hn::ShiftRight<32>(u);
-#if HWY_TARGET <= HWY_AVX3
-    lo = a * hn::Set(d, kMultiplier);
-#else
-    lo = hn::Or(hn::ShiftLeft<32>(u), hn::And(ll, low_half));
-#endif
-  }
-
+  /// words0[j][i], words1[j][i] = tick_words(seed[i], stream[i], k0 + j), j < count: W runs in
+  /// the lanes, a tick pair per evaluation.
   template <std::size_t W>
   static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
                        std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
     const hn::CappedTag<std::uint64_t, W> d;  // W lanes or whole vectors of them
     const std::size_t n = hn::Lanes(d);
     static_assert(W % hn::MaxLanes(d) == 0, "VectorPhilox: whole vectors of lanes");
+    const auto low = hn::Set(d, 0xffffffffULL);
     for (std::size_t i = 0; i < W; i += n) {
-      const auto key0 = hn::LoadU(d, seed + i);
-      const auto stream_i = hn::LoadU(d, stream + i);
-      for (std::size_t j = 0; j < count; ++j) {
-        auto c0 = hn::Set(d, k0 + j);
-        auto c1 = stream_i;
-        rounds(d, key0, c0, c1);
-        hn::StoreU(c0, d, &words0[j][i]);
-        hn::StoreU(c1, d, &words1[j][i]);
+      const auto seed_i = hn::LoadU(d, seed + i), stream_i = hn::LoadU(d, stream + i);
+      const auto key0 = hn::And(seed_i, low), key1 = hn::ShiftRight<32>(seed_i);
+      const auto c2 = hn::And(stream_i, low), c3 = hn::ShiftRight<32>(stream_i);
+      // Tick k0 + j is word pair (k0 + j) mod 2 of the pair (k0 + j) div 2; counted from the
+      // first pair (k0 may be odd, and k0 + count reach 2⁶⁴).
+      const std::uint64_t first = k0 >> 1, pairs = count == 0 ? 0 : ((k0 + count - 1) >> 1) - first + 1;
+      const std::size_t skip = static_cast<std::size_t>(k0 & 1);
+      for (std::uint64_t q = 0; q < pairs; ++q) {
+        const std::uint64_t p = first + q;
+        auto w0 = hn::Set(d, p & 0xffffffffULL), w1 = hn::Set(d, p >> 32), w2 = c2, w3 = c3;
+        rounds(d, key0, key1, w0, w1, w2, w3);
+        const std::size_t j = static_cast<std::size_t>(2 * q);  // this pair's even tick is j − skip
+        if (j >= skip) {
+          hn::StoreU(w0, d, &words0[j - skip][i]);
+          hn::StoreU(w1, d, &words1[j - skip][i]);
+        }
+        if (j + 1 - skip < count) {
+          hn::StoreU(w2, d, &words0[j + 1 - skip][i]);
+          hn::StoreU(w3, d, &words1[j + 1 - skip][i]);
+        }
       }
     }
   }
 
-  /// words0[j], words1[j] = Philox2x64(counter (k0 + j, stream), key seed), j < count (a
-  /// multiple of the vector's lanes): one run's consecutive ticks, a vector of them at a time.
+  /// words0[j], words1[j] = tick_words(seed, stream, k0 + j), j < count (at most
+  /// SensorNoise::kMaxTicksAtOnce): one run's consecutive tick pairs, a vector of them at a time.
   static void generate_ticks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count,
                              std::uint64_t* words0, std::uint64_t* words1) {
     const hn::CappedTag<std::uint64_t, kLoopLanes> d;
     const std::size_t n = hn::Lanes(d);
-    const auto key0 = hn::Set(d, seed);
-    for (std::size_t j = 0; j < count; j += n) {
-      auto c0 = hn::Iota(d, k0 + j);
-      auto c1 = hn::Set(d, stream);
-      rounds(d, key0, c0, c1);
-      hn::StoreU(c0, d, words0 + j);
-      hn::StoreU(c1, d, words1 + j);
+    const auto low = hn::Set(d, 0xffffffffULL);
+    const auto key0 = hn::Set(d, seed & 0xffffffffULL), key1 = hn::Set(d, seed >> 32);
+    const auto c2 = hn::Set(d, stream & 0xffffffffULL), c3 = hn::Set(d, stream >> 32);
+    alignas(64) std::uint64_t pair[4][kLoopLanes];
+    const std::uint64_t first = k0 >> 1, pairs = count == 0 ? 0 : ((k0 + count - 1) >> 1) - first + 1;
+    const std::size_t skip = static_cast<std::size_t>(k0 & 1);
+    for (std::uint64_t q0 = 0; q0 < pairs; q0 += n) {
+      const auto p = hn::Iota(d, first + q0);  // (wraps past 2⁶⁴ only beyond the last pair)
+      auto w0 = hn::And(p, low), w1 = hn::ShiftRight<32>(p), w2 = c2, w3 = c3;
+      rounds(d, key0, key1, w0, w1, w2, w3);
+      hn::Store(w0, d, pair[0]);
+      hn::Store(w1, d, pair[1]);
+      hn::Store(w2, d, pair[2]);
+      hn::Store(w3, d, pair[3]);
+      for (std::size_t l = 0; l < n; ++l) {  // pair first + q0 + l: its ticks j − skip and j + 1 − skip
+        const std::size_t j = static_cast<std::size_t>(2 * (q0 + l));
+        for (std::size_t half = 0; half < 2; ++half) {
+          if (j + half < skip || j + half - skip >= count) continue;
+          words0[j + half - skip] = pair[2 * half][l];
+          words1[j + half - skip] = pair[2 * half + 1][l];
+        }
+      }
     }
   }
 
  private:
-  /// Philox's 10 rounds on the counter (c0, c1) with the key key0: a round is
-  /// (c0, c1) = (hi ^ key ^ c1, lo), hi:lo = kMultiplier · c0, the key bumped between rounds.
+  /// Philox 4×32's 10 rounds on the counter (w0, w1, w2, w3), one 32-bit word per 64-bit lane,
+  /// with the key (key0, key1): a round is (w0, w1, w2, w3) = (hi1 ^ w1 ^ key0, lo1, hi0 ^ w3 ^
+  /// key1, lo0), hi0:lo0 = M0 · w0 and hi1:lo1 = M1 · w2, the key bumped between rounds.
   template <class D, class V>
-  static HWY_INLINE void rounds(D d, V key0, V& c0, V& c1) {
-    V key = key0;
+  static HWY_INLINE void rounds(D d, V key0, V key1, V& w0, V& w1, V& w2, V& w3) {
+    const hn::Repartition<std::uint32_t, D> d32;
+    const V low = hn::Set(d, 0xffffffffULL);
+    const auto m0 = hn::BitCast(d32, hn::Set(d, kMultiplier0)), m1 = hn::BitCast(d32, hn::Set(d, kMultiplier1));
     for (int round = 0; round < 10; ++round) {
-      if (round > 0) key = key + hn::Set(d, kKeyBump);
-      V hi, lo;
-      multiply(d, c0, hi, lo);
-      c0 = hn::Xor(hn::Xor(hi, key), c1);
-      c1 = lo;
+      if (round > 0) {
+        key0 = hn::And(key0 + hn::Set(d, kKeyBump0), low);
+        key1 = hn::And(key1 + hn::Set(d, kKeyBump1), low);
+      }
+      const V product0 = hn::MulEven(hn::BitCast(d32, w0), m0);
+      const V product1 = hn::MulEven(hn::BitCast(d32, w2), m1);
+      const V next0 = hn::Xor(hn::Xor(hn::ShiftRight<32>(product1), w1), key0);
+      const V next2 = hn::Xor(hn::Xor(hn::ShiftRight<32>(product0), w3), key1);
+      w1 = hn::And(product1, low);
+      w3 = hn::And(product0, low);
+      w0 = next0;
+      w2 = next2;
     }
   }
 };
@@ -334,7 +350,7 @@ void SensorNoise::at_ticks(std::uint64_t k0, std::size_t count, double* displace
     return;
   }
   choose_target();
-  HWY_DYNAMIC_DISPATCH(NoiseOfTicks)(key_[0], stream_, k0, count, sigma_x_m_, sigma_f_N_, displacement_m, force_N);
+  HWY_DYNAMIC_DISPATCH(NoiseOfTicks)(seed_, stream_, k0, count, sigma_x_m_, sigma_f_N_, displacement_m, force_N);
 }
 
 bool has_batched_form(const Controller& controller) {

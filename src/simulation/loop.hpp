@@ -99,30 +99,31 @@ TickLogs<L>& thread_logs() {
   return logs;
 }
 
-/// The sensor noise's random bits, lane by lane: Random123's Philox 2×64 (the 1-lane path's and
-/// the reference of every other form, such as the batched kernel's vector Philox).
+/// The sensor noise's random bits, lane by lane: Random123's Philox 4×32 (tick_words of
+/// sensor_noise.hpp; the reference of every other form, such as the batched kernel's vector
+/// Philox).
 struct ScalarPhilox {
-  /// words0[j][i], words1[j][i] = Philox2x64(counter (k0 + j, stream[i]), key seed[i]), j < count.
+  /// words0[j][i], words1[j][i] = tick_words(seed[i], stream[i], k0 + j) (angle, radius), j < count.
   template <std::size_t W>
   static void generate(const std::uint64_t* seed, const std::uint64_t* stream, std::uint64_t k0, std::size_t count,
                        std::uint64_t (*words0)[W], std::uint64_t (*words1)[W]) {
     for (std::size_t i = 0; i < W; ++i) {
       for (std::size_t j = 0; j < count; ++j) {
-        const auto words = philox_words(seed[i], stream[i], k0 + j);
-        words0[j][i] = words[0];
-        words1[j][i] = words[1];
+        const TickWords words = tick_words(seed[i], stream[i], k0 + j);
+        words0[j][i] = words.angle;
+        words1[j][i] = words.radius;
       }
     }
   }
 
-  /// words0[j], words1[j] = Philox2x64(counter (k0 + j, stream), key seed), j < count: one run's
-  /// consecutive ticks.
+  /// words0[j], words1[j] = tick_words(seed, stream, k0 + j), j < count: one run's consecutive
+  /// ticks.
   static void generate_ticks(std::uint64_t seed, std::uint64_t stream, std::uint64_t k0, std::size_t count,
                              std::uint64_t* words0, std::uint64_t* words1) {
     for (std::size_t j = 0; j < count; ++j) {
-      const auto words = philox_words(seed, stream, k0 + j);
-      words0[j] = words[0];
-      words1[j] = words[1];
+      const TickWords words = tick_words(seed, stream, k0 + j);
+      words0[j] = words.angle;
+      words1[j] = words.radius;
     }
   }
 };

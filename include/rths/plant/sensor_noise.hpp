@@ -14,9 +14,10 @@
 namespace rths {
 
 /// Identifies one noise realisation. The noise at tick k is a pure function of
-/// (seed, stream, k): counter-based (Philox 2×64 keyed by the seed, counter (k, stream), then
-/// Box–Muller with rths's own log and sincos, lane_math.hpp), so a run's noise never
-/// depends on thread scheduling, and any tick's noise can be computed without the ones before.
+/// (seed, stream, k): counter-based (Philox 4×32 keyed by the seed, counter (k div 2, stream),
+/// two ticks per counter, then Box–Muller with rths's own log and sincos, lane_math.hpp), so a
+/// run's noise never depends on thread scheduling, and any tick's noise can be computed without
+/// the ones before (docs/model.md §10).
 struct NoiseKey {
   std::uint64_t seed = 0;    ///< the study's (or `--seed`'s) seed
   std::uint64_t stream = 0;  ///< which realisation: campaigns derive it from (sample, case, motion)
@@ -31,23 +32,38 @@ struct SensorNoiseOptions {
   bool enabled = true;
 };
 
-/// The two Philox 2×64 words of tick k of a noise realisation: key seed, counter (k, stream).
-RTHS_INLINE r123::Philox2x64::ctr_type philox_words(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) {
-  const r123::Philox2x64::key_type key = {{seed}};
-  const r123::Philox2x64::ctr_type counter = {{k, stream}};
-  return r123::Philox2x64{}(counter, key);
+/// The four Philox 4×32 (10 rounds) words of the tick pair p = k div 2: key (seed mod 2³²,
+/// seed div 2³²), counter (p mod 2³², p div 2³², stream mod 2³², stream div 2³²). Words 0 and 1
+/// are tick 2p's (angle, radius), words 2 and 3 tick 2p + 1's.
+RTHS_INLINE r123::Philox4x32::ctr_type philox_pair_words(std::uint64_t seed, std::uint64_t stream, std::uint64_t p) {
+  const r123::Philox4x32::key_type key = {{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
+  const r123::Philox4x32::ctr_type counter = {{static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p >> 32),
+                                               static_cast<std::uint32_t>(stream),
+                                               static_cast<std::uint32_t>(stream >> 32)}};
+  return r123::Philox4x32{}(counter, key);
 }
 
-/// Philox 2×64's (seed, counter (k, stream)) words to the two uniforms of tick k, for any lane
-/// type (lanes.hpp): Random123's uneg11<double>(w0) (the angle, in [−1, 1]) and u01<double>(w1)
-/// (the radius, in (0, 1]) — the word converted to double (as a signed word for the angle),
-/// times 2^−63 or 2^−64, plus half of that: the same operations as Random123's, in every lane.
+/// Tick k's two 32-bit words (held in 64-bit words): the angle's and the radius's.
+struct TickWords {
+  std::uint64_t angle, radius;
+};
+RTHS_INLINE TickWords tick_words(std::uint64_t seed, std::uint64_t stream, std::uint64_t k) {
+  const auto w = philox_pair_words(seed, stream, k >> 1);
+  return (k & 1) ? TickWords{w[2], w[3]} : TickWords{w[0], w[1]};
+}
+
+/// Tick k's 32-bit words w0, w1 to its two uniforms, for any lane type (lanes.hpp):
+///   angle  v = w0·2⁻³¹ − 1 + 2⁻³²  in [−1 + 2⁻³², 1 − 2⁻³²], steps of 2⁻³¹
+///   radius u = w1·2⁻³² + 2⁻³³      in [2⁻³³, 1 − 2⁻³³], steps of 2⁻³²
+/// Both exact (no rounding), symmetric about 0 and ½. The smallest radius bounds the normals at
+/// √(−2 ln 2⁻³³) = 6.77σ, beyond which the normal law has 1.3e-11 of its mass (docs/model.md §10).
 template <class L>
 RTHS_INLINE void uniforms_of_words(const LaneWords<L>& w0, const LaneWords<L>& w1, L& angle, L& radius) {
-  constexpr double kSigned = 1.0 / (static_cast<double>(INT64_MAX) + 1.0);     // 2^−63
-  constexpr double kUnsigned = 1.0 / (static_cast<double>(UINT64_MAX) + 1.0);  // 2^−64
-  angle = signed_words_to_lanes<L>(w0) * kSigned + 0.5 * kSigned;
-  radius = unsigned_words_to_lanes<L>(w1) * kUnsigned + 0.5 * kUnsigned;
+  constexpr double k2m31 = 1.0 / 2147483648.0;        // 2⁻³¹
+  constexpr double k2m32 = 0.5 * k2m31;               // 2⁻³²
+  constexpr double k2m33 = 0.5 * k2m32;               // 2⁻³³
+  angle = small_words_to_lanes<L>(w0) * k2m31 + (k2m32 - 1.0);
+  radius = small_words_to_lanes<L>(w1) * k2m32 + k2m33;
 }
 
 class SensorNoise {
@@ -58,7 +74,7 @@ class SensorNoise {
   };
 
   SensorNoise(const NoiseKey& key, const SensorNoiseOptions& options, double dt_s)
-      : key_{{key.seed}},
+      : seed_(key.seed),
         stream_(key.stream),
         sigma_x_m_(options.enabled ? std::sqrt(options.displacement_level_m2s / dt_s) : 0.0),
         sigma_f_N_(options.enabled ? std::sqrt(options.force_level_N2s / dt_s) : 0.0),
@@ -67,15 +83,15 @@ class SensorNoise {
   double displacement_sigma_m() const { return sigma_x_m_; }
   double force_sigma_N() const { return sigma_f_N_; }
 
-  /// The two uniforms of tick k: v in [−1, 1] (the angle, Random123's uneg11) and u in (0, 1]
-  /// (the radius, u01), from Philox 2×64.
+  /// The two uniforms of tick k: v in (−1, 1) (the angle) and u in (0, 1) (the radius), from
+  /// Philox 4×32 (uniforms_of_words).
   struct Uniforms {
     double angle, radius;
   };
   RTHS_INLINE Uniforms uniforms_at_tick(std::uint64_t k) const {
-    const auto words = philox_words(key_[0], stream_, k);
+    const TickWords words = tick_words(seed_, stream_, k);
     Uniforms u{};
-    uniforms_of_words<double>(words[0], words[1], u.angle, u.radius);
+    uniforms_of_words<double>(words.angle, words.radius, u.angle, u.radius);
     return u;
   }
 
@@ -100,12 +116,12 @@ class SensorNoise {
   void at_ticks(std::uint64_t k0, std::size_t count, double* displacement_m, double* force_N) const;
 
   bool enabled() const { return enabled_; }
-  std::uint64_t seed() const { return key_[0]; }
+  std::uint64_t seed() const { return seed_; }
   std::uint64_t stream() const { return stream_; }
 
  private:
-  r123::Philox2x64::key_type key_;  // the seed
-  std::uint64_t stream_;            // second counter word
+  std::uint64_t seed_;    // the key
+  std::uint64_t stream_;  // the counter's upper half
   double sigma_x_m_;
   double sigma_f_N_;
   bool enabled_;

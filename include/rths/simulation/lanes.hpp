@@ -310,6 +310,22 @@ RTHS_INLINE LaneWords<L> load_words(const std::uint64_t* p) {
   std::memcpy(&w, p, sizeof w);
   return w;
 }
+/// Each word, below 2⁵², as the double of that value (exact): the word's bits under the exponent
+/// of 2⁵², minus 2⁵². Two operations in every instruction set (a 64-bit integer conversion is a
+/// sequence of them without AVX-512).
+template <class L>
+RTHS_INLINE L small_words_to_lanes(const LaneWords<L>& w) {
+  constexpr std::uint64_t kExponent52 = 0x4330000000000000ULL;  // the bits of 2⁵²
+  constexpr double kTwo52 = 4503599627370496.0;
+  if constexpr (LaneCount<L>::value == 1) {
+    return std::bit_cast<double>(w | kExponent52) - kTwo52;
+  } else {
+    const auto bits = w | kExponent52;
+    typename L::Vec v;
+    std::memcpy(&v, &bits, sizeof v);
+    return L::of(v) - kTwo52;
+  }
+}
 /// Each word as an unsigned integer, or as a signed (two's complement) one, converted to the
 /// nearest double (correctly rounded in every lane type and instruction set).
 template <class L>

@@ -20,7 +20,9 @@ namespace rths {
 ///   1  rths 0.1 – 0.3.0-dev: files without a `numerics_version` attribute.
 ///   2  SMC's command filter multiplies by 1/d, e/(d·a) and (1 − e/d)/a, computed once, instead
 ///      of dividing by d and a at every RK4 stage.
-inline constexpr std::int64_t kNumericsVersion = 2;
+///   3  Sensor noise from Philox 4×32 (two ticks per counter, 32-bit uniforms) instead of
+///      Philox 2×64 (docs/model.md §10).
+inline constexpr std::int64_t kNumericsVersion = 3;
 
 /// The version of a file or journal that records none: written before versions were recorded.
 inline constexpr std::int64_t kUnrecordedNumericsVersion = 1;
