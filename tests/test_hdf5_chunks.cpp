@@ -1,8 +1,11 @@
 // rths compresses a dataset's chunks itself, in parallel, and hands them to HDF5 ready-made
-// (H5Dwrite_chunk): the bytes stored must be those HDF5's own filter pipeline stores for the
-// same dataset, so that every reader (HDF5's checksum check, h5py, MATLAB) sees a normal file.
+// (H5Dwrite_chunk): each stored chunk must inflate to the bytes HDF5's own filter pipeline
+// deflates for the same dataset (checksum appended, shuffled), so that every reader (HDF5's
+// checksum check, h5py, MATLAB) sees a normal file. (rths deflates with another zlib strategy
+// than HDF5's, so the compressed bytes differ.)
 #include <catch2/catch.hpp>
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdint>
@@ -17,7 +20,7 @@ using namespace rths;
 namespace {
 
 /// The dataset `name` written by HDF5 itself: the same type, chunks and filters as rths's
-/// (Fletcher32, shuffle, deflate 4, in that order), from memory of type `mem_type`.
+/// (Fletcher32, shuffle, deflate 1, in that order), from memory of type `mem_type`.
 void write_with_hdf5(h5::Id file, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
                      std::vector<hsize_t> dims, std::vector<hsize_t> chunk) {
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
@@ -25,13 +28,28 @@ void write_with_hdf5(h5::Id file, const std::string& name, hid_t file_type, hid_
   REQUIRE(H5Pset_chunk(props, static_cast<int>(chunk.size()), chunk.data()) >= 0);
   REQUIRE(H5Pset_fletcher32(props) >= 0);
   REQUIRE(H5Pset_shuffle(props) >= 0);
-  REQUIRE(H5Pset_deflate(props, 4) >= 0);
+  REQUIRE(H5Pset_deflate(props, 1) >= 0);
   const hid_t set = H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, props, H5P_DEFAULT);
   REQUIRE(set >= 0);
   REQUIRE(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
   H5Dclose(set);
   H5Pclose(props);
   H5Sclose(space);
+}
+
+/// A zlib stream inflated (the deflate filter's input).
+std::vector<unsigned char> inflated(const std::vector<unsigned char>& stored) {
+  z_stream z{};
+  REQUIRE(inflateInit(&z) == Z_OK);
+  std::vector<unsigned char> out(1 << 22);
+  z.next_in = const_cast<unsigned char*>(stored.data());
+  z.avail_in = static_cast<uInt>(stored.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  CHECK(inflate(&z, Z_FINISH) == Z_STREAM_END);
+  out.resize(out.size() - z.avail_out);
+  inflateEnd(&z);
+  return out;
 }
 
 /// The bytes of every stored chunk of dataset `name`, in order.
@@ -60,7 +78,7 @@ std::vector<std::vector<unsigned char>> stored_chunks(h5::Id file, const std::st
 
 }  // namespace
 
-TEST_CASE("datasets compressed in parallel are stored byte for byte as HDF5's own filters store them") {
+TEST_CASE("datasets compressed in parallel store what HDF5's own filters store, and smaller than raw") {
   test::TempDir dir;
   const auto path = dir.path() / "chunks.h5";
   // Several chunks and a partial edge chunk each; values that compress somewhat, as signals do.
@@ -103,7 +121,12 @@ TEST_CASE("datasets compressed in parallel are stored byte for byte as HDF5's ow
     INFO(name);
     const auto ours = stored_chunks(f.id(), name), theirs = stored_chunks(f.id(), name + "_hdf5");
     CHECK(ours.size() >= 2);
-    CHECK(ours == theirs);
+    REQUIRE(ours.size() == theirs.size());
+    for (std::size_t i = 0; i < ours.size(); ++i) {
+      const auto payload = inflated(ours[i]);
+      CHECK(payload == inflated(theirs[i]));
+      CHECK(ours[i].size() < payload.size());  // compressed
+    }
   }
   // And they read back (HDF5 verifies each chunk's checksum as it reads).
   CHECK(h5::read_vector(f.id(), "signal") == signal);

@@ -115,8 +115,13 @@ namespace {
 // in its internal headers).
 extern "C" std::uint32_t H5_checksum_fletcher32(const void* data, std::size_t len);
 
-/// Deflate level of every dataset (zlib's 1-9).
-constexpr unsigned kDeflateLevel = 4;
+/// Deflate level of every dataset (zlib's 1-9), recorded in its filter pipeline, and the zlib
+/// strategy rths compresses with: run-length matches only (Z_RLE). On shuffled doubles, whose
+/// sign-and-exponent bytes repeat and whose low mantissa bytes are noise, it compressed the kept
+/// histories 3x as fast as level 4's default strategy (225 against 73 MB/s a thread) to files
+/// 4 % larger (ratio 1.53 against 1.59); any inflate, HDF5's filter included, reads it.
+constexpr unsigned kDeflateLevel = 1;
+constexpr int kDeflateStrategy = Z_RLE;
 
 // The datasets' bytes are handed to HDF5 as they are in memory, in the file types' order.
 static_assert(std::endian::native == std::endian::little, "rths writes little-endian HDF5 types from memory");
@@ -124,13 +129,13 @@ static_assert(std::endian::native == std::endian::little, "rths writes little-en
 /// One thread's filter pipeline for the chunks write_dataset writes — Fletcher-32, shuffle,
 /// deflate — done as HDF5 1.10's filters do: the checksum of the chunk appended little-endian;
 /// shuffle over the chunk and its checksum, byte j of element e to position j·m + e (m = the
-/// bytes' whole elements; trailing bytes copied); deflate as zlib's compress2 at the dataset's
-/// level. Its buffers and zlib state are reused from chunk to chunk (a fresh zlib state per
+/// bytes' whole elements; trailing bytes copied); deflate (a zlib stream, as HDF5's filter
+/// writes and reads) at the dataset's level with kDeflateStrategy. Its buffers and zlib state are reused from chunk to chunk (a fresh zlib state per
 /// chunk cost a quarter-megabyte allocation, and page faults, each time).
 class ChunkFilter {
  public:
   ChunkFilter() {
-    if (deflateInit(&zlib_, static_cast<int>(kDeflateLevel)) != Z_OK) {
+    if (deflateInit2(&zlib_, static_cast<int>(kDeflateLevel), Z_DEFLATED, 15, 8, kDeflateStrategy) != Z_OK) {
       throw std::runtime_error("HDF5: zlib's deflateInit failed");
     }
   }
