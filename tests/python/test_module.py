@@ -156,10 +156,15 @@ def test_a_study_runs_to_the_results_file_rths_run_writes(tmp_path, quake):
     (tmp_path / "cli.toml").write_text(study.text.replace(str(tmp_path / "py.h5"), str(tmp_path / "cli.h5")))
     subprocess.run([RTHS, "run", str(tmp_path / "cli.toml"), "--progress", "none"], check=True)
     with h5py.File(tmp_path / "py.h5") as a, h5py.File(tmp_path / "cli.h5") as b:
+        assert a.attrs["numerics_version"] == b.attrs["numerics_version"] == rths.numerics_version >= 3
         for c in ("PI-P", "SMC"):
             for k in ("case1", "case3"):
                 group = "runs/%s/%s/quake8" % (c, k)
                 assert a[group + "/J"][()].tobytes() == b[group + "/J"][()].tobytes()
+    # A file of an older numerics version is read as before (but not resumed: test_numerics_version.cpp).
+    with h5py.File(tmp_path / "cli.h5", "r+") as f:
+        f.attrs["numerics_version"] = 1
+    assert rths.read_results(tmp_path / "cli.h5").equals(rths.read_results(tmp_path / "py.h5"))
     # read_results: one row per run, the columns of rths export, the file's doubles.
     df = rths.read_results(tmp_path / "py.h5")
     assert len(df) == 28
