@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     rths::ControllerSpec spec;
     spec.type = type;
     const auto controller = rths::make_controller(spec, rths::ControllerContext{});
-    std::vector<double> single_s, batch_s;
+    std::vector<double> single_s, batch_s, quiet_s;
     double checksum = 0.0;
     for (int r = 0; r < repetitions; ++r) {
       std::vector<rths::SimulationOptions> options(plants.size());
@@ -78,12 +78,20 @@ int main(int argc, char** argv) {
       const auto batch = rths::simulate_batch(scenario, plants, *controller, options);
       batch_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       checksum += one.criteria[1] + batch[0].criteria[1];
+      // The same batch without sensor noise, interleaved: what the noise costs.
+      for (auto& o : options) o.noise.enabled = false;
+      start = Clock::now();
+      rths::simulate_batch(scenario, plants, *controller, options);
+      quiet_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
     }
     const double single = ticks / median(single_s), batched = ticks * plants.size() / median(batch_s);
     fmt::print("{:<5} 1-lane {:>6.2f} ms per run, {:>6.2f} M ticks/s | batched {:>6.2f} ms per {} runs, {:>6.2f} M "
                "ticks/s | ratio {:.2f}x  (median of {}; checksum {:.3f})\n",
                type, 1e3 * median(single_s), single / 1e6, 1e3 * median(batch_s), plants.size(), batched / 1e6,
                batched / single, repetitions, checksum);
+    fmt::print("{:<5} batched without noise {:>6.2f} ms per {} runs: the noise costs {:.2f} ns per lane-tick of {:.2f}\n",
+               type, 1e3 * median(quiet_s), plants.size(),
+               1e9 * (median(batch_s) - median(quiet_s)) / (ticks * static_cast<double>(plants.size())), 1e9 / batched);
   }
   return 0;
 }

@@ -344,7 +344,7 @@ TEST_CASE("tuning and reliability journals of another numerics version are not r
 TEST_CASE("the best study is not written from a tuning of another numerics version") {
   test::TempDir dir;
   std::string text = test::small_study(dir, 2);
-  text += "[tune]\ncontroller = \"PI-P\"\nobjective = \"mean(J4)\"\nbudget = 3\nvalidation_samples = 2\n"
+  text += "[tune]\ncontroller = \"PI-P\"\nobjective = \"mean(J4)\"\nbudget = 3\nvalidation_samples = 2\nvalidation_reliability = false\n"
           "[tune.parameters.kp]\nlower = 1.0\nupper = 3.0\n";
   const auto path = dir.path() / "tune.toml";
   std::ofstream(path) << text;
