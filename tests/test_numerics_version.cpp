@@ -61,6 +61,20 @@ std::uint32_t crc_of(const std::string& bytes, std::size_t n) {
 
 void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); }
 
+/// Checks that the journal at `j` starts with `magic` and records this build's numerics version
+/// (u32) at byte `at`, then rewrites that field as kOther. Returns the journal's bytes as they were.
+std::string rewrite_numerics_field(const std::filesystem::path& j, const char* magic, std::size_t at) {
+  const std::string bytes = slurp(j);
+  REQUIRE(bytes.compare(0, 8, magic) == 0);
+  std::uint32_t recorded = 0;
+  std::memcpy(&recorded, bytes.data() + at, 4);
+  CHECK(recorded == kNumericsVersion);
+  std::string other = bytes;
+  put_u32(other, at, kOther);
+  spit(j, other);
+  return bytes;
+}
+
 /// The header length of a version 5 run journal: prefix, numerics, path and text, CRC.
 std::size_t run_journal_header_bytes(const std::string& j) {
   std::size_t pos = 32 + 4;
@@ -289,13 +303,7 @@ TEST_CASE("tuning and reliability journals of another numerics version are not r
     const auto j = dir.path() / "t.journal";
     std::vector<TuneEvaluation> existing;
     { TuneJournal journal(j, "0123456789abcdef", 2, 0, 10, existing); }
-    std::string bytes = slurp(j);
-    REQUIRE(bytes.compare(0, 8, "RTHSTUN3") == 0);
-    std::uint32_t recorded = 0;
-    std::memcpy(&recorded, bytes.data() + 36, 4);
-    CHECK(recorded == kNumericsVersion);
-    put_u32(bytes, 36, kOther);
-    spit(j, bytes);
+    std::string bytes = rewrite_numerics_field(j, "RTHSTUN3", 36);
     CHECK_THROWS_WITH(TuneJournal(j, "0123456789abcdef", 2, 0, 10, existing), names_both(kOther) && Contains("t.journal"));
     // Version 2 (no numerics version): numerics version 1.
     bytes.replace(7, 1, "2");
@@ -322,13 +330,7 @@ TEST_CASE("tuning and reliability journals of another numerics version are not r
     };
     CHECK_THROWS_WITH(run_reliability(study, o), Contains("stop here"));
     const auto j = dir.path() / "rel.h5.journal";
-    std::string bytes = slurp(j);
-    REQUIRE(bytes.compare(0, 8, "RTHSREL2") == 0);
-    std::uint32_t recorded = 0;
-    std::memcpy(&recorded, bytes.data() + 40, 4);
-    CHECK(recorded == kNumericsVersion);
-    put_u32(bytes, 40, kOther);
-    spit(j, bytes);
+    rewrite_numerics_field(j, "RTHSREL2", 40);
     o.progress = {};
     CHECK_THROWS_WITH(run_reliability(study, o), names_both(kOther) && Contains("rel.h5.journal"));
     CHECK_FALSE(std::filesystem::exists(o.output));
