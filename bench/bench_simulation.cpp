@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     rths::ControllerSpec spec;
     spec.type = type;
     const auto controller = rths::make_controller(spec, rths::ControllerContext{});
-    std::vector<double> single_s, batch_s, quiet_s;
+    std::vector<double> single_s, batch_s, shared_s, quiet_s;
     double checksum = 0.0;
     for (int r = 0; r < repetitions; ++r) {
       std::vector<rths::SimulationOptions> options(plants.size());
@@ -78,6 +78,15 @@ int main(int argc, char** argv) {
       const auto batch = rths::simulate_batch(scenario, plants, *controller, options);
       batch_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       checksum += one.criteria[1] + batch[0].criteria[1];
+      // The same batch again: its noise read from the thread's cache, as a campaign's second
+      // controller on the same plants reads the first one's (loop::NoiseCache).
+      start = Clock::now();
+      const auto shared = rths::simulate_batch(scenario, plants, *controller, options);
+      shared_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      if (shared[0].criteria[1] != batch[0].criteria[1]) {
+        fmt::print(stderr, "the batch with the noise read from the cache differs\n");
+        return 1;
+      }
       // The same batch without sensor noise, interleaved: what the noise costs.
       for (auto& o : options) o.noise.enabled = false;
       start = Clock::now();
@@ -89,9 +98,14 @@ int main(int argc, char** argv) {
                "ticks/s | ratio {:.2f}x  (median of {}; checksum {:.3f})\n",
                type, 1e3 * median(single_s), single / 1e6, 1e3 * median(batch_s), plants.size(), batched / 1e6,
                batched / single, repetitions, checksum);
+    const double lane_ticks = ticks * static_cast<double>(plants.size());
     fmt::print("{:<5} batched without noise {:>6.2f} ms per {} runs: the noise costs {:.2f} ns per lane-tick of {:.2f}\n",
-               type, 1e3 * median(quiet_s), plants.size(),
-               1e9 * (median(batch_s) - median(quiet_s)) / (ticks * static_cast<double>(plants.size())), 1e9 / batched);
+               type, 1e3 * median(quiet_s), plants.size(), 1e9 * (median(batch_s) - median(quiet_s)) / lane_ticks,
+               1e9 / batched);
+    fmt::print("{:<5} batched with the noise of an earlier batch {:>6.2f} ms per {} runs, {:>6.2f} M ticks/s: "
+               "{:.2f} ns per lane-tick saved\n",
+               type, 1e3 * median(shared_s), plants.size(), lane_ticks / median(shared_s) / 1e6,
+               1e9 * (median(batch_s) - median(shared_s)) / lane_ticks);
   }
   return 0;
 }

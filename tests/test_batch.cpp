@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -22,15 +23,18 @@ using namespace rths;
 
 namespace {
 
-/// The first `seconds` of a benchmark motion on case `c`.
-Scenario short_scenario(int c, const std::string& motion, double seconds) {
+/// `seconds` of a benchmark motion on case `c`: the chirp's first, or an earthquake record's from
+/// `from_s` (its time shifted to start at 0). The records open with 5 s of zeros: a window within
+/// them excites nothing, and every run ends with undefined criteria.
+Scenario short_scenario(int c, const std::string& motion, double seconds, double from_s = 5.0) {
   if (motion == "chirp") {  // a faster sweep over the same band
     return Scenario::make(StructureCase::benchmark(c), GroundMotion::chirp({0.5, 40.0, seconds}), 0.4);
   }
   const auto m = GroundMotion::benchmark(motion);
   std::vector<double> t, a;
-  for (std::size_t i = 0; i < m.record_time_s().size() && m.record_time_s()[i] <= seconds; ++i) {
-    t.push_back(m.record_time_s()[i]);
+  for (std::size_t i = 0; i < m.record_time_s().size() && m.record_time_s()[i] <= from_s + seconds; ++i) {
+    if (m.record_time_s()[i] < from_s) continue;
+    t.push_back(m.record_time_s()[i] - from_s);
     a.push_back(m.record_accel_mps2()[i]);
   }
   return Scenario::make(StructureCase::benchmark(c), GroundMotion::from_record(motion, t, a, "test"), 0.4);
@@ -96,6 +100,11 @@ std::vector<RunStatus> compare(const Scenario& s, const Controller& c, const std
     require_equal(batched[i], simulate(s, ps[i], c, options[i]));
     statuses.push_back(batched[i].status);
   }
+  // Criteria were compared, not only errors (a motion that excites nothing leaves them undefined).
+  const auto finished = std::count_if(batched.begin(), batched.end(), [](const SimulationResult& r) {
+    return r.status == RunStatus::kOk || r.status == RunStatus::kForceLimit;
+  });
+  CHECK(finished >= 1);
   return statuses;
 }
 
@@ -137,7 +146,7 @@ TEST_CASE("the example plug-in's batched form equals its runs alone, bit for bit
 }
 
 TEST_CASE("lanes that diverge or reach the force limit keep their own result beside lanes that finish") {
-  const Scenario s = short_scenario(1, "el-centro", 8.0);
+  const Scenario s = short_scenario(1, "el-centro", 8.0, 0.0);  // 3 s of shaking
   // Each controller's force limits for lanes 3 and 6 (SMC and the feedforward plug-in need less
   // force than PI-P, and diverge only further below their peak).
   const std::vector<std::tuple<std::string, double, double>> limits = {
@@ -183,6 +192,65 @@ TEST_CASE("a run's result does not depend on its lane, the batch size or the oth
   }
 }
 
+TEST_CASE("a batch that reads the noise an earlier batch of its plants generated gives the bits of one that generates it") {
+  // The thread's NoiseCache (src/simulation/loop.hpp) keeps a batch's sensor noise for the next
+  // batch of the same noise keys and levels: here SMC's batches after PI-P's, as a campaign runs
+  // them. Each is compared with the same batch on a fresh thread, whose cache is empty.
+  const auto pip = controller("pi-p");
+  const auto smc = controller("smc");
+  const Scenario s = short_scenario(1, "el-centro", 3.0);
+  const auto ps = plants();
+  auto keyed = [&](std::uint64_t first_stream) {
+    std::vector<SimulationOptions> options(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) options[i].noise_key = {23, first_stream + i};
+    return options;
+  };
+  auto on_fresh_thread = [&](const Controller& c, const std::vector<SimulationOptions>& options) {
+    std::vector<SimulationResult> out;
+    std::thread([&] { out = simulate_batch(s, ps, c, options); }).join();
+    return out;
+  };
+  auto require_batches_equal = [](const std::vector<SimulationResult>& warm, const std::vector<SimulationResult>& cold) {
+    REQUIRE(warm.size() == cold.size());
+    for (std::size_t i = 0; i < warm.size(); ++i) {
+      INFO("lane " << i);
+      require_equal(warm[i], cold[i]);
+    }
+    REQUIRE(cold[0].status == RunStatus::kOk);  // criteria compared, not only errors
+  };
+  SECTION("after a whole record of the same plants") {
+    const auto options = keyed(500);
+    const auto cold = on_fresh_thread(*smc, options);
+    simulate_batch(s, ps, *pip, options);
+    require_batches_equal(simulate_batch(s, ps, *smc, options), cold);
+    require_batches_equal(simulate_batch(s, ps, *smc, options), cold);  // and again, from the same slot
+  }
+  SECTION("after a batch whose every lane stopped early: the noise held for its first ticks only") {
+    const auto options = keyed(600);
+    const auto cold = on_fresh_thread(*smc, options);
+    auto stopping = options;
+    for (auto& o : stopping) o.divergence_limit_m = 1e-5;
+    const auto stopped = simulate_batch(s, ps, *pip, stopping);
+    for (const auto& r : stopped) {
+      INFO("status " << static_cast<int>(r.status) << ", ticks " << r.ticks);
+      CHECK(r.status == RunStatus::kDiverged);
+      CHECK(r.ticks > 64);  // more than one block of noise held
+      CHECK(r.ticks < s.num_ticks());
+    }
+    require_batches_equal(simulate_batch(s, ps, *smc, options), cold);
+  }
+  SECTION("after the same plants with another noise level: not that noise") {
+    const auto options = keyed(700);
+    auto louder = options;
+    for (auto& o : louder) o.noise.displacement_level_m2s *= 4.0;
+    const auto cold = on_fresh_thread(*smc, louder);
+    simulate_batch(s, ps, *pip, options);
+    const auto warm = simulate_batch(s, ps, *smc, louder);
+    require_batches_equal(warm, cold);
+    CHECK(warm[0].criteria[1] != on_fresh_thread(*smc, options)[0].criteria[1]);  // the level matters
+  }
+}
+
 TEST_CASE("an invalid plant in a batch is that run's error, and the other lanes run") {
   const auto pip = controller("pi-p");
   const Scenario s = short_scenario(1, "el-centro", 1.0);
@@ -213,6 +281,7 @@ TEST_CASE("the bitwise tests hold with every instruction set this machine can di
       "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation",
       "lanes that diverge or reach the force limit keep their own result beside lanes that finish",
       "a run's result does not depend on its lane, the batch size or the other lanes",
+      "a batch that reads the noise an earlier batch of its plants generated gives the bits of one that generates it",
       "SensorNoise::at_ticks gives at_tick's bits, for any start and count",
       "ExactDivisor multiplies by a power of two's reciprocal with the division's bits, and divides otherwise"};
   std::string names;

@@ -77,6 +77,51 @@ TEST_CASE("J2–J9 on signals with known NRMS and peak errors") {
   CHECK(c[8] == Approx(20.0).epsilon(1e-12));
 }
 
+TEST_CASE("the block-by-block sums keep two-pass accuracy at any length and under a large offset") {
+  // Numerics version 4 forms J2–J9's sums of squares per 256-tick block and merges the blocks
+  // pairwise, and centres J1 on the first block's means: compared here with a two-pass reference in
+  // long double, on lengths around the block boundaries and on signals offset by 500 times their
+  // amplitude (where one-pass sums of squares would lose most of their digits).
+  for (const std::size_t n : {std::size_t{51}, std::size_t{255}, std::size_t{256}, std::size_t{257}, std::size_t{305},
+                              std::size_t{306}, std::size_t{511}, std::size_t{513}, std::size_t{30001}}) {
+    for (const double offset : {0.0, 5.0}) {
+      INFO("n = " << n << ", offset " << offset);
+      const auto base = signal(n + 64);
+      std::vector<double> a(n), b(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        b[i] = offset + base[i + 64];
+        a[i] = offset + 1.1 * base[i + 64] + 0.3 * base[i + 60];  // a delayed share, so that a − b is not b's shape
+      }
+      long double mean_d = 0, mean_b = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        mean_d += static_cast<long double>(a[i]) - b[i];
+        mean_b += b[i];
+      }
+      mean_d /= n;
+      mean_b /= n;
+      long double ss_d = 0, ss_b = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const long double d = static_cast<long double>(a[i]) - b[i] - mean_d, c = b[i] - mean_b;
+        ss_d += d * d;
+        ss_b += c * c;
+      }
+      const double reference = static_cast<double>(100.0L * std::sqrt(ss_d / ss_b));
+      CHECK(nrms_error_percent(a, b) == Approx(reference).epsilon(1e-12));
+    }
+  }
+  // J1 on the offset signals finds the delay as on the centred ones.
+  const std::size_t n = 20000;
+  const auto target = signal(n + 64);
+  for (int delay : {0, 7, 49}) {
+    std::vector<double> t(n), m(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = 5.0 + target[i + 64];
+      m[i] = 5.0 + target[i + 64 - static_cast<std::size_t>(delay)];
+    }
+    CHECK(best_correlation_lag(t, m) == delay);
+  }
+}
+
 TEST_CASE("criteria reject mismatched or too-short signals") {
   std::vector<double> a(100, 1.0), b(99, 1.0);
   CHECK_THROWS(nrms_error_percent(a, b));

@@ -285,12 +285,16 @@ std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
 /// The pending runs cut into batches for the kernel: runs of one (controller, case, motion), in
 /// index order (consecutive samples), at most kBatchLanes each when the controller has a batched
 /// form, else one run each. Which runs share a batch never changes their results. The batches
-/// are then ordered by scenario (case, motion), every controller's runs of one scenario
-/// together, so that the workers need only a few scenarios at a time (each is released when its
-/// last run is done: a full study held all 16 of its 9–15 MB scenarios at once).
-std::vector<std::span<const std::uint64_t>> batches_of(const Campaign& campaign,
-                                                       const std::vector<std::uint64_t>& pending) {
-  std::vector<std::span<const std::uint64_t>> out;
+/// are then grouped: the batches of one scenario (case, motion) that start at the same sample,
+/// one per controller, run one after the other on one thread, so that the later controllers'
+/// loops read the sensor noise the first one's generated (loop::NoiseCache: the noise of a
+/// sample, case and motion is every controller's). The groups are ordered by scenario, so that
+/// the workers need only a few scenarios at a time (each is released when its last run is
+/// done: a full study held all 16 of its 9–15 MB scenarios at once).
+std::vector<std::vector<std::span<const std::uint64_t>>> batch_groups_of(const Campaign& campaign,
+                                                                           const std::vector<std::uint64_t>& pending) {
+  using Batch = std::span<const std::uint64_t>;
+  std::vector<Batch> batches;
   const RunIndex& runs = campaign.runs();
   std::size_t start = 0;
   while (start < pending.size()) {
@@ -299,13 +303,18 @@ std::vector<std::span<const std::uint64_t>> batches_of(const Campaign& campaign,
     const std::size_t limit = batched ? kBatchLanes : 1;
     std::size_t end = start + 1;
     while (end < pending.size() && end - start < limit && runs.combination_of(pending[end]) == combination) ++end;
-    out.emplace_back(pending.data() + start, end - start);
+    batches.emplace_back(pending.data() + start, end - start);
     start = end;
   }
-  std::stable_sort(out.begin(), out.end(), [&](std::span<const std::uint64_t> a, std::span<const std::uint64_t> b) {
-    return scenario_slot(campaign, a.front()) < scenario_slot(campaign, b.front());
-  });
-  return out;
+  // Stable: within a group, the controllers in the study's order.
+  auto place = [&](Batch b) { return std::make_pair(scenario_slot(campaign, b.front()), runs.sample_of(b.front())); };
+  std::stable_sort(batches.begin(), batches.end(), [&](Batch a, Batch b) { return place(a) < place(b); });
+  std::vector<std::vector<Batch>> groups;
+  for (std::size_t i = 0; i < batches.size(); ++i) {
+    if (i == 0 || place(batches[i]) != place(batches[i - 1])) groups.emplace_back();
+    groups.back().push_back(batches[i]);
+  }
+  return groups;
 }
 
 /// Starts a thread that simulates `pending` in batches on a TBB arena of `threads` workers and
@@ -314,40 +323,42 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
                           WorkerChannel& channel) {
   return std::thread([&campaign, &pending, threads, &channel] {
     try {
-      const auto batches = batches_of(campaign, pending);
+      const auto groups = batch_groups_of(campaign, pending);
       // Pending runs per scenario: the worker that finishes a scenario's last one releases it.
       std::vector<std::atomic<std::uint64_t>> remaining(campaign.num_scenarios());
       for (const std::uint64_t index : pending) remaining[scenario_slot(campaign, index)].fetch_add(1);
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
-        tbb::parallel_for_each(batches.begin(), batches.end(), [&](std::span<const std::uint64_t> batch) {
-          // Whatever happens to the batch (done, thrown, or skipped after a cancel), its runs no longer
-          // need the scenario: the worker that settles a scenario's last pending run releases it.
-          struct ScenarioRelease {
-            const Campaign& campaign;
-            std::atomic<std::uint64_t>& remaining;
-            std::uint64_t runs, first_run;
-            ~ScenarioRelease() {
-              if (remaining.fetch_sub(runs) == runs) {
-                const RunKey k = campaign.run_key(first_run);
-                campaign.release_scenario(k.case_index, k.motion);
+        tbb::parallel_for_each(groups.begin(), groups.end(), [&](const std::vector<std::span<const std::uint64_t>>& group) {
+          for (const std::span<const std::uint64_t> batch : group) {
+            // Whatever happens to the batch (done, thrown, or skipped after a cancel), its runs no longer
+            // need the scenario: the worker that settles a scenario's last pending run releases it.
+            struct ScenarioRelease {
+              const Campaign& campaign;
+              std::atomic<std::uint64_t>& remaining;
+              std::uint64_t runs, first_run;
+              ~ScenarioRelease() {
+                if (remaining.fetch_sub(runs) == runs) {
+                  const RunKey k = campaign.run_key(first_run);
+                  campaign.release_scenario(k.case_index, k.motion);
+                }
               }
+            } release{campaign, remaining[scenario_slot(campaign, batch.front())], batch.size(), batch.front()};
+            if (channel.cancel.load(std::memory_order_relaxed)) continue;
+            try {
+              std::vector<RunKey> keys;
+              for (const std::uint64_t index : batch) {
+                if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++channel.started));
+                keys.push_back(campaign.run_key(index));
+              }
+              auto results = campaign.run_batch(keys);
+              for (std::size_t i = 0; i < batch.size(); ++i) {
+                channel.queue.push(JournalRecord{batch[i], std::move(results[i])});
+              }
+            } catch (const std::exception& e) {
+              channel.fail("a worker failed on " + describe_run(campaign, batch.front()) +
+                           (batch.size() > 1 ? fmt::format(" (a batch of {} runs)", batch.size()) : "") + ": " + e.what());
             }
-          } release{campaign, remaining[scenario_slot(campaign, batch.front())], batch.size(), batch.front()};
-          if (channel.cancel.load(std::memory_order_relaxed)) return;
-          try {
-            std::vector<RunKey> keys;
-            for (const std::uint64_t index : batch) {
-              if (test_hooks::active()) test_hooks::fault_point("worker-run-" + std::to_string(++channel.started));
-              keys.push_back(campaign.run_key(index));
-            }
-            auto results = campaign.run_batch(keys);
-            for (std::size_t i = 0; i < batch.size(); ++i) {
-              channel.queue.push(JournalRecord{batch[i], std::move(results[i])});
-            }
-          } catch (const std::exception& e) {
-            channel.fail("a worker failed on " + describe_run(campaign, batch.front()) +
-                         (batch.size() > 1 ? fmt::format(" (a batch of {} runs)", batch.size()) : "") + ": " + e.what());
           }
         });
       });

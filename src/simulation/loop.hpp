@@ -23,8 +23,8 @@
 #include <fmt/core.h>
 
 #include "rths/control/controller.hpp"
-#include "rths/error.hpp"
 #include "rths/huge_page_allocator.hpp"
+#include "rths/error.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/plant/transfer_system.hpp"
@@ -67,36 +67,69 @@ inline void check_loop_step(const Controller& controller, const Scenario& scenar
   }
 }
 
-/// x1, x2, x3 and the tracking signal of every tick of a run, all lanes, in one buffer on huge
-/// pages (rths/huge_page_allocator.hpp: on 4 KiB pages, first touching the 43 MB of a batch of
-/// 8 El Centro runs cost as much as a third of the batch's run).
+/// The sensor noise of whole runs, kept by a thread for its next loops on the same plants. The
+/// noise of a (sample, case, motion) is the same for every controller entry (common random
+/// numbers: its key does not depend on the controller), and the campaign runs the batches of
+/// one block of samples, case and motion one controller after the other on one thread
+/// (campaign_runner.cpp), so the second controller's loops read the noise the first one's
+/// generated. A slot is one loop's lanes (their Philox keys and the noise's σ) for the whole
+/// record, 2 values × W lanes × 8 B a tick (47 MB for the chirp with 8 lanes); kBatchLanes / W
+/// slots hold a batch of kBatchLanes runs, which runs as that many loops. A slot holds exactly
+/// the values the loop would generate, so reading it changes no bit.
 template <class L>
-class TickLogs {
+class NoiseCache {
  public:
-  static constexpr std::size_t kSignals = 4;
+  static constexpr std::size_t W = LaneCount<L>::value;
+  static constexpr std::size_t kSlots = W < kBatchLanes ? kBatchLanes / W : 1;
 
-  /// Room for n ticks of every signal (keeps the buffer if it is large enough). Every value a
-  /// run reads it has written first, so nothing carries over from an earlier run.
-  void reserve(std::size_t n) {
-    if (n <= capacity_) return;
-    buffer_ = LaneArray<L, HugePageAllocator<L>>();  // the old one goes before the new one comes
-    buffer_ = LaneArray<L, HugePageAllocator<L>>(kSignals * n);
-    capacity_ = n;
+  struct Slot {
+    std::array<std::uint64_t, W> seed{}, stream{};
+    double sigma_x_m = 0.0, sigma_f_N = 0.0;
+    std::size_t filled = 0;  // ticks [0, filled) hold the noise (fewer than the record after a run stopped early)
+    LaneArray<L, HugePageAllocator<L>> x, f;  // displacement noise (m) and force noise (N), per tick
+    std::uint64_t last_use = 0;
+  };
+
+  /// The slot of these lanes' noise for n ticks: the one that holds it, else the least recently
+  /// used one, emptied (and grown to n ticks when it is shorter).
+  Slot& slot_for(const std::array<std::uint64_t, W>& seed, const std::array<std::uint64_t, W>& stream,
+                 double sigma_x_m, double sigma_f_N, std::size_t n) {
+    ++uses_;
+    Slot* oldest = &slots_[0];
+    for (Slot& s : slots_) {
+      if (s.seed == seed && s.stream == stream && s.sigma_x_m == sigma_x_m && s.sigma_f_N == sigma_f_N &&
+          s.x.size() >= n) {
+        s.last_use = uses_;
+        return s;
+      }
+      if (s.last_use < oldest->last_use) oldest = &s;
+    }
+    Slot& s = *oldest;
+    s.seed = seed;
+    s.stream = stream;
+    s.sigma_x_m = sigma_x_m;
+    s.sigma_f_N = sigma_f_N;
+    s.filled = 0;
+    s.last_use = uses_;
+    if (s.x.size() < n) {  // the old buffers go before the new ones come
+      s.x = LaneArray<L, HugePageAllocator<L>>();
+      s.f = LaneArray<L, HugePageAllocator<L>>();
+      s.x = LaneArray<L, HugePageAllocator<L>>(n);
+      s.f = LaneArray<L, HugePageAllocator<L>>(n);
+    }
+    return s;
   }
-  /// Signal j (0–2: x1–x3, 3: tracking), one value per tick.
-  L* operator[](std::size_t j) { return buffer_.data() + j * capacity_; }
 
  private:
-  LaneArray<L, HugePageAllocator<L>> buffer_;
-  std::size_t capacity_ = 0;
+  std::array<Slot, kSlots> slots_;
+  std::uint64_t uses_ = 0;
 };
 
-/// This thread's logs, reused by every run of lane type L it simulates, whatever the controller
-/// (one set per controller doubled a full study's peak memory).
+/// This thread's noise cache for loops of lane type L.
 template <class L>
-TickLogs<L>& thread_logs() {
-  thread_local TickLogs<L> logs;
-  return logs;
+NoiseCache<L>& thread_noise_cache() {
+  thread_local NoiseCache<L> cache;
+  return cache;
 }
 
 /// The sensor noise's random bits, lane by lane: Random123's Philox 4×32 (tick_words of
@@ -164,22 +197,24 @@ class Loop {
         y_(make_states(kControllerOffset + n_xc_)),
         xd_(static_cast<std::size_t>(law.num_discrete_states())),
         scratch_(n_xc_),
-        workspace_(kStates == std::dynamic_extent ? y_.size() : 0) {
+        workspace_(kStates == std::dynamic_extent ? y_.size() : 0),
+        criteria_(n_, scenario.reference.floor_displacement_m(0).data(), scenario.reference.floor_displacement_m(1).data(),
+                  scenario.reference.floor_displacement_m(2).data()) {
     for (std::size_t i = 0; i < W; ++i) {
       noise_.emplace_back(noise_keys[i < noise_keys.size() ? i : 0], options.noise, dt_);
       noise_seed_[i] = noise_.back().seed();
       noise_stream_[i] = noise_.back().stream();
     }
+    if constexpr (W > 1) {
+      if (noise_[0].enabled()) {
+        noise_slot_ = &thread_noise_cache<L>().slot_for(noise_seed_, noise_stream_, noise_[0].displacement_sigma_m(),
+                                                         noise_[0].force_sigma_N(), n_);
+      }
+    }
     if (scenario.reference.num_ticks() != n_) {
       throw std::invalid_argument("criteria: the reference response does not match the ticks");
     }
-    for (std::size_t f = 0; f < reference_.size(); ++f) {
-      reference_[f] = scenario.reference.floor_displacement_m(static_cast<int>(f)).data();
-    }
     initialize_controller();
-    // The buffers for the criteria are reused by the runs of a thread: fresh multi-megabyte
-    // allocations per run cost more in page faults than the run itself.
-    logs_.reserve(n_);
     if constexpr (W == 1) {
       if (options.record_history) start_history();
     }
@@ -262,8 +297,8 @@ class Loop {
     if (noise_[0].enabled()) {  // every lane has the options of the batch
       const std::size_t j = k_ % kNoiseBlock;
       if (j == 0) fill_noise_block();
-      n_x_ = noise_block_.x[j];
-      n_f_ = noise_block_.f[j];
+      n_x_ = block_x_[j];
+      n_f_ = block_f_[j];
     }
     const std::span<const L> yc(y_);
     const auto p = plant_of(yc);
@@ -280,8 +315,10 @@ class Loop {
     return LaneInputs<L>{t, y_[0], y_[3], a_d, x_m, f_m};
   }
 
-  /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes: each lane's Philox words
-  /// of its own stream, then the transform of SensorNoise::at_tick on all lanes at once (the same
+  /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes (block_x_, block_f_). A
+  /// batch's loop reads it from its slot of the thread's NoiseCache when an earlier loop of the
+  /// same lanes generated it, else generates it there: each lane's Philox words of its own
+  /// stream, then the transform of SensorNoise::at_tick on all lanes at once (the same
   /// operations on the same values as tick by tick; computed ahead so that neither the random
   /// numbers nor the transform's long chain of operations wait on the loop's states). One run
   /// (W = 1) computes its block's ticks side by side instead (SensorNoise::at_ticks).
@@ -292,34 +329,41 @@ class Loop {
       static_assert(kNoiseBlock <= SensorNoise::kMaxTicksAtOnce, "at_ticks computes at most kMaxTicksAtOnce ticks");
       static_assert(sizeof(b.x) / sizeof(b.x[0]) >= SensorNoise::kMaxTicksAtOnce, "at_ticks writes kMaxTicksAtOnce values");
       noise_[0].at_ticks(k_, count, b.x, b.f);
+      block_x_ = b.x;
+      block_f_ = b.f;
     } else {
+      auto& slot = *noise_slot_;
+      L* x = slot.x.data() + k_;
+      L* f = slot.f.data() + k_;
+      block_x_ = x;
+      block_f_ = f;
+      if (k_ + count <= slot.filled) return;  // an earlier loop of these lanes generated it
       Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
       const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
       for (std::size_t j = 0; j < count; ++j) {
         L angle, radius;
         uniforms_of_words<L>(load_words<L>(b.words0[j]), load_words<L>(b.words1[j]), angle, radius);
-        L x = L(0.0), f = L(0.0);
-        box_muller(angle, radius, x, f);
-        b.x[j] = sigma_x * x;
-        b.f[j] = sigma_f * f;
+        L nx = L(0.0), nf = L(0.0);
+        box_muller(angle, radius, nx, nf);
+        x[j] = sigma_x * nx;
+        f[j] = sigma_f * nf;
       }
+      if (k_ == slot.filled) slot.filled = k_ + count;
     }
   }
 
-  /// Step 3: the signals the criteria need, logged and added to their first pass (and, for one
-  /// run, the controller's logged signals).
+  /// Step 3: the signals the criteria need, to the criteria (and, for one run with its history,
+  /// the tick's floors and the controller's logged signals).
   RTHS_INLINE void log_tick(const LaneInputs<L>& in) {
     if constexpr (W == 1) {
-      if (options_.record_history) history_signals_ = law_.signals(in, xc(), xd_);
+      if (options_.record_history) {
+        history_signals_ = law_.signals(in, xc(), xd_);
+        history_floors_m_ = {y_[0], y_[1], y_[2]};
+      }
     }
     L tracking = in.x_m_m;
     if (options_.tracking_signal == TrackingSignal::kEstimate) tracking = law_.tracking_estimate(in, xc(), xd_);
-    auto& log = logs_;
-    log[0][k_] = y_[0];
-    log[1][k_] = y_[1];
-    log[2][k_] = y_[2];
-    log[3][k_] = tracking;
-    criteria_.add_tick(y_[0], tracking, y_[1], y_[2], reference_[0][k_], reference_[1][k_], reference_[2][k_]);
+    criteria_.add_tick(y_[0], tracking, y_[1], y_[2]);
   }
 
   /// Step 4: RK4 over [t_k, t_k+1]; the last tick only evaluates the command for the log.
@@ -428,9 +472,7 @@ class Loop {
     for (const auto& lane : lanes_) any_active = any_active || lane.active;
     if (!any_active) return;
     criteria::require_enough_samples(n_);
-    auto& log = logs_;
-    const auto criteria = criteria_.finish(log[0], log[3], log[1], log[2], reference_[0],
-                                           reference_[1], reference_[2], n_, dt_);
+    const auto criteria = criteria_.finish(dt_);
     for (std::size_t i = 0; i < W; ++i) {
       LaneOutcome& lane = lanes_[i];
       if (!lane.active) continue;
@@ -461,9 +503,9 @@ class Loop {
   void append_history(double t, const LaneInputs<double>& in) {
     auto& h = *lanes_[0].result.history;
     h.t_s.push_back(t);
-    h.x1_m.push_back(logs_[0][k_]);
-    h.x2_m.push_back(logs_[1][k_]);
-    h.x3_m.push_back(logs_[2][k_]);
+    h.x1_m.push_back(history_floors_m_[0]);
+    h.x2_m.push_back(history_floors_m_[1]);
+    h.x3_m.push_back(history_floors_m_[2]);
     h.x_m_m.push_back(in.x_m_m);
     h.f_m_N.push_back(in.f_m_N);
     h.y_gc_m.push_back(y_gc_tick_);
@@ -492,9 +534,8 @@ class Loop {
   LaneArray<L> xd_, scratch_;
   BasicRk4Workspace<L> workspace_;  // for a state vector sized at run time
   std::vector<double> history_signals_;
-  TickLogs<L>& logs_ = thread_logs<L>();  // this thread's buffers, looked up once
-  std::array<const double*, 3> reference_{};  // the reference response's floors, one value per tick
-  criteria::RunCriteria<L> criteria_;         // J1–J9's first pass, tick by tick
+  std::array<double, 3> history_floors_m_{};  // x1–x3 of the tick, as logged (one run's history)
+  criteria::RunCriteria<L> criteria_;         // J1–J9, block by block as the ticks come
 
   // Values held over the current step [t_k, t_k+1].
   std::size_t k_ = 0;
@@ -509,8 +550,11 @@ class Loop {
   struct NoiseBlock {
     alignas(sizeof(L)) std::uint64_t words0[kNoiseBlock][W];  // Philox's words, per tick and lane
     alignas(sizeof(L)) std::uint64_t words1[kNoiseBlock][W];
-    L x[kNoiseValues], f[kNoiseValues];  // displacement noise (m) and force noise (N)
+    L x[W == 1 ? kNoiseValues : 1], f[W == 1 ? kNoiseValues : 1];  // one run's displacement (m) and force (N) noise
   } noise_block_;
+  typename NoiseCache<L>::Slot* noise_slot_ = nullptr;  // a batch's noise for the whole record
+  const L* block_x_ = nullptr;  // the current block's displacement noise (m), one value per tick
+  const L* block_f_ = nullptr;  // and force noise (N)
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block
   L u_prev_ = L(0.0);              // a2·x(t_k−1)

@@ -22,7 +22,10 @@ namespace rths {
 ///      of dividing by d and a at every RK4 stage.
 ///   3  Sensor noise from Philox 4×32 (two ticks per counter, 32-bit uniforms) instead of
 ///      Philox 2×64 (docs/model.md §10).
-inline constexpr std::int64_t kNumericsVersion = 3;
+///   4  J1–J9 block by block as a run goes (docs/model.md §7): J2–J9's sums of squares about
+///      each 256-tick block's mean, merged pairwise, instead of about the whole run's mean
+///      after it; J1's signals centred on their first block's means instead of the whole run's.
+inline constexpr std::int64_t kNumericsVersion = 4;
 
 /// The version of a file or journal that records none: written before versions were recorded.
 inline constexpr std::int64_t kUnrecordedNumericsVersion = 1;
