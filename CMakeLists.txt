@@ -114,6 +114,7 @@ add_library(rths_core SHARED
   src/simulation/criteria.cpp
   src/simulation/run_quantity.cpp
   src/simulation/numerics_version.cpp
+  src/simulation/noise_cache.cpp
   src/io/run_journal.cpp
   src/io/run_lock.cpp
   src/io/text_file.cpp

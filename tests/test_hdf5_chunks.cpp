@@ -52,6 +52,21 @@ std::vector<unsigned char> inflated(const std::vector<unsigned char>& stored) {
   return out;
 }
 
+/// The size of `payload` deflated whole at level 1 with rths's strategy (Z_RLE).
+std::size_t deflated_size(const std::vector<unsigned char>& payload) {
+  z_stream z{};
+  REQUIRE(deflateInit2(&z, 1, Z_DEFLATED, 15, 8, Z_RLE) == Z_OK);
+  std::vector<unsigned char> out(deflateBound(&z, static_cast<uLong>(payload.size())));
+  z.next_in = const_cast<unsigned char*>(payload.data());
+  z.avail_in = static_cast<uInt>(payload.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  CHECK(deflate(&z, Z_FINISH) == Z_STREAM_END);
+  const std::size_t size = out.size() - z.avail_out;
+  deflateEnd(&z);
+  return size;
+}
+
 /// The bytes of every stored chunk of dataset `name`, in order.
 std::vector<std::vector<unsigned char>> stored_chunks(h5::Id file, const std::string& name) {
   const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
@@ -93,16 +108,27 @@ TEST_CASE("datasets compressed in parallel store what HDF5's own filters store, 
   for (std::size_t i = 0; i < counts.size(); ++i) counts[i] = static_cast<std::int64_t>(i * i) - 5;
   std::vector<std::int8_t> status(17000);
   for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<std::int8_t>(i % 5);
+  // A measured signal: its low mantissa bytes are noise, whose shuffled planes rths stores
+  // instead of deflating them (the stream still inflates to HDF5's bytes).
+  std::vector<double> measured(2 * 16384 + 9);
+  std::uint64_t state = 0x2545f4914f6cdd1dull;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;  // a fixed sequence of bits
+    measured[i] = 1e-3 * std::sin(0.002 * static_cast<double>(i)) + 1e-9 * static_cast<double>(state >> 11) * 0x1p-53;
+  }
   std::vector<std::string> labels(16384 + 5);  // 3-byte strings: the checksum's 4 bytes are not whole elements
   for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = std::to_string(i % 1000);
   {
     h5::Handle f = h5::create_file(path);
     h5::write_vector(f.id(), "signal", signal, "m", "a signal");
+    h5::write_vector(f.id(), "measured", measured, "m", "a signal with noise");
     h5::write_matrix(f.id(), "matrix", matrix, rows, cols, "-", "a matrix");
     h5::write_int64_vector(f.id(), "counts", counts, "counts");
     h5::write_int8_vector(f.id(), "status", status, "status");
     h5::write_string_vector(f.id(), "labels", labels, "labels");
     write_with_hdf5(f.id(), "signal_hdf5", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, signal.data(), {signal.size()}, {16384});
+    write_with_hdf5(f.id(), "measured_hdf5", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, measured.data(), {measured.size()},
+                    {16384});
     write_with_hdf5(f.id(), "matrix_hdf5", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, matrix.data(), {rows, cols}, {4096, cols});
     write_with_hdf5(f.id(), "counts_hdf5", H5T_STD_I64LE, H5T_NATIVE_INT64, counts.data(), {counts.size()}, {16384});
     write_with_hdf5(f.id(), "status_hdf5", H5T_STD_I8LE, H5T_NATIVE_INT8, status.data(), {status.size()}, {16384});
@@ -117,7 +143,7 @@ TEST_CASE("datasets compressed in parallel store what HDF5's own filters store, 
     h5::close_file(f, path);
   }
   const h5::Handle f = h5::open_file_read(path);
-  for (const std::string name : {"signal", "matrix", "counts", "status", "labels"}) {
+  for (const std::string name : {"signal", "measured", "matrix", "counts", "status", "labels"}) {
     INFO(name);
     const auto ours = stored_chunks(f.id(), name), theirs = stored_chunks(f.id(), name + "_hdf5");
     CHECK(ours.size() >= 2);
@@ -126,10 +152,13 @@ TEST_CASE("datasets compressed in parallel store what HDF5's own filters store, 
       const auto payload = inflated(ours[i]);
       CHECK(payload == inflated(theirs[i]));
       CHECK(ours[i].size() < payload.size());  // compressed
+      // Storing the noise planes costs at most 1 % against deflating all of the chunk.
+      CHECK(static_cast<double>(ours[i].size()) <= 1.01 * static_cast<double>(deflated_size(payload)) + 64.0);
     }
   }
   // And they read back (HDF5 verifies each chunk's checksum as it reads).
   CHECK(h5::read_vector(f.id(), "signal") == signal);
+  CHECK(h5::read_vector(f.id(), "measured") == measured);
   std::size_t r = 0, c = 0;
   CHECK(h5::read_matrix(f.id(), "matrix", r, c) == matrix);
   CHECK(h5::read_int64_vector(f.id(), "counts") == counts);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <ctime>
 #include <fmt/core.h>
+#include <future>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -25,6 +26,7 @@
 #include "rths/simulation/lanes.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
+#include "simulation/noise_cache.hpp"
 #include "util/utc_time.hpp"
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
@@ -130,25 +132,47 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
                policy.max_total, requests->size());
     requests->resize(policy.max_total);
   }
-  // Replays one run per call, so that only one history is in memory at a time.
-  auto next = std::make_shared<std::size_t>(0);
-  return [&campaign, requests, next](ResultsFile::KeptHistory& k) {
-    while (*next < requests->size()) {
-      const Request& q = (*requests)[(*next)++];
-      const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
-      auto result = campaign.run(key, true);
-      if (!result.history) continue;
-      k.sample = q.sample;
-      k.combination = q.combination;
-      k.reason = q.reason;
-      const auto scenario = campaign.scenario(key.case_index, key.motion);
-      const std::size_t n = result.history->t_s.size();
-      for (int fl = 0; fl < 3; ++fl) {
-        const auto ref = scenario->reference.floor_displacement_m(fl);
-        k.reference_m[fl].assign(ref.begin(), ref.begin() + static_cast<long>(n));
+  // Each call returns one replayed history and starts replaying the next, which runs while the
+  // caller writes (compresses) this one: the replays, one serial run each, no longer wait for the
+  // writing, and at most two histories are in memory at a time.
+  struct Replays {
+    std::vector<Request> requests;
+    std::size_t next = 0;  // the first request not yet started
+    std::future<std::optional<ResultsFile::KeptHistory>> ahead;
+  };
+  auto replays = std::make_shared<Replays>();
+  replays->requests = std::move(*requests);
+  auto replay = [&campaign](const Request& q) -> std::optional<ResultsFile::KeptHistory> {
+    const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
+    auto result = campaign.run(key, true);
+    if (!result.history) return std::nullopt;
+    ResultsFile::KeptHistory k;
+    k.sample = q.sample;
+    k.combination = q.combination;
+    k.reason = q.reason;
+    const auto scenario = campaign.scenario(key.case_index, key.motion);
+    const std::size_t n = result.history->t_s.size();
+    for (int fl = 0; fl < 3; ++fl) {
+      const auto ref = scenario->reference.floor_displacement_m(fl);
+      k.reference_m[fl].assign(ref.begin(), ref.begin() + static_cast<long>(n));
+    }
+    k.history = std::move(*result.history);
+    return k;
+  };
+  auto start_next = [replays, replay] {
+    if (replays->next < replays->requests.size()) {
+      replays->ahead = std::async(std::launch::async, replay, replays->requests[replays->next++]);
+    }
+  };
+  return [replays, start_next](ResultsFile::KeptHistory& k) {
+    if (!replays->ahead.valid()) start_next();  // the first call
+    while (replays->ahead.valid()) {
+      auto got = replays->ahead.get();  // a replay's exception propagates to the writer
+      start_next();
+      if (got) {
+        k = std::move(*got);
+        return true;
       }
-      k.history = std::move(*result.history);
-      return true;
     }
     return false;
   };
@@ -327,9 +351,13 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
       // Pending runs per scenario: the worker that finishes a scenario's last one releases it.
       std::vector<std::atomic<std::uint64_t>> remaining(campaign.num_scenarios());
       for (const std::uint64_t index : pending) remaining[scenario_slot(campaign, index)].fetch_add(1);
+      // The sensor noise a group's first controller generates, for the others (noise_cache.hpp);
+      // freed when the runs are done.
+      loop::NoiseCachePool noise_caches;
       tbb::task_arena arena(std::max(1, threads));
       arena.execute([&] {
         tbb::parallel_for_each(groups.begin(), groups.end(), [&](const std::vector<std::span<const std::uint64_t>>& group) {
+          const loop::NoiseCacheLease noise_cache(noise_caches);
           for (const std::span<const std::uint64_t> batch : group) {
             // Whatever happens to the batch (done, thrown, or skipped after a cancel), its runs no longer
             // need the scenario: the worker that settles a scenario's last pending run releases it.

@@ -23,7 +23,6 @@
 #include <fmt/core.h>
 
 #include "rths/control/controller.hpp"
-#include "rths/huge_page_allocator.hpp"
 #include "rths/error.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/sensor_noise.hpp"
@@ -35,6 +34,7 @@
 #include "rths/simulation/simulation.hpp"
 #include "simulation/criteria_lanes.hpp"
 #include "simulation/laws.hpp"
+#include "simulation/noise_cache.hpp"
 
 namespace rths::loop {
 
@@ -65,71 +65,6 @@ inline void check_loop_step(const Controller& controller, const Scenario& scenar
                                  "build it with ControllerContext{{.dt_s = {}}}",
                                  controller.name(), built->built_for_dt_s(), scenario.dt_s, scenario.dt_s));
   }
-}
-
-/// The sensor noise of whole runs, kept by a thread for its next loops on the same plants. The
-/// noise of a (sample, case, motion) is the same for every controller entry (common random
-/// numbers: its key does not depend on the controller), and the campaign runs the batches of
-/// one block of samples, case and motion one controller after the other on one thread
-/// (campaign_runner.cpp), so the second controller's loops read the noise the first one's
-/// generated. A slot is one loop's lanes (their Philox keys and the noise's σ) for the whole
-/// record, 2 values × W lanes × 8 B a tick (47 MB for the chirp with 8 lanes); kBatchLanes / W
-/// slots hold a batch of kBatchLanes runs, which runs as that many loops. A slot holds exactly
-/// the values the loop would generate, so reading it changes no bit.
-template <class L>
-class NoiseCache {
- public:
-  static constexpr std::size_t W = LaneCount<L>::value;
-  static constexpr std::size_t kSlots = W < kBatchLanes ? kBatchLanes / W : 1;
-
-  struct Slot {
-    std::array<std::uint64_t, W> seed{}, stream{};
-    double sigma_x_m = 0.0, sigma_f_N = 0.0;
-    std::size_t filled = 0;  // ticks [0, filled) hold the noise (fewer than the record after a run stopped early)
-    LaneArray<L, HugePageAllocator<L>> x, f;  // displacement noise (m) and force noise (N), per tick
-    std::uint64_t last_use = 0;
-  };
-
-  /// The slot of these lanes' noise for n ticks: the one that holds it, else the least recently
-  /// used one, emptied (and grown to n ticks when it is shorter).
-  Slot& slot_for(const std::array<std::uint64_t, W>& seed, const std::array<std::uint64_t, W>& stream,
-                 double sigma_x_m, double sigma_f_N, std::size_t n) {
-    ++uses_;
-    Slot* oldest = &slots_[0];
-    for (Slot& s : slots_) {
-      if (s.seed == seed && s.stream == stream && s.sigma_x_m == sigma_x_m && s.sigma_f_N == sigma_f_N &&
-          s.x.size() >= n) {
-        s.last_use = uses_;
-        return s;
-      }
-      if (s.last_use < oldest->last_use) oldest = &s;
-    }
-    Slot& s = *oldest;
-    s.seed = seed;
-    s.stream = stream;
-    s.sigma_x_m = sigma_x_m;
-    s.sigma_f_N = sigma_f_N;
-    s.filled = 0;
-    s.last_use = uses_;
-    if (s.x.size() < n) {  // the old buffers go before the new ones come
-      s.x = LaneArray<L, HugePageAllocator<L>>();
-      s.f = LaneArray<L, HugePageAllocator<L>>();
-      s.x = LaneArray<L, HugePageAllocator<L>>(n);
-      s.f = LaneArray<L, HugePageAllocator<L>>(n);
-    }
-    return s;
-  }
-
- private:
-  std::array<Slot, kSlots> slots_;
-  std::uint64_t uses_ = 0;
-};
-
-/// This thread's noise cache for loops of lane type L.
-template <class L>
-NoiseCache<L>& thread_noise_cache() {
-  thread_local NoiseCache<L> cache;
-  return cache;
 }
 
 /// The sensor noise's random bits, lane by lane: Random123's Philox 4×32 (tick_words of
@@ -207,8 +142,8 @@ class Loop {
     }
     if constexpr (W > 1) {
       if (noise_[0].enabled()) {
-        noise_slot_ = &thread_noise_cache<L>().slot_for(noise_seed_, noise_stream_, noise_[0].displacement_sigma_m(),
-                                                         noise_[0].force_sigma_N(), n_);
+        noise_slot_ = &current_noise_cache().slot_for(noise_seed_, noise_stream_, noise_[0].displacement_sigma_m(),
+                                                      noise_[0].force_sigma_N(), n_);
       }
     }
     if (scenario.reference.num_ticks() != n_) {
@@ -333,11 +268,11 @@ class Loop {
       block_f_ = b.f;
     } else {
       auto& slot = *noise_slot_;
-      L* x = slot.x.data() + k_;
-      L* f = slot.f.data() + k_;
+      L* x = reinterpret_cast<L*>(slot.displacement_m()) + k_;  // lanes values a tick: one L
+      L* f = reinterpret_cast<L*>(slot.force_N()) + k_;
       block_x_ = x;
       block_f_ = f;
-      if (k_ + count <= slot.filled) return;  // an earlier loop of these lanes generated it
+      if (k_ + count <= slot.filled()) return;  // an earlier loop of these lanes generated it
       Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
       const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
       for (std::size_t j = 0; j < count; ++j) {
@@ -348,7 +283,7 @@ class Loop {
         x[j] = sigma_x * nx;
         f[j] = sigma_f * nf;
       }
-      if (k_ == slot.filled) slot.filled = k_ + count;
+      if (k_ == slot.filled()) slot.set_filled(k_ + count);
     }
   }
 
@@ -552,7 +487,7 @@ class Loop {
     alignas(sizeof(L)) std::uint64_t words1[kNoiseBlock][W];
     L x[W == 1 ? kNoiseValues : 1], f[W == 1 ? kNoiseValues : 1];  // one run's displacement (m) and force (N) noise
   } noise_block_;
-  typename NoiseCache<L>::Slot* noise_slot_ = nullptr;  // a batch's noise for the whole record
+  NoiseCache::Slot* noise_slot_ = nullptr;  // a batch's noise for the whole record (noise_cache.hpp)
   const L* block_x_ = nullptr;  // the current block's displacement noise (m), one value per tick
   const L* block_f_ = nullptr;  // and force noise (N)
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
