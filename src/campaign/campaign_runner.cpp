@@ -95,6 +95,11 @@ ResultsFile results_skeleton(const Campaign& campaign) {
   return f;
 }
 
+/// The scenario of a run (Campaign::scenario_index).
+std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
+  return campaign.scenario_index(campaign.run_key(index));
+}
+
 ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& f) {
   const HistoryPolicy& policy = campaign.study().histories;
   if (policy.keep == HistoryPolicy::Keep::kNone) return {};
@@ -132,6 +137,13 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
                policy.max_total, requests->size());
     requests->resize(policy.max_total);
   }
+  // The replays scenario by scenario (every controller's histories of a case and motion one
+  // after the other, in the order above otherwise), each scenario released after its last one:
+  // replaying prepares it again, and the replays of a full study would otherwise hold all 16.
+  std::stable_sort(requests->begin(), requests->end(), [&](const Request& a, const Request& b) {
+    return scenario_slot(campaign, campaign.runs().index(a.combination, a.sample)) <
+           scenario_slot(campaign, campaign.runs().index(b.combination, b.sample));
+  });
   // Each call returns one replayed history and starts replaying the next, which runs while the
   // caller writes (compresses) this one: the replays, one serial run each, no longer wait for the
   // writing, and at most two histories are in memory at a time.
@@ -142,8 +154,25 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
   };
   auto replays = std::make_shared<Replays>();
   replays->requests = std::move(*requests);
-  auto replay = [&campaign](const Request& q) -> std::optional<ResultsFile::KeptHistory> {
+  // Whether request i is its scenario's last (the requests are in scenario order).
+  auto last_of_scenario = [&campaign, replays](std::size_t i) {
+    const auto& q = replays->requests;
+    auto slot = [&](std::size_t j) { return scenario_slot(campaign, campaign.runs().index(q[j].combination, q[j].sample)); };
+    return i + 1 == q.size() || slot(i + 1) != slot(i);
+  };
+  auto replay = [&campaign](const Request& q, bool release) -> std::optional<ResultsFile::KeptHistory> {
     const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
+    struct Release {  // however the replay ends
+      const Campaign& campaign;
+      const RunKey& key;
+      bool release;
+      ~Release() {
+        try {
+          if (release) campaign.release_scenario(key.case_index, key.motion);
+        } catch (...) {  // a mutex that failed to lock: the scenario stays prepared
+        }
+      }
+    } releasing{campaign, key, release};
     auto result = campaign.run(key, true);
     if (!result.history) return std::nullopt;
     ResultsFile::KeptHistory k;
@@ -159,9 +188,10 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
     k.history = std::move(*result.history);
     return k;
   };
-  auto start_next = [replays, replay] {
+  auto start_next = [replays, replay, last_of_scenario] {
     if (replays->next < replays->requests.size()) {
-      replays->ahead = std::async(std::launch::async, replay, replays->requests[replays->next++]);
+      const std::size_t i = replays->next++;
+      replays->ahead = std::async(std::launch::async, replay, replays->requests[i], last_of_scenario(i));
     }
   };
   return [replays, start_next](ResultsFile::KeptHistory& k) {
@@ -300,11 +330,6 @@ struct WorkerChannel {
     cancel = true;
   }
 };
-
-/// The scenario of a run (Campaign::scenario_index).
-std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
-  return campaign.scenario_index(campaign.run_key(index));
-}
 
 /// The pending runs cut into batches for the kernel: runs of one (controller, case, motion), in
 /// index order (consecutive samples), at most kBatchLanes each when the controller has a batched
