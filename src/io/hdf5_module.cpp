@@ -149,21 +149,26 @@ class ChunkFilter {
   /// rest is the fill value, 0).
   std::vector<unsigned char> apply(const unsigned char* data, std::size_t used, std::size_t chunk_bytes,
                                    std::size_t element_size) {
-    raw_.assign(chunk_bytes + 4, 0);
+    raw_.resize(chunk_bytes + 4);
     std::memcpy(raw_.data(), data, used);
+    std::memset(raw_.data() + used, 0, chunk_bytes - used);
     const std::uint32_t sum = H5_checksum_fletcher32(raw_.data(), chunk_bytes);
     for (std::size_t i = 0; i < 4; ++i) raw_[chunk_bytes + i] = static_cast<unsigned char>(sum >> (8 * i));
     const std::size_t total = raw_.size(), m = total / element_size;
-    shuffled_ = raw_;  // the trailing bytes stay where they are
-    if (element_size > 1 && m > 1) {
+    shuffled_.resize(total);
+    if (element_size > 1 && m > 1) {  // byte j of element e to j·m + e; the trailing bytes stay
       for (std::size_t e = 0; e < m; ++e) {
         for (std::size_t j = 0; j < element_size; ++j) shuffled_[j * m + e] = raw_[e * element_size + j];
       }
+      std::memcpy(shuffled_.data() + m * element_size, raw_.data() + m * element_size, total - m * element_size);
+    } else {
+      std::memcpy(shuffled_.data(), raw_.data(), total);
     }
     // Deflate's bound, and room for the few bytes each switch between levels adds.
-    std::vector<unsigned char> out(deflateBound(&zlib_, static_cast<uLong>(total)) + 16 * (element_size + 2));
-    zlib_.next_out = out.data();
-    zlib_.avail_out = static_cast<uInt>(out.size());
+    const std::size_t bound = deflateBound(&zlib_, static_cast<uLong>(total)) + 16 * (element_size + 2);
+    if (out_.size() < bound) out_.resize(bound);
+    zlib_.next_out = out_.data();
+    zlib_.avail_out = static_cast<uInt>(bound);
     // The shuffled chunk is element_size planes of m bytes (byte j of every element), then the
     // trailing bytes; without a shuffle (one-byte elements), one piece.
     const bool planes = element_size > 1 && m > 1;
@@ -188,34 +193,56 @@ class ChunkFilter {
       status = deflate(&zlib_, last ? Z_FINISH : Z_NO_FLUSH);
       if (status == Z_STREAM_ERROR || (!last && zlib_.avail_in != 0)) break;
     }
-    out.resize(out.size() - zlib_.avail_out);
+    const std::size_t size = bound - zlib_.avail_out;
     deflateReset(&zlib_);
     if (status != Z_STREAM_END) throw std::runtime_error("HDF5: compressing a chunk failed (zlib)");
-    return out;
+    return std::vector<unsigned char>(out_.begin(), out_.begin() + static_cast<std::ptrdiff_t>(size));
   }
 
  private:
   /// True for a plane of noise, which deflate would not shrink: the low mantissa bytes of a
-  /// measured or simulated double, where every byte value is about as frequent as the others
-  /// (none more than twice the uniform share) and a byte repeats its predecessor rarely (at most
-  /// 2 %, against 1/256 for random bytes). Such a plane is stored (deflate's level 0) instead of
-  /// searched: 57 % of the kept histories' bytes, for a file of the same size within 0.1 %.
+  /// measured or simulated double. Judged on every fourth byte: no byte value more frequent than
+  /// three times the uniform share, and the byte before equal at most 2 % of the time (1/256 for
+  /// random bytes). Such a plane is stored (deflate's level 0) instead of searched: 58 % of the
+  /// kept histories' bytes, for a file of the same size within 0.1 %.
   static bool is_noise(const unsigned char* p, std::size_t m) {
     if (m < 1024) return false;  // too few bytes to tell
     std::array<std::uint32_t, 256> counts{};
-    std::size_t runs = 0;
-    ++counts[p[0]];
-    for (std::size_t i = 1; i < m; ++i) {
+    std::size_t samples = 0, runs = 0;
+    for (std::size_t i = 4; i < m; i += 4, ++samples) {
       ++counts[p[i]];
       runs += p[i] == p[i - 1];
     }
     const std::size_t most = *std::max_element(counts.begin(), counts.end());
-    return most * 256 <= 2 * m && runs * 50 <= m;
+    return most * 256 <= 3 * samples && runs * 50 <= samples;
   }
 
   z_stream zlib_{};
-  std::vector<unsigned char> raw_, shuffled_;
+  std::vector<unsigned char> raw_, shuffled_, out_;
 };
+
+/// A dataset of at least this many stored bytes starts the file's writeback (start_writeback).
+constexpr std::size_t kWritebackAfter_B = std::size_t{1} << 20;
+
+/// Asks the kernel to start writing the file of `object` to disk (Linux's sync_file_range, not
+/// waiting), so that the fsync that ends the file (close_file) waits for what was written last
+/// only, not for a whole results file of kept histories (0.4 s for 530 MB). Only a file of
+/// HDF5's default driver has a descriptor to ask with; elsewhere nothing is done.
+void start_writeback(Id object) {
+#ifdef __linux__
+  const Id file = H5Iget_file_id(object);
+  if (file < 0) return;
+  const Handle closing(file);
+  const Handle fapl(H5Fget_access_plist(file));
+  void* handle = nullptr;
+  if (fapl.id() >= 0 && H5Pget_driver(fapl.id()) == H5FD_SEC2 && H5Fget_vfd_handle(file, fapl.id(), &handle) >= 0 &&
+      handle) {
+    ::sync_file_range(*static_cast<int*>(handle), 0, 0, SYNC_FILE_RANGE_WRITE);  // advice: its result does not matter
+  }
+#else
+  (void)object;
+#endif
+}
 
 /// Writes `data` (rows × row_bytes, in the file's byte order) into the chunked dataset `set`
 /// chunk by chunk: the chunks go through the filter pipeline in parallel (TBB; HDF5 1.10 runs
@@ -234,11 +261,14 @@ void write_chunks(Id set, const std::string& name, const unsigned char* data, hs
     const hsize_t first = c * chunk_rows, count = std::min(chunk_rows, rows - first);
     chunks[c] = filter.apply(data + first * row_bytes, count * row_bytes, chunk_rows * row_bytes, element_size);
   });
+  std::size_t stored = 0;
   for (hsize_t c = 0; c < n_chunks; ++c) {
     const hsize_t offset[2] = {c * chunk_rows, 0};
     check_status(H5Dwrite_chunk(set, H5P_DEFAULT, 0, offset, chunks[c].size(), chunks[c].data()),
                  "writing dataset '" + name + "'");
+    stored += chunks[c].size();
   }
+  if (stored >= kWritebackAfter_B) start_writeback(set);
 }
 
 /// Creates a chunked, Fletcher32-checksummed, shuffled, deflated dataset of `file_type` with
