@@ -1,5 +1,5 @@
 // A run-sized array of lane values (double, or Lanes<W> of rths/simulation/lanes.hpp): the loop's
-// states, its RK4 scratch and its tick logs. Zero-filled (+0.0 in every lane) and aligned to the
+// states and its RK4 scratch. Zero-filled (+0.0 in every lane) and aligned to the
 // lane type, it is allocated as raw storage and never constructs or copies its elements one by
 // one: lane types are implicit-lifetime types, which an allocation creates. std::vector of a
 // 32-byte vector type (Lanes<4>, AVX2's width) made GCC 12 fail with an internal compiler error
