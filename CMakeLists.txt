@@ -252,6 +252,7 @@ if(RTHS_BUILD_BENCHMARKS)
   target_compile_options(rths_bench_reliability PRIVATE ${RTHS_WARNINGS})
   add_executable(rths_bench_simulation bench/bench_simulation.cpp)
   target_link_libraries(rths_bench_simulation PRIVATE rths_core fmt::fmt)
+  target_include_directories(rths_bench_simulation PRIVATE ${CMAKE_SOURCE_DIR}/src)  # the noise cache
   target_compile_options(rths_bench_simulation PRIVATE ${RTHS_WARNINGS})
   add_executable(rths_bench_study_split bench/bench_study_split.cpp)
   target_link_libraries(rths_bench_study_split PRIVATE rths_core fmt::fmt)

@@ -18,6 +18,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "simulation/noise_cache.hpp"
 
 namespace {
 
@@ -78,8 +79,12 @@ int main(int argc, char** argv) {
       const auto batch = rths::simulate_batch(scenario, plants, *controller, options);
       batch_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());
       checksum += one.criteria[1] + batch[0].criteria[1];
-      // The same batch again: its noise read from the thread's cache, as a campaign's second
-      // controller on the same plants reads the first one's (loop::NoiseCache).
+      // The same batch twice with a noise cache lent to the thread, the second reading the noise
+      // the first generated, as a campaign's second controller on the same plants reads the
+      // first one's (src/simulation/noise_cache.hpp).
+      rths::loop::NoiseCachePool pool;
+      const rths::loop::NoiseCacheLease lease(pool);
+      rths::simulate_batch(scenario, plants, *controller, options);
       start = Clock::now();
       const auto shared = rths::simulate_batch(scenario, plants, *controller, options);
       shared_s.push_back(std::chrono::duration<double>(Clock::now() - start).count());

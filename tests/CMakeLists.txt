@@ -45,6 +45,8 @@ add_executable(rths_tests
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+# The tests of internal parts (the batched kernel's noise cache) include their headers from src/.
+target_include_directories(rths_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(rths_tests PRIVATE ${HDF5_C_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 target_compile_options(rths_tests PRIVATE ${RTHS_WARNINGS})
 target_compile_definitions(rths_tests PRIVATE

@@ -16,6 +16,7 @@
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "simulation/noise_cache.hpp"
 #include "child_process.hpp"
 #include "test_util.hpp"
 
@@ -193,9 +194,12 @@ TEST_CASE("a run's result does not depend on its lane, the batch size or the oth
 }
 
 TEST_CASE("a batch that reads the noise an earlier batch of its plants generated gives the bits of one that generates it") {
-  // The thread's NoiseCache (src/simulation/loop.hpp) keeps a batch's sensor noise for the next
-  // batch of the same noise keys and levels: here SMC's batches after PI-P's, as a campaign runs
-  // them. Each is compared with the same batch on a fresh thread, whose cache is empty.
+  // A NoiseCache lent to the thread (src/simulation/noise_cache.hpp) keeps a batch's sensor noise
+  // for the next batch of the same noise keys and levels: here SMC's batches after PI-P's, as a
+  // campaign's tasks run them. Each is compared with the same batch on another thread, which has
+  // no cache and generates its noise.
+  loop::NoiseCachePool pool;
+  const loop::NoiseCacheLease lease(pool);
   const auto pip = controller("pi-p");
   const auto smc = controller("smc");
   const Scenario s = short_scenario(1, "el-centro", 3.0);
@@ -205,7 +209,7 @@ TEST_CASE("a batch that reads the noise an earlier batch of its plants generated
     for (std::size_t i = 0; i < ps.size(); ++i) options[i].noise_key = {23, first_stream + i};
     return options;
   };
-  auto on_fresh_thread = [&](const Controller& c, const std::vector<SimulationOptions>& options) {
+  auto without_cache = [&](const Controller& c, const std::vector<SimulationOptions>& options) {
     std::vector<SimulationResult> out;
     std::thread([&] { out = simulate_batch(s, ps, c, options); }).join();
     return out;
@@ -220,14 +224,14 @@ TEST_CASE("a batch that reads the noise an earlier batch of its plants generated
   };
   SECTION("after a whole record of the same plants") {
     const auto options = keyed(500);
-    const auto cold = on_fresh_thread(*smc, options);
+    const auto cold = without_cache(*smc, options);
     simulate_batch(s, ps, *pip, options);
     require_batches_equal(simulate_batch(s, ps, *smc, options), cold);
     require_batches_equal(simulate_batch(s, ps, *smc, options), cold);  // and again, from the same slot
   }
   SECTION("after a batch whose every lane stopped early: the noise held for its first ticks only") {
     const auto options = keyed(600);
-    const auto cold = on_fresh_thread(*smc, options);
+    const auto cold = without_cache(*smc, options);
     auto stopping = options;
     for (auto& o : stopping) o.divergence_limit_m = 1e-5;
     const auto stopped = simulate_batch(s, ps, *pip, stopping);
@@ -243,11 +247,11 @@ TEST_CASE("a batch that reads the noise an earlier batch of its plants generated
     const auto options = keyed(700);
     auto louder = options;
     for (auto& o : louder) o.noise.displacement_level_m2s *= 4.0;
-    const auto cold = on_fresh_thread(*smc, louder);
+    const auto cold = without_cache(*smc, louder);
     simulate_batch(s, ps, *pip, options);
     const auto warm = simulate_batch(s, ps, *smc, louder);
     require_batches_equal(warm, cold);
-    CHECK(warm[0].criteria[1] != on_fresh_thread(*smc, options)[0].criteria[1]);  // the level matters
+    CHECK(warm[0].criteria[1] != without_cache(*smc, options)[0].criteria[1]);  // the level matters
   }
 }
 

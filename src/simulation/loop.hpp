@@ -141,9 +141,10 @@ class Loop {
       noise_stream_[i] = noise_.back().stream();
     }
     if constexpr (W > 1) {
-      if (noise_[0].enabled()) {
-        noise_slot_ = &current_noise_cache().slot_for(noise_seed_, noise_stream_, noise_[0].displacement_sigma_m(),
-                                                      noise_[0].force_sigma_N(), n_);
+      NoiseCache* cache = lent_noise_cache();
+      if (cache && noise_[0].enabled()) {
+        noise_slot_ = &cache->slot_for(noise_seed_, noise_stream_, noise_[0].displacement_sigma_m(),
+                                       noise_[0].force_sigma_N(), n_);
       }
     }
     if (scenario.reference.num_ticks() != n_) {
@@ -251,12 +252,13 @@ class Loop {
   }
 
   /// The sensor noise of ticks k_ .. k_ + kNoiseBlock − 1, all lanes (block_x_, block_f_). A
-  /// batch's loop reads it from its slot of the thread's NoiseCache when an earlier loop of the
-  /// same lanes generated it, else generates it there: each lane's Philox words of its own
-  /// stream, then the transform of SensorNoise::at_tick on all lanes at once (the same
-  /// operations on the same values as tick by tick; computed ahead so that neither the random
-  /// numbers nor the transform's long chain of operations wait on the loop's states). One run
-  /// (W = 1) computes its block's ticks side by side instead (SensorNoise::at_ticks).
+  /// batch's loop with a slot of a lent NoiseCache reads it there when an earlier loop of the
+  /// same lanes generated it, else generates it there; without a slot, into the block's buffers.
+  /// Generating: each lane's Philox words of its own stream, then the transform of
+  /// SensorNoise::at_tick on all lanes at once (the same operations on the same values as tick by
+  /// tick; computed ahead so that neither the random numbers nor the transform's long chain of
+  /// operations wait on the loop's states). One run (W = 1) computes its block's ticks side by
+  /// side instead (SensorNoise::at_ticks).
   RTHS_INLINE void fill_noise_block() {
     const std::size_t count = n_ - k_ < kNoiseBlock ? n_ - k_ : kNoiseBlock;
     auto& b = noise_block_;
@@ -267,12 +269,15 @@ class Loop {
       block_x_ = b.x;
       block_f_ = b.f;
     } else {
-      auto& slot = *noise_slot_;
-      L* x = reinterpret_cast<L*>(slot.displacement_m()) + k_;  // lanes values a tick: one L
-      L* f = reinterpret_cast<L*>(slot.force_N()) + k_;
+      L* x = b.x;
+      L* f = b.f;
+      if (noise_slot_) {
+        x = reinterpret_cast<L*>(noise_slot_->displacement_m()) + k_;  // lanes values a tick: one L
+        f = reinterpret_cast<L*>(noise_slot_->force_N()) + k_;
+      }
       block_x_ = x;
       block_f_ = f;
-      if (k_ + count <= slot.filled()) return;  // an earlier loop of these lanes generated it
+      if (noise_slot_ && k_ + count <= noise_slot_->filled()) return;  // an earlier loop of these lanes generated it
       Philox::template generate<W>(noise_seed_.data(), noise_stream_.data(), k_, count, b.words0, b.words1);
       const double sigma_x = noise_[0].displacement_sigma_m(), sigma_f = noise_[0].force_sigma_N();
       for (std::size_t j = 0; j < count; ++j) {
@@ -283,7 +288,7 @@ class Loop {
         x[j] = sigma_x * nx;
         f[j] = sigma_f * nf;
       }
-      if (k_ == slot.filled()) slot.set_filled(k_ + count);
+      if (noise_slot_ && k_ == noise_slot_->filled()) noise_slot_->set_filled(k_ + count);
     }
   }
 
@@ -485,9 +490,9 @@ class Loop {
   struct NoiseBlock {
     alignas(sizeof(L)) std::uint64_t words0[kNoiseBlock][W];  // Philox's words, per tick and lane
     alignas(sizeof(L)) std::uint64_t words1[kNoiseBlock][W];
-    L x[W == 1 ? kNoiseValues : 1], f[W == 1 ? kNoiseValues : 1];  // one run's displacement (m) and force (N) noise
+    L x[kNoiseValues], f[kNoiseValues];  // displacement noise (m) and force noise (N), without a cache's slot
   } noise_block_;
-  NoiseCache::Slot* noise_slot_ = nullptr;  // a batch's noise for the whole record (noise_cache.hpp)
+  NoiseCache::Slot* noise_slot_ = nullptr;  // a batch's noise for the whole record, when a cache is lent (noise_cache.hpp)
   const L* block_x_ = nullptr;  // the current block's displacement noise (m), one value per tick
   const L* block_f_ = nullptr;  // and force noise (N)
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)

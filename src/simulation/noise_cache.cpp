@@ -48,11 +48,7 @@ NoiseCache::Slot& NoiseCache::slot_for(std::span<const std::uint64_t> seed, std:
   return s;
 }
 
-NoiseCache& current_noise_cache() {
-  if (lent) return *lent;
-  thread_local NoiseCache own;
-  return own;
-}
+NoiseCache* lent_noise_cache() { return lent; }
 
 std::unique_ptr<NoiseCache> NoiseCachePool::acquire() {
   const std::lock_guard<std::mutex> lock(mutex_);

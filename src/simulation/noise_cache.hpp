@@ -9,8 +9,9 @@
 // generate, so reading it changes no bit.
 //
 // Whose cache: a task of the campaign runner lends its thread a cache from the runner's pool
-// (NoiseCacheLease), and the pool frees them all when the runs are done; other callers (one
-// simulate_batch, the tuner) use a cache of their thread's own, kept for its next batches.
+// (NoiseCacheLease), and the pool frees them all when the runs are done. A loop on a thread
+// without a lease (one simulate_batch, the tuner's runs, which repeat no plants one after the
+// other) generates its noise block by block as it goes and keeps none of it.
 #pragma once
 
 #include <array>
@@ -67,8 +68,8 @@ class NoiseCache {
   std::uint64_t uses_ = 0;
 };
 
-/// The cache the loops on this thread use: the one a NoiseCacheLease lent it, else the thread's own.
-NoiseCache& current_noise_cache();
+/// The cache a NoiseCacheLease lent this thread, or null.
+NoiseCache* lent_noise_cache();
 
 /// Caches for the tasks of one campaign: a task borrows one for its thread while it runs
 /// (NoiseCacheLease), and the pool's destruction frees them all. As many exist as tasks ran at
