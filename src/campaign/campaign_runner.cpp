@@ -111,11 +111,12 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
     std::uint64_t sample;
     std::size_t combination;
     std::string reason;
+    std::size_t scenario = 0;  // scenario_slot of the run, set below
   };
-  auto requests = std::make_shared<std::vector<Request>>();
+  std::vector<Request> requests;
   for (std::size_t c = 0; c < f.combinations.size(); ++c) {
     if (policy.keep == HistoryPolicy::Keep::kNominal) {
-      requests->push_back({0, c, "nominal"});
+      requests.push_back({0, c, "nominal"});
       continue;
     }
     const auto j = static_cast<std::size_t>(policy.criterion);
@@ -129,21 +130,20 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
       return ja != jb ? ja > jb : a < b;
     });
     for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
-      requests->push_back({order[r], c, fmt::format("worst J{} #{}", policy.criterion + 1, r + 1)});
+      requests.push_back({order[r], c, fmt::format("worst J{} #{}", policy.criterion + 1, r + 1)});
     }
   }
-  if (requests->size() > policy.max_total) {
+  if (requests.size() > policy.max_total) {
     fmt::print(stderr, "rths: note: keeping {} of the {} time histories the study asks for (histories.max_total)\n",
-               policy.max_total, requests->size());
-    requests->resize(policy.max_total);
+               policy.max_total, requests.size());
+    requests.resize(policy.max_total);
   }
   // The replays scenario by scenario (every controller's histories of a case and motion one
   // after the other, in the order above otherwise), each scenario released after its last one:
   // replaying prepares it again, and the replays of a full study would otherwise hold all 16.
-  std::stable_sort(requests->begin(), requests->end(), [&](const Request& a, const Request& b) {
-    return scenario_slot(campaign, campaign.runs().index(a.combination, a.sample)) <
-           scenario_slot(campaign, campaign.runs().index(b.combination, b.sample));
-  });
+  for (Request& q : requests) q.scenario = scenario_slot(campaign, campaign.runs().index(q.combination, q.sample));
+  std::stable_sort(requests.begin(), requests.end(),
+                   [](const Request& a, const Request& b) { return a.scenario < b.scenario; });
   // Each call returns one replayed history and starts replaying the next, which runs while the
   // caller writes (compresses) this one: the replays, one serial run each, no longer wait for the
   // writing, and at most two histories are in memory at a time.
@@ -153,13 +153,7 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
     std::future<std::optional<ResultsFile::KeptHistory>> ahead;
   };
   auto replays = std::make_shared<Replays>();
-  replays->requests = std::move(*requests);
-  // Whether request i is its scenario's last (the requests are in scenario order).
-  auto last_of_scenario = [&campaign, replays](std::size_t i) {
-    const auto& q = replays->requests;
-    auto slot = [&](std::size_t j) { return scenario_slot(campaign, campaign.runs().index(q[j].combination, q[j].sample)); };
-    return i + 1 == q.size() || slot(i + 1) != slot(i);
-  };
+  replays->requests = std::move(requests);
   auto replay = [&campaign](const Request& q, bool release) -> std::optional<ResultsFile::KeptHistory> {
     const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
     struct Release {  // however the replay ends
@@ -188,10 +182,12 @@ ResultsFile::HistorySource history_source(const Campaign& campaign, const Result
     k.history = std::move(*result.history);
     return k;
   };
-  auto start_next = [replays, replay, last_of_scenario] {
-    if (replays->next < replays->requests.size()) {
+  auto start_next = [replays, replay] {
+    const auto& q = replays->requests;
+    if (replays->next < q.size()) {
       const std::size_t i = replays->next++;
-      replays->ahead = std::async(std::launch::async, replay, replays->requests[i], last_of_scenario(i));
+      const bool last_of_scenario = i + 1 == q.size() || q[i + 1].scenario != q[i].scenario;  // (in scenario order)
+      replays->ahead = std::async(std::launch::async, replay, q[i], last_of_scenario);
     }
   };
   return [replays, start_next](ResultsFile::KeptHistory& k) {

@@ -155,23 +155,22 @@ class ChunkFilter {
     const std::uint32_t sum = H5_checksum_fletcher32(raw_.data(), chunk_bytes);
     for (std::size_t i = 0; i < 4; ++i) raw_[chunk_bytes + i] = static_cast<unsigned char>(sum >> (8 * i));
     const std::size_t total = raw_.size(), m = total / element_size;
-    shuffled_.resize(total);
-    if (element_size > 1 && m > 1) {  // byte j of element e to j·m + e; the trailing bytes stay
+    // Shuffled, the chunk is element_size planes of m bytes (byte j of every element), then the
+    // trailing bytes; one-byte elements are not shuffled and go to deflate as one piece.
+    const bool planes = element_size > 1 && m > 1;
+    if (planes) {  // byte j of element e to j·m + e; the trailing bytes stay
+      shuffled_.resize(total);
       for (std::size_t e = 0; e < m; ++e) {
         for (std::size_t j = 0; j < element_size; ++j) shuffled_[j * m + e] = raw_[e * element_size + j];
       }
       std::memcpy(shuffled_.data() + m * element_size, raw_.data() + m * element_size, total - m * element_size);
-    } else {
-      std::memcpy(shuffled_.data(), raw_.data(), total);
     }
+    unsigned char* const input = planes ? shuffled_.data() : raw_.data();
     // Deflate's bound, and room for the few bytes each switch between levels adds.
     const std::size_t bound = deflateBound(&zlib_, static_cast<uLong>(total)) + 16 * (element_size + 2);
     if (out_.size() < bound) out_.resize(bound);
     zlib_.next_out = out_.data();
     zlib_.avail_out = static_cast<uInt>(bound);
-    // The shuffled chunk is element_size planes of m bytes (byte j of every element), then the
-    // trailing bytes; without a shuffle (one-byte elements), one piece.
-    const bool planes = element_size > 1 && m > 1;
     const std::size_t pieces = planes ? element_size + 1 : 1;
     int level = -1;
     int status = Z_OK;
@@ -179,7 +178,7 @@ class ChunkFilter {
       const std::size_t begin = planes ? std::min(piece * m, total) : 0;
       const std::size_t end = planes && piece < element_size ? (piece + 1) * m : total;
       const bool last = piece + 1 == pieces;
-      const int wanted = planes && piece < element_size && is_noise(shuffled_.data() + begin, end - begin)
+      const int wanted = planes && piece < element_size && is_noise(input + begin, end - begin)
                              ? 0
                              : static_cast<int>(kDeflateLevel);
       if (wanted != level) {
@@ -188,7 +187,7 @@ class ChunkFilter {
         }
         level = wanted;
       }
-      zlib_.next_in = shuffled_.data() + begin;
+      zlib_.next_in = input + begin;
       zlib_.avail_in = static_cast<uInt>(end - begin);
       status = deflate(&zlib_, last ? Z_FINISH : Z_NO_FLUSH);
       if (status == Z_STREAM_ERROR || (!last && zlib_.avail_in != 0)) break;
