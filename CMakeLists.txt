@@ -115,6 +115,8 @@ add_library(rths_core SHARED
   src/simulation/run_quantity.cpp
   src/simulation/numerics_version.cpp
   src/simulation/noise_cache.cpp
+  src/stability/linearised_loop.cpp
+  src/stability/stability_margins.cpp
   src/io/run_journal.cpp
   src/io/run_lock.cpp
   src/io/text_file.cpp
@@ -250,6 +252,9 @@ if(RTHS_BUILD_BENCHMARKS)
   add_executable(rths_bench_reliability bench/bench_reliability.cpp)
   target_link_libraries(rths_bench_reliability PRIVATE rths_core fmt::fmt)
   target_compile_options(rths_bench_reliability PRIVATE ${RTHS_WARNINGS})
+  add_executable(rths_bench_stability bench/bench_stability.cpp)
+  target_link_libraries(rths_bench_stability PRIVATE rths_core fmt::fmt)
+  target_compile_options(rths_bench_stability PRIVATE ${RTHS_WARNINGS})
   add_executable(rths_bench_simulation bench/bench_simulation.cpp)
   target_link_libraries(rths_bench_simulation PRIVATE rths_core fmt::fmt)
   target_include_directories(rths_bench_simulation PRIVATE ${CMAKE_SOURCE_DIR}/src)  # the noise cache

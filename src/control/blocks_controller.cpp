@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -50,7 +52,21 @@ ControllerType BlocksController::type() {
 }
 
 BlocksController::BlocksController(const ControllerContext& context, const Options& options)
-    : diagram_(spec_of(options), context.dt_s), dt_s_(context.dt_s) {}
+    : options_(options), diagram_(spec_of(options), context.dt_s), dt_s_(context.dt_s) {}
+
+std::unique_ptr<Controller> BlocksController::idealised() const {
+  auto spec = std::make_shared<BlockDiagramSpec>(*options_.block);
+  for (auto& b : spec->blocks) {
+    b.converters = ideal_converters();
+    if (b.type == "saturation") {
+      b.lower = -1e300;  // the diagram wants finite limits
+      b.upper = 1e300;
+    }
+  }
+  Options ideal = options_;
+  ideal.block = spec;
+  return std::make_unique<BlocksController>(ControllerContext{.dt_s = dt_s_}, ideal);
+}
 
 template <bool kUpdate, class L>
 L BlocksController::run(const LaneInputs<L>& in, const L* xc, std::conditional_t<kUpdate, L*, const L*> xd,

@@ -61,4 +61,10 @@ void PiPController::signals(const ControllerInputs&, std::span<const double>,
   out[0] = xd[kCompensatedTarget];
 }
 
+std::unique_ptr<Controller> PiPController::idealised() const {
+  Options ideal = options_;
+  ideal.converters = ideal_converters();
+  return std::make_unique<PiPController>(ControllerContext{.dt_s = dt_s_}, ideal);
+}
+
 }  // namespace rths

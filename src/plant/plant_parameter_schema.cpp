@@ -32,6 +32,10 @@ const std::vector<PlantParameterInfo>& plant_parameter_schema() {
                  "actuator f' = -a3 f + q - a2 x'", "a2_N_per_m", &PlantParameters::a2_N_per_m});
     s.push_back({"a1beta0", "a1β0", "$a_1\\beta_0$", "N/(s^2 m)", 2.1283e13, 0.0, false, "servo-valve gain",
                  "servo valve a1β0/(s² + β1 s + β2) on g y_gc - x", "a1beta0", &PlantParameters::a1_beta0});
+    s.push_back({"command_delay_ms", "τ_c", "$\\tau_c$", "ms", 0.0, 0.0, false,
+                 "pure delay added to the command, rounded to whole loop ticks (0 to 1000 ms)",
+                 "the plant sees the controller's command of round(τ_c/dt) ticks earlier",
+                 "command_delay_ms", &PlantParameters::command_delay_ms, true});
     return s;
   }();
   return schema;
@@ -51,10 +55,11 @@ std::string plant_parameter_names() {
 }
 
 bool PlantParameterInfo::IsValidValue(double value, std::string* why) const {
-  if (!std::isfinite(value) || (positive && !(value > 0.0))) {
+  const bool below = non_negative && !(value >= 0.0 && value <= PlantParameters::kMaxCommandDelay_ms);
+  if (!std::isfinite(value) || (positive && !(value > 0.0)) || below) {
     if (why) {
       *why = fmt::format("plant parameter '{}' = {}: expected a finite number{} ({})", name, value,
-                         positive ? " > 0" : "", unit);
+                         positive ? " > 0" : (non_negative ? " from 0 to 1000" : ""), unit);
     }
     return false;
   }

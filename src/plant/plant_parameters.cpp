@@ -22,6 +22,7 @@ bool PlantParameters::IsValid(std::string* why) const {
       {"specimen_stiffness_N_per_m", specimen_stiffness_N_per_m},
       {"specimen_damping_ratio", specimen_damping_ratio},
       {"force_limit_N", force_limit_N},
+      {"command_delay_ms", command_delay_ms},
   };
   for (const auto& [name, value] : all) {
     if (!std::isfinite(value)) {
@@ -45,7 +46,16 @@ bool PlantParameters::IsValid(std::string* why) const {
     if (why) *why = "plant parameter specimen_damping_ratio must be >= 0";
     return false;
   }
+  if (!(command_delay_ms >= 0.0 && command_delay_ms <= kMaxCommandDelay_ms)) {
+    if (why) *why = "plant parameter command_delay_ms = " + std::to_string(command_delay_ms) + ", expected 0 to " +
+                    std::to_string(kMaxCommandDelay_ms) + " ms";
+    return false;
+  }
   return true;
+}
+
+int PlantParameters::command_delay_ticks(double dt_s) const {
+  return static_cast<int>(std::floor(command_delay_ms * 1e-3 / dt_s + 0.5));
 }
 
 }  // namespace rths

@@ -150,6 +150,12 @@ class Loop {
     if (scenario.reference.num_ticks() != n_) {
       throw std::invalid_argument("criteria: the reference response does not match the ticks");
     }
+    for (std::size_t i = 0; i < W; ++i) {
+      const int d = plants[i < plants.size() ? i : 0].command_delay_ticks(dt_);
+      delay_ticks_[i] = static_cast<std::size_t>(d);
+      if (delay_ticks_[i] > max_delay_ticks_) max_delay_ticks_ = delay_ticks_[i];
+    }
+    if (max_delay_ticks_ > 0) delay_ring_ = LaneArray<L>(kRk4Stages * max_delay_ticks_);
     initialize_controller();
     if constexpr (W == 1) {
       if (options.record_history) start_history();
@@ -336,6 +342,7 @@ class Loop {
                            f_c + n_f_};
     const L y_gc = law_.evaluate(in, ys.subspan(kControllerOffset), xd_, dys.subspan(kControllerOffset));
     if (stage.index == 0) y_gc_tick_ = y_gc;
+    const L y_plant = max_delay_ticks_ == 0 ? y_gc : delayed_command(stage.index, y_gc);
     L a2_velocity;
     if (!simulink_derivative_) {
       a2_velocity = a2_ * p[TransferSystem::kVelocity];
@@ -344,7 +351,24 @@ class Loop {
     } else {
       a2_velocity = (a2_ * p[TransferSystem::kDisplacement] - u_tick_) / stage.offset_s;
     }
-    plant_.derivative(p, y_gc, a2_velocity, plant_of(dys));
+    plant_.derivative(p, y_plant, a2_velocity, plant_of(dys));
+  }
+
+  /// The command the plant sees at this stage with the plants' added command delays
+  /// (PlantParameters::command_delay_ms): each lane's command of the same stage command_delay
+  /// ticks earlier, 0 before the run had produced one. Reads the ring before this stage's
+  /// command takes its slot, so a lane with the longest delay reads the slot it then overwrites.
+  RTHS_INLINE L delayed_command(int stage, const L& y_gc) {
+    L out = y_gc;
+    const auto s = static_cast<std::size_t>(stage);
+    for (std::size_t i = 0; i < W; ++i) {
+      const std::size_t d = delay_ticks_[i];
+      if (d == 0) continue;
+      const double v = k_ >= d ? lane_of(delay_ring_[((k_ - d) % max_delay_ticks_) * kRk4Stages + s], i) : 0.0;
+      set_lane(out, i, v);
+    }
+    delay_ring_[(k_ % max_delay_ticks_) * kRk4Stages + s] = y_gc;
+    return out;
   }
 
   /// Runaway or non-finite states: stops each lane that ran away at this tick (recording when);
@@ -496,6 +520,10 @@ class Loop {
   const L* block_x_ = nullptr;  // the current block's displacement noise (m), one value per tick
   const L* block_f_ = nullptr;  // and force noise (N)
   L f_fb_N_ = L(0.0);              // measured force of the previous tick (one-sample delay)
+  static constexpr std::size_t kRk4Stages = 4;
+  std::array<std::size_t, W> delay_ticks_{};  // each lane's command delay, ticks
+  std::size_t max_delay_ticks_ = 0;           // the largest of them (0: no delay, no ring)
+  LaneArray<L> delay_ring_;                   // commands of the last max_delay_ticks_ ticks, 4 stages each
   L u_tick_ = L(0.0);              // a2·x(t_k), for the Simulink Derivative block
   L u_prev_ = L(0.0);              // a2·x(t_k−1)
   L derivative_tick_ = L(0.0);

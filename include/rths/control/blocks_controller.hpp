@@ -21,7 +21,8 @@
 
 namespace rths {
 
-class BlocksController final : public Controller, public BatchedController, public BuiltForLoopStep {
+class BlocksController final : public Controller, public BatchedController, public BuiltForLoopStep,
+                               public LinearisableController {
  public:
   struct Options {
     /// The signal that is the command y_gc (m): a block's name.
@@ -52,12 +53,17 @@ class BlocksController final : public Controller, public BatchedController, publ
   const BlockDiagram& diagram() const { return diagram_; }
 
   double built_for_dt_s() const override { return dt_s_; }
+  /// Every block is linear once idealised (saturation blocks lose their limits).
+  bool linear_law() const override { return true; }
+  /// The diagram with ideal converters (ad, da) and unbounded saturation blocks.
+  std::unique_ptr<Controller> idealised() const override;
 
  private:
   /// The command after one evaluation of the diagram (kUpdate: step 1 at t_k; else a stage).
   template <bool kUpdate, class L>
   L run(const LaneInputs<L>& in, const L* xc, std::conditional_t<kUpdate, L*, const L*> xd, L* dxc) const;
 
+  Options options_;
   BlockDiagram diagram_;
   double dt_s_;
 };

@@ -2,6 +2,7 @@
 // virtual RTHS loop (docs/model.md §4). PI-P and SMC are built on exactly this interface.
 #pragma once
 
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -73,6 +74,24 @@ class OneRunAtATime {
   /// thread's Python thread state, made once per run rather than once per tick).
   virtual void begin_run() const {}
   virtual void end_run() const {}
+};
+
+class Controller;
+
+/// What the linear stability analysis (rths/stability/linearised_loop.hpp) asks of a controller
+/// beyond its law: whether the law is linear once idealised, and the idealised controller. A
+/// controller that does not say is analysed as it is, by finite differences. Like
+/// BuiltForLoopStep, not part of the plug-in ABI.
+class LinearisableController {
+ public:
+  virtual ~LinearisableController() = default;
+  /// True when the idealised controller's law is linear in its inputs and states (PI-P, blocks
+  /// without saturation): its map is then exact, by superposition.
+  virtual bool linear_law() const = 0;
+  /// The same controller with what the analysis leaves out removed: converters without
+  /// quantisation and saturation (range 1e300, resolution 2⁻⁶⁰: below a double's precision for
+  /// any signal above 1e-2 of the perturbations' scale), saturation blocks without limits.
+  virtual std::unique_ptr<Controller> idealised() const = 0;
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).

@@ -13,6 +13,11 @@ struct ConverterOptions {
   double resolution = 0x1p-18;   ///< quantization step (2⁻¹⁸), same units (> 0)
 };
 
+/// Converters the linear stability analysis runs a controller with: no saturation (range 1e300)
+/// and a quantum of 2⁻⁶⁰ m, below the rounding of any signal larger than 2⁻⁸ m (the analysis
+/// perturbs by unit amounts), so that the law is linear to a double's precision.
+inline ConverterOptions ideal_converters() { return ConverterOptions{1e300, 0x1p-60}; }
+
 /// The A/D and D/A converters of one controller, ready to run (the options checked for a
 /// power-of-two resolution once). Generic over the lane type (rths/simulation/lanes.hpp).
 class Converter {

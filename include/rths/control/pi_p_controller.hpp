@@ -18,7 +18,7 @@ namespace rths {
 ///   y_gc = DA( PI( AD(y_p − x_m) ) ), PI(s) = Kp + Ki/s
 /// y_gc is held over the step. No continuous states; discrete states: the lead filter's state,
 /// the PI's state, y_p and the held command y_gc. Logged signal: y_p (the compensated target).
-class PiPController final : public Controller, public BuiltForLoopStep {
+class PiPController final : public Controller, public BuiltForLoopStep, public LinearisableController {
  public:
   struct Options {
     double kp = 2.0;                          ///< proportional gain, dimensionless
@@ -54,6 +54,9 @@ class PiPController final : public Controller, public BuiltForLoopStep {
 
   const Options& options() const { return options_; }
   double built_for_dt_s() const override { return dt_s_; }
+  bool linear_law() const override { return true; }
+  /// PI-P with ideal converters.
+  std::unique_ptr<Controller> idealised() const override;
 
   /// The control law for any lane type (rths/simulation/lanes.hpp): update_discrete and the
   /// batched kernel both run it, so a lane of a batch computes what one run computes.

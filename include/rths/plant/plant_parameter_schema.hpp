@@ -28,6 +28,7 @@ struct PlantParameterInfo {
   std::string enters;       ///< where it enters the model
   std::string history_attribute;  ///< root attribute of a time-history file ("a3_per_s")
   double PlantParameters::*field = nullptr;  ///< where PlantParameters holds it
+  bool non_negative = false;  ///< values must be >= 0 (a delay); else as `positive` says
 
   /// Sampled by the benchmark (and so in every study and results file).
   bool in_benchmark() const { return benchmark_std > 0.0; }

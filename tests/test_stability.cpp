@@ -1,0 +1,186 @@
+// The linearised loop and its stability margins (docs/model.md §13): the map against an
+// independent composition, finite differences against superposition, and the margins' predictions
+// against the simulation itself.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "rths/control/blocks_controller.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/simulation/batch.hpp"
+#include "rths/control/controller_parameters.hpp"
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/plugin_loader.hpp"
+#include "rths/control/smc_controller.hpp"
+#include "rths/model/ground_motion.hpp"
+#include "rths/model/numerical_substructure.hpp"
+#include "rths/simulation/scenario.hpp"
+#include "rths/simulation/simulation.hpp"
+#include "rths/stability/linearised_loop.hpp"
+#include "rths/stability/stability_margins.hpp"
+#include "rths/study/study.hpp"
+
+using namespace rths;
+
+namespace {
+
+double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / std::max(a.norm(), b.norm());
+}
+
+PiPController pi_p(double kp = 2.0, double ki = 95.0) {
+  PiPController::Options o;
+  o.kp = kp;
+  o.ki_per_s = ki;
+  return PiPController(ControllerContext{kDt_s, {}}, o);
+}
+
+}  // namespace
+
+TEST_CASE("stability: PI-P's map by finite differences equals its exact map", "[stability]") {
+  const auto c = pi_p();
+  const PlantParameters plant;
+  for (int number : {1, 4}) {
+    const auto structure = StructureCase::benchmark(number);
+    LinearisationOptions exact, fd;
+    exact.method = LinearisationMethod::kSuperposition;
+    fd.method = LinearisationMethod::kFiniteDifference;
+    const auto a = linearise_loop(structure, kDt_s, plant, c, exact);
+    const auto b = linearise_loop(structure, kDt_s, plant, c, fd);
+    CHECK(a.exact);
+    CHECK_FALSE(b.exact);
+    CHECK(a.held_command);
+    CHECK(a.num_states() == 16);
+    CHECK(relative_difference(a.closed, b.closed) < 1e-9);
+    CHECK(relative_difference(a.B, b.B) < 1e-9);
+    CHECK(b.non_smooth_states.empty());
+    const auto m = stability_margins(a);
+    INFO("case " << number << ": sigma " << m.stability_margin_per_s << " 1/s, delay margin " << m.delay_margin_ms);
+    CHECK(m.stability_margin_per_s > 0.0);
+    const int d = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s));
+    CHECK(spectral_radius_with_delay(a, d) < 1.0);
+    CHECK(spectral_radius_with_delay(a, d + 1) > 1.0);
+  }
+}
+
+TEST_CASE("stability: SMC's map and margins", "[stability]") {
+  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  const PlantParameters plant;
+  const auto structure = StructureCase::benchmark(1);
+  const auto a = linearise_loop(structure, kDt_s, plant, smc);
+  CHECK_FALSE(a.exact);
+  CHECK_FALSE(a.held_command);
+  // Its rest: the boundary layer at Φ = η/λ, every other state 0.
+  const auto phi = std::find(a.state_names.begin(), a.state_names.end(), "controller.xc[5]") - a.state_names.begin();
+  CHECK(a.rest_state(phi) == Approx(0.1 / 188.0).epsilon(1e-9));
+  CHECK(a.rest_state.cwiseAbs().sum() == Approx(0.1 / 188.0).epsilon(1e-9));
+  // Not smooth at rest: Φ' has |x1d| and |x2d| (the lead filters of x_d, v_d and their inputs).
+  const auto& kinks = a.non_smooth_states;
+  for (const char* s : {"x1", "v1", "controller.xc[0]", "controller.xc[1]"}) {
+    CHECK(std::find(kinks.begin(), kinks.end(), s) != kinks.end());
+  }
+  CHECK(kinks.size() == 4);
+  const auto m = stability_margins(a);
+  CHECK(m.stability_margin_per_s > 0.0);
+  const int d = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s));
+  CHECK(spectral_radius_with_delay(a, d) < 1.0);
+  CHECK(spectral_radius_with_delay(a, d + 1) > 1.0);
+}
+
+TEST_CASE("stability: the delay margin against the simulation with command_delay_ms", "[stability]") {
+  // PI-P and SMC, nominal plant, case 1, El Centro: one tick less than the margin finishes ok,
+  // one tick more reaches the force limit or diverges (the mode at the delay margin grows).
+  const auto pip = pi_p();
+  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  const auto structure = StructureCase::benchmark(1);
+  const auto scenario = Scenario::make(structure, GroundMotion::benchmark("el-centro"), 0.4);
+  for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
+    PlantParameters plant;
+    const auto loop = linearise_loop(structure, kDt_s, plant, *c);
+    const auto m = stability_margins(loop);
+    const double ticks = m.delay_margin_ms * 1e-3 / kDt_s;
+    INFO(c->name() << ": delay margin " << m.delay_margin_ms << " ms = " << ticks << " ticks");
+    REQUIRE(std::isfinite(ticks));
+    const int below = static_cast<int>(std::floor(ticks)), above = below + 1;
+    CHECK(spectral_radius_with_delay(loop, below) < 1.0);
+    CHECK(spectral_radius_with_delay(loop, above) > 1.0);
+    plant.command_delay_ms = below * kDt_s * 1e3;
+    REQUIRE(plant.command_delay_ticks(kDt_s) == below);
+    CHECK(simulate(scenario, plant, *c, SimulationOptions{}).status == RunStatus::kOk);
+    plant.command_delay_ms = above * kDt_s * 1e3;
+    const auto status = simulate(scenario, plant, *c, SimulationOptions{}).status;
+    CHECK((status == RunStatus::kForceLimit || status == RunStatus::kDiverged));
+  }
+}
+
+TEST_CASE("stability: a blocks controller and a linear plug-in, differences against superposition", "[stability]") {
+  const Study study = Study::from_file(std::filesystem::path(RTHS_SOURCE_DIR) / "studies" / "pi-p-as-blocks.toml");
+  const Campaign campaign(study);
+  const Controller& blocks = campaign.controller(1);
+  REQUIRE(blocks.name() == "blocks");
+  const auto plugin = load_plugin_controller(RTHS_PLUGIN_FEEDFORWARD, ControllerContext{kDt_s, {}}, ControllerParameters{});
+  PlantParameters plant;
+  plant.specimen_stiffness_N_per_m = 1.3e6;
+  plant.a3_per_s = 1.0;
+  LinearisationOptions exact, fd;
+  exact.method = LinearisationMethod::kSuperposition;
+  fd.method = LinearisationMethod::kFiniteDifference;
+  for (const Controller* c : {&blocks, static_cast<const Controller*>(plugin.get())}) {
+    INFO(c->name());
+    const auto structure = StructureCase::benchmark(3);
+    const auto a = linearise_loop(structure, kDt_s, plant, *c, exact);
+    const auto b = linearise_loop(structure, kDt_s, plant, *c, fd);
+    CHECK(relative_difference(a.closed, b.closed) < 1e-9);
+    CHECK(relative_difference(a.A, b.A) < 1e-9);
+    CHECK(relative_difference(a.B, b.B) < 1e-9);
+    CHECK(b.non_smooth_states.empty());
+  }
+  // The blocks form of PI-P is PI-P: the same map (its states in the blocks' order) and margins.
+  const auto pip = linearise_loop(StructureCase::benchmark(3), kDt_s, plant, pi_p());
+  const auto blk = linearise_loop(StructureCase::benchmark(3), kDt_s, plant, blocks);
+  const auto mp = stability_margins(pip), mb = stability_margins(blk);
+  CHECK(mb.stability_margin_per_s == Approx(mp.stability_margin_per_s).epsilon(1e-9));
+  CHECK(mb.delay_margin_ms == Approx(mp.delay_margin_ms).epsilon(1e-9));
+}
+
+TEST_CASE("stability: a batch with different command delays per lane equals the runs alone, bit for bit", "[stability]") {
+  const auto pip = pi_p();
+  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  const auto structure = StructureCase::benchmark(2);
+  // The first 12 s of El Centro (its shaking starts after 5 s of zeros).
+  const auto full = GroundMotion::benchmark("el-centro");
+  std::vector<double> t, a;
+  for (std::size_t i = 0; i < full.record_time_s().size() && full.record_time_s()[i] <= 12.0; ++i) {
+    t.push_back(full.record_time_s()[i]);
+    a.push_back(full.record_accel_mps2()[i]);
+  }
+  const auto scenario = Scenario::make(structure, GroundMotion::from_record("el-centro-12s", t, a, "test"), 0.4);
+  std::vector<PlantParameters> plants(8);
+  std::vector<SimulationOptions> options(8);
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    plants[i].command_delay_ms = static_cast<double>(i % 4) * 1.5;  // 0, 1.5, 3, 4.5 ms: 0, 6, 12, 18 ticks
+    plants[i].specimen_stiffness_N_per_m = 1.19e6 + 1e4 * static_cast<double>(i);
+    options[i].noise_key = NoiseKey{7, i};
+  }
+  for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
+    const auto batch = simulate_batch(scenario, plants, *c, options);
+    for (std::size_t i = 0; i < plants.size(); ++i) {
+      INFO(c->name() << " lane " << i);
+      const auto alone = simulate(scenario, plants[i], *c, options[i]);
+      CHECK(batch[i].status == alone.status);
+      CHECK(batch[i].ticks == alone.ticks);
+      for (std::size_t j = 0; j < alone.criteria.j.size(); ++j) {
+        CHECK(std::bit_cast<std::uint64_t>(batch[i].criteria.j[j]) == std::bit_cast<std::uint64_t>(alone.criteria.j[j]));
+      }
+    }
+    // The delay changes the runs (the lanes with 0 and 18 ticks differ in J4).
+    CHECK(batch[0].criteria.j[3] != batch[3].criteria.j[3]);
+  }
+}
