@@ -26,6 +26,7 @@
 #include "rths/stability/linearised_loop.hpp"
 #include "rths/stability/stability_margins.hpp"
 #include "rths/study/study.hpp"
+#include "test_util.hpp"
 
 using namespace rths;
 
@@ -183,4 +184,35 @@ TEST_CASE("stability: a batch with different command delays per lane equals the 
     // The delay changes the runs (the lanes with 0 and 18 ticks differ in J4).
     CHECK(batch[0].criteria.j[3] != batch[3].criteria.j[3]);
   }
+}
+
+TEST_CASE("stability: the delay margin is the first whole-tick delay the augmented map finds unstable", "[stability]") {
+  // Plants spread over the benchmark's distributions, every case, both controllers: the loop
+  // with d whole ticks of delay (its delay line's states in the map) is stable for every
+  // d < delay_margin and unstable for the first d above it: no crossing was missed.
+  const auto pip = pi_p();
+  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  int checked = 0;
+  for (int i = 0; i < 8; ++i) {
+    PlantParameters plant;
+    plant.a3_per_s = 3.3 + 1.3 * std::sin(1.7 * i);
+    plant.beta2_per_s2 = 9.9976e4 + 6e3 * std::cos(2.3 * i);
+    plant.specimen_stiffness_N_per_m = 1.19e6 + 1e5 * std::sin(0.9 * i + 1.0);
+    const auto structure = StructureCase::benchmark(1 + i % 4);
+    for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
+      const auto loop = linearise_loop(structure, kDt_s, plant, *c);
+      const auto m = stability_margins(loop);
+      INFO(c->name() << " plant " << i << ": sigma " << m.stability_margin_per_s << ", margin " << m.delay_margin_ms);
+      if (!(m.stability_margin_per_s > 0.0)) {
+        CHECK(m.delay_margin_ms == 0.0);
+        continue;
+      }
+      REQUIRE(std::isfinite(m.delay_margin_ms));
+      const int first_unstable = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s)) + 1;
+      for (int d = 0; d < first_unstable; d += (test::kSanitized ? 4 : 1)) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
+      CHECK(spectral_radius_with_delay(loop, first_unstable) > 1.0);
+      ++checked;
+    }
+  }
+  CHECK(checked >= 12);
 }

@@ -89,41 +89,124 @@ void modes(const Eigen::VectorXcd& eig, double dt, StabilityMargins& m) {
   m.dominant_frequency_Hz = rho > 0.0 ? std::abs(std::arg(dominant)) / (2.0 * kPi * dt) : 0.0;
 }
 
-/// The open loop's frequency response G(e^jθ) = C (zI − A)⁻¹ B + D, with A = Q H Qᵀ in upper
-/// Hessenberg form: each frequency costs one Hessenberg solve per input, O(n²).
+/// 1/w as conj(w)/|w|² (C's complex division guards against overflow, at 5x the cost): w = z − λ
+/// with z on the unit circle and λ a pole, |w| ≥ 1e-9 at every sweep point (delay_margin skips
+/// the angle of a pole on the circle itself).
+Complex inverse(Complex w) { return std::conj(w) / std::norm(w); }
+
+/// The dominant eigenvalue of a 4×4 complex matrix: power iteration from `v` (the previous
+/// frequency's eigenvector, updated), to 1e-14 relative; the full eigensolver when it does not
+/// settle in 200 steps (two eigenvalues of one modulus).
+Complex dominant_eigenvalue(const Eigen::Matrix4cd& g, Eigen::Vector4cd& v) {
+  Complex mu = 0.0;
+  for (int it = 0; it < 200; ++it) {
+    Eigen::Vector4cd w = g * v;
+    const double norm = w.norm();
+    if (norm == 0.0) return 0.0;
+    const Complex next = v.dot(w);  // Rayleigh quotient vᴴ g v (v has unit norm)
+    v = w / norm;
+    if (it > 0 && std::abs(next - mu) <= 1e-14 * std::abs(next)) return next;
+    mu = next;
+  }
+  Eigen::ComplexEigenSolver<Eigen::Matrix4cd> es(g, true);
+  Eigen::Index best = 0;
+  es.eigenvalues().cwiseAbs().maxCoeff(&best);
+  v = es.eigenvectors().col(best).normalized();
+  return es.eigenvalues()(best);
+}
+
+/// The open loop's frequency response G(e^jθ) = C (zI − A)⁻¹ B + D, on the balanced map
+/// (A' = S⁻¹ A S, B' = S⁻¹ B, C' = C S: without it the small entries are lost to the rounding of
+/// the largest). In modal form, G = Σ_i (C'v_i)(w_iᵀ B')/(z − λ_i) + D, O(n) a frequency, when
+/// A' = V Λ V⁻¹ reproduces A' to 1e-10; else by a Hessenberg solve per input, O(n²).
 class FrequencyResponse {
  public:
   explicit FrequencyResponse(const LinearisedLoop& loop) : held_(loop.held_command) {
-    // Balanced first (A' = S⁻¹ A S, B' = S⁻¹ B, C' = C S): a Householder reduction of the
-    // unbalanced map loses the small entries to the rounding of the largest.
+    // States that nothing reads (a zero column of A and of C: a discrete controller's outputs,
+    // overwritten before use) are left out: G does not depend on them, and their repeated zero
+    // eigenvalue would make the modal form ill-conditioned.
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index j = 0; j < loop.A.cols(); ++j) {
+      if (loop.A.col(j).cwiseAbs().maxCoeff() > 0.0 || loop.C.col(j).cwiseAbs().maxCoeff() > 0.0) kept.push_back(j);
+    }
+    const auto n = static_cast<Eigen::Index>(kept.size());
+    Eigen::MatrixXd a0(n, n), b0(n, loop.B.cols()), c0(loop.C.rows(), n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      b0.row(i) = loop.B.row(kept[static_cast<std::size_t>(i)]);
+      c0.col(i) = loop.C.col(kept[static_cast<std::size_t>(i)]);
+      for (Eigen::Index j = 0; j < n; ++j) a0(i, j) = loop.A(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(j)]);
+    }
     Eigen::VectorXd scale;
-    const Eigen::MatrixXd a = balanced(loop.A, &scale);
-    Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(a);
-    h_ = hd.matrixH();
-    const Eigen::MatrixXd q = hd.matrixQ();
-    const Eigen::MatrixXd b = scale.cwiseInverse().asDiagonal() * loop.B;
-    const Eigen::MatrixXd c = loop.C * scale.asDiagonal();
+    const Eigen::MatrixXd a = balanced(a0, &scale);
+    Eigen::MatrixXd b = scale.cwiseInverse().asDiagonal() * b0;
+    Eigen::MatrixXd c = c0 * scale.asDiagonal();
     if (held_) {
-      cq_ = c.row(0) * q;
-      qb_ = q.transpose() * (b * Eigen::Vector4d::Ones());
-      d_ = Eigen::MatrixXd::Zero(1, 1);
+      b = (b * Eigen::Vector4d::Ones()).eval();
+      c = c.row(0).eval();
+      d_ = Eigen::MatrixXcd::Zero(1, 1);
     } else {
+      d_ = loop.D.cast<Complex>();
+    }
+    Eigen::EigenSolver<Eigen::MatrixXd> es(a, true);
+    const Eigen::MatrixXcd v = es.eigenvectors();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(v);
+    const Eigen::MatrixXcd w = lu.inverse();
+    const Eigen::MatrixXcd rebuilt = v * es.eigenvalues().asDiagonal() * w;
+    modal_ = w.allFinite() && (rebuilt - a.cast<Complex>()).norm() <= 1e-10 * a.norm();
+    poles_ = es.eigenvalues();
+    if (modal_) {  // the residue of each pole, (C'v_i)(w_iᵀ B'), 1×1 or 4×4 (zero-padded)
+      const Eigen::MatrixXcd left = c.cast<Complex>() * v, right = w * b.cast<Complex>();
+      residues_.resize(static_cast<std::size_t>(poles_.size()));
+      for (Eigen::Index i = 0; i < poles_.size(); ++i) {
+        Eigen::Matrix4cd r = Eigen::Matrix4cd::Zero();
+        r.topLeftCorner(left.rows(), right.cols()) = left.col(i) * right.row(i);
+        residues_[static_cast<std::size_t>(i)] = r;
+      }
+    } else {
+      Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(a);
+      h_ = hd.matrixH();
+      const Eigen::MatrixXd q = hd.matrixQ();
       cq_ = c * q;
       qb_ = q.transpose() * b;
-      d_ = loop.D;
+      m_.resize(h_.rows(), h_.cols());
+      x_.resize(qb_.rows(), qb_.cols());
     }
-    m_.resize(h_.rows(), h_.cols());
-    x_.resize(qb_.rows(), qb_.cols());
+    eigenvector_ = Eigen::Vector4cd::Constant(0.5);
   }
+
+  /// The open loop's poles: the eigenvalues of A without its unread states.
+  const Eigen::VectorXcd& poles() const { return poles_; }
 
   /// The eigenvalue of largest modulus of G(e^jθ) (G itself for a held command).
   Complex dominant(double theta) {
     const Complex z = std::polar(1.0, theta);
+    Eigen::Matrix4cd g = Eigen::Matrix4cd::Zero();
+    if (modal_) {
+      if (held_) {
+        Complex sum = d_(0, 0);
+        for (std::size_t i = 0; i < residues_.size(); ++i) sum += residues_[i](0, 0) * inverse(z - poles_(static_cast<Eigen::Index>(i)));
+        return sum;
+      }
+      g = d_;
+      for (std::size_t i = 0; i < residues_.size(); ++i) {
+        g += residues_[i] * inverse(z - poles_(static_cast<Eigen::Index>(i)));
+      }
+    } else {
+      hessenberg_response(z);
+      if (held_) return g_(0, 0);
+      g = g_;
+    }
+    return dominant_eigenvalue(g, eigenvector_);
+  }
+
+ private:
+  /// g_ = C' Q (zI − H)⁻¹ Qᵀ B' + D: Gaussian elimination of the subdiagonal (rows swapped
+  /// where that pivots better), then back substitution.
+  void hessenberg_response(Complex z) {
     const auto n = h_.rows();
     m_ = -h_.cast<Complex>();
     m_.diagonal().array() += z;
     x_ = qb_.cast<Complex>();
-    // Gaussian elimination of the subdiagonal, rows swapped where that pivots better.
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
       if (std::abs(m_(k + 1, k)) > std::abs(m_(k, k))) {
         m_.row(k).tail(n - k).swap(m_.row(k + 1).tail(n - k));
@@ -139,26 +222,22 @@ class FrequencyResponse {
       if (k + 1 < n) x_.row(k) -= m_.row(k).tail(n - k - 1) * x_.bottomRows(n - k - 1);
       x_.row(k) /= m_(k, k);
     }
-    const Eigen::MatrixXcd g = cq_.cast<Complex>() * x_ + d_.cast<Complex>();
-    if (held_) return g(0, 0);
-    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(g, false);
-    Complex best = 0.0;
-    for (const Complex& mu : es.eigenvalues()) {
-      if (std::abs(mu) > std::abs(best)) best = mu;
-    }
-    return best;
+    g_ = cq_.cast<Complex>() * x_ + d_;
   }
 
- private:
-  bool held_;
-  Eigen::MatrixXd h_, cq_, qb_, d_;
+  bool held_, modal_ = false;
+  Eigen::MatrixXcd d_, g_;
+  Eigen::VectorXcd poles_;
+  std::vector<Eigen::Matrix4cd> residues_;  // modal form
+  Eigen::MatrixXd h_, cq_, qb_;    // Hessenberg form
   Eigen::MatrixXcd m_, x_;
+  Eigen::Vector4cd eigenvector_;   // the last dominant eigenvector (4 stage commands)
 };
 
 /// The smallest delay (ticks) at which a mode reaches the unit circle: over the frequencies θ
 /// where |μ(θ)| = 1, the delay arg(μ)/θ (arg in [0, 2π)). θ's grid: log-spaced over (0, π]
-/// plus each open-loop pole's angle and its neighbours at ±(1 − |λ|), ±2(1 − |λ|); each
-/// crossing refined by bisection.
+/// plus each open-loop pole's angle and its neighbours at ±(1 − |λ|)/2, ±(1 − |λ|),
+/// ±2(1 − |λ|); each crossing refined by regula falsi (Illinois) to 1e-12 relative in θ.
 void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, StabilityMargins& m) {
   const double dt = loop.dt_s;
   const double max_ticks = PlantParameters::kMaxCommandDelay_ms * 1e-3 / dt;
@@ -169,11 +248,13 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
   for (int i = 0; i < points; ++i) {
     grid.push_back(theta_min * std::pow(kPi / theta_min, static_cast<double>(i) / (points - 1)));
   }
-  for (const Complex& l : eigenvalues_of(loop.A)) {
+  for (const Complex& l : response.poles()) {
+    if (l.imag() < 0.0) continue;  // its conjugate gives the same angle
     const double theta = std::abs(std::arg(l));
     const double width = std::max(std::abs(1.0 - std::abs(l)), 1e-9);
     for (double k : {-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0}) {
       const double t = theta + k * width;
+      if (k == 0.0 && width <= 1e-9) continue;  // a pole on the circle: not at its own angle
       if (t > theta_min && t <= kPi) grid.push_back(t);
     }
   }
@@ -183,18 +264,26 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
   double best = std::numeric_limits<double>::infinity(), best_theta = kNaN;
   for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
     if (!((gap[i] > 0.0) != (gap[i + 1] > 0.0))) continue;
-    double lo = grid[i], hi = grid[i + 1], g_lo = gap[i];
-    for (int it = 0; it < 60 && hi - lo > 1e-12 * hi; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const double g = std::abs(response.dominant(mid)) - 1.0;
+    double lo = grid[i], hi = grid[i + 1], g_lo = gap[i], g_hi = gap[i + 1];
+    double theta = 0.5 * (lo + hi);
+    int side = 0;
+    for (int it = 0; it < 100 && hi - lo > 1e-12 * hi; ++it) {
+      theta = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+      if (!(theta > lo && theta < hi)) theta = 0.5 * (lo + hi);
+      const double g = std::abs(response.dominant(theta)) - 1.0;
+      if (g == 0.0) break;
       if ((g > 0.0) == (g_lo > 0.0)) {
-        lo = mid;
+        lo = theta;
         g_lo = g;
+        if (side == -1) g_hi /= 2.0;  // Illinois: the end that stayed twice has its value halved
+        side = -1;
       } else {
-        hi = mid;
+        hi = theta;
+        g_hi = g;
+        if (side == 1) g_lo /= 2.0;
+        side = 1;
       }
     }
-    const double theta = 0.5 * (lo + hi);
     double phase = std::arg(response.dominant(theta));
     if (phase < 0.0) phase += 2.0 * kPi;
     const double ticks = phase / theta;

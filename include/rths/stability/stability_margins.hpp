@@ -2,6 +2,7 @@
 // its least-damped mode, and the smallest added command delay that destabilises it.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "rths/stability/linearised_loop.hpp"
@@ -12,7 +13,7 @@ struct StabilityOptions {
   /// Also compute delay_margin_ms (a frequency sweep of the open loop; several times the cost).
   bool delay_margin = true;
   /// Points of the sweep's base grid over (0, π] rad a tick, log-spaced, before refinement (>= 16).
-  int sweep_points = 256;
+  int sweep_points = 128;
 
   bool IsValid(std::string* why) const;
 };
