@@ -117,6 +117,8 @@ add_library(rths_core SHARED
   src/simulation/noise_cache.cpp
   src/stability/linearised_loop.cpp
   src/stability/stability_margins.cpp
+  src/stability/stability_table.cpp
+  src/stability/stability_study.cpp
   src/io/run_journal.cpp
   src/io/run_lock.cpp
   src/io/text_file.cpp
@@ -222,6 +224,7 @@ add_executable(rths
   src/cli/parameters_command.cpp
   src/cli/tune_command.cpp
   src/cli/reliability_command.cpp
+  src/cli/stability_command.cpp
   src/cli/mpi_loader.cpp
 )
 target_link_libraries(rths PRIVATE rths_core CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -174,7 +174,8 @@ mxArray* simulate(const mxArray* options) {
   const SimulationResult r = engine->simulate(plant, seed_of(options), history);
   std::vector<std::string> names;
   for (int j = 1; j <= kNumCriteria; ++j) names.push_back("J" + std::to_string(j));
-  for (const char* n : {"status", "message", "force_margin", "command_margin", "peak_force_N", "ticks", "plant"}) {
+  for (const char* n : {"status", "message", "force_margin", "command_margin", "stability_margin", "delay_margin_ms",
+                        "peak_force_N", "ticks", "plant"}) {
     names.push_back(n);
   }
   if (history) names.push_back("history");
@@ -187,6 +188,8 @@ mxArray* simulate(const mxArray* options) {
   mxSetFieldByNumber(s, 0, k++, mxCreateString(r.message.c_str()));
   mxSetFieldByNumber(s, 0, k++, scalar(r.force_margin));
   mxSetFieldByNumber(s, 0, k++, scalar(r.command_margin));
+  mxSetFieldByNumber(s, 0, k++, scalar(r.stability_margin_per_s));
+  mxSetFieldByNumber(s, 0, k++, scalar(r.delay_margin_ms));
   mxSetFieldByNumber(s, 0, k++, scalar(r.peak_force_N));
   mxSetFieldByNumber(s, 0, k++, scalar(r.ticks));
   mxSetFieldByNumber(s, 0, k++, plant_struct(plant));

@@ -163,7 +163,7 @@ TEST_CASE("rths simulate --study replays a campaign run exactly") {
   std::vector<std::string> cells;
   std::stringstream ss(row);
   for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 21);  // ..., J9, status, force_margin, peak_command, command_margin
+  REQUIRE(cells.size() == 23);  // ..., J9, status, force_margin, peak_command, command_margin, stability_margin, delay_margin_ms
   for (int j = 0; j < 9; ++j) {
     // The JSON holds the same double (printed with round-trip precision).
     const std::string key = "\"J" + std::to_string(j + 1) + "\": ";
@@ -212,7 +212,7 @@ TEST_CASE("summary, export and report read a running study from its journal, say
   const std::uint64_t total = partial.run_index().num_runs();
   CHECK(done >= 2);
   CHECK(done < total);
-  REQUIRE(tables.size() == 3);  // statistics, run outcomes, the threshold
+  REQUIRE(tables.size() == 4);  // statistics, run outcomes, stability, the threshold
   for (const auto& t : tables) {
     CHECK(t["partial"] == true);
     CHECK_THAT(t["title"].get<std::string>(), Catch::Contains(fmt::format("partial: {} of {} runs", done, total)));

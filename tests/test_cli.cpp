@@ -180,7 +180,7 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
   std::stringstream in(csv.text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   REQUIRE(lines.size() == rows.size() + 1);
-  CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,peak_command,command_margin");
+  CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,peak_command,command_margin,stability_margin,delay_margin_ms");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     std::string line = fmt::format("{},{},{},{}", r["sample"].get<int>(), r["controller"].get<std::string>(),
@@ -189,8 +189,12 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
       line += r[key].is_null() ? std::string(",nan") : fmt::format(",{}", r[key].get<double>());
     }
     line += "," + r["status"].get<std::string>();
-    for (const char* key : {"force_margin", "peak_command", "command_margin"}) {
-      line += r[key].is_null() ? std::string(",nan") : fmt::format(",{}", r[key].get<double>());
+    for (const char* key : {"force_margin", "peak_command", "command_margin", "stability_margin", "delay_margin_ms"}) {
+      if (r[key].is_string()) {  // an infinite margin
+        line += "," + r[key].get<std::string>();
+      } else {
+        line += r[key].is_null() ? std::string(",nan") : fmt::format(",{}", r[key].get<double>());
+      }
     }
     CHECK(line == lines[i + 1]);  // the same values, to the bit
   }

@@ -9,6 +9,7 @@
 #include <zlib.h>
 
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -75,7 +76,7 @@ std::string rewrite_numerics_field(const std::filesystem::path& j, const char* m
   return bytes;
 }
 
-/// The header length of a version 5 run journal: prefix, numerics, path and text, CRC.
+/// The header length of a version 5 or 6 run journal: prefix, numerics, path and text, CRC.
 std::size_t run_journal_header_bytes(const std::string& j) {
   std::size_t pos = 32 + 4;
   for (int field = 0; field < 2; ++field) {
@@ -86,7 +87,7 @@ std::size_t run_journal_header_bytes(const std::string& j) {
   return pos + 4;
 }
 
-/// A version 5 run journal with its numerics version set to `v` (header CRC recomputed).
+/// A version 6 run journal with its numerics version set to `v` (header CRC recomputed).
 std::string with_numerics(std::string j, std::uint32_t v) {
   const std::size_t header = run_journal_header_bytes(j);
   put_u32(j, 32, v);
@@ -94,9 +95,32 @@ std::string with_numerics(std::string j, std::uint32_t v) {
   return j;
 }
 
+/// The same journal in the layout before the stability margins ("RTHSJNL5"): each record
+/// without its two doubles after the command margin, its CRC recomputed.
+std::string as_version5(const std::string& j) {
+  const std::size_t header = run_journal_header_bytes(j);
+  constexpr std::size_t kV5Fixed = 124, kStability = 16;  // index .. command margin; stability, delay
+  std::string out = j.substr(0, header);
+  out.replace(7, 1, "5");
+  put_u32(out, header - 4, crc_of(out, header - 4));
+  for (std::size_t pos = header; pos + kV5Fixed + kStability + 4 <= j.size();) {
+    std::uint16_t msg = 0;
+    std::memcpy(&msg, j.data() + pos + 10, 2);
+    const std::size_t body = kV5Fixed + kStability + msg;
+    if (pos + body + 4 > j.size()) break;  // a torn tail stays out
+    std::string record = j.substr(pos, kV5Fixed) + j.substr(pos + kV5Fixed + kStability, msg);
+    const std::uint32_t crc = crc_of(record, record.size());
+    record.append(reinterpret_cast<const char*>(&crc), 4);
+    out += record;
+    pos += body + 4;
+  }
+  return out;
+}
+
 /// The same journal in the layout of the previous numerics version ("RTHSJNL4": no numerics
 /// field; numerics version 1).
 std::string as_version4(std::string j) {
+  j = as_version5(j);
   const std::size_t header = run_journal_header_bytes(j);
   j.replace(7, 1, "4");
   j.erase(32, 4);
@@ -215,12 +239,13 @@ TEST_CASE("a run journal records the numerics version, and one of another versio
   run_campaign(campaign, o);
   const auto j = journal_path(out);
   const std::string journal = slurp(j);
-  REQUIRE(journal.compare(0, 8, "RTHSJNL5") == 0);
+  REQUIRE(journal.compare(0, 8, "RTHSJNL6") == 0);
   int layout = 0;
   std::int64_t numerics = 0;
   const auto records = RunJournal::read(j, campaign.study().hash(), campaign.num_runs(), nullptr, &layout, &numerics);
-  CHECK(layout == 5);
+  CHECK(layout == 6);
   CHECK(numerics == kNumericsVersion);
+  for (const auto& r : records) CHECK(std::isfinite(r.run.stability_margin_per_s));
   REQUIRE(records.size() >= 8);
   CHECK(RunJournal::read_study(j)->numerics_version == kNumericsVersion);
 
@@ -235,6 +260,26 @@ TEST_CASE("a run journal records the numerics version, and one of another versio
     o.overwrite = true;
     CHECK(run_campaign(campaign, o).complete);
     CHECK(export_csv(ResultsFile::read(out)) == reference);
+  }
+  SECTION("the layout before the stability margins (RTHSJNL5): read with NaN margins, resumed in its layout") {
+    spit(j, as_version5(journal));
+    const auto old = RunJournal::read(j, campaign.study().hash(), campaign.num_runs(), nullptr, &layout, &numerics);
+    CHECK(layout == 5);
+    CHECK(numerics == kNumericsVersion);
+    REQUIRE(old.size() == records.size());
+    for (std::size_t i = 0; i < old.size(); ++i) {
+      CHECK(std::isnan(old[i].run.stability_margin_per_s));
+      CHECK(std::isnan(old[i].run.delay_margin_ms));
+      CHECK(old[i].run.criteria.j == records[i].run.criteria.j);
+      CHECK(old[i].run.command_margin == records[i].run.command_margin);
+    }
+    o.stop_after_runs = 0;
+    const auto done = run_campaign(campaign, o);
+    CHECK(done.complete);
+    // The runs from the old journal keep NaN margins; every J is the uninterrupted run's.
+    const auto resumed = ResultsFile::read(out);
+    const auto ref = ResultsFile::read(dir.path() / "ref.h5");
+    for (std::size_t c = 0; c < ref.combinations.size(); ++c) CHECK(resumed.combinations[c].criteria == ref.combinations[c].criteria);
   }
   SECTION("the layout before numerics versions (RTHSJNL4): numerics version 1") {
     spit(j, as_version4(journal));

@@ -216,3 +216,36 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
   }
   CHECK(checked >= 12);
 }
+
+TEST_CASE("stability: a plant's own command delay is in its loop, and its delay margin is what is left", "[stability]") {
+  const auto pip = pi_p();
+  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  const auto structure = StructureCase::benchmark(1);
+  const auto scenario = Scenario::make(structure, GroundMotion::benchmark("el-centro"), 0.4);
+  for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
+    INFO(c->name());
+    PlantParameters plant;
+    const auto m0 = stability_margins(linearise_loop(structure, kDt_s, plant, *c));
+    const int margin_ticks = static_cast<int>(std::floor(m0.delay_margin_ms * 1e-3 / kDt_s));
+    for (int d : {3, margin_ticks, margin_ticks + 1}) {
+      INFO("own delay " << d << " ticks, margin without it " << m0.delay_margin_ms << " ms");
+      plant.command_delay_ms = d * kDt_s * 1e3;
+      const auto loop = linearise_loop(structure, kDt_s, plant, *c);
+      CHECK(loop.delay_ticks == d);
+      CHECK(loop.closed.rows() == loop.A.rows() + d * (loop.held_command ? 1 : 4));
+      const auto m = stability_margins(loop);
+      const auto run = simulate(scenario, plant, *c, SimulationOptions{});
+      CHECK(run.stability_margin_per_s == m.stability_margin_per_s);
+      CHECK(run.delay_margin_ms == m.delay_margin_ms);
+      if (d <= margin_ticks) {
+        CHECK(m.stability_margin_per_s > 0.0);
+        CHECK(m.delay_margin_ms == Approx(m0.delay_margin_ms - d * kDt_s * 1e3).epsilon(1e-9));
+        CHECK(run.status == RunStatus::kOk);
+      } else {
+        CHECK(m.stability_margin_per_s < 0.0);
+        CHECK(m.delay_margin_ms == 0.0);
+        CHECK(run.status != RunStatus::kOk);
+      }
+    }
+  }
+}

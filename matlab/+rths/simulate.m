@@ -11,7 +11,8 @@ function r = simulate(varargin)
 % 'simulink'), intensity, tracking_signal, plant_gain.
 %
 % r: J1..J9 (J1 in ms, the others in %; NaN when the run did not finish), status ('ok',
-% 'force_limit', 'diverged', 'error'), message, force_margin, command_margin, peak_force_N,
+% 'force_limit', 'diverged', 'error'), message, force_margin, command_margin, stability_margin (1/s),
+% delay_margin_ms (docs/model.md §13), peak_force_N,
 % ticks, plant. Bad input: error 'rths:input' with the engine's message.
   opts = rths.name_value(varargin, {'controller', 'case', 'motion', 'plant', 'params', 'seed', 'history', ...
                                'fidelity', 'intensity', 'tracking_signal', 'plant_gain'});

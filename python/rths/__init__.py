@@ -53,7 +53,8 @@ def evaluate(X, parameters, controller, case=1, motion="el-centro", outputs=("J2
 
     X: (N, len(parameters)) real array, one plant per row, the values of `parameters` (plant
         parameter names) in their units; the others stay nominal.
-    outputs: any of "J1".."J9", "force_margin", "command_margin", "status" (0 ok, 1 force
+    outputs: any of "J1".."J9", "force_margin", "command_margin", "stability_margin",
+    "delay_margin_ms", "status" (0 ok, 1 force
         limit, 2 diverged, 3 error). threads: 0 = all cores.
 
     Returns an (N, len(outputs)) float64 array; row i is bit for bit what simulate() gives for
@@ -106,7 +107,8 @@ class Study:
 def read_results(path):
     """Every run of a results file as a pandas DataFrame, one row per run: sample, controller,
     case, motion, the study's plant parameters, J1..J9, status, force_margin, peak_command,
-    command_margin (the columns of `rths export`, every double to the bit). A study still running
+    command_margin, stability_margin, delay_margin_ms (the columns of `rths export`, every double
+    to the bit; the stability margins NaN in files written before they were recorded). A study still running
     gives the runs done so far."""
     import pandas as pd
     text = _rths.export_csv(os.fspath(path))

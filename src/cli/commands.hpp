@@ -21,6 +21,7 @@ Command add_controllers_command(CLI::App& app);
 Command add_parameters_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
 Command add_reliability_command(CLI::App& app);
+Command add_stability_command(CLI::App& app);
 
 /// Validator: the option's value must parse as a finite number.
 const CLI::Validator& finite_number();

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
                    rths::cli::add_sensitivity_command, rths::cli::add_report_command,
                    rths::cli::add_simulate_command, rths::cli::add_reproduce_command,
                    rths::cli::add_controllers_command, rths::cli::add_parameters_command, rths::cli::add_tune_command,
-                   rths::cli::add_reliability_command}) {
+                   rths::cli::add_reliability_command, rths::cli::add_stability_command}) {
     auto command = add(app);
     commands[app.get_subcommands({}).back()] = std::move(command);
   }

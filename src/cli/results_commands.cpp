@@ -9,6 +9,7 @@
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/sensitivity.hpp"
 #include "rths/reliability/reliability_tables.hpp"
+#include "rths/stability/stability_study.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "rths/stats/statistic.hpp"
 #include "rths/stats/summary.hpp"
@@ -26,6 +27,10 @@ struct SummaryArgs {
 };
 
 int run_summary(const SummaryArgs& a) {
+  if (StabilityFile::is_stability_file(a.results)) {  // rths stability's file: its own tables
+    fmt::print("{}", render(stability_file_tables(StabilityFile::read(a.results)), format_of(a.format)));
+    return 0;
+  }
   if (ReliabilityFile::is_reliability_file(a.results)) {  // rths reliability's file: its own tables
     const auto format = format_of(a.format);
     fmt::print("{}", render(reliability_tables(ReliabilityFile::read(a.results)), format));

@@ -19,9 +19,11 @@ constexpr const char* kFormat = "rths-results";
 // Version 2 (rths 0.2): runs numbered combination-major (run_index.hpp), which changes which runs
 // a shard file holds; the layout is that of version 1, which is still read. Version 3 (rths
 // 0.3): every combination adds force_margin, peak_command and command_margin; files of versions
-// 1 and 2 are read with NaN margins.
-constexpr std::int64_t kFormatVersion = 3;
+// 1 and 2 are read with NaN margins. Version 4: every combination adds stability_margin and
+// delay_margin_ms (docs/model.md §13); older files are read with NaN stability margins.
+constexpr std::int64_t kFormatVersion = 4;
 constexpr std::int64_t kFirstVersionWithMargins = 3;
+constexpr std::int64_t kFirstVersionWithStability = 4;
 constexpr std::int64_t kOldestReadableVersion = 1;
 constexpr std::size_t kJ = kNumCriteria;
 constexpr const char* kStatusMeaning = "-1 pending, 0 ok, 1 force_limit, 2 diverged, 3 error";
@@ -124,6 +126,12 @@ void write_runs(h5::Id root, const ResultsFile& f) {
     h5::write_vector(g.id(), "peak_command", r.peak_command_m, "m", "peak |command y_gc| at the ticks");
     h5::write_vector(g.id(), "command_margin", r.command_margin, "1",
                      "1 - peak |y_gc| / 3.8 m (the D/A range); graded as force_margin");
+    h5::write_vector(g.id(), "stability_margin", r.stability_margin_per_s, "1/s",
+                     "-ln(spectral radius)/dt of the linearised loop's one-tick map: <= 0 unstable, NaN where the "
+                     "analysis failed (docs/model.md section 13)");
+    h5::write_vector(g.id(), "delay_margin_ms", r.delay_margin_ms, "ms",
+                     "smallest added command delay that destabilises the linearised loop: 0 unstable already, inf "
+                     "none up to 1000 ms (docs/model.md section 13)");
     h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
   }
 }
@@ -191,6 +199,8 @@ void ResultsFile::allocate_runs() {
     c.force_margin.assign(num_samples, nan);
     c.peak_command_m.assign(num_samples, nan);
     c.command_margin.assign(num_samples, nan);
+    c.stability_margin_per_s.assign(num_samples, nan);
+    c.delay_margin_ms.assign(num_samples, nan);
     c.message.assign(num_samples, "");
   }
 }
@@ -206,6 +216,8 @@ void ResultsFile::store(std::size_t combination, std::uint64_t sample, const Run
   comb.force_margin[sample] = r.force_margin;
   comb.peak_command_m[sample] = r.peak_command_m;
   comb.command_margin[sample] = r.command_margin;
+  comb.stability_margin_per_s[sample] = r.stability_margin_per_s;
+  comb.delay_margin_ms[sample] = r.delay_margin_ms;
   comb.message[sample] = r.message;
 }
 
@@ -225,6 +237,8 @@ RunRecord ResultsFile::record(std::size_t combination, std::uint64_t sample) con
   r.force_margin = comb.force_margin[sample];
   r.peak_command_m = comb.peak_command_m[sample];
   r.command_margin = comb.command_margin[sample];
+  r.stability_margin_per_s = comb.stability_margin_per_s[sample];
+  r.delay_margin_ms = comb.delay_margin_ms[sample];
   r.message = comb.message[sample];
   return r;
 }
@@ -349,8 +363,16 @@ ResultsFile ResultsFile::read(const std::filesystem::path& path) {
           v->assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
         }
       }
+      if (f.format_version >= kFirstVersionWithStability) {
+        comb.stability_margin_per_s = h5::read_vector(root, p + "/stability_margin");
+        comb.delay_margin_ms = h5::read_vector(root, p + "/delay_margin_ms");
+      } else {
+        comb.stability_margin_per_s.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+        comb.delay_margin_ms.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+      }
       if (comb.force_margin.size() != f.num_samples || comb.peak_command_m.size() != f.num_samples ||
-          comb.command_margin.size() != f.num_samples) {
+          comb.command_margin.size() != f.num_samples || comb.stability_margin_per_s.size() != f.num_samples ||
+          comb.delay_margin_ms.size() != f.num_samples) {
         throw InputError(p + ": margin datasets do not have num_samples rows");
       }
       if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||

@@ -13,7 +13,8 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '5'};
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '6'};
+constexpr char kMagicVersion5[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '5'};
 constexpr char kMagicVersion4[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '4'};
 constexpr char kMagicVersion3[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
 constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
@@ -22,7 +23,10 @@ constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), ru
 constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
 constexpr std::size_t kNumericsBytes = 4;    // version 5: the numerics version, after the run count
-std::size_t fixed_record_bytes(int version) { return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0); }
+constexpr std::size_t kStabilityBytes = 2 * 8;  // version 6: stability margin, delay margin
+std::size_t fixed_record_bytes(int version) {
+  return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0) + (version >= 6 ? kStabilityBytes : 0);
+}
 constexpr std::size_t kMaxMessage = 1000;
 
 /// Magic, study hash and run count: the part of the header a journal must match.
@@ -46,13 +50,13 @@ std::string header(const std::string& hash, std::uint64_t runs, const std::strin
   return h;
 }
 
-/// The parsed header: its length (0 while it is not complete), the study it names (v3–v5), the
-/// version of its layout (2, 3: records without margins; 4; 5: the numerics version recorded)
-/// and the numerics version of its records.
+/// The parsed header: its length (0 while it is not complete), the study it names (v3–v6), the
+/// version of its layout (2, 3: records without margins; 4; 5: the numerics version recorded;
+/// 6: records with the stability margins) and the numerics version of its records.
 struct Header {
   std::size_t bytes = 0;
   std::optional<JournalStudy> study;
-  int version = 5;
+  int version = 6;
   std::int64_t numerics_version = kUnrecordedNumericsVersion;
 };
 
@@ -66,10 +70,11 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
   const bool v2 = data.compare(0, 8, kMagicVersion2, 8) == 0;
   const bool v3 = data.compare(0, 8, kMagicVersion3, 8) == 0;
   const bool v4 = data.compare(0, 8, kMagicVersion4, 8) == 0;
-  if (!v2 && !v3 && !v4 && data.compare(0, 8, kMagic, 8) != 0) {
+  const bool v5 = data.compare(0, 8, kMagicVersion5, 8) == 0;
+  if (!v2 && !v3 && !v4 && !v5 && data.compare(0, 8, kMagic, 8) != 0) {
     throw InputError("'" + path.string() + "' is not an rths journal");
   }
-  h.version = v2 ? 2 : v3 ? 3 : v4 ? 4 : 5;
+  h.version = v2 ? 2 : v3 ? 3 : v4 ? 4 : v5 ? 5 : 6;
   const char* p = data.data() + 24;
   JournalStudy study;
   study.study_hash = data.substr(8, 16);
@@ -119,6 +124,10 @@ std::string encode(const JournalRecord& record, int version) {
     put(out, r.peak_command_m);
     put(out, r.command_margin);
   }
+  if (version >= 6) {
+    put(out, r.stability_margin_per_s);
+    put(out, r.delay_margin_ms);
+  }
   out += message;
   put(out, journal::crc(out.data(), out.size()));
   return out;
@@ -163,6 +172,10 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     } else {  // journaled before margins were recorded
       r.force_margin = r.peak_command_m = r.command_margin = std::numeric_limits<double>::quiet_NaN();
     }
+    if (h.version >= 6) {
+      r.stability_margin_per_s = get<double>(p);
+      r.delay_margin_ms = get<double>(p);
+    }  // else NaN, RunRecord's default
     r.message.assign(p, msg_len);
     p += msg_len;
     const auto crc = get<std::uint32_t>(p);
@@ -186,7 +199,7 @@ RunJournal::RunJournal(const std::filesystem::path& path, const std::string& stu
   if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good, &version_, &numerics);
   if (good == 0) {
     existing.clear();
-    version_ = 5;  // a new journal: the current layout
+    version_ = 6;  // a new journal: the current layout
   } else {
     require_numerics_version(numerics, "", "journal '" + path.string() + "'",
                              "its runs cannot be resumed with new ones; finish the study with the rths that "

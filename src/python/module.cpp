@@ -302,6 +302,10 @@ PYBIND11_MODULE(_rths, m) {
                              "J1..J9 (J1 in ms, the others in %; NaN when the run did not finish)")
       .def_property_readonly("force_margin", [](const PyResult& r) { return r.run->force_margin; })
       .def_property_readonly("command_margin", [](const PyResult& r) { return r.run->command_margin; })
+      .def_property_readonly("stability_margin", [](const PyResult& r) { return r.run->stability_margin_per_s; },
+                             "the linearised loop's stability margin, 1/s (<= 0 unstable; docs/model.md section 13)")
+      .def_property_readonly("delay_margin_ms", [](const PyResult& r) { return r.run->delay_margin_ms; },
+                             "the added command delay that destabilises the linearised loop, ms (inf: none)")
       .def_property_readonly("peak_force_N", [](const PyResult& r) { return r.run->peak_force_N; })
       .def_property_readonly("stop_time_s", [](const PyResult& r) { return r.run->stop_time_s; })
       .def_property_readonly("ticks", [](const PyResult& r) { return r.run->ticks; })

@@ -10,6 +10,7 @@
 
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
+#include "rths/stability/stability_margins.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 #include "simulation/single_run.hpp"
@@ -76,8 +77,10 @@ void check_run_inputs(const PlantParameters& plant, const Controller& controller
 
 }  // namespace
 
-SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant_parameters,
-                          const Controller& controller, const SimulationOptions& options) {
+namespace {
+
+SimulationResult simulate_loop(const Scenario& scenario, const PlantParameters& plant_parameters,
+                               const Controller& controller, const SimulationOptions& options) {
   check_run_inputs(plant_parameters, controller, options);
   loop::check_loop_step(controller, scenario);
   const std::span<const PlantParameters> plant(&plant_parameters, 1);
@@ -96,6 +99,16 @@ SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant
     ~EndRun() { controller->end_run(); }
   } end_run{serial};
   return std::move(loop::Loop<double, loop::ControllerLaw>(scenario, plant, key, law, options).run()[0]);
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant_parameters,
+                          const Controller& controller, const SimulationOptions& options) {
+  SimulationResult result = simulate_loop(scenario, plant_parameters, controller, options);
+  // After the run (and its OneRunAtATime lock, which the analysis takes again).
+  record_stability_margins(scenario.structure, scenario.dt_s, plant_parameters, controller, options.fidelity, result);
+  return result;
 }
 
 }  // namespace rths

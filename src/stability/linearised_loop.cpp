@@ -1,5 +1,6 @@
 #include "rths/stability/linearised_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -154,36 +155,76 @@ class LinearTick {
   double* o_ = nullptr;
 };
 
+/// True for a state whose row of the map is e_j (it keeps its value, or adds a constant, whatever
+/// the others do): a constant of the loop, such as a parameter or a tick counter a controller keeps
+/// in its state.
+/// The diagonal entry is 1 to 1e-6 (a difference quotient of s + 1 rounds at that level), the
+/// others 0 to 1e-12.
+bool is_constant_row(const Eigen::MatrixXd& map, Eigen::Index j) {
+  for (Eigen::Index k = 0; k < map.cols(); ++k) {
+    if (std::abs(map(j, k) - (k == j ? 1.0 : 0.0)) > (k == j ? 1e-6 : 1e-12)) return false;
+  }
+  return true;
+}
+
+/// The closed tick's Jacobian at s, by two-sided differences.
+Eigen::MatrixXd closed_jacobian(LinearTick& tick, const Eigen::VectorXd& s, const LinearisationOptions& options) {
+  const auto n = s.size();
+  Eigen::MatrixXd J(n, n);
+  Eigen::VectorXd plus, minus;
+  double o[kStages];
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double h = options.step * std::max(std::abs(s(j)), 1e-3);
+    Eigen::VectorXd sp = s, sm = s;
+    sp(j) += h;
+    sm(j) -= h;
+    tick.step(sp, nullptr, plus, o);
+    tick.step(sm, nullptr, minus, o);
+    J.col(j) = (plus - minus) / (2.0 * h);
+  }
+  return J;
+}
+
 /// The closed tick's fixed point near the controller's initial state, by Newton steps with the
-/// two-sided Jacobian (a linear law's rest is its initial state, found in no step).
+/// two-sided Jacobian (a linear law's rest is its initial state, found in no step). The loop's
+/// constants (is_constant_row) keep their initial values and are not asked to rest.
 Eigen::VectorXd rest_state(LinearTick& tick, const LinearisationOptions& options, const std::string& name) {
   Eigen::VectorXd s = tick.initial_state(), next;
   double o[kStages];
   const auto n = s.size();
+  std::vector<Eigen::Index> moving;  // the states Newton solves for (known after the first Jacobian)
   for (int it = 0;; ++it) {
     tick.step(s, nullptr, next, o);
-    const Eigen::VectorXd residual = next - s;
-    const double scale = 1e-3 + s.cwiseAbs().maxCoeff();
+    Eigen::VectorXd residual = next - s;
     if (!residual.allFinite()) throw std::runtime_error("controller '" + name + "': the rest state is not finite");
-    if (residual.cwiseAbs().maxCoeff() <= 1e-14 * scale) return s;
+    const double scale = 1e-3 + s.cwiseAbs().maxCoeff();
+    double largest = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const bool counts = it == 0 || std::find(moving.begin(), moving.end(), j) != moving.end();
+      if (counts) largest = std::max(largest, std::abs(residual(j)));
+    }
+    if (largest <= 1e-14 * scale) return s;
     if (it == options.max_rest_iterations) {
       throw std::runtime_error(fmt::format("controller '{}': no rest state of the loop after {} Newton steps "
                                            "(largest change {:.3g})",
-                                           name, it, residual.cwiseAbs().maxCoeff()));
+                                           name, it, largest));
     }
-    Eigen::MatrixXd J(n, n);
-    Eigen::VectorXd plus, minus;
+    const Eigen::MatrixXd J = closed_jacobian(tick, s, options);
+    moving.clear();
     for (Eigen::Index j = 0; j < n; ++j) {
-      const double h = options.step * std::max(std::abs(s(j)), 1e-3);
-      Eigen::VectorXd sp = s, sm = s;
-      sp(j) += h;
-      sm(j) -= h;
-      tick.step(sp, nullptr, plus, o);
-      tick.step(sm, nullptr, minus, o);
-      J.col(j) = (plus - minus) / (2.0 * h);
+      if (!is_constant_row(J, j)) moving.push_back(j);
     }
-    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-    s += (I - J).partialPivLu().solve(residual);
+    const auto m = static_cast<Eigen::Index>(moving.size());
+    Eigen::MatrixXd a(m, m);
+    Eigen::VectorXd r(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      r(i) = residual(moving[static_cast<std::size_t>(i)]);
+      for (Eigen::Index k = 0; k < m; ++k) {
+        a(i, k) = (i == k ? 1.0 : 0.0) - J(moving[static_cast<std::size_t>(i)], moving[static_cast<std::size_t>(k)]);
+      }
+    }
+    const Eigen::VectorXd step = a.partialPivLu().solve(r);
+    for (Eigen::Index i = 0; i < m; ++i) s(moving[static_cast<std::size_t>(i)]) += step(i);
   }
 }
 
@@ -291,14 +332,40 @@ LinearisedLoop linearise_loop(const StructureCase& structure, double dt_s, const
   out.state_names = tick.state_names();
   out.rest_state = exact ? tick.initial_state() : rest_state(tick, options, controller.name());
   fill_maps(tick, out.rest_state, options, exact, out);
-  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
-  out.closed = out.A + out.B * (I - out.D).partialPivLu().solve(out.C);
   // A held command: the four stage commands are one value that no stage's command changes.
   const double c_size = out.C.cwiseAbs().maxCoeff();
   bool held = out.D.cwiseAbs().maxCoeff() <= 1e-12 * std::max(c_size, 1e-300);
   for (int i = 1; i < kStages && held; ++i) held = (out.C.row(i) - out.C.row(0)).cwiseAbs().maxCoeff() <= 1e-12 * c_size;
   out.held_command = held;
+  for (Eigen::Index j = 0; j < out.A.rows(); ++j) {
+    if (is_constant_row(out.A, j) && out.B.row(j).cwiseAbs().maxCoeff() <= 1e-12) out.constant_states.push_back(static_cast<int>(j));
+  }
+  out.delay_ticks = plant.command_delay_ticks(dt_s);
+  out.closed = closed_with_delay(out, out.delay_ticks);
+  for (int i = 0; i < out.delay_ticks; ++i) {
+    for (int s = 0; s < (held ? 1 : kStages); ++s) out.state_names.push_back(fmt::format("delay[{}].stage{}", i, s));
+  }
   return out;
+}
+
+Eigen::MatrixXd closed_with_delay(const LinearisedLoop& loop, int delay_ticks) {
+  if (delay_ticks <= 0) {
+    return loop.A + loop.B * (Eigen::Matrix4d::Identity() - loop.D).partialPivLu().solve(loop.C);
+  }
+  // A held command's line holds one value a tick (B·1, C's first row; D = 0), else four.
+  const Eigen::MatrixXd b = loop.held_command ? Eigen::MatrixXd(loop.B * Eigen::Vector4d::Ones()) : loop.B;
+  const Eigen::MatrixXd c = loop.held_command ? Eigen::MatrixXd(loop.C.row(0)) : loop.C;
+  const Eigen::MatrixXd d = loop.held_command ? Eigen::MatrixXd::Zero(1, 1) : loop.D;
+  const auto n = loop.A.rows(), p = b.cols();
+  const Eigen::Index k = delay_ticks;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n + p * k, n + p * k);
+  const Eigen::Index last = n + p * (k - 1);  // o_{k−d}, what the plant sees
+  m.topLeftCorner(n, n) = loop.A;
+  m.block(0, last, n, p) = b;
+  m.block(n, 0, p, n) = c;
+  m.block(n, last, p, p) += d;
+  for (Eigen::Index i = 1; i < k; ++i) m.block(n + p * i, n + p * (i - 1), p, p) = Eigen::MatrixXd::Identity(p, p);
+  return m;
 }
 
 }  // namespace rths

@@ -66,6 +66,22 @@ Eigen::VectorXcd eigenvalues_of(const Eigen::MatrixXd& m) {
   return es.eigenvalues();
 }
 
+/// m without the rows and columns of the loop's constants (LinearisedLoop::constant_states): its
+/// other eigenvalues are m's, since each constant's row is e_j.
+Eigen::MatrixXd without_constants(const Eigen::MatrixXd& m, const std::vector<int>& constants) {
+  if (constants.empty()) return m;
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index j = 0; j < m.rows(); ++j) {
+    if (std::find(constants.begin(), constants.end(), static_cast<int>(j)) == constants.end()) kept.push_back(j);
+  }
+  const auto n = static_cast<Eigen::Index>(kept.size());
+  Eigen::MatrixXd out(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < n; ++k) out(i, k) = m(kept[static_cast<std::size_t>(i)], kept[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
 /// ρ, the dominant mode and the least-damped mode of the closed map's eigenvalues.
 void modes(const Eigen::VectorXcd& eig, double dt, StabilityMargins& m) {
   double rho = 0.0, least_zeta = std::numeric_limits<double>::infinity();
@@ -123,11 +139,15 @@ class FrequencyResponse {
  public:
   explicit FrequencyResponse(const LinearisedLoop& loop) : held_(loop.held_command) {
     // States that nothing reads (a zero column of A and of C: a discrete controller's outputs,
-    // overwritten before use) are left out: G does not depend on them, and their repeated zero
-    // eigenvalue would make the modal form ill-conditioned.
+    // overwritten before use) and the loop's constants (no input reaches them) are left out: G
+    // does not depend on them, and their repeated eigenvalues would make the modal form
+    // ill-conditioned.
     std::vector<Eigen::Index> kept;
     for (Eigen::Index j = 0; j < loop.A.cols(); ++j) {
-      if (loop.A.col(j).cwiseAbs().maxCoeff() > 0.0 || loop.C.col(j).cwiseAbs().maxCoeff() > 0.0) kept.push_back(j);
+      const bool constant = std::find(loop.constant_states.begin(), loop.constant_states.end(), static_cast<int>(j)) !=
+                            loop.constant_states.end();
+      const bool read = loop.A.col(j).cwiseAbs().maxCoeff() > 0.0 || loop.C.col(j).cwiseAbs().maxCoeff() > 0.0;
+      if (read && !constant) kept.push_back(j);
     }
     const auto n = static_cast<Eigen::Index>(kept.size());
     Eigen::MatrixXd a0(n, n), b0(n, loop.B.cols()), c0(loop.C.rows(), n);
@@ -234,8 +254,9 @@ class FrequencyResponse {
   Eigen::Vector4cd eigenvector_;   // the last dominant eigenvector (4 stage commands)
 };
 
-/// The smallest delay (ticks) at which a mode reaches the unit circle: over the frequencies θ
-/// where |μ(θ)| = 1, the delay arg(μ)/θ (arg in [0, 2π)). θ's grid: log-spaced over (0, π]
+/// The smallest delay (ticks) added to the plant's own at which a mode reaches the unit circle:
+/// over the frequencies θ where |μ(θ)| = 1, the total delay (arg(μ) + 2πm)/θ (arg in [0, 2π))
+/// less the plant's own. θ's grid: log-spaced over (0, π]
 /// plus each open-loop pole's angle and its neighbours at ±(1 − |λ|)/2, ±(1 − |λ|),
 /// ±2(1 − |λ|); each crossing refined by regula falsi (Illinois) to 1e-12 relative in θ.
 void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, StabilityMargins& m) {
@@ -286,7 +307,11 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
     }
     double phase = std::arg(response.dominant(theta));
     if (phase < 0.0) phase += 2.0 * kPi;
-    const double ticks = phase / theta;
+    // Total delays (phase + 2πm)/θ put a root on the circle; the plant's own d0 ticks are in the
+    // loop already, so the margin is the smallest of them minus d0 that is >= 0.
+    const double own = loop.delay_ticks;
+    const double turns = std::max(0.0, std::ceil((own * theta - phase) / (2.0 * kPi)));
+    const double ticks = (phase + 2.0 * kPi * turns) / theta - own;
     if (ticks < best && ticks <= max_ticks) {
       best = ticks;
       best_theta = theta;
@@ -305,7 +330,7 @@ StabilityMargins stability_margins(const LinearisedLoop& loop, const StabilityOp
     m.dominant_frequency_Hz = m.least_damped_frequency_Hz = m.least_damped_damping_ratio = kNaN;
     return m;
   }
-  modes(eigenvalues_of(loop.closed), loop.dt_s, m);
+  modes(eigenvalues_of(without_constants(loop.closed, loop.constant_states)), loop.dt_s, m);
   if (options.delay_margin) {
     if (m.stability_margin_per_s <= 0.0) {
       m.delay_margin_ms = 0.0;
@@ -316,19 +341,22 @@ StabilityMargins stability_margins(const LinearisedLoop& loop, const StabilityOp
   return m;
 }
 
+void record_stability_margins(const StructureCase& structure, double dt_s, const PlantParameters& plant,
+                              const Controller& controller, Fidelity fidelity, RunRecord& run) noexcept {
+  try {
+    LinearisationOptions o;
+    o.fidelity = fidelity;
+    const auto m = stability_margins(linearise_loop(structure, dt_s, plant, controller, o));
+    run.stability_margin_per_s = m.stability_margin_per_s;
+    run.delay_margin_ms = m.delay_margin_ms;
+  } catch (...) {  // the analysis is a by-product of the run: its failure is NaN margins
+    run.stability_margin_per_s = run.delay_margin_ms = kNaN;
+  }
+}
+
 double spectral_radius_with_delay(const LinearisedLoop& loop, int delay_ticks) {
-  if (delay_ticks <= 0) return eigenvalues_of(loop.closed).cwiseAbs().maxCoeff();
-  // z = [s; o_{k−1}; …; o_{k−d}]: the plant sees c_k = o_{k−d}, o_k = C s_k + D c_k.
-  const auto n = loop.A.rows();
-  const Eigen::Index d = delay_ticks, p = 4;
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + p * d, n + p * d);
-  const Eigen::Index last = n + p * (d - 1);
-  M.topLeftCorner(n, n) = loop.A;
-  M.block(0, last, n, p) = loop.B;
-  M.block(n, 0, p, n) = loop.C;
-  M.block(n, last, p, p) += loop.D;
-  for (Eigen::Index i = 1; i < d; ++i) M.block(n + p * i, n + p * (i - 1), p, p) = Eigen::MatrixXd::Identity(p, p);
-  return eigenvalues_of(M).cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd m = closed_with_delay(loop, loop.delay_ticks + delay_ticks);
+  return eigenvalues_of(without_constants(m, loop.constant_states)).cwiseAbs().maxCoeff();
 }
 
 }  // namespace rths

@@ -1,3 +1,4 @@
+#include "rths/stability/stability_table.hpp"
 #include "rths/stats/summary.hpp"
 
 #include <array>
@@ -126,6 +127,37 @@ Table outcomes_table(const ResultsFile& r) {
   return t;
 }
 
+/// Per controller and case, the linearised loop's margins of each plant (the same for every
+/// motion: the first motion whose run of the plant is done gives them); none for a file without
+/// stability margins (format version < 4).
+std::vector<Table> stability_tables(const ResultsFile& r) {
+  std::vector<StabilityGroup> groups;
+  bool any = false;
+  for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
+    for (std::size_t k = 0; k < r.cases.size(); ++k) {
+      StabilityGroup g{r.controllers[ci], r.cases[k], {}, {}};
+      for (std::size_t i = 0; i < r.num_samples; ++i) {
+        for (std::size_t m = 0; m < r.motions.size(); ++m) {
+          const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+          if (comb.status[i] == kPendingStatus) continue;
+          g.stability_margin_per_s.push_back(comb.stability_margin_per_s[i]);
+          g.delay_margin_ms.push_back(comb.delay_margin_ms[i]);
+          any = any || !std::isnan(comb.stability_margin_per_s[i]);
+          break;
+        }
+      }
+      groups.push_back(std::move(g));
+    }
+  }
+  if (!any) return {};
+  return {stability_table(groups,
+                          "Stability of the linearised loop per controller and case, " + provenance(r) +
+                              ": plants whose loop is unstable (stability_margin <= 0) with the exact Clopper-Pearson 95 "
+                              "% interval of that probability; medians of stability_margin (1/s) and delay_margin_ms "
+                              "(ms) (docs/model.md section 13)",
+                          "tab:" + r.study_name + "-stability", !r.complete)};
+}
+
 /// One row per controller, case, motion and criterion: n, not ok and summary_statistics().
 Table statistics_table(const ResultsFile& r, StatisticsRule rule) {
   const std::size_t n = r.num_samples;
@@ -241,6 +273,7 @@ std::vector<Table> summary_tables(const ResultsFile& r, TableFormat format, Stat
   }
   out.push_back(std::move(statistics));
   out.push_back(outcomes_table(r));
+  for (auto& t : stability_tables(r)) out.push_back(std::move(t));
   return out;
 }
 
@@ -278,9 +311,14 @@ std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Thr
                                       "Clopper-Pearson 95 % interval; runs that did not finish (diverged, error) count "
                                       "as above; {}",
                                       q.name(), th.value, q.unit(), provenance(r))
-                        : fmt::format("Shortfall of {} < {}: share of runs below the threshold with its exact "
-                                      "Clopper-Pearson 95 % interval; runs that stopped early have margins below -1; {}",
-                                      q.name(), th.value, provenance(r));
+                        : fmt::format("Shortfall of {} < {} {}: share of runs below the threshold with its exact "
+                                      "Clopper-Pearson 95 % interval; {}{}",
+                                      q.name(), th.value, q.unit(),
+                                      q.kind == RunQuantity::Kind::kStabilityMargin || q.kind == RunQuantity::Kind::kDelayMargin
+                                          ? "the margin of the plant's linearised loop, NaN counted as below (docs/model.md "
+                                            "section 13); "
+                                          : "runs that stopped early have margins below -1; ",
+                                      provenance(r));
     t.label = fmt::format("tab:{}-exceedance-{}", r.study_name, q.name());
     t.headers = {"controller", "case", "motion", criterion ? "J" : "quantity", "threshold", "n", beyond,
                  "share " + beyond, "CI95 low", "CI95 high"};

@@ -309,9 +309,13 @@ def test_a_python_controller_runs_one_update_per_tick_and_its_command_is_held(qu
     c = FollowTarget(1.0)
     r = rths.simulate(controller=c, motion=quake, history=True)
     assert r.status == "ok" and r.controller == "FollowTarget"
-    assert c.calls == r.ticks
+    # One update a tick, then those of the stability analysis (docs/model.md section 13), after the run.
+    assert c.calls > r.ticks
     # The command the loop applied at each tick is the one update returned for it.
-    np.testing.assert_array_equal(r.history["y_gc_m"], np.array(c.commands))
+    np.testing.assert_array_equal(r.history["y_gc_m"], np.array(c.commands[:r.ticks]))
+    # Its margins, by differences through the Python law: the command x_d without feedback leaves
+    # the loop slowly unstable (the record is too short for it to reach the force limit).
+    assert -1.0 < r.stability_margin < 0 and r.delay_margin_ms == 0
     assert math.isfinite(r.criteria["J4"])
     # evaluate with the object: one run at a time, rows equal simulate.
     X = np.array([[3.3], [2.0]])

@@ -72,6 +72,8 @@ struct ResultsFile {
     std::vector<double> force_margin;    ///< RunRecord::force_margin; NaN in files before version 3
     std::vector<double> peak_command_m;
     std::vector<double> command_margin;
+    std::vector<double> stability_margin_per_s;  ///< RunRecord::stability_margin_per_s; NaN in files before version 4
+    std::vector<double> delay_margin_ms;         ///< RunRecord::delay_margin_ms; NaN in files before version 4
     std::vector<std::string> message;
   };
   std::vector<Combination> combinations;  ///< index (controller · K + case) · M + motion

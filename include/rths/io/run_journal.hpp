@@ -1,15 +1,17 @@
 // The append-only journal of completed runs that makes campaigns resumable. While a study
 // runs, each batch of results is appended and flushed to disk (fdatasync) before it counts as
 // committed; after a kill, the next start reads every whole record back and drops a torn tail.
-// Header: magic "RTHSJNL5" (runs numbered combination-major, run_index.hpp), study hash (16 hex
+// Header: magic "RTHSJNL6" (runs numbered combination-major, run_index.hpp), study hash (16 hex
 // digits), run count u64, numerics version u32 (numerics_version.hpp), then the study file's
 // path and text (u32 length + bytes each) and a CRC-32 of the header, so that `rths summary`,
 // `export` and `report` can read the results of a study that is still running or was
 // interrupted without its study file. Older journals are still read: version 2 (no path and
-// text), 3 (records without margins) and 4 (no numerics version: numerics version 1); a run
+// text), 3 (records without margins), 4 (no numerics version: numerics version 1) and 5 (records
+// without the stability margins, read as NaN); a run
 // resumes only from a journal of this build's numerics version, appending in its layout. Record layout (little-endian): run index u64, status u8, force flag
 // u8, message length u16, stop time f64, peak force f64, J1..J9 f64, force margin f64, peak
-// command f64, command margin f64 (version 4), message bytes, CRC-32 of all of it u32.
+// command f64, command margin f64 (version 4), stability margin f64, delay margin f64 (version 6),
+// message bytes, CRC-32 of all of it u32.
 #pragma once
 
 #include <cstdint>

@@ -15,11 +15,13 @@ struct RunQuantity {
     kCriterion,      ///< J1..J9 (`criterion`): higher is worse
     kForceMargin,    ///< force_margin: lower is worse
     kCommandMargin,  ///< command_margin: lower is worse
+    kStabilityMargin,  ///< stability_margin (1/s, docs/model.md §13): lower is worse
+    kDelayMargin,      ///< delay_margin_ms (ms): lower is worse
   };
   Kind kind = Kind::kCriterion;
   int criterion = 0;  ///< kCriterion: 0 = J1
 
-  /// "J4", "force_margin", "command_margin".
+  /// "J4", "force_margin", "command_margin", "stability_margin", "delay_margin_ms".
   std::string name() const;
   /// "%", "ms", "1".
   std::string unit() const;
@@ -30,9 +32,10 @@ struct RunQuantity {
   friend bool operator==(const RunQuantity&, const RunQuantity&) = default;
 };
 
-/// "J4" (any criterion, any case), "force_margin", "command_margin"; nullopt otherwise.
+/// "J4" (any criterion, any case), "force_margin", "command_margin", "stability_margin",
+/// "delay_margin_ms"; nullopt otherwise.
 std::optional<RunQuantity> parse_run_quantity(std::string_view name);
-/// "J1 ... J9, force_margin or command_margin", for messages.
+/// "J1 ... J9, force_margin, command_margin, stability_margin or delay_margin_ms", for messages.
 std::string run_quantity_names_text();
 
 }  // namespace rths

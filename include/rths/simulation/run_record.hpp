@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,6 +48,13 @@ struct RunRecord {
   /// g_command = 1 − max|y_gc|/kCommandRange_m, graded as graded_margin says.
   double command_margin = 0.0;
   Criteria criteria;            ///< J1–J9; NaN unless status is kOk or kForceLimit
+  /// The linearised loop's stability margin −ln(ρ)/dt of this plant, controller and case
+  /// (docs/model.md §13), 1/s: ≤ 0 unstable. For every run whatever its status; NaN where the
+  /// analysis failed (the controller threw, no rest state) and in files written before it.
+  double stability_margin_per_s = std::numeric_limits<double>::quiet_NaN();
+  /// The smallest added command delay that destabilises the linearised loop, ms (0: unstable
+  /// already; +inf: none up to 1000 ms); NaN as stability_margin_per_s.
+  double delay_margin_ms = std::numeric_limits<double>::quiet_NaN();
 
   bool finished() const { return status == RunStatus::kOk || status == RunStatus::kForceLimit; }
 };

@@ -44,19 +44,26 @@ struct LinearisationOptions {
 /// The linear loop opened at the plant's command input: with s the state and c the commands the
 /// plant sees at the four RK4 stages of the step, o the controller's commands at those stages,
 ///   s_{k+1} = A s_k + B c_k,   o_k = C s_k + D c_k,
-/// and the closed loop (c = o, no added delay) s_{k+1} = closed s_k, closed = A + B (I − D)⁻¹ C.
+/// and the closed loop s_{k+1} = closed s_k: without command delay closed = A + B (I − D)⁻¹ C;
+/// with the plant's command delay of d ticks (c_k = o_{k−d}) the state gains the delay line's
+/// values (closed_with_delay).
 /// State vector: the structure's 6 (x1..x3, their velocities; m, m/s), the plant's 5 (q, q', f,
 /// x, x'), the controller's continuous states, its discrete states, the delayed force f_fb (N),
 /// and with the Simulink fidelity a2·x of the previous tick (N/s).
 struct LinearisedLoop {
   Eigen::MatrixXd A, B, C, D, closed;
   double dt_s = 0.0;                     ///< the map's step, s
+  int delay_ticks = 0;                   ///< the plant's own command delay, whole ticks (in `closed`)
   std::vector<std::string> state_names;  ///< one per state, e.g. "x1", "plant.f", "controller.xd[3]"
   Eigen::VectorXd rest_state;            ///< the state the map is about
   bool exact = false;                    ///< built by superposition (a linear law)
   /// States in which the law is not smooth at rest (finite differences only): one-sided columns
   /// that disagree, e.g. SMC's |x̂2| terms. The two-sided column is used.
   std::vector<std::string> non_smooth_states;
+  /// The loop's constants: states whose row of the map is e_j and which no command changes (a
+  /// parameter or a counter a controller keeps in its state). Each is an eigenvalue 1 that
+  /// neither grows nor decays; the margins leave them out.
+  std::vector<int> constant_states;
   /// True when the controller's four stage commands are one held value (a discrete
   /// controller): the delay analysis is then single-input.
   bool held_command = false;
@@ -64,7 +71,12 @@ struct LinearisedLoop {
   int num_states() const { return static_cast<int>(A.rows()); }
 };
 
-/// Linearises the loop of `plant` (its force limit and command delay are not part of the map)
+/// The closed one-tick map with d whole ticks of command delay (c_k = o_{k−d}): the state
+/// [s; o_{k−1}; …; o_{k−d}], each o the four stage commands (one value for a held command).
+Eigen::MatrixXd closed_with_delay(const LinearisedLoop& loop, int delay_ticks);
+
+/// Linearises the loop of `plant` (its force limit is not part of the map; its command delay is,
+/// in `closed`)
 /// under `controller` on `structure` at loop step dt_s. Throws InputError for an invalid plant
 /// or options, and ControllerError-like std::runtime_error naming the controller when its code
 /// throws or no rest state is found.

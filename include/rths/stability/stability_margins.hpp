@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "rths/simulation/run_record.hpp"
 #include "rths/stability/linearised_loop.hpp"
 
 namespace rths {
@@ -30,7 +31,8 @@ struct StabilityMargins {
   double least_damped_frequency_Hz = 0.0;
   double least_damped_damping_ratio = 0.0;
   /// The smallest pure delay added to the command (between the controller and the D/A
-  /// converter) at which the linearised loop has a mode on the unit circle, ms: 0 for a loop
+  /// converter), beyond the plant's own command_delay_ms, at which the linearised loop has a mode
+  /// on the unit circle, ms: 0 for a loop
   /// already unstable, +inf when no delay up to PlantParameters::kMaxCommandDelay_ms does; NaN
   /// when not computed. Found where an eigenvalue of the open loop's frequency response G(e^jθ)
   /// has modulus 1, as arg(μ)/θ ticks, to 1e-9 tick in θ's refinement.
@@ -43,8 +45,15 @@ struct StabilityMargins {
 /// stability_margin_per_s = −inf and the other values NaN.
 StabilityMargins stability_margins(const LinearisedLoop& loop, const StabilityOptions& options = {});
 
-/// The spectral radius of the closed loop with `delay_ticks` whole ticks of command delay (the
-/// augmented map with the delay line's states), for checking delay_margin_ms exactly.
+/// The margins of a run's plant, controller and case into `run` (stability_margin_per_s,
+/// delay_margin_ms), as simulate() and simulate_batch() record them; NaN where the analysis
+/// fails (the controller throws, no rest state, an invalid plant). Never throws.
+void record_stability_margins(const StructureCase& structure, double dt_s, const PlantParameters& plant,
+                              const Controller& controller, Fidelity fidelity, RunRecord& run) noexcept;
+
+/// The spectral radius of the closed loop with `delay_ticks` whole ticks of command delay added to
+/// the plant's own (the map with the delay line's states, closed_with_delay), for checking
+/// delay_margin_ms exactly.
 double spectral_radius_with_delay(const LinearisedLoop& loop, int delay_ticks);
 
 }  // namespace rths
