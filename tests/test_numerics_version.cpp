@@ -375,9 +375,14 @@ TEST_CASE("tuning and reliability journals of another numerics version are not r
     };
     CHECK_THROWS_WITH(run_reliability(study, o), Contains("stop here"));
     const auto j = dir.path() / "rel.h5.journal";
-    rewrite_numerics_field(j, "RTHSREL2", 40);
+    const std::string bytes = rewrite_numerics_field(j, "RTHSREL3", 40);
     o.progress = {};
     CHECK_THROWS_WITH(run_reliability(study, o), names_both(kOther) && Contains("rel.h5.journal"));
+    // A journal of the layout before (other limit states and streams) is refused, not replayed.
+    std::string older = bytes;
+    older[7] = '2';
+    spit(j, older);
+    CHECK_THROWS_WITH(run_reliability(study, o), Contains("older rths") && Contains("--overwrite"));
     CHECK_FALSE(std::filesystem::exists(o.output));
     o.overwrite = true;
     const ReliabilityFile f = run_reliability(study, o);

@@ -1,3 +1,4 @@
+#include "rths/error.hpp"
 #include "rths/reliability/design_point.hpp"
 
 #include <cmath>
@@ -29,6 +30,7 @@ bool DesignPointOptions::IsValid(std::string* why) const {
 }
 
 DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InputError("the design point (FORM): " + why);
   const std::size_t d = model.dimension();
   DesignPointResult r;
   std::vector<double> u(d, 0.0), points((d + 1) * d), g(d + 1);

@@ -1,3 +1,4 @@
+#include "rths/error.hpp"
 #include "rths/reliability/monte_carlo.hpp"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <vector>
 
 #include "rths/reliability/standard_normal.hpp"
+#include "rths/stats/counter_random.hpp"
 #include "rths/stats/statistics.hpp"
 
 namespace rths {
@@ -16,14 +18,16 @@ bool MonteCarloOptions::IsValid(std::string* why) const {
     return false;
   }
   if (batch == 0) {
-    if (why) *why = "batch = 0";
+    if (why) *why = "batch = 0: expected at least 1";
     return false;
   }
   return true;
 }
 
 MonteCarloResult monte_carlo(LimitStateModel& model, const MonteCarloOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InputError("Monte Carlo: " + why);
   const std::size_t d = model.dimension();
+  const std::uint64_t key = stream_key(options.seed, "monte-carlo:points");
   MonteCarloResult r;
   std::vector<double> u, g;
   for (std::uint64_t first = 0; first < options.samples; first += options.batch) {
@@ -31,7 +35,7 @@ MonteCarloResult monte_carlo(LimitStateModel& model, const MonteCarloOptions& op
     u.resize(n * d);
     g.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = 0; k < d; ++k) u[i * d + k] = counter_normal(options.seed, first + i, k);
+      for (std::size_t k = 0; k < d; ++k) u[i * d + k] = counter_normal(key, first + i, k);
     }
     model.evaluate(u, g);
     for (double v : g) r.failures += !(v > 0.0);  // NaN counts as a failure

@@ -30,7 +30,11 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '2'};
+/// Version 3: the limit states grade the approach to instability (failure_event.hpp) and every
+/// estimator's purpose draws from its own stream: the values of a version 1 or 2 journal belong
+/// to other points and other limit states, and are refused.
+constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '3'};
+constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '2'};
 /// Version 1: no numerics version in the header (numerics version 1).
 constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '1'};
 constexpr std::size_t kIdentityBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
@@ -53,15 +57,19 @@ class ValueJournal {
     std::error_code ec;
     if (std::filesystem::exists(path, ec) && !overwrite) {
       const std::string data = journal::read_all(path);
-      const bool v1 = data.compare(0, 8, kMagicVersion1, 8) == 0;
-      const std::size_t header_bytes = kIdentityBytes + (v1 ? 0 : kNumericsBytes);
+      if (data.compare(0, 8, kMagicVersion1, 8) == 0 || data.compare(0, 8, kMagicVersion2, 8) == 0) {
+        throw InputError("reliability journal '" + path.string() + "' was written by an older rths whose limit states "
+                         "and random streams differ (journal version " + data.substr(7, 1) + "); its values cannot be "
+                         "resumed: use --overwrite to estimate again");
+      }
+      const std::size_t header_bytes = kIdentityBytes + kNumericsBytes;
       if (data.size() >= header_bytes) {
-        if (data.compare(0, kIdentityBytes, head_of(v1 ? kMagicVersion1 : kMagic)) != 0) {
+        if (data.compare(0, kIdentityBytes, head_of(kMagic)) != 0) {
           throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
                            "use --overwrite to discard it");
         }
         const char* numerics_at = data.data() + kIdentityBytes;
-        require_numerics_version(v1 ? kUnrecordedNumericsVersion : get<std::uint32_t>(numerics_at), "",
+        require_numerics_version(get<std::uint32_t>(numerics_at), "",
                                  "reliability journal '" + path.string() + "'",
                                  "its values cannot be resumed with new ones; use --overwrite to estimate again");
         std::size_t pos = header_bytes;

@@ -6,14 +6,17 @@
 #include <numeric>
 
 #include "rths/reliability/standard_normal.hpp"
+#include "rths/error.hpp"
 #include "rths/stats/counter_random.hpp"
 
 namespace rths {
 namespace {
 
-/// Counter streams: level 0's points; a chain's proposal normals; its component acceptance
-/// uniforms. The level, chain and step make the counter's first word, the component its second.
-constexpr std::uint64_t kPurposeStart = 0, kPurposeProposal = 1, kPurposeAccept = 2;
+/// Counter streams, each keyed by stream_key(seed, purpose): level 0's points; a chain's proposal
+/// normals; its component acceptance uniforms. The level, chain and step make the counter's first
+/// word, the component its second.
+constexpr std::string_view kPurposeStart = "subset:start", kPurposeProposal = "subset:proposal",
+                           kPurposeAccept = "subset:accept";
 
 std::uint64_t counter(std::uint64_t level, std::uint64_t chain, std::uint64_t step) {
   return (level << 48) ^ (chain << 20) ^ step;
@@ -62,6 +65,10 @@ bool SubsetOptions::IsValid(std::string* why) const {
 }
 
 SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("subset simulation: " + why);
+  const std::uint64_t start_key = stream_key(o.seed, kPurposeStart), proposal_key = stream_key(o.seed, kPurposeProposal),
+                      accept_key = stream_key(o.seed, kPurposeAccept);
   const std::size_t d = model.dimension();
   const std::size_t n = o.samples_per_level;
   const auto chains = static_cast<std::size_t>(std::llround(static_cast<double>(n) * o.conditional_probability));
@@ -72,7 +79,7 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
   level.u.resize(n * d);
   level.g.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < d; ++k) level.u[i * d + k] = counter_normal(o.seed, counter(0, i, kPurposeStart), k);
+    for (std::size_t k = 0; k < d; ++k) level.u[i * d + k] = counter_normal(start_key, counter(0, i, 0), k);
   }
   model.evaluate(level.u, level.g);
   r.runs += n;
@@ -132,8 +139,8 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
         const double* from = &next.u[(c * length + step - 1) * d];
         for (std::size_t k = 0; k < d; ++k) {
           const std::uint64_t at = counter(j + 1, c, step);
-          const double xi = from[k] + o.proposal_std * counter_normal(o.seed + kPurposeProposal, at, k);
-          const double accept = counter_uniform(o.seed + kPurposeAccept, at, k);
+          const double xi = from[k] + o.proposal_std * counter_normal(proposal_key, at, k);
+          const double accept = counter_uniform(accept_key, at, k);
           candidates[c * d + k] = std::log(accept) < log_phi_ratio(xi, from[k]) ? xi : from[k];
         }
       }

@@ -1,3 +1,4 @@
+#include "rths/error.hpp"
 #include "rths/reliability/worst_case.hpp"
 
 #include <cmath>
@@ -66,6 +67,7 @@ bool WorstCaseOptions::IsValid(std::string* why) const {
 }
 
 WorstCaseResult worst_case(LimitStateModel& model, const WorstCaseOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InputError("the worst case: " + why);
   const std::size_t d = model.dimension();
   Search s(model);
   s.limit = static_cast<std::uint64_t>(std::llround(options.global_share * options.budget));

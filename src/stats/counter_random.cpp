@@ -23,4 +23,8 @@ std::uint64_t stable_hash(std::string_view text) {
   return h;
 }
 
+std::uint64_t stream_key(std::uint64_t seed, std::string_view purpose) {
+  return counter_bits(seed, stable_hash(purpose), 0);
+}
+
 }  // namespace rths

@@ -15,16 +15,29 @@ double or_minus_one(double v) { return std::isnan(v) ? -1.0 : v; }
 
 }  // namespace
 
+double stability_grade(const RunRecord& run) {
+  const double sigma = run.stability_margin_per_s;
+  if (std::isnan(sigma)) return std::numeric_limits<double>::quiet_NaN();
+  if (sigma <= 0.0) return sigma;
+  return run.delay_margin_ms / kStabilityGradeDelay_ms;  // NaN when it was not computed
+}
+
 std::string FailureEvent::text() const {
   if (kind == Kind::kNotOk) return "not-ok";
+  if (kind == Kind::kUnstable) return "unstable";
   return fmt::format("{} {} {}", quantity.name(), quantity.higher_is_worse() ? ">" : "<", value);
 }
 
 double FailureEvent::margin(const RunRecord& run) const {
   if (kind == Kind::kNotOk) {
     const double g = or_minus_one(run.force_margin);
-    return run.status == RunStatus::kOk ? g : std::min(g, 0.0);
+    if (run.status != RunStatus::kOk) return std::min(g, 0.0);
+    // An ok run: also how far its loop is from instability, kept > 0 (the run did not fail).
+    const double s = stability_grade(run);
+    if (std::isnan(s)) return g;
+    return std::min(g, s > 0.0 ? s : 1e-3 * std::exp(s));
   }
+  if (kind == Kind::kUnstable) return or_minus_one(stability_grade(run));
   if (quantity.higher_is_worse()) {
     if (!run.finished()) return std::min(or_minus_one(run.force_margin), -1.0);
     return or_minus_one(1.0 - quantity.of(run) / value);
@@ -36,12 +49,16 @@ std::optional<FailureEvent> parse_failure_event(std::string_view text, std::stri
   const std::string_view t = trim_blanks(text);
   FailureEvent e;
   if (t == "not-ok") return e;
+  if (t == "unstable") {
+    e.kind = FailureEvent::Kind::kUnstable;
+    return e;
+  }
   const std::size_t op = t.find_first_of("<>");
   const auto fail = [&](const std::string& what) -> std::optional<FailureEvent> {
     if (why) *why = what;
     return std::nullopt;
   };
-  const std::string expected = "expected \"not-ok\", \"J4 > 20\" (a criterion above a positive value) or "
+  const std::string expected = "expected \"not-ok\", \"unstable\", \"J4 > 20\" (a criterion above a positive value) or "
                                "\"force_margin < 0.1\" (a margin below a value), with one of " + run_quantity_names_text();
   if (op == std::string_view::npos) return fail(expected);
   const auto quantity = parse_run_quantity(trim_blanks(t.substr(0, op)));

@@ -18,4 +18,9 @@ double counter_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
 /// FNV-1a 64-bit hash: stable identifiers for streams (parameter, case and motion names).
 std::uint64_t stable_hash(std::string_view text);
 
+/// The key of one purpose's stream under a seed: counter_bits(seed, stable_hash(purpose), 0).
+/// Streams of different purposes, or of one purpose under different seeds, are independent
+/// (keys seed + 1, seed + 2 were not: seed s's second stream was seed s + 1's first).
+std::uint64_t stream_key(std::uint64_t seed, std::string_view purpose);
+
 }  // namespace rths

@@ -1,6 +1,7 @@
-// A failure event of the study's [reliability] table ("not-ok", "J4 > 20", "force_margin < 0.1")
-// and its margin: continuous in the plant where the run is ok, ≤ 0 exactly when the event
-// happened. A run's limit-state value is the minimum of its events' margins (docs/model.md §9).
+// A failure event of the study's [reliability] table ("not-ok", "unstable", "J4 > 20",
+// "force_margin < 0.1", "delay_margin_ms < 1") and its margin: continuous in the plant where the
+// run is ok, ≤ 0 exactly when the event happened. A run's limit-state value is the minimum of
+// its events' margins (docs/model.md §9, §13).
 #pragma once
 
 #include <optional>
@@ -13,10 +14,23 @@
 
 namespace rths {
 
+/// The delay margin that grades the approach to instability as a margin of 1 (ms): an ok run
+/// whose loop would lose stability with 1 ms more command delay has stability grade 0.1.
+inline constexpr double kStabilityGradeDelay_ms = 10.0;
+
+/// How far a plant's linearised loop is from instability, as a margin (docs/model.md §13):
+/// delay_margin_ms / kStabilityGradeDelay_ms while it is stable (it goes to 0 at the stability
+/// boundary, where the delay margin vanishes), stability_margin (1/s) when it is unstable (≤ 0);
+/// NaN when the run has no stability margins.
+double stability_grade(const RunRecord& run);
+
 struct FailureEvent {
   enum class Kind {
-    kNotOk,      ///< "not-ok": force limit, diverged or error. Margin: the force margin of an ok
-                 ///< run (how far it is from the force limit); min(force_margin, 0) otherwise
+    kNotOk,      ///< "not-ok": force limit, diverged or error. Margin of an ok run: the smaller of
+                 ///< its force margin (how far from the force limit) and its stability grade
+                 ///< (how far from instability; kept above 1e-3·exp(grade) when the linearised
+                 ///< loop is unstable but the run finished ok); min(force_margin, 0) otherwise
+    kUnstable,   ///< "unstable": stability_margin ≤ 0. Margin: the stability grade
     kThreshold,  ///< "J4 > 20": margin 1 − J/20 (J of a run that did not finish: its force
                  ///< margin, ≤ −1); "force_margin < 0.1": margin force_margin − 0.1
   };
@@ -24,7 +38,7 @@ struct FailureEvent {
   RunQuantity quantity;  ///< kThreshold
   double value = 0.0;    ///< kThreshold: > 0 for a criterion
 
-  /// As written: "not-ok", "J4 > 20", "force_margin < 0.1".
+  /// As written: "not-ok", "unstable", "J4 > 20", "force_margin < 0.1".
   std::string text() const;
   /// The event's margin in `run`: > 0 when the event did not happen, ≤ 0 when it did. NaN
   /// values (a margin never recorded) count as −1.
