@@ -4,7 +4,10 @@
 // β of a linear limit state; Monte Carlo's exact interval; the worst case in a box; failure
 // events and their margins.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <set>
 #include <cmath>
+#include <vector>
 #include <functional>
 #include <limits>
 
@@ -15,6 +18,7 @@
 #include "rths/reliability/standard_normal.hpp"
 #include "rths/reliability/subset_simulation.hpp"
 #include "rths/reliability/worst_case.hpp"
+#include "rths/stats/counter_random.hpp"
 
 using namespace rths;
 
@@ -222,4 +226,91 @@ TEST_CASE("failure events parse, and their margins are positive exactly when the
     CHECK_FALSE(parse_failure_event(bad, &why));
     CHECK_FALSE(why.empty());
   }
+}
+
+TEST_CASE("stability events: unstable, stability_margin and delay_margin_ms thresholds, and not-ok graded by stability") {
+  std::string why;
+  const auto unstable = parse_failure_event("unstable", &why);
+  const auto sigma = parse_failure_event("stability_margin < 5", &why);
+  const auto delay = parse_failure_event("delay_margin_ms < 1", &why);
+  const auto not_ok = parse_failure_event("not-ok", &why);
+  REQUIRE(unstable);
+  REQUIRE(sigma);
+  REQUIRE(delay);
+  CHECK(unstable->text() == "unstable");
+  CHECK(sigma->text() == "stability_margin < 5");
+  CHECK(delay->text() == "delay_margin_ms < 1");
+  RunRecord r;
+  r.force_margin = 0.45;
+  r.stability_margin_per_s = 0.7;
+  r.delay_margin_ms = 1.5;
+  CHECK(unstable->margin(r) == Approx(0.15));  // 1.5 ms of a 10 ms grade
+  CHECK(sigma->margin(r) == Approx(-4.3));
+  CHECK(delay->margin(r) == Approx(0.5));
+  CHECK(not_ok->margin(r) == Approx(0.15));  // nearer instability than the force limit
+  r.delay_margin_ms = 8.0;
+  CHECK(not_ok->margin(r) == Approx(0.45));  // nearer the force limit
+  // Unstable: the event happened; an ok run (too short to reach the limit) stays a success for not-ok.
+  r.stability_margin_per_s = -0.5;
+  r.delay_margin_ms = 0.0;
+  CHECK(unstable->margin(r) == Approx(-0.5));
+  CHECK(not_ok->margin(r) > 0.0);
+  CHECK(not_ok->margin(r) < 1e-3);
+  RunRecord deeper = r;
+  deeper.stability_margin_per_s = -3.0;
+  CHECK(not_ok->margin(deeper) < not_ok->margin(r));
+  // Continuous at the boundary from the stable side: the grade goes to 0 with the delay margin.
+  r.stability_margin_per_s = 1e-6;
+  r.delay_margin_ms = 1e-4;
+  CHECK(unstable->margin(r) == Approx(1e-5));
+  // An infinite delay margin: never unstable by delay.
+  r.stability_margin_per_s = 0.7;
+  r.delay_margin_ms = std::numeric_limits<double>::infinity();
+  CHECK(delay->margin(r) > 1e300);
+  CHECK(not_ok->margin(r) == Approx(0.45));
+  // No stability margins (a file before them, a failed analysis): the one NaN rule, −1, for the
+  // events that need them; not-ok falls back to the force margin.
+  RunRecord none;
+  none.force_margin = 0.3;
+  CHECK(unstable->margin(none) == -1.0);
+  CHECK(sigma->margin(none) == -1.0);
+  CHECK(not_ok->margin(none) == Approx(0.3));
+}
+
+TEST_CASE("subset simulation's streams: adjacent seeds share no draws, and bad options are refused by the estimator") {
+  // Seed s's acceptance uniforms were seed s + 1's proposal normals' words (keys seed + 1,
+  // seed + 2): now each purpose's key is stream_key(seed, purpose), distinct over seeds and purposes.
+  std::set<std::uint64_t> keys;
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
+    for (const char* purpose : {"subset:start", "subset:proposal", "subset:accept", "monte-carlo:points"}) {
+      keys.insert(stream_key(seed, purpose));
+    }
+  }
+  CHECK(keys.size() == 8000);
+  // And two adjacent seeds' estimates share no evaluated point.
+  std::vector<std::vector<double>> points(2);
+  for (int k = 0; k < 2; ++k) {
+    AnalyticModel m(2, [&](const double* u) {
+      points[static_cast<std::size_t>(k)].push_back(u[0]);
+      return 2.5 - u[0];
+    });
+    SubsetOptions o;
+    o.samples_per_level = 100;
+    o.seed = 11 + static_cast<std::uint64_t>(k);
+    (void)subset_simulation(m, o);
+  }
+  std::sort(points[1].begin(), points[1].end());
+  std::size_t shared = 0;
+  for (double x : points[0]) shared += std::binary_search(points[1].begin(), points[1].end(), x);
+  CHECK(shared < points[0].size() / 10);  // repeated chain states aside, the draws differ
+  AnalyticModel m = linear(2.0, 2);
+  SubsetOptions bad;
+  bad.conditional_probability = 0.6;
+  CHECK_THROWS_WITH(subset_simulation(m, bad), Catch::Contains("conditional_probability = 0.6"));
+  MonteCarloOptions mc;
+  mc.batch = 0;
+  CHECK_THROWS_WITH(monte_carlo(m, mc), Catch::Contains("batch = 0"));
+  mc = {};
+  mc.samples = 0;
+  CHECK_THROWS_WITH(monte_carlo(m, mc), Catch::Contains("samples = 0"));
 }

@@ -16,6 +16,7 @@
 #include "rths/campaign/campaign.hpp"
 #include "rths/reliability/engine_limit_state.hpp"
 #include "rths/reliability/reliability_study.hpp"
+#include "rths/stability/stability_study.hpp"
 #include "test_util.hpp"
 
 using Catch::Matchers::Contains;
@@ -186,4 +187,49 @@ TEST_CASE("bad [reliability] tables are refused with the key named") {
   refused("failure = [\"not-ok\"]\nbox = \"three sigma\"\n", "key 'reliability.box'");
   refused("failure = [\"not-ok\"]\nbox = [0.1, 0.8]\n", "expected [q, 1 - q]");
   refused("failure = [\"not-ok\"]\nlevels = 3\n", "reliability.levels");
+}
+
+TEST_CASE("subset simulation sees a loss of stability: 'unstable' and 'not-ok' against Monte Carlo", "[stability]") {
+  // The margin-tuned PI-P (kp = 3.419, ki = 197.4) in case 4 loses stability on about 1e-3 of the
+  // benchmark's plants (low k_e and beta2). Subset simulation follows the stability grade there:
+  // 'unstable' against the linear analysis of 20,000 plants, 'not-ok' (12 s of El Centro: the
+  // faster-growing of those plants reach the force limit) against 20,000 simulated runs.
+  const rths::test::TempDir dir;
+  std::string text = rths::test::small_study(dir, 0, 12.0);
+  text.replace(text.find("cases = [1, 3]"), 14, "cases = [4]");
+  const std::string both = "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.SMC]\ntype = \"smc\"\n";
+  text.replace(text.find(both), both.size(), "[controllers.PI-P-tuned]\ntype = \"pi-p\"\nkp = 3.419\nki = 197.4\n");
+  const std::uint64_t n_mc = rths::test::kSanitized ? 2000 : 20000;
+  const std::string subset = "method = \"subset\"\nsamples_per_level = 500\nconditional_probability = 0.1\nmax_levels = 8\n";
+  const auto study_with = [&](const std::string& failure, const std::string& method) {
+    return text + "[reliability]\nfailure = [\"" + failure + "\"]\nseed = 21\n" + method;
+  };
+  // 'unstable' by the linear analysis alone: P(unstable) over 20,000 plants.
+  const auto path = dir.path() / "stab.toml";
+  std::ofstream(path) << study_with("unstable", subset);
+  rths::StabilityStudyOptions so;
+  so.samples = n_mc;
+  so.threads = 2;
+  so.delay_margin = false;
+  const auto linear = rths::run_stability_study(rths::Study::from_file(path), so);
+  std::uint64_t unstable = 0;
+  for (double s : linear.groups.at(0).stability_margin_per_s) unstable += s <= 0.0;
+  const double p_linear = static_cast<double>(unstable) / static_cast<double>(n_mc);
+  const auto by_subset = run(dir, "unstable", study_with("unstable", subset), 2).estimates.at(0);
+  INFO("unstable: subset " << by_subset.probability << " (CoV " << by_subset.cov << ", " << by_subset.runs
+                           << " runs); linear Monte Carlo " << p_linear << " (" << unstable << " of " << n_mc << ")");
+  CHECK(unstable >= (rths::test::kSanitized ? 1u : 10u));
+  CHECK(by_subset.probability > p_linear / 3.0);
+  CHECK(by_subset.probability < p_linear * 3.0);
+  CHECK(by_subset.runs <= 3000);
+  if (rths::test::kSanitized) return;  // the simulated Monte Carlo below takes minutes there
+  // 'not-ok' by simulation.
+  const auto not_ok = run(dir, "notok", study_with("not-ok", subset), 2).estimates.at(0);
+  const auto mc = run(dir, "notok-mc", study_with("not-ok", "method = \"monte-carlo\"\nsamples = 20000\n"), 2).estimates.at(0);
+  INFO("not-ok: subset " << not_ok.probability << " (CoV " << not_ok.cov << ", " << not_ok.runs << " runs); Monte Carlo "
+                         << mc.probability << " [" << mc.ci95_low << ", " << mc.ci95_high << "]");
+  CHECK(mc.probability > 1e-4);
+  CHECK(not_ok.probability > mc.probability / 3.0);
+  CHECK(not_ok.probability < mc.probability * 3.0);
+  CHECK(not_ok.runs <= 3000);
 }
