@@ -249,3 +249,63 @@ TEST_CASE("stability: a plant's own command delay is in its loop, and its delay 
     }
   }
 }
+
+TEST_CASE("stability: the linear prediction against the simulation across a stability boundary", "[stability]") {
+  // The PI-P tuned without a stability constraint (kp = 3.505, ki = 175.5), case 4, El Centro, on
+  // a grid of k_e x beta2 (a3, beta1 nominal) across the line where it loses stability. A plant
+  // with sigma < -1/s reaches the force limit or diverges; a plant with sigma > 0.1/s finishes ok
+  // (a stable loop's sigma is at most the structure's own first-mode decay, about 0.3/s in case 4,
+  // so the issue's 1/s would select none); and where the loop grows, the simulated force
+  // oscillates at the dominant mode's frequency within 5 %.
+  const auto c = pi_p(3.505, 175.5);
+  const auto structure = StructureCase::benchmark(4);
+  const auto scenario = Scenario::make(structure, GroundMotion::benchmark("el-centro"), 0.4);
+  const int n = test::kSanitized ? 4 : 8;
+  int unstable = 0, stable = 0, frequencies = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      PlantParameters plant;
+      plant.specimen_stiffness_N_per_m = 0.95e6 + 0.30e6 * i / (n - 1);
+      plant.beta2_per_s2 = 0.88e5 + 0.24e5 * j / (n - 1);
+      const auto m = stability_margins(linearise_loop(structure, kDt_s, plant, c));
+      SimulationOptions o;
+      o.record_history = m.stability_margin_per_s < -1.0;
+      const auto r = simulate(scenario, plant, c, o);
+      INFO("ke " << plant.specimen_stiffness_N_per_m << ", beta2 " << plant.beta2_per_s2 << ": sigma "
+                 << m.stability_margin_per_s << " 1/s, dominant " << m.dominant_frequency_Hz << " Hz, run "
+                 << to_string(r.status));
+      if (m.stability_margin_per_s > 0.1) {
+        ++stable;
+        CHECK(r.status == RunStatus::kOk);
+      }
+      if (m.stability_margin_per_s < -1.0) {
+        ++unstable;
+        CHECK((r.status == RunStatus::kForceLimit || r.status == RunStatus::kDiverged));
+        // The growing oscillation: upward zero crossings of the force about its mean over the
+        // 0.25 s before it first reaches half the force limit (after that it is clipped).
+        REQUIRE(r.history);
+        const auto& f = r.history->f_m_N;
+        const std::size_t window = 1024;
+        std::size_t end = 0;
+        while (end < f.size() && std::abs(f[end]) < 0.5 * plant.force_limit_N) ++end;
+        REQUIRE(end > window);
+        double mean = 0.0;
+        for (std::size_t k = end - window; k < end; ++k) mean += f[k] / window;
+        std::vector<double> ups;
+        for (std::size_t k = end - window + 1; k < end; ++k) {
+          if (f[k - 1] - mean < 0.0 && f[k] - mean >= 0.0) {
+            const double frac = (mean - f[k - 1]) / (f[k] - f[k - 1]);
+            ups.push_back((static_cast<double>(k - 1) + frac) * kDt_s);
+          }
+        }
+        REQUIRE(ups.size() >= 4);
+        const double hz = static_cast<double>(ups.size() - 1) / (ups.back() - ups.front());
+        CHECK(hz == Approx(m.dominant_frequency_Hz).epsilon(0.05));
+        ++frequencies;
+      }
+    }
+  }
+  CHECK(unstable >= 2);
+  CHECK(stable >= 10);
+  CHECK(frequencies == unstable);
+}
