@@ -1,6 +1,8 @@
 // The rths executable, run as a user would: output formats, help, and bad input.
 #include <catch2/catch.hpp>
 #include <array>
+#include <cstring>
+#include <filesystem>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +12,9 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "campaign_fixture.hpp"
+#include "rths/campaign/campaign.hpp"
+#include "rths/stability/stability_study.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -198,4 +203,46 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
     }
     CHECK(line == lines[i + 1]);  // the same values, to the bit
   }
+}
+
+TEST_CASE("rths stability: a stability file, its JSON rows with exactly the documented keys, the same for any thread count") {
+  const rths::test::TempDir dir;
+  const auto study = (dir.path() / "s.toml").string();
+  std::ofstream(study) << "name = \"stab\"\nseed = 4\nsamples = 2\ncases = [1, 4]\nmotions = [\"el-centro\"]\n"
+                          "output = \"" + (dir.path() / "s.h5").string() + "\"\n"
+                          "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.tuned]\ntype = \"pi-p\"\nkp = 3.505\nki = 175.5\n";
+  const auto one = (dir.path() / "one.h5").string(), two = (dir.path() / "two.h5").string();
+  REQUIRE(run("stability " + study + " --samples 400 --threads 1 --progress none --output " + one).exit_code == 0);
+  REQUIRE(run("stability " + study + " --samples 400 --threads 2 --progress none --output " + two).exit_code == 0);
+  const auto a = rths::StabilityFile::read(one), b = rths::StabilityFile::read(two);
+  REQUIRE(a.groups.size() == 4);
+  CHECK(a.parameter_values == b.parameter_values);
+  for (std::size_t g = 0; g < a.groups.size(); ++g) {
+    CHECK(std::memcmp(a.groups[g].stability_margin_per_s.data(), b.groups[g].stability_margin_per_s.data(), 400 * 8) == 0);
+    CHECK(std::memcmp(a.groups[g].delay_margin_ms.data(), b.groups[g].delay_margin_ms.data(), 400 * 8) == 0);
+  }
+  // Plant i is the study's own Monte Carlo sample i + 1 (after the nominal), for the same seed.
+  const rths::Campaign campaign(rths::Study::from_file(study));
+  CHECK(campaign.plant(1).specimen_stiffness_N_per_m == a.parameter_values[0 * 4 + 3]);
+  CHECK(campaign.plant(2).a3_per_s == a.parameter_values[1 * 4 + 0]);
+  const auto json = run("summary " + one + " --format json");
+  REQUIRE(json.exit_code == 0);
+  const auto tables = nlohmann::ordered_json::parse(json.text);  // keys in the file's order
+  const auto& rows = tables.at(0).at("rows");
+  REQUIRE(rows.size() == 4);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : rows[0].items()) keys.push_back(k);
+  CHECK(keys == std::vector<std::string>{"controller", "case", "plants", "unstable", "P unstable", "CI95 low", "CI95 high",
+                                         "median stability_margin", "median delay_margin_ms"});
+  CHECK(rows[0].at("plants") == 400);
+  CHECK(rows[0].at("unstable") == 0);  // the benchmark's gains: none of 400
+  for (const char* format : {"text", "markdown", "latex"}) CHECK(run("summary " + one + " --format " + format).exit_code == 0);
+  // Bad input: the option and the range named, nothing written.
+  const auto bad = run("stability " + study + " --samples 0 --output " + (dir.path() / "bad.h5").string());
+  CHECK(bad.exit_code != 0);
+  CHECK_THAT(bad.text, Catch::Contains("--samples"));
+  CHECK_FALSE(std::filesystem::exists(dir.path() / "bad.h5"));
+  const auto report = run("report " + one + " --out " + (dir.path() / "rep").string());
+  CHECK(report.exit_code == 2);
+  CHECK_THAT(report.text, Catch::Contains("is a stability file"));
 }

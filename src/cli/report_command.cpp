@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "report_html.hpp"
+#include "rths/stability/stability_study.hpp"
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
@@ -182,6 +183,10 @@ int run_report(const ReportArgs& a) {
   if (std::filesystem::exists(a.results, ec) && TuneFile::is_tune_file(a.results)) return run_tune_report(a);
   if (std::filesystem::exists(a.results, ec) && ReliabilityFile::is_reliability_file(a.results)) {
     return run_reliability_report(a);
+  }
+  if (std::filesystem::exists(a.results, ec) && StabilityFile::is_stability_file(a.results)) {
+    throw InputError("'" + a.results + "' is a stability file: rths report does not draw its figures yet; `rths summary " +
+                     a.results + " --format markdown` (or latex, json) prints its tables");
   }
   const ResultsFile r = read_results_so_far(a.results);
   const std::filesystem::path out(a.out);
