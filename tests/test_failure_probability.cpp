@@ -15,6 +15,7 @@
 #include "rths/reliability/design_point.hpp"
 #include "rths/study/failure_event.hpp"
 #include "rths/reliability/monte_carlo.hpp"
+#include "rths/reliability/reliability_study.hpp"
 #include "rths/reliability/standard_normal.hpp"
 #include "rths/reliability/subset_simulation.hpp"
 #include "rths/reliability/worst_case.hpp"
@@ -313,4 +314,35 @@ TEST_CASE("subset simulation's streams: adjacent seeds share no draws, and bad o
   mc = {};
   mc.samples = 0;
   CHECK_THROWS_WITH(monte_carlo(m, mc), Catch::Contains("samples = 0"));
+}
+
+TEST_CASE("replicates: their mean and its CoV, their spread, and a warning when they disagree or one found nothing") {
+  ReliabilityEstimate agree;
+  agree.replicate_probability = {1.0e-3, 1.1e-3, 0.9e-3};
+  agree.replicate_cov = {0.3, 0.3, 0.3};
+  combine_replicates(agree);
+  CHECK(agree.probability == Approx(1.0e-3));
+  // Var of the mean: sum of (0.3 p_i)^2 over 9.
+  CHECK(agree.cov == Approx(std::sqrt(0.09 * (1e-6 + 1.21e-6 + 0.81e-6)) / 3.0 / 1.0e-3));
+  CHECK(agree.replicate_spread == Approx(0.1));
+  CHECK(agree.warning.empty());
+  CHECK(agree.beta == Approx(-normal_quantile(1.0e-3)));
+  ReliabilityEstimate apart = agree;
+  apart.replicate_probability = {1.0e-3, 1.0e-1, 1.0e-3};
+  combine_replicates(apart);
+  CHECK_THAT(apart.warning, Catch::Contains("disagree beyond their CoVs"));
+  ReliabilityEstimate missed = agree;
+  missed.replicate_probability = {1.0e-3, 0.0, 1.2e-3};
+  missed.replicate_cov = {0.3, std::nan(""), 0.3};
+  combine_replicates(missed);
+  CHECK_THAT(missed.warning, Catch::Contains("1 of 3 replicates found no failure"));
+  CHECK(missed.probability == Approx(2.2e-3 / 3.0));
+  ReliabilityEstimate one;
+  one.replicate_probability = {2e-4};
+  one.replicate_cov = {0.25};
+  combine_replicates(one);
+  CHECK(one.probability == 2e-4);
+  CHECK(one.cov == Approx(0.25));
+  CHECK(std::isnan(one.replicate_spread));
+  CHECK(one.warning.empty());
 }

@@ -222,6 +222,18 @@ TEST_CASE("subset simulation sees a loss of stability: 'unstable' and 'not-ok' a
   CHECK(by_subset.probability > p_linear / 3.0);
   CHECK(by_subset.probability < p_linear * 3.0);
   CHECK(by_subset.runs <= 3000);
+  // Three replicates: the first is the estimate above; all three in the file with their spread.
+  const auto three = run(dir, "unstable3", study_with("unstable", subset + "replicates = 3\n"), 2);
+  const auto& r3 = three.estimates.at(0);
+  REQUIRE(r3.replicate_probability.size() == 3);
+  CHECK(same_bits(r3.replicate_probability[0], by_subset.probability));
+  CHECK(r3.replicate_probability[1] != r3.replicate_probability[0]);
+  CHECK(r3.probability == Approx((r3.replicate_probability[0] + r3.replicate_probability[1] + r3.replicate_probability[2]) / 3));
+  CHECK(std::isfinite(r3.replicate_spread));
+  CHECK(r3.warning.empty());  // they agree
+  const auto back = rths::ReliabilityFile::read(dir.path() / "unstable3.h5").estimates.at(0);
+  CHECK(back.replicate_probability == r3.replicate_probability);
+  CHECK(same_bits(back.replicate_spread, r3.replicate_spread));
   if (rths::test::kSanitized) return;  // the simulated Monte Carlo below takes minutes there
   // 'not-ok' by simulation.
   const auto not_ok = run(dir, "notok", study_with("not-ok", subset), 2).estimates.at(0);

@@ -93,6 +93,9 @@ int run_reliability_command(const ReliabilityArgs& a) {
   }
   const auto format = format_of(a.format);
   fmt::print("{}", render(reliability_tables(result), format));
+  for (const auto& e : result.estimates) {
+    if (!e.warning.empty()) fmt::print(stderr, "rths: warning: {}, case {}, {}: {}\n", e.controller, e.case_label, e.motion, e.warning);
+  }
   const std::filesystem::path output = a.output.empty() ? default_reliability_output(study) : std::filesystem::path(a.output);
   fmt::print(stderr, "rths: reliability in {} ({:.1f} s)\n", output.string(), result.seconds);
   return 0;

@@ -1,5 +1,8 @@
 #include "rths/reliability/reliability_file.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <cmath>
 #include <fmt/core.h>
 #include <system_error>
@@ -11,7 +14,9 @@ namespace rths {
 namespace {
 
 constexpr const char* kFormat = "rths-reliability";
-constexpr std::int64_t kFormatVersion = 1;
+// Version 2: the replicates of subset simulation (replicate_probability, replicate_cov,
+// replicate_spread, warning); a version 1 file reads as one replicate without a warning.
+constexpr std::int64_t kFormatVersion = 2;
 
 template <class F>
 std::vector<double> column(const ReliabilityFile& f, F field) {
@@ -46,6 +51,23 @@ void write_estimates(h5::Id root, const ReliabilityFile& f) {
                    "reliability index: form, +-|u*|; others, -Phi^-1(P_f)");
   h5::write_vector(g.id(), "converged", column(f, [](const auto& e) { return e.converged ? 1 : 0; }), "1", "1 when the method converged");
   h5::write_string_vector(g.id(), "message", message, "how the estimate ended");
+  std::size_t k = 1;
+  for (const auto& e : f.estimates) k = std::max(k, e.replicate_probability.size());
+  std::vector<double> rp, rc;
+  std::vector<std::string> warning;
+  for (const auto& e : f.estimates) {
+    for (std::size_t i = 0; i < k; ++i) {
+      rp.push_back(i < e.replicate_probability.size() ? e.replicate_probability[i] : std::nan(""));
+      rc.push_back(i < e.replicate_cov.size() ? e.replicate_cov[i] : std::nan(""));
+    }
+    warning.push_back(e.warning.empty() ? " " : e.warning);
+  }
+  h5::write_matrix(g.id(), "replicate_probability", rp, f.estimates.size(), k, "1",
+                   "subset: each replicate's P_f (NaN beyond an estimate's replicates)");
+  h5::write_matrix(g.id(), "replicate_cov", rc, f.estimates.size(), k, "1", "subset: each replicate's CoV");
+  h5::write_vector(g.id(), "replicate_spread", column(f, [](const auto& e) { return e.replicate_spread; }), "1",
+                   "sample CoV of the replicates' P_f (NaN for one)");
+  h5::write_string_vector(g.id(), "warning", warning, "when replicates disagree (\" \" when they agree)");
   const std::size_t d = f.parameter_names.size();
   std::vector<double> u, x, criteria, point_g;
   for (const auto& e : f.estimates) {
@@ -180,6 +202,31 @@ void read_estimates(h5::Id root, ReliabilityFile& f) {
     }
     std::copy_n(criteria.begin() + static_cast<long>(i * kNumCriteria), kNumCriteria, e.point_criteria.j.begin());
     f.estimates.push_back(std::move(e));
+  }
+  if (!h5::exists(root, "estimates/replicate_probability")) {  // format version 1: one replicate each
+    for (auto& e : f.estimates) {
+      e.replicate_probability = {e.probability};
+      e.replicate_cov = {e.cov};
+    }
+    return;
+  }
+  std::size_t rr = 0, rk = 0, cr = 0, ck = 0;
+  const auto rp = h5::read_matrix(root, "estimates/replicate_probability", rr, rk);
+  const auto rc = h5::read_matrix(root, "estimates/replicate_cov", cr, ck);
+  const auto spread = number("replicate_spread");
+  const auto warning = text("warning");
+  if (rr != n || cr != n || ck != rk || spread.size() != n || warning.size() != n) {
+    throw InputError("the replicate datasets of /estimates have the wrong shape");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& e = f.estimates[i];
+    for (std::size_t j = 0; j < rk; ++j) {
+      if (j > 0 && std::isnan(rp[i * rk + j])) break;
+      e.replicate_probability.push_back(rp[i * rk + j]);
+      e.replicate_cov.push_back(rc[i * rk + j]);
+    }
+    e.replicate_spread = spread[i];
+    e.warning = warning[i] == " " ? "" : warning[i];
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/core.h>
@@ -19,6 +20,7 @@
 #include "rths/reliability/subset_simulation.hpp"
 #include "rths/reliability/worst_case.hpp"
 #include "rths/simulation/numerics_version.hpp"
+#include "rths/stats/counter_random.hpp"
 #include "rths/version.hpp"
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
@@ -175,14 +177,21 @@ void record_point(const EngineLimitState& engine, const Campaign& campaign, std:
 }
 
 void estimate_subset(const ReliabilitySpec& spec, LimitStateModel& model, ReliabilityEstimate& e) {
-  const SubsetResult r = subset_simulation(model, subset_options(spec));
-  e.probability = r.probability;
-  e.cov = r.cov;
-  e.runs = r.runs;
+  SubsetOptions o = subset_options(spec);
+  SubsetResult r;
+  for (std::uint32_t k = 0; k < spec.replicates; ++k) {
+    o.seed = k == 0 ? spec.seed : stream_key(spec.seed, fmt::format("replicate:{}", k));
+    SubsetResult each = subset_simulation(model, o);
+    e.replicate_probability.push_back(each.probability);
+    e.replicate_cov.push_back(each.cov);
+    e.runs += each.runs;
+    if (k == 0) r = std::move(each);
+  }
   e.levels = static_cast<std::uint32_t>(r.levels.size());
-  e.beta = beta_of(r.probability);
   e.converged = r.converged;
-  e.message = r.message;
+  e.message = spec.replicates > 1 ? fmt::format("{} (the first of {} replicates)", r.message, spec.replicates) : r.message;
+  combine_replicates(e);
+  if (spec.replicates == 1) e.cov = r.cov;  // as the estimator reports it (NaN without failures)
   for (const auto& level : r.levels) {
     e.level_threshold.push_back(level.threshold);
     e.level_probability.push_back(level.conditional_probability);
@@ -272,6 +281,45 @@ ReliabilityFile file_identity(const Study& study) {
 }
 
 }  // namespace
+
+/// The replicates' agreement: the mean and its CoV (Au & Beck's variances of the K estimates,
+/// summed), their sample CoV, and a warning when they disagree beyond their CoVs (their spread
+/// more than twice the mean of their own) or one found no failure where another found some.
+void combine_replicates(ReliabilityEstimate& e) {
+  const auto k = static_cast<double>(e.replicate_probability.size());
+  double sum = 0.0, var = 0.0, cov_sum = 0.0;
+  std::size_t zeros = 0;
+  for (std::size_t i = 0; i < e.replicate_probability.size(); ++i) {
+    const double p = e.replicate_probability[i], c = e.replicate_cov[i];
+    sum += p;
+    if (p > 0.0) {
+      var += (c * p) * (c * p);
+      cov_sum += c;
+    } else {
+      ++zeros;
+    }
+  }
+  const double mean = sum / k;
+  e.probability = mean;
+  e.cov = mean > 0.0 ? std::sqrt(var) / k / mean : std::nan("");
+  e.beta = beta_of(mean);
+  if (k < 2) return;
+  double ss = 0.0;
+  for (double p : e.replicate_probability) ss += (p - mean) * (p - mean);
+  e.replicate_spread = mean > 0.0 ? std::sqrt(ss / (k - 1.0)) / mean : std::nan("");
+  const double reported = zeros < e.replicate_probability.size()
+                              ? cov_sum / static_cast<double>(e.replicate_probability.size() - zeros)
+                              : std::nan("");
+  if (zeros > 0 && zeros < e.replicate_probability.size()) {
+    e.warning = fmt::format("{} of {} replicates found no failure where the others found P_f up to {:.2e}: a failure "
+                            "region the chains can miss; check by Monte Carlo",
+                            zeros, e.replicate_probability.size(),
+                            *std::max_element(e.replicate_probability.begin(), e.replicate_probability.end()));
+  } else if (std::isfinite(e.replicate_spread) && e.replicate_spread > 2.0 * reported) {
+    e.warning = fmt::format("the replicates disagree beyond their CoVs (spread {:.2f} against {:.2f} reported)",
+                            e.replicate_spread, reported);
+  }
+}
 
 bool ReliabilityOptions::IsValid(std::string* why) const {
   if (threads < 0) {

@@ -51,6 +51,34 @@ std::vector<Table> reliability_tables(const ReliabilityFile& f) {
                       subset ? Cell::integer(e.levels) : Cell::number(nan), Cell::number(e.beta, 2)});
   }
   out.push_back(std::move(t));
+  bool replicated = false;
+  for (const auto& e : f.estimates) replicated = replicated || e.replicate_probability.size() > 1;
+  if (replicated) {
+    Table r;
+    r.title = "Independent replicates of subset simulation, " + provenance(f) +
+              ": each replicate's P_f; their spread (sample CoV) beside the mean of the CoVs they report (Au & Beck); "
+              "the table above gives their mean";
+    r.label = "tab:" + f.study_name + "-replicates";
+    r.headers = {"controller", "case", "motion", "replicates", "P_f of each", "spread CoV", "reported CoV", "warning"};
+    r.latex_group_columns = 3;
+    for (const auto& e : f.estimates) {
+      std::string each;
+      double cov_sum = 0.0;
+      std::size_t with = 0;
+      for (std::size_t i = 0; i < e.replicate_probability.size(); ++i) {
+        each += fmt::format("{}{:.2e}", i ? ", " : "", e.replicate_probability[i]);
+        if (std::isfinite(e.replicate_cov[i])) {
+          cov_sum += e.replicate_cov[i];
+          ++with;
+        }
+      }
+      r.rows.push_back({e.controller, e.case_label, e.motion,
+                        Cell::integer(static_cast<std::int64_t>(e.replicate_probability.size())), each,
+                        Cell::number(e.replicate_spread, 2), Cell::number(with ? cov_sum / static_cast<double>(with) : nan, 2),
+                        e.warning.empty() ? "-" : e.warning});
+    }
+    out.push_back(std::move(r));
+  }
   bool points = false;
   for (const auto& e : f.estimates) points = points || !e.point_u.empty();
   if (points) {

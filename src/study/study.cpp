@@ -909,7 +909,7 @@ void read_reliability(const Reader& r, const toml::value& root, Study& s) {
   if (!v) return;
   r.table(*v, "reliability");
   r.check_keys(*v, {"failure", "method", "samples_per_level", "conditional_probability", "max_levels", "samples",
-                    "budget", "box", "seed"},
+                    "budget", "box", "seed", "replicates"},
                "reliability");
   ReliabilitySpec t;
   t.where = fmt::format("{}:{}", r.source(), v->location().line());
@@ -963,6 +963,14 @@ void read_reliability(const Reader& r, const toml::value& root, Study& s) {
   }
   if (const toml::value* x = r.find(*v, "box")) read_reliability_box(r, *x, t);
   if (const toml::value* x = r.find(*v, "seed")) t.seed = r.count(*x, "reliability.seed");
+  if (const toml::value* x = r.find(*v, "replicates")) {
+    const auto k = r.count(*x, "reliability.replicates");
+    if (k < 1 || k > 100) r.fail(*x, "reliability.replicates", fmt::format("got {}, expected 1..100", k));
+    if (k > 1 && t.method != ReliabilitySpec::Method::kSubset) {
+      r.fail(*x, "reliability.replicates", "replicates are for method = \"subset\" (Monte Carlo states its exact interval)");
+    }
+    t.replicates = static_cast<std::uint32_t>(k);
+  }
   if (s.varying_parameters().empty()) {
     r.fail(*v, "reliability", "the study's plant has no parameter with a distribution: nothing to be uncertain about");
   }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct ReliabilityEstimate {
   double beta = 0.0;            ///< form: ±‖u*‖; subset and monte-carlo: −Φ⁻¹(P_f); NaN without failures
   bool converged = true;
   std::string message;
+  /// subset with replicates = K: each replicate's P_f and CoV (K = 1: the estimate's own), the
+  /// sample CoV of the K estimates (NaN for K = 1), and a warning when they disagree beyond
+  /// their CoVs or one found no failure where another did ("" otherwise). probability is their
+  /// mean, cov Au & Beck's CoV of that mean, runs their sum; the levels are the first's.
+  std::vector<double> replicate_probability, replicate_cov;
+  double replicate_spread = std::numeric_limits<double>::quiet_NaN();
+  std::string warning;
   /// form: the design point; worst-case: the worst point; otherwise empty. In standard normal
   /// coordinates and in the parameters' units, with the run there (status, margin, J1–J9).
   std::vector<double> point_u, point;

@@ -37,6 +37,12 @@ struct ReliabilityOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// From e.replicate_probability and e.replicate_cov: e.probability (their mean), e.cov (the
+/// mean's, from their variances), e.beta, e.replicate_spread (their sample CoV) and e.warning
+/// when one replicate found no failure where another did, or their spread is more than twice the
+/// mean of the CoVs they report.
+void combine_replicates(ReliabilityEstimate& e);
+
 std::filesystem::path default_reliability_output(const Study& study);
 
 /// Throws InputError without [reliability], for bad options, or when the output or its

@@ -121,6 +121,9 @@ struct ReliabilitySpec {
   double box_half_width = 3.0;
   std::string box_text = "3-sigma";        ///< as written
   std::uint64_t seed = 1;                  ///< of the estimator's points and chains
+  /// subset: independent estimates per controller × case × motion (1..100), replicate r > 0 with
+  /// seed stream_key(seed, "replicate:r"); their mean is reported with their spread.
+  std::uint32_t replicates = 1;
   std::string where;                       ///< "FILE:LINE" of [reliability]
 
   /// "monte-carlo", "subset", "form", "worst-case".
