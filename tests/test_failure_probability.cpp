@@ -346,3 +346,37 @@ TEST_CASE("replicates: their mean and its CoV, their spread, and a warning when 
   CHECK(std::isnan(one.replicate_spread));
   CHECK(one.warning.empty());
 }
+
+TEST_CASE("FORM on a curved limit state finds the nearest point of g = 0 (the constrained minimum, as OpenTURNS' FORM)") {
+  // g(u) = 3 − u1 − 0.15 (u2 − 0.8)²: the design point minimises ‖u‖ on u1 = 3 − 0.15 (u2 − 0.8)²,
+  // found here by a dense search along the curve. OpenTURNS 1.20's FORM (Cobyla, from the
+  // origin) gives the same point: u* = (2.18753, −1.52731), β = 2.66795. Forward differences of
+  // step 0.5 (the scheme before) settled at (2.3406, −1.2967), β = 2.6758: off by 0.23 in u2.
+  const auto g = [](const double* u) { return 3.0 - u[0] - 0.15 * (u[1] - 0.8) * (u[1] - 0.8); };
+  double best = INFINITY, best_u2 = 0.0;
+  for (int i = -400000; i <= 400000; ++i) {
+    const double u2 = i * 1e-5, u1 = 3.0 - 0.15 * (u2 - 0.8) * (u2 - 0.8);
+    const double n = std::sqrt(u1 * u1 + u2 * u2);
+    if (n < best) {
+      best = n;
+      best_u2 = u2;
+    }
+  }
+  AnalyticModel m(2, g);
+  const DesignPointResult r = design_point(m, {});
+  INFO("FORM: beta " << r.beta << " at (" << r.u[0] << ", " << r.u[1] << ") after " << r.runs << " runs; " << r.message
+                     << "; the nearest point: beta " << best << ", u2 " << best_u2);
+  CHECK(r.converged);
+  CHECK(r.beta == Approx(best).epsilon(1e-3));
+  CHECK(r.u[1] == Approx(best_u2).margin(5e-3));
+  CHECK(std::fabs(g(r.u.data())) < 1e-3);
+  CHECK(r.beta == Approx(2.66795).epsilon(1e-4));  // OpenTURNS' value
+  // Without the refinement (one step of 0.5) central differences are still exact for a quadratic g.
+  DesignPointOptions unrefined;
+  unrefined.min_step = unrefined.step;
+  AnalyticModel m2(2, g);
+  CHECK(design_point(m2, unrefined).beta == Approx(best).epsilon(1e-3));
+  DesignPointOptions bad;
+  bad.min_step = 1.0;
+  CHECK_THROWS_WITH(design_point(m2, bad), Catch::Contains("min_step = 1"));
+}

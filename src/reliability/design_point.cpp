@@ -26,6 +26,10 @@ bool DesignPointOptions::IsValid(std::string* why) const {
     if (why) *why = "tolerance and step must be > 0";
     return false;
   }
+  if (!(min_step > 0.0 && min_step <= step)) {
+    if (why) *why = fmt::format("min_step = {}: expected 0 < min_step <= step = {}", min_step, step);
+    return false;
+  }
   return true;
 }
 
@@ -33,27 +37,31 @@ DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions&
   if (std::string why; !options.IsValid(&why)) throw InputError("the design point (FORM): " + why);
   const std::size_t d = model.dimension();
   DesignPointResult r;
-  std::vector<double> u(d, 0.0), points((d + 1) * d), g(d + 1);
+  std::vector<double> u(d, 0.0), points((2 * d + 1) * d), g(2 * d + 1);
+  double h = options.step;
   std::vector<double> best;
   double best_norm = INFINITY, best_g = NAN;
   double g_origin = NAN;
   for (;;) {
-    if (r.runs + d + 1 > options.budget) {
+    if (r.runs + 2 * d + 1 > options.budget) {
       r.message = fmt::format("stopped after {} evaluations (budget {})", r.runs, options.budget);
       break;
     }
-    // g at u and at u + h e_k, in one call: the forward-difference gradient.
-    for (std::size_t i = 0; i <= d; ++i) {
-      for (std::size_t k = 0; k < d; ++k) points[i * d + k] = u[k] + (i == k + 1 ? options.step : 0.0);
+    // g at u and at u ± h e_k, in one call: the central-difference gradient.
+    for (std::size_t i = 0; i <= 2 * d; ++i) {
+      for (std::size_t k = 0; k < d; ++k) {
+        const double offset = i == 0 ? 0.0 : (i == k + 1 ? h : (i == d + k + 1 ? -h : 0.0));
+        points[i * d + k] = u[k] + offset;
+      }
     }
     model.evaluate(points, g);
-    r.runs += d + 1;
+    r.runs += 2 * d + 1;
     for (double& v : g) {
       if (std::isnan(v)) v = -1.0;  // a run without a margin failed
     }
     if (std::isnan(g_origin)) g_origin = g[0];
     const double side = g_origin > 0.0 ? 1.0 : -1.0;  // the origin's side; u* is on the other
-    for (std::size_t i = 0; i <= d; ++i) {  // the nearest point found across the limit state
+    for (std::size_t i = 0; i <= 2 * d; ++i) {  // the nearest point found across the limit state
       if (side * g[i] > 0.0) continue;
       std::vector<double> p(points.begin() + static_cast<long>(i * d), points.begin() + static_cast<long>((i + 1) * d));
       if (norm_of(p) < best_norm) {
@@ -65,7 +73,7 @@ DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions&
     std::vector<double> grad(d);
     double grad2 = 0.0, grad_u = 0.0;
     for (std::size_t k = 0; k < d; ++k) {
-      grad[k] = (g[k + 1] - g[0]) / options.step;
+      grad[k] = (g[k + 1] - g[d + k + 1]) / (2.0 * h);
       grad2 += grad[k] * grad[k];
       grad_u += grad[k] * u[k];
     }
@@ -83,8 +91,13 @@ DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions&
       for (std::size_t k = 0; k < d; ++k) next[k] = u[k] + (next[k] - u[k]) / move;
     }
     u = next;
-    if (move < options.tolerance * std::max(1.0, norm_of(u)) &&
-        std::fabs(g[0]) <= 1e-3 * std::max(1e-12, std::fabs(g_origin))) {
+    const bool settled = move < options.tolerance * std::max(1.0, norm_of(u));
+    if (settled && h > options.min_step) {  // settled with this step: a finer gradient from here
+      h = std::max(options.min_step, 0.5 * h);
+      continue;
+    }
+    if (move < 0.05 && h > options.min_step) h = std::max(options.min_step, 0.5 * h);
+    if (settled && std::fabs(g[0]) <= 1e-3 * std::max(1e-12, std::fabs(g_origin))) {
       // Converged: the last evaluated point is on the limit state (to the tolerance).
       best.assign(points.begin(), points.begin() + static_cast<long>(d));
       best_norm = norm_of(best);
