@@ -242,7 +242,13 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
   CHECK(bad.exit_code != 0);
   CHECK_THAT(bad.text, Catch::Contains("--samples"));
   CHECK_FALSE(std::filesystem::exists(dir.path() / "bad.h5"));
-  const auto report = run("report " + one + " --out " + (dir.path() / "rep").string());
-  CHECK(report.exit_code == 2);
-  CHECK_THAT(report.text, Catch::Contains("is a stability file"));
+  // The report: tables, the boundary and margin figures of each controller and case, index.html.
+  const auto rep = dir.path() / "rep";
+  const auto report = run("report " + one + " --out " + rep.string());
+  INFO(report.text);
+  REQUIRE(report.exit_code == 0);
+  for (const char* file : {"stability.md", "stability.tex", "stability.csv", "index.html", "figures/stability_boundary_0_case1.png",
+                           "figures/stability_boundary_1_case4.pdf", "figures/stability_margins_1.png"}) {
+    CHECK(std::filesystem::exists(rep / file));
+  }
 }

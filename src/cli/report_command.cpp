@@ -178,16 +178,47 @@ int run_reliability_report(const ReportArgs& a) {
   return 0;
 }
 
+/// The report of a stability file (rths stability): its tables, the stability boundary per
+/// controller and case, and the margins' distributions.
+int run_stability_report(const ReportArgs& a) {
+  const StabilityFile f = StabilityFile::read(a.results);
+  const std::filesystem::path out(a.out);
+  std::filesystem::create_directories(out);
+  for (const auto& [name, format] : {std::pair{"stability.md", TableFormat::kMarkdown}, {"stability.tex", TableFormat::kLatex},
+                                     {"stability.csv", TableFormat::kCsv}}) {
+    write_file(out / name, render(stability_file_tables(f), format));
+  }
+  std::string index = fmt::format(
+      "# Report: stability of study {}\n\nFrom `{}` ({} plants per controller and case, seed {}; rths {} {}).\n\n"
+      "- `stability.md`, `stability.tex`, `stability.csv`: P(unstable) per controller and case with its exact interval, "
+      "the margins' medians, the least stable plants\n",
+      f.study_name, a.results, f.samples, f.seed, f.rths_version, f.git_commit);
+  if (!a.no_figures) {
+    run_script(analysis_directory(), "plot_stability.py", quote(a.results) + " --out " + quote((out / "figures").string()));
+    index += "- `figures/stability_boundary_<c>_case<k>.{png,pdf}`: controller c's plants in case k over the two "
+             "parameters that move their distance to instability most, the unstable ones marked, the boundary drawn\n"
+             "- `figures/stability_margins_<c>.{png,pdf}`: the distributions of stability_margin and delay_margin_ms\n";
+  }
+  HtmlReport html;
+  html.title = fmt::format("Stability of study {}", f.study_name);
+  html.facts = {{"stability file", a.results},
+                {"plants", fmt::format("{} per controller and case (Monte Carlo, seed {})", f.samples, f.seed)},
+                {"study hash", f.study_hash},
+                {"made by", fmt::format("rths {} ({}), {}", f.rths_version, f.git_commit, f.created_utc)}};
+  html.tables = {{"Stability of the linearised loop", stability_file_tables(f)}};
+  html.settings = f.study_text;
+  finish_report(out, index, html);
+  fmt::print(stderr, "rths: report of the stability of study '{}' in {}\n", f.study_name, out.string());
+  return 0;
+}
+
 int run_report(const ReportArgs& a) {
   std::error_code ec;
   if (std::filesystem::exists(a.results, ec) && TuneFile::is_tune_file(a.results)) return run_tune_report(a);
   if (std::filesystem::exists(a.results, ec) && ReliabilityFile::is_reliability_file(a.results)) {
     return run_reliability_report(a);
   }
-  if (std::filesystem::exists(a.results, ec) && StabilityFile::is_stability_file(a.results)) {
-    throw InputError("'" + a.results + "' is a stability file: rths report does not draw its figures yet; `rths summary " +
-                     a.results + " --format markdown` (or latex, json) prints its tables");
-  }
+  if (std::filesystem::exists(a.results, ec) && StabilityFile::is_stability_file(a.results)) return run_stability_report(a);
   const ResultsFile r = read_results_so_far(a.results);
   const std::filesystem::path out(a.out);
   std::filesystem::create_directories(out);
