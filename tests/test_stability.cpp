@@ -12,6 +12,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "rths/control/block_diagram.hpp"
 #include "rths/control/blocks_controller.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/simulation/batch.hpp"
@@ -308,4 +309,33 @@ TEST_CASE("stability: the linear prediction against the simulation across a stab
   CHECK(unstable >= 2);
   CHECK(stable >= 10);
   CHECK(frequencies == unstable);
+}
+
+TEST_CASE("stability: a blocks controller sampling every 4 ticks is refused by the analysis, its runs keep NaN margins", "[stability]") {
+  BlockSpec tf;
+  tf.name = "y";
+  tf.type = "transfer-function";
+  tf.where = "test:1";
+  tf.inputs = {"x_d"};
+  tf.domain = "z";
+  tf.num = {1.0};
+  tf.den = {1.0};
+  tf.ts_s = 4 * kDt_s;
+  tf.has_ts = true;
+  BlockDiagramSpec spec;
+  spec.blocks = {tf};
+  spec.output = "y";
+  spec.where = "test:0";
+  BlocksController::Options o;
+  o.output = "y";
+  o.block = std::make_shared<BlockDiagramSpec>(spec);
+  const BlocksController c(ControllerContext{kDt_s, {}}, o);
+  REQUIRE(c.period_ticks() == 4);
+  CHECK_THROWS_WITH(linearise_loop(StructureCase::benchmark(1), kDt_s, PlantParameters{}, c),
+                    Catch::Contains("samples every 4 ticks"));
+  RunRecord r;
+  r.stability_margin_per_s = 1.0;
+  record_stability_margins(StructureCase::benchmark(1), kDt_s, PlantParameters{}, c, Fidelity::kExact, r);
+  CHECK(std::isnan(r.stability_margin_per_s));
+  CHECK(std::isnan(r.delay_margin_ms));
 }

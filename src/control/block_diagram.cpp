@@ -1,5 +1,7 @@
 #include "rths/control/block_diagram.hpp"
 
+#include <numeric>
+
 #include <cmath>
 #include <complex>
 #include <fmt/core.h>
@@ -321,6 +323,14 @@ std::vector<std::string> BlockDiagram::unstable_poles() const {
     }
   }
   return out;
+}
+
+long long BlockDiagram::sample_period_ticks() const {
+  long long period = 1;
+  for (const auto& b : blocks_) {
+    if (b.kind == Kind::kDiscrete || b.kind == Kind::kTustin1) period = std::lcm(period, b.period_ticks);
+  }
+  return period;
 }
 
 }  // namespace rths

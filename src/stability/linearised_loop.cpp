@@ -318,6 +318,11 @@ LinearisedLoop linearise_loop(const StructureCase& structure, double dt_s, const
   if (!plant.IsValid(&why)) throw InputError(why);
   if (!(dt_s > 0.0 && std::isfinite(dt_s))) throw InputError(fmt::format("linearisation: loop step dt = {} s", dt_s));
   const auto* linearisable = dynamic_cast<const LinearisableController*>(&controller);
+  if (linearisable && linearisable->period_ticks() != 1) {
+    throw std::runtime_error(fmt::format("controller '{}' samples every {} ticks: the one-tick map of its loop is not "
+                                         "time-invariant, and the analysis does not compose it over the period",
+                                         controller.name(), linearisable->period_ticks()));
+  }
   std::unique_ptr<Controller> ideal;
   if (linearisable) ideal = loop::call_controller(controller, [&] { return linearisable->idealised(); });
   const Controller& c = ideal ? *ideal : controller;

@@ -85,6 +85,9 @@ class BlockDiagram {
                 L* sig) const;
   /// Index of the command signal.
   int output_signal() const { return output_; }
+  /// The ticks after which every discrete block has sampled a whole number of times: the least
+  /// common multiple of their periods (1 when each samples every tick, or there are none).
+  long long sample_period_ticks() const;
 
  private:
   enum class Kind { kGain, kSum, kSaturation, kAd, kDa, kContinuous, kDiscrete, kTustin1 };

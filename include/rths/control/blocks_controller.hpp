@@ -57,6 +57,7 @@ class BlocksController final : public Controller, public BatchedController, publ
   bool linear_law() const override { return true; }
   /// The diagram with ideal converters (ad, da) and unbounded saturation blocks.
   std::unique_ptr<Controller> idealised() const override;
+  long long period_ticks() const override { return diagram_.sample_period_ticks(); }
 
  private:
   /// The command after one evaluation of the diagram (kUpdate: step 1 at t_k; else a stage).

@@ -92,6 +92,9 @@ class LinearisableController {
   /// quantisation and saturation (range 1e300, resolution 2⁻⁶⁰: below a double's precision for
   /// any signal above 1e-2 of the perturbations' scale), saturation blocks without limits.
   virtual std::unique_ptr<Controller> idealised() const = 0;
+  /// The ticks after which the law repeats itself (a blocks diagram sampling every 4 ticks: 4).
+  /// The one-tick analysis needs 1: a law that is periodic over more ticks is refused.
+  virtual long long period_ticks() const { return 1; }
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).
