@@ -380,3 +380,34 @@ TEST_CASE("FORM on a curved limit state finds the nearest point of g = 0 (the co
   bad.min_step = 1.0;
   CHECK_THROWS_WITH(design_point(m2, bad), Catch::Contains("min_step = 1"));
 }
+
+TEST_CASE("one rule for NaN limit-state values: a failure in every estimator") {
+  // g is NaN (a run without its margin) on a region of probability Φ(−2.5): every estimator counts
+  // it as failing, as if g were −1 there.
+  const auto nan_region = [](const double* u) { return u[0] > 2.5 ? std::nan("") : 1.0 + 0.01 * u[1]; };
+  std::uint64_t nans = 0;
+  AnalyticModel mc_model(2, [&](const double* u) {
+    const double g = nan_region(u);
+    nans += std::isnan(g);
+    return g;
+  });
+  MonteCarloOptions mc;
+  mc.samples = 40000;
+  const double p = normal_upper_tail(2.5);
+  const auto m = monte_carlo(mc_model, mc);
+  CHECK(nans > 100);
+  CHECK(m.failures == nans);  // exactly the NaN points
+  AnalyticModel subset_model(2, nan_region);
+  SubsetOptions so;
+  so.samples_per_level = 1000;
+  const auto s = subset_simulation(subset_model, so);
+  INFO("subset " << s.probability << " (CoV " << s.cov << "), exact " << p);
+  CHECK(s.probability > p / 3.0);
+  CHECK(s.probability < p * 3.0);
+  AnalyticModel worst_model(2, nan_region);
+  WorstCaseOptions wo;
+  wo.half_width = 3.0;
+  CHECK(worst_case(worst_model, wo).g == -1.0);
+  CHECK(limit_state_or_failure(std::nan("")) == -1.0);
+  CHECK(limit_state_or_failure(0.25) == 0.25);
+}

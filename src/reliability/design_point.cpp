@@ -56,9 +56,7 @@ DesignPointResult design_point(LimitStateModel& model, const DesignPointOptions&
     }
     model.evaluate(points, g);
     r.runs += 2 * d + 1;
-    for (double& v : g) {
-      if (std::isnan(v)) v = -1.0;  // a run without a margin failed
-    }
+    for (double& v : g) v = limit_state_or_failure(v);  // a run without a margin failed
     if (std::isnan(g_origin)) g_origin = g[0];
     const double side = g_origin > 0.0 ? 1.0 : -1.0;  // the origin's side; u* is on the other
     for (std::size_t i = 0; i <= 2 * d; ++i) {  // the nearest point found across the limit state

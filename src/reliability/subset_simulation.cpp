@@ -91,10 +91,10 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      const double ga = std::isnan(level.g[a]) ? -INFINITY : level.g[a], gb = std::isnan(level.g[b]) ? -INFINITY : level.g[b];
+      const double ga = limit_state_or_failure(level.g[a]), gb = limit_state_or_failure(level.g[b]);
       return ga < gb;
     });
-    const auto g_at = [&](std::size_t rank) { return std::isnan(level.g[order[rank]]) ? -INFINITY : level.g[order[rank]]; };
+    const auto g_at = [&](std::size_t rank) { return limit_state_or_failure(level.g[order[rank]]); };
     const double b = 0.5 * (g_at(chains - 1) + g_at(chains));
     const bool last = !(b > 0.0) || j == o.max_levels;
     const double threshold = last ? 0.0 : b;
@@ -148,7 +148,7 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
       r.runs += chains;
       for (std::size_t c = 0; c < chains; ++c) {
         const std::size_t at = c * length + step;
-        const bool in = g_candidates[c] <= b;
+        const bool in = limit_state_or_failure(g_candidates[c]) <= b;  // a NaN candidate is a failure: in
         accepted += in;
         const std::size_t from = in ? c : std::size_t(-1);
         for (std::size_t k = 0; k < d; ++k) {

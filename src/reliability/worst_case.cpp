@@ -27,7 +27,7 @@ struct Search {
       throw nlopt::forced_stop();
     }
     ++runs;
-    if (std::isnan(value)) value = -1.0;  // a run without a margin failed
+    value = limit_state_or_failure(value);  // a run without a margin failed
     if (value < best_g) {
       best_g = value;
       best.assign(x, x + d);

@@ -15,10 +15,17 @@
 // the points are batched.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <span>
 
 namespace rths {
+
+/// The one rule for a NaN limit-state value, in every estimator: it is a failure (a run without
+/// the margin its events need, e.g. one that did not finish), and where an estimator needs a
+/// number (to rank points, to difference, to compare with a threshold) it is −1, the graded
+/// margin of a run that stopped at its start (failure_event.hpp).
+inline double limit_state_or_failure(double g) { return std::isnan(g) ? -1.0 : g; }
 
 class LimitStateModel {
  public:
