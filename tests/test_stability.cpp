@@ -307,7 +307,7 @@ TEST_CASE("stability: the linear prediction against the simulation across a stab
     }
   }
   CHECK(unstable >= 2);
-  CHECK(stable >= 10);
+  CHECK(stable >= (test::kSanitized ? 4 : 10));  // the sanitizers' run: a 4 x 4 grid
   CHECK(frequencies == unstable);
 }
 
