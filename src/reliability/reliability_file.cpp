@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "rths/error.hpp"
+#include "io/file_provenance.hpp"
 #include "rths/io/hdf5_file.hpp"
 
 namespace rths {
@@ -114,12 +115,7 @@ void write_contents(h5::Id root, const ReliabilityFile& f) {
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "method", f.method);
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
-  h5::write_attribute(root, "rths_version", f.rths_version);
-  h5::write_attribute(root, "numerics_version", f.numerics_version);
-  h5::write_attribute(root, "git_commit", f.git_commit);
-  h5::write_attribute(root, "created_utc", f.created_utc);
-  h5::write_attribute(root, "seconds", f.seconds);
-  h5::write_string(root, "study_text", f.study_text);
+  h5::write_provenance(root, f);
   h5::Handle index = h5::create_group(root, "index");
   h5::write_string_vector(index.id(), "failure", f.failure, "failure events: any is a failure");
   h5::write_string_vector(index.id(), "parameter_names", f.parameter_names, "the varying parameters, in order");

@@ -15,6 +15,7 @@
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
+#include "io/file_provenance.hpp"
 #include "rths/io/hdf5_file.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/numerics_version.hpp"
@@ -136,12 +137,7 @@ void write_contents(h5::Id root, const StabilityFile& f) {
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
   h5::write_attribute(root, "samples", static_cast<std::int64_t>(f.samples));
   h5::write_attribute(root, "delay_margin", static_cast<std::int64_t>(f.delay_margin ? 1 : 0));
-  h5::write_attribute(root, "rths_version", f.rths_version);
-  h5::write_attribute(root, "numerics_version", f.numerics_version);
-  h5::write_attribute(root, "git_commit", f.git_commit);
-  h5::write_attribute(root, "created_utc", f.created_utc);
-  h5::write_attribute(root, "seconds", f.seconds);
-  h5::write_string(root, "study_text", f.study_text);
+  h5::write_provenance(root, f);
   h5::Handle plants = h5::create_group(root, "plants");
   h5::write_string_vector(plants.id(), "parameter_names", f.parameter_names, "the varying parameters, in order");
   h5::write_string_vector(plants.id(), "parameter_units", f.parameter_units, "their units");

@@ -1,0 +1,23 @@
+// The root attributes that say which rths made an analysis file and from which study text: the
+// stability and reliability files write them alike (docs/results-format.md).
+#pragma once
+
+#include <cstdint>
+
+#include "rths/io/hdf5_file.hpp"
+
+namespace rths::h5 {
+
+/// rths_version, numerics_version, git_commit, created_utc, seconds (attributes) and study_text
+/// (a string dataset) of `f`, any file struct with those fields.
+template <class File>
+void write_provenance(Id root, const File& f) {
+  write_attribute(root, "rths_version", f.rths_version);
+  write_attribute(root, "numerics_version", static_cast<std::int64_t>(f.numerics_version));
+  write_attribute(root, "git_commit", f.git_commit);
+  write_attribute(root, "created_utc", f.created_utc);
+  write_attribute(root, "seconds", f.seconds);
+  write_string(root, "study_text", f.study_text);
+}
+
+}  // namespace rths::h5
