@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -38,30 +39,45 @@ constexpr std::size_t kPlantOffset = kStructureStates;
 constexpr std::size_t kControllerOffset = kPlantOffset + TransferSystem::kNumStates;
 constexpr int kStages = 4;
 
-/// One tick of the loop without excitation, noise, force clip or stop, opened at the plant's
-/// command: the operations of Loop::run's tick (src/simulation/loop.hpp) in the same order.
-class LinearTick {
+/// One tick of the loop as a map of its state vector (LinearisedLoop's order), opened at the
+/// plant's command: the interface the linearisation perturbs, one virtual call a tick.
+class TickMap {
  public:
-  LinearTick(const StructureCase& structure, double dt_s, const PlantParameters& plant, const Controller& controller,
-             Fidelity fidelity)
+  virtual ~TickMap() = default;
+  virtual std::size_t num_states() const = 0;
+  /// The state the controller starts from, with the structure and the plant at rest.
+  virtual Eigen::VectorXd initial_state() const = 0;
+  /// s → s_next; o: the controller's command at the four stages; c: the command the plant sees
+  /// at each stage, or nullptr for the closed loop (c = o).
+  virtual void step(const Eigen::VectorXd& s, const double* c, Eigen::VectorXd& s_next, double* o) = 0;
+  virtual std::vector<std::string> state_names() const = 0;
+};
+
+/// One tick of the loop without excitation, noise, force clip or stop, opened at the plant's
+/// command: the operations of Loop::run's tick (src/simulation/loop.hpp) in the same order, with
+/// the controller's law as the loop runs it (laws.hpp: a built-in type's without a virtual call
+/// per RK4 stage, the same bits as its virtual interface).
+template <class Law>
+class LinearTick final : public TickMap {
+ public:
+  LinearTick(const StructureCase& structure, double dt_s, const PlantParameters& plant, Law law, Fidelity fidelity)
       : plant_params_(unlimited(plant)),
         structure_(structure, std::span<const PlantParameters>(&plant_params_, 1)),
         plant_(plant_params_),
-        law_(controller),
+        law_(std::move(law)),
         dt_(dt_s),
         simulink_(fidelity == Fidelity::kSimulink),
-        n_xc_(static_cast<std::size_t>(controller.num_continuous_states())),
-        n_xd_(static_cast<std::size_t>(controller.num_discrete_states())),
+        n_xc_(static_cast<std::size_t>(law_.num_continuous_states())),
+        n_xd_(static_cast<std::size_t>(law_.num_discrete_states())),
         y_(kControllerOffset + n_xc_),
         xd_(n_xd_),
         work_(kControllerOffset + n_xc_) {}
 
-  std::size_t num_states() const { return y_.size() + n_xd_ + 1 + (simulink_ ? 1 : 0); }
+  std::size_t num_states() const override { return y_.size() + n_xd_ + 1 + (simulink_ ? 1 : 0); }
   std::size_t xd_offset() const { return y_.size(); }
   std::size_t force_offset() const { return y_.size() + n_xd_; }
 
-  /// The state the controller starts from, with the structure and the plant at rest.
-  Eigen::VectorXd initial_state() const {
+  Eigen::VectorXd initial_state() const override {
     Eigen::VectorXd s = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(num_states()));
     std::vector<double> xc(n_xc_, 0.0), xd(n_xd_, 0.0);
     law_.initialize(xc, xd);
@@ -70,9 +86,7 @@ class LinearTick {
     return s;
   }
 
-  /// s → s_next; o: the controller's command at the four stages; c: the command the plant sees
-  /// at each stage, or nullptr for the closed loop (c = o).
-  void step(const Eigen::VectorXd& s, const double* c, Eigen::VectorXd& s_next, double* o) {
+  void step(const Eigen::VectorXd& s, const double* c, Eigen::VectorXd& s_next, double* o) override {
     for (std::size_t i = 0; i < y_.size(); ++i) y_[i] = s(static_cast<Eigen::Index>(i));
     for (std::size_t i = 0; i < n_xd_; ++i) xd_[i] = s(static_cast<Eigen::Index>(xd_offset() + i));
     f_fb_ = s(static_cast<Eigen::Index>(force_offset()));
@@ -103,7 +117,7 @@ class LinearTick {
     if (simulink_) s_next(static_cast<Eigen::Index>(force_offset() + 1)) = u_tick_;
   }
 
-  std::vector<std::string> state_names() const {
+  std::vector<std::string> state_names() const override {
     std::vector<std::string> n = {"x1", "x2", "x3", "v1", "v2", "v3", "plant.q", "plant.q_rate", "plant.f", "plant.x",
                                   "plant.x_rate"};
     for (std::size_t i = 0; i < n_xc_; ++i) n.push_back(fmt::format("controller.xc[{}]", i));
@@ -144,7 +158,7 @@ class LinearTick {
   PlantParameters plant_params_;
   StructureDynamics<double> structure_;
   TransferSystem plant_;
-  loop::ControllerLaw law_;
+  Law law_;
   double dt_;
   bool simulink_;
   std::size_t n_xc_, n_xd_;
@@ -167,40 +181,44 @@ bool is_constant_row(const Eigen::MatrixXd& map, Eigen::Index j) {
   return true;
 }
 
-/// The closed tick's Jacobian at s, by two-sided differences.
-Eigen::MatrixXd closed_jacobian(LinearTick& tick, const Eigen::VectorXd& s, const LinearisationOptions& options) {
+/// The closed tick's Jacobian at s by forward differences, given next = tick(s): accurate to the
+/// step's relative size, which is all Newton's chord steps need (the map itself is two-sided).
+Eigen::MatrixXd closed_jacobian(TickMap& tick, const Eigen::VectorXd& s, const Eigen::VectorXd& next,
+                                const LinearisationOptions& options) {
   const auto n = s.size();
   Eigen::MatrixXd J(n, n);
-  Eigen::VectorXd plus, minus;
+  Eigen::VectorXd sp = s, plus;
   double o[kStages];
   for (Eigen::Index j = 0; j < n; ++j) {
     const double h = options.step * std::max(std::abs(s(j)), 1e-3);
-    Eigen::VectorXd sp = s, sm = s;
-    sp(j) += h;
-    sm(j) -= h;
+    sp(j) = s(j) + h;
     tick.step(sp, nullptr, plus, o);
-    tick.step(sm, nullptr, minus, o);
-    J.col(j) = (plus - minus) / (2.0 * h);
+    J.col(j) = (plus - next) / (sp(j) - s(j));
+    sp(j) = s(j);
   }
   return J;
 }
 
-/// The closed tick's fixed point near the controller's initial state, by Newton steps with the
-/// two-sided Jacobian (a linear law's rest is its initial state, found in no step). The loop's
-/// constants (is_constant_row) keep their initial values and are not asked to rest.
-Eigen::VectorXd rest_state(LinearTick& tick, const LinearisationOptions& options, const std::string& name) {
+/// The closed tick's fixed point near the controller's initial state, by Newton's chord steps:
+/// the Jacobian of the first step is kept while each step shrinks the residual fourfold, and
+/// formed anew where one does not (a linear law's rest is its initial state, found in no step).
+/// The loop's constants (is_constant_row) keep their initial values and are not asked to rest.
+Eigen::VectorXd rest_state(TickMap& tick, const LinearisationOptions& options, const std::string& name) {
   Eigen::VectorXd s = tick.initial_state(), next;
   double o[kStages];
   const auto n = s.size();
   std::vector<Eigen::Index> moving;  // the states Newton solves for (known after the first Jacobian)
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  double previous = std::numeric_limits<double>::infinity();
+  bool have_jacobian = false;
   for (int it = 0;; ++it) {
     tick.step(s, nullptr, next, o);
-    Eigen::VectorXd residual = next - s;
+    const Eigen::VectorXd residual = next - s;
     if (!residual.allFinite()) throw std::runtime_error("controller '" + name + "': the rest state is not finite");
     const double scale = 1e-3 + s.cwiseAbs().maxCoeff();
     double largest = 0.0;
     for (Eigen::Index j = 0; j < n; ++j) {
-      const bool counts = it == 0 || std::find(moving.begin(), moving.end(), j) != moving.end();
+      const bool counts = !have_jacobian || std::find(moving.begin(), moving.end(), j) != moving.end();
       if (counts) largest = std::max(largest, std::abs(residual(j)));
     }
     if (largest <= 1e-14 * scale) return s;
@@ -209,50 +227,49 @@ Eigen::VectorXd rest_state(LinearTick& tick, const LinearisationOptions& options
                                            "(largest change {:.3g})",
                                            name, it, largest));
     }
-    const Eigen::MatrixXd J = closed_jacobian(tick, s, options);
-    moving.clear();
-    for (Eigen::Index j = 0; j < n; ++j) {
-      if (!is_constant_row(J, j)) moving.push_back(j);
-    }
-    const auto m = static_cast<Eigen::Index>(moving.size());
-    Eigen::MatrixXd a(m, m);
-    Eigen::VectorXd r(m);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      r(i) = residual(moving[static_cast<std::size_t>(i)]);
-      for (Eigen::Index k = 0; k < m; ++k) {
-        a(i, k) = (i == k ? 1.0 : 0.0) - J(moving[static_cast<std::size_t>(i)], moving[static_cast<std::size_t>(k)]);
+    if (!have_jacobian || largest > 0.25 * previous) {
+      have_jacobian = true;
+      const Eigen::MatrixXd J = closed_jacobian(tick, s, next, options);
+      moving.clear();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!is_constant_row(J, j)) moving.push_back(j);
       }
+      const auto m = static_cast<Eigen::Index>(moving.size());
+      Eigen::MatrixXd a(m, m);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        for (Eigen::Index k = 0; k < m; ++k) {
+          a(i, k) = (i == k ? 1.0 : 0.0) - J(moving[static_cast<std::size_t>(i)], moving[static_cast<std::size_t>(k)]);
+        }
+      }
+      lu.compute(a);
     }
-    const Eigen::VectorXd step = a.partialPivLu().solve(r);
+    previous = largest;
+    const auto m = static_cast<Eigen::Index>(moving.size());
+    Eigen::VectorXd r(m);
+    for (Eigen::Index i = 0; i < m; ++i) r(i) = residual(moving[static_cast<std::size_t>(i)]);
+    const Eigen::VectorXd step = lu.solve(r);
     for (Eigen::Index i = 0; i < m; ++i) s(moving[static_cast<std::size_t>(i)]) += step(i);
   }
 }
 
 /// The columns of [A; C] (states) and [B; D] (stage commands) by superposition or by differences.
-void fill_maps(LinearTick& tick, const Eigen::VectorXd& rest, const LinearisationOptions& options, bool exact,
+void fill_maps(TickMap& tick, const Eigen::VectorXd& rest, const LinearisationOptions& options, bool exact,
                LinearisedLoop& out) {
   const auto n = rest.size();
   out.A.resize(n, n);
   out.B.resize(n, kStages);
   out.C.resize(kStages, n);
   out.D.resize(kStages, kStages);
-  double o0[kStages], op[kStages], om[kStages];
-  Eigen::VectorXd base, plus, minus;
-  const double* c_rest = nullptr;
-  double c0[kStages];
-  tick.step(rest, nullptr, base, o0);
-  for (int i = 0; i < kStages; ++i) c0[i] = o0[i];
-  c_rest = c0;
-  tick.step(rest, c_rest, base, o0);
+  double o0[kStages], op[kStages], om[kStages], c0[kStages], cp[kStages], cm[kStages];
+  Eigen::VectorXd base, plus, minus, sp = rest, sm = rest, col(n);
+  tick.step(rest, nullptr, base, o0);  // the closed tick: the commands c0 = o0 it feeds the plant
+  for (int i = 0; i < kStages; ++i) c0[i] = cp[i] = cm[i] = o0[i];
   const auto name_of = [&](Eigen::Index j) { return out.state_names[static_cast<std::size_t>(j)]; };
   // Column j of the state map: the state perturbed in j (j < n) or the stage command j − n.
   for (Eigen::Index j = 0; j < n + kStages; ++j) {
     const bool is_state = j < n;
     const double scale = is_state ? std::max(std::abs(rest(j)), 1e-3) : std::max(std::abs(c0[j - n]), 1e-3);
     const double h = exact ? 1.0 : options.step * scale;
-    Eigen::VectorXd sp = rest, sm = rest;
-    double cp[kStages], cm[kStages];
-    for (int i = 0; i < kStages; ++i) cp[i] = cm[i] = c0[i];
     if (is_state) {
       sp(j) += h;
       sm(j) -= h;
@@ -261,7 +278,6 @@ void fill_maps(LinearTick& tick, const Eigen::VectorXd& rest, const Linearisatio
       cm[j - n] -= h;
     }
     tick.step(sp, cp, plus, op);
-    Eigen::VectorXd col(n);
     double ocol[kStages];
     if (exact) {
       col = plus - base;
@@ -282,11 +298,28 @@ void fill_maps(LinearTick& tick, const Eigen::VectorXd& rest, const Linearisatio
     if (is_state) {
       out.A.col(j) = col;
       for (int i = 0; i < kStages; ++i) out.C(i, j) = ocol[i];
+      sp(j) = sm(j) = rest(j);
     } else {
       out.B.col(j - n) = col;
       for (int i = 0; i < kStages; ++i) out.D(i, j - n) = ocol[i];
+      cp[j - n] = cm[j - n] = c0[j - n];
     }
   }
+}
+
+/// The tick of `controller`'s loop, with its fast law when it is a built-in type.
+std::unique_ptr<TickMap> make_tick(const StructureCase& structure, double dt_s, const PlantParameters& plant,
+                                   const Controller& controller, Fidelity fidelity) {
+  std::unique_ptr<TickMap> tick;
+  loop::with_fast_law(controller, loop::BuiltInFastLaws{}, [&](auto entry, const auto& c) {
+    using Law = typename decltype(entry)::template Law<double>;
+    tick = std::make_unique<LinearTick<Law>>(structure, dt_s, plant, Law(c), fidelity);
+  });
+  if (!tick) {
+    tick = std::make_unique<LinearTick<loop::ControllerLaw>>(structure, dt_s, plant, loop::ControllerLaw(controller),
+                                                             fidelity);
+  }
+  return tick;
 }
 
 /// Holds a OneRunAtATime controller's run (a Python controller's thread state) while linearising.
@@ -330,13 +363,13 @@ LinearisedLoop linearise_loop(const StructureCase& structure, double dt_s, const
                      (options.method == LinearisationMethod::kAuto && linearisable && linearisable->linear_law());
 
   RunGuard guard(controller);
-  LinearTick tick(structure, dt_s, plant, c, options.fidelity);
+  const auto tick = make_tick(structure, dt_s, plant, c, options.fidelity);
   LinearisedLoop out;
   out.dt_s = dt_s;
   out.exact = exact;
-  out.state_names = tick.state_names();
-  out.rest_state = exact ? tick.initial_state() : rest_state(tick, options, controller.name());
-  fill_maps(tick, out.rest_state, options, exact, out);
+  out.state_names = tick->state_names();
+  out.rest_state = exact ? tick->initial_state() : rest_state(*tick, options, controller.name());
+  fill_maps(*tick, out.rest_state, options, exact, out);
   // A held command: the four stage commands are one value that no stage's command changes.
   const double c_size = out.C.cwiseAbs().maxCoeff();
   bool held = out.D.cwiseAbs().maxCoeff() <= 1e-12 * std::max(c_size, 1e-300);

@@ -1,6 +1,7 @@
 #include "rths/stability/stability_margins.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -105,10 +106,15 @@ void modes(const Eigen::VectorXcd& eig, double dt, StabilityMargins& m) {
   m.dominant_frequency_Hz = rho > 0.0 ? std::abs(std::arg(dominant)) / (2.0 * kPi * dt) : 0.0;
 }
 
+/// |w|² without std::norm, which libstdc++ computes as std::abs(w)² (hypot: a tenth of the delay
+/// margin's time): the responses here are far from overflow.
+double abs2(Complex w) { return w.real() * w.real() + w.imag() * w.imag(); }
+double modulus(Complex w) { return std::sqrt(abs2(w)); }
+
 /// 1/w as conj(w)/|w|² (C's complex division guards against overflow, at 5x the cost): w = z − λ
 /// with z on the unit circle and λ a pole, |w| ≥ 1e-9 at every sweep point (delay_margin skips
 /// the angle of a pole on the circle itself).
-Complex inverse(Complex w) { return std::conj(w) / std::norm(w); }
+Complex inverse(Complex w) { return std::conj(w) / abs2(w); }
 
 /// The dominant eigenvalue of a 4×4 complex matrix: power iteration from `v` (the previous
 /// frequency's eigenvector, updated), to 1e-14 relative; the full eigensolver when it does not
@@ -121,7 +127,7 @@ Complex dominant_eigenvalue(const Eigen::Matrix4cd& g, Eigen::Vector4cd& v) {
     if (norm == 0.0) return 0.0;
     const Complex next = v.dot(w);  // Rayleigh quotient vᴴ g v (v has unit norm)
     v = w / norm;
-    if (it > 0 && std::abs(next - mu) <= 1e-14 * std::abs(next)) return next;
+    if (it > 0 && abs2(next - mu) <= 1e-28 * abs2(next)) return next;
     mu = next;
   }
   Eigen::ComplexEigenSolver<Eigen::Matrix4cd> es(g, true);
@@ -174,13 +180,32 @@ class FrequencyResponse {
     const Eigen::MatrixXcd rebuilt = v * es.eigenvalues().asDiagonal() * w;
     modal_ = w.allFinite() && (rebuilt - a.cast<Complex>()).norm() <= 1e-10 * a.norm();
     poles_ = es.eigenvalues();
-    if (modal_) {  // the residue of each pole, (C'v_i)(w_iᵀ B'), 1×1 or 4×4 (zero-padded)
+    if (modal_) {
+      // The residue of each pole, R_i = (C'v_i)(w_iᵀ B'), 1×1 or 4×4 (zero-padded, row-major). A
+      // complex pair's two terms are one with real coefficients,
+      //   R/(z − λ) + R̄/(z − λ̄) = (2 Re(R) z − 2 Re(R λ̄)) / ((z − λ)(z − λ̄)),
+      // half the arithmetic a frequency.
       const Eigen::MatrixXcd left = c.cast<Complex>() * v, right = w * b.cast<Complex>();
-      residues_.resize(static_cast<std::size_t>(poles_.size()));
       for (Eigen::Index i = 0; i < poles_.size(); ++i) {
-        Eigen::Matrix4cd r = Eigen::Matrix4cd::Zero();
-        r.topLeftCorner(left.rows(), right.cols()) = left.col(i) * right.row(i);
-        residues_[static_cast<std::size_t>(i)] = r;
+        const Complex l = poles_(i);
+        if (l.imag() < 0.0) continue;  // its pair's term, at the conjugate, has it
+        Term t{l, {}, {}};
+        for (Eigen::Index r = 0; r < left.rows(); ++r) {
+          for (Eigen::Index k = 0; k < right.cols(); ++k) {
+            const Complex res = left(r, i) * right(i, k);
+            const auto e = static_cast<std::size_t>(4 * r + k);
+            if (l.imag() == 0.0) {
+              t.p[e] = res.real();
+            } else {
+              t.p[e] = 2.0 * res.real();
+              t.q[e] = 2.0 * (res * std::conj(l)).real();
+            }
+          }
+        }
+        (l.imag() == 0.0 ? real_terms_ : pair_terms_).push_back(t);
+      }
+      for (Eigen::Index r = 0; r < d_.rows(); ++r) {
+        for (Eigen::Index k = 0; k < d_.cols(); ++k) d_entries_[static_cast<std::size_t>(4 * r + k)] = d_(r, k).real();
       }
     } else {
       Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(a);
@@ -202,14 +227,25 @@ class FrequencyResponse {
     const Complex z = std::polar(1.0, theta);
     Eigen::Matrix4cd g = Eigen::Matrix4cd::Zero();
     if (modal_) {
-      if (held_) {
-        Complex sum = d_(0, 0);
-        for (std::size_t i = 0; i < residues_.size(); ++i) sum += residues_[i](0, 0) * inverse(z - poles_(static_cast<Eigen::Index>(i)));
-        return sum;
+      std::array<double, 16> re = d_entries_, im{};
+      const std::size_t entries = held_ ? 1 : 16;
+      for (const Term& t : real_terms_) {  // p/(z − λ)
+        const Complex w = inverse(z - t.pole.real());
+        for (std::size_t e = 0; e < entries; ++e) {
+          re[e] += t.p[e] * w.real();
+          im[e] += t.p[e] * w.imag();
+        }
       }
-      g = d_;
-      for (std::size_t i = 0; i < residues_.size(); ++i) {
-        g += residues_[i] * inverse(z - poles_(static_cast<Eigen::Index>(i)));
+      for (const Term& t : pair_terms_) {  // (p z − q)/((z − λ)(z − λ̄))
+        const Complex w = inverse((z - t.pole) * (z - std::conj(t.pole))), zw = z * w;
+        for (std::size_t e = 0; e < entries; ++e) {
+          re[e] += t.p[e] * zw.real() - t.q[e] * w.real();
+          im[e] += t.p[e] * zw.imag() - t.q[e] * w.imag();
+        }
+      }
+      if (held_) return {re[0], im[0]};
+      for (int r = 0; r < 4; ++r) {
+        for (int k = 0; k < 4; ++k) g(r, k) = Complex(re[static_cast<std::size_t>(4 * r + k)], im[static_cast<std::size_t>(4 * r + k)]);
       }
     } else {
       hessenberg_response(z);
@@ -248,7 +284,14 @@ class FrequencyResponse {
   bool held_, modal_ = false;
   Eigen::MatrixXcd d_, g_;
   Eigen::VectorXcd poles_;
-  std::vector<Eigen::Matrix4cd> residues_;  // modal form
+  /// A real pole's term p/(z − λ), or a complex pair's (p z − q)/((z − λ)(z − λ̄)) (λ: the pole
+  /// with Im > 0); p, q row-major 4×4, the first entry alone for a held command.
+  struct Term {
+    Complex pole;
+    std::array<double, 16> p, q;
+  };
+  std::vector<Term> real_terms_, pair_terms_;  // modal form
+  std::array<double, 16> d_entries_{};         // D, row-major (0 for a held command)
   Eigen::MatrixXd h_, cq_, qb_;    // Hessenberg form
   Eigen::MatrixXcd m_, x_;
   Eigen::Vector4cd eigenvector_;   // the last dominant eigenvector (4 stage commands)
@@ -281,7 +324,7 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
   }
   std::sort(grid.begin(), grid.end());
   std::vector<double> gap(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i) gap[i] = std::abs(response.dominant(grid[i])) - 1.0;
+  for (std::size_t i = 0; i < grid.size(); ++i) gap[i] = modulus(response.dominant(grid[i])) - 1.0;
   double best = std::numeric_limits<double>::infinity(), best_theta = kNaN;
   for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
     if (!((gap[i] > 0.0) != (gap[i + 1] > 0.0))) continue;
@@ -291,7 +334,7 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
     for (int it = 0; it < 100 && hi - lo > 1e-12 * hi; ++it) {
       theta = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
       if (!(theta > lo && theta < hi)) theta = 0.5 * (lo + hi);
-      const double g = std::abs(response.dominant(theta)) - 1.0;
+      const double g = modulus(response.dominant(theta)) - 1.0;
       if (g == 0.0) break;
       if ((g > 0.0) == (g_lo > 0.0)) {
         lo = theta;
