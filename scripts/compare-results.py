@@ -15,7 +15,7 @@ import sys
 import h5py
 import numpy as np
 
-INFORMATIONAL = {"rths_version", "git_commit", "started_at", "finished_at", "created_utc"}
+INFORMATIONAL = {"rths_version", "git_commit", "started_at", "finished_at", "created_utc", "seconds"}
 
 
 def datasets(f):

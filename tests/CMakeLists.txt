@@ -128,6 +128,18 @@ if(RTHS_PYTHON_MISSING EQUAL 0)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)
   set_tests_properties("every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
                        PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 12)
+  # The I/O fault sweep: an LD_PRELOAD library fails the N-th write, pwrite, fsync, fdatasync,
+  # rename or ftruncate of a process; every N of a small rths run, sampled N of tune, reliability
+  # and merge, each then resumed and compared bit for bit with a clean run (h5py).
+  add_library(rths_io_fault_shim MODULE ${CMAKE_CURRENT_SOURCE_DIR}/faults/io_fault_shim.c)
+  target_compile_options(rths_io_fault_shim PRIVATE ${RTHS_WARNINGS})
+  target_link_libraries(rths_io_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+  add_test(NAME "I/O faults: every failing write, fsync, rename or truncate of run, tune, reliability and merge ends with a message, and the command resumes to the clean results"
+           COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/io_fault_sweep.py $<TARGET_FILE:rths>
+                   $<TARGET_FILE:rths_io_fault_shim> ${CMAKE_SOURCE_DIR}/scripts/compare-results.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/io-fault-sweep)
+  set_tests_properties("I/O faults: every failing write, fsync, rename or truncate of run, tune, reliability and merge ends with a message, and the command resumes to the clean results"
+                       PROPERTIES TIMEOUT 1200 LABELS no-sanitizer COST 170)
 else()
   message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
 endif()

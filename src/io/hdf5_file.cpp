@@ -53,8 +53,9 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
+    const std::string why = ec.message();  // before remove() reuses ec
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + what + " '" + path.string() + "': " + ec.message());
+    throw std::runtime_error("cannot write " + what + " '" + path.string() + "': " + why);
   }
 }
 
