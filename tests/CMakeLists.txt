@@ -152,7 +152,7 @@ if(TARGET rths_python)
     add_test(NAME "the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
              COMMAND ${RTHS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
     set_tests_properties("the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
-                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
+                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>;RTHS_PLUGIN_FEEDFORWARD=$<TARGET_FILE:test_plugin_feedforward>;RTHS_PLUGIN_BATCHED=$<TARGET_FILE:test_plugin_batched>"
                          TIMEOUT 600 LABELS no-sanitizer COST 10)
     # The examples run as written, and check their numbers against the engine's own.
     add_test(NAME "examples/python/compare_controllers.py agrees with rths summary"

@@ -17,6 +17,7 @@
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/study/study.hpp"
+#include "util/file_hash.hpp"
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
 #include "util/toml_text.hpp"
@@ -95,6 +96,29 @@ Study read_settings(const std::string& text) {
   }
 }
 
+/// The files a study read: its own file (when it has one) and those it names.
+void add_inputs(const Study& study, std::vector<InputFile>& inputs) {
+  std::vector<std::filesystem::path> files = study.named_files();
+  if (!study.path.empty()) files.push_back(study.path);
+  for (const auto& f : files) {
+    const auto path = std::filesystem::absolute(f);
+    const bool known = std::any_of(inputs.begin(), inputs.end(), [&](const InputFile& i) { return i.path == path; });
+    if (!known) inputs.push_back({path, file_content_hash(path)});
+  }
+}
+
+/// The cache: most recent first, at most kCapacity engines.
+struct EngineCache {
+  static constexpr std::size_t kCapacity = 16;
+  std::mutex mutex;
+  std::list<std::pair<std::string, std::shared_ptr<const Engine>>> entries;
+};
+
+EngineCache& engine_cache() {
+  static EngineCache cache;
+  return cache;
+}
+
 }  // namespace
 
 std::vector<Output> parse_outputs(const std::vector<std::string>& names) {
@@ -121,8 +145,10 @@ Engine::Engine(const RunSettings& settings) : plant_gain_(settings.plant_gain) {
   label_ = choice_label(settings.controller);
   text_ = settings_as_study(settings, settings.controller.object ? std::string("controller") : label_);
   Study study = read_settings(text_);
+  add_inputs(study, inputs_);
   if (!settings.controller.study.empty()) {
     const Study source = Study::from_file(settings.controller.study);
+    add_inputs(source, inputs_);
     std::string labels;
     bool found = false;
     for (const auto& e : source.controllers) {
@@ -146,6 +172,11 @@ Engine::Engine(Engine&&) noexcept = default;
 
 const std::string& Engine::controller_label() const { return label_; }
 const std::string& Engine::study_text() const { return text_; }
+const std::vector<InputFile>& Engine::input_files() const { return inputs_; }
+
+bool Engine::inputs_unchanged() const {
+  return std::all_of(inputs_.begin(), inputs_.end(), [](const InputFile& f) { return file_content_hash(f.path) == f.hash; });
+}
 
 PlantParameters Engine::plant(std::span<const std::pair<std::string, double>> values) const {
   PlantParameters p;
@@ -209,31 +240,39 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
 
 std::shared_ptr<const Engine> shared_engine(const RunSettings& settings) {
   if (settings.controller.object) return std::make_shared<const Engine>(settings);
-  static std::mutex mutex;
-  static std::list<std::pair<std::string, std::shared_ptr<const Engine>>> cache;  // most recent first
-  constexpr std::size_t kCapacity = 16;
+  EngineCache& cache = engine_cache();
   const ControllerChoice& c = settings.controller;
   std::string key = settings_as_study(settings, choice_label(c));
-  std::error_code ec;
-  for (const auto* file : {&c.plugin, &c.study}) {
-    if (file->empty()) continue;
-    const auto when = std::filesystem::last_write_time(*file, ec);
-    key += "\n# " + std::filesystem::absolute(*file).string() + " " +
-           std::to_string(ec ? 0 : static_cast<long long>(when.time_since_epoch().count())) + " " + c.label;
-  }
+  key += "\n# in " + std::filesystem::current_path().string();
+  if (!c.study.empty()) key += "\n# " + std::filesystem::absolute(c.study).string() + " " + c.label;
+  std::shared_ptr<const Engine> cached;
   {
-    const std::lock_guard<std::mutex> lock(mutex);
-    for (auto it = cache.begin(); it != cache.end(); ++it) {
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    for (auto it = cache.entries.begin(); it != cache.entries.end(); ++it) {
       if (it->first != key) continue;
-      cache.splice(cache.begin(), cache, it);
-      return cache.front().second;
+      cached = it->second;
+      cache.entries.erase(it);
+      break;
     }
   }
-  auto engine = std::make_shared<const Engine>(settings);  // outside the lock: it may take a while
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.emplace_front(key, engine);
-  if (cache.size() > kCapacity) cache.pop_back();
+  // Outside the lock (reading the files and building an engine may take a while): a cached
+  // engine whose files changed is dropped, and one is built from the files as they are now.
+  auto engine = cached && cached->inputs_unchanged() ? cached : std::make_shared<const Engine>(settings);
+  cached.reset();
+  const std::lock_guard<std::mutex> lock(cache.mutex);
+  cache.entries.remove_if([&](const auto& e) { return e.first == key; });  // another thread's, meanwhile
+  cache.entries.emplace_front(key, engine);
+  if (cache.entries.size() > EngineCache::kCapacity) cache.entries.pop_back();
   return engine;
 }
+
+void clear_engine_cache() {
+  EngineCache& cache = engine_cache();
+  std::list<std::pair<std::string, std::shared_ptr<const Engine>>> old;
+  {
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    old.swap(cache.entries);
+  }
+}  // the engines go here, outside the lock
 
 }  // namespace rths::api

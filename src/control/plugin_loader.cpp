@@ -1,11 +1,17 @@
 #include "rths/control/plugin_loader.hpp"
 
 #include <dlfcn.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <map>
+#include <mutex>
 
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
 #include "rths/plugin.hpp"
+#include "util/file_hash.hpp"
 
 namespace rths {
 namespace {
@@ -49,6 +55,34 @@ class PluginController final : public Controller, public BuiltForLoopStep {
   double dt_s_;  // the context's loop step the plug-in was created with, s
 };
 
+/// The file to dlopen for the plug-in at `path`. dlopen of a path this process has loaded before
+/// returns the library loaded then (and a C++ plug-in's unique symbols keep it loaded): when
+/// the file's bytes are no longer those first loaded from that path (the plug-in was rebuilt),
+/// the new bytes are loaded from a private copy, `copy`, which the caller removes once loaded.
+std::string file_to_load(const std::filesystem::path& path, std::filesystem::path& copy) {
+  static std::mutex mutex;
+  static std::map<std::string, std::uint64_t> first_loaded;  // absolute path → hash of its bytes then
+  const std::uint64_t hash = file_content_hash(path);
+  const std::string key = std::filesystem::absolute(path).lexically_normal().string();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto [it, first] = first_loaded.emplace(key, hash);
+    // A path without '/' would make dlopen search the library path instead of the file given.
+    if (first || it->second == hash) return path.has_parent_path() ? path.string() : "./" + path.string();
+  }
+  static std::atomic<int> copies{0};
+  copy = std::filesystem::temp_directory_path() /
+         fmt::format("rths-plugin-{:016x}-{}-{}.so", hash, ::getpid(), copies.fetch_add(1));
+  std::error_code ec;
+  std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing, ec);
+  if (ec) {
+    throw InputError(fmt::format("plug-in '{}' changed since this process loaded it, and its new version cannot be "
+                                 "copied to '{}' to load it: {}",
+                                 path.string(), copy.string(), ec.message()));
+  }
+  return copy.string();
+}
+
 }  // namespace
 
 const BatchedController* plugin_batched_form(const Controller& controller) {
@@ -62,9 +96,10 @@ std::shared_ptr<Controller> load_plugin_controller(const std::filesystem::path& 
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(fmt::format("plug-in '{}' does not exist or is not a file", path.string()));
   }
-  // A path without '/' would make dlopen search the library path instead of the file given.
-  const std::string file = path.has_parent_path() ? path.string() : "./" + path.string();
+  std::filesystem::path copy;
+  const std::string file = file_to_load(path, copy);
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!copy.empty()) std::filesystem::remove(copy, ec);  // loaded (or not): the mapping stays
   if (!handle) {
     const char* err = ::dlerror();
     throw InputError(fmt::format("plug-in '{}' is not a loadable shared library: {}", path.string(),

@@ -286,6 +286,8 @@ PYBIND11_MODULE(_rths, m) {
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   // Studies may name controllers written in Python (type = "python"): known from now on.
   if (!find_controller_type(kPythonControllerType)) register_controller_type(python::python_controller_type());
+  // The cached engines may hold such controllers: they go while the interpreter still runs.
+  py::module_::import("atexit").attr("register")(py::cpp_function([] { api::clear_engine_cache(); }));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

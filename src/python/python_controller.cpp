@@ -26,6 +26,11 @@ PythonController::PythonController(py::object object) : object_(std::move(object
 }
 
 PythonController::~PythonController() {
+  if (!Py_IsInitialized()) {  // after the interpreter's end (a static holder): nothing to release
+    update_.release();
+    object_.release();
+    return;
+  }
   py::gil_scoped_acquire gil;  // the last reference may go from a thread without the GIL
   update_ = py::object();
   object_ = py::object();

@@ -8,6 +8,7 @@ Run by ctest with PYTHONPATH=build/python and RTHS_EXECUTABLE=build/rths.
 import json
 import math
 import os
+import shutil
 import signal
 import struct
 import subprocess
@@ -117,6 +118,101 @@ def test_a_study_file_entry_is_a_controller(tmp_path, quake):
     assert bits(a.criteria["J4"]) == bits(b.criteria["J4"])
     with pytest.raises(rths.InputError, match="has no entry 'hard'; its entries are soft"):
         rths.simulate(controller={"study": str(study), "label": "hard"})
+
+
+def replace_file(path, write):
+    """Writes a new version of `path` as editors and linkers do: a new file renamed over it."""
+    tmp = path.with_name(path.name + ".new")
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def pi_p_script(kp):
+    example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python", "pi_p_controller.py")
+    return open(example).read() + "\n\nclass Soft(PiP):\n    def __init__(self):\n        super().__init__(kp=%r)\n" % kp
+
+
+def state_space_mat(d):
+    import scipy.io
+    return lambda path: scipy.io.savemat(str(path), {"A": np.zeros((1, 1)), "B": np.zeros((1, 2)),
+                                                     "C": np.zeros((1, 1)), "D": np.array([[d, -d]])}, format="5")
+
+
+def case_json(scale):
+    def write(path):
+        data = os.path.join(os.path.dirname(__file__), "..", "..", "data", "benchmark", "cases.json")
+        case = json.load(open(data))["case1"]
+        case["stiffness_N_per_m"] = [[scale * k for k in row] for row in case["stiffness_N_per_m"]]
+        path.write_text(json.dumps(case))
+    return write
+
+
+def motion_csv(quake, scale):
+    def write(path):
+        lines = open(quake).read().splitlines()
+        rows = [l.split(",") for l in lines[1:]]
+        path.write_text("\n".join([lines[0]] + ["%s,%r" % (t, scale * float(a)) for t, a in rows]) + "\n")
+    return write
+
+
+def blocks_study(mat):
+    return ('name = "b"\nsamples = 0\n[controllers.LEAD-PI]\ntype = "blocks"\noutput = "y"\n'
+            '[[controllers.LEAD-PI.block]]\nname = "lead"\ntype = "transfer-function"\ndomain = "s"\n'
+            'num = [50.83163360273612, 8570.397339444286]\nden = [1.0, 8570.397339444286]\ninput = "x_d"\n'
+            '[[controllers.LEAD-PI.block]]\nname = "y"\ntype = "state-space"\nfile = "%s"\n'
+            'inputs = ["lead", "x_m"]\n' % mat)
+
+
+# Each kind of file a run reads, in two versions, and the call that reads it (its path given).
+STALE_KINDS = {
+    "motion": ("m.csv", lambda q: motion_csv(q, 1.0), lambda q: motion_csv(q, 0.5),
+               lambda p, q: rths.simulate("pi-p", motion=str(p))),
+    "case": ("c.json", lambda q: case_json(1.0), lambda q: case_json(1.2),
+             lambda p, q: rths.simulate("pi-p", case=str(p), motion=q)),
+    "study": ("s.toml", lambda q: lambda p: p.write_text('name = "s"\n[controllers.soft]\ntype = "pi-p"\nkp = 1.5\n'),
+              lambda q: lambda p: p.write_text('name = "s"\n[controllers.soft]\ntype = "pi-p"\nkp = 2.5\n'),
+              lambda p, q: rths.simulate({"study": str(p), "label": "soft"}, motion=q)),
+    "python script": ("ctl.py", lambda q: lambda p: p.write_text(pi_p_script(1.5)),
+                      lambda q: lambda p: p.write_text(pi_p_script(2.5)),
+                      lambda p, q: rths.simulate({"study": str(p.with_suffix(".toml")), "label": "py"}, motion=q)),
+    "blocks .mat": ("pi.mat", lambda q: state_space_mat(2.0), lambda q: state_space_mat(3.0),
+                    lambda p, q: rths.simulate({"study": str(p.with_suffix(".toml")), "label": "LEAD-PI"}, motion=q)),
+    "plug-in": ("ctl.so", lambda q: lambda p: shutil.copyfile(os.environ["RTHS_PLUGIN_FEEDFORWARD"], p),
+                lambda q: lambda p: shutil.copyfile(os.environ["RTHS_PLUGIN_BATCHED"], p),
+                lambda p, q: rths.simulate({"plugin": str(p)}, motion=q)),
+}
+
+
+@pytest.mark.parametrize("kind", STALE_KINDS)
+def test_the_engine_reads_a_file_edited_between_two_calls(tmp_path, quake, kind):
+    # A run, the file edited, the same call again in this process: it gives the edited file's
+    # result, the one a path never seen before (a new engine) gives.
+    name, first, second, call = STALE_KINDS[kind]
+    for folder in ("seen", "fresh"):
+        (tmp_path / folder).mkdir()
+        py = tmp_path / folder / "ctl.toml"  # the study entry of the Python script
+        py.write_text('name = "p"\n[controllers.py]\ntype = "python"\nscript = "ctl.py"\nclass = "Soft"\n')
+        (tmp_path / folder / "pi.toml").write_text(blocks_study("pi.mat"))
+    seen, fresh = tmp_path / "seen" / name, tmp_path / "fresh" / name
+    first(quake)(seen)
+    before = call(seen, quake).criteria["J4"]
+    replace_file(seen, second(quake))
+    after = call(seen, quake).criteria["J4"]
+    second(quake)(fresh)
+    expected = call(fresh, quake).criteria["J4"]
+    assert bits(after) == bits(expected), (kind, before, after, expected)
+    assert bits(after) != bits(before), (kind, before, after)
+
+
+def test_a_script_running_a_python_study_entry_exits_cleanly(tmp_path, quake):
+    # The cached engine holds the controller written in Python: it must go before the interpreter
+    # does (it hung, taking the GIL after the interpreter's end).
+    (tmp_path / "ctl.py").write_text(pi_p_script(1.5))
+    (tmp_path / "ctl.toml").write_text('name = "p"\n[controllers.py]\ntype = "python"\nscript = "ctl.py"\nclass = "Soft"\n')
+    script = "import rths\nr = rths.simulate({'study': 'ctl.toml', 'label': 'py'}, motion=%r)\nprint(r.status)\n" % quake
+    out = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "ok" and out.stderr == ""
 
 
 @pytest.mark.parametrize("call, message", [

@@ -65,6 +65,13 @@ struct Output {
 /// Parses output names; InputError naming the one not known and listing the known.
 std::vector<Output> parse_outputs(const std::vector<std::string>& names);
 
+/// A file an engine read (a study file, a motion or case file, a plug-in, a blocks .mat file, a
+/// Python controller's script), and the hash of its bytes when the engine was built.
+struct InputFile {
+  std::filesystem::path path;  ///< absolute
+  std::uint64_t hash = 0;      ///< stable_hash of the bytes; 0 when the file could not be read
+};
+
 class Engine {
  public:
   /// Reads the settings as a study; InputError with the reader's message for bad input.
@@ -91,6 +98,10 @@ class Engine {
   const std::string& controller_label() const;
   /// The study text the settings were read as (for messages and tests).
   const std::string& study_text() const;
+  /// Every file the engine's study read, hashed when the engine was built.
+  const std::vector<InputFile>& input_files() const;
+  /// True when each input file still has the bytes it had then (each is read and hashed).
+  bool inputs_unchanged() const;
 
   struct Cancelled : std::exception {
     const char* what() const noexcept override { return "cancelled"; }
@@ -100,12 +111,18 @@ class Engine {
   std::unique_ptr<Campaign> campaign_;
   std::optional<double> plant_gain_;
   std::string label_, text_;
+  std::vector<InputFile> inputs_;
 };
 
-/// An Engine for `settings` from a cache of the last 16 (keyed by the settings, and by the
-/// modification time of a plug-in or study file they name); thread-safe. A controller object
-/// is not cached: each call builds its engine.
+/// An Engine for `settings` from a cache of the last 16, keyed by the settings and the working
+/// folder (relative paths resolve against it); a cached engine is used only while every file
+/// it read has the bytes it had (Engine::inputs_unchanged, checked on every call), else it is
+/// built anew. Thread-safe. A controller object is not cached: each call builds its engine.
 std::shared_ptr<const Engine> shared_engine(const RunSettings& settings);
+
+/// Empties shared_engine's cache (the Python module does at interpreter exit, while the
+/// controllers written in Python that cached engines hold can still be destroyed).
+void clear_engine_cache();
 
 /// The value of one output in a run.
 double output_value(const Output& output, const RunRecord& run);
