@@ -120,7 +120,6 @@ add_library(rths_core SHARED
   src/stability/stability_table.cpp
   src/stability/stability_study.cpp
   src/io/run_journal.cpp
-  src/io/run_lock.cpp
   src/io/text_file.cpp
   src/io/output_format.cpp
   src/io/run_export.cpp

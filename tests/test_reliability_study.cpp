@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sys/wait.h>
 #include <cstring>
+#include <fmt/core.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <tbb/task_arena.h>
@@ -141,6 +142,15 @@ TEST_CASE("rths reliability resumes after kill -9 to the same estimate, and rths
                                         rths::test::hold_env("reliability-commit-5", notify));
   int code = 0;
   REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+  // A second process on the same output is refused while the first holds the journal.
+  const auto journal_before = rths::test::slurp(out.string() + ".journal");
+  const auto err = dir.path() / "second.log";
+  CHECK(rths::test::wait_exit(rths::test::spawn({"reliability", study, "--progress", "none", "--output", out.string()},
+                                                {}, RLIM_INFINITY, err)) == 2);
+  CHECK_THAT(rths::test::slurp(err), Contains(fmt::format("another rths process (pid {})", child)) &&
+                                         Contains("is running this study into the same reliability file") &&
+                                         Contains("its own --output"));
+  CHECK(rths::test::slurp(out.string() + ".journal") == journal_before);  // the second touched nothing
   kill(child, SIGKILL);
   CHECK(rths::test::wait_exit(child) == -SIGKILL);
   CHECK_FALSE(std::filesystem::exists(out));

@@ -442,6 +442,14 @@ TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and 
                                           rths::test::hold_env(point, notify));
     int code = 0;
     REQUIRE(rths::test::wait_for_hold(child, notify, &code));
+    // A second process on the same output is refused while the first holds the journal.
+    const auto journal_before = rths::test::slurp(out.string() + ".journal");
+    const auto err = dir.path() / ("second-" + point + ".log");
+    CHECK(rths::test::wait_exit(rths::test::spawn({"tune", study, "--progress", "none", "--output", out.string()}, {},
+                                                  RLIM_INFINITY, err)) == 2);
+    CHECK_THAT(rths::test::slurp(err), Contains(fmt::format("another rths process (pid {})", child)) &&
+                                           Contains("is running this study into the same tuning file"));
+    CHECK(rths::test::slurp(out.string() + ".journal") == journal_before);  // the second touched nothing
     kill(child, SIGKILL);
     CHECK(rths::test::wait_exit(child) == -SIGKILL);
     CHECK_FALSE(std::filesystem::exists(out));

@@ -21,7 +21,6 @@
 #include "rths/io/progress_display.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
-#include "rths/io/run_lock.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/lanes.hpp"
 #include "rths/simulation/numerics_version.hpp"
@@ -508,17 +507,23 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   const auto journal_file = journal_path(summary.output);
   const auto start = Clock::now();
 
-  const std::optional<ResultsFile> previous = previous_results(study, summary.output, options);
   std::error_code ec;
   if (!summary.output.parent_path().empty()) std::filesystem::create_directories(summary.output.parent_path(), ec);
-  // One process at a time per results file, from here to the end (released however it ends).
-  RunLock lock(journal_file);
-  if (options.overwrite) lock.truncate();
-  remove_stale_temporaries(summary.output);
-
+  // One process at a time per results file, from here to the end (the journal's lock, released
+  // however it ends), taken before anything of an earlier run is read.
+  const bool journal_existed = std::filesystem::exists(journal_file, ec);
   std::vector<JournalRecord> journaled;
   RunJournal journal(journal_file, study.hash(), campaign.num_runs(), journaled,
-                     study.path.empty() ? std::string() : std::filesystem::absolute(study.path).string(), study.text);
+                     study.path.empty() ? std::string() : std::filesystem::absolute(study.path).string(), study.text,
+                     options.overwrite);
+  std::optional<ResultsFile> previous;
+  try {
+    previous = previous_results(study, summary.output, options);
+  } catch (...) {  // refused (another study's results): the journal this made goes too
+    if (!journal_existed) journal.remove();
+    throw;
+  }
+  remove_stale_temporaries(summary.output);
   ResumeState state = resume_state(campaign, options, previous, journaled, summary);
   state.results.shard_index = options.shard_index;
   state.results.shard_count = options.shard_count;
@@ -534,7 +539,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
     summary.complete = true;
     summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     count_not_ok(*previous);
-    std::filesystem::remove(journal_file, ec);
+    journal.remove();
     return summary;
   }
 
@@ -552,7 +557,7 @@ CampaignRunSummary run_campaign(const Campaign& campaign, const CampaignRunOptio
   const auto writing = Clock::now();
   results.write(summary.output, sharded ? ResultsFile::HistorySource{} : history_source(campaign, results));
   summary.write_seconds = std::chrono::duration<double>(Clock::now() - writing).count();
-  std::filesystem::remove(journal_file, ec);
+  journal.remove();
   return summary;
 }
 

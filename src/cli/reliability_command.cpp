@@ -109,7 +109,7 @@ Command add_reliability_command(CLI::App& app) {
       "reliability",
       "Probability of failure of every controller entry x case x motion over the study's plant distributions (its "
       "[reliability] table, docs/study-format.md): subset simulation, Monte Carlo, the design point (FORM) or the "
-      "worst case in a box. Re-running the same command resumes an interrupted estimate.\n"
+      "worst case in a box. Re-running the same command resumes an interrupted estimate; a second rths reliability of the same study and output is refused while the first runs.\n"
       "Exit status: 0 done, 1 a failure while running (re-run to resume), 2 bad input, 128+N interrupted by signal N.");
   sub->add_option("study", args->study, "Study file with a [reliability] table (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--output", args->output, "Reliability file (default: the study's output with .reliability.h5)");

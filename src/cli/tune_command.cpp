@@ -86,7 +86,7 @@ Command add_tune_command(CLI::App& app) {
       "tune",
       "Robust tuning: search a controller's parameters for the best objective over all of the study's plants, "
       "cases and motions (the study's [tune] table, docs/study-format.md), then check the original and the tuned "
-      "parameters on fresh plants. Re-running the same command resumes an interrupted tuning.\n"
+      "parameters on fresh plants. Re-running the same command resumes an interrupted tuning; a second rths tune of the same study and output is refused while the first runs.\n"
       "Exit status: 0 done, 1 a failure while running (re-run to resume), 2 bad input.");
   sub->add_option("study", args->study, "Study file with a [tune] table (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--output", args->output, "Tuning file (default: the study's output with .tune.h5)");

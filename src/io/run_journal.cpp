@@ -13,12 +13,8 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '6'};
-constexpr char kMagicVersion5[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '5'};
-constexpr char kMagicVersion4[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '4'};
-constexpr char kMagicVersion3[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '3'};
-constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '2'};
-constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'J', 'N', 'L', '1'};
+constexpr std::string_view kKind = "JNL";  // magic "RTHSJNL" + the layout version
+constexpr int kLayoutVersion = 6;
 constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
@@ -30,8 +26,8 @@ std::size_t fixed_record_bytes(int version) {
 constexpr std::size_t kMaxMessage = 1000;
 
 /// Magic, study hash and run count: the part of the header a journal must match.
-std::string prefix(const char* magic, const std::string& hash, std::uint64_t runs) {
-  std::string h(magic, 8);
+std::string prefix(int version, const std::string& hash, std::uint64_t runs) {
+  std::string h = journal::magic(kKind, version);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
@@ -40,7 +36,7 @@ std::string prefix(const char* magic, const std::string& hash, std::uint64_t run
 }
 
 std::string header(const std::string& hash, std::uint64_t runs, const std::string& study_path, const std::string& text) {
-  std::string h = prefix(kMagic, hash, runs);
+  std::string h = prefix(kLayoutVersion, hash, runs);
   put(h, static_cast<std::uint32_t>(kNumericsVersion));
   put(h, static_cast<std::uint32_t>(study_path.size()));
   h += study_path;
@@ -63,18 +59,14 @@ struct Header {
 Header parse_header(const std::string& data, const std::filesystem::path& path) {
   Header h;
   if (data.size() < kPrefixBytes) return h;  // killed before the header was complete: empty journal
-  if (data.compare(0, 8, kMagicVersion1, 8) == 0) {
+  const std::optional<int> version = journal::layout_version(data, kKind);
+  if (version == 1) {
     throw InputError("journal '" + path.string() + "' was written by an older rths that numbered runs otherwise; "
                      "finish it with that version, or use --overwrite to start again");
   }
-  const bool v2 = data.compare(0, 8, kMagicVersion2, 8) == 0;
-  const bool v3 = data.compare(0, 8, kMagicVersion3, 8) == 0;
-  const bool v4 = data.compare(0, 8, kMagicVersion4, 8) == 0;
-  const bool v5 = data.compare(0, 8, kMagicVersion5, 8) == 0;
-  if (!v2 && !v3 && !v4 && !v5 && data.compare(0, 8, kMagic, 8) != 0) {
-    throw InputError("'" + path.string() + "' is not an rths journal");
-  }
-  h.version = v2 ? 2 : v3 ? 3 : v4 ? 4 : v5 ? 5 : 6;
+  if (!version || *version < 2 || *version > kLayoutVersion) throw InputError("'" + path.string() + "' is not an rths journal");
+  h.version = *version;
+  const bool v2 = h.version == 2;
   const char* p = data.data() + 24;
   JournalStudy study;
   study.study_hash = data.substr(8, 16);
@@ -129,16 +121,14 @@ std::string encode(const JournalRecord& record, int version) {
     put(out, r.delay_margin_ms);
   }
   out += message;
-  put(out, journal::crc(out.data(), out.size()));
+  journal::seal(out);
   return out;
 }
 
-}  // namespace
-
-std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
-                                        std::uint64_t num_runs, std::uint64_t* good_bytes, int* version,
-                                        std::int64_t* numerics_version) {
-  const std::string data = journal::read_all(path);
+/// The records of a journal's bytes `data` (header checked as RunJournal::read says).
+std::vector<JournalRecord> read_records(const std::string& data, const std::filesystem::path& path,
+                                        const std::string& study_hash, std::uint64_t num_runs,
+                                        std::uint64_t* good_bytes, int* version, std::int64_t* numerics_version) {
   std::vector<JournalRecord> out;
   const Header h = parse_header(data, path);
   if (h.bytes == 0) {
@@ -147,7 +137,7 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
   }
   if (version) *version = h.version;
   if (numerics_version) *numerics_version = h.numerics_version;
-  if (data.compare(8, 24, prefix(kMagic, study_hash, num_runs), 8, 24) != 0) {
+  if (data.compare(8, 24, prefix(kLayoutVersion, study_hash, num_runs), 8, 24) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
                      "this study file); use --overwrite to discard it");
   }
@@ -161,7 +151,8 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
     const auto status = get<std::uint8_t>(p);
     r.force_saturated = get<std::uint8_t>(p) != 0;
     const auto msg_len = get<std::uint16_t>(p);
-    if (msg_len > kMaxMessage || pos + fixed + msg_len + 4 > data.size()) break;
+    if (msg_len > kMaxMessage || !journal::sealed(data, pos, fixed + msg_len + 4)) break;
+    if (status > static_cast<std::uint8_t>(RunStatus::kError) || record.run_index >= num_runs) break;
     r.stop_time_s = get<double>(p);
     r.peak_force_N = get<double>(p);
     for (auto& j : r.criteria.j) j = get<double>(p);
@@ -177,35 +168,39 @@ std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, c
       r.delay_margin_ms = get<double>(p);
     }  // else NaN, RunRecord's default
     r.message.assign(p, msg_len);
-    p += msg_len;
-    const auto crc = get<std::uint32_t>(p);
-    const std::size_t body = fixed + msg_len;
-    const auto want = journal::crc(data.data() + pos, body);
-    if (crc != want || status > static_cast<std::uint8_t>(RunStatus::kError) || record.run_index >= num_runs) break;
     r.status = static_cast<RunStatus>(status);
     out.push_back(std::move(record));
-    pos += body + 4;
+    pos += fixed + msg_len + 4;
   }
   if (good_bytes) *good_bytes = pos;
   return out;
 }
 
-RunJournal::RunJournal(const std::filesystem::path& path, const std::string& study_hash,
-                       std::uint64_t num_runs, std::vector<JournalRecord>& existing, const std::string& study_path,
-                       const std::string& study_text) {
-  std::error_code ec;
+}  // namespace
+
+std::vector<JournalRecord> RunJournal::read(const std::filesystem::path& path, const std::string& study_hash,
+                                            std::uint64_t num_runs, std::uint64_t* good_bytes, int* version,
+                                            std::int64_t* numerics_version) {
+  return read_records(journal::read_all(path), path, study_hash, num_runs, good_bytes, version, numerics_version);
+}
+
+RunJournal::RunJournal(const std::filesystem::path& path, const std::string& study_hash, std::uint64_t num_runs,
+                       std::vector<JournalRecord>& existing, const std::string& study_path,
+                       const std::string& study_text, bool overwrite)
+    : file_(std::make_unique<journal::JournalFile>(path)) {
   std::uint64_t good = 0;
   std::int64_t numerics = kNumericsVersion;
-  if (std::filesystem::exists(path, ec)) existing = read(path, study_hash, num_runs, &good, &version_, &numerics);
+  existing.clear();
+  if (!overwrite) existing = read_records(file_->contents(), path, study_hash, num_runs, &good, &version_, &numerics);
   if (good == 0) {
     existing.clear();
-    version_ = 6;  // a new journal: the current layout
+    version_ = kLayoutVersion;  // a new journal: the current layout
   } else {
     require_numerics_version(numerics, "", "journal '" + path.string() + "'",
                              "its runs cannot be resumed with new ones; finish the study with the rths that "
                              "started it, or use --overwrite to run it again");
   }
-  file_ = std::make_unique<journal::AppendFile>(path, good, header(study_hash, num_runs, study_path, study_text));
+  file_->start(good, header(study_hash, num_runs, study_path, study_text));
 }
 
 std::optional<JournalStudy> RunJournal::read_study(const std::filesystem::path& path) {
@@ -215,6 +210,8 @@ std::optional<JournalStudy> RunJournal::read_study(const std::filesystem::path& 
 RunJournal::~RunJournal() = default;
 
 const std::filesystem::path& RunJournal::path() const { return file_->path(); }
+
+void RunJournal::remove() { file_->remove(); }
 
 void RunJournal::append(std::span<const JournalRecord> records) {
   std::string data;

@@ -32,13 +32,12 @@ namespace {
 using journal::get;
 using journal::put;
 
+constexpr std::string_view kKind = "REL";  // magic "RTHSREL" + the layout version
 /// Version 3: the limit states grade the approach to instability (failure_event.hpp) and every
 /// estimator's purpose draws from its own stream: the values of a version 1 or 2 journal belong
-/// to other points and other limit states, and are refused.
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '3'};
-constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '2'};
-/// Version 1: no numerics version in the header (numerics version 1).
-constexpr char kMagicVersion1[8] = {'R', 'T', 'H', 'S', 'R', 'E', 'L', '1'};
+/// to other points and other limit states, and are refused. Version 1 had no numerics version
+/// in the header.
+constexpr int kLayoutVersion = 3;
 constexpr std::size_t kIdentityBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
 constexpr std::size_t kNumericsBytes = 4;            // version 2: the numerics version u32
 
@@ -46,51 +45,43 @@ constexpr std::size_t kNumericsBytes = 4;            // version 2: the numerics 
 /// count, CRC-32 u32), each flushed to disk before the estimator uses its values.
 class ValueJournal {
  public:
-  ValueJournal(const std::filesystem::path& path, const std::string& identity, bool overwrite) {
-    auto head_of = [&](const char* magic) {
-      std::string h(magic, 8);
-      h += identity;
-      h.resize(kIdentityBytes, '0');
-      return h;
-    };
-    std::string head = head_of(kMagic);
+  ValueJournal(const std::filesystem::path& path, const std::string& identity, bool overwrite)
+      : file_(std::make_unique<journal::JournalFile>(path, journal::LockedOutput{"reliability file", "--output"})) {
+    std::string head = journal::magic(kKind, kLayoutVersion) + identity;
+    head.resize(kIdentityBytes, '0');
+    const std::string identity_part = head;
     put(head, static_cast<std::uint32_t>(kNumericsVersion));
     std::uint64_t good = 0;
-    std::error_code ec;
-    if (std::filesystem::exists(path, ec) && !overwrite) {
-      const std::string data = journal::read_all(path);
-      if (data.compare(0, 8, kMagicVersion1, 8) == 0 || data.compare(0, 8, kMagicVersion2, 8) == 0) {
-        throw InputError("reliability journal '" + path.string() + "' was written by an older rths whose limit states "
-                         "and random streams differ (journal version " + data.substr(7, 1) + "); its values cannot be "
-                         "resumed: use --overwrite to estimate again");
-      }
-      const std::size_t header_bytes = kIdentityBytes + kNumericsBytes;
-      if (data.size() >= header_bytes) {
-        if (data.compare(0, kIdentityBytes, head_of(kMagic)) != 0) {
-          throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
-                           "use --overwrite to discard it");
-        }
-        const char* numerics_at = data.data() + kIdentityBytes;
-        require_numerics_version(get<std::uint32_t>(numerics_at), "",
-                                 "reliability journal '" + path.string() + "'",
-                                 "its values cannot be resumed with new ones; use --overwrite to estimate again");
-        std::size_t pos = header_bytes;
-        while (pos + 8 <= data.size()) {
-          const char* p = data.data() + pos;
-          const auto estimate = get<std::uint32_t>(p);
-          const auto count = get<std::uint32_t>(p);
-          const std::size_t bytes = 8 + 8 * static_cast<std::size_t>(count) + 4;
-          if (pos + bytes > data.size()) break;
-          const char* crc_at = data.data() + pos + bytes - 4;
-          if (get<std::uint32_t>(crc_at) != journal::crc(data.data() + pos, bytes - 4)) break;
-          auto& values = values_[estimate];
-          for (std::uint32_t i = 0; i < count; ++i) values.push_back(get<double>(p));
-          pos += bytes;
-        }
-        good = pos;
-      }
+    const std::string& data = file_->contents();
+    const std::optional<int> version = journal::layout_version(data, kKind);
+    if (!overwrite && (version == 1 || version == 2)) {
+      throw InputError("reliability journal '" + path.string() + "' was written by an older rths whose limit states "
+                       "and random streams differ (journal version " + std::to_string(*version) + "); its values cannot "
+                       "be resumed: use --overwrite to estimate again");
     }
-    file_ = std::make_unique<journal::AppendFile>(path, good, head);
+    const std::size_t header_bytes = kIdentityBytes + kNumericsBytes;
+    if (!overwrite && data.size() >= header_bytes) {
+      if (data.compare(0, kIdentityBytes, identity_part) != 0) {
+        throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
+                         "use --overwrite to discard it");
+      }
+      const char* numerics_at = data.data() + kIdentityBytes;
+      require_numerics_version(get<std::uint32_t>(numerics_at), "", "reliability journal '" + path.string() + "'",
+                               "its values cannot be resumed with new ones; use --overwrite to estimate again");
+      std::size_t pos = header_bytes;
+      while (pos + 8 <= data.size()) {
+        const char* p = data.data() + pos;
+        const auto estimate = get<std::uint32_t>(p);
+        const auto count = get<std::uint32_t>(p);
+        const std::size_t bytes = 8 + 8 * static_cast<std::size_t>(count) + 4;
+        if (!journal::sealed(data, pos, bytes)) break;
+        auto& values = values_[estimate];
+        for (std::uint32_t i = 0; i < count; ++i) values.push_back(get<double>(p));
+        pos += bytes;
+      }
+      good = pos;
+    }
+    file_->start(good, head);
   }
 
   std::uint64_t size() const {
@@ -106,13 +97,15 @@ class ValueJournal {
     put(out, estimate);
     put(out, static_cast<std::uint32_t>(g.size()));
     for (double v : g) put(out, v);
-    put(out, journal::crc(out.data(), out.size()));
+    journal::seal(out);
     file_->append(std::move(out), "reliability-commit");
   }
+  /// Removes the journal from its folder, still locked (the reliability file holds its values).
+  void remove() { file_->remove(); }
 
  private:
   std::map<std::uint32_t, std::vector<double>> values_;
-  std::unique_ptr<journal::AppendFile> file_;
+  std::unique_ptr<journal::JournalFile> file_;
 };
 
 /// The engine's model with the journal in front: values already journalled are replayed, the
@@ -356,12 +349,16 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   const auto start = std::chrono::steady_clock::now();
   const std::filesystem::path output = options.output.empty() ? default_reliability_output(study) : options.output;
   std::error_code ec;
+  if (!output.parent_path().empty()) std::filesystem::create_directories(output.parent_path());
+  // One process at a time per reliability file: the journal's lock, taken before anything is read.
+  const std::filesystem::path journal_file = output.string() + ".journal";
+  const bool journal_existed = std::filesystem::exists(journal_file, ec);
+  ValueJournal journal(journal_file, journal_identity(study), options.overwrite);
   if (std::filesystem::exists(output, ec) && !options.overwrite && !ReliabilityFile::is_reliability_file(output)) {
+    if (!journal_existed) journal.remove();
     throw InputError("'" + output.string() + "' exists and is not a reliability file; choose another --output or use --overwrite");
   }
-  if (!output.parent_path().empty()) std::filesystem::create_directories(output.parent_path());
   const Campaign campaign(study);
-  ValueJournal journal(output.string() + ".journal", journal_identity(study), options.overwrite);
   if (journal.size() > 0 && options.resuming) options.resuming(journal.size());
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   ReliabilityFile f = file_identity(study);
@@ -396,7 +393,7 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   f.created_utc = utc_now();
   f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   f.write(output);
-  std::filesystem::remove(output.string() + ".journal", ec);
+  journal.remove();
   return f;
 }
 

@@ -10,9 +10,9 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr char kMagic[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '3'};
+constexpr std::string_view kKind = "TUN";  // magic "RTHSTUN" + the layout version
 /// Version 2: the same records, no numerics version in the header (numerics version 1).
-constexpr char kMagicVersion2[8] = {'R', 'T', 'H', 'S', 'T', 'U', 'N', '2'};
+constexpr int kLayoutVersion = 3;
 /// magic, study hash (hex), parameters u16, constraints u16, budget u64; version 3 adds the
 /// numerics version u32.
 constexpr std::size_t kIdentityBytes = 8 + 16 + 2 + 2 + 8;
@@ -21,9 +21,9 @@ constexpr std::size_t kNumericsBytes = 4;
 constexpr std::size_t kStatistics = kRecordedStatistics * kNumCriteria;
 
 /// The header's identity part, after `magic`.
-std::string identity(const char* magic, const std::string& hash, std::size_t parameters, std::size_t constraints,
+std::string identity(int version, const std::string& hash, std::size_t parameters, std::size_t constraints,
                      std::uint64_t budget) {
-  std::string h(magic, 8);
+  std::string h = journal::magic(kKind, version);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
@@ -51,29 +51,34 @@ std::string encode(const TuneEvaluation& e) {
   for (const auto& statistic : e.statistics.values) {
     for (double v : statistic) put(out, v);
   }
-  put(out, journal::crc(out.data(), out.size()));
+  journal::seal(out);
   return out;
 }
 
 }  // namespace
 
 TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
-                         std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing) {
-  std::string head = identity(kMagic, study_hash, parameters, constraints, budget);
+                         std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing,
+                         bool overwrite)
+    : file_(std::make_unique<journal::JournalFile>(path, journal::LockedOutput{"tuning file", "--output"})) {
+  std::string head = identity(kLayoutVersion, study_hash, parameters, constraints, budget);
   put(head, static_cast<std::uint32_t>(kNumericsVersion));
   std::uint64_t good = 0;
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec)) {
-    const std::string data = journal::read_all(path);
-    const bool v2 = data.size() >= 8 && data.compare(0, 8, kMagicVersion2, 8) == 0;
-    if (!v2 && data.size() >= 8 && data.compare(0, 7, kMagic, 7) == 0 && data.compare(0, 8, kMagic, 8) != 0) {
+  const std::string& data = file_->contents();
+  const std::optional<int> version = journal::layout_version(data, kKind);
+  if (!overwrite && !version && data.size() >= 8) {
+    throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of this "
+                     "study file); use --overwrite to discard it");
+  }
+  if (!overwrite && version) {
+    if (*version != 2 && *version != kLayoutVersion) {
       throw InputError("tuning journal '" + path.string() + "' was written by another rths version (its records "
                        "have another layout); use --overwrite to discard it");
     }
+    const bool v2 = *version == 2;
     const std::size_t header_bytes = kIdentityBytes + (v2 ? 0 : kNumericsBytes);
     if (data.size() >= header_bytes) {
-      const std::string expected = identity(v2 ? kMagicVersion2 : kMagic, study_hash, parameters, constraints, budget);
-      if (data.compare(0, kIdentityBytes, expected) != 0) {
+      if (data.compare(0, kIdentityBytes, identity(*version, study_hash, parameters, constraints, budget)) != 0) {
         throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of "
                          "this study file); use --overwrite to discard it");
       }
@@ -83,9 +88,7 @@ TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& s
                                "its evaluations cannot be resumed with new ones; use --overwrite to tune again");
       const std::size_t bytes = record_bytes(parameters, constraints);
       std::size_t pos = header_bytes;
-      while (pos + bytes <= data.size()) {
-        const char* crc_at = data.data() + pos + bytes - 4;
-        if (get<std::uint32_t>(crc_at) != journal::crc(data.data() + pos, bytes - 4)) break;
+      while (journal::sealed(data, pos, bytes)) {
         const char* p = data.data() + pos;
         TuneEvaluation e;
         e.index = get<std::uint32_t>(p);
@@ -109,11 +112,13 @@ TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& s
       good = pos;
     }
   }
-  file_ = std::make_unique<journal::AppendFile>(path, good, head);
+  file_->start(good, head);
 }
 
 TuneJournal::~TuneJournal() = default;
 
 void TuneJournal::append(const TuneEvaluation& evaluation) { file_->append(encode(evaluation), "tune-commit"); }
+
+void TuneJournal::remove() { file_->remove(); }
 
 }  // namespace rths

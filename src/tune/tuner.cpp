@@ -478,7 +478,14 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   const std::filesystem::path output = options.output.empty() ? default_tune_output(study) : options.output;
   const std::filesystem::path journal_file = journal_path(output);
   std::error_code ec;
+  if (!output.parent_path().empty()) std::filesystem::create_directories(output.parent_path());
+  // One process at a time per tuning file: the journal's lock, taken before anything is read.
+  const bool journal_existed = std::filesystem::exists(journal_file, ec);
+  std::vector<TuneEvaluation> journaled;
+  TuneJournal journal(journal_file, study.hash(), t.parameters.size(), t.constraints.size(), t.budget, journaled,
+                      options.overwrite);
   if (std::filesystem::exists(output, ec) && !options.overwrite) {
+    if (!journal_existed) journal.remove();  // refused or done: the journal made here goes
     if (!TuneFile::is_tune_file(output)) {
       throw InputError("'" + output.string() + "' exists and is not a tuning file; choose another --output or use --overwrite");
     }
@@ -491,15 +498,10 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
                output.string());
     return done;
   }
-  if (options.overwrite) std::filesystem::remove(journal_file, ec);
-  if (!output.parent_path().empty()) std::filesystem::create_directories(output.parent_path());
-
   const auto start = Clock::now();
   const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   tbb::task_arena arena(std::max(1, threads));
   const Campaign campaign(study);
-  std::vector<TuneEvaluation> journaled;
-  TuneJournal journal(journal_file, study.hash(), t.parameters.size(), t.constraints.size(), t.budget, journaled);
   if (!journaled.empty()) {
     fmt::print(stderr, "rths: resuming: {} evaluations from {}\n", journaled.size(), journal_file.string());
   }
@@ -555,7 +557,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
   f.validation = run_validation(study, f.original, best.parameters, arena, options.progress != ProgressMode::kNone);
   f.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   f.write(output);
-  std::filesystem::remove(journal_file, ec);
+  journal.remove();
   return f;
 }
 

@@ -26,7 +26,7 @@
 
 namespace rths {
 namespace journal {
-class AppendFile;
+class JournalFile;
 }
 
 /// One journal record: a run's index (run_index.hpp) and its record. Messages are kept to
@@ -47,13 +47,15 @@ struct JournalStudy {
 
 class RunJournal {
  public:
-  /// Opens `path` for appending, creating it when absent. An existing journal must carry the
-  /// same study hash and run count and this build's numerics version, else InputError. Whole records already in it are returned
-  /// through `existing`; a torn or corrupted tail is cut off.
-  /// `study_path` and `study_text` go into the header of a new journal.
+  /// Opens `path` for appending, creating it when absent, and holds its lock for the object's
+  /// lifetime (io/journal_file.hpp): a second process is refused with InputError naming the
+  /// journal and its holder. An existing journal must carry the same study hash and run count
+  /// and this build's numerics version, else InputError. Whole records already in it are
+  /// returned through `existing`; a torn or corrupted tail is cut off; with `overwrite` it
+  /// starts anew. `study_path` and `study_text` go into the header of a new journal.
   RunJournal(const std::filesystem::path& path, const std::string& study_hash, std::uint64_t num_runs,
              std::vector<JournalRecord>& existing, const std::string& study_path = {},
-             const std::string& study_text = {});
+             const std::string& study_text = {}, bool overwrite = false);
   RunJournal(const RunJournal&) = delete;
   RunJournal& operator=(const RunJournal&) = delete;
   ~RunJournal();
@@ -61,6 +63,8 @@ class RunJournal {
   /// Appends and flushes to disk. Throws std::runtime_error (e.g. disk full) naming the file.
   void append(std::span<const JournalRecord> records);
   const std::filesystem::path& path() const;
+  /// Removes the journal from its folder, still locked (the results file holds its runs).
+  void remove();
 
   /// Reads a journal without opening it for writing (header checked as above).
   /// `version` (when given) receives the layout: 2 or 3 (records without margins, read as NaN),
@@ -74,7 +78,7 @@ class RunJournal {
   static std::optional<JournalStudy> read_study(const std::filesystem::path& path);
 
  private:
-  std::unique_ptr<journal::AppendFile> file_;
+  std::unique_ptr<journal::JournalFile> file_;
   int version_ = 5;  ///< the layout appended records take: that of the journal's existing records
 };
 

@@ -20,22 +20,27 @@
 
 namespace rths {
 namespace journal {
-class AppendFile;
+class JournalFile;
 }
 
 class TuneJournal {
  public:
-  /// Opens (creating) `path`; a journal of another study (or parameter or constraint count, or
-  /// budget, or of another rths version) is an InputError. Whole records already in it are
-  /// returned through `existing`; a torn tail is cut.
+  /// Opens (creating) `path` and holds its lock for the object's lifetime (io/journal_file.hpp:
+  /// a second process is refused with InputError). A journal of another study (or parameter or
+  /// constraint count, or budget, or of another rths version) is an InputError. Whole records
+  /// already in it are returned through `existing`; a torn tail is cut; with `overwrite` it
+  /// starts anew.
   TuneJournal(const std::filesystem::path& path, const std::string& study_hash, std::size_t parameters,
-              std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing);
+              std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing,
+              bool overwrite = false);
   ~TuneJournal();
   /// Appends one evaluation and flushes it to disk (test hook points "tune-commit-K").
   void append(const TuneEvaluation& evaluation);
+  /// Removes the journal from its folder, still locked (the tuning file holds its evaluations).
+  void remove();
 
  private:
-  std::unique_ptr<journal::AppendFile> file_;
+  std::unique_ptr<journal::JournalFile> file_;
 };
 
 }  // namespace rths
