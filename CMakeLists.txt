@@ -81,6 +81,7 @@ add_library(rths_core SHARED
   src/util/interruption.cpp
   src/util/huge_page_allocator.cpp
   src/util/utc_time.cpp
+  src/util/available_cpus.cpp
   src/util/toml_text.cpp
   src/io/data_paths.cpp
   src/io/mat_file_check.cpp

@@ -10,12 +10,15 @@
 #include <fmt/core.h>
 #include <fstream>
 #include <sstream>
+#include <sched.h>
 #include <sys/wait.h>
 
 #include "campaign_fixture.hpp"
+#include "child_process.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/stability/stability_study.hpp"
 #include "test_util.hpp"
+#include "util/available_cpus.hpp"
 
 namespace {
 
@@ -251,4 +254,36 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
                            "figures/stability_boundary_1_case4.pdf", "figures/stability_margins_1.png"}) {
     CHECK(std::filesystem::exists(rep / file));
   }
+}
+
+TEST_CASE("the default thread count is the CPUs the process may use: its affinity mask, not the machine's cores") {
+  cpu_set_t original;
+  REQUIRE(sched_getaffinity(0, sizeof original, &original) == 0);
+  const int allowed = CPU_COUNT(&original);
+  CHECK(rths::available_cpus() <= allowed);
+  CHECK(rths::available_cpus() >= 1);
+  CHECK(rths::threads_or_available(3) == 3);
+  int first = 0;
+  while (!CPU_ISSET(first, &original)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  REQUIRE(sched_setaffinity(0, sizeof one, &one) == 0);
+  const int with_one = rths::available_cpus();
+  REQUIRE(sched_setaffinity(0, sizeof original, &original) == 0);
+  CHECK(with_one == 1);
+  // taskset -c FIRST rths ...: the command's first line and --version say 1 thread.
+  rths::test::TempDir dir;
+  std::ofstream(dir.path() / "study.toml") << rths::test::small_study(dir, 1, 4.0);
+  const auto err = dir.path() / "err.txt";
+  const pid_t run = rths::test::spawn_program(
+      "/usr/bin/taskset", {"-c", std::to_string(first), RTHS_EXECUTABLE, "run", (dir.path() / "study.toml").string(),
+                           "--progress", "none", "--output", (dir.path() / "one.h5").string()},
+      {}, RLIM_INFINITY, err);
+  REQUIRE(rths::test::wait_exit(run) == 0);
+  CHECK_THAT(rths::test::slurp(err), Catch::Contains(") on 1 thread; preparing"));
+  const auto version = dir.path() / "version.txt";
+  REQUIRE(std::system(fmt::format("/usr/bin/taskset -c {} {} --version > {}", first, RTHS_EXECUTABLE, version.string())
+                          .c_str()) == 0);
+  CHECK_THAT(rths::test::slurp(version), Catch::Contains("threads: 1 by default"));
 }

@@ -7,7 +7,7 @@ function Y = evaluate(X, varargin)
 %
 % X: N x numel(parameters) doubles, one plant per row, in the parameters' units (the others
 % nominal). outputs: 'J1'..'J9', 'force_margin', 'command_margin', 'status' (0 ok, 1 force limit,
-% 2 diverged, 3 error); default {'J2', 'J4'}. threads: 0 = all cores. Other options as
+% 2 diverged, 3 error); default {'J2', 'J4'}. threads: 0 = all the CPUs this process may use. Other options as
 % rths.simulate (controller, case, motion, params, seed, fidelity, intensity, tracking_signal,
 % plant_gain). Y: N x numel(outputs), NaN where a run has no such value.
   opts = rths.name_value(varargin, {'parameters', 'outputs', 'threads', 'controller', 'case', 'motion', 'params', ...

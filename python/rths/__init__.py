@@ -55,7 +55,7 @@ def evaluate(X, parameters, controller, case=1, motion="el-centro", outputs=("J2
         parameter names) in their units; the others stay nominal.
     outputs: any of "J1".."J9", "force_margin", "command_margin", "stability_margin",
     "delay_margin_ms", "status" (0 ok, 1 force
-        limit, 2 diverged, 3 error). threads: 0 = all cores.
+        limit, 2 diverged, 3 error). threads: 0 = all the CPUs this process may use.
 
     Returns an (N, len(outputs)) float64 array; row i is bit for bit what simulate() gives for
     plant i (NaN where a run has no such value, e.g. J of a diverged run). The GIL is released

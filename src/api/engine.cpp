@@ -21,6 +21,7 @@
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
 #include "util/toml_text.hpp"
+#include "util/available_cpus.hpp"
 
 namespace rths::api {
 namespace {
@@ -221,7 +222,7 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
   const NoiseKey noise{seed, 0};
   std::vector<double> out(rows * outputs.size(), std::numeric_limits<double>::quiet_NaN());
   const std::size_t chunks = (rows + kBatchLanes - 1) / kBatchLanes;
-  tbb::task_arena arena(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()));
+  tbb::task_arena arena(threads_or_available(threads));
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
       if ((cancel && cancel->load(std::memory_order_relaxed)) || interruption::requested()) return;

@@ -29,6 +29,7 @@
 #include "util/utc_time.hpp"
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
+#include "util/available_cpus.hpp"
 
 namespace rths {
 namespace {
@@ -427,7 +428,7 @@ void simulate_pending(const Campaign& campaign, const CampaignRunOptions& option
   ProgressDisplay progress(options.progress, options.log_interval_s, summary.runs_total, summary.runs_already_done, "runs");
   WorkerChannel channel;
   channel.queue.set_capacity(4096);
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = threads_or_available(options.threads);
   std::thread workers = start_workers(campaign, state.pending, threads, channel);
 
   std::vector<JournalRecord> batch;

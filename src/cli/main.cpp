@@ -12,6 +12,7 @@
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
+#include "util/available_cpus.hpp"
 
 int main(int argc, char** argv) {
   // Buffers of a megabyte or more (records, reference responses, the kernel's logs, histories)
@@ -35,7 +36,9 @@ int main(int argc, char** argv) {
     return std::string(rths::kVersion) + " (" + rths::kGitCommit + "), numerics version " +
            std::to_string(rths::kNumericsVersion) + "\nbatched kernel: " +
            std::to_string(rths::kBatchLanes) + " lanes; SIMD targets compiled: " + targets + "; in use: " + in_use +
-           " (RTHS_SIMD_TARGET=baseline pins the lowest)\nMPI: " +
+           " (RTHS_SIMD_TARGET=baseline pins the lowest)\nthreads: " + std::to_string(rths::available_cpus()) +
+           " by default (the CPUs this process may use: its affinity mask and cgroup quota; --threads N sets them)" +
+           "\nMPI: " +
            (mpi.empty() ? std::string("no module (built without MPI): use --shard K/N on a cluster")
                         : mpi.string() + " (loaded only by rths run under mpirun/srun)");
   });

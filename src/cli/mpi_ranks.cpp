@@ -19,6 +19,7 @@
 #include "rths/error.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/campaign/shard_merge.hpp"
+#include "util/available_cpus.hpp"
 
 extern "C" int rths_run_under_mpi(rths::cli::MpiRunRequest* request) {
   using namespace rths;
@@ -37,7 +38,7 @@ extern "C" int rths_run_under_mpi(rths::cli::MpiRunRequest* request) {
     if (o.threads == 0) {  // share the node's cores among the ranks on it
       const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
       const int per_node = local ? std::max(1, std::atoi(local)) : 1;
-      o.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
+      o.threads = std::max(1, available_cpus() / per_node);
     }
     o.shard_index = static_cast<std::uint32_t>(rank);
     o.shard_count = static_cast<std::uint32_t>(size);

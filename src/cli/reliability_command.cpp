@@ -113,7 +113,7 @@ Command add_reliability_command(CLI::App& app) {
       "Exit status: 0 done, 1 a failure while running (re-run to resume), 2 bad input, 128+N interrupted by signal N.");
   sub->add_option("study", args->study, "Study file with a [reliability] table (.toml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--output", args->output, "Reliability file (default: the study's output with .reliability.h5)");
-  sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
+  sub->add_option("--threads", args->threads, "Worker threads (0 = all the CPUs this process may use: its affinity mask and cgroup quota)")->capture_default_str()
       ->check(CLI::Range(0, 4096));
   sub->add_flag("--overwrite", args->overwrite, "Discard another study's journal or file at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (a line on a terminal), bar, log, none")

@@ -9,6 +9,7 @@
 #include "rths/campaign/campaign_runner.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "util/interruption.hpp"
+#include "util/available_cpus.hpp"
 
 
 namespace rths::cli {
@@ -75,8 +76,10 @@ int run_run(const RunArgs& a) {
     MpiRunRequest request{std::move(study), o, &print_summary};
     return run_over_mpi_ranks(request);
   }
-  fmt::print(stderr, "rths: study '{}' ({} samples x {} controllers x {} cases x {} motions); preparing...\n",
-             study.name, study.num_samples(), study.controllers.size(), study.cases.size(), study.motions.size());
+  const int threads = threads_or_available(o.threads);
+  fmt::print(stderr, "rths: study '{}' ({} samples x {} controllers x {} cases x {} motions) on {} thread{}; preparing...\n",
+             study.name, study.num_samples(), study.controllers.size(), study.cases.size(), study.motions.size(), threads,
+             threads == 1 ? "" : "s");
   const Campaign campaign(std::move(study));
   interruption::install_handlers();  // Ctrl-C and SIGTERM end after the commit in progress
   const auto s = run_campaign(campaign, o);
@@ -106,7 +109,7 @@ Command add_run_command(CLI::App& app) {
       "committed run: re-run to resume), 2 bad input (or the study is already running), 4 stopped early, "
       "130 interrupted by SIGINT, 143 by SIGTERM.");
   sub->add_option("study", args->study, "Study file (.toml)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
+  sub->add_option("--threads", args->threads, "Worker threads (0 = all the CPUs this process may use: its affinity mask and cgroup quota)")->capture_default_str()
       ->check(CLI::Range(0, 4096));
   sub->add_option("--output", args->output, "Results file (default: the study's 'output' key)");
   sub->add_flag("--overwrite", args->overwrite, "Replace results of a different study at the output path");

@@ -85,7 +85,7 @@ Command add_stability_command(CLI::App& app) {
   sub->add_option("--samples", args->samples, "Plants per controller entry and case (Monte Carlo)")->capture_default_str()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100000000}));
   sub->add_option("--output", args->output, "Stability file (default: the study's output with .stability.h5)");
-  sub->add_option("--threads", args->threads, "Worker threads (0 = all the process may use)")->capture_default_str()
+  sub->add_option("--threads", args->threads, "Worker threads (0 = all the CPUs this process may use: its affinity mask and cgroup quota)")->capture_default_str()
       ->check(CLI::Range(0, 4096));
   sub->add_option("--seed", args->seed, "The plants' seed (default: the study's; plant i is its Monte Carlo sample i)");
   sub->add_flag("--no-delay-margin", args->no_delay_margin, "stability_margin only (about 4x faster)");

@@ -92,7 +92,7 @@ Command add_tune_command(CLI::App& app) {
   sub->add_option("--output", args->output, "Tuning file (default: the study's output with .tune.h5)");
   sub->add_option("--best-study", args->best_study,
                   "Also write a study file for rths run: the study without [tune], plus [controllers.\"<LABEL>-tuned\"]");
-  sub->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->capture_default_str()
+  sub->add_option("--threads", args->threads, "Worker threads (0 = all the CPUs this process may use: its affinity mask and cgroup quota)")->capture_default_str()
       ->check(CLI::Range(0, 4096));
   sub->add_flag("--overwrite", args->overwrite, "Replace another study's tuning (and journal) at the output path");
   sub->add_option("--progress", args->progress, "Progress display: auto (bar on a terminal), bar, log, none")

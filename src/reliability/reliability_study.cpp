@@ -25,6 +25,7 @@
 #include "util/interruption.hpp"
 #include "util/test_hooks.hpp"
 #include "util/utc_time.hpp"
+#include "util/available_cpus.hpp"
 
 namespace rths {
 namespace {
@@ -360,7 +361,7 @@ ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& op
   }
   const Campaign campaign(study);
   if (journal.size() > 0 && options.resuming) options.resuming(journal.size());
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(threads_or_available(options.threads));
   ReliabilityFile f = file_identity(study);
   const std::size_t combinations = study.controllers.size() * study.cases.size() * study.motions.size();
   std::uint32_t index = 0;

@@ -27,6 +27,7 @@
 #include "rths/version.hpp"
 #include "util/interruption.hpp"
 #include "util/utc_time.hpp"
+#include "util/available_cpus.hpp"
 
 namespace rths {
 namespace {
@@ -210,7 +211,7 @@ StabilityFile run_stability_study(const Study& study, const StabilityStudyOption
   }
   const std::uint64_t total = o.samples * study.controllers.size() * study.cases.size();
   std::atomic<std::uint64_t> done{0};
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(threads_or_available(o.threads));
   arena.execute([&] {
     for (const auto& entry : study.controllers) {
       for (std::size_t k = 0; k < study.cases.size(); ++k) {

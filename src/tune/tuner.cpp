@@ -29,6 +29,7 @@
 #include "rths/version.hpp"
 #include "util/toml_text.hpp"
 #include "util/utc_time.hpp"
+#include "util/available_cpus.hpp"
 
 namespace rths {
 namespace {
@@ -499,7 +500,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
     return done;
   }
   const auto start = Clock::now();
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = threads_or_available(options.threads);
   tbb::task_arena arena(std::max(1, threads));
   const Campaign campaign(study);
   if (!journaled.empty()) {
