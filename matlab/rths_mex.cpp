@@ -14,13 +14,13 @@
 // otherwise, raised after every C++ object of the call is destroyed.
 #include "mex.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <exception>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <fmt/core.h>
 
 #include "rths/api/engine.hpp"
 #include "rths/campaign/campaign.hpp"
@@ -197,6 +197,18 @@ mxArray* simulate(const mxArray* options) {
   return s;
 }
 
+/// The 'threads' option: a whole number 0..4096 (0: all the CPUs the process may use); a NaN,
+/// a fraction or a negative number is refused (a cast to int of NaN is undefined).
+int threads_of(const mxArray* options) {
+  const mxArray* t = field(options, "threads");
+  if (!t) return 0;
+  const double v = number_of(t, "threads");
+  if (!(v >= 0.0 && v <= 4096.0) || v != std::floor(v)) {
+    throw InputError(fmt::format("threads = {}: expected a whole number, 0 (all the CPUs this process may use) .. 4096", v));
+  }
+  return static_cast<int>(v);
+}
+
 mxArray* evaluate(const mxArray* x, const mxArray* options) {
   if (!x || !mxIsDouble(x) || mxIsComplex(x) || mxGetNumberOfDimensions(x) != 2) {
     throw InputError("X: expected a real double matrix, one plant per row");
@@ -210,12 +222,7 @@ mxArray* evaluate(const mxArray* x, const mxArray* options) {
   std::vector<std::string> output_names = names_of(field(options, "outputs"), "outputs");
   if (output_names.empty()) output_names = {"J2", "J4"};
   const auto outputs = api::parse_outputs(output_names);
-  int threads = 0;
-  if (const mxArray* t = field(options, "threads")) {
-    const double v = number_of(t, "threads");
-    if (!(v >= 0) || v != std::floor(v)) throw InputError("threads: expected 0 (all cores) or more");
-    threads = static_cast<int>(v);
-  }
+  const int threads = threads_of(options);
   const auto engine = api::shared_engine(settings_of(options));
   // MATLAB is column-major: plant i is row i.
   const double* data = mxGetDoubles(x);
@@ -235,7 +242,7 @@ mxArray* evaluate(const mxArray* x, const mxArray* options) {
 mxArray* run(const mxArray* file, const mxArray* options) {
   const Study study = Study::from_file(text_of(file, "study file"));
   CampaignRunOptions o;
-  if (const mxArray* t = field(options, "threads")) o.threads = static_cast<int>(number_of(t, "threads"));
+  o.threads = threads_of(options);
   if (const mxArray* v = field(options, "overwrite")) o.overwrite = number_of(v, "overwrite") != 0.0;
   if (const mxArray* v = field(options, "output")) o.output = text_of(v, "output");
   o.progress = ProgressMode::kNone;
@@ -258,45 +265,22 @@ mxArray* run(const mxArray* file, const mxArray* options) {
   return s;
 }
 
-/// The rows of `rths export` as columns: labels as cellstr, numbers as double (NaN for "nan").
+/// The columns of `rths export`, read from the results directly: labels as cellstr, numbers as
+/// double (NaN where a run has none, ±Inf for an infinite margin).
 mxArray* read_results(const mxArray* file) {
-  const std::string csv = export_csv(read_results_so_far(text_of(file, "results file")));
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
-  }
-  std::vector<std::vector<std::string>> cells(header.size());
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::size_t k = 0;
-    for (std::string c; std::getline(ss, c, ',') && k < header.size(); ++k) cells[k].push_back(c);
-  }
+  const std::vector<ExportColumn> columns = export_columns(read_results_so_far(text_of(file, "results file")));
   std::vector<const char*> names;
-  for (const auto& h : header) names.push_back(h.c_str());
+  for (const auto& c : columns) names.push_back(c.name.c_str());
   mxArray* s = mxCreateStructMatrix(1, 1, static_cast<int>(names.size()), names.data());
-  for (std::size_t k = 0; k < header.size(); ++k) {
-    const bool label = header[k] == "controller" || header[k] == "case" || header[k] == "motion" || header[k] == "status";
-    const std::size_t n = cells[k].size();
-    if (label) {
-      mxArray* c = mxCreateCellMatrix(n, 1);
-      for (std::size_t i = 0; i < n; ++i) mxSetCell(c, i, mxCreateString(cells[k][i].c_str()));
-      mxSetFieldByNumber(s, 0, static_cast<int>(k), c);
-      continue;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const ExportColumn& c = columns[k];
+    if (c.kind == ExportColumn::Kind::kLabel) {
+      mxArray* cell = mxCreateCellMatrix(c.labels.size(), 1);
+      for (std::size_t i = 0; i < c.labels.size(); ++i) mxSetCell(cell, i, mxCreateString(c.labels[i].c_str()));
+      mxSetFieldByNumber(s, 0, static_cast<int>(k), cell);
+    } else {
+      mxSetFieldByNumber(s, 0, static_cast<int>(k), column(c.numbers.data(), c.numbers.size()));
     }
-    std::vector<double> v(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::string& t = cells[k][i];
-      if (t == "nan") {
-        v[i] = std::nan("");
-        continue;
-      }
-      std::from_chars(t.data(), t.data() + t.size(), v[i]);
-    }
-    mxSetFieldByNumber(s, 0, static_cast<int>(k), column(v.data(), n));
   }
   return s;
 }

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rths/error.hpp"
@@ -28,23 +29,6 @@ void for_each_run(const ResultsFile& r, Row&& row) {
   }
 }
 
-std::string csv_rows(const ResultsFile& r) {
-  std::string out = "sample,controller,case,motion";
-  for (const auto& p : r.parameter_names) out += "," + p;
-  for (int j = 1; j <= kNumCriteria; ++j) out += fmt::format(",J{}", j);
-  out += ",status,force_margin,peak_command,command_margin,stability_margin,delay_margin_ms\n";
-  const std::size_t np = r.parameter_names.size();
-  for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
-    const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-    out += fmt::format("{},{},{},{}", i, r.controllers[ci], r.cases[k], r.motions[m]);
-    for (std::size_t p = 0; p < np; ++p) out += fmt::format(",{}", r.sample_values[i * np + p]);
-    for (int j = 0; j < kNumCriteria; ++j) out += fmt::format(",{}", comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
-    out += fmt::format(",{},{},{},{},{},{}\n", status_name(comb.status[i]), comb.force_margin[i], comb.peak_command_m[i],
-                       comb.command_margin[i], comb.stability_margin_per_s[i], comb.delay_margin_ms[i]);
-  });
-  return out;
-}
-
 nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }
 /// A margin that may be infinite (delay_margin_ms: no delay destabilises): "inf" or "-inf" as
 /// text, NaN as null.
@@ -53,37 +37,89 @@ nlohmann::ordered_json margin_value(double v) {
   return number_or_null(v);
 }
 
-std::string json_rows(const ResultsFile& r) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  const std::size_t np = r.parameter_names.size();
-  for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
-    const auto& comb = r.combinations[r.combination_index(ci, k, m)];
-    nlohmann::ordered_json row;
-    row["sample"] = i;
-    row["controller"] = r.controllers[ci];
-    row["case"] = r.cases[k];
-    row["motion"] = r.motions[m];
-    for (std::size_t p = 0; p < np; ++p) row[r.parameter_names[p]] = number_or_null(r.sample_values[i * np + p]);
-    for (int j = 0; j < kNumCriteria; ++j) {
-      row[fmt::format("J{}", j + 1)] = number_or_null(comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
+std::string csv_rows(const std::vector<ExportColumn>& columns) {
+  std::string out;
+  for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? "," : "") + columns[c].name;
+  out += "\n";
+  const std::size_t runs = columns.empty() ? 0 : std::max(columns[0].labels.size(), columns[0].numbers.size());
+  for (std::size_t i = 0; i < runs; ++i) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c) out += ',';
+      const ExportColumn& col = columns[c];
+      if (col.kind == ExportColumn::Kind::kLabel) {
+        out += col.labels[i];
+      } else if (col.kind == ExportColumn::Kind::kCount) {
+        out += fmt::format("{}", static_cast<std::uint64_t>(col.numbers[i]));
+      } else {
+        out += fmt::format("{}", col.numbers[i]);
+      }
     }
-    row["status"] = status_name(comb.status[i]);
-    row["force_margin"] = number_or_null(comb.force_margin[i]);
-    row["peak_command"] = number_or_null(comb.peak_command_m[i]);
-    row["command_margin"] = number_or_null(comb.command_margin[i]);
-    row["stability_margin"] = margin_value(comb.stability_margin_per_s[i]);
-    row["delay_margin_ms"] = margin_value(comb.delay_margin_ms[i]);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string json_rows(const std::vector<ExportColumn>& columns) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  const std::size_t runs = columns.empty() ? 0 : std::max(columns[0].labels.size(), columns[0].numbers.size());
+  for (std::size_t i = 0; i < runs; ++i) {
+    nlohmann::ordered_json row;
+    for (const ExportColumn& col : columns) {
+      switch (col.kind) {
+        case ExportColumn::Kind::kLabel: row[col.name] = col.labels[i]; break;
+        case ExportColumn::Kind::kCount: row[col.name] = static_cast<std::uint64_t>(col.numbers[i]); break;
+        case ExportColumn::Kind::kNumber: row[col.name] = number_or_null(col.numbers[i]); break;
+        case ExportColumn::Kind::kMargin: row[col.name] = margin_value(col.numbers[i]); break;
+      }
+    }
     rows.push_back(std::move(row));
-  });
+  }
   return rows.dump(1) + "\n";
 }
 
 }  // namespace
 
+std::vector<ExportColumn> export_columns(const ResultsFile& r) {
+  using Kind = ExportColumn::Kind;
+  std::vector<ExportColumn> columns;
+  const auto add = [&](std::string name, Kind kind) { columns.push_back(ExportColumn{std::move(name), kind, {}, {}}); };
+  add("sample", Kind::kCount);
+  add("controller", Kind::kLabel);
+  add("case", Kind::kLabel);
+  add("motion", Kind::kLabel);
+  for (const auto& p : r.parameter_names) add(p, Kind::kNumber);
+  for (int j = 1; j <= kNumCriteria; ++j) add(fmt::format("J{}", j), Kind::kNumber);
+  add("status", Kind::kLabel);
+  add("force_margin", Kind::kNumber);
+  add("peak_command", Kind::kNumber);
+  add("command_margin", Kind::kNumber);
+  add("stability_margin", Kind::kMargin);
+  add("delay_margin_ms", Kind::kMargin);
+  const std::size_t np = r.parameter_names.size();
+  for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
+    const auto& comb = r.combinations[r.combination_index(ci, k, m)];
+    std::size_t c = 0;
+    columns[c++].numbers.push_back(static_cast<double>(i));
+    columns[c++].labels.push_back(r.controllers[ci]);
+    columns[c++].labels.push_back(r.cases[k]);
+    columns[c++].labels.push_back(r.motions[m]);
+    for (std::size_t p = 0; p < np; ++p) columns[c++].numbers.push_back(r.sample_values[i * np + p]);
+    for (int j = 0; j < kNumCriteria; ++j) {
+      columns[c++].numbers.push_back(comb.criteria[i * kNumCriteria + static_cast<std::size_t>(j)]);
+    }
+    columns[c++].labels.push_back(status_name(comb.status[i]));
+    for (const auto* v : {&comb.force_margin, &comb.peak_command_m, &comb.command_margin, &comb.stability_margin_per_s,
+                          &comb.delay_margin_ms}) {
+      columns[c++].numbers.push_back((*v)[i]);
+    }
+  });
+  return columns;
+}
+
 std::string export_runs(const ResultsFile& results, OutputFormat format) {
   switch (format) {
-    case OutputFormat::kCsv: return csv_rows(results);
-    case OutputFormat::kJson: return json_rows(results);
+    case OutputFormat::kCsv: return csv_rows(export_columns(results));
+    case OutputFormat::kJson: return json_rows(export_columns(results));
     default: break;
   }
   throw InputError("rths export writes csv or json, not " + std::string(to_string(format)));

@@ -64,6 +64,10 @@ function test_rths(rths_exe, work_dir)
                'outputs: ''J10''');
   expect_error(@() rths.evaluate('x', 'parameters', {'a3'}, 'controller', 'pi-p'), 'X: expected a real double matrix');
   expect_error(@() rths.run(fullfile(work_dir, 'missing.toml')), 'missing.toml');
+  expect_error(@() rths.evaluate(zeros(2, 1), 'parameters', {'a3'}, 'controller', 'pi-p', 'threads', NaN), ...
+               'threads = nan: expected a whole number');
+  expect_error(@() rths.evaluate(zeros(2, 1), 'parameters', {'a3'}, 'controller', 'pi-p', 'threads', 1.5), ...
+               'threads = 1.5');
 
   % A study: run, read back, and the mean J4 of the ok runs against rths summary's.
   study = fullfile(work_dir, 'm.toml');
@@ -76,6 +80,24 @@ function test_rths(rths_exe, work_dir)
   assert(s.complete && s.runs == 32 && s.runs_done_now == 32);
   T = rths.read_results(out);
   assert(numel(T.J4) == 32 && iscellstr(T.controller) && numel(T.controller) == 32);
+  expect_error(@() rths.run(study, 'threads', NaN), 'threads = nan');
+  % Every number column equals `rths export`'s, bit for bit (Inf and NaN included).
+  [status, csv] = system([rths_exe ' export ' out]);
+  assert(status == 0);
+  lines = strsplit(strtrim(csv), "\n");
+  header = strsplit(lines{1}, ',');
+  cells = cellfun(@(l) strsplit(l, ','), lines(2:end), 'UniformOutput', false);
+  assert(isequal(fieldnames(T)', header), 'read_results has the columns of rths export, in its order');
+  for k = 1:numel(header)
+    name = header{k};
+    values = cellfun(@(c) c{k}, cells, 'UniformOutput', false);
+    if any(strcmp(name, {'controller', 'case', 'motion', 'status'}))
+      assert(isequal(T.(name)(:), values(:)), sprintf('column %s differs from rths export', name));
+    else
+      assert(isequaln(T.(name)(:), str2double(values(:))), sprintf('column %s differs from rths export', name));
+    end
+  end
+  assert(all(T.delay_margin_ms > 0), 'the delay margins are read, not zeros');
   [status, json] = system([rths_exe ' summary ' out ' --format json']);
   assert(status == 0);
   rows = first_table_rows(json);

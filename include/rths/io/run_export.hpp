@@ -3,11 +3,32 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "rths/io/output_format.hpp"
 #include "rths/io/results_file.hpp"
 
 namespace rths {
+
+/// One column of the export: its values for every run, in export order.
+struct ExportColumn {
+  enum class Kind {
+    kLabel,   ///< text: controller, case, motion, status
+    kCount,   ///< a whole number: sample
+    kNumber,  ///< a double; NaN where a run has none (CSV "nan", JSON null)
+    kMargin,  ///< a double that may be infinite (JSON "inf"/"-inf"): stability and delay margins
+  };
+  std::string name;
+  Kind kind = Kind::kNumber;
+  std::vector<std::string> labels;  ///< kLabel
+  std::vector<double> numbers;      ///< the others
+};
+
+/// The export's columns — sample, controller, case, motion, the study's plant parameters,
+/// J1..J9, status, force_margin, peak_command, command_margin, stability_margin,
+/// delay_margin_ms — one value per run, sorted as export_runs sorts its rows. The one list of
+/// them: export_runs formats it, and the MEX reads it directly.
+std::vector<ExportColumn> export_columns(const ResultsFile& results);
 
 /// The rows, sorted by sample, then controller, case and motion (study order). CSV: a header
 /// line, then one line per run ("nan" for NaN). JSON: an array of objects with the same keys
