@@ -202,7 +202,7 @@ target_compile_options(rths_core INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off
 # 15 ms at every start: they live in a module that librths loads the first time a command reads
 # or writes an HDF5 or .mat file (src/io/formats_module.hpp). Its symbols are hidden but for the
 # one entry point, so that its rths::h5 and librths's forwarding one never mix.
-add_library(rths_formats MODULE src/io/hdf5_module.cpp src/io/mat_module.cpp src/io/formats_module_entry.cpp)
+add_library(rths_formats MODULE src/io/hdf5_module.cpp src/io/fletcher32.cpp src/io/mat_module.cpp src/io/formats_module_entry.cpp)
 target_include_directories(rths_formats PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
 target_include_directories(rths_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(rths_formats PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::MATIO TBB::tbb ZLIB::ZLIB Eigen3::Eigen)

@@ -3,6 +3,7 @@ include(Catch)
 
 add_executable(rths_tests
   main.cpp
+  ${CMAKE_SOURCE_DIR}/src/io/fletcher32.cpp
   test_structure_case.cpp
   test_ground_motion.cpp
   test_reference_response.cpp

@@ -7,11 +7,13 @@
 #include <hdf5.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "io/fletcher32.hpp"
 #include "rths/io/hdf5_file.hpp"
 #include "test_util.hpp"
 
@@ -164,4 +166,48 @@ TEST_CASE("datasets compressed in parallel store what HDF5's own filters store, 
   CHECK(h5::read_int64_vector(f.id(), "counts") == counts);
   CHECK(h5::read_int8_vector(f.id(), "status") == status);
   CHECK(h5::read_string_vector(f.id(), "labels") == labels);
+}
+
+TEST_CASE("rths's Fletcher-32 is the checksum HDF5's own filter appends, for even and odd lengths") {
+  // Chunks of 1-byte elements stored by HDF5 with the Fletcher-32 filter alone: each stored chunk
+  // is its bytes and the 4-byte checksum (little-endian), which rths's own function must give.
+  test::TempDir dir;
+  const hid_t file = H5Fcreate((dir.path() / "f32.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  std::uint64_t state = 0x9e3779b97f4a7c15ull;
+  int checked = 0;
+  for (hsize_t n : {1u, 2u, 3u, 359u, 719u, 720u, 721u, 1441u, 4096u, 65537u}) {
+    std::vector<unsigned char> data(n);
+    for (auto& b : data) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      b = static_cast<unsigned char>(state >> 56);
+    }
+    if (n == 4096) std::fill(data.begin(), data.end(), 0xff);  // the largest words: the folds' carries
+    const std::string name = "d" + std::to_string(n);
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+    REQUIRE(H5Pset_chunk(props, 1, &n) >= 0);
+    REQUIRE(H5Pset_fletcher32(props) >= 0);
+    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_STD_U8LE, space, H5P_DEFAULT, props, H5P_DEFAULT);
+    REQUIRE(set >= 0);
+    REQUIRE(H5Dwrite(set, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) >= 0);
+    const hsize_t origin[1] = {0};
+    hsize_t stored = 0;
+    REQUIRE(H5Dget_chunk_storage_size(set, origin, &stored) >= 0);
+    REQUIRE(stored == n + 4);
+    std::vector<unsigned char> chunk(stored);
+    std::uint32_t filters = 0;
+    REQUIRE(H5Dread_chunk(set, H5P_DEFAULT, origin, &filters, chunk.data()) >= 0);
+    CHECK(std::equal(data.begin(), data.end(), chunk.begin()));
+    std::uint32_t hdf5_sum = 0;
+    for (int i = 0; i < 4; ++i) hdf5_sum |= static_cast<std::uint32_t>(chunk[n + static_cast<hsize_t>(i)]) << (8 * i);
+    INFO("bytes: " << n);
+    CHECK(h5::fletcher32(data.data(), data.size()) == hdf5_sum);
+    ++checked;
+    H5Dclose(set);
+    H5Pclose(props);
+    H5Sclose(space);
+  }
+  H5Fclose(file);
+  CHECK(checked == 10);
 }

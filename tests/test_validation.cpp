@@ -1,7 +1,20 @@
 // Validation against the published benchmark results (docs/model.md §5).
 #include <catch2/catch.hpp>
 
+#include "rths/campaign/campaign_runner.hpp"
 #include "rths/control/controller_factory.hpp"
+#include "rths/control/pi_p_controller.hpp"
+#include "rths/control/smc_controller.hpp"
+#include "rths/reliability/design_point.hpp"
+#include "rths/reliability/monte_carlo.hpp"
+#include "rths/reliability/reliability_study.hpp"
+#include "rths/reliability/subset_simulation.hpp"
+#include "rths/reliability/worst_case.hpp"
+#include "rths/stability/linearised_loop.hpp"
+#include "rths/stability/stability_margins.hpp"
+#include "rths/stability/stability_study.hpp"
+#include "rths/study/distribution.hpp"
+#include "rths/tune/tuner.hpp"
 #include "rths/simulation/published_results.hpp"
 #include "rths/simulation/simulation.hpp"
 
@@ -60,4 +73,58 @@ TEST_CASE("SMC beats PI-P on J2-J9 in all four cases (nominal plant, El Centro)"
       CHECK(smc.criteria[j] < pip.criteria[j]);
     }
   }
+}
+
+TEST_CASE("every options struct's IsValid takes a null reason (Ceres' IsValid(std::string*) contract)") {
+  // A bad value in each: IsValid(nullptr) says false and writes nothing (a crash under the
+  // sanitizers where it wrote through the null pointer).
+  rths::CampaignRunOptions run;
+  run.threads = -1;
+  CHECK_FALSE(run.IsValid(nullptr));
+  rths::TuneOptions tune;
+  tune.threads = -1;
+  CHECK_FALSE(tune.IsValid(nullptr));
+  tune = {};
+  tune.log_interval_s = 0.0;
+  CHECK_FALSE(tune.IsValid(nullptr));
+  rths::ReliabilityOptions reliability;
+  reliability.threads = -1;
+  CHECK_FALSE(reliability.IsValid(nullptr));
+  rths::StabilityStudyOptions stability;
+  stability.threads = -1;
+  CHECK_FALSE(stability.IsValid(nullptr));
+  rths::SubsetOptions subset;
+  subset.conditional_probability = 0.6;
+  CHECK_FALSE(subset.IsValid(nullptr));
+  rths::MonteCarloOptions monte_carlo;
+  monte_carlo.batch = 0;
+  CHECK_FALSE(monte_carlo.IsValid(nullptr));
+  rths::DesignPointOptions form;
+  form.step = -1.0;
+  CHECK_FALSE(form.IsValid(nullptr));
+  rths::WorstCaseOptions worst;
+  worst.half_width = 0.0;
+  CHECK_FALSE(worst.IsValid(nullptr));
+  rths::SimulationOptions simulation;
+  simulation.divergence_limit_m = -1.0;
+  CHECK_FALSE(simulation.IsValid(nullptr));
+  rths::LinearisationOptions linearisation;
+  linearisation.step = 0.0;
+  CHECK_FALSE(linearisation.IsValid(nullptr));
+  rths::StabilityOptions margins;
+  margins.sweep_points = 1;
+  CHECK_FALSE(margins.IsValid(nullptr));
+  rths::PlantParameters plant;
+  plant.specimen_stiffness_N_per_m = -1.0;
+  CHECK_FALSE(plant.IsValid(nullptr));
+  rths::PiPController::Options pip;
+  pip.lead_a0_per_s = 0.0;
+  CHECK_FALSE(pip.IsValid(nullptr));
+  rths::SmcController::Options smc;
+  smc.d_s = 0.0;
+  CHECK_FALSE(smc.IsValid(nullptr));
+  rths::Distribution normal;
+  normal.kind = rths::Distribution::Kind::kNormal;
+  normal.std = 0.0;
+  CHECK_FALSE(normal.IsValid(nullptr));
 }

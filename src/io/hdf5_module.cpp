@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "rths/error.hpp"
+#include "io/fletcher32.hpp"
 
 namespace rths::h5 {
 namespace {
@@ -112,10 +113,6 @@ Handle create_group(Id parent, const std::string& name) {
 
 namespace {
 
-// HDF5's own Fletcher-32 (the checksum its filter appends; exported by libhdf5, declared only
-// in its internal headers).
-extern "C" std::uint32_t H5_checksum_fletcher32(const void* data, std::size_t len);
-
 /// Deflate level of every dataset (zlib's 1-9), recorded in its filter pipeline, and the zlib
 /// strategy rths compresses with: run-length matches only (Z_RLE). On shuffled doubles, whose
 /// sign-and-exponent bytes repeat and whose low mantissa bytes are noise, it compressed the kept
@@ -152,7 +149,7 @@ class ChunkFilter {
     raw_.resize(chunk_bytes + 4);
     std::memcpy(raw_.data(), data, used);
     std::memset(raw_.data() + used, 0, chunk_bytes - used);
-    const std::uint32_t sum = H5_checksum_fletcher32(raw_.data(), chunk_bytes);
+    const std::uint32_t sum = fletcher32(raw_.data(), chunk_bytes);
     for (std::size_t i = 0; i < 4; ++i) raw_[chunk_bytes + i] = static_cast<unsigned char>(sum >> (8 * i));
     const std::size_t total = raw_.size(), m = total / element_size;
     // Shuffled, the chunk is element_size planes of m bytes (byte j of every element), then the

@@ -420,11 +420,11 @@ std::vector<TuneValidation> run_validation(const Study& study, const std::vector
 
 bool TuneOptions::IsValid(std::string* why) const {
   if (threads < 0 || threads > 4096) {
-    *why = fmt::format("threads = {}, expected 0 (all cores) .. 4096", threads);
+    if (why) *why = fmt::format("threads = {}, expected 0 (all the CPUs this process may use) .. 4096", threads);
     return false;
   }
   if (!(log_interval_s > 0)) {
-    *why = fmt::format("log_interval_s = {}, expected > 0", log_interval_s);
+    if (why) *why = fmt::format("log_interval_s = {}, expected > 0", log_interval_s);
     return false;
   }
   return true;
