@@ -49,7 +49,7 @@ double parse(std::string_view s) {
 
 TEST_CASE("a design file's rows are the study's samples, exactly, the other parameters nominal") {
   rths::test::TempDir dir;
-  (void)rths::test::small_study(dir, 1, 2.0);  // writes quake.csv  // writes quake.csv
+  (void)rths::test::small_study(dir, 1, 2.0);  // writes quake.csv
   write(dir.path() / "plants.csv", kDesign);
   const rths::Study study = rths::Study::from_text(study_text(), "s.toml", dir.path());
   CHECK(study.method == rths::SamplingMethod::kFile);
@@ -66,6 +66,12 @@ TEST_CASE("a design file's rows are the study's samples, exactly, the other para
   CHECK(same_bits(value(campaign.plant(2), "ke"), 1.0000000000000002e6));
   CHECK(value(campaign.plant(1), "beta1") == rths::find_plant_parameter("beta1")->nominal);  // not in the file
   CHECK(value(campaign.plant(1), "beta2") == rths::find_plant_parameter("beta2")->nominal);
+
+  // nominal_sample = false written out (the documented default) is the same study's samples.
+  const rths::Study explicit_false = rths::Study::from_text(study_text("nominal_sample = false\n"), "s.toml", dir.path());
+  CHECK(explicit_false.num_samples() == 3);
+  CHECK_FALSE(explicit_false.nominal_sample);
+  CHECK(same_bits(value(rths::Campaign(explicit_false).plant(0), "a3"), 3.141592653589793));
 
   // With the nominal sample, it comes first.
   const rths::Study with_nominal = rths::Study::from_text(study_text("nominal_sample = true\n"), "s.toml", dir.path());

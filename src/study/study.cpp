@@ -500,11 +500,6 @@ TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
   const toml::value* samples = r.find(root, "samples");
   if (samples) s.perturbed_samples = r.count(*samples, "samples");
   if ((v = r.find(root, "nominal_sample"))) s.nominal_sample = r.boolean(*v, "nominal_sample");
-  if (s.num_samples() == 0) {
-    r.fail_at(samples ? samples->location().line() : 1, "samples",
-              "the study has no samples (samples = 0 and nominal_sample = false)");
-  }
-  if (s.perturbed_samples > 10'000'000) r.fail(*samples, "samples", "at most 10000000");
   if ((v = r.find(root, "method"))) {
     const auto m = parse_sampling_method(r.string(*v, "method"));
     if (!m) {
@@ -513,6 +508,12 @@ TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
     s.method = *m;
     top.method_line = v->location().line();
   }
+  // A design file's rows are its samples (read_design counts them).
+  if (s.num_samples() == 0 && s.method != SamplingMethod::kFile) {
+    r.fail_at(samples ? samples->location().line() : 1, "samples",
+              "the study has no samples (samples = 0 and nominal_sample = false)");
+  }
+  if (s.perturbed_samples > 10'000'000) r.fail(*samples, "samples", "at most 10000000");
   top.samples_line = samples ? samples->location().line() : 1;
   if ((v = r.find(root, "fidelity"))) {
     const auto f = parse_fidelity(r.string(*v, "fidelity"));
