@@ -59,6 +59,20 @@ check "the study text is there" "printf '%s' \"\$dom\" | grep -q 'type = \"smc\"
   --virtual-time-budget=20000 --window-size=1280,4000 --screenshot="$dir/page.png" "file://$dir/report/index.html" \
   >/dev/null 2>&1 || true
 check "the page renders to a PNG" "[ -s page.png ] && [ \$(stat -c %s page.png) -gt 20000 ]"
+# Every link to a figure names a file that exists; with the PDFs gone (a plotting script that
+# writes PNG alone), the page links none.
+links_exist() {  # $1: report folder; prints the links whose file is missing
+  grep -o 'href="figures/[^"]*"' "$1/index.html" | sed 's/^href="//; s/"$//' | while read -r link; do
+    file=$("$python" -c 'import sys, urllib.parse; print(urllib.parse.unquote(sys.argv[1]))' "$link")
+    [ -e "$1/$file" ] || echo "$link"
+  done
+}
+missing=$(links_exist report)
+pdfs=$(grep -o 'href="figures/[^"]*\.pdf"' report/index.html | wc -l)
+check "every figure link names a file that exists (missing: $missing)" "[ -z '$missing' ] && [ '$pdfs' -eq '$pngs' ]"
+cp -r report nopdf && rm nopdf/figures/*.pdf
+"$rths" report s.h5 --out nopdf --bootstrap 20 --no-figures 2>/dev/null
+check "without PDFs the page links none" "[ -z \"\$(links_exist nopdf)\" ] && ! grep -q '\.pdf\"' nopdf/index.html"
 # A moved page without its figures says so.
 mkdir moved && cp report/index.html moved/
 moved=$(render_loaded "$dir/moved/index.html")

@@ -82,9 +82,13 @@ void write_html_report(const std::filesystem::path& out, const HtmlReport& r) {
     page += "<h2>Figures</h2>\n";
     for (const auto& f : figures) {
       const std::string stem = f.substr(0, f.size() - 4);
+      // The PDF beside the PNG only when the plotting script wrote one.
+      const bool pdf = std::filesystem::is_regular_file(out / "figures" / (stem + ".pdf"), ec);
       page += "<figure><a href=\"figures/" + html_escape(url_escape(f)) + "\"><img src=\"figures/" +
               html_escape(url_escape(f)) + "\" alt=\"" + html_escape(stem) + "\" loading=\"eager\"></a><figcaption>" +
-              html_escape(stem) + " (<a href=\"figures/" + html_escape(url_escape(stem + ".pdf")) + "\">PDF</a>)</figcaption></figure>\n";
+              html_escape(stem) +
+              (pdf ? " (<a href=\"figures/" + html_escape(url_escape(stem + ".pdf")) + "\">PDF</a>)" : std::string()) +
+              "</figcaption></figure>\n";
     }
   }
   if (!r.settings.empty()) page += "<h2>Study file</h2>\n<pre>" + html_escape(r.settings) + "</pre>\n";
