@@ -8,7 +8,6 @@
 # Usage: latex_test.sh RTHS_EXECUTABLE
 set -euo pipefail
 rths=$1
-data=$(cd "$(dirname "$0")/../data/benchmark" && pwd)
 for tool in pdflatex pdftotext; do
   command -v "$tool" > /dev/null || { echo "latex test: $tool missing (scripts/install-deps.sh installs TeX Live and poppler-utils)" >&2; exit 1; }
 done
@@ -68,15 +67,16 @@ failure = ["not-ok"]
 samples_per_level = 100
 max_levels = 2
 TOML
-# At a study's scale (1,000 plants, so p-values far below any test's precision) on the first 8 s
-# of El Centro (its first 5 s are zeros; a few seconds to run): the paired comparison must still fit the page.
-awk -F, 'NR == 1 || $1 <= 8.0' "$data/el_centro_1940.csv" > quake8s.csv
+# At a study's scale (1,000 plants: p-values far below any test's precision, intervals narrow
+# enough for two decimals) with the widest numbers seen (Kobe and the chirp on cases 1 and 3:
+# J4 differences of -41, exact p-values marked e where few pairs finished ok): the paired
+# comparison must still fit the page (it was 17 pt too wide).
 cat > scale.toml <<'TOML'
 name = "latex_scale"
 seed = 6
 samples = 1000
-cases = [1, 2, 3, 4]
-motions = ["quake8s.csv"]
+cases = [1, 3]
+motions = ["kobe", "chirp"]
 output = "scale.h5"
 [controllers.SMC]
 type = "smc"

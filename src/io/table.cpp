@@ -149,15 +149,19 @@ Table latex_layout(const Table& in) {
     }
     return nullptr;
   };
+  const auto plus_minus_at = [&](std::size_t c) {
+    return std::find(in.latex_plus_minus.begin(), in.latex_plus_minus.end(), c) != in.latex_plus_minus.end();
+  };
   auto kept = [&](std::size_t c) {
     for (const auto& i : in.latex_intervals) {
       if (c == i.low_column + 1) return false;  // the high bound, shown with the low one
     }
+    if ((c >= 1 && plus_minus_at(c - 1)) || (c >= 2 && plus_minus_at(c - 2))) return false;  // shown as ± half
     return c >= in.latex_group_columns &&
            std::find(in.latex_hidden_columns.begin(), in.latex_hidden_columns.end(), c) == in.latex_hidden_columns.end();
   };
   Table t;
-  t.title = in.title;
+  t.title = in.latex_title.empty() ? in.title : in.latex_title;
   t.label = in.label;
   for (std::size_t c = 0; c < in.headers.size(); ++c) {
     if (!kept(c)) continue;
@@ -189,7 +193,11 @@ Table latex_layout(const Table& in) {
     std::vector<Cell> row;
     for (std::size_t c = 0; c < in.rows[r].size(); ++c) {
       if (!kept(c)) continue;
-      if (interval_at(c) && c + 1 < in.rows[r].size()) {
+      if (plus_minus_at(c) && c + 2 < in.rows[r].size()) {
+        const Cell& value = in.rows[r][c];
+        const double half = 0.5 * (in.rows[r][c + 2].value - in.rows[r][c + 1].value);
+        row.push_back(Cell::plus_minus(value.value, half, value.digits));
+      } else if (interval_at(c) && c + 1 < in.rows[r].size()) {
         const Cell& low = in.rows[r][c];
         const Cell& high = in.rows[r][c + 1];
         row.push_back(Cell("[" + low.display(TableFormat::kLatex) + ", " + high.display(TableFormat::kLatex) + "]"));

@@ -358,18 +358,23 @@ std::vector<Table> comparison_tables(const ResultsFile& r, const std::string& a,
   const std::size_t ia = index_of(r.controllers, a, "controller");
   const std::size_t ib = index_of(r.controllers, b, "controller");
   Table t;
-  t.title = fmt::format("Paired comparison {} vs {} (lower J is better; pairs where both finished ok{}): share of samples "
-                        "where {} is better, mean difference with its paired-t 95 % CI, median difference with its "
-                        "order-statistic 95 % CI, two-sided Wilcoxon signed-rank p-value (exact without ties for at most "
-                        "{} nonzero differences (LaTeX: marked e), otherwise normal approximation with tie and continuity "
-                        "corrections); {}",
-                        a, b, rule.include_not_ok ? ", force limit pooled" : "", a, kWilcoxonExactMax, provenance(r));
+  const auto title = [&](const char* mean_ci, const char* exact_mark) {
+    return fmt::format("Paired comparison {} vs {} (lower J is better; pairs where both finished ok{}): share of samples "
+                       "where {} is better, mean difference with its paired-t 95 % CI{}, median difference with its "
+                       "order-statistic 95 % CI, two-sided Wilcoxon signed-rank p-value (exact without ties for at most "
+                       "{} nonzero differences{}, otherwise normal approximation with tie and continuity corrections); {}",
+                       a, b, rule.include_not_ok ? ", force limit pooled" : "", a, mean_ci, kWilcoxonExactMax, exact_mark,
+                       provenance(r));
+  };
+  t.title = title("", "");
+  t.latex_title = title(" (± half its width)", ", marked e");
   t.label = "tab:" + r.study_name + "-compare";
   t.headers = {"case", "motion", "J", "pairs", "share " + a + " better", "mean " + a + " - " + b, "CI95 low", "CI95 high",
                "median " + a + " - " + b, "median CI95 low", "median CI95 high", "Wilcoxon p", "Wilcoxon method"};
   t.latex_headers = {"case", "motion", "J", "pairs", "share", "mean diff.", "", "", "median diff.", "", "", "Wilcoxon $p$", ""};
   t.latex_group_columns = 2;
-  t.latex_intervals = {{6, "95 \\% CI"}, {9, "95 \\% CI"}};
+  t.latex_plus_minus = {5};
+  t.latex_intervals = {{9, "95 \\% CI"}};
   t.latex_hidden_columns = {12};
   t.partial = !r.complete;
   for (std::size_t k = 0; k < r.cases.size(); ++k) {

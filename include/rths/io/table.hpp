@@ -89,6 +89,12 @@ struct Table {
     std::string latex_header;
   };
   std::vector<Interval> latex_intervals;
+  /// LaTeX only: value columns c whose columns c + 1 and c + 2 are a symmetric interval about
+  /// the value (a mean's t interval): shown as one column "value ± (high − low)/2".
+  std::vector<std::size_t> latex_plus_minus;
+  /// LaTeX only: the caption when it must say something of the LaTeX layout (a mark that
+  /// replaces a hidden column); `title` otherwise.
+  std::string latex_title;
 };
 
 /// Tables of more than this many rows are LaTeX longtables; fewer are floats.
