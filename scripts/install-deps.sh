@@ -9,7 +9,7 @@ packages=(
   libtoml11-dev libcli11-dev libfmt-dev libmatio-dev librandom123-dev nlohmann-json3-dev libhwy-dev libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin
   catch2
-  python3-h5py python3-numpy python3-matplotlib python3-dev python3-pandas python3-pytest pybind11-dev
+  python3-h5py python3-numpy python3-matplotlib python3-dev python3-pandas python3-pytest python3-scipy pybind11-dev
   octave liboctave-dev python3-openturns chromium
   clang libclang-rt-14-dev
   texlive-latex-base texlive-latex-recommended poppler-utils

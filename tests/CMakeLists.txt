@@ -99,98 +99,130 @@ catch_discover_tests(rths_tests EXTRA_ARGS --warn NoTests)
 # file ctest reads after the discovered list.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
 
-if(MPI_C_FOUND)
-  add_test(NAME "mpirun -np 1, 2 and 3 equal the threaded run"
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:rths> ${MPIEXEC_EXECUTABLE})
-  set_tests_properties("mpirun -np 1, 2 and 3 equal the threaded run" PROPERTIES TIMEOUT 600 LABELS no-sanitizer)
+# Suites that need a tool besides the compiler. Each is registered whatever the machine has:
+# run when its tools are there; otherwise as a test that ctest reports as skipped (exit code 77),
+# or, with RTHS_REQUIRE_ALL_TESTS (scripts/test.sh, hence CI), a configure error naming the
+# package. The test count is the same on every machine, and "passed" never means "not run".
+option(RTHS_REQUIRE_ALL_TESTS "Fail configuration when an optional test suite's tools are missing" OFF)
+set(RTHS_SUITE_MISSING "")
+# rths_suite(NAME NEEDS CONDITION...): true (in RTHS_SUITE_OK) when CONDITION holds; else the
+# test NAME is registered as skipped, needing NEEDS (packages), or configuration fails.
+macro(rths_suite name needs)
+  if(${ARGN})
+    set(RTHS_SUITE_OK TRUE)
+  else()
+    set(RTHS_SUITE_OK FALSE)
+    if(RTHS_REQUIRE_ALL_TESTS AND NOT RTHS_SANITIZE)
+      message(FATAL_ERROR "rths: the test \"${name}\" needs ${needs}: install it (scripts/install-deps.sh does), "
+                          "or configure without -DRTHS_REQUIRE_ALL_TESTS=ON to register it as skipped")
+    endif()
+    message(WARNING "rths: \"${name}\" is registered as skipped: it needs ${needs}")
+    add_test(NAME "${name}" COMMAND sh -c "echo 'skipped: this build lacks ${needs}'; exit 77")
+    set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 LABELS no-sanitizer)
+  endif()
+endmacro()
+
+execute_process(COMMAND ${RTHS_PYTHON} -c "import h5py, numpy, matplotlib" RESULT_VARIABLE RTHS_ANALYSIS_PYTHON
+                OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND ${RTHS_PYTHON} -c "import pytest, pandas, h5py, scipy" RESULT_VARIABLE RTHS_PYTEST_PYTHON
+                OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND ${RTHS_PYTHON} -c "import openturns" RESULT_VARIABLE RTHS_OPENTURNS_PYTHON
+                OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND ${RTHS_PYTHON} -c "import h5py, numpy" RESULT_VARIABLE RTHS_H5PY_PYTHON OUTPUT_QUIET ERROR_QUIET)
+find_program(RTHS_CHROMIUM NAMES chromium chromium-browser)
+find_program(RTHS_PDFLATEX pdflatex)
+find_program(RTHS_PDFTOTEXT pdftotext)
+set(RTHS_PYTHON_MODULE_NEEDS "pybind11-dev (the Python module) and python3-pytest, python3-pandas, python3-h5py, python3-scipy")
+
+set(name "mpirun -np 1, 2 and 3 equal the threaded run")
+rths_suite("${name}" "libopenmpi-dev and openmpi-bin" MPI_C_FOUND)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:rths> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 600 LABELS no-sanitizer)
 endif()
 
 # The analysis scripts, with Debian's Python 3 (python3-h5py, python3-numpy, python3-matplotlib).
-execute_process(COMMAND ${RTHS_PYTHON} -c "import h5py, numpy, matplotlib" RESULT_VARIABLE RTHS_PYTHON_MISSING
-                OUTPUT_QUIET ERROR_QUIET)
-if(RTHS_PYTHON_MISSING EQUAL 0)
-  add_test(NAME "analysis scripts plot the data of a results file"
-           COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
-  set_tests_properties("analysis scripts plot the data of a results file" PROPERTIES
-                       ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
+set(name "analysis scripts plot the data of a results file")
+rths_suite("${name}" "python3-h5py, python3-numpy and python3-matplotlib" RTHS_ANALYSIS_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_analysis.py)
+  set_tests_properties("${name}" PROPERTIES ENVIRONMENT "RTHS_EXECUTABLE=$<TARGET_FILE:rths>;MPLBACKEND=Agg" TIMEOUT 600
                        LABELS no-sanitizer COST 70)
-  # The report's index.html in headless Chromium (Debian chromium).
-  find_program(RTHS_CHROMIUM NAMES chromium chromium-browser)
-  if(RTHS_CHROMIUM)
-    add_test(NAME "rths report's index.html renders in Chromium with every figure, and markup from a file stays text"
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.sh $<TARGET_FILE:rths> ${RTHS_PYTHON})
-    set_tests_properties("rths report's index.html renders in Chromium with every figure, and markup from a file stays text"
-                         PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 600 LABELS no-sanitizer COST 20)
-  else()
-    message(WARNING "rths: chromium not found: the HTML report test is skipped")
-  endif()
-  # Every LaTeX table rths writes compiles cleanly in a plain article (TeX Live, poppler-utils).
-  add_test(NAME "every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)
-  set_tests_properties("every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text"
-                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 12)
-  # The I/O fault sweep: an LD_PRELOAD library fails the N-th write, pwrite, fsync, fdatasync,
-  # rename or ftruncate of a process; every N of a small rths run, sampled N of tune, reliability
-  # and merge, each then resumed and compared bit for bit with a clean run (h5py).
+endif()
+
+# The report's index.html in headless Chromium (Debian chromium), with the analysis scripts' figures.
+set(name "rths report's index.html renders in Chromium with every figure, and markup from a file stays text")
+rths_suite("${name}" "chromium and python3-h5py, python3-numpy, python3-matplotlib" RTHS_CHROMIUM AND RTHS_ANALYSIS_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.sh $<TARGET_FILE:rths> ${RTHS_PYTHON})
+  set_tests_properties("${name}" PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 600 LABELS no-sanitizer COST 20)
+endif()
+
+# Every LaTeX table rths writes compiles cleanly in a plain article (TeX Live, poppler-utils).
+set(name "every LaTeX output compiles in a plain article without errors, overfull boxes or markup in the text")
+rths_suite("${name}" "texlive-latex-base, texlive-latex-recommended and poppler-utils (pdflatex, pdftotext)" RTHS_PDFLATEX AND RTHS_PDFTOTEXT)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/latex_test.sh $<TARGET_FILE:rths>)
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 35)
+endif()
+
+# The I/O fault sweep: an LD_PRELOAD library fails the N-th write, pwrite, fsync, fdatasync,
+# rename or ftruncate of a process; every N of a small rths run, sampled N of tune, reliability
+# and merge, each then resumed and compared bit for bit with a clean run (h5py).
+set(name "I/O faults: every failing write, fsync, rename or truncate of run, tune, reliability and merge ends with a message, and the command resumes to the clean results")
+rths_suite("${name}" "python3-h5py and python3-numpy" RTHS_H5PY_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
   add_library(rths_io_fault_shim MODULE ${CMAKE_CURRENT_SOURCE_DIR}/faults/io_fault_shim.c)
   target_compile_options(rths_io_fault_shim PRIVATE ${RTHS_WARNINGS})
   target_link_libraries(rths_io_fault_shim PRIVATE ${CMAKE_DL_LIBS})
-  add_test(NAME "I/O faults: every failing write, fsync, rename or truncate of run, tune, reliability and merge ends with a message, and the command resumes to the clean results"
+  add_test(NAME "${name}"
            COMMAND ${RTHS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/faults/io_fault_sweep.py $<TARGET_FILE:rths>
                    $<TARGET_FILE:rths_io_fault_shim> ${CMAKE_SOURCE_DIR}/scripts/compare-results.py
                    ${CMAKE_CURRENT_BINARY_DIR}/io-fault-sweep)
-  set_tests_properties("I/O faults: every failing write, fsync, rename or truncate of run, tune, reliability and merge ends with a message, and the command resumes to the clean results"
-                       PROPERTIES TIMEOUT 1200 LABELS no-sanitizer COST 170)
-else()
-  message(WARNING "rths: ${RTHS_PYTHON} lacks h5py, numpy or matplotlib: the analysis tests are skipped")
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 1200 LABELS no-sanitizer COST 170)
 endif()
 
-# The Python module (pytest), run from the build tree.
-if(TARGET rths_python)
-  execute_process(COMMAND ${RTHS_PYTHON} -c "import pytest, pandas, h5py" RESULT_VARIABLE RTHS_PYTEST_MISSING
-                  OUTPUT_QUIET ERROR_QUIET)
-  if(RTHS_PYTEST_MISSING EQUAL 0)
-    add_test(NAME "the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
-             COMMAND ${RTHS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
-    set_tests_properties("the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C"
-                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>;RTHS_PLUGIN_FEEDFORWARD=$<TARGET_FILE:test_plugin_feedforward>;RTHS_PLUGIN_BATCHED=$<TARGET_FILE:test_plugin_batched>"
-                         TIMEOUT 600 LABELS no-sanitizer COST 10)
-    # The examples run as written, and check their numbers against the engine's own.
-    add_test(NAME "examples/python/compare_controllers.py agrees with rths summary"
-             COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/compare_controllers.py
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/example-compare --samples 8 --check)
-    set_tests_properties("examples/python/compare_controllers.py agrees with rths summary"
-                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
-                         TIMEOUT 300 LABELS no-sanitizer)
-    add_test(NAME "examples/python/python_controller.py: PI-P written in Python gives the built-in's bits and statistics"
-             COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/python_controller.py
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/example-python-controller --samples 4 --check)
-    set_tests_properties("examples/python/python_controller.py: PI-P written in Python gives the built-in's bits and statistics"
-                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
-                         TIMEOUT 300 LABELS no-sanitizer)
-    execute_process(COMMAND ${RTHS_PYTHON} -c "import openturns" RESULT_VARIABLE RTHS_OPENTURNS_MISSING
-                    OUTPUT_QUIET ERROR_QUIET)
-    if(RTHS_OPENTURNS_MISSING EQUAL 0)
-      add_test(NAME "examples/python/openturns_sobol.py runs rths.evaluate as its model, with rths simulate's bits"
-               COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/openturns_sobol.py --size 64 --check)
-      set_tests_properties("examples/python/openturns_sobol.py runs rths.evaluate as its model, with rths simulate's bits"
-                           PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>"
-                           TIMEOUT 300 LABELS no-sanitizer)
-    else()
-      message(WARNING "rths: ${RTHS_PYTHON} lacks openturns (python3-openturns): its example is not tested")
-    endif()
-  else()
-    message(WARNING "rths: ${RTHS_PYTHON} lacks pytest, pandas or h5py: the Python module's tests are skipped")
-  endif()
+# The Python module (pytest) and the examples that use it, run from the build tree.
+set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RTHS_EXECUTABLE=$<TARGET_FILE:rths>")
+set(name "the Python module gives the command line's bits, checks its arguments, releases the GIL and stops on Ctrl-C")
+rths_suite("${name}" "${RTHS_PYTHON_MODULE_NEEDS}" TARGET rths_python AND RTHS_PYTEST_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND ${RTHS_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  set_tests_properties("${name}" PROPERTIES
+                       ENVIRONMENT "${python_env};RTHS_PLUGIN_FEEDFORWARD=$<TARGET_FILE:test_plugin_feedforward>;RTHS_PLUGIN_BATCHED=$<TARGET_FILE:test_plugin_batched>"
+                       TIMEOUT 600 LABELS no-sanitizer COST 10)
+endif()
+# The examples run as written, and check their numbers against the engine's own.
+set(name "examples/python/compare_controllers.py agrees with rths summary")
+rths_suite("${name}" "${RTHS_PYTHON_MODULE_NEEDS}" TARGET rths_python AND RTHS_PYTEST_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/compare_controllers.py
+                                  --out ${CMAKE_CURRENT_BINARY_DIR}/example-compare --samples 8 --check)
+  set_tests_properties("${name}" PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300 LABELS no-sanitizer)
+endif()
+set(name "examples/python/python_controller.py: PI-P written in Python gives the built-in's bits and statistics")
+rths_suite("${name}" "${RTHS_PYTHON_MODULE_NEEDS}" TARGET rths_python AND RTHS_PYTEST_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/python_controller.py
+                                  --out ${CMAKE_CURRENT_BINARY_DIR}/example-python-controller --samples 4 --check)
+  set_tests_properties("${name}" PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300 LABELS no-sanitizer)
+endif()
+set(name "examples/python/openturns_sobol.py runs rths.evaluate as its model, with rths simulate's bits")
+rths_suite("${name}" "${RTHS_PYTHON_MODULE_NEEDS} and python3-openturns"
+           TARGET rths_python AND RTHS_PYTEST_PYTHON EQUAL 0 AND RTHS_OPENTURNS_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}" COMMAND ${RTHS_PYTHON} ${CMAKE_SOURCE_DIR}/examples/python/openturns_sobol.py --size 64 --check)
+  set_tests_properties("${name}" PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300 LABELS no-sanitizer)
 endif()
 
 # The MEX gateway under GNU Octave (octave-cli).
-if(TARGET rths_mex)
-  add_test(NAME "the MEX interface under octave-cli gives the command line's bits and rths summary's numbers"
+set(name "the MEX interface under octave-cli gives the command line's bits and rths summary's numbers")
+rths_suite("${name}" "octave and liboctave-dev" TARGET rths_mex)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}"
            COMMAND ${RTHS_OCTAVE_CLI} --no-gui --norc --quiet --eval
                    "addpath('${CMAKE_SOURCE_DIR}/matlab', '${CMAKE_BINARY_DIR}/matlab', '${CMAKE_CURRENT_SOURCE_DIR}/matlab'); d = tempname(); mkdir(d); try, test_rths('$<TARGET_FILE:rths>', d); confirm_recursive_rmdir(false); rmdir(d, 's'); catch e, disp(e.message); for k = 1:numel(e.stack), printf('  at %s line %d\\n', e.stack(k).name, e.stack(k).line); end; exit(1); end")
-  set_tests_properties("the MEX interface under octave-cli gives the command line's bits and rths summary's numbers"
-                       PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 10)
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 600 LABELS no-sanitizer COST 10)
 endif()
 
 # The repository's own specification (docs/model.md) is what code and docs cite; README is a user's page.
