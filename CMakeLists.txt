@@ -132,6 +132,7 @@ add_library(rths_core SHARED
   src/study/study.cpp
   src/campaign/campaign.cpp
   src/campaign/campaign_runner.cpp
+  src/campaign/history_replay.cpp
   src/stats/counter_random.cpp
   src/stats/statistic.cpp
   src/stats/statistics.cpp
@@ -141,6 +142,7 @@ add_library(rths_core SHARED
   src/study/objective.cpp
   src/study/tune_constraint.cpp
   src/tune/tuner.cpp
+  src/tune/best_study.cpp
   src/tune/tune_summary.cpp
   src/io/progress_display.cpp
   src/io/journal_file.cpp

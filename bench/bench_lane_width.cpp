@@ -1,7 +1,7 @@
 // How the cost of a lane-tick depends on the vector width on this machine: the RK4 step of the
 // numerical substructure and the transfer system alone (docs/model.md §1–2; no controller, sensor
 // noise, logs or criteria; the command is the target x1), for 1, 2, 4 and 8 lanes in the lane
-// types of the batched kernel (rths/simulation/lanes.hpp). The program is built three times, for
+// types of the batched kernel (rths/numerics/lanes.hpp). The program is built three times, for
 // the baseline (SSE2), AVX2 and AVX-512 (rths_bench_lane_width, _avx2, _avx512), and prints the
 // instruction set it was built for; on a machine without it, it says so and exits. The baseline
 // build then runs the other two, so that `rths_bench_lane_width` alone prints every width.
@@ -21,8 +21,8 @@
 #include "rths/model/ground_motion.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/transfer_system.hpp"
-#include "rths/simulation/lanes.hpp"
-#include "rths/simulation/rk4.hpp"
+#include "rths/numerics/lanes.hpp"
+#include "rths/numerics/rk4.hpp"
 #include "rths/simulation/scenario.hpp"
 
 namespace {

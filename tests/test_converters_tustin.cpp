@@ -7,8 +7,8 @@
 
 #include "rths/control/converters.hpp"
 #include "rths/control/tustin_filter.hpp"
-#include "rths/simulation/exact_divisor.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/exact_divisor.hpp"
+#include "rths/numerics/lanes.hpp"
 #include "rths/types.hpp"
 
 using namespace rths;

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "rths/simulation/lane_math.hpp"
+#include "rths/numerics/lane_math.hpp"
 
 
 namespace {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "campaign_fixture.hpp"
+#include "rths/campaign/history_replay.hpp"
 #include "rths/campaign/campaign_runner.hpp"
 #include "rths/campaign/shard_merge.hpp"
 #include "rths/error.hpp"
@@ -26,6 +27,7 @@
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/tune/tune_file.hpp"
 #include "rths/tune/tune_journal.hpp"
+#include "rths/tune/best_study.hpp"
 #include "rths/tune/tuner.hpp"
 #include "rths/version.hpp"
 

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "rths/simulation/rk4.hpp"
+#include "rths/numerics/rk4.hpp"
 
 using namespace rths;
 

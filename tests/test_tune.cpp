@@ -16,6 +16,7 @@
 #include "rths/study/objective.hpp"
 #include "rths/stats/statistics.hpp"
 #include "rths/study/study.hpp"
+#include "rths/tune/best_study.hpp"
 #include "rths/tune/tuner.hpp"
 
 using Catch::Matchers::Contains;

@@ -15,7 +15,7 @@
 #include "rths/campaign/campaign.hpp"
 #include "rths/error.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 #include "rths/study/study.hpp"
 #include "util/file_hash.hpp"
 #include "util/interruption.hpp"

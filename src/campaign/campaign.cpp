@@ -68,7 +68,7 @@ Campaign::Campaign(Study study)
     cases_.back().name = c.label;
   }
   for (const auto& m : study_.motions) motions_.push_back(GroundMotion::from_name_or_file(m.source));
-  scenarios_ = std::make_unique<ScenarioSlot[]>(num_scenarios());
+  scenarios_ = std::make_unique<ScenarioHolder[]>(num_scenarios());
 }
 
 std::vector<double> Campaign::parameter_values(std::uint64_t sample) const { return parameter_values_of(plant(sample)); }
@@ -159,7 +159,7 @@ PlantParameters Campaign::run_plant(const RunKey& k) const {
   return p;
 }
 
-Campaign::ScenarioSlot& Campaign::slot(std::uint32_t case_index, std::uint32_t motion) const {
+Campaign::ScenarioHolder& Campaign::holder(std::uint32_t case_index, std::uint32_t motion) const {
   if (case_index >= cases_.size() || motion >= motions_.size()) {
     throw std::out_of_range("Campaign: no scenario for case " + std::to_string(case_index) + ", motion " +
                             std::to_string(motion));
@@ -168,7 +168,7 @@ Campaign::ScenarioSlot& Campaign::slot(std::uint32_t case_index, std::uint32_t m
 }
 
 std::shared_ptr<const Scenario> Campaign::scenario(std::uint32_t case_index, std::uint32_t motion) const {
-  ScenarioSlot& s = slot(case_index, motion);
+  ScenarioHolder& s = holder(case_index, motion);
   const std::lock_guard<std::mutex> lock(s.mutex);
   if (!s.scenario) {
     auto made = std::make_shared<Scenario>(
@@ -180,13 +180,13 @@ std::shared_ptr<const Scenario> Campaign::scenario(std::uint32_t case_index, std
 }
 
 void Campaign::release_scenario(std::uint32_t case_index, std::uint32_t motion) const {
-  ScenarioSlot& s = slot(case_index, motion);
+  ScenarioHolder& s = holder(case_index, motion);
   const std::lock_guard<std::mutex> lock(s.mutex);
   s.scenario.reset();
 }
 
 bool Campaign::holds_scenario(std::uint32_t case_index, std::uint32_t motion) const {
-  ScenarioSlot& s = slot(case_index, motion);
+  ScenarioHolder& s = holder(case_index, motion);
   const std::lock_guard<std::mutex> lock(s.mutex);
   return s.scenario != nullptr;
 }

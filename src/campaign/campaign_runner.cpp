@@ -22,9 +22,10 @@
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_journal.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
+#include "rths/campaign/history_replay.hpp"
 #include "simulation/noise_cache.hpp"
 #include "util/utc_time.hpp"
 #include "util/interruption.hpp"
@@ -95,115 +96,6 @@ ResultsFile results_skeleton(const Campaign& campaign) {
   return f;
 }
 
-/// The scenario of a run (Campaign::scenario_index).
-std::size_t scenario_slot(const Campaign& campaign, std::uint64_t index) {
-  return campaign.scenario_index(campaign.run_key(index));
-}
-
-ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& f) {
-  const HistoryPolicy& policy = campaign.study().histories;
-  if (policy.keep == HistoryPolicy::Keep::kNone) return {};
-  require_numerics_version(f.numerics_version, f.rths_version,
-                           "the results of study '" + f.study_name + "' whose time histories are to be kept",
-                           "this rths would replay runs other than those; merge them without --study, or with the "
-                           "rths that ran them");
-  struct Request {
-    std::uint64_t sample;
-    std::size_t combination;
-    std::string reason;
-    std::size_t scenario = 0;  // scenario_slot of the run, set below
-  };
-  std::vector<Request> requests;
-  for (std::size_t c = 0; c < f.combinations.size(); ++c) {
-    if (policy.keep == HistoryPolicy::Keep::kNominal) {
-      requests.push_back({0, c, "nominal"});
-      continue;
-    }
-    const auto j = static_cast<std::size_t>(policy.criterion);
-    auto criterion = [&](std::uint64_t i) { return f.criteria_of(c, i)[j]; };
-    std::vector<std::uint64_t> order;
-    for (std::uint64_t i = 0; i < f.num_samples; ++i) {
-      if (std::isfinite(criterion(i))) order.push_back(i);
-    }
-    std::sort(order.begin(), order.end(), [&](std::uint64_t a, std::uint64_t b) {
-      const double ja = criterion(a), jb = criterion(b);
-      return ja != jb ? ja > jb : a < b;
-    });
-    for (std::size_t r = 0; r < order.size() && r < static_cast<std::size_t>(policy.count); ++r) {
-      requests.push_back({order[r], c, fmt::format("worst J{} #{}", policy.criterion + 1, r + 1)});
-    }
-  }
-  if (requests.size() > policy.max_total) {
-    fmt::print(stderr, "rths: note: keeping {} of the {} time histories the study asks for (histories.max_total)\n",
-               policy.max_total, requests.size());
-    requests.resize(policy.max_total);
-  }
-  // The replays scenario by scenario (every controller's histories of a case and motion one
-  // after the other, in the order above otherwise), each scenario released after its last one:
-  // replaying prepares it again, and the replays of a full study would otherwise hold all 16.
-  for (Request& q : requests) q.scenario = scenario_slot(campaign, campaign.runs().index(q.combination, q.sample));
-  std::stable_sort(requests.begin(), requests.end(),
-                   [](const Request& a, const Request& b) { return a.scenario < b.scenario; });
-  // Each call returns one replayed history and starts replaying the next, which runs while the
-  // caller writes (compresses) this one: the replays, one serial run each, no longer wait for the
-  // writing, and at most two histories are in memory at a time.
-  struct Replays {
-    std::vector<Request> requests;
-    std::size_t next = 0;  // the first request not yet started
-    std::future<std::optional<ResultsFile::KeptHistory>> ahead;
-  };
-  auto replays = std::make_shared<Replays>();
-  replays->requests = std::move(requests);
-  auto replay = [&campaign](const Request& q, bool release) -> std::optional<ResultsFile::KeptHistory> {
-    const RunKey key = campaign.run_key(campaign.runs().index(q.combination, q.sample));
-    struct Release {  // however the replay ends
-      const Campaign& campaign;
-      const RunKey& key;
-      bool release;
-      ~Release() {
-        try {
-          if (release) campaign.release_scenario(key.case_index, key.motion);
-        } catch (...) {  // a mutex that failed to lock: the scenario stays prepared
-        }
-      }
-    } releasing{campaign, key, release};
-    auto result = campaign.run(key, true);
-    if (!result.history) return std::nullopt;
-    ResultsFile::KeptHistory k;
-    k.sample = q.sample;
-    k.combination = q.combination;
-    k.reason = q.reason;
-    const auto scenario = campaign.scenario(key.case_index, key.motion);
-    const std::size_t n = result.history->t_s.size();
-    for (int fl = 0; fl < 3; ++fl) {
-      const auto ref = scenario->reference.floor_displacement_m(fl);
-      k.reference_m[fl].assign(ref.begin(), ref.begin() + static_cast<long>(n));
-    }
-    k.history = std::move(*result.history);
-    return k;
-  };
-  auto start_next = [replays, replay] {
-    const auto& q = replays->requests;
-    if (replays->next < q.size()) {
-      const std::size_t i = replays->next++;
-      const bool last_of_scenario = i + 1 == q.size() || q[i + 1].scenario != q[i].scenario;  // (in scenario order)
-      replays->ahead = std::async(std::launch::async, replay, q[i], last_of_scenario);
-    }
-  };
-  return [replays, start_next](ResultsFile::KeptHistory& k) {
-    if (!replays->ahead.valid()) start_next();  // the first call
-    while (replays->ahead.valid()) {
-      auto got = replays->ahead.get();  // a replay's exception propagates to the writer
-      start_next();
-      if (got) {
-        k = std::move(*got);
-        return true;
-      }
-    }
-    return false;
-  };
-}
-
 bool CampaignRunOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -234,6 +126,11 @@ std::filesystem::path shard_path(const std::filesystem::path& output, std::uint3
 }
 
 namespace {
+
+/// The scenario (case and motion) of a run, as Campaign::scenario_index numbers them.
+std::size_t scenario_of_run(const Campaign& campaign, std::uint64_t index) {
+  return campaign.scenario_index(campaign.run_key(index));
+}
 
 /// Refuses to touch another study's results (or another shard's) without --overwrite; returns
 /// the previous results of this study at the output, if any, to resume from.
@@ -352,7 +249,7 @@ std::vector<std::vector<std::span<const std::uint64_t>>> batch_groups_of(const C
     start = end;
   }
   // Stable: within a group, the controllers in the study's order.
-  auto place = [&](Batch b) { return std::make_pair(scenario_slot(campaign, b.front()), runs.sample_of(b.front())); };
+  auto place = [&](Batch b) { return std::make_pair(scenario_of_run(campaign, b.front()), runs.sample_of(b.front())); };
   std::stable_sort(batches.begin(), batches.end(), [&](Batch a, Batch b) { return place(a) < place(b); });
   std::vector<std::vector<Batch>> groups;
   for (std::size_t i = 0; i < batches.size(); ++i) {
@@ -371,7 +268,7 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
       const auto groups = batch_groups_of(campaign, pending);
       // Pending runs per scenario: the worker that finishes a scenario's last one releases it.
       std::vector<std::atomic<std::uint64_t>> remaining(campaign.num_scenarios());
-      for (const std::uint64_t index : pending) remaining[scenario_slot(campaign, index)].fetch_add(1);
+      for (const std::uint64_t index : pending) remaining[scenario_of_run(campaign, index)].fetch_add(1);
       // The sensor noise a group's first controller generates, for the others (noise_cache.hpp);
       // freed when the runs are done.
       loop::NoiseCachePool noise_caches;
@@ -392,7 +289,7 @@ std::thread start_workers(const Campaign& campaign, const std::vector<std::uint6
                   campaign.release_scenario(k.case_index, k.motion);
                 }
               }
-            } release{campaign, remaining[scenario_slot(campaign, batch.front())], batch.size(), batch.front()};
+            } release{campaign, remaining[scenario_of_run(campaign, batch.front())], batch.size(), batch.front()};
             if (channel.cancel.load(std::memory_order_relaxed)) continue;
             try {
               std::vector<RunKey> keys;

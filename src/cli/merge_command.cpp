@@ -6,6 +6,7 @@
 #include "rths/error.hpp"
 #include "rths/campaign/campaign_runner.hpp"
 #include "rths/campaign/shard_merge.hpp"
+#include "rths/campaign/history_replay.hpp"
 
 namespace rths::cli {
 namespace {

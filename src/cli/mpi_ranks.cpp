@@ -19,6 +19,7 @@
 #include "rths/error.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/campaign/shard_merge.hpp"
+#include "rths/campaign/history_replay.hpp"
 #include "util/available_cpus.hpp"
 
 extern "C" int rths_run_under_mpi(rths::cli::MpiRunRequest* request) {

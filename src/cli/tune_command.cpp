@@ -11,6 +11,7 @@
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/tune/tune_summary.hpp"
+#include "rths/tune/best_study.hpp"
 #include "rths/tune/tuner.hpp"
 
 namespace rths::cli {

@@ -1,4 +1,4 @@
-// J1–J9 (docs/model.md §7) for any lane type (rths/simulation/lanes.hpp): criteria.cpp computes
+// J1–J9 (docs/model.md §7) for any lane type (rths/numerics/lanes.hpp): criteria.cpp computes
 // one run's with L = double, the batched kernel all lanes of a batch at once with Lanes<W>. Each
 // lane performs exactly the operations of the scalar code, in the same order (four accumulators
 // for the dot products, sums left to right), so a lane's J equal the run's alone.
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "rths/simulation/criteria.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths::criteria {
 

@@ -16,7 +16,7 @@
 #include "rths/control/batched_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths::loop {
 

@@ -1,5 +1,5 @@
 // The virtual RTHS loop (docs/model.md §4), written once for any lane type L
-// (rths/simulation/lanes.hpp): L = double is one run (`simulate()`); L = Lanes<W> is W runs of
+// (rths/numerics/lanes.hpp): L = double is one run (`simulate()`); L = Lanes<W> is W runs of
 // the same controller, case and motion on W plants with their own noise (the batched kernel).
 // Every lane computes exactly what the run alone computes: the same operations in the same
 // order, IEEE double, no fused multiply-add (the library builds with -ffp-contract=off).
@@ -28,9 +28,9 @@
 #include "rths/plant/sensor_noise.hpp"
 #include "rths/plant/transfer_system.hpp"
 #include "rths/simulation/criteria.hpp"
-#include "rths/simulation/lane_array.hpp"
-#include "rths/simulation/lanes.hpp"
-#include "rths/simulation/rk4.hpp"
+#include "rths/numerics/lane_array.hpp"
+#include "rths/numerics/lanes.hpp"
+#include "rths/numerics/rk4.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "simulation/criteria_lanes.hpp"
 #include "simulation/laws.hpp"

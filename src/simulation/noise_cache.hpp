@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "rths/huge_page_allocator.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths::loop {
 

@@ -14,7 +14,7 @@
 #include "rths/error.hpp"
 #include "rths/model/numerical_substructure.hpp"
 #include "rths/plant/transfer_system.hpp"
-#include "rths/simulation/rk4.hpp"
+#include "rths/numerics/rk4.hpp"
 #include "simulation/laws.hpp"
 
 namespace rths {

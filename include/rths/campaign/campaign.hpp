@@ -105,12 +105,12 @@ class Campaign {
   std::vector<PlantParameters> plants_;
   std::vector<StructureCase> cases_;
   std::vector<GroundMotion> motions_;
-  struct ScenarioSlot {
+  struct ScenarioHolder {
     std::mutex mutex;
     std::shared_ptr<const Scenario> scenario;  // null until prepared, and after a release
   };
-  std::unique_ptr<ScenarioSlot[]> scenarios_;  // case-major: case · M + motion
-  ScenarioSlot& slot(std::uint32_t case_index, std::uint32_t motion) const;
+  std::unique_ptr<ScenarioHolder[]> scenarios_;  // case-major: case · M + motion
+  ScenarioHolder& holder(std::uint32_t case_index, std::uint32_t motion) const;
 };
 
 }  // namespace rths

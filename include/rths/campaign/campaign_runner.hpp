@@ -61,10 +61,4 @@ std::filesystem::path shard_path(const std::filesystem::path& output, std::uint3
 /// The empty results of a campaign (identity, index, samples; every run pending).
 ResultsFile results_skeleton(const Campaign& campaign);
 
-/// The time histories the study asks to keep (needs every run's results), at most
-/// histories.max_total, each replayed when the results file asks for it. Empty for keep = none.
-/// `campaign` must outlive the source. InputError when `results` are of another numerics version
-/// (numerics_version.hpp): the replays would not be their runs.
-ResultsFile::HistorySource history_source(const Campaign& campaign, const ResultsFile& results);
-
 }  // namespace rths

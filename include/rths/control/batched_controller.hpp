@@ -1,5 +1,5 @@
 // The optional batched form of a controller: the same law on kBatchLanes runs at once (one
-// per lane, rths/simulation/lanes.hpp), so that campaigns run it in the batched kernel. A
+// per lane, rths/numerics/lanes.hpp), so that campaigns run it in the batched kernel. A
 // plug-in opts in by deriving its controller from BatchedController as well as Controller
 // (RTHS_CONTROLLER_PLUGIN finds it); without it, the plug-in's runs go one at a time.
 //
@@ -13,7 +13,7 @@
 #include <span>
 
 #include "rths/control/controller.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 

@@ -25,7 +25,7 @@ struct ControllerInputs {
   double f_m_N;     ///< measured specimen force (after the actuator's limit), N
 };
 
-/// ControllerInputs of W runs at once (a batch of the kernel, rths/simulation/lanes.hpp): the time
+/// ControllerInputs of W runs at once (a batch of the kernel, rths/numerics/lanes.hpp): the time
 /// is common, each lane holds its run's signals. LaneInputs<double> is one run.
 template <class L>
 struct LaneInputs {

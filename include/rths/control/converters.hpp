@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "rths/simulation/exact_divisor.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/exact_divisor.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 
@@ -19,7 +19,7 @@ struct ConverterOptions {
 inline ConverterOptions ideal_converters() { return ConverterOptions{1e300, 0x1p-60}; }
 
 /// The A/D and D/A converters of one controller, ready to run (the options checked for a
-/// power-of-two resolution once). Generic over the lane type (rths/simulation/lanes.hpp).
+/// power-of-two resolution once). Generic over the lane type (rths/numerics/lanes.hpp).
 class Converter {
  public:
   explicit Converter(const ConverterOptions& o = {})

@@ -58,7 +58,7 @@ class PiPController final : public Controller, public BuiltForLoopStep, public L
   /// PI-P with ideal converters.
   std::unique_ptr<Controller> idealised() const override;
 
-  /// The control law for any lane type (rths/simulation/lanes.hpp): update_discrete and the
+  /// The control law for any lane type (rths/numerics/lanes.hpp): update_discrete and the
   /// batched kernel both run it, so a lane of a batch computes what one run computes.
   template <class L>
   RTHS_INLINE void update_discrete_lanes(const LaneInputs<L>& in, std::span<L> xd) const {

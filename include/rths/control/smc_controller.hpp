@@ -9,8 +9,8 @@
 #include "rths/control/controller_parameters.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/control/parameter_schema.hpp"
-#include "rths/simulation/exact_divisor.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/exact_divisor.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 
@@ -82,7 +82,7 @@ class SmcController final : public Controller, public BuiltForLoopStep {
   using LawTerms = LaneLawTerms<double>;
   LawTerms law(const ControllerInputs& in, std::span<const double> xc) const;
 
-  /// The law for any lane type (rths/simulation/lanes.hpp): evaluate() and the batched kernel
+  /// The law for any lane type (rths/numerics/lanes.hpp): evaluate() and the batched kernel
   /// both run it, so a lane of a batch computes what one run computes.
   template <class L>
   RTHS_INLINE LaneLawTerms<L> law_lanes(const LaneInputs<L>& in, std::span<const L> xc) const {

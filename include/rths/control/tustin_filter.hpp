@@ -2,7 +2,7 @@
 // s = (2/dt)(z − 1)/(z + 1), run in transposed direct form II with one state.
 #pragma once
 
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 #include <string>
 
@@ -16,7 +16,7 @@ class TustinFilter {
   TustinFilter(double b1, double b0, double a1, double a0, double dt_s);
 
   /// One step: input u_k and the state w_{k−1}; returns y_k and updates the state to w_k.
-  /// Generic over the lane type (rths/simulation/lanes.hpp).
+  /// Generic over the lane type (rths/numerics/lanes.hpp).
   template <class L>
   RTHS_INLINE L step(const L& u, L& state) const {
     const L y = n0_ * u + state;

@@ -7,7 +7,7 @@
 
 #include "rths/model/structure_case.hpp"
 #include "rths/plant/plant_parameters.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 #include "rths/types.hpp"
 
 namespace rths {

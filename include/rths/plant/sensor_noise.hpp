@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "rths/simulation/lane_math.hpp"
+#include "rths/numerics/lane_math.hpp"
 #include "rths/types.hpp"
 
 namespace rths {

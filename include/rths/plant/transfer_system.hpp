@@ -7,7 +7,7 @@
 #include <span>
 
 #include "rths/plant/plant_parameters.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 
@@ -18,7 +18,7 @@ namespace rths {
 /// The actuator state f is not clipped; only the force acting on the specimen is.
 /// State (kNumStates = 5): [q, q', f (N), x (m), x' (m/s)].
 ///
-/// Generic over the lane type L (rths/simulation/lanes.hpp): one plant (double) or one plant per
+/// Generic over the lane type L (rths/numerics/lanes.hpp): one plant (double) or one plant per
 /// lane of a batch, each lane computing what the plant alone computes.
 template <class L>
 class BasicTransferSystem {

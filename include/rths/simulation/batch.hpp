@@ -13,7 +13,7 @@
 
 #include "rths/control/controller.hpp"
 #include "rths/plant/plant_parameters.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 #include "rths/simulation/scenario.hpp"
 #include "rths/simulation/simulation.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 

@@ -1,4 +1,4 @@
-// A run-sized array of lane values (double, or Lanes<W> of rths/simulation/lanes.hpp): the loop's
+// A run-sized array of lane values (double, or Lanes<W> of rths/numerics/lanes.hpp): the loop's
 // states and its RK4 scratch. Zero-filled (+0.0 in every lane) and aligned to the
 // lane type, it is allocated as raw storage and never constructs or copies its elements one by
 // one: lane types are implicit-lifetime types, which an allocation creates. std::vector of a

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "rths/simulation/lane_array.hpp"
-#include "rths/simulation/lanes.hpp"
+#include "rths/numerics/lane_array.hpp"
+#include "rths/numerics/lanes.hpp"
 
 namespace rths {
 
@@ -39,7 +39,7 @@ RTHS_INLINE void rk4_stages(Derivative& f, double h, std::span<L, N> y, std::spa
 }
 
 /// Scratch space for rk4_step, sized once per run so that the loop never allocates. L is the
-/// lane type (rths/simulation/lanes.hpp): double for one run.
+/// lane type (rths/numerics/lanes.hpp): double for one run.
 template <class L>
 class BasicRk4Workspace {
  public:
