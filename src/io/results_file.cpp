@@ -280,110 +280,132 @@ std::pair<std::int64_t, std::string> ResultsFile::read_numerics(const std::files
   return {h5::read_int_attribute_or(file.id(), "numerics_version", kUnrecordedNumericsVersion), h5::read_string_attribute(file.id(), "rths_version")};
 }
 
+namespace {
+
+/// The root attributes: identity, provenance, completeness, shard, sample count.
+void read_root_attributes(h5::Id root, ResultsFile& f) {
+  f.study_name = h5::read_string_attribute(root, "study_name");
+  f.study_hash = h5::read_string_attribute(root, "study_hash");
+  f.method = h5::read_string_attribute(root, "method");
+  f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
+  f.rths_version = h5::read_string_attribute(root, "rths_version");
+  f.numerics_version = h5::read_int_attribute_or(root, "numerics_version", kUnrecordedNumericsVersion);
+  f.git_commit = h5::read_string_attribute(root, "git_commit");
+  f.started_at = h5::read_string_attribute(root, "started_at");
+  f.finished_at = h5::read_string_attribute(root, "finished_at");
+  if (h5::has_attribute(root, "warnings")) {
+    std::istringstream lines(h5::read_string_attribute(root, "warnings"));
+    for (std::string w; std::getline(lines, w);) f.warnings.push_back(w);
+  }
+  f.complete = h5::read_int_attribute(root, "complete") != 0;
+  f.format_version = h5::read_int_attribute(root, "format_version");
+  const auto shard_index = h5::read_int_attribute(root, "shard_index");
+  const auto shard_count = h5::read_int_attribute(root, "shard_count");
+  if (shard_count < 1 || shard_count > 1'000'000 || shard_index < 0 || shard_index >= shard_count) {
+    throw InputError("invalid shard attributes");
+  }
+  f.shard_index = static_cast<std::uint32_t>(shard_index);
+  f.shard_count = static_cast<std::uint32_t>(shard_count);
+  const auto n = h5::read_int_attribute(root, "num_samples");
+  if (n < 0 || n > 100'000'000) throw InputError("num_samples out of range");
+  f.num_samples = static_cast<std::uint64_t>(n);
+}
+
+/// The study text and /index: parameters, controllers, cases, motions, the design.
+void read_index(h5::Id root, ResultsFile& f) {
+  f.study_text = h5::read_string(root, "study");
+  f.parameter_names = h5::read_string_vector(root, "index/parameters");
+  f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
+  if (h5::exists(root, "index/parameter_symbols")) {
+    f.parameter_symbols = h5::read_string_vector(root, "index/parameter_symbols");
+  }
+  f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
+  f.controllers = h5::read_string_vector(root, "index/controllers");
+  f.controller_types = h5::read_string_vector(root, "index/controller_types");
+  f.cases = h5::read_string_vector(root, "index/cases");
+  f.motions = h5::read_string_vector(root, "index/motions");
+  f.motion_intensities = h5::read_vector(root, "index/motion_intensities");
+  f.design_parameters = h5::read_string_vector(root, "index/design_parameters");
+  {
+    h5::Handle index = h5::open_group(root, "index");
+    const auto base = h5::read_int_attribute(index.id(), "saltelli_base");
+    if (base < 0 || static_cast<std::uint64_t>(base) * (f.design_parameters.size() + 2) > f.num_samples) {
+      throw InputError("index: saltelli_base does not fit the samples");
+    }
+    f.saltelli_base = static_cast<std::uint64_t>(base);
+  }
+  if (f.parameter_units.size() != f.parameter_names.size() || f.controller_types.size() != f.controllers.size() ||
+      f.motion_intensities.size() != f.motions.size() || f.controllers.empty() || f.cases.empty() || f.motions.empty()) {
+    throw InputError("inconsistent /index");
+  }
+}
+
+/// /samples: the plants' parameter values (sample-major) and the nominal flags.
+void read_samples(h5::Id root, ResultsFile& f) {
+  f.sample_values.assign(f.num_samples * f.parameter_names.size(), 0.0);
+  for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
+    const auto column = h5::read_vector(root, "samples/" + f.parameter_names[p]);
+    if (column.size() != f.num_samples) throw InputError("samples/" + f.parameter_names[p] + " has the wrong length");
+    for (std::size_t i = 0; i < f.num_samples; ++i) f.sample_values[i * f.parameter_names.size() + p] = column[i];
+  }
+  f.nominal = h5::read_int8_vector(root, "samples/nominal");
+  if (f.nominal.size() != f.num_samples) throw InputError("samples/nominal has the wrong length");
+}
+
+/// One combination's runs (/runs/CONTROLLER/CASE/MOTION), checked for num_samples rows; margins
+/// of a file older than the format that recorded them are NaN.
+void read_combination(h5::Id root, const ResultsFile& f, std::size_t c, ResultsFile::Combination& comb) {
+  const std::string p = combination_path(f, c);
+  std::size_t rows = 0, cols = 0;
+  comb.criteria = h5::read_matrix(root, p + "/J", rows, cols);
+  comb.status = h5::read_int8_vector(root, p + "/status");
+  comb.stop_time_s = h5::read_vector(root, p + "/stop_time");
+  comb.peak_force_N = h5::read_vector(root, p + "/peak_force");
+  comb.force_saturated = h5::read_int8_vector(root, p + "/force_saturated");
+  comb.message = h5::read_string_vector(root, p + "/message");
+  if (f.format_version >= kFirstVersionWithMargins) {
+    comb.force_margin = h5::read_vector(root, p + "/force_margin");
+    comb.peak_command_m = h5::read_vector(root, p + "/peak_command");
+    comb.command_margin = h5::read_vector(root, p + "/command_margin");
+  } else {
+    for (auto* v : {&comb.force_margin, &comb.peak_command_m, &comb.command_margin}) {
+      v->assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  if (f.format_version >= kFirstVersionWithStability) {
+    comb.stability_margin_per_s = h5::read_vector(root, p + "/stability_margin");
+    comb.delay_margin_ms = h5::read_vector(root, p + "/delay_margin_ms");
+  } else {
+    comb.stability_margin_per_s.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+    comb.delay_margin_ms.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+  }
+  if (comb.force_margin.size() != f.num_samples || comb.peak_command_m.size() != f.num_samples ||
+      comb.command_margin.size() != f.num_samples || comb.stability_margin_per_s.size() != f.num_samples ||
+      comb.delay_margin_ms.size() != f.num_samples) {
+    throw InputError(p + ": margin datasets do not have num_samples rows");
+  }
+  if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||
+      comb.stop_time_s.size() != f.num_samples || comb.peak_force_N.size() != f.num_samples ||
+      comb.force_saturated.size() != f.num_samples || comb.message.size() != f.num_samples) {
+    throw InputError(p + ": datasets do not have num_samples rows");
+  }
+  for (auto s : comb.status) {
+    if (s < kPendingStatus || s > static_cast<std::int8_t>(RunStatus::kError)) throw InputError(p + "/status: invalid code");
+  }
+}
+
+}  // namespace
+
 ResultsFile ResultsFile::read(const std::filesystem::path& path) {
   h5::Handle file = open_results(path);
   const h5::Id root = file.id();
   ResultsFile f;
   try {
-    f.study_name = h5::read_string_attribute(root, "study_name");
-    f.study_hash = h5::read_string_attribute(root, "study_hash");
-    f.method = h5::read_string_attribute(root, "method");
-    f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
-    f.rths_version = h5::read_string_attribute(root, "rths_version");
-    f.numerics_version = h5::read_int_attribute_or(root, "numerics_version", kUnrecordedNumericsVersion);
-    f.git_commit = h5::read_string_attribute(root, "git_commit");
-    f.started_at = h5::read_string_attribute(root, "started_at");
-    f.finished_at = h5::read_string_attribute(root, "finished_at");
-    if (h5::has_attribute(root, "warnings")) {
-      std::istringstream lines(h5::read_string_attribute(root, "warnings"));
-      for (std::string w; std::getline(lines, w);) f.warnings.push_back(w);
-    }
-    f.complete = h5::read_int_attribute(root, "complete") != 0;
-    f.format_version = h5::read_int_attribute(root, "format_version");
-    const auto shard_index = h5::read_int_attribute(root, "shard_index");
-    const auto shard_count = h5::read_int_attribute(root, "shard_count");
-    if (shard_count < 1 || shard_count > 1'000'000 || shard_index < 0 || shard_index >= shard_count) {
-      throw InputError("invalid shard attributes");
-    }
-    f.shard_index = static_cast<std::uint32_t>(shard_index);
-    f.shard_count = static_cast<std::uint32_t>(shard_count);
-    const auto n = h5::read_int_attribute(root, "num_samples");
-    if (n < 0 || n > 100'000'000) throw InputError("num_samples out of range");
-    f.num_samples = static_cast<std::uint64_t>(n);
-    f.study_text = h5::read_string(root, "study");
-    f.parameter_names = h5::read_string_vector(root, "index/parameters");
-    f.parameter_units = h5::read_string_vector(root, "index/parameter_units");
-    if (h5::exists(root, "index/parameter_symbols")) {
-      f.parameter_symbols = h5::read_string_vector(root, "index/parameter_symbols");
-    }
-    f.parameter_distributions = h5::read_string_vector(root, "index/parameter_distributions");
-    f.controllers = h5::read_string_vector(root, "index/controllers");
-    f.controller_types = h5::read_string_vector(root, "index/controller_types");
-    f.cases = h5::read_string_vector(root, "index/cases");
-    f.motions = h5::read_string_vector(root, "index/motions");
-    f.motion_intensities = h5::read_vector(root, "index/motion_intensities");
-    f.design_parameters = h5::read_string_vector(root, "index/design_parameters");
-    {
-      h5::Handle index = h5::open_group(root, "index");
-      const auto base = h5::read_int_attribute(index.id(), "saltelli_base");
-      if (base < 0 || static_cast<std::uint64_t>(base) * (f.design_parameters.size() + 2) > f.num_samples) {
-        throw InputError("index: saltelli_base does not fit the samples");
-      }
-      f.saltelli_base = static_cast<std::uint64_t>(base);
-    }
-    if (f.parameter_units.size() != f.parameter_names.size() || f.controller_types.size() != f.controllers.size() ||
-        f.motion_intensities.size() != f.motions.size() || f.controllers.empty() || f.cases.empty() || f.motions.empty()) {
-      throw InputError("inconsistent /index");
-    }
-    f.sample_values.assign(f.num_samples * f.parameter_names.size(), 0.0);
-    for (std::size_t p = 0; p < f.parameter_names.size(); ++p) {
-      const auto column = h5::read_vector(root, "samples/" + f.parameter_names[p]);
-      if (column.size() != f.num_samples) throw InputError("samples/" + f.parameter_names[p] + " has the wrong length");
-      for (std::size_t i = 0; i < f.num_samples; ++i) f.sample_values[i * f.parameter_names.size() + p] = column[i];
-    }
-    f.nominal = h5::read_int8_vector(root, "samples/nominal");
-    if (f.nominal.size() != f.num_samples) throw InputError("samples/nominal has the wrong length");
+    read_root_attributes(root, f);
+    read_index(root, f);
+    read_samples(root, f);
     f.combinations.resize(f.num_combinations());
-    for (std::size_t c = 0; c < f.combinations.size(); ++c) {
-      const std::string p = combination_path(f, c);
-      auto& comb = f.combinations[c];
-      std::size_t rows = 0, cols = 0;
-      comb.criteria = h5::read_matrix(root, p + "/J", rows, cols);
-      comb.status = h5::read_int8_vector(root, p + "/status");
-      comb.stop_time_s = h5::read_vector(root, p + "/stop_time");
-      comb.peak_force_N = h5::read_vector(root, p + "/peak_force");
-      comb.force_saturated = h5::read_int8_vector(root, p + "/force_saturated");
-      comb.message = h5::read_string_vector(root, p + "/message");
-      if (f.format_version >= kFirstVersionWithMargins) {
-        comb.force_margin = h5::read_vector(root, p + "/force_margin");
-        comb.peak_command_m = h5::read_vector(root, p + "/peak_command");
-        comb.command_margin = h5::read_vector(root, p + "/command_margin");
-      } else {
-        for (auto* v : {&comb.force_margin, &comb.peak_command_m, &comb.command_margin}) {
-          v->assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
-        }
-      }
-      if (f.format_version >= kFirstVersionWithStability) {
-        comb.stability_margin_per_s = h5::read_vector(root, p + "/stability_margin");
-        comb.delay_margin_ms = h5::read_vector(root, p + "/delay_margin_ms");
-      } else {
-        comb.stability_margin_per_s.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
-        comb.delay_margin_ms.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
-      }
-      if (comb.force_margin.size() != f.num_samples || comb.peak_command_m.size() != f.num_samples ||
-          comb.command_margin.size() != f.num_samples || comb.stability_margin_per_s.size() != f.num_samples ||
-          comb.delay_margin_ms.size() != f.num_samples) {
-        throw InputError(p + ": margin datasets do not have num_samples rows");
-      }
-      if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||
-          comb.stop_time_s.size() != f.num_samples || comb.peak_force_N.size() != f.num_samples ||
-          comb.force_saturated.size() != f.num_samples || comb.message.size() != f.num_samples) {
-        throw InputError(p + ": datasets do not have num_samples rows");
-      }
-      for (auto s : comb.status) {
-        if (s < kPendingStatus || s > static_cast<std::int8_t>(RunStatus::kError)) throw InputError(p + "/status: invalid code");
-      }
-    }
+    for (std::size_t c = 0; c < f.combinations.size(); ++c) read_combination(root, f, c, f.combinations[c]);
   } catch (const InputError& e) {
     throw InputError("results file '" + path.string() + "': " + e.what());
   }

@@ -279,23 +279,10 @@ py::list controllers_list() {
 
 }  // namespace
 
-PYBIND11_MODULE(_rths, m) {
-  m.doc() = "The rths engine (see the rths package and docs/python.md).";
-  m.attr("__version__") = std::string(kVersion);
-  m.attr("numerics_version") = kNumericsVersion;
-  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
-  // Studies may name controllers written in Python (type = "python"): known from now on.
-  if (!find_controller_type(kPythonControllerType)) register_controller_type(python::python_controller_type());
-  // The cached engines may hold such controllers: they go while the interpreter still runs.
-  py::module_::import("atexit").attr("register")(py::cpp_function([] { api::clear_engine_cache(); }));
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
-    }
-  });
+namespace {
 
+/// rths.Result: one run's outcome, read-only.
+void bind_result(py::module_& m) {
   py::class_<PyResult>(m, "Result", "One run's outcome: status, criteria, margins, the plant and, when asked, the histories.")
       .def_property_readonly("status", [](const PyResult& r) { return std::string(to_string(r.run->status)); },
                              "\"ok\", \"force_limit\", \"diverged\" or \"error\"")
@@ -321,7 +308,10 @@ PYBIND11_MODULE(_rths, m) {
         return "<rths.Result " + r.controller + " case " + r.case_name + " " + r.motion + ": " +
                std::string(to_string(r.run->status)) + ">";
       });
+}
 
+/// rths.simulate and rths.evaluate: runs of one controller, case and motion through the engine.
+void bind_runs(py::module_& m) {
   m.def(
       "simulate",
       [](const py::object& controller, const py::object& case_, const py::object& motion, const py::dict& plant,
@@ -373,7 +363,10 @@ PYBIND11_MODULE(_rths, m) {
       py::arg("motion") = "el-centro", py::arg("outputs") = std::vector<std::string>{"J2", "J4"}, py::arg("threads") = 0,
       py::arg("params") = py::dict(), py::arg("seed") = 1, py::arg("fidelity") = "exact", py::arg("intensity") = 0.4,
       py::arg("tracking_signal") = "measured", py::arg("plant_gain") = py::none());
+}
 
+/// rths.Study: a study file read and checked, and its run.
+void bind_study(py::module_& m) {
   py::class_<PyStudy>(m, "Study", "A study, read and checked as rths run reads a study file.")
       .def_static("from_file", [](const std::filesystem::path& p) { return PyStudy{std::make_shared<Study>(Study::from_file(p))}; })
       .def_static("from_dict",
@@ -410,7 +403,10 @@ PYBIND11_MODULE(_rths, m) {
             return run_summary(summary);
           },
           py::arg("threads") = 0, py::arg("progress") = true, py::arg("output") = py::none(), py::arg("overwrite") = false);
+}
 
+/// Results files (export, summary), interruption, and the registries' lists.
+void bind_files_and_lists(py::module_& m) {
   m.def("export_csv", [](const std::filesystem::path& p) { return export_csv(read_results_so_far(p)); },
         "Every run of a results file as `rths export` writes it (CSV, every double to the bit).");
   m.def(
@@ -426,4 +422,29 @@ PYBIND11_MODULE(_rths, m) {
         "resumable.");
   m.def("controllers", &controllers_list, "The registry's controller types with their parameter schemas.");
   m.def("parameters_json", [] { return plant_parameters_json(); }, "The plant parameters (`rths parameters --format json`).");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_rths, m) {
+  m.doc() = "The rths engine (see the rths package and docs/python.md).";
+  m.attr("__version__") = std::string(kVersion);
+  m.attr("numerics_version") = kNumericsVersion;
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  // Studies may name controllers written in Python (type = "python"): known from now on.
+  if (!find_controller_type(kPythonControllerType)) register_controller_type(python::python_controller_type());
+  // The cached engines may hold such controllers: they go while the interpreter still runs.
+  py::module_::import("atexit").attr("register")(py::cpp_function([] { api::clear_engine_cache(); }));
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(input_error.ptr(), e.what());
+    }
+  });
+
+  bind_result(m);
+  bind_runs(m);
+  bind_study(m);
+  bind_files_and_lists(m);
 }

@@ -64,11 +64,66 @@ bool SubsetOptions::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+/// The streams of one estimate's purposes (stream_key: independent for every purpose and seed).
+struct SubsetKeys {
+  std::uint64_t start, proposal, accept;
+};
+
+/// The next level: Markov chains (component-wise Metropolis, Au and Beck) from the `chains`
+/// points of `level` with the smallest g (`order`), each `length` points long, kept in the region
+/// g <= b; j is the level being left (its candidates' counters are level j + 1's). Adds the runs
+/// to `runs`.
+SubsetLevel conditional_level(LimitStateModel& model, const SubsetOptions& o, const SubsetKeys& keys,
+                              const SubsetLevel& level, const std::vector<std::size_t>& order, double b, std::uint32_t j,
+                              std::size_t chains, std::size_t length, std::uint64_t& runs) {
+  const std::size_t d = model.dimension(), n = o.samples_per_level;
+  // Seeds: the Nc points with the smallest g (all ≤ b).
+  SubsetLevel next;
+  next.u.resize(n * d);
+  next.g.resize(n);
+  for (std::size_t c = 0; c < chains; ++c) {
+    const std::size_t s = order[c];
+    std::copy_n(level.u.begin() + static_cast<long>(s * d), d, next.u.begin() + static_cast<long>(c * length * d));
+    next.g[c * length] = level.g[s];
+  }
+  std::vector<double> candidates(chains * d), g_candidates(chains);
+  std::uint64_t accepted = 0;
+  for (std::size_t step = 1; step < length; ++step) {
+    for (std::size_t c = 0; c < chains; ++c) {
+      const double* from = &next.u[(c * length + step - 1) * d];
+      for (std::size_t k = 0; k < d; ++k) {
+        const std::uint64_t at = counter(j + 1, c, step);
+        const double xi = from[k] + o.proposal_std * counter_normal(keys.proposal, at, k);
+        const double accept = counter_uniform(keys.accept, at, k);
+        candidates[c * d + k] = std::log(accept) < log_phi_ratio(xi, from[k]) ? xi : from[k];
+      }
+    }
+    model.evaluate(candidates, g_candidates);
+    runs += chains;
+    for (std::size_t c = 0; c < chains; ++c) {
+      const std::size_t at = c * length + step;
+      const bool in = limit_state_or_failure(g_candidates[c]) <= b;  // a NaN candidate is a failure: in
+      accepted += in;
+      const std::size_t from = in ? c : std::size_t(-1);
+      for (std::size_t k = 0; k < d; ++k) {
+        next.u[at * d + k] = from != std::size_t(-1) ? candidates[c * d + k] : next.u[(at - 1) * d + k];
+      }
+      next.g[at] = in ? g_candidates[c] : next.g[at - 1];
+    }
+  }
+  next.acceptance_rate = static_cast<double>(accepted) / static_cast<double>(chains * (length - 1));
+  return next;
+}
+
+}  // namespace
+
 SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("subset simulation: " + why);
-  const std::uint64_t start_key = stream_key(o.seed, kPurposeStart), proposal_key = stream_key(o.seed, kPurposeProposal),
-                      accept_key = stream_key(o.seed, kPurposeAccept);
+  const SubsetKeys keys{stream_key(o.seed, kPurposeStart), stream_key(o.seed, kPurposeProposal),
+                        stream_key(o.seed, kPurposeAccept)};
   const std::size_t d = model.dimension();
   const std::size_t n = o.samples_per_level;
   const auto chains = static_cast<std::size_t>(std::llround(static_cast<double>(n) * o.conditional_probability));
@@ -79,7 +134,7 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
   level.u.resize(n * d);
   level.g.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < d; ++k) level.u[i * d + k] = counter_normal(start_key, counter(0, i, 0), k);
+    for (std::size_t k = 0; k < d; ++k) level.u[i * d + k] = counter_normal(keys.start, counter(0, i, 0), k);
   }
   model.evaluate(level.u, level.g);
   r.runs += n;
@@ -123,42 +178,7 @@ SubsetResult subset_simulation(LimitStateModel& model, const SubsetOptions& o) {
                                             o.max_levels, b, prior, prior);
       break;
     }
-    // Seeds: the Nc points with the smallest g (all ≤ b).
-    SubsetLevel next;
-    next.u.resize(n * d);
-    next.g.resize(n);
-    for (std::size_t c = 0; c < chains; ++c) {
-      const std::size_t s = order[c];
-      std::copy_n(level.u.begin() + static_cast<long>(s * d), d, next.u.begin() + static_cast<long>(c * length * d));
-      next.g[c * length] = level.g[s];
-    }
-    std::vector<double> candidates(chains * d), g_candidates(chains);
-    std::uint64_t accepted = 0;
-    for (std::size_t step = 1; step < length; ++step) {
-      for (std::size_t c = 0; c < chains; ++c) {
-        const double* from = &next.u[(c * length + step - 1) * d];
-        for (std::size_t k = 0; k < d; ++k) {
-          const std::uint64_t at = counter(j + 1, c, step);
-          const double xi = from[k] + o.proposal_std * counter_normal(proposal_key, at, k);
-          const double accept = counter_uniform(accept_key, at, k);
-          candidates[c * d + k] = std::log(accept) < log_phi_ratio(xi, from[k]) ? xi : from[k];
-        }
-      }
-      model.evaluate(candidates, g_candidates);
-      r.runs += chains;
-      for (std::size_t c = 0; c < chains; ++c) {
-        const std::size_t at = c * length + step;
-        const bool in = limit_state_or_failure(g_candidates[c]) <= b;  // a NaN candidate is a failure: in
-        accepted += in;
-        const std::size_t from = in ? c : std::size_t(-1);
-        for (std::size_t k = 0; k < d; ++k) {
-          next.u[at * d + k] = from != std::size_t(-1) ? candidates[c * d + k] : next.u[(at - 1) * d + k];
-        }
-        next.g[at] = in ? g_candidates[c] : next.g[at - 1];
-      }
-    }
-    next.acceptance_rate = static_cast<double>(accepted) / static_cast<double>(chains * (length - 1));
-    level = std::move(next);
+    level = conditional_level(model, o, keys, level, order, b, j, chains, length, r.runs);
   }
   r.probability = probability;
   r.cov = probability > 0.0 ? std::sqrt(cov2) : std::nan("");

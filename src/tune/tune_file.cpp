@@ -63,7 +63,8 @@ ValidationReliability read_validation_reliability(h5::Id g) {
   return r;
 }
 
-void write_contents(h5::Id root, const TuneFile& f) {
+/// The root attributes and the study-level datasets: what was tuned, how, by which rths.
+void write_identity(h5::Id root, const TuneFile& f) {
   h5::write_attribute(root, "format", std::string(kFormat));
   h5::write_attribute(root, "format_version", kFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
@@ -93,56 +94,55 @@ void write_contents(h5::Id root, const TuneFile& f) {
   h5::write_attribute(root, "validation_conditional_probability", f.validation_conditional_probability);
   h5::write_attribute(root, "validation_max_levels", static_cast<std::int64_t>(f.validation_max_levels));
   h5::write_attribute(root, "validation_reliability_seed", static_cast<std::int64_t>(f.validation_reliability_seed));
+}
 
-  {
-    h5::Handle g = h5::create_group(root, "parameters");
-    h5::write_string_vector(g.id(), "names", f.parameter_names, "the tuned controller's parameters searched");
-    h5::write_vector(g.id(), "lower", f.lower, "parameter units", "lower bounds");
-    h5::write_vector(g.id(), "upper", f.upper, "parameter units", "upper bounds");
-    h5::write_vector(g.id(), "original", f.original, "parameter units", "the study entry's values (the start point)");
-    std::vector<std::int8_t> log(f.log_scale.begin(), f.log_scale.end());
-    h5::write_int8_vector(g.id(), "log", log, "1 if searched on a log scale");
+/// /parameters: the searched parameters, their bounds, scales and start values.
+void write_parameters(h5::Id root, const TuneFile& f) {
+  h5::Handle g = h5::create_group(root, "parameters");
+  h5::write_string_vector(g.id(), "names", f.parameter_names, "the tuned controller's parameters searched");
+  h5::write_vector(g.id(), "lower", f.lower, "parameter units", "lower bounds");
+  h5::write_vector(g.id(), "upper", f.upper, "parameter units", "upper bounds");
+  h5::write_vector(g.id(), "original", f.original, "parameter units", "the study entry's values (the start point)");
+  std::vector<std::int8_t> log(f.log_scale.begin(), f.log_scale.end());
+  h5::write_int8_vector(g.id(), "log", log, "1 if searched on a log scale");
+}
+
+/// /evaluations: one row per evaluation, and /best.
+void write_evaluations(h5::Id root, const TuneFile& f) {
+  h5::Handle g = h5::create_group(root, "evaluations");
+  const std::size_t n = f.evaluations.size(), p = f.parameter_names.size();
+  const std::size_t k = f.constraints.size();
+  std::vector<double> x, objective, constraint_values, violation;
+  std::vector<std::int8_t> feasible, stage;
+  std::vector<std::int64_t> runs, not_ok;
+  std::vector<const CriteriaStatistics*> stats;
+  for (const auto& e : f.evaluations) {
+    x.insert(x.end(), e.parameters.begin(), e.parameters.end());
+    objective.push_back(e.objective);
+    constraint_values.insert(constraint_values.end(), e.constraint_values.begin(), e.constraint_values.end());
+    violation.push_back(e.violation);
+    feasible.push_back(e.feasible ? 1 : 0);
+    stage.push_back(static_cast<std::int8_t>(e.stage));
+    runs.push_back(static_cast<std::int64_t>(e.runs));
+    not_ok.push_back(static_cast<std::int64_t>(e.runs_not_ok));
+    stats.push_back(&e.statistics);
   }
-  {
-    h5::Handle g = h5::create_group(root, "evaluations");
-    const std::size_t n = f.evaluations.size(), p = f.parameter_names.size();
-    const std::size_t k = f.constraints.size();
-    std::vector<double> x, objective, constraint_values, violation;
-    std::vector<std::int8_t> feasible, stage;
-    std::vector<std::int64_t> runs, not_ok;
-    std::vector<const CriteriaStatistics*> stats;
-    for (const auto& e : f.evaluations) {
-      x.insert(x.end(), e.parameters.begin(), e.parameters.end());
-      objective.push_back(e.objective);
-      constraint_values.insert(constraint_values.end(), e.constraint_values.begin(), e.constraint_values.end());
-      violation.push_back(e.violation);
-      feasible.push_back(e.feasible ? 1 : 0);
-      stage.push_back(static_cast<std::int8_t>(e.stage));
-      runs.push_back(static_cast<std::int64_t>(e.runs));
-      not_ok.push_back(static_cast<std::int64_t>(e.runs_not_ok));
-      stats.push_back(&e.statistics);
-    }
-    h5::write_matrix(g.id(), "parameters", x, n, p, "parameter units", "evaluations x parameters (parameters/names)");
-    h5::write_vector(g.id(), "objective", objective, "as the objective",
-                     "the objective over the runs that finished ok (all of them when feasible)");
-    h5::write_int8_vector(g.id(), "feasible", feasible, "1 if every run finished ok and every constraint is met");
-    h5::write_matrix(g.id(), "constraint_values", constraint_values, n, k, "as each constraint's quantity",
-                     "evaluations x constraints (/constraints): each constraint's statistic over the runs");
-    h5::write_vector(g.id(), "violation", violation, "1",
-                     "share of runs not ok + each constraint's miss in units of its bound; 0 when feasible");
-    h5::write_int8_vector(g.id(), "stage", stage, "0 global, 1 local optimiser stage");
-    h5::write_int64_vector(g.id(), "runs", runs, "runs of the evaluation");
-    h5::write_int64_vector(g.id(), "runs_not_ok", not_ok, "runs that reached the force limit, diverged or failed");
-    write_statistics(g.id(), stats);
-  }
-  if (!f.evaluations.empty()) {
-    h5::Handle g = h5::create_group(root, "best");
-    const auto& b = f.best_evaluation();
-    h5::write_attribute(g.id(), "evaluation", static_cast<std::int64_t>(f.best));
-    h5::write_attribute(g.id(), "objective", b.objective);
-    h5::write_attribute(g.id(), "feasible", std::int64_t{b.feasible ? 1 : 0});
-    h5::write_vector(g.id(), "parameters", b.parameters, "parameter units", "the best evaluation's parameters");
-  }
+  h5::write_matrix(g.id(), "parameters", x, n, p, "parameter units", "evaluations x parameters (parameters/names)");
+  h5::write_vector(g.id(), "objective", objective, "as the objective",
+                   "the objective over the runs that finished ok (all of them when feasible)");
+  h5::write_int8_vector(g.id(), "feasible", feasible, "1 if every run finished ok and every constraint is met");
+  h5::write_matrix(g.id(), "constraint_values", constraint_values, n, k, "as each constraint's quantity",
+                   "evaluations x constraints (/constraints): each constraint's statistic over the runs");
+  h5::write_vector(g.id(), "violation", violation, "1",
+                   "share of runs not ok + each constraint's miss in units of its bound; 0 when feasible");
+  h5::write_int8_vector(g.id(), "stage", stage, "0 global, 1 local optimiser stage");
+  h5::write_int64_vector(g.id(), "runs", runs, "runs of the evaluation");
+  h5::write_int64_vector(g.id(), "runs_not_ok", not_ok, "runs that reached the force limit, diverged or failed");
+  write_statistics(g.id(), stats);
+}
+
+/// /validation: each controller checked on the fresh plants, its runs and statistics.
+void write_validation(h5::Id root, const TuneFile& f) {
   h5::Handle v = h5::create_group(root, "validation");
   std::vector<std::string> labels;
   for (const auto& e : f.validation) labels.push_back(e.label);
@@ -177,6 +177,21 @@ void write_contents(h5::Id root, const TuneFile& f) {
     h5::write_int8_vector(g.id(), "status", status, kStatusMeaning);
     write_statistics(g.id(), {&e.statistics});
   }
+}
+
+void write_contents(h5::Id root, const TuneFile& f) {
+  write_identity(root, f);
+  write_parameters(root, f);
+  write_evaluations(root, f);
+  if (!f.evaluations.empty()) {
+    h5::Handle g = h5::create_group(root, "best");
+    const auto& b = f.best_evaluation();
+    h5::write_attribute(g.id(), "evaluation", static_cast<std::int64_t>(f.best));
+    h5::write_attribute(g.id(), "objective", b.objective);
+    h5::write_attribute(g.id(), "feasible", std::int64_t{b.feasible ? 1 : 0});
+    h5::write_vector(g.id(), "parameters", b.parameters, "parameter units", "the best evaluation's parameters");
+  }
+  write_validation(root, f);
 }
 
 }  // namespace

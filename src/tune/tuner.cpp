@@ -471,6 +471,51 @@ TuneEvaluation evaluate_parameters(const Campaign& campaign, const std::vector<d
   return e;
 }
 
+namespace {
+
+/// A tuning file's identity before its evaluations: the study, the [tune] settings, the
+/// validation's settings, the searched parameters and their start values, this rths.
+TuneFile tune_file_identity(const Study& study) {
+  const TuneSpec& t = *study.tune;
+  TuneFile f;
+  f.study_name = study.name;
+  f.study_hash = study.hash();
+  f.study_text = study.text;
+  f.controller = t.controller;
+  f.objective = t.objective.text();
+  f.budget = t.budget;
+  f.seed = t.seed;
+  f.algorithm = t.algorithm();
+  f.global_share = t.global_share;
+  f.samples = study.num_samples();
+  for (const auto& c : study.cases) f.cases.push_back(c.label);
+  for (const auto& m : study.motions) f.motions.push_back(m.label);
+  for (const auto& c : t.constraints) f.constraints.push_back(c.text());
+  f.validation_samples = t.validation_samples;
+  f.validation_seed = validation_seed(study);
+  const ReliabilitySpec reliability = validation_reliability_spec(study);
+  if (t.validation_reliability) {
+    for (const auto& e : reliability.failure) f.validation_failure.push_back(e.text());
+    f.validation_samples_per_level = reliability.samples_per_level;
+    f.validation_conditional_probability = reliability.conditional_probability;
+    f.validation_max_levels = reliability.max_levels;
+    f.validation_reliability_seed = reliability.seed;
+  }
+  f.rths_version = kVersion;
+  f.git_commit = kGitCommit;
+  f.created_utc = utc_now();
+  for (const auto& p : t.parameters) {
+    f.parameter_names.push_back(p.name);
+    f.lower.push_back(p.lower);
+    f.upper.push_back(p.upper);
+    f.log_scale.push_back(p.log);
+  }
+  f.original = original_values(study);
+  return f;
+}
+
+}  // namespace
+
 TuneFile run_tune(const Study& study, const TuneOptions& options) {
   if (!study.tune) throw InputError("study '" + study.name + "' has no [tune] table (see docs/study-format.md)");
   std::string why;
@@ -507,40 +552,7 @@ TuneFile run_tune(const Study& study, const TuneOptions& options) {
     fmt::print(stderr, "rths: resuming: {} evaluations from {}\n", journaled.size(), journal_file.string());
   }
 
-  TuneFile f;
-  f.study_name = study.name;
-  f.study_hash = study.hash();
-  f.study_text = study.text;
-  f.controller = t.controller;
-  f.objective = t.objective.text();
-  f.budget = t.budget;
-  f.seed = t.seed;
-  f.algorithm = t.algorithm();
-  f.global_share = t.global_share;
-  f.samples = study.num_samples();
-  for (const auto& c : study.cases) f.cases.push_back(c.label);
-  for (const auto& m : study.motions) f.motions.push_back(m.label);
-  for (const auto& c : t.constraints) f.constraints.push_back(c.text());
-  f.validation_samples = t.validation_samples;
-  f.validation_seed = validation_seed(study);
-  const ReliabilitySpec reliability = validation_reliability_spec(study);
-  if (t.validation_reliability) {
-    for (const auto& e : reliability.failure) f.validation_failure.push_back(e.text());
-    f.validation_samples_per_level = reliability.samples_per_level;
-    f.validation_conditional_probability = reliability.conditional_probability;
-    f.validation_max_levels = reliability.max_levels;
-    f.validation_reliability_seed = reliability.seed;
-  }
-  f.rths_version = kVersion;
-  f.git_commit = kGitCommit;
-  f.created_utc = utc_now();
-  for (const auto& p : t.parameters) {
-    f.parameter_names.push_back(p.name);
-    f.lower.push_back(p.lower);
-    f.upper.push_back(p.upper);
-    f.log_scale.push_back(p.log);
-  }
-  f.original = original_values(study);
+  TuneFile f = tune_file_identity(study);
 
   const std::uint64_t already = std::min<std::uint64_t>(journaled.size(), t.budget);
   ProgressDisplay progress(options.progress, options.log_interval_s, t.budget, already, "evaluations");
