@@ -130,6 +130,8 @@ add_library(rths_core SHARED
   src/campaign/results_so_far.cpp
   src/study/sampler.cpp
   src/study/study.cpp
+  src/tune/tune_spec.cpp
+  src/reliability/reliability_spec.cpp
   src/campaign/campaign.cpp
   src/campaign/campaign_runner.cpp
   src/campaign/history_replay.cpp

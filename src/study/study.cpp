@@ -1,6 +1,9 @@
 #include "rths/study/study.hpp"
 
 #include "rths/plant/plant_parameter_schema.hpp"
+#include "reliability/reliability_spec_reader.hpp"
+#include "study/toml_reader.hpp"
+#include "tune/tune_spec_reader.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
@@ -23,64 +26,6 @@
 namespace rths {
 namespace {
 
-/// Reads one study's TOML tree, producing messages "SOURCE:LINE: key 'K': ...".
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const toml::value& v, const std::string& key, const std::string& what) const {
-    throw InputError(fmt::format("{}:{}: key '{}': {}", source_, v.location().line(), key, what));
-  }
-  [[noreturn]] void fail_at(std::size_t line, const std::string& key, const std::string& what) const {
-    throw InputError(fmt::format("{}:{}: key '{}': {}", source_, line, key, what));
-  }
-
-  void check_keys(const toml::value& table, const std::set<std::string>& allowed, const std::string& where) const {
-    for (const auto& [k, v] : table.as_table()) {
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(v, where.empty() ? k : where + "." + k, "unknown key; expected one of: " + list);
-      }
-    }
-  }
-
-  const toml::value* find(const toml::value& table, const std::string& key) const {
-    const auto& t = table.as_table();
-    const auto it = t.find(key);
-    return it == t.end() ? nullptr : &it->second;
-  }
-
-  double number(const toml::value& v, const std::string& key) const {
-    double x = 0.0;
-    if (v.is_integer()) x = static_cast<double>(v.as_integer());
-    else if (v.is_floating()) x = v.as_floating();
-    else fail(v, key, "expected a number");
-    if (!std::isfinite(x)) fail(v, key, "expected a finite number");
-    return x;
-  }
-  std::uint64_t count(const toml::value& v, const std::string& key) const {
-    if (!v.is_integer() || v.as_integer() < 0) fail(v, key, "expected a non-negative integer");
-    return static_cast<std::uint64_t>(v.as_integer());
-  }
-  bool boolean(const toml::value& v, const std::string& key) const {
-    if (!v.is_boolean()) fail(v, key, "expected true or false");
-    return v.as_boolean();
-  }
-  std::string string(const toml::value& v, const std::string& key) const {
-    if (!v.is_string()) fail(v, key, "expected a string");
-    return v.as_string().str;
-  }
-  const toml::value& table(const toml::value& v, const std::string& key) const {
-    if (!v.is_table()) fail(v, key, "expected a table");
-    return v;
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
 
 bool valid_label(const std::string& s) {
   return !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char c) {
@@ -97,7 +42,7 @@ std::vector<ParameterSpec> default_parameters() {
   return out;
 }
 
-Distribution read_distribution(const Reader& r, const toml::value& t, const std::string& where) {
+Distribution read_distribution(const TomlReader& r, const toml::value& t, const std::string& where) {
   const toml::value* kind_v = r.find(t, "distribution");
   if (!kind_v) r.fail(t, where, "missing key 'distribution' (fixed, normal, uniform, truncated-normal, lognormal)");
   const std::string kind = r.string(*kind_v, where + ".distribution");
@@ -148,7 +93,7 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
 }
 
 /// A TOML array of numbers (`num = [1.0, 2.0]`), or one number as a 1-vector.
-std::vector<double> read_numbers(const Reader& r, const toml::value& v, const std::string& key) {
+std::vector<double> read_numbers(const TomlReader& r, const toml::value& v, const std::string& key) {
   if (!v.is_array()) return {r.number(v, key)};
   std::vector<double> out;
   for (const auto& x : v.as_array()) out.push_back(r.number(x, key));
@@ -156,7 +101,7 @@ std::vector<double> read_numbers(const Reader& r, const toml::value& v, const st
 }
 
 /// A matrix inline: `a = [[1.0, 2.0], [0.0, 1.0]]` (rows), a row `[1.0, 2.0]`, or a number.
-Eigen::MatrixXd read_matrix(const Reader& r, const toml::value& v, const std::string& key) {
+Eigen::MatrixXd read_matrix(const TomlReader& r, const toml::value& v, const std::string& key) {
   if (!v.is_array()) return Eigen::MatrixXd::Constant(1, 1, r.number(v, key));
   const auto& rows = v.as_array();
   if (rows.empty()) return Eigen::MatrixXd(0, 0);
@@ -176,7 +121,7 @@ Eigen::MatrixXd read_matrix(const Reader& r, const toml::value& v, const std::st
 }
 
 /// A state-space block's A, B, C, D: from a MATLAB file (with its optional ts) or inline.
-void read_state_space(const Reader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir,
+void read_state_space(const TomlReader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir,
                       BlockSpec& b) {
   const toml::value* file = r.find(bt, "file");
   const bool inline_abcd = r.find(bt, "a") || r.find(bt, "b") || r.find(bt, "c") || r.find(bt, "d");
@@ -211,7 +156,7 @@ void read_state_space(const Reader& r, const toml::value& bt, const std::string&
 }
 
 /// One [[...block]] table; `at` is its key ("controllers.B.block[2]").
-BlockSpec read_block(const Reader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir) {
+BlockSpec read_block(const TomlReader& r, const toml::value& bt, const std::string& at, const std::filesystem::path& base_dir) {
   // The keys of each block type, beyond name, type, input and inputs.
   static const std::map<std::string, std::set<std::string>> keys = {
       {"gain", {"gain"}},
@@ -267,7 +212,7 @@ BlockSpec read_block(const Reader& r, const toml::value& bt, const std::string& 
 
 /// A block-diagram parameter (ParameterKind::kBlocks): the [[KEY]] tables at `blocks`, e.g.
 /// [[controllers.LABEL.block]]; `entry_where` is the controller entry's FILE:LINE.
-std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::string& key, const toml::value& blocks,
+std::shared_ptr<const BlockDiagramSpec> read_blocks(const TomlReader& r, const std::string& key, const toml::value& blocks,
                                                     const std::string& entry_where, const std::filesystem::path& base_dir) {
   auto spec = std::make_shared<BlockDiagramSpec>();
   spec->where = entry_where;
@@ -282,7 +227,7 @@ std::shared_ptr<const BlockDiagramSpec> read_blocks(const Reader& r, const std::
 /// One controller parameter from the study: stored with its FILE:LINE; a `path` parameter of
 /// the type's schema is resolved against the study's folder, a `block tables` one read as a
 /// block diagram.
-void read_controller_parameter(const Reader& r, const ControllerEntry& entry, const ParameterSchema* schema,
+void read_controller_parameter(const TomlReader& r, const ControllerEntry& entry, const ParameterSchema* schema,
                                const std::string& name, const toml::value& v, const std::string& key,
                                const std::filesystem::path& base_dir, ControllerParameters& out) {
   const std::string at = fmt::format("{}:{}", r.source(), v.location().line());
@@ -302,7 +247,7 @@ void read_controller_parameter(const Reader& r, const ControllerEntry& entry, co
   else r.fail(v, key, "controller parameters are numbers, booleans or strings");
 }
 
-ControllerEntry read_controller(const Reader& r, const std::string& label, const toml::value& t,
+ControllerEntry read_controller(const TomlReader& r, const std::string& label, const toml::value& t,
                                 const std::filesystem::path& base_dir) {
   const std::string where = "controllers." + label;
   if (!valid_label(label)) {
@@ -488,7 +433,7 @@ struct TopLevel {
 };
 
 /// name, seed, samples, nominal_sample, method, fidelity, tracking_signal, intensity, output.
-TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
+TopLevel read_top_level(const TomlReader& r, const toml::value& root, Study& s) {
   TopLevel top;
   const toml::value* v = nullptr;
   if ((v = r.find(root, "name"))) s.name = r.string(*v, "name");
@@ -536,7 +481,7 @@ TopLevel read_top_level(const Reader& r, const toml::value& root, Study& s) {
 /// method = "file", design = "plants.csv": the plants of a design file, one sample per row; the
 /// parameters it names are the study's columns beside the benchmark's four (those it does not
 /// name keep their nominal values, so every parameter is fixed for the sampler).
-void read_design(const Reader& r, const toml::value& root, const TopLevel& top, const std::filesystem::path& base_dir,
+void read_design(const TomlReader& r, const toml::value& root, const TopLevel& top, const std::filesystem::path& base_dir,
                  Study& s) {
   const toml::value* d = r.find(root, "design");
   if (s.method != SamplingMethod::kFile) {
@@ -575,7 +520,7 @@ std::vector<ParameterSpec> design_parameters(const Study& s) {
 
 /// [parameters.*]: the benchmark's normals unless the study says otherwise; then the Saltelli
 /// design's size.
-void read_parameters(const Reader& r, const toml::value& root, const TopLevel& top, Study& s) {
+void read_parameters(const TomlReader& r, const toml::value& root, const TopLevel& top, Study& s) {
   if (s.method == SamplingMethod::kFile) {
     s.parameters = design_parameters(s);
     return;
@@ -620,7 +565,7 @@ void read_parameters(const Reader& r, const toml::value& root, const TopLevel& t
 }
 
 /// [controllers.*], in the order they appear in the file.
-void read_controllers(const Reader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
+void read_controllers(const TomlReader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
   const toml::value* v = r.find(root, "controllers");
   if (!v) r.fail_at(1, "controllers", "required, e.g. [controllers.PI-P] with type = \"pi-p\"");
   r.table(*v, "controllers");
@@ -633,7 +578,7 @@ void read_controllers(const Reader& r, const toml::value& root, const std::files
   if (s.controllers.empty()) r.fail(*v, "controllers", "at least one controller is needed");
 }
 
-void read_cases(const Reader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
+void read_cases(const TomlReader& r, const toml::value& root, const std::filesystem::path& base_dir, Study& s) {
   const toml::value* v = r.find(root, "cases");
   if (!v) {
     for (int c = 1; c <= 4; ++c) s.cases.push_back({std::to_string(c), std::to_string(c)});
@@ -661,7 +606,7 @@ void read_cases(const Reader& r, const toml::value& root, const std::filesystem:
   }
 }
 
-MotionEntry read_motion(const Reader& r, const toml::value& m, double intensity, const std::filesystem::path& base_dir) {
+MotionEntry read_motion(const TomlReader& r, const toml::value& m, double intensity, const std::filesystem::path& base_dir) {
   MotionEntry e;
   e.intensity = intensity;
   std::string name;
@@ -691,7 +636,7 @@ MotionEntry read_motion(const Reader& r, const toml::value& m, double intensity,
   return e;
 }
 
-void read_motions(const Reader& r, const toml::value& root, double intensity, const std::filesystem::path& base_dir,
+void read_motions(const TomlReader& r, const toml::value& root, double intensity, const std::filesystem::path& base_dir,
                   Study& s) {
   const toml::value* v = r.find(root, "motions");
   if (!v) {
@@ -708,7 +653,7 @@ void read_motions(const Reader& r, const toml::value& root, double intensity, co
   }
 }
 
-void read_histories(const Reader& r, const toml::value& root, Study& s) {
+void read_histories(const TomlReader& r, const toml::value& root, Study& s) {
   const toml::value* v = r.find(root, "histories");
   if (!v) return;
   r.table(*v, "histories");
@@ -742,259 +687,7 @@ void read_histories(const Reader& r, const toml::value& root, Study& s) {
   }
 }
 
-/// "crs2+bobyqa", "direct-l", "bobyqa": the NLopt stages of a tuning.
-void read_tune_algorithm(const Reader& r, const toml::value& v, TuneSpec& t) {
-  static const std::set<std::string> global = {"crs2", "direct-l", "isres"};
-  static const std::set<std::string> local = {"bobyqa", "cobyla", "neldermead"};
-  const std::string text = r.string(v, "tune.algorithm");
-  const auto plus = text.find('+');
-  const std::string first = text.substr(0, plus);
-  const std::string second = plus == std::string::npos ? "" : text.substr(plus + 1);
-  const std::string expected =
-      "expected GLOBAL+LOCAL, GLOBAL or LOCAL with GLOBAL one of crs2, direct-l, isres and LOCAL one of bobyqa, "
-      "cobyla, neldermead (e.g. \"crs2+bobyqa\")";
-  t.global_algorithm.clear();
-  t.local_algorithm.clear();
-  if (plus == std::string::npos) {
-    if (global.count(first)) t.global_algorithm = first;
-    else if (local.count(first)) t.local_algorithm = first;
-    else r.fail(v, "tune.algorithm", "got '" + text + "', " + expected);
-    return;
-  }
-  if (!global.count(first) || !local.count(second)) r.fail(v, "tune.algorithm", "got '" + text + "', " + expected);
-  t.global_algorithm = first;
-  t.local_algorithm = second;
-}
-
-/// [tune.parameters.NAME]: a number parameter of the tuned controller, within its range.
-TuneParameter read_tune_parameter(const Reader& r, const std::string& name, const toml::value& v,
-                                  const ControllerEntry& entry) {
-  const std::string where = "tune.parameters." + name;
-  r.table(v, where);
-  r.check_keys(v, {"lower", "upper", "log"}, where);
-  TuneParameter p;
-  p.name = name;
-  p.where = fmt::format("{}:{}", r.source(), v.location().line());
-  const toml::value* lower = r.find(v, "lower");
-  const toml::value* upper = r.find(v, "upper");
-  if (!lower || !upper) r.fail(v, where, "needs 'lower' and 'upper'");
-  p.lower = r.number(*lower, where + ".lower");
-  p.upper = r.number(*upper, where + ".upper");
-  if (const toml::value* l = r.find(v, "log")) p.log = r.boolean(*l, where + ".log");
-  if (!(p.lower < p.upper)) r.fail(*lower, where + ".lower", fmt::format("lower = {} must be < upper = {}", p.lower, p.upper));
-  if (p.log && !(p.lower > 0.0)) r.fail(*lower, where + ".lower", "log = true needs lower > 0");
-  if (!entry.spec.plugin.empty()) return p;  // a plug-in checks its own parameters when built
-  const ControllerType* type = find_controller_type(entry.spec.type);
-  const ParameterInfo* info = type ? type->parameters.find(name) : nullptr;
-  if (!info) {
-    std::string known, diagram;
-    for (const auto& q : type->parameters.parameters()) {
-      known += (known.empty() ? "" : ", ") + q.name;
-      if (q.kind == ParameterKind::kBlocks) diagram = q.name;
-    }
-    r.fail(v, where, fmt::format("controller '{}' ({}) has no parameter '{}'; it takes {}{}", entry.label,
-                                 entry.spec.type, name, known,
-                                 diagram.empty() ? "" : "; the numbers of its [[..." + diagram + "]] tables cannot be "
-                                                        "searched by rths tune yet (tune a built-in type or a plug-in)"));
-  }
-  if (info->kind != ParameterKind::kNumber) {
-    r.fail(v, where, fmt::format("'{}' is a {} parameter; rths tune searches number parameters only (for now)", name,
-                                 to_string(info->kind)));
-  }
-  std::string why;
-  if (!check_number_parameter(entry.spec.type, *info, p.lower, &why)) r.fail(*lower, where + ".lower", why);
-  if (!check_number_parameter(entry.spec.type, *info, p.upper, &why)) r.fail(*upper, where + ".upper", why);
-  return p;
-}
-
-/// [tune] constraints: an array of "STATISTIC(QUANTITY) >= BOUND" (or <=), possibly empty.
-void read_tune_constraints(const Reader& r, const toml::value& x, TuneSpec& t) {
-  if (!x.is_array()) r.fail(x, "tune.constraints", "expected an array of strings, e.g. [\"min(force_margin) >= 0.2\"]");
-  for (const auto& c : x.as_array()) {
-    const std::string text = r.string(c, "tune.constraints");
-    std::string why;
-    const auto constraint = parse_tune_constraint(text, &why);
-    if (!constraint) r.fail(c, "tune.constraints", "'" + text + "': " + why);
-    t.constraints.push_back(*constraint);
-  }
-}
-
-/// [tune]: which controller, objective, budget, seed, validation, algorithm, parameters.
-void read_tune(const Reader& r, const toml::value& root, Study& s) {
-  const toml::value* v = r.find(root, "tune");
-  if (!v) return;
-  r.table(*v, "tune");
-  r.check_keys(*v, {"controller", "objective", "budget", "seed", "validation_samples", "algorithm", "global_share",
-                    "parameters", "constraints", "validation_reliability"},
-               "tune");
-  TuneSpec t;
-  t.where = fmt::format("{}:{}", r.source(), v->location().line());
-  const toml::value* c = r.find(*v, "controller");
-  if (!c) r.fail(*v, "tune", "missing key 'controller' (the label of a [controllers.*] entry)");
-  t.controller = r.string(*c, "tune.controller");
-  const auto it = std::find_if(s.controllers.begin(), s.controllers.end(),
-                               [&](const ControllerEntry& e) { return e.label == t.controller; });
-  if (it == s.controllers.end()) {
-    std::string labels;
-    for (const auto& e : s.controllers) labels += (labels.empty() ? "" : ", ") + e.label;
-    r.fail(*c, "tune.controller", "no [controllers." + t.controller + "] in this study; its controllers are " + labels);
-  }
-  t.controller_index = static_cast<std::size_t>(it - s.controllers.begin());
-  const toml::value* o = r.find(*v, "objective");
-  if (!o) r.fail(*v, "tune", "missing key 'objective', e.g. \"p95(J4)\"");
-  try {
-    t.objective = Objective::parse(r.string(*o, "tune.objective"));
-  } catch (const InputError& e) {
-    r.fail(*o, "tune.objective", e.what());
-  }
-  const toml::value* b = r.find(*v, "budget");
-  if (!b) r.fail(*v, "tune", "missing key 'budget' (evaluations of the objective)");
-  t.budget = r.count(*b, "tune.budget");
-  if (t.budget < 1 || t.budget > 100000) r.fail(*b, "tune.budget", fmt::format("got {}, expected 1..100000", t.budget));
-  if (const toml::value* x = r.find(*v, "seed")) t.seed = r.count(*x, "tune.seed");
-  if (const toml::value* x = r.find(*v, "validation_samples")) {
-    t.validation_samples = r.count(*x, "tune.validation_samples");
-    if (t.validation_samples < 1 || t.validation_samples > 1'000'000) {
-      r.fail(*x, "tune.validation_samples", "expected 1..1000000");
-    }
-  }
-  if (const toml::value* x = r.find(*v, "algorithm")) read_tune_algorithm(r, *x, t);
-  if (const toml::value* x = r.find(*v, "global_share")) {
-    t.global_share = r.number(*x, "tune.global_share");
-    if (!(t.global_share > 0.0 && t.global_share < 1.0)) r.fail(*x, "tune.global_share", "expected a share in (0, 1)");
-  }
-  if (const toml::value* x = r.find(*v, "constraints")) read_tune_constraints(r, *x, t);
-  if (const toml::value* x = r.find(*v, "validation_reliability")) {
-    t.validation_reliability = r.boolean(*x, "tune.validation_reliability");
-  }
-  const toml::value* ps = r.find(*v, "parameters");
-  if (!ps || !ps->is_table() || ps->as_table().empty()) {
-    r.fail(ps ? *ps : *v, "tune.parameters", "at least one [tune.parameters.NAME] table with lower and upper");
-  }
-  std::vector<std::pair<std::size_t, TuneParameter>> ordered;
-  for (const auto& [name, p] : ps->as_table()) {
-    ordered.emplace_back(p.location().line(), read_tune_parameter(r, name, p, *it));
-  }
-  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& [line, p] : ordered) t.parameters.push_back(std::move(p));
-  s.tune = std::move(t);
-}
-
-/// [reliability]'s box: "K-sigma" or [q, 1 − q].
-void read_reliability_box(const Reader& r, const toml::value& x, ReliabilitySpec& t) {
-  const std::string key = "reliability.box";
-  if (x.is_string()) {
-    const std::string text = x.as_string().str;
-    double k = 0.0;
-    const auto dash = text.find("-sigma");
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + (dash == std::string::npos ? 0 : dash), k);
-    if (dash == std::string::npos || dash + 6 != text.size() || ec != std::errc() || end != text.data() + dash ||
-        !(k > 0.0 && k <= 8.0)) {
-      r.fail(x, key, "got '" + text + "', expected \"K-sigma\" (K in (0, 8], e.g. \"3-sigma\") or [q, 1 - q]");
-    }
-    t.box_half_width = k;
-    t.box_text = text;
-    return;
-  }
-  if (!x.is_array() || x.as_array().size() != 2) r.fail(x, key, "expected \"3-sigma\" or a pair of quantiles [q, 1 - q]");
-  const double q = r.number(x.as_array()[0], key), q1 = r.number(x.as_array()[1], key);
-  if (!(q > 0.0 && q < 0.5) || std::fabs(q + q1 - 1.0) > 1e-12) {
-    r.fail(x, key, fmt::format("[{}, {}]: expected [q, 1 - q] with q in (0, 0.5)", q, q1));
-  }
-  t.box_half_width = -boost::math::quantile(boost::math::normal(), q);
-  t.box_text = fmt::format("[{}, {}]", q, q1);
-}
-
-void read_reliability(const Reader& r, const toml::value& root, Study& s) {
-  const toml::value* v = r.find(root, "reliability");
-  if (!v) return;
-  r.table(*v, "reliability");
-  r.check_keys(*v, {"failure", "method", "samples_per_level", "conditional_probability", "max_levels", "samples",
-                    "budget", "box", "seed", "replicates"},
-               "reliability");
-  ReliabilitySpec t;
-  t.where = fmt::format("{}:{}", r.source(), v->location().line());
-  const toml::value* f = r.find(*v, "failure");
-  if (!f) r.fail(*v, "reliability", "missing key 'failure', e.g. [\"not-ok\", \"J4 > 20\", \"force_margin < 0.1\"]");
-  if (!f->is_array() || f->as_array().empty()) r.fail(*f, "reliability.failure", "expected a non-empty array of events");
-  for (const auto& e : f->as_array()) {
-    std::string why;
-    const auto event = parse_failure_event(r.string(e, "reliability.failure"), &why);
-    if (!event) r.fail(e, "reliability.failure", "'" + e.as_string().str + "': " + why);
-    t.failure.push_back(*event);
-  }
-  if (const toml::value* x = r.find(*v, "method")) {
-    const std::string m = r.string(*x, "reliability.method");
-    if (m == "monte-carlo") t.method = ReliabilitySpec::Method::kMonteCarlo;
-    else if (m == "subset") t.method = ReliabilitySpec::Method::kSubset;
-    else if (m == "form") t.method = ReliabilitySpec::Method::kForm;
-    else if (m == "worst-case") t.method = ReliabilitySpec::Method::kWorstCase;
-    else r.fail(*x, "reliability.method", "got '" + m + "', expected monte-carlo, subset, form or worst-case");
-  }
-  if (const toml::value* x = r.find(*v, "samples_per_level")) {
-    t.samples_per_level = r.count(*x, "reliability.samples_per_level");
-    if (t.samples_per_level < 10 || t.samples_per_level > 10'000'000) r.fail(*x, "reliability.samples_per_level", fmt::format("got {}, expected 10..10000000", t.samples_per_level));
-  }
-  if (const toml::value* x = r.find(*v, "conditional_probability")) {
-    t.conditional_probability = r.number(*x, "reliability.conditional_probability");
-    if (!(t.conditional_probability > 0.0 && t.conditional_probability <= 0.5)) {
-      r.fail(*x, "reliability.conditional_probability", fmt::format("got {}, expected a value in (0, 0.5]", t.conditional_probability));
-    }
-  }
-  const double seeds = static_cast<double>(t.samples_per_level) * t.conditional_probability;
-  const double length = 1.0 / t.conditional_probability;
-  if (std::fabs(seeds - std::round(seeds)) > 1e-9 || std::fabs(length - std::round(length)) > 1e-9) {
-    r.fail(*v, "reliability", fmt::format("samples_per_level = {} and conditional_probability = {}: N·p0 and 1/p0 "
-                                          "must be whole numbers (e.g. 1000 and 0.1)",
-                                          t.samples_per_level, t.conditional_probability));
-  }
-  if (const toml::value* x = r.find(*v, "max_levels")) {
-    const auto levels = r.count(*x, "reliability.max_levels");
-    if (levels < 1 || levels > 100) r.fail(*x, "reliability.max_levels", fmt::format("got {}, expected 1..100", levels));
-    t.max_levels = static_cast<std::uint32_t>(levels);
-  }
-  if (const toml::value* x = r.find(*v, "samples")) {
-    t.samples = r.count(*x, "reliability.samples");
-    if (t.samples < 1 || t.samples > 100'000'000) r.fail(*x, "reliability.samples", fmt::format("got {}, expected 1..100000000", t.samples));
-  }
-  if (const toml::value* x = r.find(*v, "budget")) {
-    const auto budget = r.count(*x, "reliability.budget");
-    if (budget < 20 || budget > 1'000'000) r.fail(*x, "reliability.budget", fmt::format("got {}, expected 20..1000000", budget));
-    t.budget = static_cast<std::uint32_t>(budget);
-  }
-  if (const toml::value* x = r.find(*v, "box")) read_reliability_box(r, *x, t);
-  if (const toml::value* x = r.find(*v, "seed")) t.seed = r.count(*x, "reliability.seed");
-  if (const toml::value* x = r.find(*v, "replicates")) {
-    const auto k = r.count(*x, "reliability.replicates");
-    if (k < 1 || k > 100) r.fail(*x, "reliability.replicates", fmt::format("got {}, expected 1..100", k));
-    if (k > 1 && t.method != ReliabilitySpec::Method::kSubset) {
-      r.fail(*x, "reliability.replicates", "replicates are for method = \"subset\" (Monte Carlo states its exact interval)");
-    }
-    t.replicates = static_cast<std::uint32_t>(k);
-  }
-  if (s.varying_parameters().empty()) {
-    r.fail(*v, "reliability", "the study's plant has no parameter with a distribution: nothing to be uncertain about");
-  }
-  s.reliability = std::move(t);
-}
-
 }  // namespace
-
-std::string_view ReliabilitySpec::method_name(Method m) {
-  switch (m) {
-    case Method::kMonteCarlo: return "monte-carlo";
-    case Method::kSubset: return "subset";
-    case Method::kForm: return "form";
-    case Method::kWorstCase: return "worst-case";
-  }
-  return "subset";
-}
-
-std::string TuneSpec::algorithm() const {
-  if (global_algorithm.empty()) return local_algorithm;
-  if (local_algorithm.empty()) return global_algorithm;
-  return global_algorithm + "+" + local_algorithm;
-}
 
 std::vector<std::filesystem::path> Study::named_files() const {
   const Study& s = *this;
@@ -1045,7 +738,7 @@ std::string compute_identity_hash(const Study& s, const std::string& source_name
 
 Study Study::from_text(const std::string& text, const std::string& source_name,
                        const std::filesystem::path& base_dir) {
-  const Reader r(source_name);
+  const TomlReader r(source_name);
   const toml::value root = parse_toml(text, source_name);
   r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "design", "cases", "motions",
                       "intensity", "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories",
@@ -1060,8 +753,8 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   read_cases(r, root, base_dir, s);
   read_motions(r, root, top.intensity, base_dir, s);
   read_histories(r, root, s);
-  read_tune(r, root, s);
-  read_reliability(r, root, s);
+  s.tune = read_tune_table(r, root, s.controllers);
+  s.reliability = read_reliability_table(r, root, !s.varying_parameters().empty());
   for (auto& c : s.controllers) build_controller(s, top.tracking_where, c);
   s.identity_hash = compute_identity_hash(s, source_name);
   return s;

@@ -23,6 +23,8 @@
 #include "rths/study/objective.hpp"
 #include "rths/study/tune_constraint.hpp"
 #include "rths/study/sampler.hpp"
+#include "rths/reliability/reliability_spec.hpp"
+#include "rths/tune/tune_spec.hpp"
 
 namespace rths {
 
@@ -68,66 +70,6 @@ struct HistoryPolicy {
   int criterion = 1;  ///< kWorst: index of J (0 = J1 … 8 = J9) ranking the samples, higher = worse
   /// At most this many histories in all (each costs about 10 doubles per tick on disk).
   std::size_t max_total = 64;
-};
-
-/// One parameter `rths tune` searches ([tune.parameters.NAME]).
-struct TuneParameter {
-  std::string name;     ///< a number parameter of the tuned controller
-  double lower = 0.0;   ///< bounds, in the parameter's unit; lower < upper, both within its range
-  double upper = 0.0;
-  bool log = false;     ///< search on a log scale (needs lower > 0)
-  std::string where;    ///< "FILE:LINE" of its table
-};
-
-/// The [tune] table: what `rths tune` optimises (docs/study-format.md, "Robust tuning").
-struct TuneSpec {
-  std::string controller;            ///< label of the [controllers.*] entry tuned
-  std::size_t controller_index = 0;  ///< its index in Study::controllers
-  Objective objective;               ///< minimised over all of that entry's runs, pooled
-  std::uint64_t budget = 0;          ///< evaluations of the objective, ≥ 1
-  std::uint64_t seed = 1;            ///< the optimiser's own randomness
-  std::uint64_t validation_samples = 128;  ///< fresh plants of the out-of-sample check, ≥ 1
-  /// NLopt stages, from `algorithm = "GLOBAL+LOCAL"` (or one of them alone): global crs2,
-  /// direct-l or isres; local bobyqa, cobyla or neldermead; empty = no such stage.
-  std::string global_algorithm = "crs2";
-  std::string local_algorithm = "bobyqa";
-  double global_share = 0.6;         ///< share of the budget for the global stage, (0, 1)
-  std::vector<TuneParameter> parameters;
-  /// A set is feasible when every run is ok and it meets every constraint; infeasible sets rank
-  /// by their violation (TuneEvaluation::violation).
-  std::vector<TuneConstraint> constraints;
-  /// The validation also estimates each entry's probability of failure by subset simulation
-  /// (the study's [reliability] failure events and subset settings, else "not-ok" and defaults).
-  bool validation_reliability = true;
-  std::string where;                 ///< "FILE:LINE" of [tune]
-
-  /// "crs2+bobyqa", "direct-l", "bobyqa": the stages, as `algorithm` spells them.
-  std::string algorithm() const;
-};
-
-/// The [reliability] table: what `rths reliability` estimates (docs/study-format.md,
-/// "Reliability").
-struct ReliabilitySpec {
-  enum class Method { kMonteCarlo, kSubset, kForm, kWorstCase };
-  std::vector<FailureEvent> failure;       ///< any of these is a failure; at least one
-  Method method = Method::kSubset;
-  std::uint64_t samples_per_level = 1000;  ///< subset: N per level
-  double conditional_probability = 0.1;    ///< subset: p0, in (0, 0.5]
-  std::uint32_t max_levels = 10;           ///< subset: levels beyond level 0
-  std::uint64_t samples = 10000;           ///< monte-carlo: N
-  std::uint32_t budget = 0;                ///< form, worst-case: evaluations (0: 200 and 300)
-  /// worst-case: the box's half-width in standard normal space: 3 for box = "3-sigma" (any
-  /// "K-sigma"), Φ⁻¹(1 − q) for box = [q, 1 − q].
-  double box_half_width = 3.0;
-  std::string box_text = "3-sigma";        ///< as written
-  std::uint64_t seed = 1;                  ///< of the estimator's points and chains
-  /// subset: independent estimates per controller × case × motion (1..100), replicate r > 0 with
-  /// seed stream_key(seed, "replicate:r"); their mean is reported with their spread.
-  std::uint32_t replicates = 1;
-  std::string where;                       ///< "FILE:LINE" of [reliability]
-
-  /// "monte-carlo", "subset", "form", "worst-case".
-  static std::string_view method_name(Method m);
 };
 
 struct Study {
