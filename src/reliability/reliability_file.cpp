@@ -143,12 +143,7 @@ void read_identity(h5::Id root, ReliabilityFile& f) {
   f.study_hash = h5::read_string_attribute(root, "study_hash");
   f.method = h5::read_string_attribute(root, "method");
   f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
-  f.rths_version = h5::read_string_attribute(root, "rths_version");
-  f.numerics_version = h5::read_int_attribute_or(root, "numerics_version", kUnrecordedNumericsVersion);
-  f.git_commit = h5::read_string_attribute(root, "git_commit");
-  f.created_utc = h5::read_string_attribute(root, "created_utc");
-  f.seconds = h5::read_double_attribute(root, "seconds");
-  f.study_text = h5::read_string(root, "study_text");
+  h5::read_provenance(root, f);
   f.failure = h5::read_string_vector(root, "index/failure");
   f.parameter_names = h5::read_string_vector(root, "index/parameter_names");
   f.parameter_units = h5::read_string_vector(root, "index/parameter_units");

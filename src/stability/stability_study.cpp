@@ -255,12 +255,7 @@ StabilityFile StabilityFile::read(const std::filesystem::path& path) {
     f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
     f.samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "samples"));
     f.delay_margin = h5::read_int_attribute(root, "delay_margin") != 0;
-    f.rths_version = h5::read_string_attribute(root, "rths_version");
-    f.numerics_version = h5::read_int_attribute(root, "numerics_version");
-    f.git_commit = h5::read_string_attribute(root, "git_commit");
-    f.created_utc = h5::read_string_attribute(root, "created_utc");
-    f.seconds = h5::read_double_attribute(root, "seconds");
-    f.study_text = h5::read_string(root, "study_text");
+    h5::read_provenance(root, f);
     f.parameter_names = h5::read_string_vector(root, "plants/parameter_names");
     f.parameter_units = h5::read_string_vector(root, "plants/parameter_units");
     std::size_t rows = 0, cols = 0;
