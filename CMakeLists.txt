@@ -118,7 +118,7 @@ add_library(rths_core SHARED
   src/simulation/noise_cache.cpp
   src/stability/linearised_loop.cpp
   src/stability/stability_margins.cpp
-  src/stability/stability_table.cpp
+  src/stats/stability_table.cpp
   src/stability/stability_study.cpp
   src/io/run_journal.cpp
   src/io/text_file.cpp

@@ -2,8 +2,8 @@
 // and SMC (finite differences about its rest, 19 states), case 4, plants perturbed around the
 // benchmark's nominal values; stability_margin alone, then with delay_margin_ms too. Prints
 // plants/s for each and the share of an El Centro run that one analysis is: of a single run, and
-// of a run in a batch of 8 (simulate_batch, which analyses each of its plants), timed in turn
-// with the same 8 plants' analyses alone, five rounds, the medians.
+// of a run in a batch of 8 (simulate_batch; a campaign then analyses each of its plants), timed
+// in turn with the same 8 plants' analyses, five rounds, the medians.
 //
 //   build/rths_bench_stability [plants]
 #include <algorithm>
@@ -71,13 +71,13 @@ int main(int argc, char** argv) {
     fmt::print("{:>10} {:>22.0f} {:>22.0f} {:>12.1f} ms {:>15.2f}%   (checksum {:.6g}, run {})\n", c->name(), rates[0],
                rates[1], run_s * 1e3, 100.0 * per_plant_s[1] / run_s, checksum, to_string(r.status));
   }
-  // In a batch: the runs with their analyses against the analyses alone, interleaved.
+  // In a batch: the runs against their analyses, interleaved.
   fmt::print("\n{:>10} {:>24} {:>24} {:>22}\n", "controller", "batch of 8 runs (ms)", "8 analyses (ms)",
              "analysis / batched run");
   const std::vector<PlantParameters> eight(ps.begin(), ps.begin() + std::min<std::ptrdiff_t>(8, n));
   const std::vector<SimulationOptions> options(eight.size());
   for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
-    std::vector<double> batch_ms, analysis_ms;
+    std::vector<double> batch_ms, analysis_ms;  // the runs alone; their 8 analyses
     double checksum = 0.0;
     for (int round = 0; round < 5; ++round) {
       auto t0 = std::chrono::steady_clock::now();
@@ -86,12 +86,12 @@ int main(int argc, char** argv) {
       t0 = std::chrono::steady_clock::now();
       for (const auto& p : eight) checksum += stability_margins(linearise_loop(structure, kDt_s, p, *c)).delay_margin_ms;
       analysis_ms.push_back(seconds_since(t0) * 1e3);
-      checksum += results.front().stability_margin_per_s;
+      checksum += results.front().criteria.j[3];
     }
     std::sort(batch_ms.begin(), batch_ms.end());
     std::sort(analysis_ms.begin(), analysis_ms.end());
     const double b = batch_ms[2], a = analysis_ms[2];
-    fmt::print("{:>10} {:>24.2f} {:>24.3f} {:>21.2f}%   (checksum {:.6g})\n", c->name(), b, a, 100.0 * a / (b - a),
+    fmt::print("{:>10} {:>24.2f} {:>24.3f} {:>21.2f}%   (checksum {:.6g})\n", c->name(), b, a, 100.0 * a / b,
                checksum);
   }
   return 0;

@@ -235,7 +235,8 @@ TEST_CASE("stability: a plant's own command delay is in its loop, and its delay 
       CHECK(loop.delay_ticks == d);
       CHECK(loop.closed.rows() == loop.A.rows() + d * (loop.held_command ? 1 : 4));
       const auto m = stability_margins(loop);
-      const auto run = simulate(scenario, plant, *c, SimulationOptions{});
+      auto run = simulate(scenario, plant, *c, SimulationOptions{});
+      record_stability_margins(structure, kDt_s, plant, *c, Fidelity::kExact, run);
       CHECK(run.stability_margin_per_s == m.stability_margin_per_s);
       CHECK(run.delay_margin_ms == m.delay_margin_ms);
       if (d <= margin_ticks) {

@@ -7,6 +7,7 @@
 #include "rths/error.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/batch.hpp"
+#include "rths/stability/stability_margins.hpp"
 
 namespace rths {
 namespace {
@@ -15,6 +16,15 @@ void set_parameter(PlantParameters& p, const std::string& name, double v) {
   const PlantParameterInfo* info = find_plant_parameter(name);
   if (!info) throw std::logic_error("unknown plant parameter " + name);
   info->set_in(p, v);
+}
+
+/// Every run of a campaign records its loop's stability margins (docs/model.md §13) beside its
+/// J1–J9; the analysis runs after the simulation (and after a serial controller's run lock, which
+/// it takes again).
+SimulationResult with_margins(SimulationResult run, const Scenario& scenario, const PlantParameters& plant,
+                              const Controller& controller, Fidelity fidelity) {
+  record_stability_margins(scenario.structure, scenario.dt_s, plant, controller, fidelity, run);
+  return run;
 }
 
 }  // namespace
@@ -104,7 +114,7 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
   std::vector<SimulationResult> out;
   const auto alone = [&](const PlantParameters& p) {
     try {
-      return simulate(*scene, p, c, record_history ? with_history : o);
+      return with_margins(simulate(*scene, p, c, record_history ? with_history : o), *scene, p, c, o.fidelity);
     } catch (const std::exception& e) {  // e.g. a plant that is not physical
       SimulationResult r;
       r.status = RunStatus::kError;
@@ -122,7 +132,8 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
       continue;
     }
     try {
-      for (auto& r : simulate_batch(*scene, part, c, std::vector<SimulationOptions>(count, o))) out.push_back(std::move(r));
+      auto results = simulate_batch(*scene, part, c, std::vector<SimulationOptions>(count, o));
+      for (std::size_t i = 0; i < count; ++i) out.push_back(with_margins(std::move(results[i]), *scene, part[i], c, o.fidelity));
     } catch (const InputError&) {  // a plant the loop refuses: each run records its error
       for (const auto& p : part) out.push_back(alone(p));
     }
@@ -225,7 +236,12 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
     options.push_back(this->options(k, false));
   }
   try {
-    return simulate_batch(*scenario(first.case_index, first.motion), plants, controller, options);
+    const auto scene = scenario(first.case_index, first.motion);
+    auto results = simulate_batch(*scene, plants, controller, options);
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      results[i] = with_margins(std::move(results[i]), *scene, plants[i], controller, options[i].fidelity);
+    }
+    return results;
   } catch (const InputError&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k, controller));
     return out;
@@ -241,7 +257,10 @@ SimulationResult Campaign::run(const RunKey& k, bool record_history) const {
 
 SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bool record_history) const {
   try {
-    return simulate(*scenario(k.case_index, k.motion), run_plant(k), controller, options(k, record_history));
+    const auto scene = scenario(k.case_index, k.motion);
+    const PlantParameters plant = run_plant(k);
+    const SimulationOptions o = options(k, record_history);
+    return with_margins(simulate(*scene, plant, controller, o), *scene, plant, controller, o.fidelity);
   } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
     SimulationResult r;
     r.status = RunStatus::kError;

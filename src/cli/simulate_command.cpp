@@ -19,6 +19,7 @@
 #include "rths/io/results_file.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/stability/stability_margins.hpp"
 #include "rths/campaign/campaign.hpp"
 
 namespace rths::cli {
@@ -273,7 +274,8 @@ int run_simulate(const SimulateArgs& a) {
   options.noise.enabled = !a.no_noise;
   options.noise_key = {a.seed, 0};
   options.record_history = !a.history.empty();
-  const SimulationResult result = simulate(scenario, plant, *controller, options);
+  SimulationResult result = simulate(scenario, plant, *controller, options);
+  record_stability_margins(scenario.structure, scenario.dt_s, plant, *controller, options.fidelity, result);
 
   RunMetadata meta{controller->name(), scenario.structure.name, scenario.motion_name, a.intensity,
                    *fidelity, *tracking, options.noise_key, plant};

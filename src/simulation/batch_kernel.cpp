@@ -19,7 +19,6 @@
 #include "rths/control/plugin_loader.hpp"
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
-#include "rths/stability/stability_margins.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 #include "util/test_hooks.hpp"
@@ -424,7 +423,6 @@ std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span
   for (std::size_t i = 0; i < plants.size(); ++i) {
     if (!valid[i]) continue;
     results[i] = std::move(lanes[i]);
-    record_stability_margins(scenario.structure, scenario.dt_s, plants[i], controller, shared.fidelity, results[i]);
   }
   return results;
 }

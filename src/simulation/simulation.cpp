@@ -10,7 +10,6 @@
 
 #include "rths/error.hpp"
 #include "rths/simulation/batch.hpp"
-#include "rths/stability/stability_margins.hpp"
 #include "simulation/laws.hpp"
 #include "simulation/loop.hpp"
 #include "simulation/single_run.hpp"
@@ -105,10 +104,7 @@ SimulationResult simulate_loop(const Scenario& scenario, const PlantParameters& 
 
 SimulationResult simulate(const Scenario& scenario, const PlantParameters& plant_parameters,
                           const Controller& controller, const SimulationOptions& options) {
-  SimulationResult result = simulate_loop(scenario, plant_parameters, controller, options);
-  // After the run (and its OneRunAtATime lock, which the analysis takes again).
-  record_stability_margins(scenario.structure, scenario.dt_s, plant_parameters, controller, options.fidelity, result);
-  return result;
+  return simulate_loop(scenario, plant_parameters, controller, options);
 }
 
 }  // namespace rths

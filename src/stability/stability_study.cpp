@@ -21,7 +21,7 @@
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/stability/linearised_loop.hpp"
 #include "rths/stability/stability_margins.hpp"
-#include "rths/stability/stability_table.hpp"
+#include "rths/stats/stability_table.hpp"
 #include "rths/stats/counter_random.hpp"
 #include "rths/study/sampler.hpp"
 #include "rths/version.hpp"

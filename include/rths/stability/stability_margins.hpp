@@ -46,7 +46,7 @@ struct StabilityMargins {
 StabilityMargins stability_margins(const LinearisedLoop& loop, const StabilityOptions& options = {});
 
 /// The margins of a run's plant, controller and case into `run` (stability_margin_per_s,
-/// delay_margin_ms), as simulate() and simulate_batch() record them; NaN where the analysis
+/// delay_margin_ms), as every campaign run and `rths simulate` record them after the run; NaN where the analysis
 /// fails (the controller throws, no rest state, an invalid plant). Never throws.
 void record_stability_margins(const StructureCase& structure, double dt_s, const PlantParameters& plant,
                               const Controller& controller, Fidelity fidelity, RunRecord& run) noexcept;

@@ -74,7 +74,7 @@ StabilityFile run_stability_study(const Study& study, const StabilityStudyOption
 /// The default output: the study's output with ".stability.h5" for ".h5".
 std::filesystem::path default_stability_output(const Study& study);
 
-/// `rths summary STAB.h5`: the stability table (stability_table.hpp), then the least stable
+/// `rths summary STAB.h5`: the stability table (stats/stability_table.hpp), then the least stable
 /// plants of each group with their parameters.
 std::vector<Table> stability_file_tables(const StabilityFile& f);
 

@@ -1,4 +1,4 @@
-// Room stats/ (statistic.hpp, statistics.hpp, summary.hpp, sensitivity.hpp, counter_random.hpp):
+// Room stats/ (statistic.hpp, statistics.hpp, summary.hpp, sensitivity.hpp, counter_random.hpp, stability_table.hpp):
 // the numbers a paper reports from a results file — descriptive statistics, paired comparisons, exceedance
 // shares, sensitivity indices — and the content of `rths summary`'s tables; plus the
 // counter-based randomness that sampling and the bootstrap draw from. It reads io's results

@@ -1,4 +1,4 @@
-#include "rths/stability/stability_table.hpp"
+#include "rths/stats/stability_table.hpp"
 
 #include <algorithm>
 #include <cmath>
