@@ -101,6 +101,10 @@ add_library(rths_core SHARED
   src/control/kalman_gain.cpp
   src/control/pi_p_controller.cpp
   src/control/smc_controller.cpp
+  src/control/amb_controller.cpp
+  src/control/asmc_controller.cpp
+  src/control/digital_filter.cpp
+  src/control/nsmc_controller.cpp
   src/control/parameter_schema.cpp
   src/control/controller_registry.cpp
   src/control/block_diagram.cpp

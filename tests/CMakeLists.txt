@@ -230,3 +230,25 @@ add_test(NAME "docs cite docs/model.md sections that exist, and README stays a u
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:rths>)
 set_tests_properties("docs cite docs/model.md sections that exist, and README stays a user's page"
                      PROPERTIES LABELS no-sanitizer)
+
+# The ports of the published controllers (AMB, NSMC, ASMC) against independent transcriptions
+# of the authors' block code in GNU Octave (tests/octave/), fed the same recorded inputs.
+add_executable(rths_controller_trace octave/controller_trace.cpp)
+target_link_libraries(rths_controller_trace PRIVATE rths_core)
+target_compile_options(rths_controller_trace PRIVATE ${RTHS_WARNINGS})
+find_program(RTHS_OCTAVE_FOR_PORTS octave-cli)
+if(RTHS_OCTAVE_FOR_PORTS)
+  execute_process(COMMAND ${RTHS_OCTAVE_FOR_PORTS} --no-gui --norc --quiet --eval "pkg load signal control"
+                  RESULT_VARIABLE RTHS_OCTAVE_SIGNAL OUTPUT_QUIET ERROR_QUIET)
+else()
+  set(RTHS_OCTAVE_SIGNAL 1)
+endif()
+foreach(type amb nsmc asmc)
+  set(name "the ${type} port gives the command and parameters of its Octave transcription (1e-9)")
+  rths_suite("${name}" "octave, octave-signal and octave-control" RTHS_OCTAVE_FOR_PORTS AND RTHS_OCTAVE_SIGNAL EQUAL 0)
+  if(RTHS_SUITE_OK)
+    add_test(NAME "${name}"
+             COMMAND sh -c "d=$(mktemp -d) && $<TARGET_FILE:rths_controller_trace> ${type} 1 $d/trace && ${RTHS_OCTAVE_FOR_PORTS} --no-gui --norc --quiet --eval \"addpath('${CMAKE_CURRENT_SOURCE_DIR}/octave'); try, check_port('${type}', '$d/trace'); catch e, disp(e.message); exit(1); end\"; s=$?; rm -rf $d; exit $s")
+    set_tests_properties("${name}" PROPERTIES TIMEOUT 900 LABELS no-sanitizer COST 20)
+  endif()
+endforeach()

@@ -5,7 +5,10 @@
 #include <vector>
 #include <stdexcept>
 
+#include "rths/control/amb_controller.hpp"
+#include "rths/control/asmc_controller.hpp"
 #include "rths/control/blocks_controller.hpp"
+#include "rths/control/nsmc_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
 
@@ -22,6 +25,9 @@ std::deque<ControllerType>& registry() {
   static std::deque<ControllerType> types = {
       PiPController::type(),
       SmcController::type(),
+      AmbController::type(),
+      NsmcController::type(),
+      AsmcController::type(),
       BlocksController::type(),
   };
   return types;

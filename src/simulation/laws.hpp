@@ -1,5 +1,5 @@
 // Controllers in the form the loop (loop.hpp) runs them, its "Law": any Controller through its
-// virtual interface (one lane); the built-in PI-P and SMC for any lane type — the batched kernel
+// virtual interface (one lane); the built-in PI-P, SMC, AMB, NSMC and ASMC for any lane type — the batched kernel
 // runs them on Lanes<8>, simulate() on double without a virtual call per RK4 stage — each calling
 // the controller's own lane-generic law, so that every form computes the same bits; and a
 // plug-in's batched form. Defined outside the kernel's per-target code: their always-inlined
@@ -13,7 +13,10 @@
 #include <utility>
 #include <vector>
 
+#include "rths/control/amb_controller.hpp"
+#include "rths/control/asmc_controller.hpp"
 #include "rths/control/batched_controller.hpp"
+#include "rths/control/nsmc_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
 #include "rths/numerics/lanes.hpp"
@@ -131,6 +134,48 @@ class SmcLaw : public LawBase<L> {
   const SmcController& smc_;
 };
 
+template <class L>
+class AmbLaw : public LawBase<L> {
+ public:
+  static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
+  explicit AmbLaw(const AmbController& c) : LawBase<L>(c), amb_(c) {}
+  RTHS_INLINE void update_discrete(const LaneInputs<L>& in, std::span<const L> xc, std::span<L> xd) const {
+    amb_.template update_discrete_lanes<L>(in, xc, xd);
+  }
+  RTHS_INLINE L evaluate(const LaneInputs<L>&, std::span<const L> xc, std::span<const L> xd, std::span<L> dxc) const {
+    return amb_.template evaluate_lanes<L>(xc, xd, dxc);
+  }
+  /// AMB has no tracking estimate.
+  RTHS_INLINE L tracking_estimate(const LaneInputs<L>& in, std::span<const L>, std::span<const L>) const {
+    return in.x_m_m;
+  }
+
+ private:
+  const AmbController& amb_;
+};
+
+/// NSMC and ASMC: continuous laws with a tracking estimate, like SMC.
+template <class C, class L>
+class ContinuousLaw : public LawBase<L> {
+ public:
+  static constexpr std::size_t kFixedContinuousStates = std::dynamic_extent;
+  explicit ContinuousLaw(const C& c) : LawBase<L>(c), c_(c) {}
+  RTHS_INLINE void update_discrete(const LaneInputs<L>&, std::span<const L>, std::span<L>) const {}
+  RTHS_INLINE L evaluate(const LaneInputs<L>& in, std::span<const L> xc, std::span<const L>, std::span<L> dxc) const {
+    return c_.template evaluate_lanes<L>(in, xc, dxc);
+  }
+  RTHS_INLINE L tracking_estimate(const LaneInputs<L>&, std::span<const L> xc, std::span<const L>) const {
+    return c_.template tracking_estimate_lanes<L>(xc);
+  }
+
+ private:
+  const C& c_;
+};
+template <class L>
+using NsmcLaw = ContinuousLaw<NsmcController, L>;
+template <class L>
+using AsmcLaw = ContinuousLaw<AsmcController, L>;
+
 /// A plug-in's batched form (batched_controller.hpp), for the batched kernel: virtual calls into
 /// the plug-in's own code.
 class PluginBatchLaw : public LawBase<BatchLanes> {
@@ -171,7 +216,9 @@ struct FastLaw {
 };
 template <class... Entries>
 struct FastLaws {};
-using BuiltInFastLaws = FastLaws<FastLaw<PiPController, PiPLaw>, FastLaw<SmcController, SmcLaw>>;
+using BuiltInFastLaws = FastLaws<FastLaw<PiPController, PiPLaw>, FastLaw<SmcController, SmcLaw>,
+                                 FastLaw<AmbController, AmbLaw>, FastLaw<NsmcController, NsmcLaw>,
+                                 FastLaw<AsmcController, AsmcLaw>>;
 
 /// Calls run(entry, controller-as-its-class) for the first entry of `laws` whose class
 /// `controller` is, and returns true; false when none is.
