@@ -123,6 +123,7 @@ add_library(rths_core SHARED
   src/stability/linearised_loop.cpp
   src/stability/stability_margins.cpp
   src/stats/stability_table.cpp
+  src/stats/ranking.cpp
   src/stability/stability_study.cpp
   src/io/run_journal.cpp
   src/io/text_file.cpp
@@ -348,6 +349,13 @@ if(RTHS_MKOCTFILE AND RTHS_OCTAVE_CLI)
 else()
   message(STATUS "rths: built without the Octave MEX gateway (needs octave and liboctave-dev)")
 endif()
+
+# The example feedforward plug-in (examples/feedforward-plugin), built as a user builds it, for
+# the studies that compare it with the built-in controllers (studies/controllers.toml).
+add_library(feedforward_pi MODULE examples/feedforward-plugin/feedforward_pi_controller.cpp)
+target_link_libraries(feedforward_pi PRIVATE rths_core)
+target_compile_options(feedforward_pi PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
+set_target_properties(feedforward_pi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
 
 if(RTHS_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLUMN_WIDTH_IN = 3.5
-COLORS = ["#1b6ca8", "#d1495b", "#2e933c", "#edae49", "#6a4c93", "#00798c"]
+COLORS = ["#1b6ca8", "#d1495b", "#2e933c", "#edae49", "#6a4c93", "#00798c", "#5f5f5f", "#9c6b30", "#c45ab3", "#8a9a2b"]
 
 plt.rcParams.update({
     "font.size": 8,

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     plants[i].a3_per_s = 3.3 + 0.1 * static_cast<double>(i) - 0.35;
     plants[i].specimen_stiffness_N_per_m = 1.19e6 + 1e4 * static_cast<double>(i);
   }
-  for (const std::string type : {"pi-p", "smc"}) {
+  for (const std::string type : {"pi-p", "smc", "amb", "nsmc", "asmc"}) {
     rths::ControllerSpec spec;
     spec.type = type;
     const auto controller = rths::make_controller(spec, rths::ControllerContext{});

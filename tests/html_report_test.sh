@@ -55,6 +55,16 @@ tables=$(printf '%s' "$dom" | grep -o '<table>' | wc -l)
 check "the tables are there ($tables)" "[ '$tables' -ge 2 ]"
 check "the statistics caption is there" "printf '%s' \"\$dom\" | grep -q 'J statistics per controller, case and motion'"
 check "the study text is there" "printf '%s' \"\$dom\" | grep -q 'type = \"smc\"'"
+# The page opens on the comparison: its first heading, the ranking, the outcomes and the ranked
+# criterion's box plots before the first collapsed section; the full statistics inside one.
+first_h2=$(printf '%s' "$dom" | grep -o '<h2>[^<]*</h2>' | head -n1)
+check "the first section is the comparison ($first_h2)" "printf '%s' \"\$first_h2\" | grep -q 'Comparison of the controllers: J4 ranked by mean'"
+lead=$(printf '%s' "$dom" | sed -n '1,/<details>/p')
+check "the ranking, the outcomes and box_J4 come before the collapsed sections" \
+  "printf '%s' \"\$lead\" | grep -q 'Ranking by mean of J4' && printf '%s' \"\$lead\" | grep -q 'Run outcomes per controller' && printf '%s' \"\$lead\" | grep -q 'figures/box_J4.png'"
+details=$(printf '%s' "$dom" | grep -o '<details>' | wc -l)
+check "the statistics, sensitivity, figures and study file are collapsed ($details sections)" "[ '$details' -ge 4 ]"
+check "the statistics are inside a collapsed section" "! printf '%s' \"\$lead\" | grep -q 'J statistics per controller, case and motion'"
 "$browser" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --allow-file-access-from-files \
   --virtual-time-budget=20000 --window-size=1280,4000 --screenshot="$dir/page.png" "file://$dir/report/index.html" \
   >/dev/null 2>&1 || true

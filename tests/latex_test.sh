@@ -114,6 +114,8 @@ mkdir tex
 "$rths" summary grid.h5 --format latex > tex/summary.tex
 "$rths" summary grid.h5 --format latex --compare SMC,PI_P+soft --threshold J4=10 --threshold J1=5 > tex/summary-compare-threshold.tex
 "$rths" summary scale.h5 --format latex --compare SMC,PI-P --threshold J4=10 > tex/summary-scale-compare.tex
+"$rths" summary scale.h5 --format latex --rank J4 > tex/summary-scale-rank.tex
+"$rths" summary grid.h5 --format latex --rank force_margin --rank-by p95 > tex/summary-rank-margin.tex
 "$rths" sensitivity saltelli.h5 --format latex --bootstrap 50 > tex/sensitivity-saltelli.tex
 "$rths" summary rel-monte-carlo.h5 --format latex > tex/reliability-monte-carlo.tex
 "$rths" summary rel-form.h5 --format latex > tex/reliability-form.tex

@@ -1,5 +1,5 @@
-// The batched kernel: each lane of a batch gives bitwise what the run gives alone, for PI-P, SMC
-// and the example feedforward plug-in (examples/feedforward-plugin), on the four cases and the
+// The batched kernel: each lane of a batch gives bitwise what the run gives alone, for PI-P, SMC,
+// AMB, NSMC, ASMC and the example feedforward plug-in (examples/feedforward-plugin), on the four cases and the
 // four excitations, perturbed plants, lanes that stop early (diverged) or reach the force limit
 // beside lanes that finish, any batch size and lane.
 #include <catch2/catch.hpp>
@@ -130,6 +130,31 @@ TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on ev
   }
   CHECK(has_batched_form(*pip));
   CHECK(has_batched_form(*smc));
+}
+
+TEST_CASE("a batch of AMB, NSMC or ASMC runs equals the runs alone, bit for bit, on every case and excitation") {
+  const auto amb = controller("amb");
+  const auto nsmc = controller("nsmc");
+  const auto nsmc_estimator = controller("nsmc", {{"kalman_q", 1e3}});
+  const auto asmc = controller("asmc");
+  const auto ps = plants();
+  for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
+    for (int c = 1; c <= 4; ++c) {
+      INFO(motion << ", case " << c);
+      const Scenario s = short_scenario(c, motion, 2.5);
+      SimulationOptions o;
+      compare(s, *amb, ps, o);
+      compare(s, *asmc, ps, o);
+      compare(s, *nsmc, ps, o);
+      o.fidelity = Fidelity::kSimulink;
+      o.tracking_signal = TrackingSignal::kEstimate;
+      compare(s, *nsmc_estimator, ps, o);
+      compare(s, *asmc, ps, o);
+    }
+  }
+  CHECK(has_batched_form(*amb));
+  CHECK(has_batched_form(*nsmc));
+  CHECK(has_batched_form(*asmc));
 }
 
 // The plug-in's batched form is its own code, the same whichever target rths dispatches: this
@@ -283,6 +308,7 @@ TEST_CASE("the bitwise tests hold with every instruction set this machine can di
   // pinned to each other target this machine supports, and to the baseline.
   const std::vector<std::string> tests = {
       "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation",
+      "a batch of AMB, NSMC or ASMC runs equals the runs alone, bit for bit, on every case and excitation",
       "lanes that diverge or reach the force limit keep their own result beside lanes that finish",
       "a run's result does not depend on its lane, the batch size or the other lanes",
       "a batch that reads the noise an earlier batch of its plants generated gives the bits of one that generates it",

@@ -1,3 +1,4 @@
+#include <array>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -5,7 +6,9 @@
 #include <complex>
 #include <limits>
 
+#include "rths/control/amb_controller.hpp"
 #include "rths/control/converters.hpp"
+#include "rths/control/digital_filter.hpp"
 #include "rths/control/tustin_filter.hpp"
 #include "rths/numerics/exact_divisor.hpp"
 #include "rths/numerics/lanes.hpp"

@@ -11,6 +11,8 @@
 
 #include "rths/control/controller_factory.hpp"
 #include "rths/control/controller_registry.hpp"
+#include "rths/control/amb_controller.hpp"
+#include "rths/control/asmc_controller.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
 #include "rths/error.hpp"
@@ -273,4 +275,31 @@ TEST_CASE("an OptionsSchema reads every kind into its field and checks numbers a
   ControllerParameters wrong("controller 'T' (toy)");
   wrong.set("mode", std::string("medium"), "t.toml:8");
   CHECK_THROWS_WITH(schema.read(wrong), Catch::Contains("t.toml:8") && Catch::Contains("not one of fast, slow"));
+}
+
+TEST_CASE("the published controllers refuse bad parameters, naming the key and the range") {
+  CHECK(find_controller_type("amb") != nullptr);
+  CHECK(find_controller_type("nsmc") != nullptr);
+  CHECK(find_controller_type("asmc") != nullptr);
+  const std::string head = "name = \"t\"\n[controllers.A]\n";
+  CHECK_THAT(error_of(head + "type = \"asmc\"\nk0 = 0\n"),
+             Catch::Contains("s.toml:4") && Catch::Contains("'k0'") && Catch::Contains("> 0"));
+  CHECK_THAT(error_of(head + "type = \"nsmc\"\nlambda1 = -2\n"),
+             Catch::Contains("'lambda1'") && Catch::Contains("> 0"));
+  CHECK_THAT(error_of(head + "type = \"asmc\"\ntheta0 = -0.1\n"), Catch::Contains("'theta0'") && Catch::Contains(">= 0"));
+  CHECK_THAT(error_of(head + "type = \"amb\"\nfilter_cutoff = 3000\n"),
+             Catch::Contains("filter_cutoff") && Catch::Contains("2048"));
+  CHECK_THAT(error_of(head + "type = \"amb\"\nlog10_gamma1 = 400\n"),
+             Catch::Contains("log10_gamma") && Catch::Contains("[-300, 300]"));
+  // A key of another type is unknown, and the message lists the type's own.
+  CHECK_THAT(error_of(head + "type = \"amb\"\nlambda = 100\n"), Catch::Contains("lambda") && Catch::Contains("log10_gamma0"));
+  // The defaults are the authors' values.
+  const AmbController::Options amb;
+  CHECK(amb.log10_gamma0 == 8.4);
+  CHECK(amb.filter_cutoff_Hz == 20.0);
+  const AsmcController::Options asmc;
+  CHECK(asmc.theta0_per_s == 10.0);
+  CHECK(asmc.k0 == 1e6);
+  CHECK(asmc.z1_per_s2 == 1600.0);
+  CHECK(asmc.law.lambda1_per_s == 188.0);
 }

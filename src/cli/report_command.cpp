@@ -15,6 +15,7 @@
 #include "rths/error.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
+#include "rths/stats/ranking.hpp"
 #include "rths/stats/sensitivity.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "rths/reliability/reliability_tables.hpp"
@@ -30,6 +31,8 @@ struct ReportArgs {
   int bootstrap = 1000;
   int jobs = 0;  // figure processes at once; 0: one per core
   bool no_figures = false;
+  std::string rank = "J4";       // what the page opens on (results files)
+  std::string rank_by = "mean";
 };
 
 std::filesystem::path analysis_directory() {
@@ -274,6 +277,17 @@ int run_report(const ReportArgs& a) {
                                        r.numerics_version, r.started_at,
                                        r.finished_at.empty() ? "" : ", finished " + r.finished_at)}};
   for (const auto& w : r.warnings) html.facts.emplace_back("warning", w);
+  // The page opens on the comparison: the ranking, the ranked criterion's box plots, the run
+  // outcomes and the stability margins; the full statistics and the rest follow, collapsed.
+  const auto quantity = parse_run_quantity(a.rank);
+  if (!quantity) throw InputError("--rank '" + a.rank + "': expected " + run_quantity_names_text());
+  const RankingOptions ranking{*quantity, a.rank_by == "p95" ? RankBy::kP95 : RankBy::kMean, {}};
+  std::vector<Table> lead = {ranking_table(r, ranking), outcomes_table(r)};
+  for (auto& t : stability_tables(r)) lead.push_back(std::move(t));
+  html.lead = {{"Comparison of the controllers: " + quantity->name() + " ranked by " + rank_statistic_name(ranking), lead}};
+  if (quantity->kind == RunQuantity::Kind::kCriterion) {
+    html.lead_figures = {fmt::format("box_J{}.png", quantity->criterion + 1), fmt::format("ecdf_J{}.png", quantity->criterion + 1)};
+  }
   html.tables = {{"Statistics", summary_tables(r, TableFormat::kHtml)}, {"Sensitivity", sensitivity}};
   html.settings = r.study_text;
   finish_report(out, index, html);
@@ -293,6 +307,11 @@ Command add_report_command(CLI::App& app) {
   sub->add_option("--bootstrap", args->bootstrap, "Bootstrap resamples for Sobol intervals")->capture_default_str()
       ->check(CLI::Range(10, 100000));
   sub->add_flag("--no-figures", args->no_figures, "Tables only (no Python needed)");
+  sub->add_option("--rank", args->rank, "The J or margin the page opens on: the controllers ranked (rths summary --rank)")
+      ->capture_default_str();
+  sub->add_option("--rank-by", args->rank_by, "mean or p95 (as rths summary --rank-by)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"mean", "p95"}));
   sub->add_option("--jobs", args->jobs, "Figures drawn at once, one process each (default: one per core)")
       ->check(CLI::Range(1, 1024));
   return [args] { return run_report(*args); };

@@ -25,6 +25,7 @@ figure { display: inline-block; margin: 0.5rem; vertical-align: top; }
 figure img { max-width: 34rem; border: 1px solid #eee; } figcaption { font-size: 0.8rem; color: #555; }
 pre { background: #f6f6f6; padding: 0.8rem; overflow-x: auto; font-size: 0.8rem; }
 .missing { color: #a00; font-weight: bold; }
+details > summary { cursor: pointer; } details > summary h2 { display: inline-block; margin-top: 1.2rem; }
 </style>)";
 
 /// Counts the figures that loaded (body data-images, data-images-loaded) and says so on the page
@@ -69,29 +70,45 @@ void write_html_report(const std::filesystem::path& out, const HtmlReport& r) {
   facts.emplace_back("report", fmt::format("made by rths {} on {} at {}", kVersion, host_name(), utc_now()));
   for (const auto& [what, value] : facts) page += "<dt>" + html_escape(what) + "</dt><dd>" + html_escape(value) + "</dd>\n";
   page += "</dl>\n";
-  for (const auto& [heading, tables] : r.tables) {
-    page += "<h2>" + html_escape(heading) + "</h2>\n" + render(tables, TableFormat::kHtml);
-  }
-  std::vector<std::string> figures;
+  const auto figure = [&](const std::string& f) {
+    const std::string stem = f.substr(0, f.size() - 4);
+    std::error_code ec;
+    // The PDF beside the PNG only when the plotting script wrote one.
+    const bool pdf = std::filesystem::is_regular_file(out / "figures" / (stem + ".pdf"), ec);
+    return "<figure><a href=\"figures/" + html_escape(url_escape(f)) + "\"><img src=\"figures/" +
+           html_escape(url_escape(f)) + "\" alt=\"" + html_escape(stem) + "\" loading=\"eager\"></a><figcaption>" +
+           html_escape(stem) +
+           (pdf ? " (<a href=\"figures/" + html_escape(url_escape(stem + ".pdf")) + "\">PDF</a>)" : std::string()) +
+           "</figcaption></figure>\n";
+  };
+  // A section: open without a lead; with one, a <details> the reader opens.
+  const bool collapse = !r.lead.empty();
+  const auto section = [&](const std::string& heading, const std::string& body) {
+    if (!collapse) return "<h2>" + html_escape(heading) + "</h2>\n" + body;
+    return "<details>\n<summary><h2>" + html_escape(heading) + "</h2></summary>\n" + body + "</details>\n";
+  };
   std::error_code ec;
+  std::vector<std::string> shown;
+  for (const auto& [heading, tables] : r.lead) page += "<h2>" + html_escape(heading) + "</h2>\n" + render(tables, TableFormat::kHtml);
+  for (const auto& f : r.lead_figures) {
+    if (std::filesystem::is_regular_file(out / "figures" / f, ec)) {
+      page += figure(f);
+      shown.push_back(f);
+    }
+  }
+  for (const auto& [heading, tables] : r.tables) page += section(heading, render(tables, TableFormat::kHtml));
+  std::vector<std::string> figures;
   for (const auto& e : std::filesystem::directory_iterator(out / "figures", ec)) {
-    if (e.path().extension() == ".png") figures.push_back(e.path().filename().string());
+    const auto name = e.path().filename().string();
+    if (e.path().extension() == ".png" && std::find(shown.begin(), shown.end(), name) == shown.end()) figures.push_back(name);
   }
   std::sort(figures.begin(), figures.end());
   if (!figures.empty()) {
-    page += "<h2>Figures</h2>\n";
-    for (const auto& f : figures) {
-      const std::string stem = f.substr(0, f.size() - 4);
-      // The PDF beside the PNG only when the plotting script wrote one.
-      const bool pdf = std::filesystem::is_regular_file(out / "figures" / (stem + ".pdf"), ec);
-      page += "<figure><a href=\"figures/" + html_escape(url_escape(f)) + "\"><img src=\"figures/" +
-              html_escape(url_escape(f)) + "\" alt=\"" + html_escape(stem) + "\" loading=\"eager\"></a><figcaption>" +
-              html_escape(stem) +
-              (pdf ? " (<a href=\"figures/" + html_escape(url_escape(stem + ".pdf")) + "\">PDF</a>)" : std::string()) +
-              "</figcaption></figure>\n";
-    }
+    std::string body;
+    for (const auto& f : figures) body += figure(f);
+    page += section(collapse ? "All figures" : "Figures", body);
   }
-  if (!r.settings.empty()) page += "<h2>Study file</h2>\n<pre>" + html_escape(r.settings) + "</pre>\n";
+  if (!r.settings.empty()) page += section("Study file", "<pre>" + html_escape(r.settings) + "</pre>\n");
   page += "</body>\n</html>\n";
   write_text_file(out / "index.html", page, "report page");
 }

@@ -11,6 +11,7 @@
 #include "rths/reliability/reliability_tables.hpp"
 #include "rths/stability/stability_study.hpp"
 #include "rths/simulation/criteria.hpp"
+#include "rths/stats/ranking.hpp"
 #include "rths/stats/statistic.hpp"
 #include "rths/stats/summary.hpp"
 
@@ -23,6 +24,8 @@ struct SummaryArgs {
   std::string compare;
   std::vector<std::string> thresholds;
   std::string convergence;
+  std::string rank;
+  std::string rank_by = "mean";
   bool include_not_ok = false;
 };
 
@@ -39,6 +42,13 @@ int run_summary(const SummaryArgs& a) {
   const ResultsFile r = read_results_so_far(a.results);
   const auto format = format_of(a.format);
   const StatisticsRule rule{a.include_not_ok};
+  if (!a.rank.empty()) {  // the ranking alone
+    const auto quantity = parse_run_quantity(a.rank);
+    if (!quantity) throw InputError("--rank '" + a.rank + "': expected " + run_quantity_names_text());
+    const RankingOptions options{*quantity, a.rank_by == "p95" ? RankBy::kP95 : RankBy::kMean, rule};
+    fmt::print("{}", render({ranking_table(r, options)}, format));
+    return 0;
+  }
   std::vector<Table> tables = summary_tables(r, format, rule);
   if (!a.compare.empty()) {
     const auto comma = a.compare.find(',');
@@ -137,6 +147,13 @@ Command add_summary_command(CLI::App& app) {
   sub->add_option("--convergence", args->convergence,
                   "J (e.g. J4): running mean of J and its 95 % CI half-width at n = 8, 16, 32, ... and all samples, per "
                   "controller x case x motion (Monte Carlo designs; for others, why not)");
+  sub->add_option("--rank", args->rank,
+                  "J or margin (J4, stability_margin, ...): instead of the statistics, the controllers ranked per case "
+                  "and motion by --rank-by, each with the statistic's 95 % interval, its failure share and whether it "
+                  "differs significantly from the next one (the paired comparison of --compare)");
+  sub->add_option("--rank-by", args->rank_by,
+                  "mean (over the runs that finished ok; default) or p95 (the bad tail: p95 of a J, p5 of a margin)")
+      ->check(CLI::IsMember({"mean", "p95"}));
   return [args] { return run_summary(*args); };
 }
 

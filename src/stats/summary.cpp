@@ -83,6 +83,8 @@ Table warnings_table(const ResultsFile& r) {
   return w;
 }
 
+}  // namespace
+
 /// Per controller, case and motion: runs done, their outcomes, the failure share (runs not ok)
 /// with its exact interval, and the smallest margins.
 Table outcomes_table(const ResultsFile& r) {
@@ -157,6 +159,8 @@ std::vector<Table> stability_tables(const ResultsFile& r) {
                               "(ms) (docs/model.md section 13)",
                           "tab:" + r.study_name + "-stability", !r.complete)};
 }
+
+namespace {
 
 /// One row per controller, case, motion and criterion: n, not ok and summary_statistics().
 Table statistics_table(const ResultsFile& r, StatisticsRule rule) {

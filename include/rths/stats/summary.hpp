@@ -30,6 +30,13 @@ struct StatisticsRule {
 /// the nominal sample's J1–J9).
 std::vector<Table> summary_tables(const ResultsFile& results, TableFormat format, StatisticsRule rule = {});
 
+/// Per controller, case and motion: runs done, their outcomes (ok, force limit, diverged, error),
+/// the failure share with its exact interval and the smallest margins (part of summary_tables).
+Table outcomes_table(const ResultsFile& results);
+/// The stability table of the runs' linearised-loop margins per controller and case (part of
+/// summary_tables); none for a file without margins.
+std::vector<Table> stability_tables(const ResultsFile& results);
+
 /// `--threshold J4=10`: criterion index 0..8 and the value (J1 in ms, the others in %).
 struct Threshold {
   RunQuantity quantity;  ///< a criterion (share above the value) or a margin (share below it)
