@@ -181,7 +181,8 @@ target_include_directories(rths_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(rths_core
   PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
   PRIVATE nlohmann_json::nlohmann_json TBB::tbb toml11::toml11 hwy::hwy fmt::fmt ZLIB::ZLIB NLopt::nlopt_cxx)
-target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                                             RTHS_SOURCE_ANALYSIS_DIR="${CMAKE_SOURCE_DIR}/analysis")
 # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
 # bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
 # -fno-math-errno: std::sqrt needs no errno check and vectorises (the same correctly rounded value).
@@ -311,9 +312,11 @@ if(pybind11_FOUND)
   target_compile_options(rths_python PRIVATE ${RTHS_WARNINGS})
   set(RTHS_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
       "Where cmake --install puts the Python package rths (relative to the prefix)")
+  # Installed, the module finds librths relative to itself: three folders up in an install tree
+  # (<prefix>/lib/python3/dist-packages/rths), or the package's own lib/ (pip, setup.py).
   set_target_properties(rths_python PROPERTIES OUTPUT_NAME _rths
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/rths
-                        INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
+                        INSTALL_RPATH "$ORIGIN/../../..;$ORIGIN/lib")
   file(GLOB RTHS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/rths/*.py ${CMAKE_SOURCE_DIR}/python/rths/*.pyi
        ${CMAKE_SOURCE_DIR}/python/rths/py.typed)
   foreach(f IN LISTS RTHS_PYTHON_SOURCES)
@@ -357,6 +360,14 @@ target_link_libraries(feedforward_pi PRIVATE rths_core)
 target_compile_options(feedforward_pi PRIVATE ${RTHS_WARNINGS} -ffp-contract=off)
 set_target_properties(feedforward_pi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
 
+# What a user of the command line and of Python needs, and nothing else (scripts/quickstart.sh):
+# the rths command, librths with its HDF5/MAT module (and the MPI module), the Python module.
+add_custom_target(rths_user)
+add_dependencies(rths_user rths rths_formats)
+if(TARGET rths_python)
+  add_dependencies(rths_user rths_python)
+endif()
+
 if(RTHS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -383,6 +394,18 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/data)
 install(DIRECTORY analysis/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/analysis
         FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE
         PATTERN "__pycache__" EXCLUDE)
+# What users start from and read: the shipped studies, the examples, the docs; and the MATLAB/Octave
+# package with its MEX, which finds librths relative to itself (<prefix>/share/rths/matlab).
+install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/studies)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/examples PATTERN "build" EXCLUDE PATTERN "results" EXCLUDE)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY matlab/+rths DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/matlab)
+if(TARGET rths_mex)
+  set_target_properties(rths_mex PROPERTIES INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS rths_mex LIBRARY DESTINATION ${CMAKE_INSTALL_DATADIR}/rths/matlab)
+endif()
+install(TARGETS feedforward_pi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/rths/plugins)
 install(EXPORT rthsTargets NAMESPACE rths:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)
 configure_package_config_file(cmake/rthsConfig.cmake.in ${CMAKE_BINARY_DIR}/rthsConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rths)

@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   catch2
   python3-h5py python3-numpy python3-matplotlib python3-dev python3-pandas python3-pytest python3-scipy pybind11-dev
+  python3-venv python3-pip python3-setuptools
   octave liboctave-dev octave-signal octave-control python3-openturns chromium
   clang libclang-rt-14-dev
   texlive-latex-base texlive-latex-recommended poppler-utils

@@ -253,3 +253,14 @@ foreach(type amb nsmc asmc)
     set_tests_properties("${name}" PROPERTIES TIMEOUT 900 LABELS no-sanitizer COST 20)
   endif()
 endforeach()
+
+# Installing: a moved install tree and pip into a fresh venv (tests/install_test.sh).
+set(name "a moved install tree and a pip install each run the quickstart, Python, the plug-in example and Octave")
+execute_process(COMMAND ${RTHS_PYTHON} -c "import setuptools, venv, pip" RESULT_VARIABLE RTHS_PIP_PYTHON OUTPUT_QUIET ERROR_QUIET)
+rths_suite("${name}" "python3-venv, python3-pip, python3-setuptools, pybind11-dev, octave and liboctave-dev"
+           TARGET rths_python AND TARGET rths_mex AND RTHS_PIP_PYTHON EQUAL 0)
+if(RTHS_SUITE_OK)
+  add_test(NAME "${name}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${RTHS_PYTHON} ${RTHS_OCTAVE_CLI})
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 900 LABELS no-sanitizer COST 10)
+endif()

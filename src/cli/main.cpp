@@ -2,17 +2,32 @@
 #include <exception>
 #include <malloc.h>
 #include <fmt/core.h>
+#include <filesystem>
 #include <map>
 #include <string>
 
 #include "cli/mpi_ranks.hpp"
 #include "commands.hpp"
 #include "rths/error.hpp"
+#include "rths/io/data_paths.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/simulation/criteria.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/version.hpp"
 #include "util/available_cpus.hpp"
+
+namespace {
+
+/// The folder `find` returns, or why there is none.
+std::string shipped(std::filesystem::path (*find)()) {
+  try {
+    return find().string();
+  } catch (const std::exception& e) {
+    return std::string("none: ") + e.what();
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Buffers of a megabyte or more (records, reference responses, the kernel's logs, histories)
@@ -40,7 +55,9 @@ int main(int argc, char** argv) {
            " by default (the CPUs this process may use: its affinity mask and cgroup quota; --threads N sets them)" +
            "\nMPI: " +
            (mpi.empty() ? std::string("no module (built without MPI): use --shard K/N on a cluster")
-                        : mpi.string() + " (loaded only by rths run under mpirun/srun)");
+                        : mpi.string() + " (loaded only by rths run under mpirun/srun)") +
+           "\nlibrary: " + rths::library_directory().string() + "\ndata: " + shipped(rths::data_directory) +
+           "\nanalysis scripts: " + shipped(rths::analysis_directory);
   });
   app.require_subcommand(1);
   std::map<CLI::App*, rths::cli::Command> commands;

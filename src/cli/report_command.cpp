@@ -13,6 +13,7 @@
 #include "report_html.hpp"
 #include "rths/stability/stability_study.hpp"
 #include "rths/error.hpp"
+#include "rths/io/data_paths.hpp"
 #include "rths/io/text_file.hpp"
 #include "rths/campaign/results_so_far.hpp"
 #include "rths/stats/ranking.hpp"
@@ -34,21 +35,6 @@ struct ReportArgs {
   std::string rank = "J4";       // what the page opens on (results files)
   std::string rank_by = "mean";
 };
-
-std::filesystem::path analysis_directory() {
-  std::vector<std::filesystem::path> candidates;
-  if (const char* env = std::getenv("RTHS_ANALYSIS_DIR")) candidates.emplace_back(env);
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(exe.parent_path() / ".." / "share" / "rths" / "analysis");
-#ifdef RTHS_SOURCE_ANALYSIS_DIR
-  candidates.emplace_back(RTHS_SOURCE_ANALYSIS_DIR);
-#endif
-  for (const auto& c : candidates) {
-    if (std::filesystem::is_regular_file(c / "plot_distributions.py", ec)) return c;
-  }
-  throw InputError("cannot find rths's analysis scripts (plot_distributions.py); set RTHS_ANALYSIS_DIR");
-}
 
 std::string python() {
   if (const char* env = std::getenv("RTHS_PYTHON")) return env;

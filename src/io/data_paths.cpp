@@ -1,5 +1,7 @@
 #include "rths/io/data_paths.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <string>
 #include <system_error>
@@ -10,37 +12,60 @@
 namespace rths {
 namespace {
 
-bool holds_data(const std::filesystem::path& dir) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(dir / "benchmark" / "cases.json", ec);
-}
-
 std::filesystem::path executable_directory() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path{} : exe.parent_path();
 }
 
-}  // namespace
-
-std::filesystem::path data_directory() {
+/// The first of: $env, <exe>/../share/rths/<sub>, <librths>/../share/rths/<sub>, `source`, that
+/// holds `marker`; InputError listing them otherwise.
+std::filesystem::path find_shipped(const char* env, const char* sub, const std::filesystem::path& marker,
+                                   const char* source, const std::string& what) {
   std::vector<std::filesystem::path> candidates;
-  if (const char* env = std::getenv("RTHS_DATA_DIR"); env != nullptr && *env != '\0') {
-    candidates.emplace_back(env);
+  if (const char* e = std::getenv(env); e != nullptr && *e != '\0') candidates.emplace_back(e);
+  for (const auto& dir : {executable_directory(), library_directory()}) {
+    if (!dir.empty()) candidates.push_back(dir / ".." / "share" / "rths" / sub);
   }
-  if (const auto exe_dir = executable_directory(); !exe_dir.empty()) {
-    candidates.push_back(exe_dir / ".." / "share" / "rths" / "data");
-  }
-#ifdef RTHS_SOURCE_DATA_DIR
-  candidates.emplace_back(RTHS_SOURCE_DATA_DIR);
-#endif
+  if (source != nullptr) candidates.emplace_back(source);
+  std::error_code ec;
   for (const auto& dir : candidates) {
-    if (holds_data(dir)) return std::filesystem::weakly_canonical(dir);
+    if (std::filesystem::is_regular_file(dir / marker, ec)) return std::filesystem::weakly_canonical(dir);
   }
   std::string looked;
   for (const auto& dir : candidates) looked += "\n  " + dir.string();
-  throw InputError("cannot find rths's benchmark data (benchmark/cases.json); looked in:" + looked +
-                   "\nset RTHS_DATA_DIR to the folder holding benchmark/");
+  throw InputError("cannot find " + what + " (" + marker.string() + "); looked in:" + looked + "\nset " + env +
+                   " to the folder that holds it");
+}
+
+}  // namespace
+
+std::filesystem::path library_directory() {
+  static const char anchor = 0;  // an address inside librths.so
+  Dl_info info{};
+  if (dladdr(&anchor, &info) == 0 || !info.dli_fname) return {};
+  std::error_code ec;
+  const auto path = std::filesystem::canonical(info.dli_fname, ec);
+  return ec ? std::filesystem::path(info.dli_fname).parent_path() : path.parent_path();
+}
+
+std::filesystem::path data_directory() {
+#ifdef RTHS_SOURCE_DATA_DIR
+  const char* source = RTHS_SOURCE_DATA_DIR;
+#else
+  const char* source = nullptr;
+#endif
+  return find_shipped("RTHS_DATA_DIR", "data", std::filesystem::path("benchmark") / "cases.json", source,
+                      "rths's benchmark data");
+}
+
+std::filesystem::path analysis_directory() {
+#ifdef RTHS_SOURCE_ANALYSIS_DIR
+  const char* source = RTHS_SOURCE_ANALYSIS_DIR;
+#else
+  const char* source = nullptr;
+#endif
+  return find_shipped("RTHS_ANALYSIS_DIR", "analysis", "plot_distributions.py", source, "rths's analysis scripts");
 }
 
 }  // namespace rths

@@ -4,24 +4,16 @@
 
 #include <dlfcn.h>
 
+#include "rths/io/data_paths.hpp"
+
 #include <stdexcept>
 #include <string>
 
 namespace rths::formats {
 namespace {
 
-/// The directory of the shared object holding this code (librths.so).
-std::filesystem::path library_directory() {
-  static const char anchor = 0;  // an address inside librths.so
-  Dl_info info{};
-  if (dladdr(&anchor, &info) == 0 || !info.dli_fname) return {};
-  std::error_code ec;
-  const auto path = std::filesystem::canonical(info.dli_fname, ec);
-  return ec ? std::filesystem::path(info.dli_fname).parent_path() : path.parent_path();
-}
-
 const Module* load() {
-  const auto path = library_directory() / kModuleFile;
+  const auto path = rths::library_directory() / kModuleFile;
   const std::string why = "cannot read or write HDF5 and MATLAB files: rths's module '" + path.string() + "' ";
   // RTLD_LOCAL: the module's hidden rths::h5 and HDF5's symbols stay out of the global scope.
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);

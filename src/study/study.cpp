@@ -19,6 +19,7 @@
 #include "rths/control/blocks_controller.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
+#include "rths/io/data_paths.hpp"
 #include "rths/io/mat_matrices.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/model/ground_motion.hpp"
@@ -90,6 +91,20 @@ Distribution read_distribution(const TomlReader& r, const toml::value& t, const 
 std::string resolve(const std::filesystem::path& base, const std::string& p) {
   const std::filesystem::path path(p);
   return (path.is_absolute() || base.empty() ? path : base / path).string();
+}
+
+/// A plug-in's path: as resolve(); a bare file name that is not beside the study is looked up
+/// among the plug-ins rths ships (build/plugins in the build tree, <prefix>/lib/rths/plugins
+/// installed; the example feedforward plug-in is one).
+std::string resolve_plugin(const std::filesystem::path& base, const std::string& p) {
+  const std::filesystem::path beside = resolve(base, p);
+  std::error_code ec;
+  if (p.find('/') != std::string::npos || std::filesystem::exists(beside, ec)) return beside.string();
+  const auto lib = library_directory();
+  for (const auto& dir : {lib / "rths" / "plugins", lib / "plugins"}) {
+    if (std::filesystem::is_regular_file(dir / p, ec)) return (dir / p).string();
+  }
+  return beside.string();
 }
 
 /// A TOML array of numbers (`num = [1.0, 2.0]`), or one number as a 1-vector.
@@ -261,7 +276,7 @@ ControllerEntry read_controller(const TomlReader& r, const std::string& label, c
   const toml::value* plugin_v = r.find(t, "plugin");
   const ParameterSchema* schema = nullptr;
   if (plugin_v) {
-    e.spec.plugin = resolve(base_dir, r.string(*plugin_v, where + ".plugin"));
+    e.spec.plugin = resolve_plugin(base_dir, r.string(*plugin_v, where + ".plugin"));
     e.spec.type = type_v ? r.string(*type_v, where + ".type") : "plugin";
   } else {
     if (!type_v) {
