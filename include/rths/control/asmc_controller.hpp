@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rths/control/controller.hpp"
@@ -81,14 +82,15 @@ class AsmcController final : public Controller, public BuiltForLoopStep, public 
     d[2] = law_.lead_rate(in.a_d_mps2, xc[2]);
     // The Kalman filter with the model α̂ and gain K = Π Cᵀ/R.
     const L pi11 = xc[kPi11], pi12 = xc[kPi12], pi22 = xc[kPi22];
+    const L gain1 = pi11 * inv_r_, gain2 = pi12 * inv_r_;  // K = Π Cᵀ/R
     const L innovation = in.x_m_m - xc[kXhat1];
-    d[kXhat1] = xc[kXhat2] + pi11 * inv_r_ * innovation;
-    d[kXhat2] = -alpha1 * xc[kXhat1] - alpha2 * xc[kXhat2] + t.u + pi12 * inv_r_ * innovation;
+    d[kXhat1] = xc[kXhat2] + gain1 * innovation;
+    d[kXhat2] = -alpha1 * xc[kXhat1] - alpha2 * xc[kXhat2] + t.u + gain2 * innovation;
     d[kPhi] = t.phi_rate;
     d[kCommandFilter] = law_.command_filter_rate(t.u, xc[kCommandFilter]);
-    d[kPi11] = 2.0 * pi12 - pi11 * pi11 * inv_r_;
-    d[kPi12] = pi22 - alpha1 * pi11 - alpha2 * pi12 - pi11 * pi12 * inv_r_;
-    d[kPi22] = -2.0 * (alpha1 * pi12 + alpha2 * pi22) - pi12 * pi12 * inv_r_;
+    d[kPi11] = 2.0 * pi12 - pi11 * gain1;
+    d[kPi12] = pi22 - alpha1 * pi11 - alpha2 * pi12 - pi12 * gain1;
+    d[kPi22] = -2.0 * (alpha1 * pi12 + alpha2 * pi22) - pi12 * gain2;
     // F on u and on x_m: ξ'' = z1 (input − ξ) − z2 ξ'.
     d[kFu] = xc[kFu + 1];
     d[kFu + 1] = o.z1_per_s2 * (t.u - xc[kFu]) - o.z2_per_s * xc[kFu + 1];
@@ -109,7 +111,7 @@ class AsmcController final : public Controller, public BuiltForLoopStep, public 
     d[kP12] = theta * p12 - pw1 * pw2;
     d[kP22] = theta * p22 - pw2 * pw2;
     const L y_gc = law_.command(t.u, xc[kCommandFilter]);
-    for (int i = 0; i < kNumContinuousStates; ++i) dxc[i] = d[i];
+    store(d, dxc);
     return y_gc;
   }
   template <class L>
@@ -118,13 +120,17 @@ class AsmcController final : public Controller, public BuiltForLoopStep, public 
   }
 
  private:
+  /// dxc = d, one store per state (a loop here becomes a block copy through memory).
+  template <class L>
+  RTHS_INLINE static void store(const L (&d)[kNumContinuousStates], std::span<L> dxc) {
+    [&]<std::size_t... I>(std::index_sequence<I...>) { ((dxc[I] = d[I]), ...); }(std::make_index_sequence<kNumContinuousStates>{});
+  }
   static constexpr int kXhat1 = 3, kXhat2 = 4, kPhi = 5, kCommandFilter = 6, kFu = 7, kFm = 9, kPsi1 = 11,
                        kPsi2 = 12, kP11 = 13, kP12 = 14, kP22 = 15, kPi11 = 16, kPi12 = 17, kPi22 = 18;
   template <class L>
   RTHS_INLINE LiSlidingTerms<L> terms(const LaneInputs<L>& in, std::span<const L> xc, const L& alpha1,
                                       const L& alpha2) const {
-    const L lead[3] = {xc[0], xc[1], xc[2]};
-    return law_.law<L>(in.x_d_m, in.v_d_mps, in.a_d_mps2, lead, alpha1, alpha2, xc[kXhat1], xc[kXhat2], xc[kPhi]);
+    return law_.law<L>(in.x_d_m, in.v_d_mps, in.a_d_mps2, xc[0], xc[1], xc[2], alpha1, alpha2, xc[kXhat1], xc[kXhat2], xc[kPhi]);
   }
 
   Options options_;

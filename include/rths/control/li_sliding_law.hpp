@@ -66,7 +66,7 @@ struct LiSlidingTerms {
   L e;              ///< sliding variable E, m/s
 };
 
-/// The law and its surroundings, ready to run: lead filters on the targets (states lead[0..2]),
+/// The law and its surroundings, ready to run: lead filters on the targets (three states),
 /// the sliding law, the command filter y_gc = (1 + e s)/(a (1 + d s)) u (one state w).
 class LiSlidingLaw {
  public:
@@ -83,14 +83,15 @@ class LiSlidingLaw {
   const LiSlidingOptions& options() const { return o_; }
 
   /// u with the model α = [alpha1, alpha2], estimates x0 = x̂ (m), x1 = x̂' (m/s), width Φ (m/s)
-  /// and the lead states lead[0..2] applied to the targets (G_pl = 2 − 1/(1 + τs)).
+  /// and the lead states lead_x, lead_v, lead_a applied to the targets (G_pl = 2 − 1/(1 + τs)).
   template <class L>
-  RTHS_INLINE LiSlidingTerms<L> law(const L& x_d, const L& v_d, const L& a_d, const L* lead, const L& alpha1,
-                                    const L& alpha2, const L& x0, const L& x1, const L& phi) const {
+  RTHS_INLINE LiSlidingTerms<L> law(const L& x_d, const L& v_d, const L& a_d, const L& lead_x, const L& lead_v,
+                                    const L& lead_a, const L& alpha1, const L& alpha2, const L& x0, const L& x1,
+                                    const L& phi) const {
     LiSlidingTerms<L> t;
-    t.x0d = 2.0 * x_d - lead[0];
-    t.x1d = 2.0 * v_d - lead[1];
-    t.x2d = 2.0 * a_d - lead[2];
+    t.x0d = 2.0 * x_d - lead_x;
+    t.x1d = 2.0 * v_d - lead_v;
+    t.x2d = 2.0 * a_d - lead_a;
     const L e0 = x0 - t.x0d;
     const L e1 = x1 - t.x1d;
     t.e = e1 + o_.lambda_per_s * e0;

@@ -89,8 +89,7 @@ class NsmcController final : public Controller, public BuiltForLoopStep {
   static constexpr int kXhat1 = 3, kXhat2 = 4, kPhi = 5, kCommandFilter = 6;
   template <class L>
   RTHS_INLINE LiSlidingTerms<L> terms(const LaneInputs<L>& in, std::span<const L> xc) const {
-    const L lead[3] = {xc[0], xc[1], xc[2]};
-    return law_.law<L>(in.x_d_m, in.v_d_mps, in.a_d_mps2, lead, L(options_.law.c_bar_per_s2),
+    return law_.law<L>(in.x_d_m, in.v_d_mps, in.a_d_mps2, xc[0], xc[1], xc[2], L(options_.law.c_bar_per_s2),
                        L(options_.law.b_bar_per_s), xc[kXhat1], xc[kXhat2], xc[kPhi]);
   }
 
