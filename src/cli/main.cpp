@@ -36,8 +36,9 @@ int main(int argc, char** argv) {
   // they fragment: a full study's peak memory was 80 MB higher.
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"rths: virtual real-time hybrid simulation (RTHS) benchmark engine.\n"
-               "Simulates the RTHS benchmark of Silva et al. (2020) with the PI-P and sliding mode "
-               "controllers, and reports the benchmark's criteria " + rths::criteria_span_text() + "."};
+               "Simulates the RTHS benchmark of Silva et al. (2020) with its PI-P, the published controllers "
+               "(SMC, AMB, NSMC, ASMC) and yours, and reports the benchmark's criteria " +
+               rths::criteria_span_text() + "."};
   app.set_version_flag("--version", [] {
     std::string targets;
     for (const auto& t : rths::simd_targets_compiled()) targets += (targets.empty() ? "" : ", ") + t;

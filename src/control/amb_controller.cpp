@@ -84,7 +84,7 @@ void AmbController::initialize(std::span<double> xc, std::span<double>) const {
 
 void AmbController::update_discrete(const ControllerInputs& in, std::span<const double> xc,
                                     std::span<double> xd) const {
-  update_discrete_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, xd);
+  update_discrete_lanes<double>(to_lane_inputs(in), xc, xd);
 }
 
 double AmbController::evaluate(const ControllerInputs&, std::span<const double> xc, std::span<const double> xd,

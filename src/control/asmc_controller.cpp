@@ -56,30 +56,20 @@ void AsmcController::initialize(std::span<double> xc, std::span<double>) const {
 
 double AsmcController::evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                                 std::span<double> dxc) const {
-  return evaluate_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, dxc);
+  return evaluate_lanes<double>(to_lane_inputs(in), xc, dxc);
 }
 
 std::vector<SignalInfo> AsmcController::signal_info() const {
-  return {{"x_hat1", "m", "estimated specimen displacement"},
-          {"x_hat2", "m/s", "estimated specimen velocity"},
-          {"u", "m/s^2", "command to the reduced plant"},
-          {"phi", "m/s", "boundary-layer width"},
-          {"e", "m/s", "sliding variable E"},
-          {"x0d", "m", "phase-lead compensated target"},
-          {"alpha1", "1/s^2", "estimated model coefficient alpha1"},
-          {"alpha2", "1/s", "estimated model coefficient alpha2"}};
+  auto info = li_sliding_signal_info();
+  info.push_back({"alpha1", "1/s^2", "estimated model coefficient alpha1"});
+  info.push_back({"alpha2", "1/s", "estimated model coefficient alpha2"});
+  return info;
 }
 
 void AsmcController::signals(const ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                              std::span<double> out) const {
   const double alpha1 = xc[kPsi1] + options_.z1_per_s2, alpha2 = xc[kPsi2] + options_.z2_per_s;
-  const auto t = terms<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, alpha1, alpha2);
-  out[0] = xc[kXhat1];
-  out[1] = xc[kXhat2];
-  out[2] = t.u;
-  out[3] = xc[kPhi];
-  out[4] = t.e;
-  out[5] = t.x0d;
+  li_sliding_signals(xc[kXhat1], xc[kXhat2], xc[kPhi], terms<double>(to_lane_inputs(in), xc, alpha1, alpha2), out);
   out[6] = alpha1;
   out[7] = alpha2;
 }

@@ -39,27 +39,14 @@ NsmcController::NsmcController(const ControllerContext& context, const Options& 
 
 double NsmcController::evaluate(const ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                                 std::span<double> dxc) const {
-  return evaluate_lanes<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc, dxc);
+  return evaluate_lanes<double>(to_lane_inputs(in), xc, dxc);
 }
 
-std::vector<SignalInfo> NsmcController::signal_info() const {
-  return {{"x_hat1", "m", "estimated specimen displacement"},
-          {"x_hat2", "m/s", "estimated specimen velocity"},
-          {"u", "m/s^2", "command to the reduced plant"},
-          {"phi", "m/s", "boundary-layer width"},
-          {"e", "m/s", "sliding variable E"},
-          {"x0d", "m", "phase-lead compensated target"}};
-}
+std::vector<SignalInfo> NsmcController::signal_info() const { return li_sliding_signal_info(); }
 
 void NsmcController::signals(const ControllerInputs& in, std::span<const double> xc, std::span<const double>,
                              std::span<double> out) const {
-  const auto t = terms<double>({in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N}, xc);
-  out[0] = xc[kXhat1];
-  out[1] = xc[kXhat2];
-  out[2] = t.u;
-  out[3] = xc[kPhi];
-  out[4] = t.e;
-  out[5] = t.x0d;
+  li_sliding_signals(xc[kXhat1], xc[kXhat2], xc[kPhi], terms<double>(to_lane_inputs(in), xc), out);
 }
 
 }  // namespace rths

@@ -40,6 +40,9 @@ struct LaneInputs {
 inline ControllerInputs to_controller_inputs(const LaneInputs<double>& in) {
   return {in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N};
 }
+inline LaneInputs<double> to_lane_inputs(const ControllerInputs& in) {
+  return {in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, in.f_m_N};
+}
 
 /// What a controller knows when it is built: the loop step and the nominal plant.
 /// A controller must not use the sampled (perturbed) plant: in a real test it is unknown.

@@ -4,7 +4,11 @@
 // NSMC runs it with the nominal model α = [c̄, b̄]; ASMC with the estimate α̂.
 #pragma once
 
+#include <span>
 #include <string>
+#include <vector>
+
+#include "rths/control/controller.hpp"
 
 #include "rths/control/parameter_schema.hpp"
 #include "rths/numerics/exact_divisor.hpp"
@@ -65,6 +69,26 @@ struct LiSlidingTerms {
   L phi_rate;       ///< Φ', m/s²
   L e;              ///< sliding variable E, m/s
 };
+
+/// The signals NSMC and ASMC both log, in this order: x_hat1, x_hat2, u, phi, e, x0d.
+inline std::vector<SignalInfo> li_sliding_signal_info() {
+  return {{"x_hat1", "m", "estimated specimen displacement"},
+          {"x_hat2", "m/s", "estimated specimen velocity"},
+          {"u", "m/s^2", "command to the reduced plant"},
+          {"phi", "m/s", "boundary-layer width"},
+          {"e", "m/s", "sliding variable E"},
+          {"x0d", "m", "phase-lead compensated target"}};
+}
+/// Their values: the estimates x̂1, x̂2, the width Φ and the law's terms.
+inline void li_sliding_signals(double x_hat1, double x_hat2, double phi, const LiSlidingTerms<double>& t,
+                               std::span<double> out) {
+  out[0] = x_hat1;
+  out[1] = x_hat2;
+  out[2] = t.u;
+  out[3] = phi;
+  out[4] = t.e;
+  out[5] = t.x0d;
+}
 
 /// The law and its surroundings, ready to run: lead filters on the targets (three states),
 /// the sliding law, the command filter y_gc = (1 + e s)/(a (1 + d s)) u (one state w).
