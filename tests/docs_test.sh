@@ -46,7 +46,10 @@ if [ "$ncited" -lt 5 ]; then
   echo "FAIL: only $ncited sections of docs/model.md are cited: the citations were not found"
   fail=1
 fi
-if ! "$rths" controllers --format markdown | grep -q 'docs/model.md §5'; then
+# (The listing first, then the match: piped into `grep -q`, which stops reading at its match,
+# rths's next write got SIGPIPE, and under pipefail the check failed now and then.)
+listing=$("$rths" controllers --format markdown)
+if [[ "$listing" != *'docs/model.md §5'* ]]; then
   echo "FAIL: 'rths controllers' does not point PI-P to docs/model.md §5"
   fail=1
 fi

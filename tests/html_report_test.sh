@@ -22,13 +22,16 @@ render_loaded() {
   local dom=""
   for attempt in 1 2 3; do
     dom=$(render "$1")
-    if printf '%s' "$dom" | grep -q 'data-images='; then break; fi
+    if [[ "$dom" == *'data-images='* ]]; then break; fi
     echo "html report test: render $attempt of $1 ended before the page's load handler ran" >&2
   done
   printf '%s' "$dom"
 }
 fail=0
 check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; fi; }
+# contains TEXT PART: PART is in TEXT. (Not `printf | grep -q`: grep stops reading at its match,
+# and under pipefail the writer's broken pipe would fail a check whose text it found.)
+contains() { [[ "$1" == *"$2"* ]]; }
 
 cat > s.toml <<TOML
 name = "html"
@@ -53,18 +56,18 @@ check "the page has every figure ($images images, $pngs PNG files)" "[ '$images'
 check "every figure loaded ($loaded of $images)" "[ '$loaded' -eq '$images' ]"
 tables=$(printf '%s' "$dom" | grep -o '<table>' | wc -l)
 check "the tables are there ($tables)" "[ '$tables' -ge 2 ]"
-check "the statistics caption is there" "printf '%s' \"\$dom\" | grep -q 'J statistics per controller, case and motion'"
-check "the study text is there" "printf '%s' \"\$dom\" | grep -q 'type = \"smc\"'"
+check "the statistics caption is there" "contains \"\$dom\" 'J statistics per controller, case and motion'"
+check "the study text is there" "contains \"\$dom\" 'type = \"smc\"'"
 # The page opens on the comparison: its first heading, the ranking, the outcomes and the ranked
 # criterion's box plots before the first collapsed section; the full statistics inside one.
 first_h2=$(printf '%s' "$dom" | grep -o '<h2>[^<]*</h2>' | head -n1)
-check "the first section is the comparison ($first_h2)" "printf '%s' \"\$first_h2\" | grep -q 'Comparison of the controllers: J4 ranked by mean'"
+check "the first section is the comparison ($first_h2)" "contains \"\$first_h2\" 'Comparison of the controllers: J4 ranked by mean'"
 lead=$(printf '%s' "$dom" | sed -n '1,/<details>/p')
 check "the ranking, the outcomes and box_J4 come before the collapsed sections" \
-  "printf '%s' \"\$lead\" | grep -q 'Ranking by mean of J4' && printf '%s' \"\$lead\" | grep -q 'Run outcomes per controller' && printf '%s' \"\$lead\" | grep -q 'figures/box_J4.png'"
+  "contains \"\$lead\" 'Ranking by mean of J4' && contains \"\$lead\" 'Run outcomes per controller' && contains \"\$lead\" 'figures/box_J4.png'"
 details=$(printf '%s' "$dom" | grep -o '<details>' | wc -l)
 check "the statistics, sensitivity, figures and study file are collapsed ($details sections)" "[ '$details' -ge 4 ]"
-check "the statistics are inside a collapsed section" "! printf '%s' \"\$lead\" | grep -q 'J statistics per controller, case and motion'"
+check "the statistics are inside a collapsed section" "! contains \"\$lead\" 'J statistics per controller, case and motion'"
 "$browser" --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --allow-file-access-from-files \
   --virtual-time-budget=20000 --window-size=1280,4000 --screenshot="$dir/page.png" "file://$dir/report/index.html" \
   >/dev/null 2>&1 || true
@@ -86,7 +89,7 @@ check "without PDFs the page links none" "[ -z \"\$(links_exist nopdf)\" ] && ! 
 # A moved page without its figures says so.
 mkdir moved && cp report/index.html moved/
 moved=$(render_loaded "$dir/moved/index.html")
-check "a page without its figures says they did not load" "printf '%s' \"\$moved\" | grep -q 'figures did not load'"
+check "a page without its figures says they did not load" "contains \"\$moved\" 'figures did not load'"
 
 # Markup in a results file is text on the page.
 evil='<img src=x onerror=alert(1)>'
@@ -109,8 +112,8 @@ with h5py.File("s.h5", "r+") as f:  # the string types rths writes: fixed-length
 PY
 "$rths" report s.h5 --out evil --bootstrap 20 --no-figures
 edom=$(render_loaded "$dir/evil/index.html")
-check "the markup is shown as text" "printf '%s' \"\$edom\" | grep -q '&lt;img src=x onerror=alert(1)&gt;'"
-check "no element came from the file" "! printf '%s' \"\$edom\" | grep -q '<img src=\"x\"'"
-check "no image at all on a page without figures" "printf '%s' \"\$edom\" | grep -q 'data-images=\"0\"'"
+check "the markup is shown as text" "contains \"\$edom\" '&lt;img src=x onerror=alert(1)&gt;'"
+check "no element came from the file" "! contains \"\$edom\" '<img src=\"x\"'"
+check "no image at all on a page without figures" "contains \"\$edom\" 'data-images=\"0\"'"
 [ "$fail" -eq 0 ] && echo "html report: all checks passed"
 exit "$fail"
