@@ -138,8 +138,14 @@ TEST_CASE("a batch of AMB, NSMC or ASMC runs equals the runs alone, bit for bit,
   const auto nsmc_estimator = controller("nsmc", {{"kalman_q", 1e3}});
   const auto asmc = controller("asmc");
   const auto ps = plants();
-  for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
-    for (int c = 1; c <= 4; ++c) {
+  // The sanitizer build checks memory, not bits (the optimized build checks those on every
+  // instruction set): two cases and two excitations there.
+  const std::vector<std::string> motions =
+      test::kSanitized ? std::vector<std::string>{"el-centro", "chirp"}
+                       : std::vector<std::string>{"el-centro", "kobe", "morgan-hill", "chirp"};
+  const int cases = test::kSanitized ? 2 : 4;
+  for (const std::string& motion : motions) {
+    for (int c = 1; c <= cases; ++c) {
       INFO(motion << ", case " << c);
       const Scenario s = short_scenario(c, motion, 2.5);
       SimulationOptions o;

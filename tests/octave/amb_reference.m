@@ -22,44 +22,44 @@ function [x_c, a] = amb_reference(calls, dt)
   D = [1 0 0 0; [1 -1 0 0] / dt; [1 -2 1 0] / dt^2; [1 -3 3 -1] / dt^3];
   [bf, af] = butter(4, 20 / (1 / dt / 2));
   gam = diag(10 .^ [8.4 6.2 2.1 0.8]);
+  g = diag(gam);
+  w = [0, dt / 2, dt / 2, dt];
   updates = find(calls(:, 1) == 0);
   n = numel(updates);
   x_c = zeros(n, 1); a = zeros(n, 4);
   ht = zeros(4, 1); hm = zeros(4, 1); zm = zeros(4, 1); zc = zeros(4, 1);
+  K = zeros(4, 4);
+  % (Written out without function calls: Octave spends its time per call and statement.)
   for k = 1:n
     r = updates(k);
     ht = [calls(r, 3); ht(1:3)];
     [fm, zm] = filter(bf, af, calls(r, 6), zm);
     hm = [fm; hm(1:3)];
     % Each FIR output and dot product summed term by term from the first, as the blocks do.
-    phi_t = fir(D, ht); phi_m = fir(D, hm);
+    phi_t = [D(1, 1) * ht(1) + D(1, 2) * ht(2) + D(1, 3) * ht(3) + D(1, 4) * ht(4);
+             D(2, 1) * ht(1) + D(2, 2) * ht(2) + D(2, 3) * ht(3) + D(2, 4) * ht(4);
+             D(3, 1) * ht(1) + D(3, 2) * ht(2) + D(3, 3) * ht(3) + D(3, 4) * ht(4);
+             D(4, 1) * ht(1) + D(4, 2) * ht(2) + D(4, 3) * ht(3) + D(4, 4) * ht(4)];
+    phi_m = [D(1, 1) * hm(1) + D(1, 2) * hm(2) + D(1, 3) * hm(3) + D(1, 4) * hm(4);
+             D(2, 1) * hm(1) + D(2, 2) * hm(2) + D(2, 3) * hm(3) + D(2, 4) * hm(4);
+             D(3, 1) * hm(1) + D(3, 2) * hm(2) + D(3, 3) * hm(3) + D(3, 4) * hm(4);
+             D(4, 1) * hm(1) + D(4, 2) * hm(2) + D(4, 3) * hm(3) + D(4, 4) * hm(4)];
     amb = max(theta, 0);
-    x_c(k) = dot_terms(amb, phi_t);
+    x_c(k) = amb(1) * phi_t(1) + amb(2) * phi_t(2) + amb(3) * phi_t(3) + amb(4) * phi_t(4);
     a(k, :) = amb';
     [bxc, zc] = filter(bf, af, x_c(k), zc);
     % The chart A_ambp = adaptivegain*error*x_m with error = (x_c - amb_a'*x_m)/(1 + x_m'*x_m),
     % integrated by RK4 over the step with the discrete signals held.
-    g = diag(gam);
-    f = @(th) g .* ((bxc - dot_terms(max(th, 0), phi_m)) / (1 + dot_terms(phi_m, phi_m))) .* phi_m;
-    k1 = f(theta); k2 = f(theta + dt / 2 * k1); k3 = f(theta + dt / 2 * k2); k4 = f(theta + dt * k3);
-    theta = theta + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  end
-end
-
-function y = fir(D, h)
-  y = zeros(4, 1);
-  for i = 1:4
-    acc = D(i, 1) * h(1);
-    for j = 2:4
-      acc = acc + D(i, j) * h(j);
+    den = 1 + (phi_m(1) * phi_m(1) + phi_m(2) * phi_m(2) + phi_m(3) * phi_m(3) + phi_m(4) * phi_m(4));
+    th = theta;
+    for s = 1:4
+      if s > 1
+        th = theta + w(s) * K(:, s - 1);
+      end
+      am = max(th, 0);
+      e = (bxc - (am(1) * phi_m(1) + am(2) * phi_m(2) + am(3) * phi_m(3) + am(4) * phi_m(4))) / den;
+      K(:, s) = g .* e .* phi_m;
     end
-    y(i) = acc;
-  end
-end
-
-function s = dot_terms(u, v)
-  s = u(1) * v(1);
-  for i = 2:numel(u)
-    s = s + u(i) * v(i);
+    theta = theta + dt / 6 * (K(:, 1) + 2 * K(:, 2) + 2 * K(:, 3) + K(:, 4));
   end
 end
