@@ -9,6 +9,14 @@
 
 #include "rths/error.hpp"
 
+// The source tree's folders, the last place looked (CMake defines them for librths).
+#ifndef RTHS_SOURCE_DATA_DIR
+#define RTHS_SOURCE_DATA_DIR nullptr
+#endif
+#ifndef RTHS_SOURCE_ANALYSIS_DIR
+#define RTHS_SOURCE_ANALYSIS_DIR nullptr
+#endif
+
 namespace rths {
 namespace {
 
@@ -50,22 +58,13 @@ std::filesystem::path library_directory() {
 }
 
 std::filesystem::path data_directory() {
-#ifdef RTHS_SOURCE_DATA_DIR
-  const char* source = RTHS_SOURCE_DATA_DIR;
-#else
-  const char* source = nullptr;
-#endif
-  return find_shipped("RTHS_DATA_DIR", "data", std::filesystem::path("benchmark") / "cases.json", source,
-                      "rths's benchmark data");
+  return find_shipped("RTHS_DATA_DIR", "data", std::filesystem::path("benchmark") / "cases.json",
+                      RTHS_SOURCE_DATA_DIR, "rths's benchmark data");
 }
 
 std::filesystem::path analysis_directory() {
-#ifdef RTHS_SOURCE_ANALYSIS_DIR
-  const char* source = RTHS_SOURCE_ANALYSIS_DIR;
-#else
-  const char* source = nullptr;
-#endif
-  return find_shipped("RTHS_ANALYSIS_DIR", "analysis", "plot_distributions.py", source, "rths's analysis scripts");
+  return find_shipped("RTHS_ANALYSIS_DIR", "analysis", "plot_distributions.py", RTHS_SOURCE_ANALYSIS_DIR,
+                      "rths's analysis scripts");
 }
 
 }  // namespace rths
