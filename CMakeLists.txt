@@ -374,6 +374,34 @@ if(RTHS_BUILD_TESTS)
 endif()
 add_subdirectory(fuzz)
 
+# Unity builds: the sources of the library, the command and the test binary compile in groups of
+# 8, one translation unit a group, so that what they share (CLI11's, Catch2's and fmt's inline
+# code, Eigen's and the standard library's templates) is compiled once a group instead of once a
+# source: the build's largest saving on 2 cores (docs/performance.md, "CI's time"). Sources with
+# options of their own (the batched kernel, the single run) compile alone. The values are the
+# same either way (no fused multiply-add, no fast math); names at namespace scope must then be
+# unique across a target's sources (an anonymous namespace is one per group).
+option(RTHS_UNITY_BUILD "Compile the library's, the command's and the tests' sources in groups of 8" ON)
+if(RTHS_UNITY_BUILD)
+  set_target_properties(rths_core rths PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
+# What the sanitizer build's tests (ctest -LE no-sanitizer) and scripts/fuzz.sh run, and nothing
+# else (scripts/sanitize.sh builds this target): the test binary with its plug-ins, the rths
+# command it starts, and the fuzz targets with their regression runners.
+add_custom_target(rths_sanitizer_suite)
+add_dependencies(rths_sanitizer_suite rths rths_formats)
+if(RTHS_BUILD_TESTS)
+  add_dependencies(rths_sanitizer_suite rths_tests)
+endif()
+foreach(t IN LISTS RTHS_FUZZ_TARGETS)
+  foreach(exe fuzz_${t} fuzz_regression_${t})
+    if(TARGET ${exe})
+      add_dependencies(rths_sanitizer_suite ${exe})
+    endif()
+  endforeach()
+endforeach()
+
 # Installation: the executable, librths, the public headers, the data and a CMake package, so
 # that a plug-in's CMakeLists needs only find_package(rths) and target_link_libraries(... rths::rths).
 include(GNUInstallDirs)

@@ -3,6 +3,7 @@
 # bounded time); in every build, the same entry functions run once on the regression inputs
 # in fuzz/regressions/ and the seed corpus, as ordinary tests.
 set(RTHS_FUZZ_TARGETS study motion_text motion_at2 motion_mat)
+set(RTHS_FUZZ_TARGETS ${RTHS_FUZZ_TARGETS} PARENT_SCOPE)  # the sanitizer build's target lists them
 set(source_study fuzz_study.cpp)
 set(source_motion_text fuzz_motion.cpp)
 set(source_motion_at2 fuzz_motion.cpp)

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libeigen3-dev libtbb-dev libboost-random-dev libhdf5-dev hdf5-tools zlib1g-dev
   libtoml11-dev libcli11-dev libfmt-dev libmatio-dev librandom123-dev nlohmann-json3-dev libhwy-dev libnlopt-cxx-dev
   libopenmpi-dev openmpi-bin

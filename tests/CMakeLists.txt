@@ -57,6 +57,9 @@ target_compile_definitions(rths_tests PRIVATE
   RTHS_EXECUTABLE="$<TARGET_FILE:rths>"
   RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(rths_tests rths)
+if(RTHS_UNITY_BUILD)  # as the library's sources (CMakeLists.txt): Catch2's code once a group of 8
+  set_target_properties(rths_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 # Plug-ins for the loader tests, built as the loader will meet them: MODULE libraries.
 foreach(p no_symbol wrong_version faulty)

@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include "test_util.hpp"
+
 namespace rths::test {
 
 /// Starts `program ARGS...` with the environment additions `env` ("NAME=value"); standard output
@@ -82,13 +84,6 @@ inline bool wait_for_hold(pid_t pid, const std::filesystem::path& notify, int* e
 /// The environment that makes a child hold at `point` and announce it in `notify`.
 inline std::vector<std::string> hold_env(const std::string& point, const std::filesystem::path& notify) {
   return {"RTHS_TEST_HOLD=" + point, "RTHS_TEST_HOLD_NOTIFY=" + notify.string()};
-}
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace rths::test

@@ -23,7 +23,7 @@ std::shared_ptr<Controller> asmc(const std::vector<std::pair<std::string, double
   return make_controller(spec, ControllerContext{kDt_s, {}});
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using rths::test::same_bits;
 
 /// dx/dt of `c` at its initial state, with a measured displacement that makes the innovation
 /// (and so K's term) non-zero.

@@ -70,7 +70,7 @@ std::vector<PlantParameters> plants(double force_limit_3_N = 5400.0, double forc
   return out;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using rths::test::same_bits;
 
 void require_equal(const SimulationResult& batched, const SimulationResult& alone) {
   CHECK(batched.status == alone.status);

@@ -32,12 +32,7 @@ struct KillAtExit {
   }
 };
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rths::test::slurp;
 
 /// Runs `study` uninterrupted into dir/ref.h5 and exports it to dir/ref.csv, the reference of
 /// the interrupted runs.

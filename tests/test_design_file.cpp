@@ -20,7 +20,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using rths::test::same_bits;
 
 /// Digits that a careless parser (strtod with rounding trouble, a float) would not give back.
 const char* kDesign =

@@ -8,11 +8,12 @@
 #include <vector>
 
 #include "rths/numerics/lane_math.hpp"
+#include "test_util.hpp"
 
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+using rths::test::same_bits;
 
 struct Draw {
   double angle, radius;

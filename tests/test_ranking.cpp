@@ -23,12 +23,7 @@ int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rths::test::slurp;
 
 /// t(0.975, dof) for the few dof this test meets (tables of the Student t distribution).
 double t975(int dof) {

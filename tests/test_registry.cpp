@@ -59,12 +59,7 @@ void register_test_type() {
   (void)done;
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using rths::test::slurp;
 
 std::string error_of(const std::string& text, const std::filesystem::path& dir = {}) {
   try {

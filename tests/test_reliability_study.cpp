@@ -24,7 +24,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using rths::test::same_bits;
 
 int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
   const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());

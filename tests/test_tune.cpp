@@ -29,7 +29,7 @@ rths::Criteria with_j(int j, double v) {
   return c;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+using rths::test::same_bits;
 
 /// A small tuning study: 6 s of El Centro, case 1, 6 plants; PI-P's kp up to 6 reaches the
 /// actuator's force limit on some plants, so the search meets an infeasible region. Its

@@ -1,8 +1,10 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
 #include <unistd.h>
@@ -47,5 +49,14 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// True when a and b are the same double to the last bit (NaN payloads and the sign of 0 too).
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// The whole file's bytes ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 }  // namespace rths::test

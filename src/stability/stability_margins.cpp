@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <fmt/core.h>
+#include "util/not_a_number.hpp"
 
 namespace rths {
 
@@ -24,7 +25,6 @@ bool StabilityOptions::IsValid(std::string* why) const {
 namespace {
 
 using Complex = std::complex<double>;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = std::numbers::pi;
 
 /// D⁻¹ M D with D diagonal of powers of two (exact), rows' and columns' off-diagonal norms made

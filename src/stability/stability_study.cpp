@@ -28,6 +28,7 @@
 #include "util/interruption.hpp"
 #include "util/utc_time.hpp"
 #include "util/available_cpus.hpp"
+#include "util/not_a_number.hpp"
 
 namespace rths {
 namespace {
@@ -35,7 +36,6 @@ namespace {
 constexpr const char* kFormat = "rths-stability";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr std::size_t kMaxLeastStable = 1000;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The plants: Monte Carlo points of the study's distributions, keyed as the study's own
 /// Monte Carlo samples are (so plant i is its perturbed sample i for the same seed).

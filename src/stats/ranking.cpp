@@ -8,11 +8,10 @@
 #include <fmt/core.h>
 
 #include "rths/stats/statistics.hpp"
+#include "util/not_a_number.hpp"
 
 namespace rths {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The quantity of every sample of a combination, NaN where it does not count: a J only for the
 /// runs that finished ok (or reached the force limit, pooled), a margin for every run done.

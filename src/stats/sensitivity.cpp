@@ -11,11 +11,10 @@
 #include "rths/stats/counter_random.hpp"
 #include "rths/stats/statistics.hpp"
 #include "rths/stats/summary.hpp"
+#include "util/not_a_number.hpp"
 
 namespace rths {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double pearson(std::span<const double> x, std::span<const double> y) {
   const double n = static_cast<double>(x.size());

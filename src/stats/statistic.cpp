@@ -9,11 +9,10 @@
 #include <limits>
 
 #include "rths/stats/statistics.hpp"
+#include "util/not_a_number.hpp"
 
 namespace rths {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 constexpr std::array<StatisticInfo, 9> kSchema = {{
     {StatisticKind::kCount, "count", "n", "number of finite values", false, false},

@@ -15,11 +15,18 @@ every point behaved, 1 otherwise.
 
 import argparse
 import importlib.util
+import math
 import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+# The studies' ground motion: 2 s of a decaying 2 Hz acceleration (m/s², 100 samples a second).
+# The sweep faults the commands' file I/O, whose calls do not depend on the record's length; a
+# short record keeps each of its ~470 processes at a twentieth of El Centro's 41 s.
+MOTION = "time_s,accel_m_per_s2\n" + "".join(
+    f"{k / 100:.2f},{3.0 * math.sin(2 * math.pi * 2.0 * k / 100) * math.exp(-k / 100):.6f}\n" for k in range(201))
 
 RUN_STUDY = """name = "faults"
 seed = 5
@@ -27,7 +34,7 @@ samples = 3
 nominal_sample = true
 method = "monte-carlo"
 cases = [1]
-motions = ["el-centro"]
+motions = ["short.csv"]
 intensity = 0.4
 output = "faults.h5"
 [controllers.PI-P]
@@ -42,7 +49,7 @@ samples = 2
 nominal_sample = false
 method = "monte-carlo"
 cases = [1]
-motions = ["el-centro"]
+motions = ["short.csv"]
 intensity = 0.4
 output = "tune.h5"
 [controllers.PI-P]
@@ -69,7 +76,7 @@ RELIABILITY_STUDY = """name = "faults-reliability"
 seed = 7
 samples = 0
 cases = [1]
-motions = ["el-centro"]
+motions = ["short.csv"]
 intensity = 0.4
 output = "rel.h5"
 [controllers.PI-P]
@@ -112,6 +119,7 @@ def fresh(folder, scenario):
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
     (folder / "s.toml").write_text(scenario.study)
+    (folder / "short.csv").write_text(MOTION)
     if scenario.prepare:
         scenario.prepare(folder)
 
