@@ -16,6 +16,7 @@ option(RTHS_WITH_MPI "Distribute `rths run` over MPI ranks when MPI is found" ON
 option(RTHS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RTHS_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(RTHS_WITH_PYTHON "Build the Python module (pybind11) when pybind11 is found" ON)
+option(RTHS_UNITY_BUILD "Compile the library's, the command's and the tests' sources in groups of 8 (below)" ON)
 
 if(RTHS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -381,7 +382,6 @@ add_subdirectory(fuzz)
 # options of their own (the batched kernel, the single run) compile alone. The values are the
 # same either way (no fused multiply-add, no fast math); names at namespace scope must then be
 # unique across a target's sources (an anonymous namespace is one per group).
-option(RTHS_UNITY_BUILD "Compile the library's, the command's and the tests' sources in groups of 8" ON)
 if(RTHS_UNITY_BUILD)
   set_target_properties(rths_core rths PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()

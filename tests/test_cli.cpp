@@ -215,14 +215,17 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
                           "output = \"" + (dir.path() / "s.h5").string() + "\"\n"
                           "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.tuned]\ntype = \"pi-p\"\nkp = 3.505\nki = 175.5\n";
   const auto one = (dir.path() / "one.h5").string(), two = (dir.path() / "two.h5").string();
-  REQUIRE(run("stability " + study + " --samples 400 --threads 1 --progress none --output " + one).exit_code == 0);
-  REQUIRE(run("stability " + study + " --samples 400 --threads 2 --progress none --output " + two).exit_code == 0);
+  // Plants per group: the sanitizer build (several times slower) analyses 100, the same code.
+  const std::size_t n = rths::test::kSanitized ? 100 : 400;
+  const std::string samples = " --samples " + std::to_string(n);
+  REQUIRE(run("stability " + study + samples + " --threads 1 --progress none --output " + one).exit_code == 0);
+  REQUIRE(run("stability " + study + samples + " --threads 2 --progress none --output " + two).exit_code == 0);
   const auto a = rths::StabilityFile::read(one), b = rths::StabilityFile::read(two);
   REQUIRE(a.groups.size() == 4);
   CHECK(a.parameter_values == b.parameter_values);
   for (std::size_t g = 0; g < a.groups.size(); ++g) {
-    CHECK(std::memcmp(a.groups[g].stability_margin_per_s.data(), b.groups[g].stability_margin_per_s.data(), 400 * 8) == 0);
-    CHECK(std::memcmp(a.groups[g].delay_margin_ms.data(), b.groups[g].delay_margin_ms.data(), 400 * 8) == 0);
+    CHECK(std::memcmp(a.groups[g].stability_margin_per_s.data(), b.groups[g].stability_margin_per_s.data(), n * 8) == 0);
+    CHECK(std::memcmp(a.groups[g].delay_margin_ms.data(), b.groups[g].delay_margin_ms.data(), n * 8) == 0);
   }
   // Plant i is the study's own Monte Carlo sample i + 1 (after the nominal), for the same seed.
   const rths::Campaign campaign(rths::Study::from_file(study));
@@ -237,8 +240,8 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
   for (const auto& [k, v] : rows[0].items()) keys.push_back(k);
   CHECK(keys == std::vector<std::string>{"controller", "case", "plants", "unstable", "P unstable", "CI95 low", "CI95 high",
                                          "median stability_margin", "median delay_margin_ms"});
-  CHECK(rows[0].at("plants") == 400);
-  CHECK(rows[0].at("unstable") == 0);  // the benchmark's gains: none of 400
+  CHECK(rows[0].at("plants") == n);
+  CHECK(rows[0].at("unstable") == 0);  // the benchmark's gains: none of them
   for (const char* format : {"text", "markdown", "latex"}) CHECK(run("summary " + one + " --format " + format).exit_code == 0);
   // Bad input: the option and the range named, nothing written.
   const auto bad = run("stability " + study + " --samples 0 --output " + (dir.path() / "bad.h5").string());

@@ -210,7 +210,7 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
       }
       REQUIRE(std::isfinite(m.delay_margin_ms));
       const int first_unstable = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s)) + 1;
-      for (int d = 0; d < first_unstable; d += (test::kSanitized ? 4 : 1)) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
+      for (int d = 0; d < first_unstable; d += (test::kSanitized ? 8 : 1)) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
       CHECK(spectral_radius_with_delay(loop, first_unstable) > 1.0);
       ++checked;
     }

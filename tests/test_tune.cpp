@@ -33,7 +33,11 @@ using rths::test::same_bits;
 
 /// A small tuning study: 6 s of El Centro, case 1, 6 plants; PI-P's kp up to 6 reaches the
 /// actuator's force limit on some plants, so the search meets an infeasible region. Its
-/// [reliability] table keeps the validation's subset simulation small (100 plants per level).
+/// [reliability] table keeps the validation's subset simulation small (kValidationPerLevel plants per level).
+/// The validation's subset simulation: plants per level. The sanitizer build (several times
+/// slower) runs 40, the same code paths; the optimized build the study's 100.
+constexpr int kValidationPerLevel = rths::test::kSanitized ? 40 : 100;
+
 std::string tune_study(const rths::test::TempDir& dir, const std::string& tune_extra = "", int budget = 40) {
   std::string text = rths::test::small_study(dir, 6, 6.0);
   const auto at = text.find("cases = [1, 3]");
@@ -55,11 +59,11 @@ upper = 500.0
 log = true
 [reliability]
 failure = ["not-ok"]
-samples_per_level = 100
+samples_per_level = {}
 max_levels = 2
 seed = 3
 )T",
-                      budget, tune_extra);
+                      budget, tune_extra, kValidationPerLevel);
   return text;
 }
 
@@ -364,14 +368,14 @@ TEST_CASE("rths tune with a margin constraint keeps the margin, ranks misses by 
   // The validation: the constraints on fresh plants, and P_f by subset simulation for each entry.
   REQUIRE(kept.validation.size() == 3);
   CHECK(kept.validation_failure == std::vector<std::string>{"not-ok"});
-  CHECK(kept.validation_samples_per_level == 100);
+  CHECK(kept.validation_samples_per_level == kValidationPerLevel);
   for (const auto& v : kept.validation) {
     INFO(v.label);
     CHECK(v.constraint_values.size() == 2);
     const auto& r = v.reliability;
     CHECK(r.estimated);
-    CHECK(r.plants >= 100);
-    CHECK(r.plants <= 100 + 2 * 90);
+    CHECK(r.plants >= kValidationPerLevel);
+    CHECK(r.plants <= kValidationPerLevel + 2 * (kValidationPerLevel * 9 / 10));  // two levels of p0 = 0.1
     if (r.probability > 0.0) CHECK(std::isfinite(r.cov));
     else CHECK(r.bound == Approx(0.01));  // no failure in 2 levels of p0 = 0.1
     // The margins of the validation runs are kept: the constraint's value is their minimum.
