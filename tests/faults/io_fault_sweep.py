@@ -22,11 +22,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-# The studies' ground motion: 2 s of a decaying 2 Hz acceleration (m/s², 100 samples a second).
-# The sweep faults the commands' file I/O, whose calls do not depend on the record's length; a
-# short record keeps each of its ~470 processes at a twentieth of El Centro's 41 s.
+# The studies' ground motion: 6 s of a decaying 2 Hz acceleration (m/s², 100 samples a second).
+# Long enough that every kept history dataset spans two HDF5 chunks (16,384 ticks), so that the
+# writes of a later chunk are faulted too; short enough that each of the sweep's processes runs
+# a seventh of El Centro's 41 s. (El Centro's kept histories made 191 calls of `rths run` and
+# 186 of `rths merge`, most of them more chunks of the same datasets.)
 MOTION = "time_s,accel_m_per_s2\n" + "".join(
-    f"{k / 100:.2f},{3.0 * math.sin(2 * math.pi * 2.0 * k / 100) * math.exp(-k / 100):.6f}\n" for k in range(201))
+    f"{k / 100:.2f},{3.0 * math.sin(2 * math.pi * 2.0 * k / 100) * math.exp(-k / 200):.6f}\n" for k in range(601))
 
 RUN_STUDY = """name = "faults"
 seed = 5
