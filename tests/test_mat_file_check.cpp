@@ -31,7 +31,7 @@ void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary) << bytes;
 }
 
-void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); }
+using rths::test::put_u32;
 
 std::uint32_t get_u32(const std::string& bytes, std::size_t at) {
   std::uint32_t v = 0;

@@ -39,7 +39,7 @@ namespace {
 /// A numerics version this build does not compute.
 constexpr std::int64_t kOther = kNumericsVersion + 1;
 
-CampaignRunOptions quiet(const std::filesystem::path& out, std::uint32_t shard = 0, std::uint32_t shards = 1) {
+CampaignRunOptions quiet_options(const std::filesystem::path& out, std::uint32_t shard = 0, std::uint32_t shards = 1) {
   CampaignRunOptions o;
   o.output = out;
   o.threads = 2;
@@ -59,7 +59,7 @@ std::uint32_t crc_of(const std::string& bytes, std::size_t n) {
   return static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
 }
 
-void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); }
+using rths::test::put_u32;
 
 /// Checks that the journal at `j` starts with `magic` and records this build's numerics version
 /// (u32) at byte `at`, then rewrites that field as kOther. Returns the journal's bytes as they were.
@@ -172,7 +172,7 @@ class NamesBoth : public Catch::MatcherBase<std::string> {
 };
 NamesBoth names_both(std::int64_t found) { return NamesBoth(found); }
 
-int run_cli(const std::string& args, const std::filesystem::path& log) {
+int run_cli_logged(const std::string& args, const std::filesystem::path& log) {
   const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >/dev/null 2>" + log.string()).c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -183,7 +183,7 @@ TEST_CASE("every file records the numerics version, and one without it reads as 
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 1), "small.toml", dir.path()));
   const auto out = dir.path() / "r.h5";
-  run_campaign(campaign, quiet(out));
+  run_campaign(campaign, quiet_options(out));
   CHECK(numerics_attribute(out) == kNumericsVersion);
   CHECK(ResultsFile::read(out).numerics_version == kNumericsVersion);
   CHECK(ResultsFile::read_numerics(out) == std::pair<std::int64_t, std::string>{kNumericsVersion, kVersion});
@@ -192,7 +192,7 @@ TEST_CASE("every file records the numerics version, and one without it reads as 
   CHECK(ResultsFile::read_numerics(out).first == 1);
   // rths simulate --history records it too.
   const auto history = dir.path() / "h.h5";
-  REQUIRE(run_cli("simulate --controller pi-p --motion " + (dir.path() / "quake.csv").string() + " --history " +
+  REQUIRE(run_cli_logged("simulate --controller pi-p --motion " + (dir.path() / "quake.csv").string() + " --history " +
                       history.string(),
                   dir.path() / "log") == 0);
   CHECK(numerics_attribute(history) == kNumericsVersion);
@@ -202,17 +202,17 @@ TEST_CASE("a results file of another numerics version is not resumed, but still 
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 2), "small.toml", dir.path()));
   const auto out = dir.path() / "r.h5";
-  run_campaign(campaign, quiet(out));
+  run_campaign(campaign, quiet_options(out));
   const std::string expected_csv = export_csv(ResultsFile::read(out));
   rewrite_as(out, kOther);
   const std::string before = slurp(out);
-  CHECK_THROWS_WITH(run_campaign(campaign, quiet(out)),
+  CHECK_THROWS_WITH(run_campaign(campaign, quiet_options(out)),
                     names_both(kOther) && Contains("(rths 9.9.9)") && Contains("r.h5") && Contains("--overwrite"));
   CHECK(slurp(out) == before);  // untouched
   CHECK_FALSE(std::filesystem::exists(journal_path(out)));
   // Reading is not resuming: export (and so summary and report) read it as before.
   CHECK(export_csv(ResultsFile::read(out)) == expected_csv);
-  auto o = quiet(out);
+  auto o = quiet_options(out);
   o.overwrite = true;
   CHECK(run_campaign(campaign, o).complete);
   CHECK(ResultsFile::read(out).numerics_version == kNumericsVersion);
@@ -220,19 +220,19 @@ TEST_CASE("a results file of another numerics version is not resumed, but still 
   // A file of the previous layout, without the attribute: version 1.
   drop_numerics_attribute(out);
   if (kNumericsVersion == kUnrecordedNumericsVersion) {
-    CHECK(run_campaign(campaign, quiet(out)).complete);
+    CHECK(run_campaign(campaign, quiet_options(out)).complete);
   } else {
-    CHECK_THROWS_WITH(run_campaign(campaign, quiet(out)), names_both(kUnrecordedNumericsVersion));
+    CHECK_THROWS_WITH(run_campaign(campaign, quiet_options(out)), names_both(kUnrecordedNumericsVersion));
   }
 }
 
 TEST_CASE("a run journal records the numerics version, and one of another version is not resumed") {
   test::TempDir dir;
   const Campaign campaign(Study::from_text(test::small_study(dir, 3), "small.toml", dir.path()));
-  run_campaign(campaign, quiet(dir.path() / "ref.h5"));
+  run_campaign(campaign, quiet_options(dir.path() / "ref.h5"));
   const std::string reference = export_csv(ResultsFile::read(dir.path() / "ref.h5"));
   const auto out = dir.path() / "cut.h5";
-  auto o = quiet(out);
+  auto o = quiet_options(out);
   o.batch_runs = 4;
   o.stop_after_runs = 8;
   run_campaign(campaign, o);
@@ -301,8 +301,8 @@ TEST_CASE("merge refuses shards of two numerics versions, and replays histories 
   const Campaign campaign(Study::from_text(test::small_study(dir, 3, 6.0, "[histories]\nkeep = \"nominal\"\n"),
                                            "small.toml", dir.path()));
   const auto s0 = dir.path() / "s0.h5", s1 = dir.path() / "s1.h5";
-  run_campaign(campaign, quiet(s0, 0, 2));
-  run_campaign(campaign, quiet(s1, 1, 2));
+  run_campaign(campaign, quiet_options(s0, 0, 2));
+  run_campaign(campaign, quiet_options(s1, 1, 2));
   rewrite_as(s1, kOther);
   CHECK_THROWS_WITH(merge_shards({s0, s1}), Contains("s0.h5") && Contains("s1.h5") &&
                                                 Contains(fmt::format("numerics version {}", kOther)) &&
@@ -315,12 +315,12 @@ TEST_CASE("merge refuses shards of two numerics versions, and replays histories 
   const auto log = dir.path() / "merge.log";
   const auto merged_path = dir.path() / "m.h5";
   std::ofstream(dir.path() / "small.toml") << campaign.study().text;
-  CHECK(run_cli("merge " + merged_path.string() + " " + s0.string() + " " + s1.string() + " --study " +
+  CHECK(run_cli_logged("merge " + merged_path.string() + " " + s0.string() + " " + s1.string() + " --study " +
                     (dir.path() / "small.toml").string(),
                 log) == 2);
   CHECK_THAT(slurp(log), names_both(kOther));
   CHECK_FALSE(std::filesystem::exists(merged_path));
-  CHECK(run_cli("merge " + merged_path.string() + " " + s0.string() + " " + s1.string(), log) == 0);
+  CHECK(run_cli_logged("merge " + merged_path.string() + " " + s0.string() + " " + s1.string(), log) == 0);
   CHECK(ResultsFile::read(merged_path).numerics_version == kOther);
 }
 
@@ -333,11 +333,11 @@ TEST_CASE("rths simulate --study refuses to replay a run whose results file is o
   const Campaign campaign(Study::from_file(study));
   const auto log = dir.path() / "log";
   const std::string replay = "simulate --study " + study.string() + " --controller SMC --case 3 --motion quake --sample 1";
-  CHECK(run_cli(replay, log) == 0);  // no results yet: nothing to mix with
-  run_campaign(campaign, quiet(campaign.study().output));
-  CHECK(run_cli(replay, log) == 0);
+  CHECK(run_cli_logged(replay, log) == 0);  // no results yet: nothing to mix with
+  run_campaign(campaign, quiet_options(campaign.study().output));
+  CHECK(run_cli_logged(replay, log) == 0);
   rewrite_as(campaign.study().output, kOther);
-  CHECK(run_cli(replay, log) == 2);
+  CHECK(run_cli_logged(replay, log) == 2);
   CHECK_THAT(slurp(log), names_both(kOther) && Contains("small.h5"));
 }
 

@@ -18,10 +18,7 @@
 
 namespace {
 
-int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
-  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using rths::test::run_cli;
 
 using rths::test::slurp;
 

@@ -26,10 +26,7 @@ namespace {
 
 using rths::test::same_bits;
 
-int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
-  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using rths::test::run_cli;
 
 /// PI-P on case 1, 6 s of El Centro: J4 above 28.55 % on about 0.4 % of the benchmark's plants (numerics version 3; 28.75 % before).
 std::string reliability_study(const rths::test::TempDir& dir, const std::string& method_lines) {
@@ -213,7 +210,9 @@ TEST_CASE("subset simulation sees a loss of stability: 'unstable' and 'not-ok' a
   // 'unstable' against the linear analysis of 20,000 plants, 'not-ok' (12 s of El Centro: the
   // faster-growing of those plants reach the force limit) against 20,000 simulated runs.
   const rths::test::TempDir dir;
-  std::string text = rths::test::small_study(dir, 0, 12.0);
+  // 'unstable' reads the linear analysis only, whatever the record's length: the sanitizer build
+  // (which skips the simulated Monte Carlo of 'not-ok') simulates 3 s of it, with the same estimates.
+  std::string text = rths::test::small_study(dir, 0, rths::test::kSanitized ? 3.0 : 12.0);
   text.replace(text.find("cases = [1, 3]"), 14, "cases = [4]");
   const std::string both = "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.SMC]\ntype = \"smc\"\n";
   text.replace(text.find(both), both.size(), "[controllers.PI-P-tuned]\ntype = \"pi-p\"\nkp = 3.419\nki = 197.4\n");

@@ -27,7 +27,7 @@ const Scenario& short_scenario() {
   return s;
 }
 
-std::shared_ptr<Controller> controller(const std::string& type) {
+std::shared_ptr<Controller> built_in(const std::string& type) {
   ControllerSpec spec;
   spec.type = type;
   return make_controller(spec, ControllerContext{});
@@ -90,7 +90,7 @@ class ThrowingController final : public Controller {
 }  // namespace
 
 TEST_CASE("a run is a pure function of its inputs and noise key") {
-  const auto pip = controller("pi-p");
+  const auto pip = built_in("pi-p");
   SimulationOptions o;
   o.noise_key = {42, 7};
   const auto a = simulate(short_scenario(), {}, *pip, o);
@@ -144,7 +144,7 @@ TEST_CASE("a controller that throws marks the run as an error") {
 TEST_CASE("reaching the force limit is flagged and the run still has criteria") {
   PlantParameters p;
   p.force_limit_N = 50.0;
-  const auto pip = controller("pi-p");
+  const auto pip = built_in("pi-p");
   const auto r = simulate(short_scenario(), p, *pip, {});
   CHECK(r.force_saturated);
   CHECK(r.status == RunStatus::kForceLimit);
@@ -181,9 +181,9 @@ TEST_CASE("graded margins: 1 - peak/limit at the end, below -1 and lower the ear
 TEST_CASE("the estimate as tracking signal needs a controller that reports one") {
   SimulationOptions o;
   o.tracking_signal = TrackingSignal::kEstimate;
-  const auto pip = controller("pi-p");
+  const auto pip = built_in("pi-p");
   CHECK_THROWS_AS(simulate(short_scenario(), {}, *pip, o), InputError);
-  const auto smc = controller("smc");
+  const auto smc = built_in("smc");
   const auto est = simulate(short_scenario(), {}, *smc, o);
   const auto meas = simulate(short_scenario(), {}, *smc, {});
   REQUIRE(est.finished());
@@ -192,7 +192,7 @@ TEST_CASE("the estimate as tracking signal needs a controller that reports one")
 }
 
 TEST_CASE("fidelity simulink differs from exact only slightly") {
-  const auto pip = controller("pi-p");
+  const auto pip = built_in("pi-p");
   SimulationOptions o;
   const auto exact = simulate(short_scenario(), {}, *pip, o);
   o.fidelity = Fidelity::kSimulink;
@@ -221,7 +221,7 @@ TEST_CASE("the SMC runs with a Kalman-filtered estimator (Q > 0)") {
 TEST_CASE("invalid plant or options are rejected before running") {
   PlantParameters p;
   p.specimen_mass_kg = 0.0;
-  const auto pip = controller("pi-p");
+  const auto pip = built_in("pi-p");
   CHECK_THROWS_WITH(simulate(short_scenario(), p, *pip, {}), Catch::Contains("specimen_mass_kg"));
   SimulationOptions o;
   o.divergence_limit_m = -1.0;
@@ -231,7 +231,7 @@ TEST_CASE("invalid plant or options are rejected before running") {
 TEST_CASE("a run without excitation has undefined criteria and says so") {
   const auto quiet = Scenario::make(StructureCase::benchmark(1),
                                     GroundMotion::from_record("silence", {0.0, 1.0}, {0.0, 0.0}, "test"), 0.4);
-  const auto r = simulate(quiet, {}, *controller("pi-p"), {});
+  const auto r = simulate(quiet, {}, *built_in("pi-p"), {});
   CHECK(r.status == RunStatus::kError);
   CHECK_THAT(r.message, Catch::Contains("zero variance"));
 }

@@ -1,12 +1,15 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace rths::test {
@@ -58,5 +61,16 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+
+/// Writes v's 4 bytes (host order) into bytes at offset `at` (a file's field, rewritten by a test).
+inline void put_u32(std::string& bytes, std::size_t at, std::uint32_t v) { std::memcpy(bytes.data() + at, &v, 4); }
+
+#ifdef RTHS_EXECUTABLE
+/// Runs the rths command with `args` (stdout to stdout_file, stderr discarded); its exit status.
+inline int run_cli(const std::string& args, const std::string& stdout_file = "/dev/null") {
+  const int status = std::system((std::string(RTHS_EXECUTABLE) + " " + args + " >" + stdout_file + " 2>/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+#endif
 
 }  // namespace rths::test
