@@ -61,10 +61,11 @@ if(RTHS_UNITY_BUILD)  # as the library's sources (CMakeLists.txt): Catch2's code
   set_target_properties(rths_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 # In the sanitizer build the test sources compile at -O0: they are glue around the library's
-# code, which keeps its -O1, and -O0 takes their compile time to about half (158 CPU-s at -O1). Those that
-# compute much in their own code keep -O1 (at -O0 the fine-step reference integration took 80 s
-# instead of 10, the blocks and stability tests 8 and 10 s more). The optimized build compiles
-# them as the library (GCC 12 at -O1 reports a false -Wstringop-overflow in test_hdf5_chunks.cpp).
+# code, which keeps its -O1, and -O0 about halves their compile time (158 CPU-s at -O1). Those
+# that compute much in their own code keep -O1 (at -O0 the fine-step reference integration took
+# 80 s instead of 10, the blocks and stability tests 8 and 10 s more). The optimized build
+# compiles them as the library (GCC 12 at -O1 reports a false -Wstringop-overflow in
+# test_hdf5_chunks.cpp).
 if(RTHS_SANITIZE)
   target_compile_options(rths_tests PRIVATE -O0)
   set_source_files_properties(test_reference_response.cpp test_blocks.cpp test_stability.cpp PROPERTIES COMPILE_OPTIONS -O1)
