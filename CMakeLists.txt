@@ -390,7 +390,7 @@ endif()
 # else (scripts/sanitize.sh builds this target): the test binary with its plug-ins, the rths
 # command it starts, and the fuzz targets with their regression runners.
 add_custom_target(rths_sanitizer_suite)
-add_dependencies(rths_sanitizer_suite rths rths_formats)
+add_dependencies(rths_sanitizer_suite rths)  # with librths and its formats module
 if(RTHS_BUILD_TESTS)
   add_dependencies(rths_sanitizer_suite rths_tests)
 endif()

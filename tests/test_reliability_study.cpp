@@ -49,7 +49,7 @@ rths::ReliabilityFile run(const rths::test::TempDir& dir, const std::string& nam
 
 TEST_CASE("subset simulation on the engine agrees with a Monte Carlo of 20,000 runs, for any thread count") {
   const rths::test::TempDir dir;
-  // The sanitizer build (several times slower) runs 200 plants a level and a tenth of the Monte
+  // The sanitizer build (several times slower) runs 200 plants a level and 500 of the Monte
   // Carlo, and checks the code, not the statistics: the same bits as here, which the optimized
   // build compares.
   const std::string subset = std::string("method = \"subset\"\nsamples_per_level = ") + (rths::test::kSanitized ? "200" : "500") +
@@ -61,7 +61,7 @@ TEST_CASE("subset simulation on the engine agrees with a Monte Carlo of 20,000 r
   CHECK(same_bits(e.probability, s2.estimates[0].probability));
   CHECK(same_bits(e.cov, s2.estimates[0].cov));
   CHECK(e.level_g == s2.estimates[0].level_g);
-  const std::uint64_t n_mc = rths::test::kSanitized ? 2000 : 20000;
+  const std::uint64_t n_mc = rths::test::kSanitized ? 500 : 20000;
   const auto mc = run(dir, "mc", reliability_study(dir, "method = \"monte-carlo\"\nsamples = " + std::to_string(n_mc) + "\n"), 2)
                       .estimates[0];
   INFO("subset P_f " << e.probability << " (CoV " << e.cov << ", " << e.runs << " runs, " << e.levels << " levels); Monte Carlo "
