@@ -1,5 +1,5 @@
 % Runs rths_controller_trace's record PREFIX of controller TYPE ("amb", "nsmc" or "asmc")
-% through the Octave transcription and compares, tick by tick over the whole record: the
+% through the Octave transcription and compares, tick by tick over the whole record (the run's first 10 s): the
 % command before the converters (relative to the record's peak) and the adapted parameters at
 % the end. Errors (exit 1 under octave-cli) when either differs by more than 1e-9 relative.
 function check_port(type, prefix)

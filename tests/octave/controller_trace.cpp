@@ -1,5 +1,6 @@
-// Records what a built-in controller sees and says in one El Centro run (nominal plant, intensity
-// 0.4, sensor noise on), for the Octave transcriptions of tests/octave/ to replay: every call of
+// Records what a built-in controller sees and says over the first kRecordedTicks of one El Centro run
+// (nominal plant, intensity 0.4, sensor noise on; the record's strong motion is within it), for the
+// Octave transcriptions of tests/octave/ to replay: every call of
 // the timing contract (controller.hpp) as a row of 7 doubles, [kind, t, x_d, v_d, a_d, x_m, y]
 // with kind 0 for update_discrete (y = 0) and 1 for an RK4 stage's evaluate (y = its y_gc), then
 // the run's logged controller signals, tick-major. Files (raw little-endian doubles):
@@ -8,6 +9,7 @@
 //   PREFIX.sizes    text: calls, ticks, signals
 //
 //   rths_controller_trace TYPE CASE PREFIX
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -23,6 +25,11 @@ namespace {
 
 using namespace rths;
 
+/// The part of the run recorded, ticks of 1/4096 s: the first 10 s, the strong motion of El
+/// Centro (its peaks are between 2 and 6 s) and the adaptation's response to it, a quarter of the
+/// record (the whole one made the Octave replay a minute of CI for ASMC).
+constexpr int kRecordedTicks = 40960;
+
 /// Forwards to `inner` and records each call's inputs and output.
 class Recorder final : public Controller {
  public:
@@ -32,6 +39,7 @@ class Recorder final : public Controller {
   int num_discrete_states() const override { return inner_->num_discrete_states(); }
   void initialize(std::span<double> xc, std::span<double> xd) const override { inner_->initialize(xc, xd); }
   void update_discrete(const ControllerInputs& in, std::span<const double> xc, std::span<double> xd) const override {
+    ++tick_;  // the timing contract: one discrete update a tick, before its RK4 stages
     add(0.0, in, 0.0);
     inner_->update_discrete(in, xc, xd);
   }
@@ -51,10 +59,12 @@ class Recorder final : public Controller {
 
  private:
   void add(double kind, const ControllerInputs& in, double y) const {
+    if (tick_ > kRecordedTicks) return;
     calls_.insert(calls_.end(), {kind, in.t_s, in.x_d_m, in.v_d_mps, in.a_d_mps2, in.x_m_m, y});
   }
   std::shared_ptr<const Controller> inner_;
   mutable std::vector<double> calls_;
+  mutable int tick_ = 0;  // ticks begun
 };
 
 void write(const std::string& path, const std::vector<double>& v) {
@@ -82,7 +92,8 @@ int main(int argc, char** argv) {
     const SimulationResult r = simulate(scenario, PlantParameters{}, recorder, options);
     if (r.status != RunStatus::kOk) throw std::runtime_error("the run ended " + std::string(to_string(r.status)));
     const TimeHistory& h = *r.history;
-    const std::size_t ticks = h.t_s.size(), n = h.signals.size();
+    const std::size_t ticks = std::min<std::size_t>(h.t_s.size(), kRecordedTicks);
+    const std::size_t n = h.signals.size();
     std::vector<double> signals(ticks * n);
     for (std::size_t k = 0; k < ticks; ++k) {
       for (std::size_t j = 0; j < n; ++j) signals[k * n + j] = h.signals[j][k];
