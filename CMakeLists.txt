@@ -122,6 +122,7 @@ add_library(rths_core SHARED
   src/simulation/numerics_version.cpp
   src/simulation/noise_cache.cpp
   src/stability/linearised_loop.cpp
+  src/stability/delay_tolerance.cpp
   src/stability/stability_margins.cpp
   src/stats/stability_table.cpp
   src/stats/ranking.cpp

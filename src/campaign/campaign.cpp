@@ -7,6 +7,7 @@
 #include "rths/error.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
 #include "rths/simulation/batch.hpp"
+#include "rths/stability/delay_tolerance.hpp"
 #include "rths/stability/stability_margins.hpp"
 
 namespace rths {
@@ -25,6 +26,50 @@ SimulationResult with_margins(SimulationResult run, const Scenario& scenario, co
                               const Controller& controller, Fidelity fidelity) {
   record_stability_margins(scenario.structure, scenario.dt_s, plant, controller, fidelity, run);
   return run;
+}
+
+/// With [stability] delay_tolerance = true: each run's delay_tolerance_ms, the added command delay
+/// with which it still finishes ok (rths/stability/delay_tolerance.hpp). Its probes are the same
+/// runs (plant, noise key, options) with more delay, simulated as the runs were: kBatchLanes at a
+/// time in the batched kernel when the controller has a batched form (each lane's outcome is its
+/// run's alone, so the tolerance does not depend on which runs share a batch).
+void add_delay_tolerances(const StabilitySpec& spec, std::span<SimulationResult> runs,
+                          std::span<const PlantParameters> plants, std::span<const SimulationOptions> options,
+                          const Scenario& scene, const Controller& controller) {
+  if (!spec.delay_tolerance || runs.empty()) return;
+  std::vector<bool> base_ok;
+  for (const auto& r : runs) base_ok.push_back(r.status == RunStatus::kOk);
+  const bool batched = has_batched_form(controller);
+  const DelayProbe probe = [&](std::span<const std::size_t> which, std::span<const PlantParameters> probed) {
+    std::vector<SimulationOptions> o;
+    for (const std::size_t i : which) {
+      o.push_back(options[i]);
+      o.back().record_history = false;
+    }
+    std::vector<bool> ok;
+    if (batched && which.size() > 1) {
+      try {
+        for (const auto& r : simulate_batch(scene, probed, controller, o)) ok.push_back(r.status == RunStatus::kOk);
+        return ok;
+      } catch (const InputError&) {  // a plant the loop refuses: each probe alone, as the runs
+        ok.clear();
+      }
+    }
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      try {
+        ok.push_back(simulate(scene, probed[k], controller, o[k]).status == RunStatus::kOk);
+      } catch (const std::exception&) {  // e.g. a delay beyond the plant's range: not ok
+        ok.push_back(false);
+      }
+    }
+    return ok;
+  };
+  const auto found =
+      find_delay_tolerances(plants, base_ok, scene.dt_s, spec.tolerance, probe, batched ? kBatchLanes : 1);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    runs[i].delay_tolerance_ms = found[i].ms(scene.dt_s);
+    runs[i].delay_tolerance_capped = found[i].capped;
+  }
 }
 
 }  // namespace
@@ -138,6 +183,7 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
       for (const auto& p : part) out.push_back(alone(p));
     }
   }
+  add_delay_tolerances(study_.stability, out, with_gain, std::vector<SimulationOptions>(out.size(), o), *scene, c);
   return out;
 }
 
@@ -241,6 +287,7 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
     for (std::size_t i = 0; i < results.size(); ++i) {
       results[i] = with_margins(std::move(results[i]), *scene, plants[i], controller, options[i].fidelity);
     }
+    add_delay_tolerances(study_.stability, results, plants, options, *scene, controller);
     return results;
   } catch (const InputError&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k, controller));
@@ -260,7 +307,10 @@ SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bo
     const auto scene = scenario(k.case_index, k.motion);
     const PlantParameters plant = run_plant(k);
     const SimulationOptions o = options(k, record_history);
-    return with_margins(simulate(*scene, plant, controller, o), *scene, plant, controller, o.fidelity);
+    SimulationResult r = with_margins(simulate(*scene, plant, controller, o), *scene, plant, controller, o.fidelity);
+    add_delay_tolerances(study_.stability, std::span<SimulationResult>(&r, 1), std::span<const PlantParameters>(&plant, 1),
+                         std::span<const SimulationOptions>(&o, 1), *scene, controller);
+    return r;
   } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
     SimulationResult r;
     r.status = RunStatus::kError;

@@ -20,15 +20,23 @@ std::mutex& registry_mutex() {
   return m;
 }
 
-/// The built-in types: one line each.
+ControllerType with_basis(ControllerType t, std::uint8_t basis) {
+  t.margin_basis = basis;
+  return t;
+}
+
+/// The built-in types: one line each, with the basis of their margins (docs/model.md §13): PI-P
+/// and blocks are linear laws; SMC's and NSMC's sliding surfaces enter through sat/|·| terms
+/// that are not differentiable at rest; AMB and ASMC adapt, and are analysed frozen.
 std::deque<ControllerType>& registry() {
+  using namespace margin_basis;
   static std::deque<ControllerType> types = {
-      PiPController::type(),
-      SmcController::type(),
-      AmbController::type(),
-      NsmcController::type(),
-      AsmcController::type(),
-      BlocksController::type(),
+      with_basis(PiPController::type(), kExact),
+      with_basis(SmcController::type(), kLinearised | kNonSmooth),
+      with_basis(AmbController::type(), kFrozen),
+      with_basis(NsmcController::type(), kLinearised | kNonSmooth),
+      with_basis(AsmcController::type(), kLinearised | kNonSmooth | kFrozen),
+      with_basis(BlocksController::type(), kExact),
   };
   return types;
 }
@@ -59,14 +67,18 @@ std::string controller_type_list() {
 std::string controller_types_markdown() {
   std::string out;
   for (const auto* t : controller_types()) {
-    out += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
+    out += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\nStability margins: " +
+           margin_basis_text(t->margin_basis) + " (docs/model.md §13).\n\n" + t->parameters.markdown() + "\n";
   }
   return out;
 }
 
 std::string controller_types_text() {
   std::string out;
-  for (const auto* t : controller_types()) out += t->name + ": " + t->summary + "\n" + t->parameters.text() + "\n";
+  for (const auto* t : controller_types()) {
+    out += t->name + ": " + t->summary + "\n  stability margins: " + margin_basis_text(t->margin_basis) + "\n" +
+           t->parameters.text() + "\n";
+  }
   return out;
 }
 

@@ -20,12 +20,16 @@ constexpr const char* kFormat = "rths-results";
 // a shard file holds; the layout is that of version 1, which is still read. Version 3 (rths
 // 0.3): every combination adds force_margin, peak_command and command_margin; files of versions
 // 1 and 2 are read with NaN margins. Version 4: every combination adds stability_margin and
-// delay_margin_ms (docs/model.md §13); older files are read with NaN stability margins.
-constexpr std::int64_t kFormatVersion = 4;
+// delay_margin_ms (docs/model.md §13); older files are read with NaN stability margins. Version 5:
+// every combination adds margin_basis, delay_tolerance_ms and delay_tolerance_capped; older files
+// are read with an unknown basis and NaN tolerances.
+constexpr std::int64_t kFormatVersion = 5;
 constexpr std::int64_t kFirstVersionWithMargins = 3;
 constexpr std::int64_t kFirstVersionWithStability = 4;
+constexpr std::int64_t kFirstVersionWithTolerance = 5;
 constexpr std::int64_t kOldestReadableVersion = 1;
 constexpr std::size_t kJ = kNumCriteria;
+constexpr std::int8_t kUnknownBasis = -1;  // margin_basis::kUnknown as stored
 constexpr const char* kStatusMeaning = "-1 pending, 0 ok, 1 force_limit, 2 diverged, 3 error";
 
 /// "<controller>/case<c>/<motion>" of combination c.
@@ -132,6 +136,14 @@ void write_runs(h5::Id root, const ResultsFile& f) {
     h5::write_vector(g.id(), "delay_margin_ms", r.delay_margin_ms, "ms",
                      "smallest added command delay that destabilises the linearised loop: 0 unstable already, inf "
                      "none up to 1000 ms (docs/model.md section 13)");
+    h5::write_int8_vector(g.id(), "margin_basis", r.margin_basis,
+                          "how the two margins were obtained: 0 exact, else the sum of 1 linearised, 2 non-smooth, "
+                          "4 frozen; -1 no analysis (docs/model.md section 13)");
+    h5::write_vector(g.id(), "delay_tolerance_ms", r.delay_tolerance_ms, "ms",
+                     "largest whole-tick added command delay with which the run still finishes ok, by simulation: "
+                     "-dt when it is not ok without, NaN not computed (docs/model.md section 13)");
+    h5::write_int8_vector(g.id(), "delay_tolerance_capped", r.delay_tolerance_capped,
+                          "1 when the run is ok at the search's cap: its tolerance is at least delay_tolerance_ms");
     h5::write_string_vector(g.id(), "message", r.message, "why a run stopped (empty when it finished)");
   }
 }
@@ -201,6 +213,9 @@ void ResultsFile::allocate_runs() {
     c.command_margin.assign(num_samples, nan);
     c.stability_margin_per_s.assign(num_samples, nan);
     c.delay_margin_ms.assign(num_samples, nan);
+    c.margin_basis.assign(num_samples, kUnknownBasis);
+    c.delay_tolerance_ms.assign(num_samples, nan);
+    c.delay_tolerance_capped.assign(num_samples, 0);
     c.message.assign(num_samples, "");
   }
 }
@@ -218,6 +233,9 @@ void ResultsFile::store(std::size_t combination, std::uint64_t sample, const Run
   comb.command_margin[sample] = r.command_margin;
   comb.stability_margin_per_s[sample] = r.stability_margin_per_s;
   comb.delay_margin_ms[sample] = r.delay_margin_ms;
+  comb.margin_basis[sample] = static_cast<std::int8_t>(r.margin_basis);  // kUnknown (255) is -1
+  comb.delay_tolerance_ms[sample] = r.delay_tolerance_ms;
+  comb.delay_tolerance_capped[sample] = r.delay_tolerance_capped ? 1 : 0;
   comb.message[sample] = r.message;
 }
 
@@ -239,12 +257,31 @@ RunRecord ResultsFile::record(std::size_t combination, std::uint64_t sample) con
   r.command_margin = comb.command_margin[sample];
   r.stability_margin_per_s = comb.stability_margin_per_s[sample];
   r.delay_margin_ms = comb.delay_margin_ms[sample];
+  r.margin_basis = static_cast<std::uint8_t>(comb.margin_basis[sample]);
+  r.delay_tolerance_ms = comb.delay_tolerance_ms[sample];
+  r.delay_tolerance_capped = comb.delay_tolerance_capped[sample] != 0;
   r.message = comb.message[sample];
   return r;
 }
 
 std::span<const double> ResultsFile::criteria_of(std::size_t combination, std::uint64_t sample) const {
   return std::span<const double>(combinations.at(combination).criteria).subspan(sample * kJ, kJ);
+}
+
+bool ResultsFile::has_delay_tolerance() const {
+  for (const auto& c : combinations) {
+    for (std::size_t i = 0; i < c.delay_tolerance_ms.size(); ++i) {
+      if (c.status[i] != kPendingStatus && !std::isnan(c.delay_tolerance_ms[i])) return true;
+    }
+  }
+  return false;
+}
+
+void ResultsFile::require(const RunQuantity& quantity, const std::string& what) const {
+  if (quantity.kind == RunQuantity::Kind::kDelayTolerance && !has_delay_tolerance()) {
+    throw InputError(what + ": the runs of study '" + study_name + "' have no delay_tolerance_ms; run it with "
+                     "[stability] delay_tolerance = true (docs/study-format.md)");
+  }
 }
 
 std::uint64_t ResultsFile::runs_done() const {
@@ -379,9 +416,19 @@ void read_combination(h5::Id root, const ResultsFile& f, std::size_t c, ResultsF
     comb.stability_margin_per_s.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
     comb.delay_margin_ms.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
   }
+  if (f.format_version >= kFirstVersionWithTolerance) {
+    comb.margin_basis = h5::read_int8_vector(root, p + "/margin_basis");
+    comb.delay_tolerance_ms = h5::read_vector(root, p + "/delay_tolerance_ms");
+    comb.delay_tolerance_capped = h5::read_int8_vector(root, p + "/delay_tolerance_capped");
+  } else {
+    comb.margin_basis.assign(f.num_samples, kUnknownBasis);
+    comb.delay_tolerance_ms.assign(f.num_samples, std::numeric_limits<double>::quiet_NaN());
+    comb.delay_tolerance_capped.assign(f.num_samples, 0);
+  }
   if (comb.force_margin.size() != f.num_samples || comb.peak_command_m.size() != f.num_samples ||
       comb.command_margin.size() != f.num_samples || comb.stability_margin_per_s.size() != f.num_samples ||
-      comb.delay_margin_ms.size() != f.num_samples) {
+      comb.delay_margin_ms.size() != f.num_samples || comb.margin_basis.size() != f.num_samples ||
+      comb.delay_tolerance_ms.size() != f.num_samples || comb.delay_tolerance_capped.size() != f.num_samples) {
     throw InputError(p + ": margin datasets do not have num_samples rows");
   }
   if (rows != f.num_samples || cols != kJ || comb.status.size() != f.num_samples ||

@@ -95,6 +95,9 @@ std::vector<ExportColumn> export_columns(const ResultsFile& r) {
   add("command_margin", Kind::kNumber);
   add("stability_margin", Kind::kMargin);
   add("delay_margin_ms", Kind::kMargin);
+  add("margin_basis", Kind::kLabel);
+  add("delay_tolerance_ms", Kind::kNumber);
+  add("delay_tolerance_capped", Kind::kCount);
   const std::size_t np = r.parameter_names.size();
   for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
     const auto& comb = r.combinations[r.combination_index(ci, k, m)];
@@ -112,6 +115,9 @@ std::vector<ExportColumn> export_columns(const ResultsFile& r) {
                           &comb.delay_margin_ms}) {
       columns[c++].numbers.push_back((*v)[i]);
     }
+    columns[c++].labels.push_back(margin_basis_text(static_cast<std::uint8_t>(comb.margin_basis[i])));
+    columns[c++].numbers.push_back(comb.delay_tolerance_ms[i]);
+    columns[c++].numbers.push_back(comb.delay_tolerance_capped[i]);
   });
   return columns;
 }

@@ -14,14 +14,16 @@ using journal::get;
 using journal::put;
 
 constexpr std::string_view kKind = "JNL";  // magic "RTHSJNL" + the layout version
-constexpr int kLayoutVersion = 6;
+constexpr int kLayoutVersion = 7;
 constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
 constexpr std::size_t kNumericsBytes = 4;    // version 5: the numerics version, after the run count
 constexpr std::size_t kStabilityBytes = 2 * 8;  // version 6: stability margin, delay margin
+constexpr std::size_t kToleranceBytes = 1 + 8 + 1;  // version 7: margin basis, delay tolerance, capped
 std::size_t fixed_record_bytes(int version) {
-  return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0) + (version >= 6 ? kStabilityBytes : 0);
+  return kFixedRecordBytesV3 + (version >= 4 ? kMarginBytes : 0) + (version >= 6 ? kStabilityBytes : 0) +
+         (version >= 7 ? kToleranceBytes : 0);
 }
 constexpr std::size_t kMaxMessage = 1000;
 
@@ -46,13 +48,14 @@ std::string header(const std::string& hash, std::uint64_t runs, const std::strin
   return h;
 }
 
-/// The parsed header: its length (0 while it is not complete), the study it names (v3–v6), the
+/// The parsed header: its length (0 while it is not complete), the study it names (v3 and later), the
 /// version of its layout (2, 3: records without margins; 4; 5: the numerics version recorded;
-/// 6: records with the stability margins) and the numerics version of its records.
+/// 6: records with the stability margins; 7: with the margins' basis and the delay tolerance) and
+/// the numerics version of its records.
 struct Header {
   std::size_t bytes = 0;
   std::optional<JournalStudy> study;
-  int version = 6;
+  int version = 7;
   std::int64_t numerics_version = kUnrecordedNumericsVersion;
 };
 
@@ -120,6 +123,11 @@ std::string encode(const JournalRecord& record, int version) {
     put(out, r.stability_margin_per_s);
     put(out, r.delay_margin_ms);
   }
+  if (version >= 7) {
+    put(out, r.margin_basis);
+    put(out, r.delay_tolerance_ms);
+    put(out, static_cast<std::uint8_t>(r.delay_tolerance_capped ? 1 : 0));
+  }
   out += message;
   journal::seal(out);
   return out;
@@ -167,6 +175,11 @@ std::vector<JournalRecord> read_records(const std::string& data, const std::file
       r.stability_margin_per_s = get<double>(p);
       r.delay_margin_ms = get<double>(p);
     }  // else NaN, RunRecord's default
+    if (h.version >= 7) {
+      r.margin_basis = get<std::uint8_t>(p);
+      r.delay_tolerance_ms = get<double>(p);
+      r.delay_tolerance_capped = get<std::uint8_t>(p) != 0;
+    }  // else unknown and NaN, RunRecord's defaults
     r.message.assign(p, msg_len);
     r.status = static_cast<RunStatus>(status);
     out.push_back(std::move(record));

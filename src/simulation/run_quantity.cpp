@@ -9,6 +9,7 @@ std::string RunQuantity::name() const {
     case Kind::kCommandMargin: return "command_margin";
     case Kind::kStabilityMargin: return "stability_margin";
     case Kind::kDelayMargin: return "delay_margin_ms";
+    case Kind::kDelayTolerance: return "delay_tolerance_ms";
   }
   return "";
 }
@@ -16,7 +17,7 @@ std::string RunQuantity::name() const {
 std::string RunQuantity::unit() const {
   if (kind == Kind::kCriterion) return std::string(criteria_schema().at(static_cast<std::size_t>(criterion)).unit);
   if (kind == Kind::kStabilityMargin) return "1/s";
-  if (kind == Kind::kDelayMargin) return "ms";
+  if (kind == Kind::kDelayMargin || kind == Kind::kDelayTolerance) return "ms";
   return "1";
 }
 
@@ -27,6 +28,7 @@ double RunQuantity::of(const RunRecord& run) const {
     case Kind::kCommandMargin: return run.command_margin;
     case Kind::kStabilityMargin: return run.stability_margin_per_s;
     case Kind::kDelayMargin: return run.delay_margin_ms;
+    case Kind::kDelayTolerance: return run.delay_tolerance_ms;
   }
   return 0.0;
 }
@@ -36,12 +38,13 @@ std::optional<RunQuantity> parse_run_quantity(std::string_view name) {
   if (name == "command_margin") return RunQuantity{RunQuantity::Kind::kCommandMargin, 0};
   if (name == "stability_margin") return RunQuantity{RunQuantity::Kind::kStabilityMargin, 0};
   if (name == "delay_margin_ms") return RunQuantity{RunQuantity::Kind::kDelayMargin, 0};
+  if (name == "delay_tolerance_ms") return RunQuantity{RunQuantity::Kind::kDelayTolerance, 0};
   if (const auto j = parse_criterion(name)) return RunQuantity{RunQuantity::Kind::kCriterion, *j};
   return std::nullopt;
 }
 
 std::string run_quantity_names_text() {
-  return criterion_range_text() + ", force_margin, command_margin, stability_margin or delay_margin_ms";
+  return criterion_range_text() + ", force_margin, command_margin, stability_margin, delay_margin_ms or delay_tolerance_ms";
 }
 
 }  // namespace rths

@@ -29,6 +29,21 @@ std::string_view to_string(RunStatus s) {
   }
   return "error";
 }
+std::string margin_basis_text(std::uint8_t basis) {
+  if (basis == margin_basis::kUnknown) return "unknown";
+  if (basis == margin_basis::kExact) return "exact";
+  std::string out;
+  const auto add = [&](const char* word) { out += out.empty() ? word : std::string("+") + word; };  // no comma: a CSV field
+  // A non-smooth law is linearised too: the word says the more telling of the two.
+  if ((basis & margin_basis::kNonSmooth) != 0) {
+    add("non-smooth");
+  } else if ((basis & margin_basis::kLinearised) != 0) {
+    add("linearised");
+  }
+  if ((basis & margin_basis::kFrozen) != 0) add("frozen");
+  return out;
+}
+
 double graded_margin(double peak, double limit, std::size_t ticks_done, std::size_t ticks) {
   if (ticks_done < ticks) return -1.0 - static_cast<double>(ticks - ticks_done) / static_cast<double>(ticks);
   if (!(peak == peak)) return 0.0;  // NaN: counts as reaching the limit

@@ -367,6 +367,7 @@ LinearisedLoop linearise_loop(const StructureCase& structure, double dt_s, const
   LinearisedLoop out;
   out.dt_s = dt_s;
   out.exact = exact;
+  out.frozen = linearisable && linearisable->frozen_adaptation();
   out.state_names = tick->state_names();
   out.rest_state = exact ? tick->initial_state() : rest_state(*tick, options, controller.name());
   fill_maps(*tick, out.rest_state, options, exact, out);
@@ -384,6 +385,13 @@ LinearisedLoop linearise_loop(const StructureCase& structure, double dt_s, const
     for (int s = 0; s < (held ? 1 : kStages); ++s) out.state_names.push_back(fmt::format("delay[{}].stage{}", i, s));
   }
   return out;
+}
+
+std::uint8_t margin_basis_of(const LinearisedLoop& loop) {
+  std::uint8_t basis = loop.exact ? margin_basis::kExact : margin_basis::kLinearised;
+  if (!loop.exact && !loop.non_smooth_states.empty()) basis |= margin_basis::kNonSmooth;
+  if (loop.frozen) basis |= margin_basis::kFrozen;
+  return basis;
 }
 
 Eigen::MatrixXd closed_with_delay(const LinearisedLoop& loop, int delay_ticks) {

@@ -389,11 +389,14 @@ void record_stability_margins(const StructureCase& structure, double dt_s, const
   try {
     LinearisationOptions o;
     o.fidelity = fidelity;
-    const auto m = stability_margins(linearise_loop(structure, dt_s, plant, controller, o));
+    const LinearisedLoop loop = linearise_loop(structure, dt_s, plant, controller, o);
+    const auto m = stability_margins(loop);
     run.stability_margin_per_s = m.stability_margin_per_s;
     run.delay_margin_ms = m.delay_margin_ms;
+    run.margin_basis = margin_basis_of(loop);
   } catch (...) {  // the analysis is a by-product of the run: its failure is NaN margins
     run.stability_margin_per_s = run.delay_margin_ms = kNaN;
+    run.margin_basis = margin_basis::kUnknown;
   }
 }
 

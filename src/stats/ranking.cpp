@@ -29,6 +29,7 @@ std::vector<double> values_of(const ResultsFile::Combination& c, std::size_t n, 
       case RunQuantity::Kind::kCommandMargin: out[i] = c.command_margin[i]; break;
       case RunQuantity::Kind::kStabilityMargin: out[i] = c.stability_margin_per_s[i]; break;
       case RunQuantity::Kind::kDelayMargin: out[i] = c.delay_margin_ms[i]; break;
+      case RunQuantity::Kind::kDelayTolerance: out[i] = c.delay_tolerance_ms[i]; break;
     }
     if (!std::isfinite(out[i])) out[i] = kNaN;
   }
@@ -123,6 +124,7 @@ std::vector<RankingGroup> rank_controllers(const ResultsFile& r, const RankingOp
 }
 
 Table ranking_table(const ResultsFile& r, const RankingOptions& o) {
+  r.require(o.quantity, "--rank " + o.quantity.name());
   const std::string q = o.quantity.name(), stat = rank_statistic_name(o);
   const std::string unit = o.quantity.unit() == "1" ? "" : " (" + o.quantity.unit() + ")";
   Table t;

@@ -308,6 +308,7 @@ std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Thr
   std::vector<Table> out;
   for (const Threshold& th : thresholds) {
     const RunQuantity& q = th.quantity;
+    r.require(q, "--threshold " + q.name());
     const bool criterion = q.higher_is_worse();
     const std::string beyond = criterion ? "above" : "below";
     Table t;
@@ -321,6 +322,9 @@ std::vector<Table> exceedance_tables(const ResultsFile& r, const std::vector<Thr
                                       q.kind == RunQuantity::Kind::kStabilityMargin || q.kind == RunQuantity::Kind::kDelayMargin
                                           ? "the margin of the plant's linearised loop, NaN counted as below (docs/model.md "
                                             "section 13); "
+                                      : q.kind == RunQuantity::Kind::kDelayTolerance
+                                          ? "the added command delay each run tolerates by simulation, a run not ok "
+                                            "without added delay at -1 tick (docs/model.md section 13); "
                                           : "runs that stopped early have margins below -1; ",
                                       provenance(r));
     t.label = fmt::format("tab:{}-exceedance-{}", r.study_name, q.name());

@@ -14,13 +14,13 @@ namespace rths {
 namespace {
 
 /// One cell of a line: its text without surrounding blanks and its 1-based column.
-struct Cell {
+struct DesignCell {
   std::string_view text;
   std::size_t column = 1;
 };
 
-std::vector<Cell> split(std::string_view line) {
-  std::vector<Cell> cells;
+std::vector<DesignCell> split(std::string_view line) {
+  std::vector<DesignCell> cells;
   std::size_t start = 0;
   for (;;) {
     const std::size_t end = std::min(line.find(',', start), line.size());
@@ -76,7 +76,7 @@ DesignFile DesignFile::read(const std::filesystem::path& path) {
     }
     std::vector<double> row;
     for (std::size_t k = 0; k < cells.size(); ++k) {
-      const Cell& c = cells[k];
+      const DesignCell& c = cells[k];
       if (c.text.empty()) fail(number, c.column, fmt::format("missing value of {}", d.columns[k]));
       double v = 0.0;
       const auto [end, ec] = std::from_chars(c.text.data(), c.text.data() + c.text.size(), v);

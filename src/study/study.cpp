@@ -702,6 +702,19 @@ void read_histories(const TomlReader& r, const toml::value& root, Study& s) {
   }
 }
 
+void read_stability(const TomlReader& r, const toml::value& root, Study& s) {
+  const toml::value* v = r.find(root, "stability");
+  if (!v) return;
+  r.table(*v, "stability");
+  r.check_keys(*v, {"delay_tolerance", "max_delay_ms"}, "stability");
+  if (const toml::value* t = r.find(*v, "delay_tolerance")) s.stability.delay_tolerance = r.boolean(*t, "stability.delay_tolerance");
+  if (const toml::value* m = r.find(*v, "max_delay_ms")) {
+    s.stability.tolerance.max_delay_ms = r.number(*m, "stability.max_delay_ms");
+    std::string why;
+    if (!s.stability.tolerance.IsValid(&why)) r.fail(*m, "stability.max_delay_ms", why);
+  }
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> Study::named_files() const {
@@ -757,7 +770,7 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   const toml::value root = parse_toml(text, source_name);
   r.check_keys(root, {"name", "seed", "samples", "nominal_sample", "method", "design", "cases", "motions",
                       "intensity", "fidelity", "tracking_signal", "output", "parameters", "controllers", "histories",
-                      "tune", "reliability"},
+                      "tune", "reliability", "stability"},
                "");
   Study s;
   s.text = text;
@@ -768,6 +781,7 @@ Study Study::from_text(const std::string& text, const std::string& source_name,
   read_cases(r, root, base_dir, s);
   read_motions(r, root, top.intensity, base_dir, s);
   read_histories(r, root, s);
+  read_stability(r, root, s);
   s.tune = read_tune_table(r, root, s.controllers);
   s.reliability = read_reliability_table(r, root, !s.varying_parameters().empty());
   for (auto& c : s.controllers) build_controller(s, top.tracking_where, c);

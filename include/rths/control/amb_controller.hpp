@@ -86,6 +86,7 @@ class AmbController final : public Controller, public BuiltForLoopStep, public L
   /// are those of the loop as the test starts.)
   bool linear_law() const override { return true; }
   std::unique_ptr<Controller> idealised() const override;
+  bool frozen_adaptation() const override { return true; }
 
   /// Step 1 of the timing contract for any lane type: the tick's samples into the held values.
   template <class L>

@@ -77,6 +77,7 @@ class AsmcController final : public Controller, public BuiltForLoopStep, public 
   /// unit eigenvalues whatever the plant; the margins are those of the loop as the test starts.
   bool linear_law() const override { return false; }
   std::unique_ptr<Controller> idealised() const override;
+  bool frozen_adaptation() const override { return true; }
 
   /// Command y_gc (m) and the state derivatives, for any lane type.
   template <class L>

@@ -98,6 +98,9 @@ class LinearisableController {
   /// The ticks after which the law repeats itself (a blocks diagram sampling every 4 ticks: 4).
   /// The one-tick analysis needs 1: a law that is periodic over more ticks is refused.
   virtual long long period_ticks() const { return 1; }
+  /// True when idealised() holds adaptive parameters at their initial values (AMB, ASMC): the
+  /// margins are then those of the frozen loop (margin_basis::kFrozen), not of the adapting one.
+  virtual bool frozen_adaptation() const { return false; }
 };
 
 /// One signal a controller reports for the time histories (logged once per tick).

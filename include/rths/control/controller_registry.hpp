@@ -12,6 +12,7 @@
 #include "rths/control/controller.hpp"
 #include "rths/control/controller_parameters.hpp"
 #include "rths/control/parameter_schema.hpp"
+#include "rths/simulation/run_record.hpp"
 
 namespace rths {
 
@@ -26,6 +27,9 @@ struct ControllerType {
   /// Optional: what a controller this type built asks its user to check (e.g. "has unstable
   /// poles (...); it runs, but check the design"); the study reports them as warnings.
   std::function<std::vector<std::string>(const Controller&)> design_warnings;
+  /// How its stability margins are obtained (margin_basis flags, docs/model.md §13), as
+  /// `rths controllers` shows it; each run records what its own analysis found.
+  std::uint8_t margin_basis = margin_basis::kLinearised;
 };
 
 /// The registry entry of a built-in controller class C: C::schema() (an OptionsSchema of
@@ -36,7 +40,8 @@ ControllerType controller_type(std::string name, std::string summary) {
           [](const ControllerContext& context, const ControllerParameters& given) -> std::shared_ptr<Controller> {
             return std::make_shared<C>(context, C::schema().read(given));
           },
-          {}};
+          {},
+          margin_basis::kLinearised};
 }
 
 /// Every registered type, in registration order (built-ins first): a snapshot taken under the

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rths/simulation/numerics_version.hpp"
+#include "rths/simulation/run_quantity.hpp"
 #include "rths/simulation/run_record.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/io/run_index.hpp"
@@ -74,6 +75,10 @@ struct ResultsFile {
     std::vector<double> command_margin;
     std::vector<double> stability_margin_per_s;  ///< RunRecord::stability_margin_per_s; NaN in files before version 4
     std::vector<double> delay_margin_ms;         ///< RunRecord::delay_margin_ms; NaN in files before version 4
+    /// RunRecord::margin_basis as int8 (margin_basis::kUnknown is -1); -1 in files before version 5
+    std::vector<std::int8_t> margin_basis;
+    std::vector<double> delay_tolerance_ms;      ///< RunRecord::delay_tolerance_ms; NaN in files before version 5
+    std::vector<std::int8_t> delay_tolerance_capped;  ///< RunRecord::delay_tolerance_capped as 0/1
     std::vector<std::string> message;
   };
   std::vector<Combination> combinations;  ///< index (controller · K + case) · M + motion
@@ -106,6 +111,11 @@ struct ResultsFile {
   std::span<const double> criteria_of(std::size_t combination, std::uint64_t sample) const;
   /// Runs done, over all combinations.
   std::uint64_t runs_done() const;
+  /// True when some run recorded delay_tolerance_ms (its study had [stability] delay_tolerance).
+  bool has_delay_tolerance() const;
+  /// Throws InputError, naming `what` and the file's study, when a quantity needs what the file
+  /// does not hold (delay_tolerance_ms of a study without [stability] delay_tolerance = true).
+  void require(const RunQuantity& quantity, const std::string& what) const;
 
   /// Produces the next history to store (returns false when there are no more). Histories are
   /// written one at a time, so only one needs to be in memory.

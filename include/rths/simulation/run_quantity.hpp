@@ -17,11 +17,13 @@ struct RunQuantity {
     kCommandMargin,  ///< command_margin: lower is worse
     kStabilityMargin,  ///< stability_margin (1/s, docs/model.md §13): lower is worse
     kDelayMargin,      ///< delay_margin_ms (ms): lower is worse
+    kDelayTolerance,   ///< delay_tolerance_ms (ms, by simulation; NaN unless computed): lower is worse
   };
   Kind kind = Kind::kCriterion;
   int criterion = 0;  ///< kCriterion: 0 = J1
 
-  /// "J4", "force_margin", "command_margin", "stability_margin", "delay_margin_ms".
+  /// "J4", "force_margin", "command_margin", "stability_margin", "delay_margin_ms",
+  /// "delay_tolerance_ms".
   std::string name() const;
   /// "%", "ms", "1".
   std::string unit() const;
@@ -33,9 +35,10 @@ struct RunQuantity {
 };
 
 /// "J4" (any criterion, any case), "force_margin", "command_margin", "stability_margin",
-/// "delay_margin_ms"; nullopt otherwise.
+/// "delay_margin_ms", "delay_tolerance_ms"; nullopt otherwise.
 std::optional<RunQuantity> parse_run_quantity(std::string_view name);
-/// "J1 ... J9, force_margin, command_margin, stability_margin or delay_margin_ms", for messages.
+/// "J1 ... J9, force_margin, command_margin, stability_margin, delay_margin_ms or
+/// delay_tolerance_ms", for messages.
 std::string run_quantity_names_text();
 
 }  // namespace rths

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,6 +34,19 @@ inline constexpr double kCommandRange_m = 3.8;
 /// every finished one and the earlier one has the lower margin. NaN peaks count as at the limit.
 double graded_margin(double peak, double limit, std::size_t ticks_done, std::size_t ticks);
 
+/// How a run's stability margins were obtained (docs/model.md §13): 0 (exact) or the sum of
+/// flags; one value per run, since the analysis finds a law's non-smoothness per plant.
+namespace margin_basis {
+inline constexpr std::uint8_t kExact = 0;       ///< a linear law: the map is exact (PI-P, blocks)
+inline constexpr std::uint8_t kLinearised = 1;  ///< a smooth nonlinear law, linearised at rest
+inline constexpr std::uint8_t kNonSmooth = 2;   ///< a law not differentiable at rest (SMC, NSMC, ASMC)
+inline constexpr std::uint8_t kFrozen = 4;      ///< adaptive parameters held at their initial values (AMB, ASMC)
+inline constexpr std::uint8_t kUnknown = 255;   ///< no analysis: it failed, or a file before version 5
+}  // namespace margin_basis
+
+/// "exact", "linearised", "non-smooth", "frozen", "non-smooth+frozen", ... or "unknown".
+std::string margin_basis_text(std::uint8_t basis);
+
 /// Everything the journal and the results file keep of one run.
 struct RunRecord {
   RunStatus status = RunStatus::kOk;
@@ -55,6 +69,15 @@ struct RunRecord {
   /// The smallest added command delay that destabilises the linearised loop, ms (0: unstable
   /// already; +inf: none up to 1000 ms); NaN as stability_margin_per_s.
   double delay_margin_ms = std::numeric_limits<double>::quiet_NaN();
+  /// How the two margins above were obtained (margin_basis flags; kUnknown without them).
+  std::uint8_t margin_basis = margin_basis::kUnknown;
+  /// The added command delay this run tolerates by simulation (rths/stability/delay_tolerance.hpp),
+  /// ms: the largest whole-tick delay with which the same run still finishes ok; −dt (one tick
+  /// below 0) when the run is not ok without added delay; the cap when it is ok with the cap
+  /// (delay_tolerance_capped). NaN when not computed ([stability] delay_tolerance = false, the
+  /// default) and in files before version 5.
+  double delay_tolerance_ms = std::numeric_limits<double>::quiet_NaN();
+  bool delay_tolerance_capped = false;  ///< ok with the cap: the tolerance is at least delay_tolerance_ms
 
   bool finished() const { return status == RunStatus::kOk || status == RunStatus::kForceLimit; }
 };

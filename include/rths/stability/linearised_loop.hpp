@@ -57,6 +57,7 @@ struct LinearisedLoop {
   std::vector<std::string> state_names;  ///< one per state, e.g. "x1", "plant.f", "controller.xd[3]"
   Eigen::VectorXd rest_state;            ///< the state the map is about
   bool exact = false;                    ///< built by superposition (a linear law)
+  bool frozen = false;                   ///< adaptive parameters held at their initial values (LinearisableController::frozen_adaptation)
   /// States in which the law is not smooth at rest (finite differences only): one-sided columns
   /// that disagree, e.g. SMC's |x̂2| terms. The two-sided column is used.
   std::vector<std::string> non_smooth_states;
@@ -70,6 +71,10 @@ struct LinearisedLoop {
 
   int num_states() const { return static_cast<int>(A.rows()); }
 };
+
+/// How `loop`'s margins are obtained (margin_basis flags): exact for a map by superposition, else
+/// linearised, non-smooth where the differences found a kink at rest; frozen as loop.frozen.
+std::uint8_t margin_basis_of(const LinearisedLoop& loop);
 
 /// The closed one-tick map with d whole ticks of command delay (c_k = o_{k−d}): the state
 /// [s; o_{k−1}; …; o_{k−d}], each o the four stage commands (one value for a held command).

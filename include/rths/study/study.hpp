@@ -17,6 +17,7 @@
 #include "rths/control/controller_factory.hpp"
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/stability/delay_tolerance.hpp"
 #include "rths/study/design_file.hpp"
 #include "rths/study/distribution.hpp"
 #include "rths/study/failure_event.hpp"
@@ -72,6 +73,14 @@ struct HistoryPolicy {
   std::size_t max_total = 64;
 };
 
+/// [stability]: what every run records beside its stability margins (docs/study-format.md).
+struct StabilitySpec {
+  /// delay_tolerance: each run's delay_tolerance_ms by simulation (up to 1 + log2 of the cap's
+  /// ticks more simulations a run: 8 for the default cap).
+  bool delay_tolerance = false;
+  DelayToleranceOptions tolerance;  ///< max_delay_ms, the search's cap
+};
+
 struct Study {
   std::filesystem::path path;  ///< the file it was read from (empty for text)
   std::string text;            ///< the file's exact text (stored in results; hashed)
@@ -93,6 +102,7 @@ struct Study {
   TrackingSignal tracking_signal = TrackingSignal::kMeasured;
   std::filesystem::path output;  ///< results file (relative to the working directory)
   HistoryPolicy histories;
+  StabilitySpec stability;       ///< [stability]
   std::optional<TuneSpec> tune;  ///< [tune], read by `rths tune` (`rths run` ignores it)
   /// [reliability], read by `rths reliability` (`rths run` and `rths tune` ignore it).
   std::optional<ReliabilitySpec> reliability;

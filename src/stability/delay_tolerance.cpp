@@ -1,0 +1,96 @@
+#include "rths/stability/delay_tolerance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/core.h>
+
+#include "rths/error.hpp"
+
+namespace rths {
+
+int DelayToleranceOptions::cap_ticks(double dt_s) const {
+  // 1e-9 tick of slack: 30 ms at dt = 1/4000 s is 120 ticks, not 119.99999999999999.
+  return std::max(1, static_cast<int>(std::floor(max_delay_ms * 1e-3 / dt_s + 1e-9)));
+}
+
+bool DelayToleranceOptions::IsValid(std::string* why) const {
+  if (!(max_delay_ms > 0.0 && max_delay_ms <= kMaxDelay_ms)) {
+    if (why) *why = fmt::format("max_delay_ms = {}: expected > 0 and <= {} ms", max_delay_ms, kMaxDelay_ms);
+    return false;
+  }
+  return true;
+}
+
+PlantParameters with_added_command_delay(const PlantParameters& plant, int added_ticks, double dt_s) {
+  PlantParameters p = plant;
+  // command_delay_ticks rounds halves up: (own + added) ticks exactly, whatever own's rounding.
+  p.command_delay_ms = static_cast<double>(plant.command_delay_ticks(dt_s) + added_ticks) * dt_s * 1e3;
+  return p;
+}
+
+std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameters> plants, const std::vector<bool>& base_ok,
+                                                  double dt_s, const DelayToleranceOptions& options,
+                                                  const DelayProbe& probe, std::size_t batch) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("delay tolerance: " + why);
+  if (base_ok.size() != plants.size()) {
+    throw std::invalid_argument(fmt::format("find_delay_tolerances: {} plants but {} base outcomes", plants.size(),
+                                            base_ok.size()));
+  }
+  if (batch == 0) throw std::invalid_argument("find_delay_tolerances: batch must be >= 1");
+  const int cap = options.cap_ticks(dt_s);
+  // Per run: ok with `lo` ticks (known), not ok with `hi` (known once the cap failed; cap + 1
+  // stands for "not tried yet"); the next probe is the cap, then (lo + hi) / 2.
+  struct Search {
+    int lo = 0, hi = 0;
+    bool done = false;
+  };
+  std::vector<DelayTolerance> out(plants.size());
+  std::vector<Search> s(plants.size());
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    s[i].hi = cap + 1;
+    if (!base_ok[i]) s[i].done = true;  // ticks = −1: not ok without added delay
+  }
+  const auto next_probe = [&](const Search& x) { return x.hi == cap + 1 ? cap : (x.lo + x.hi) / 2; };
+  while (true) {
+    std::vector<std::size_t> searching;
+    for (std::size_t i = 0; i < plants.size(); ++i) {
+      if (!s[i].done) searching.push_back(i);
+    }
+    if (searching.empty()) break;
+    for (std::size_t start = 0; start < searching.size(); start += batch) {
+      const std::size_t count = std::min(batch, searching.size() - start);
+      const std::span<const std::size_t> runs(searching.data() + start, count);
+      std::vector<PlantParameters> probed;
+      std::vector<int> ticks;
+      for (const std::size_t i : runs) {
+        ticks.push_back(next_probe(s[i]));
+        probed.push_back(with_added_command_delay(plants[i], ticks.back(), dt_s));
+      }
+      const std::vector<bool> ok = probe(runs, probed);
+      if (ok.size() != count) {
+        throw std::logic_error(fmt::format("delay tolerance: the probe answered {} runs of {}", ok.size(), count));
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        Search& x = s[runs[k]];
+        DelayTolerance& t = out[runs[k]];
+        ++t.runs;
+        if (ok[k]) {
+          x.lo = ticks[k];
+        } else {
+          x.hi = ticks[k];
+        }
+        if (ok[k] && ticks[k] == cap) {
+          t.capped = true;
+          x.done = true;
+        } else if (x.hi - x.lo <= 1) {
+          x.done = true;
+        }
+        if (x.done) t.ticks = x.lo;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace rths
