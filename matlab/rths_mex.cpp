@@ -171,11 +171,13 @@ mxArray* simulate(const mxArray* options) {
   const mxArray* h = field(options, "history");
   const bool history = h && number_of(h, "history") != 0.0;
   const PlantParameters plant = engine->plant(values);
-  const SimulationResult r = engine->simulate(plant, seed_of(options), history);
+  const mxArray* t = field(options, "delay_tolerance");
+  const bool tolerance = t && number_of(t, "delay_tolerance") != 0.0;
+  const SimulationResult r = engine->simulate(plant, seed_of(options), history, tolerance);
   std::vector<std::string> names;
   for (int j = 1; j <= kNumCriteria; ++j) names.push_back("J" + std::to_string(j));
   for (const char* n : {"status", "message", "force_margin", "command_margin", "stability_margin", "delay_margin_ms",
-                        "peak_force_N", "ticks", "plant"}) {
+                        "margin_basis", "delay_tolerance_ms", "delay_tolerance_capped", "peak_force_N", "ticks", "plant"}) {
     names.push_back(n);
   }
   if (history) names.push_back("history");
@@ -190,6 +192,9 @@ mxArray* simulate(const mxArray* options) {
   mxSetFieldByNumber(s, 0, k++, scalar(r.command_margin));
   mxSetFieldByNumber(s, 0, k++, scalar(r.stability_margin_per_s));
   mxSetFieldByNumber(s, 0, k++, scalar(r.delay_margin_ms));
+  mxSetFieldByNumber(s, 0, k++, mxCreateString(margin_basis_text(r.margin_basis).c_str()));
+  mxSetFieldByNumber(s, 0, k++, scalar(r.delay_tolerance_ms));
+  mxSetFieldByNumber(s, 0, k++, mxCreateLogicalScalar(r.delay_tolerance_capped));
   mxSetFieldByNumber(s, 0, k++, scalar(r.peak_force_N));
   mxSetFieldByNumber(s, 0, k++, scalar(r.ticks));
   mxSetFieldByNumber(s, 0, k++, plant_struct(plant));

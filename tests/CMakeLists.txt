@@ -60,15 +60,19 @@ add_dependencies(rths_tests rths)
 if(RTHS_UNITY_BUILD)  # as the library's sources (CMakeLists.txt): Catch2's code once a group of 8
   set_target_properties(rths_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
-# In the sanitizer build the test sources compile at -O0: they are glue around the library's
-# code, which keeps its -O1, and -O0 about halves their compile time (158 CPU-s at -O1). Those
-# that compute much in their own code keep -O1 (at -O0 the fine-step reference integration took
-# 80 s instead of 10, the blocks and stability tests 8 and 10 s more). The optimized build
-# compiles them as the library (GCC 12 at -O1 reports a false -Wstringop-overflow in
-# test_hdf5_chunks.cpp).
+# The test sources are glue around the library's code, which keeps its own optimisation: in the
+# sanitizer build they compile at -O0 (-O0 about halves their compile time: 158 CPU-s at -O1), in
+# the optimized build at -O1 (-28 % of its -O3 time). Those that compute much in their own code
+# keep the library's level (at -O0 the fine-step reference integration took 80 s instead of 10,
+# the blocks and stability tests 8 and 10 s more). GCC 12 at -O1 reports a false
+# -Wstringop-overflow and -Warray-bounds in test_hdf5_chunks.cpp (a memset in libstdc++'s
+# std::fill_n of a std::vector<char>, sized at run time): those two are off for the tests.
 if(RTHS_SANITIZE)
   target_compile_options(rths_tests PRIVATE -O0)
   set_source_files_properties(test_reference_response.cpp test_blocks.cpp test_stability.cpp PROPERTIES COMPILE_OPTIONS -O1)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(rths_tests PRIVATE -O1 $<$<CXX_COMPILER_ID:GNU>:-Wno-stringop-overflow -Wno-array-bounds>)
+  set_source_files_properties(test_reference_response.cpp test_blocks.cpp test_stability.cpp PROPERTIES COMPILE_OPTIONS -O3)
 endif()
 
 # Plug-ins for the loader tests, built as the loader will meet them: MODULE libraries.

@@ -199,7 +199,8 @@ TEST_CASE("export writes one exactly round-tripping row per run, sorted") {
   }
   REQUIRE(lines.size() == 1 + 12);
   CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,"
-                    "peak_command,command_margin,stability_margin,delay_margin_ms");
+                    "peak_command,command_margin,stability_margin,delay_margin_ms,margin_basis,delay_tolerance_ms,"
+                    "delay_tolerance_capped");
   CHECK(lines[1].rfind("0,PI-P,1,quake,3.3,425,99976,1190000,", 0) == 0);
   CHECK(lines[2].rfind("0,PI-P,3,quake,", 0) == 0);
   CHECK(lines[3].rfind("0,SMC,1,quake,", 0) == 0);
@@ -215,7 +216,8 @@ TEST_CASE("export writes one exactly round-tripping row per run, sorted") {
       cell += c;
     }
   }
-  REQUIRE(cells.size() == 23);  // ..., J9, status, force_margin, peak_command, command_margin, stability, delay
+  REQUIRE(cells.size() == 26);  // ..., J9, status, force_margin, peak_command, command_margin, stability, delay,
+                                // margin_basis, delay_tolerance_ms, delay_tolerance_capped
   CHECK(std::stod(cells[4]) == r.sample_values[1 * 4 + 0]);
   const auto& comb = r.combinations[r.combination_index(0, 1, 0)];  // row 6: sample 1, PI-P, case 3
   for (int j = 0; j < 9; ++j) CHECK(std::stod(cells[8 + static_cast<std::size_t>(j)]) == comb.criteria[9 + static_cast<std::size_t>(j)]);
@@ -224,6 +226,9 @@ TEST_CASE("export writes one exactly round-tripping row per run, sorted") {
   CHECK(std::stod(cells[20]) == comb.command_margin[1]);
   CHECK(std::stod(cells[21]) == comb.stability_margin_per_s[1]);
   CHECK(std::stod(cells[22]) == comb.delay_margin_ms[1]);
+  CHECK(cells[23] == "exact");  // PI-P: a linear law
+  CHECK(cells[24] == "nan");    // no [stability] delay_tolerance in this study
+  CHECK(cells[25] == "0");
   CHECK(comb.force_margin[1] > 0.0);
   CHECK(comb.stability_margin_per_s[1] > 0.0);
 }

@@ -155,7 +155,8 @@ TEST_CASE("rths simulate --study replays a campaign run exactly") {
   std::vector<std::string> cells;
   std::stringstream ss(row);
   for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-  REQUIRE(cells.size() == 23);  // ..., J9, status, force_margin, peak_command, command_margin, stability_margin, delay_margin_ms
+  REQUIRE(cells.size() == 26);  // ..., J9, status, force_margin, peak_command, command_margin, stability_margin,
+                                // delay_margin_ms, margin_basis, delay_tolerance_ms, delay_tolerance_capped
   for (int j = 0; j < 9; ++j) {
     // The JSON holds the same double (printed with round-trip precision).
     const std::string key = "\"J" + std::to_string(j + 1) + "\": ";

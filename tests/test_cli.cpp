@@ -188,7 +188,9 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
   std::stringstream in(csv.text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   REQUIRE(lines.size() == rows.size() + 1);
-  CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,peak_command,command_margin,stability_margin,delay_margin_ms");
+  CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,"
+                    "peak_command,command_margin,stability_margin,delay_margin_ms,margin_basis,delay_tolerance_ms,"
+                    "delay_tolerance_capped");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     std::string line = fmt::format("{},{},{},{}", r["sample"].get<int>(), r["controller"].get<std::string>(),
@@ -204,6 +206,9 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
         line += r[key].is_null() ? std::string(",nan") : fmt::format(",{}", r[key].get<double>());
       }
     }
+    line += "," + r["margin_basis"].get<std::string>();
+    line += r["delay_tolerance_ms"].is_null() ? std::string(",nan") : fmt::format(",{}", r["delay_tolerance_ms"].get<double>());
+    line += fmt::format(",{}", r["delay_tolerance_capped"].get<int>());
     CHECK(line == lines[i + 1]);  // the same values, to the bit
   }
 }
@@ -238,8 +243,11 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
   REQUIRE(rows.size() == 4);
   std::vector<std::string> keys;
   for (const auto& [k, v] : rows[0].items()) keys.push_back(k);
-  CHECK(keys == std::vector<std::string>{"controller", "case", "plants", "unstable", "P unstable", "CI95 low", "CI95 high",
-                                         "median stability_margin", "median delay_margin_ms"});
+  CHECK(keys == std::vector<std::string>{"controller", "case", "plants", "analysis failed", "unstable", "P unstable",
+                                         "CI95 low", "CI95 high", "median stability_margin", "median delay_margin_ms",
+                                         "margin basis"});
+  CHECK(rows[0].at("analysis failed") == 0);
+  CHECK(rows[0].at("margin basis") == "exact");
   CHECK(rows[0].at("plants") == n);
   CHECK(rows[0].at("unstable") == 0);  // the benchmark's gains: none of them
   for (const char* format : {"text", "markdown", "latex"}) CHECK(run("summary " + one + " --format " + format).exit_code == 0);

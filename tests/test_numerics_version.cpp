@@ -96,18 +96,20 @@ std::string with_numerics(std::string j, std::uint32_t v) {
 
 /// The same journal in the layout before the stability margins ("RTHSJNL5"): each record
 /// without its two doubles after the command margin, its CRC recomputed.
-std::string as_version5(const std::string& j) {
+/// The journal `j` (layout 7) in an older layout `version`: each record's `strip` bytes after its
+/// first `keep` fixed bytes left out, the header's version digit and check sum rewritten.
+std::string as_older_layout(const std::string& j, char version, std::size_t keep, std::size_t strip) {
   const std::size_t header = run_journal_header_bytes(j);
-  constexpr std::size_t kV5Fixed = 124, kStability = 16;  // index .. command margin; stability, delay
+  constexpr std::size_t kV7Fixed = 124 + 16 + 10;  // index .. command margin; stability, delay; basis, tolerance, capped
   std::string out = j.substr(0, header);
-  out.replace(7, 1, "5");
+  out.replace(7, 1, std::string(1, version));
   put_u32(out, header - 4, crc_of(out, header - 4));
-  for (std::size_t pos = header; pos + kV5Fixed + kStability + 4 <= j.size();) {
+  for (std::size_t pos = header; pos + kV7Fixed + 4 <= j.size();) {
     std::uint16_t msg = 0;
     std::memcpy(&msg, j.data() + pos + 10, 2);
-    const std::size_t body = kV5Fixed + kStability + msg;
+    const std::size_t body = kV7Fixed + msg;
     if (pos + body + 4 > j.size()) break;  // a torn tail stays out
-    std::string record = j.substr(pos, kV5Fixed) + j.substr(pos + kV5Fixed + kStability, msg);
+    std::string record = j.substr(pos, keep) + j.substr(pos + keep + strip, kV7Fixed - keep - strip + msg);
     const std::uint32_t crc = crc_of(record, record.size());
     record.append(reinterpret_cast<const char*>(&crc), 4);
     out += record;
@@ -115,6 +117,11 @@ std::string as_version5(const std::string& j) {
   }
   return out;
 }
+
+/// The layout before the delay tolerance ("RTHSJNL6": no margin basis, tolerance or capped flag).
+std::string as_version6(const std::string& j) { return as_older_layout(j, '6', 124 + 16, 10); }
+/// The layout before the stability margins ("RTHSJNL5").
+std::string as_version5(const std::string& j) { return as_older_layout(j, '5', 124, 16 + 10); }
 
 /// The same journal in the layout of the previous numerics version ("RTHSJNL4": no numerics
 /// field; numerics version 1).
@@ -238,13 +245,16 @@ TEST_CASE("a run journal records the numerics version, and one of another versio
   run_campaign(campaign, o);
   const auto j = journal_path(out);
   const std::string journal = slurp(j);
-  REQUIRE(journal.compare(0, 8, "RTHSJNL6") == 0);
+  REQUIRE(journal.compare(0, 8, "RTHSJNL7") == 0);
   int layout = 0;
   std::int64_t numerics = 0;
   const auto records = RunJournal::read(j, campaign.study().hash(), campaign.num_runs(), nullptr, &layout, &numerics);
-  CHECK(layout == 6);
+  CHECK(layout == 7);
   CHECK(numerics == kNumericsVersion);
-  for (const auto& r : records) CHECK(std::isfinite(r.run.stability_margin_per_s));
+  for (const auto& r : records) {
+    CHECK(std::isfinite(r.run.stability_margin_per_s));
+    CHECK(r.run.margin_basis != margin_basis::kUnknown);
+  }
   REQUIRE(records.size() >= 8);
   CHECK(RunJournal::read_study(j)->numerics_version == kNumericsVersion);
 
@@ -259,6 +269,22 @@ TEST_CASE("a run journal records the numerics version, and one of another versio
     o.overwrite = true;
     CHECK(run_campaign(campaign, o).complete);
     CHECK(export_csv(ResultsFile::read(out)) == reference);
+  }
+  SECTION("the layout before the delay tolerance (RTHSJNL6): read with an unknown basis, resumed in its layout") {
+    spit(j, as_version6(journal));
+    const auto old = RunJournal::read(j, campaign.study().hash(), campaign.num_runs(), nullptr, &layout, &numerics);
+    CHECK(layout == 6);
+    REQUIRE(old.size() == records.size());
+    for (std::size_t i = 0; i < old.size(); ++i) {
+      CHECK(same_bits(old[i].run.stability_margin_per_s, records[i].run.stability_margin_per_s));
+      CHECK(old[i].run.margin_basis == margin_basis::kUnknown);
+      CHECK(std::isnan(old[i].run.delay_tolerance_ms));
+    }
+    o.stop_after_runs = 0;
+    CHECK(run_campaign(campaign, o).complete);
+    const auto resumed = ResultsFile::read(out);
+    const auto ref = ResultsFile::read(dir.path() / "ref.h5");
+    for (std::size_t c = 0; c < ref.combinations.size(); ++c) CHECK(resumed.combinations[c].criteria == ref.combinations[c].criteria);
   }
   SECTION("the layout before the stability margins (RTHSJNL5): read with NaN margins, resumed in its layout") {
     spit(j, as_version5(journal));

@@ -57,7 +57,8 @@ TEST_CASE("rths summary --rank orders the controllers as a hand computation from
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    REQUIRE(f.size() == 23);  // then force_margin, peak_command, command_margin, stability_margin, delay_margin_ms
+    REQUIRE(f.size() == 26);  // then force_margin, peak_command, command_margin, stability_margin, delay_margin_ms,
+                              // margin_basis, delay_tolerance_ms, delay_tolerance_capped
     if (f[17] == "ok") j4[f[2]][f[1]][std::stoi(f[0])] = std::stod(f[11]);
   }
   REQUIRE(j4.size() == 2);

@@ -1,8 +1,8 @@
 function T = read_results(results_file)
 % RTHS.READ_RESULTS  Every run of a results file, one row per run: the columns of `rths export`
 % (sample, controller, case, motion, the study's plant parameters, J1..J9, status,
-% force_margin, peak_command, command_margin, stability_margin, delay_margin_ms), every double as
-% stored.
+% force_margin, peak_command, command_margin, stability_margin, delay_margin_ms, margin_basis,
+% delay_tolerance_ms, delay_tolerance_capped), every double as stored.
 %
 %   T = rths.read_results('results/quickstart.h5')
 %

@@ -193,9 +193,12 @@ PlantParameters Engine::plant(std::span<const std::pair<std::string, double>> va
   return p;
 }
 
-SimulationResult Engine::simulate(const PlantParameters& plant, std::uint64_t seed, bool history) const {
+SimulationResult Engine::simulate(const PlantParameters& plant, std::uint64_t seed, bool history,
+                                  bool delay_tolerance) const {
   const NoiseKey noise{seed, 0};
-  return campaign_->run_plants(kOnly, kOnly, kOnly, std::span<const PlantParameters>(&plant, 1), noise, history).front();
+  return campaign_->run_plants(kOnly, kOnly, kOnly, std::span<const PlantParameters>(&plant, 1), noise, history,
+                               delay_tolerance)
+      .front();
 }
 
 std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows, const std::vector<std::string>& parameters,
@@ -220,6 +223,10 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
     for (std::size_t k = 0; k < d; ++k) info[k]->set_in(plants[i], x[i * d + k]);
   }
   const NoiseKey noise{seed, 0};
+  // delay_tolerance_ms costs about 8 runs a plant: searched only when it is asked for.
+  const bool tolerance = std::any_of(outputs.begin(), outputs.end(), [](const Output& o) {
+    return o.quantity && o.quantity->kind == RunQuantity::Kind::kDelayTolerance;
+  });
   std::vector<double> out(rows * outputs.size(), std::numeric_limits<double>::quiet_NaN());
   const std::size_t chunks = (rows + kBatchLanes - 1) / kBatchLanes;
   tbb::task_arena arena(threads_or_available(threads));
@@ -228,7 +235,8 @@ std::vector<double> Engine::evaluate(std::span<const double> x, std::size_t rows
       if ((cancel && cancel->load(std::memory_order_relaxed)) || interruption::requested()) return;
       const std::size_t first = c * kBatchLanes, count = std::min<std::size_t>(kBatchLanes, rows - first);
       const auto runs = campaign_->run_plants(kOnly, kOnly, kOnly,
-                                              std::span<const PlantParameters>(plants.data() + first, count), noise);
+                                              std::span<const PlantParameters>(plants.data() + first, count), noise,
+                                              false, tolerance);
       for (std::size_t i = 0; i < count; ++i) {
         for (std::size_t k = 0; k < outputs.size(); ++k) out[(first + i) * outputs.size() + k] = output_value(outputs[k], runs[i]);
       }

@@ -28,50 +28,6 @@ SimulationResult with_margins(SimulationResult run, const Scenario& scenario, co
   return run;
 }
 
-/// With [stability] delay_tolerance = true: each run's delay_tolerance_ms, the added command delay
-/// with which it still finishes ok (rths/stability/delay_tolerance.hpp). Its probes are the same
-/// runs (plant, noise key, options) with more delay, simulated as the runs were: kBatchLanes at a
-/// time in the batched kernel when the controller has a batched form (each lane's outcome is its
-/// run's alone, so the tolerance does not depend on which runs share a batch).
-void add_delay_tolerances(const StabilitySpec& spec, std::span<SimulationResult> runs,
-                          std::span<const PlantParameters> plants, std::span<const SimulationOptions> options,
-                          const Scenario& scene, const Controller& controller) {
-  if (!spec.delay_tolerance || runs.empty()) return;
-  std::vector<bool> base_ok;
-  for (const auto& r : runs) base_ok.push_back(r.status == RunStatus::kOk);
-  const bool batched = has_batched_form(controller);
-  const DelayProbe probe = [&](std::span<const std::size_t> which, std::span<const PlantParameters> probed) {
-    std::vector<SimulationOptions> o;
-    for (const std::size_t i : which) {
-      o.push_back(options[i]);
-      o.back().record_history = false;
-    }
-    std::vector<bool> ok;
-    if (batched && which.size() > 1) {
-      try {
-        for (const auto& r : simulate_batch(scene, probed, controller, o)) ok.push_back(r.status == RunStatus::kOk);
-        return ok;
-      } catch (const InputError&) {  // a plant the loop refuses: each probe alone, as the runs
-        ok.clear();
-      }
-    }
-    for (std::size_t k = 0; k < which.size(); ++k) {
-      try {
-        ok.push_back(simulate(scene, probed[k], controller, o[k]).status == RunStatus::kOk);
-      } catch (const std::exception&) {  // e.g. a delay beyond the plant's range: not ok
-        ok.push_back(false);
-      }
-    }
-    return ok;
-  };
-  const auto found =
-      find_delay_tolerances(plants, base_ok, scene.dt_s, spec.tolerance, probe, batched ? kBatchLanes : 1);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    runs[i].delay_tolerance_ms = found[i].ms(scene.dt_s);
-    runs[i].delay_tolerance_capped = found[i].capped;
-  }
-}
-
 }  // namespace
 
 Campaign::Campaign(Study study)
@@ -144,7 +100,8 @@ PlantParameters Campaign::plant_at(std::span<const double> unit) const {
 
 std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_index, std::uint32_t case_index,
                                                    std::uint32_t motion, std::span<const PlantParameters> plants,
-                                                   const NoiseKey& noise, bool record_history) const {
+                                                   const NoiseKey& noise, bool record_history,
+                                                   bool delay_tolerance) const {
   const auto& entry = study_.controllers.at(controller_index);
   const Controller& c = controller(controller_index);
   SimulationOptions o = options(RunKey{0, controller_index, case_index, motion}, false);
@@ -183,7 +140,9 @@ std::vector<SimulationResult> Campaign::run_plants(std::uint32_t controller_inde
       for (const auto& p : part) out.push_back(alone(p));
     }
   }
-  add_delay_tolerances(study_.stability, out, with_gain, std::vector<SimulationOptions>(out.size(), o), *scene, c);
+  if (delay_tolerance || study_.stability.delay_tolerance) {
+    record_delay_tolerances(out, with_gain, std::vector<SimulationOptions>(out.size(), o), *scene, c, study_.stability.tolerance);
+  }
   return out;
 }
 
@@ -287,7 +246,7 @@ std::vector<SimulationResult> Campaign::run_batch(std::span<const RunKey> keys, 
     for (std::size_t i = 0; i < results.size(); ++i) {
       results[i] = with_margins(std::move(results[i]), *scene, plants[i], controller, options[i].fidelity);
     }
-    add_delay_tolerances(study_.stability, results, plants, options, *scene, controller);
+    if (study_.stability.delay_tolerance) record_delay_tolerances(results, plants, options, *scene, controller, study_.stability.tolerance);
     return results;
   } catch (const InputError&) {  // options the loop refuses: each run records its error, as run() does
     for (const auto& k : keys) out.push_back(run(k, controller));
@@ -308,8 +267,10 @@ SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bo
     const PlantParameters plant = run_plant(k);
     const SimulationOptions o = options(k, record_history);
     SimulationResult r = with_margins(simulate(*scene, plant, controller, o), *scene, plant, controller, o.fidelity);
-    add_delay_tolerances(study_.stability, std::span<SimulationResult>(&r, 1), std::span<const PlantParameters>(&plant, 1),
-                         std::span<const SimulationOptions>(&o, 1), *scene, controller);
+    if (study_.stability.delay_tolerance) {
+      record_delay_tolerances(std::span<SimulationResult>(&r, 1), std::span<const PlantParameters>(&plant, 1),
+                              std::span<const SimulationOptions>(&o, 1), *scene, controller, study_.stability.tolerance);
+    }
     return r;
   } catch (const std::exception& e) {  // e.g. a sampled plant that is not physical
     SimulationResult r;

@@ -19,6 +19,7 @@
 #include "rths/io/results_file.hpp"
 #include "rths/simulation/numerics_version.hpp"
 #include "rths/simulation/simulation.hpp"
+#include "rths/stability/delay_tolerance.hpp"
 #include "rths/stability/stability_margins.hpp"
 #include "rths/campaign/campaign.hpp"
 
@@ -63,6 +64,8 @@ struct SimulateArgs {
   std::string format = "text";
   std::string study;
   std::uint64_t sample = 0;
+  bool delay_tolerance = false;
+  double max_delay_ms = DelayToleranceOptions{}.max_delay_ms;
 };
 
 void print_text(const SimulationResult& r, const RunMetadata& m) {
@@ -82,6 +85,20 @@ void print_text(const SimulationResult& r, const RunMetadata& m) {
   fmt::print("\n{:>8.1f}", r.criteria[0]);
   for (int j = 1; j < kNumCriteria; ++j) fmt::print("{:>8.2f}", r.criteria[j]);
   fmt::print("\n");
+  fmt::print("stability (linearised loop, {}): stability_margin {:.4g} 1/s, delay_margin_ms {:.4g}\n",
+             margin_basis_text(r.margin_basis), r.stability_margin_per_s, r.delay_margin_ms);
+  if (!std::isnan(r.delay_tolerance_ms)) {
+    fmt::print("delay_tolerance_ms {:.4g} (by simulation: the largest added command delay, whole ticks, with which "
+               "the run finishes ok{})\n",
+               r.delay_tolerance_ms,
+               r.delay_tolerance_capped ? "; ok at the cap, so at least this" : r.delay_tolerance_ms < 0 ? "; the run is not ok without added delay" : "");
+  }
+}
+
+/// A number for JSON: ±inf as "inf"/"-inf", NaN as null (JSON has neither).
+nlohmann::ordered_json finite_or_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr;
 }
 
 void print_json(const SimulationResult& r, const RunMetadata& m) {
@@ -96,6 +113,13 @@ void print_json(const SimulationResult& r, const RunMetadata& m) {
   out["peak_force_N"] = r.peak_force_N;
   out["stop_time_s"] = r.stop_time_s;
   out["ticks"] = r.ticks;
+  out["stability_margin"] = finite_or_text(r.stability_margin_per_s);
+  out["delay_margin_ms"] = finite_or_text(r.delay_margin_ms);
+  out["margin_basis"] = margin_basis_text(r.margin_basis);
+  if (!std::isnan(r.delay_tolerance_ms)) {
+    out["delay_tolerance_ms"] = r.delay_tolerance_ms;
+    out["delay_tolerance_capped"] = r.delay_tolerance_capped;
+  }
   out["controller"] = m.controller;
   out["case"] = m.case_name;
   out["motion"] = m.motion;
@@ -133,6 +157,10 @@ void refuse_other_numerics(const Study& st) {
 int replay_study_run(const SimulateArgs& a) {
   // Everything but the labels comes from the study: refuse options that would be ignored.
   const bool plant_given = std::any_of(a.plant_values.begin(), a.plant_values.end(), [](const auto& v) { return v.second.has_value(); });
+  if (a.delay_tolerance) {
+    throw InputError("--delay-tolerance with --study: the study decides (its [stability] delay_tolerance); the "
+                     "replay records the tolerance when the study does");
+  }
   const bool overridden = plant_given || a.plant_gain || a.kalman_q || a.lambda || a.eta ||
                           a.kp || a.ki || !a.params.empty() || a.no_boundary_layer || a.no_noise ||
                           a.fidelity != "exact" || a.tracking != "measured" || a.intensity != 0.4 || a.seed != 1;
@@ -276,6 +304,13 @@ int run_simulate(const SimulateArgs& a) {
   options.record_history = !a.history.empty();
   SimulationResult result = simulate(scenario, plant, *controller, options);
   record_stability_margins(scenario.structure, scenario.dt_s, plant, *controller, options.fidelity, result);
+  if (a.delay_tolerance) {
+    DelayToleranceOptions tolerance;
+    tolerance.max_delay_ms = a.max_delay_ms;
+    if (!tolerance.IsValid(&why)) throw InputError("--max-delay-ms: " + why);
+    record_delay_tolerances(std::span<SimulationResult>(&result, 1), std::span<const PlantParameters>(&plant, 1),
+                            std::span<const SimulationOptions>(&options, 1), scenario, *controller, tolerance);
+  }
 
   RunMetadata meta{controller->name(), scenario.structure.name, scenario.motion_name, a.intensity,
                    *fidelity, *tracking, options.noise_key, plant};
@@ -319,6 +354,11 @@ Command add_simulate_command(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"measured", "estimate"}));
   sub->add_option("--seed", args->seed, "Sensor-noise seed (non-negative integer)")->capture_default_str();
   sub->add_flag("--no-noise", args->no_noise, "Turn the sensor noise off");
+  sub->add_flag("--delay-tolerance", args->delay_tolerance,
+                "Also find delay_tolerance_ms: the largest added command delay (whole ticks) with which this run "
+                "still finishes ok, by bisection (about 8 more runs; docs/model.md section 13)");
+  sub->add_option("--max-delay-ms", args->max_delay_ms, "With --delay-tolerance: the search's cap, ms (0 < cap <= 500)")
+      ->capture_default_str()->check(finite_number());
   sub->add_option("--param", args->params,
                   "NAME=VALUE: a controller parameter (repeatable), e.g. --param kp=2.5; `rths controllers` "
                   "lists each type's parameters with units, defaults and ranges")

@@ -295,6 +295,14 @@ void bind_result(py::module_& m) {
                              "the linearised loop's stability margin, 1/s (<= 0 unstable; docs/model.md section 13)")
       .def_property_readonly("delay_margin_ms", [](const PyResult& r) { return r.run->delay_margin_ms; },
                              "the added command delay that destabilises the linearised loop, ms (inf: none)")
+      .def_property_readonly("margin_basis", [](const PyResult& r) { return margin_basis_text(r.run->margin_basis); },
+                             "how the margins were obtained: exact, linearised, non-smooth, frozen (or a sum, "
+                             "\"non-smooth+frozen\"), unknown")
+      .def_property_readonly("delay_tolerance_ms", [](const PyResult& r) { return r.run->delay_tolerance_ms; },
+                             "the largest added command delay with which the run still finishes ok, by simulation, "
+                             "ms (NaN unless delay_tolerance=True)")
+      .def_property_readonly("delay_tolerance_capped", [](const PyResult& r) { return r.run->delay_tolerance_capped; },
+                             "True when the run is ok at the search's cap (its tolerance is at least that)")
       .def_property_readonly("peak_force_N", [](const PyResult& r) { return r.run->peak_force_N; })
       .def_property_readonly("stop_time_s", [](const PyResult& r) { return r.run->stop_time_s; })
       .def_property_readonly("ticks", [](const PyResult& r) { return r.run->ticks; })
@@ -316,7 +324,7 @@ void bind_runs(py::module_& m) {
       "simulate",
       [](const py::object& controller, const py::object& case_, const py::object& motion, const py::dict& plant,
          const py::dict& params, std::uint64_t seed, bool history, const std::string& fidelity, double intensity,
-         const std::string& tracking_signal, std::optional<double> plant_gain) {
+         const std::string& tracking_signal, std::optional<double> plant_gain, bool delay_tolerance) {
         const auto engine = api::shared_engine(settings(controller, case_, motion, params, fidelity, intensity, tracking_signal, plant_gain));
         const auto values = plant_values(plant);
         PyResult r;
@@ -327,14 +335,15 @@ void bind_runs(py::module_& m) {
         {
           py::gil_scoped_release release;
           const auto start = std::chrono::steady_clock::now();
-          r.run = std::make_shared<const SimulationResult>(engine->simulate(r.plant, seed, history));
+          r.run = std::make_shared<const SimulationResult>(engine->simulate(r.plant, seed, history, delay_tolerance));
           r.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         }
         return r;
       },
       py::arg("controller"), py::arg("case") = py::int_(1), py::arg("motion") = "el-centro", py::arg("plant") = py::dict(),
       py::arg("params") = py::dict(), py::arg("seed") = 1, py::arg("history") = false, py::arg("fidelity") = "exact",
-      py::arg("intensity") = 0.4, py::arg("tracking_signal") = "measured", py::arg("plant_gain") = py::none());
+      py::arg("intensity") = 0.4, py::arg("tracking_signal") = "measured", py::arg("plant_gain") = py::none(),
+      py::arg("delay_tolerance") = false);
 
   m.def(
       "evaluate",

@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "rths/error.hpp"
+#include "rths/simulation/batch.hpp"
 
 namespace rths {
 
@@ -91,6 +92,48 @@ std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameter
     }
   }
   return out;
+}
+
+void record_delay_tolerances(std::span<SimulationResult> runs, std::span<const PlantParameters> plants,
+                             std::span<const SimulationOptions> options, const Scenario& scene,
+                             const Controller& controller, const DelayToleranceOptions& tolerance) {
+  if (runs.empty()) return;
+  if (plants.size() != runs.size() || options.size() != runs.size()) {
+    throw std::invalid_argument("record_delay_tolerances: runs, plants and options differ in number");
+  }
+  std::vector<bool> base_ok;
+  for (const auto& r : runs) base_ok.push_back(r.status == RunStatus::kOk);
+  const bool batched = has_batched_form(controller);
+  const DelayProbe probe = [&](std::span<const std::size_t> which, std::span<const PlantParameters> probed) {
+    std::vector<SimulationOptions> o;
+    for (const std::size_t i : which) {
+      o.push_back(options[i]);
+      o.back().record_history = false;
+    }
+    std::vector<bool> ok;
+    if (batched && which.size() > 1) {
+      try {
+        for (const auto& r : simulate_batch(scene, probed, controller, o)) ok.push_back(r.status == RunStatus::kOk);
+        return ok;
+      } catch (const InputError&) {  // a plant the loop refuses: each probe alone, as the runs
+        ok.clear();
+      }
+    }
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      try {
+        ok.push_back(simulate(scene, probed[k], controller, o[k]).status == RunStatus::kOk);
+      } catch (const std::exception&) {  // e.g. a delay beyond the plant's range: not ok
+        ok.push_back(false);
+      }
+    }
+    return ok;
+  };
+  const auto found =
+      find_delay_tolerances(plants, base_ok, scene.dt_s, tolerance, probe, batched ? kBatchLanes : 1);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    runs[i].delay_tolerance_ms = found[i].ms(scene.dt_s);
+    runs[i].delay_tolerance_capped = found[i].capped;
+  }
 }
 
 }  // namespace rths

@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <set>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -34,7 +35,9 @@ namespace rths {
 namespace {
 
 constexpr const char* kFormat = "rths-stability";
-constexpr std::int64_t kFormatVersion = 1;
+// Version 2: each group adds margin_basis, one value per plant (version 1 is read with unknown), and
+// non_smooth_states is over every plant, not the first.
+constexpr std::int64_t kFormatVersion = 2;
 constexpr std::size_t kMaxLeastStable = 1000;
 
 /// The plants: Monte Carlo points of the study's distributions, keyed as the study's own
@@ -70,6 +73,8 @@ void analyse_group(const StructureCase& structure, const ControllerEntry& entry,
   g.delay_margin_ms.assign(n, kNaN);
   g.least_damped_frequency_Hz.assign(n, kNaN);
   g.least_damped_damping_ratio.assign(n, kNaN);
+  g.margin_basis.assign(n, margin_basis::kUnknown);
+  std::set<std::string> non_smooth;
   LinearisationOptions lin;
   lin.fidelity = fidelity;
   StabilityOptions so;
@@ -90,7 +95,11 @@ void analyse_group(const StructureCase& structure, const ControllerEntry& entry,
         g.delay_margin_ms[i] = m.delay_margin_ms;
         g.least_damped_frequency_Hz[i] = m.least_damped_frequency_Hz;
         g.least_damped_damping_ratio[i] = m.least_damped_damping_ratio;
-        if (i == 0) g.non_smooth_states = loop.non_smooth_states;
+        g.margin_basis[i] = margin_basis_of(loop);
+        if (!loop.non_smooth_states.empty()) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          non_smooth.insert(loop.non_smooth_states.begin(), loop.non_smooth_states.end());
+        }
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         ++failed;
@@ -114,6 +123,7 @@ void analyse_group(const StructureCase& structure, const ControllerEntry& entry,
     throw std::runtime_error(fmt::format("interrupted by {}", interruption::signal_name(interruption::signal_number())));
   }
   g.failed = failed;
+  g.non_smooth_states.assign(non_smooth.begin(), non_smooth.end());
   // The least stable plants: smallest margin first, ties by index (NaN last, not listed).
   std::vector<std::uint64_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -170,7 +180,11 @@ void write_contents(h5::Id root, const StabilityFile& f) {
     std::vector<std::int64_t> least(g.least_stable.begin(), g.least_stable.end());
     h5::write_int64_vector(k.id(), "least_stable", least, "plant indices, the smallest stability_margin first");
     h5::write_string_vector(k.id(), "non_smooth_states", g.non_smooth_states,
-                            "states where the law is not smooth at rest (the first plant)");
+                            "states where the law is not smooth at rest (at some plant)");
+    std::vector<std::int8_t> basis(g.margin_basis.begin(), g.margin_basis.end());
+    h5::write_int8_vector(k.id(), "margin_basis", basis,
+                          "how each plant's margins were obtained: 0 exact, else the sum of 1 linearised, 2 non-smooth, "
+                          "4 frozen; -1 analysis failed (docs/model.md section 13)");
   }
 }
 
@@ -280,6 +294,12 @@ StabilityFile StabilityFile::read(const std::filesystem::path& path) {
         g.least_damped_damping_ratio = h5::read_vector(k.id(), "least_damped_damping_ratio");
         for (auto i : h5::read_int64_vector(k.id(), "least_stable")) g.least_stable.push_back(static_cast<std::uint64_t>(i));
         g.non_smooth_states = h5::read_string_vector(k.id(), "non_smooth_states");
+        if (version >= 2) {
+          for (auto b : h5::read_int8_vector(k.id(), "margin_basis")) g.margin_basis.push_back(static_cast<std::uint8_t>(b));
+        } else {
+          g.margin_basis.assign(f.samples, margin_basis::kUnknown);
+        }
+        if (g.margin_basis.size() != f.samples) throw InputError(p + "/margin_basis does not have `samples` rows");
         for (const auto* v : {&g.stability_margin_per_s, &g.delay_margin_ms, &g.least_damped_frequency_Hz,
                               &g.least_damped_damping_ratio}) {
           if (v->size() != f.samples) throw InputError(p + ": datasets do not have `samples` rows");
@@ -298,14 +318,19 @@ StabilityFile StabilityFile::read(const std::filesystem::path& path) {
 
 std::vector<Table> stability_file_tables(const StabilityFile& f) {
   std::vector<StabilityGroup> groups;
-  for (const auto& g : f.groups) groups.push_back({g.controller, g.case_name, g.stability_margin_per_s, g.delay_margin_ms});
+  for (const auto& g : f.groups) {
+    groups.push_back({g.controller, g.case_name, g.stability_margin_per_s, g.delay_margin_ms, g.margin_basis, {}});
+  }
   std::vector<Table> out;
   out.push_back(stability_table(groups,
                                 fmt::format("Stability of the linearised loop, study {} ({} plants per controller and "
-                                            "case, Monte Carlo, seed {}): plants whose loop is unstable "
-                                            "(stability_margin <= 0) with the exact Clopper-Pearson 95 % interval; "
-                                            "medians of stability_margin (1/s) and delay_margin_ms (ms) (docs/model.md "
-                                            "section 13)",
+                                            "case, Monte Carlo, seed {}): plants whose analysis failed (counted "
+                                            "apart, neither stable nor unstable), plants whose loop is unstable "
+                                            "(stability_margin <= 0) and that probability over the plants analysed "
+                                            "with its exact Clopper-Pearson 95 % interval; medians of stability_margin "
+                                            "(1/s) and delay_margin_ms (ms); the margins' basis (exact: a linear law; "
+                                            "linearised, non-smooth: at rest, where a simulation may differ, see "
+                                            "delay_tolerance_ms; frozen: adaptation held) (docs/model.md section 13)",
                                             f.study_name, f.samples, f.seed),
                                 "tab:" + f.study_name + "-stability", false));
   Table t;

@@ -137,15 +137,19 @@ std::vector<Table> stability_tables(const ResultsFile& r) {
   bool any = false;
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     for (std::size_t k = 0; k < r.cases.size(); ++k) {
-      StabilityGroup g{r.controllers[ci], r.cases[k], {}, {}};
+      StabilityGroup g{r.controllers[ci], r.cases[k], {}, {}, {}, {}};
       for (std::size_t i = 0; i < r.num_samples; ++i) {
+        bool margins = false;
         for (std::size_t m = 0; m < r.motions.size(); ++m) {
           const auto& comb = r.combinations[r.combination_index(ci, k, m)];
           if (comb.status[i] == kPendingStatus) continue;
+          g.delay_tolerance_ms.push_back(comb.delay_tolerance_ms[i]);  // a run's own: every motion
+          if (margins) continue;
+          margins = true;  // the plant's: the first motion whose run is done
           g.stability_margin_per_s.push_back(comb.stability_margin_per_s[i]);
           g.delay_margin_ms.push_back(comb.delay_margin_ms[i]);
+          g.margin_basis.push_back(static_cast<std::uint8_t>(comb.margin_basis[i]));
           any = any || !std::isnan(comb.stability_margin_per_s[i]);
-          break;
         }
       }
       groups.push_back(std::move(g));
@@ -154,9 +158,13 @@ std::vector<Table> stability_tables(const ResultsFile& r) {
   if (!any) return {};
   return {stability_table(groups,
                           "Stability of the linearised loop per controller and case, " + provenance(r) +
-                              ": plants whose loop is unstable (stability_margin <= 0) with the exact Clopper-Pearson 95 "
-                              "% interval of that probability; medians of stability_margin (1/s) and delay_margin_ms "
-                              "(ms) (docs/model.md section 13)",
+                              ": plants whose analysis failed (counted apart, neither stable nor unstable), plants whose "
+                              "loop is unstable (stability_margin <= 0) and that probability over the plants analysed "
+                              "with its exact Clopper-Pearson 95 % interval; medians of stability_margin (1/s) and "
+                              "delay_margin_ms (ms); the margins' basis (exact: a linear law; linearised, non-smooth: "
+                              "at rest, where the simulation may differ; frozen: adaptation held); with "
+                              "delay_tolerance_ms, its median and 5 % quantile over the runs, by simulation "
+                              "(docs/model.md section 13)",
                           "tab:" + r.study_name + "-stability", !r.complete)};
 }
 

@@ -32,6 +32,16 @@ function test_rths(rths_exe, work_dir)
   end
   fclose(f);
 
+  % delay_tolerance: asked for, the command line's value; not asked for, NaN.
+  d = rths.simulate('controller', 'smc', 'case', 3, 'motion', quake, 'delay_tolerance', true);
+  [status, json] = system([rths_exe ' simulate --controller smc --case 3 --motion ' quake ' --delay-tolerance --format json']);
+  assert(status == 0, 'rths simulate --delay-tolerance failed');
+  token = regexp(json, '"delay_tolerance_ms": ([-0-9.eE+]+)', 'tokens', 'once');
+  assert(~isempty(token), 'delay_tolerance_ms not in the CLI output');
+  assert(d.delay_tolerance_ms == str2double(token{1}), 'delay_tolerance_ms differs from rths simulate');
+  assert(d.delay_tolerance_ms > 0 && strcmp(d.margin_basis, 'non-smooth') && ~d.delay_tolerance_capped);
+  assert(isnan(r.delay_tolerance_ms));
+
   h = rths.simulate('controller', 'pi-p', 'motion', quake, 'history', true);
   assert(numel(h.history.t_s) == h.ticks && numel(h.history.x_m_m) == h.ticks);
 
@@ -91,13 +101,14 @@ function test_rths(rths_exe, work_dir)
   for k = 1:numel(header)
     name = header{k};
     values = cellfun(@(c) c{k}, cells, 'UniformOutput', false);
-    if any(strcmp(name, {'controller', 'case', 'motion', 'status'}))
+    if any(strcmp(name, {'controller', 'case', 'motion', 'status', 'margin_basis'}))
       assert(isequal(T.(name)(:), values(:)), sprintf('column %s differs from rths export', name));
     else
       assert(isequaln(T.(name)(:), str2double(values(:))), sprintf('column %s differs from rths export', name));
     end
   end
   assert(all(T.delay_margin_ms > 0), 'the delay margins are read, not zeros');
+  assert(all(strcmp(T.margin_basis(strcmp(T.controller, 'PI-P')), 'exact')), 'PI-P''s margins are exact');
   [status, json] = system([rths_exe ' summary ' out ' --format json']);
   assert(status == 0);
   rows = first_table_rows(json);

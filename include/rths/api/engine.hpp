@@ -56,7 +56,8 @@ struct RunSettings {
   std::optional<double> plant_gain;    ///< the plant's command gain (nominal 1.0261)
 };
 
-/// What evaluate() returns per plant: a run quantity (J1..J9, force_margin, command_margin) or
+/// What evaluate() returns per plant: a run quantity (J1..J9, force_margin, command_margin,
+/// stability_margin, delay_margin_ms, delay_tolerance_ms: searched only when asked for) or
 /// "status" (0 ok, 1 force limit, 2 diverged, 3 error).
 struct Output {
   std::optional<RunQuantity> quantity;  ///< empty: the status code
@@ -83,8 +84,10 @@ class Engine {
   /// naming an unknown name or a value outside its physical range.
   PlantParameters plant(std::span<const std::pair<std::string, double>> values) const;
   /// One run with the sensor noise of seed `seed` (`rths simulate --seed`), histories when
-  /// asked. Never throws for numerical trouble (a status says it).
-  SimulationResult simulate(const PlantParameters& plant, std::uint64_t seed, bool history) const;
+  /// asked, its delay_tolerance_ms when `delay_tolerance` (`rths simulate --delay-tolerance`,
+  /// the default cap). Never throws for numerical trouble (a status says it).
+  SimulationResult simulate(const PlantParameters& plant, std::uint64_t seed, bool history,
+                            bool delay_tolerance = false) const;
   /// Runs the `rows` plants of x (rows × parameters.size(), row-major; each row the values of
   /// `parameters` on top of the nominal plant) and returns rows × outputs.size() values,
   /// row-major (NaN where a run has no such value). A plant outside a parameter's physical

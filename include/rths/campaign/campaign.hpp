@@ -86,10 +86,11 @@ class Campaign {
   /// plant gain) on (case, motion), all with the sensor noise of `noise`: how `rths
   /// reliability` evaluates the points its estimators ask for, and the Python and MATLAB
   /// interfaces run theirs. Each result equals the run of that plant alone, bitwise; with
-  /// `record_history` each is run alone and keeps its time histories.
+  /// `record_history` each is run alone and keeps its time histories. Each records its
+  /// delay_tolerance_ms when the study's [stability] asks for it or `delay_tolerance` is true.
   std::vector<SimulationResult> run_plants(std::uint32_t controller, std::uint32_t case_index, std::uint32_t motion,
                                            std::span<const PlantParameters> plants, const NoiseKey& noise,
-                                           bool record_history = false) const;
+                                           bool record_history = false, bool delay_tolerance = false) const;
   /// The values of the study's parameters in `plant` (as parameter_values for a sample).
   std::vector<double> parameter_values_of(const PlantParameters& plant) const;
   /// The plant whose varying parameters (Study::varying_parameters, in order) are the

@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "rths/control/controller.hpp"
 #include "rths/plant/plant_parameters.hpp"
+#include "rths/simulation/scenario.hpp"
+#include "rths/simulation/simulation.hpp"
 
 namespace rths {
 
@@ -60,5 +63,16 @@ using DelayProbe = std::function<std::vector<bool>(std::span<const std::size_t> 
 std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameters> plants, const std::vector<bool>& base_ok,
                                                   double dt_s, const DelayToleranceOptions& options,
                                                   const DelayProbe& probe, std::size_t batch);
+
+/// Each run's delay_tolerance_ms and delay_tolerance_capped into `runs` (already simulated with
+/// plants[i] and options[i]: their status says whether they are ok without added delay), as
+/// every campaign run with [stability] delay_tolerance and `rths simulate --delay-tolerance`
+/// record it. The probes are the same runs (plant, noise key, options, no history) with more
+/// delay: kBatchLanes at a time in the batched kernel when the controller has a batched form
+/// (each lane's outcome is its run's alone, so a tolerance does not depend on which runs share a
+/// batch), else one by one; a probe that throws counts as not ok.
+void record_delay_tolerances(std::span<SimulationResult> runs, std::span<const PlantParameters> plants,
+                             std::span<const SimulationOptions> options, const Scenario& scene,
+                             const Controller& controller, const DelayToleranceOptions& tolerance);
 
 }  // namespace rths

@@ -58,7 +58,8 @@ struct StabilityFile {
     std::vector<std::uint64_t> least_stable;         ///< plant indices, smallest stability_margin first
     std::uint64_t failed = 0;                        ///< plants whose analysis failed (the first message below)
     std::string first_failure;
-    std::vector<std::string> non_smooth_states;      ///< at the first plant (finite differences only)
+    std::vector<std::string> non_smooth_states;      ///< at some plant (finite differences only), sorted
+    std::vector<std::uint8_t> margin_basis;          ///< per plant (margin_basis flags; kUnknown failed)
   };
   std::vector<Group> groups;  ///< controller-major, then case, in the study's order
 
