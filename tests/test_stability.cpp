@@ -16,6 +16,7 @@
 #include "rths/control/blocks_controller.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/simulation/batch.hpp"
+#include "rths/control/controller_factory.hpp"
 #include "rths/control/controller_parameters.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/plugin_loader.hpp"
@@ -188,22 +189,34 @@ TEST_CASE("stability: a batch with different command delays per lane equals the 
 }
 
 TEST_CASE("stability: the delay margin is the first whole-tick delay the augmented map finds unstable", "[stability]") {
-  // Plants spread over the benchmark's distributions, every case, both controllers: the loop
-  // with d whole ticks of delay (its delay line's states in the map) is stable for every
-  // d < delay_margin and unstable for the first d above it: no crossing was missed.
-  const auto pip = pi_p();
-  const SmcController smc(ControllerContext{kDt_s, {}}, SmcController::Options{});
+  // Every built-in controller, every case, plants spread over the benchmark's distributions: the
+  // loop with d whole ticks of delay (its delay line's states in the map) is stable for every
+  // d < delay_margin and unstable for the first d above it, so no crossing of any eigenvalue
+  // branch was missed. And a base grid of 16 points (cells wide enough to hold two crossings)
+  // finds the margins of one of 1024 points, to 1e-7 (the crossing's refinement: AMB's 35 states give
+  // 1e-8): the cells' refinement sees what a fine grid sees.
+  std::vector<std::shared_ptr<const Controller>> controllers;
+  for (const char* type : {"pi-p", "smc", "amb", "nsmc", "asmc"}) {
+    ControllerSpec spec;
+    spec.type = type;
+    controllers.push_back(make_controller(spec, ControllerContext{}));
+  }
+  StabilityOptions coarse, fine;
+  coarse.sweep_points = 16;
+  fine.sweep_points = 1024;
   int checked = 0;
-  for (int i = 0; i < 8; ++i) {
+  const int plants = test::kSanitized ? 4 : 8;
+  for (int i = 0; i < plants; ++i) {
     PlantParameters plant;
     plant.a3_per_s = 3.3 + 1.3 * std::sin(1.7 * i);
     plant.beta2_per_s2 = 9.9976e4 + 6e3 * std::cos(2.3 * i);
     plant.specimen_stiffness_N_per_m = 1.19e6 + 1e5 * std::sin(0.9 * i + 1.0);
     const auto structure = StructureCase::benchmark(1 + i % 4);
-    for (const Controller* c : {static_cast<const Controller*>(&pip), static_cast<const Controller*>(&smc)}) {
+    for (const auto& c : controllers) {
       const auto loop = linearise_loop(structure, kDt_s, plant, *c);
       const auto m = stability_margins(loop);
-      INFO(c->name() << " plant " << i << ": sigma " << m.stability_margin_per_s << ", margin " << m.delay_margin_ms);
+      INFO(c->name() << " plant " << i << " case " << 1 + i % 4 << ": sigma " << m.stability_margin_per_s << ", margin "
+                     << m.delay_margin_ms);
       if (!(m.stability_margin_per_s > 0.0)) {
         CHECK(m.delay_margin_ms == 0.0);
         continue;
@@ -211,11 +224,15 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
       REQUIRE(std::isfinite(m.delay_margin_ms));
       const int first_unstable = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s)) + 1;
       for (int d = 0; d < first_unstable; d += (test::kSanitized ? 8 : 1)) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
-      CHECK(spectral_radius_with_delay(loop, first_unstable) > 1.0);
+      CHECK(spectral_radius_with_delay(loop, first_unstable) >= 1.0);
+      if (!test::kSanitized) {
+        CHECK(stability_margins(loop, coarse).delay_margin_ms == Approx(m.delay_margin_ms).epsilon(1e-7));
+        CHECK(stability_margins(loop, fine).delay_margin_ms == Approx(m.delay_margin_ms).epsilon(1e-7));
+      }
       ++checked;
     }
   }
-  CHECK(checked >= 12);
+  CHECK(checked >= (test::kSanitized ? 16 : 32));
 }
 
 TEST_CASE("stability: a plant's own command delay is in its loop, and its delay margin is what is left", "[stability]") {

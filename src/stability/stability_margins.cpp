@@ -6,6 +6,7 @@
 #include <complex>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -116,25 +117,67 @@ double modulus(Complex w) { return std::sqrt(abs2(w)); }
 /// the angle of a pole on the circle itself).
 Complex inverse(Complex w) { return std::conj(w) / abs2(w); }
 
+/// The eigenvalues of G(e^jθ) by modulus, largest first: one for a held command (G is 1×1), four
+/// otherwise. The k-th largest modulus is a continuous function of θ (the eigenvalues are, and
+/// order statistics of continuous functions are), so each k is one branch whose crossings of 1
+/// the sweep finds, whichever eigenvalue it follows where two moduli cross.
+struct Branches {
+  std::array<Complex, 4> mu{};
+  int count = 0;
+};
+
+Branches sorted_eigenvalues(const Eigen::Matrix4cd& g) {
+  Branches b;
+  Eigen::ComplexEigenSolver<Eigen::Matrix4cd> es(g, false);
+  for (int i = 0; i < 4; ++i) b.mu[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+  b.count = 4;
+  std::sort(b.mu.begin(), b.mu.end(), [](Complex x, Complex y) { return abs2(x) > abs2(y); });
+  return b;
+}
+
 /// The dominant eigenvalue of a 4×4 complex matrix: power iteration from `v` (the previous
-/// frequency's eigenvector, updated), to 1e-14 relative; the full eigensolver when it does not
-/// settle in 200 steps (two eigenvalues of one modulus).
-Complex dominant_eigenvalue(const Eigen::Matrix4cd& g, Eigen::Vector4cd& v) {
+/// frequency's eigenvector, updated), to 1e-14 relative; nullopt when it does not settle in 200
+/// steps (two eigenvalues of one modulus) or g v = 0.
+std::optional<Complex> dominant_eigenvalue(const Eigen::Matrix4cd& g, Eigen::Vector4cd& v) {
   Complex mu = 0.0;
   for (int it = 0; it < 200; ++it) {
     Eigen::Vector4cd w = g * v;
     const double norm = w.norm();
-    if (norm == 0.0) return 0.0;
+    if (norm == 0.0) return std::nullopt;
     const Complex next = v.dot(w);  // Rayleigh quotient vᴴ g v (v has unit norm)
     v = w / norm;
     if (it > 0 && abs2(next - mu) <= 1e-28 * abs2(next)) return next;
     mu = next;
   }
-  Eigen::ComplexEigenSolver<Eigen::Matrix4cd> es(g, true);
-  Eigen::Index best = 0;
-  es.eigenvalues().cwiseAbs().maxCoeff(&best);
-  v = es.eigenvectors().col(best).normalized();
-  return es.eigenvalues()(best);
+  return std::nullopt;
+}
+
+/// The branches of a 4×4 G, cheaply where its other eigenvalues are far from the circle: the
+/// dominant λ₁ by power iteration on G and on Gᴴ (its right and left eigenvectors v, w, warm
+/// started), then G' = G − λ₁ v wᴴ/(wᴴv), whose eigenvalues are 0 and G's others, so that each of
+/// those has modulus at most ‖G'‖_F (Schur). Where that bound is below 1/2 the other branches are
+/// given as the bound (gap ≤ −1/2: no crossing); otherwise, and where the iteration does not
+/// settle, the full eigensolver. The built-in continuous laws' G is of rank one at every
+/// frequency (their four stage commands are one function of the state), so the solver is rare.
+Branches branches_of(const Eigen::Matrix4cd& g, Eigen::Vector4cd& right, Eigen::Vector4cd& left) {
+  const auto l1 = dominant_eigenvalue(g, right);
+  const auto l1h = l1 ? dominant_eigenvalue(g.adjoint(), left) : std::nullopt;
+  if (l1 && l1h && abs2(*l1h - std::conj(*l1)) <= 1e-20 * std::max(abs2(*l1), 1e-300)) {
+    const Complex wv = left.dot(right);  // wᴴ v
+    if (abs2(wv) > 1e-16) {
+      const Eigen::Matrix4cd deflated = g - (*l1 / wv) * right * left.adjoint();
+      const double bound = deflated.norm();
+      if (bound < 0.5) {
+        Branches b;
+        b.mu = {*l1, Complex(bound), Complex(bound), Complex(bound)};
+        b.count = 4;
+        if (abs2(*l1) < bound * bound) return sorted_eigenvalues(g);  // λ₁ not the largest after all
+        return b;
+      }
+    }
+  }
+  right = left = Eigen::Vector4cd::Constant(0.5);  // a fresh start at the next frequency
+  return sorted_eigenvalues(g);
 }
 
 /// The open loop's frequency response G(e^jθ) = C (zI − A)⁻¹ B + D, on the balanced map
@@ -216,14 +259,13 @@ class FrequencyResponse {
       m_.resize(h_.rows(), h_.cols());
       x_.resize(qb_.rows(), qb_.cols());
     }
-    eigenvector_ = Eigen::Vector4cd::Constant(0.5);
   }
 
   /// The open loop's poles: the eigenvalues of A without its unread states.
   const Eigen::VectorXcd& poles() const { return poles_; }
 
-  /// The eigenvalue of largest modulus of G(e^jθ) (G itself for a held command).
-  Complex dominant(double theta) {
+  /// The eigenvalues of G(e^jθ), largest modulus first (G itself for a held command).
+  Branches eigenvalues(double theta) {
     const Complex z = std::polar(1.0, theta);
     Eigen::Matrix4cd g = Eigen::Matrix4cd::Zero();
     if (modal_) {
@@ -243,19 +285,26 @@ class FrequencyResponse {
           im[e] += t.p[e] * zw.imag() - t.q[e] * w.imag();
         }
       }
-      if (held_) return {re[0], im[0]};
+      if (held_) return held(Complex(re[0], im[0]));
       for (int r = 0; r < 4; ++r) {
         for (int k = 0; k < 4; ++k) g(r, k) = Complex(re[static_cast<std::size_t>(4 * r + k)], im[static_cast<std::size_t>(4 * r + k)]);
       }
     } else {
       hessenberg_response(z);
-      if (held_) return g_(0, 0);
+      if (held_) return held(g_(0, 0));
       g = g_;
     }
-    return dominant_eigenvalue(g, eigenvector_);
+    return branches_of(g, right_, left_);
   }
 
  private:
+  static Branches held(Complex g) {
+    Branches b;
+    b.mu[0] = g;
+    b.count = 1;
+    return b;
+  }
+
   /// g_ = C' Q (zI − H)⁻¹ Qᵀ B' + D: Gaussian elimination of the subdiagonal (rows swapped
   /// where that pivots better), then back substitution.
   void hessenberg_response(Complex z) {
@@ -294,14 +343,17 @@ class FrequencyResponse {
   std::array<double, 16> d_entries_{};         // D, row-major (0 for a held command)
   Eigen::MatrixXd h_, cq_, qb_;    // Hessenberg form
   Eigen::MatrixXcd m_, x_;
-  Eigen::Vector4cd eigenvector_;   // the last dominant eigenvector (4 stage commands)
+  Eigen::Vector4cd right_ = Eigen::Vector4cd::Constant(0.5), left_ = Eigen::Vector4cd::Constant(0.5);  // branches_of's
 };
 
 /// The smallest delay (ticks) added to the plant's own at which a mode reaches the unit circle:
-/// over the frequencies θ where |μ(θ)| = 1, the total delay (arg(μ) + 2πm)/θ (arg in [0, 2π))
-/// less the plant's own. θ's grid: log-spaced over (0, π]
-/// plus each open-loop pole's angle and its neighbours at ±(1 − |λ|)/2, ±(1 − |λ|),
-/// ±2(1 − |λ|); each crossing refined by regula falsi (Illinois) to 1e-12 relative in θ.
+/// over the frequencies θ where an eigenvalue μ of G(e^jθ) has |μ| = 1, the total delay
+/// (arg(μ) + 2πm)/θ (arg in [0, 2π)) less the plant's own. Every branch (the k-th largest
+/// modulus, Branches) is followed. θ's grid: log-spaced over (0, π] plus each open-loop pole's
+/// angle and its neighbours at ±(1 − |λ|)/2, ±(1 − |λ|), ±2(1 − |λ|); a cell whose ends a branch
+/// leaves on one side of 1 is split where the parabola through its ends and midpoint comes
+/// closer to 1 than half the nearer end (two crossings inside one cell), down to 2⁻¹² of the
+/// cell; each crossing is refined by regula falsi (Illinois) to 1e-12 relative in θ.
 void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, StabilityMargins& m) {
   const double dt = loop.dt_s;
   const double max_ticks = PlantParameters::kMaxCommandDelay_ms * 1e-3 / dt;
@@ -323,32 +375,41 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
     }
   }
   std::sort(grid.begin(), grid.end());
-  std::vector<double> gap(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i) gap[i] = modulus(response.dominant(grid[i])) - 1.0;
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  // |μ_k(θ)| − 1 of branch k.
+  const auto gap = [](const Branches& b, int k) { return modulus(b.mu[static_cast<std::size_t>(k)]) - 1.0; };
+  std::vector<Branches> at(grid.size());
+  for (std::size_t i = 0; i < grid.size(); ++i) at[i] = response.eigenvalues(grid[i]);
+  const int branches = at.empty() ? 0 : at.front().count;
+
   double best = std::numeric_limits<double>::infinity(), best_theta = kNaN;
-  for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
-    if (!((gap[i] > 0.0) != (gap[i + 1] > 0.0))) continue;
-    double lo = grid[i], hi = grid[i + 1], g_lo = gap[i], g_hi = gap[i + 1];
-    double theta = 0.5 * (lo + hi);
+  // A crossing of branch k between lo (gap g_lo) and hi (g_hi): regula falsi with the Illinois
+  // modification (the end kept twice has its value halved; bisection when a step leaves the
+  // bracket), then the delay it gives.
+  const auto crossing = [&](double lo, double hi, double g_lo, double g_hi, int k) {
     int side = 0;
     for (int it = 0; it < 100 && hi - lo > 1e-12 * hi; ++it) {
-      theta = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
-      if (!(theta > lo && theta < hi)) theta = 0.5 * (lo + hi);
-      const double g = modulus(response.dominant(theta)) - 1.0;
-      if (g == 0.0) break;
+      double mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+      if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
+      const double g = gap(response.eigenvalues(mid), k);
+      if (g == 0.0) {
+        lo = hi = mid;
+        break;
+      }
       if ((g > 0.0) == (g_lo > 0.0)) {
-        lo = theta;
+        lo = mid;
         g_lo = g;
-        if (side == -1) g_hi /= 2.0;  // Illinois: the end that stayed twice has its value halved
+        if (side == -1) g_hi /= 2.0;
         side = -1;
       } else {
-        hi = theta;
+        hi = mid;
         g_hi = g;
         if (side == 1) g_lo /= 2.0;
         side = 1;
       }
     }
-    double phase = std::arg(response.dominant(theta));
+    const double theta = 0.5 * (lo + hi);
+    double phase = std::arg(response.eigenvalues(theta).mu[static_cast<std::size_t>(k)]);
     if (phase < 0.0) phase += 2.0 * kPi;
     // Total delays (phase + 2πm)/θ put a root on the circle; the plant's own d0 ticks are in the
     // loop already, so the margin is the smallest of them minus d0 that is >= 0.
@@ -358,6 +419,39 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
     if (ticks < best && ticks <= max_ticks) {
       best = ticks;
       best_theta = theta;
+    }
+  };
+  // Cell [a, b] of branch k, its ends on one side of 1, g_m at its midpoint: split while the
+  // parabola through the ends and the midpoint dips towards 1 within the cell (depth: the
+  // halvings left).
+  const auto search_cell = [&](auto&& self, double a, double b, double g_a, double g_m, double g_b, int k,
+                               int depth) -> void {
+    const double mid = 0.5 * (a + b);
+    if ((g_m > 0.0) != (g_a > 0.0)) {  // two crossings: one in each half
+      crossing(a, mid, g_a, g_m, k);
+      crossing(mid, b, g_m, g_b, k);
+      return;
+    }
+    if (depth == 0) return;
+    // The parabola's extremum (u in half cells from the midpoint) and its value.
+    const double curvature = g_a - 2.0 * g_m + g_b, slope = 0.5 * (g_b - g_a);
+    double extremum = g_m;
+    if (curvature != 0.0 && std::abs(slope) < std::abs(curvature)) extremum = g_m - 0.5 * slope * slope / curvature;
+    const double nearer = std::min(std::abs(g_a), std::abs(g_b));
+    if ((extremum > 0.0) == (g_a > 0.0) && std::abs(extremum) >= 0.5 * nearer) return;
+    const double q1 = 0.5 * (a + mid), q3 = 0.5 * (mid + b);
+    self(self, a, mid, g_a, gap(response.eigenvalues(q1), k), g_m, k, depth - 1);
+    self(self, mid, b, g_m, gap(response.eigenvalues(q3), k), g_b, k, depth - 1);
+  };
+  for (std::size_t i = 0; i + 1 < grid.size(); ++i) {
+    const Branches mid = response.eigenvalues(0.5 * (grid[i] + grid[i + 1]));
+    for (int k = 0; k < branches; ++k) {
+      const double g_a = gap(at[i], k), g_b = gap(at[i + 1], k);
+      if ((g_a > 0.0) != (g_b > 0.0)) {
+        crossing(grid[i], grid[i + 1], g_a, g_b, k);
+      } else {
+        search_cell(search_cell, grid[i], grid[i + 1], g_a, gap(mid, k), g_b, k, 12);
+      }
     }
   }
   m.delay_margin_ms = best * dt * 1e3;
