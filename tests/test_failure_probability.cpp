@@ -248,7 +248,7 @@ TEST_CASE("stability events: unstable, stability_margin and delay_margin_ms thre
   CHECK(unstable->margin(r) == Approx(0.15));  // 1.5 ms of a 10 ms grade
   CHECK(sigma->margin(r) == Approx(-4.3));
   CHECK(delay->margin(r) == Approx(0.5));
-  CHECK(not_ok->margin(r) == Approx(0.15));  // nearer instability than the force limit
+  CHECK(not_ok->margin(r) == Approx(kNotOkStabilityFloor + 0.15));  // nearer instability than the force limit
   r.delay_margin_ms = 8.0;
   CHECK(not_ok->margin(r) == Approx(0.45));  // nearer the force limit
   // Unstable: the event happened; an ok run (too short to reach the limit) stays a success for not-ok.
@@ -256,7 +256,8 @@ TEST_CASE("stability events: unstable, stability_margin and delay_margin_ms thre
   r.delay_margin_ms = 0.0;
   CHECK(unstable->margin(r) == Approx(-0.5));
   CHECK(not_ok->margin(r) > 0.0);
-  CHECK(not_ok->margin(r) < 1e-3);
+  CHECK(not_ok->margin(r) < kNotOkStabilityFloor);
+  CHECK(not_ok->margin(r) == Approx(kNotOkStabilityFloor / (1.0 + 0.5 / kNotOkStabilityFloor)));
   RunRecord deeper = r;
   deeper.stability_margin_per_s = -3.0;
   CHECK(not_ok->margin(deeper) < not_ok->margin(r));

@@ -27,6 +27,7 @@
 #include "rths/simulation/simulation.hpp"
 #include "rths/stability/linearised_loop.hpp"
 #include "rths/stability/stability_margins.hpp"
+#include "rths/study/failure_event.hpp"
 #include "rths/study/study.hpp"
 #include "test_util.hpp"
 
@@ -356,4 +357,69 @@ TEST_CASE("stability: a blocks controller sampling every 4 ticks is refused by t
   record_stability_margins(StructureCase::benchmark(1), kDt_s, PlantParameters{}, c, Fidelity::kExact, r);
   CHECK(std::isnan(r.stability_margin_per_s));
   CHECK(std::isnan(r.delay_margin_ms));
+}
+
+TEST_CASE("stability: the 'not-ok' and 'unstable' limit states are continuous across the stability boundary", "[stability]") {
+  // The margin-tuned PI-P (kp 3.419, ki 197.4), case 4, El Centro, beta2 = 0.9e5, on the line k_e
+  // from 0.95e6 to 1.2e6 N/m where its loop loses stability, and two plants closer to the boundary
+  // than the line's step (found by bisection on k_e): each event's value changes sign once along
+  // the line; across the stability boundary it increases with the stability margin and changes by
+  // no more than between neighbours elsewhere on the line (the old 'not-ok' grade jumped there,
+  // from about 0 on the stable side to 1e-3 on the unstable one).
+  const auto c = pi_p(3.419, 197.4);
+  const auto structure = StructureCase::benchmark(4);
+  const auto scenario = Scenario::make(structure, GroundMotion::benchmark("el-centro"), 0.4);
+  FailureEvent not_ok, unstable;
+  unstable.kind = FailureEvent::Kind::kUnstable;
+  const auto run_at = [&](double ke) {
+    PlantParameters p;
+    p.specimen_stiffness_N_per_m = ke;
+    p.beta2_per_s2 = 0.9e5;
+    auto r = simulate(scenario, p, c, SimulationOptions{});
+    record_stability_margins(structure, kDt_s, p, c, Fidelity::kExact, r);
+    return r;
+  };
+  const int n = test::kSanitized ? 11 : 41;
+  std::vector<RunRecord> line;
+  for (int i = 0; i < n; ++i) line.push_back(run_at(0.95e6 + 0.25e6 * i / (n - 1)));
+  for (const FailureEvent* e : {&not_ok, &unstable}) {
+    INFO(e->text());
+    int changes = 0;
+    for (int i = 0; i + 1 < n; ++i) changes += (e->margin(line[i]) > 0.0) != (e->margin(line[i + 1]) > 0.0);
+    CHECK(changes == 1);
+  }
+  // The boundary between neighbours b and b + 1; two plants a hair either side of it.
+  int b = 0;
+  while (b + 1 < n && !(line[b].stability_margin_per_s <= 0.0 && line[b + 1].stability_margin_per_s > 0.0)) ++b;
+  REQUIRE(b + 1 < n);
+  REQUIRE(line[b].status == RunStatus::kOk);  // this controller's loop still finishes just past it
+  double lo = 0.95e6 + 0.25e6 * b / (n - 1), hi = 0.95e6 + 0.25e6 * (b + 1) / (n - 1);
+  for (int it = 0; it < 30; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    PlantParameters p;
+    p.specimen_stiffness_N_per_m = mid;
+    p.beta2_per_s2 = 0.9e5;
+    (stability_margins(linearise_loop(structure, kDt_s, p, c)).stability_margin_per_s > 0.0 ? hi : lo) = mid;
+  }
+  const RunRecord just_unstable = run_at(lo), just_stable = run_at(hi);
+  INFO("sigma either side: " << just_unstable.stability_margin_per_s << ", " << just_stable.stability_margin_per_s);
+  REQUIRE(just_unstable.stability_margin_per_s <= 0.0);
+  REQUIRE(just_stable.stability_margin_per_s > 0.0);
+  for (const FailureEvent* e : {&not_ok, &unstable}) {
+    INFO(e->text());
+    // Increasing through the boundary: line[b], just_unstable, just_stable, line[b + 1].
+    const double g0 = e->margin(line[b]), g1 = e->margin(just_unstable), g2 = e->margin(just_stable),
+                 g3 = e->margin(line[b + 1]);
+    CHECK(g0 <= g1);
+    CHECK(g1 <= g2);
+    CHECK(g2 <= g3);
+    double elsewhere = 0.0;  // the largest change between neighbours that both finished ok, off the boundary
+    for (int i = 0; i + 1 < n; ++i) {
+      if (i == b || line[i].status != RunStatus::kOk || line[i + 1].status != RunStatus::kOk) continue;
+      elsewhere = std::max(elsewhere, std::abs(e->margin(line[i + 1]) - e->margin(line[i])));
+    }
+    INFO("across the boundary " << g2 - g1 << ", between neighbours elsewhere up to " << elsewhere);
+    CHECK(g2 - g1 <= elsewhere);
+    CHECK(g2 - g1 <= 0.01 * elsewhere);  // the hair's width apart: nearly equal
+  }
 }

@@ -409,13 +409,16 @@ void delay_margin(const LinearisedLoop& loop, const StabilityOptions& options, S
       }
     }
     const double theta = 0.5 * (lo + hi);
+    // arg(μ) in [−1e-9, 2π − 1e-9): at a loop on the stability boundary the crossing's phase is 0
+    // up to rounding, and a phase of −1e-12 taken as 2π − 1e-12 would lose the margin's 0 for
+    // the next crossing (2π/θ ticks on).
     double phase = std::arg(response.eigenvalues(theta).mu[static_cast<std::size_t>(k)]);
-    if (phase < 0.0) phase += 2.0 * kPi;
+    if (phase < -1e-9) phase += 2.0 * kPi;
     // Total delays (phase + 2πm)/θ put a root on the circle; the plant's own d0 ticks are in the
-    // loop already, so the margin is the smallest of them minus d0 that is >= 0.
+    // loop already, so the margin is the smallest of them minus d0 that is >= 0 (to rounding).
     const double own = loop.delay_ticks;
-    const double turns = std::max(0.0, std::ceil((own * theta - phase) / (2.0 * kPi)));
-    const double ticks = (phase + 2.0 * kPi * turns) / theta - own;
+    const double turns = std::max(0.0, std::ceil((own * theta - phase) / (2.0 * kPi) - 1e-9));
+    const double ticks = std::max(0.0, (phase + 2.0 * kPi * turns) / theta - own);
     if (ticks < best && ticks <= max_ticks) {
       best = ticks;
       best_theta = theta;

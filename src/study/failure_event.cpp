@@ -28,14 +28,20 @@ std::string FailureEvent::text() const {
   return fmt::format("{} {} {}", quantity.name(), quantity.higher_is_worse() ? ">" : "<", value);
 }
 
+double not_ok_stability_term(double grade) {
+  const double e = kNotOkStabilityFloor;
+  return grade >= 0.0 ? e + grade : e / (1.0 - grade / e);
+}
+
 double FailureEvent::margin(const RunRecord& run) const {
   if (kind == Kind::kNotOk) {
     const double g = or_minus_one(run.force_margin);
     if (run.status != RunStatus::kOk) return std::min(g, 0.0);
-    // An ok run: also how far its loop is from instability, kept > 0 (the run did not fail).
+    // An ok run: also how far its loop is from instability, by a term > 0 (the run did not fail)
+    // that is continuous and increasing through the stability boundary.
     const double s = stability_grade(run);
     if (std::isnan(s)) return g;
-    return std::min(g, s > 0.0 ? s : 1e-3 * std::exp(s));
+    return std::min(g, not_ok_stability_term(s));
   }
   if (kind == Kind::kUnstable) return or_minus_one(stability_grade(run));
   if (quantity.higher_is_worse()) {

@@ -24,11 +24,19 @@ inline constexpr double kStabilityGradeDelay_ms = 10.0;
 /// NaN when the run has no stability margins.
 double stability_grade(const RunRecord& run);
 
+/// The stability term of an ok run's "not-ok" margin, ε = kNotOkStabilityFloor: ε + s for a
+/// stable loop (s = stability_grade ≥ 0), ε / (1 − s/ε) for an unstable one that still finished
+/// ok (s < 0): positive everywhere (the run did not fail), continuous and increasing in s with a
+/// continuous slope (value ε, slope 1 at the boundary), so that plants just past the stability
+/// boundary grade below their stable neighbours, not above them.
+inline constexpr double kNotOkStabilityFloor = 1e-3;
+double not_ok_stability_term(double grade);
+
 struct FailureEvent {
   enum class Kind {
     kNotOk,      ///< "not-ok": force limit, diverged or error. Margin of an ok run: the smaller of
-                 ///< its force margin (how far from the force limit) and its stability grade
-                 ///< (how far from instability; kept above 1e-3·exp(grade) when the linearised
+                 ///< its force margin (how far from the force limit) and not_ok_stability_term of
+                 ///< its stability grade (how far from instability, > 0 even when the linearised
                  ///< loop is unstable but the run finished ok); min(force_margin, 0) otherwise
     kUnstable,   ///< "unstable": stability_margin ≤ 0. Margin: the stability grade
     kThreshold,  ///< "J4 > 20": margin 1 − J/20 (J of a run that did not finish: its force
