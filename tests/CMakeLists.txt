@@ -46,6 +46,7 @@ add_executable(rths_tests
   test_numerics_version.cpp
   test_stability.cpp
   test_ranking.cpp
+  test_delay_tolerance.cpp
 )
 target_link_libraries(rths_tests PRIVATE rths_core Catch2::Catch2 TBB::tbb PkgConfig::MATIO)
 target_include_directories(rths_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -15,7 +15,8 @@ foreach(name_cost
     "every --format takes the same names: md and markdown alike, and export honours json|11"
     "a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation|10"
     "PI-P written as blocks gives the built-in PI-P's J1-J9 bit for bit, alone and in batches|9"
-    "the exact reference response matches an independent fine-step integration|9")
+    "the exact reference response matches an independent fine-step integration|9"
+    "delay tolerance: the bisection finds what a scan of every whole tick finds, for every built-in controller and case|15")
   string(REPLACE "|" ";" pair "${name_cost}")
   list(GET pair 0 name)
   list(GET pair 1 cost)
