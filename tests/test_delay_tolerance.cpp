@@ -211,3 +211,29 @@ TEST_CASE("delay tolerance in a study: [stability] keys, the same results for an
   refused("[stability]\nmax_delay_ms = 900\n", "expected > 0 and <= 500 ms");
   refused("[stability]\ndelay_tolerances = true\n", "delay_tolerances");
 }
+
+TEST_CASE("a [reliability] study whose failure event needs margins the analysis refuses is refused before any run") {
+  // A blocks controller sampling every 4 ticks: its one-tick map is not time-invariant, so the
+  // analysis refuses it and 'unstable' would count every run as failed.
+  const test::TempDir dir;
+  std::string text = test::small_study(dir, 2, 6.0);
+  const std::string both = "[controllers.PI-P]\ntype = \"pi-p\"\n[controllers.SMC]\ntype = \"smc\"\n";
+  text.replace(text.find(both), both.size(),
+               "[controllers.SLOW]\ntype = \"blocks\"\noutput = \"y\"\n[[controllers.SLOW.block]]\nname = \"y\"\n"
+               "type = \"transfer-function\"\ndomain = \"z\"\nnum = [1.0]\nden = [1.0]\nts = 0.0009765625\ninput = \"x_d\"\n");
+  const auto study = dir.path() / "slow.toml";
+  std::ofstream(study) << text << "[reliability]\nfailure = [\"unstable\"]\nmethod = \"monte-carlo\"\nsamples = 4\n";
+  const auto out = dir.path() / "rel.h5";
+  const auto err = dir.path() / "err.txt";
+  const int status = std::system((std::string(RTHS_EXECUTABLE) + " reliability " + study.string() + " --progress none --output " +
+                                  out.string() + " 2>" + err.string() + " >/dev/null")
+                                     .c_str());
+  CHECK(WEXITSTATUS(status) == 2);
+  const std::string message = test::slurp(err);
+  CHECK_THAT(message, Catch::Contains("controller 'SLOW'") && Catch::Contains("samples every 4 ticks"));
+  CHECK_FALSE(std::filesystem::exists(out));
+  CHECK_FALSE(std::filesystem::exists(out.string() + ".journal"));
+  // "not-ok" reads the margins only where they are: the same study runs.
+  std::ofstream(study) << text << "[reliability]\nfailure = [\"not-ok\"]\nmethod = \"monte-carlo\"\nsamples = 4\n";
+  CHECK(test::run_cli("reliability " + study.string() + " --progress none --output " + out.string()) == 0);
+}

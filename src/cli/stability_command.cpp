@@ -1,5 +1,6 @@
 // `rths stability STUDY.toml`: the linear stability analysis of many plants per controller entry
 // × case (docs/model.md §13), no simulation, into a stability file; its table on stdout.
+#include <algorithm>
 #include <fmt/core.h>
 
 #include <unistd.h>
@@ -67,6 +68,23 @@ int run_stability_command(const StabilityArgs& a) {
     if (g.failed) fmt::print(stderr, "rths: warning: {} case {}: {} plants without margins ({})\n", g.controller, g.case_name, g.failed, g.first_failure);
   }
   fmt::print("{}", render(stability_file_tables(f), format_of(a.format)));
+  // Where a margin is not exact, say what it is and what measures the test itself.
+  std::vector<std::string> noted;
+  for (const auto& g : f.groups) {
+    std::uint8_t basis = margin_basis::kUnknown;
+    for (auto b : g.margin_basis) basis = b != margin_basis::kUnknown ? b : basis;
+    if (basis == margin_basis::kExact || basis == margin_basis::kUnknown ||
+        std::find(noted.begin(), noted.end(), g.controller) != noted.end()) {
+      continue;
+    }
+    noted.push_back(g.controller);
+    fmt::print(stderr,
+               "rths: note: {}'s margins are {} (docs/model.md section 13): a small-signal view {}, which the "
+               "delay a run tolerates can differ from several times over; [stability] delay_tolerance = true "
+               "records delay_tolerance_ms, by simulation\n",
+               g.controller, margin_basis_text(basis),
+               (basis & margin_basis::kFrozen) != 0 ? "with the adaptation held at its initial values" : "at rest");
+  }
   fmt::print(stderr, "rths: stability in {} ({:.1f} s)\n", output.string(), f.seconds);
   return 0;
 }

@@ -35,7 +35,9 @@ PlantParameters EngineLimitState::plant(std::span<const double> u) const {
 SimulationResult EngineLimitState::run(std::span<const double> u) const {
   const PlantParameters p = plant(u);
   const Scenario& s = scenarios_.front();
-  return campaign_.run_plants(controller_, s.case_index, s.motion, std::span<const PlantParameters>(&p, 1), s.noise).front();
+  return campaign_.run_plants(controller_, s.case_index, s.motion, std::span<const PlantParameters>(&p, 1), s.noise, false,
+                              needs_delay_tolerance(failure_))
+      .front();
 }
 
 void EngineLimitState::evaluate(std::span<const double> u, std::span<double> g) {
@@ -48,7 +50,8 @@ void EngineLimitState::evaluate(std::span<const double> u, std::span<double> g) 
     const Scenario& s = scenarios_[job / chunks];
     const std::size_t first = (job % chunks) * kBatchLanes, count = std::min<std::size_t>(kBatchLanes, n - first);
     const auto runs = campaign_.run_plants(controller_, s.case_index, s.motion,
-                                           std::span<const PlantParameters>(plants.data() + first, count), s.noise);
+                                           std::span<const PlantParameters>(plants.data() + first, count), s.noise,
+                                           false, needs_delay_tolerance(failure_));
     for (std::size_t i = 0; i < count; ++i) values[(job / chunks) * n + first + i] = limit_state_value(failure_, runs[i]);
   });
   for (std::size_t i = 0; i < n; ++i) {

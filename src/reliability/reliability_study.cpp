@@ -1,5 +1,7 @@
 #include "rths/reliability/reliability_study.hpp"
 
+#include "rths/stability/linearised_loop.hpp"
+
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -341,12 +343,40 @@ SubsetOptions subset_options(const ReliabilitySpec& spec) {
   return o;
 }
 
+namespace {
+
+/// One rule for an analysis that fails (docs/model.md §13): a failure event that reads the
+/// linearised margins of a controller the analysis refuses (at the nominal plant of every case)
+/// would count every run as failed; such a study is refused before any run, naming the
+/// controller, the case and the analysis's reason.
+void refuse_unanalysable(const Study& study) {
+  if (!needs_stability_margins(study.reliability->failure)) return;
+  for (const auto& entry : study.controllers) {
+    for (const auto& c : study.cases) {
+      PlantParameters plant;
+      if (entry.plant_gain) plant.command_gain = *entry.plant_gain;
+      LinearisationOptions o;
+      o.fidelity = entry.fidelity.value_or(study.fidelity);
+      try {
+        (void)linearise_loop(StructureCase::from_name_or_file(c.source), kDt_s, plant, *entry.controller, o);
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("study '{}': [reliability] failure needs the stability margins, which the analysis "
+                                     "refuses for controller '{}' (case {}): {}; use \"not-ok\" or a criterion instead",
+                                     study.name, entry.label, c.label, e.what()));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 ReliabilityFile run_reliability(const Study& study, const ReliabilityOptions& options) {
   if (!study.reliability) {
     throw InputError("study '" + study.name + "' has no [reliability] table (see docs/study-format.md, \"Reliability\")");
   }
   std::string why;
   if (!options.IsValid(&why)) throw InputError("reliability options: " + why);
+  refuse_unanalysable(study);
   const auto start = std::chrono::steady_clock::now();
   const std::filesystem::path output = options.output.empty() ? default_reliability_output(study) : options.output;
   std::error_code ec;

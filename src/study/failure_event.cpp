@@ -87,6 +87,20 @@ std::optional<FailureEvent> parse_failure_event(std::string_view text, std::stri
   return e;
 }
 
+bool needs_stability_margins(std::span<const FailureEvent> events) {
+  return std::any_of(events.begin(), events.end(), [](const FailureEvent& e) {
+    return e.kind == FailureEvent::Kind::kUnstable ||
+           (e.kind == FailureEvent::Kind::kThreshold && (e.quantity.kind == RunQuantity::Kind::kStabilityMargin ||
+                                                         e.quantity.kind == RunQuantity::Kind::kDelayMargin));
+  });
+}
+
+bool needs_delay_tolerance(std::span<const FailureEvent> events) {
+  return std::any_of(events.begin(), events.end(), [](const FailureEvent& e) {
+    return e.kind == FailureEvent::Kind::kThreshold && e.quantity.kind == RunQuantity::Kind::kDelayTolerance;
+  });
+}
+
 double limit_state_value(std::span<const FailureEvent> events, const RunRecord& run) {
   double g = std::numeric_limits<double>::infinity();
   for (const auto& e : events) g = std::min(g, e.margin(run));

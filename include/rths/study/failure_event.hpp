@@ -57,6 +57,12 @@ struct FailureEvent {
 /// positive value, margins "<".
 std::optional<FailureEvent> parse_failure_event(std::string_view text, std::string* why);
 
+/// True when an event reads the linearised loop's margins ("unstable", stability_margin or
+/// delay_margin_ms thresholds; "not-ok" uses them only when they are there).
+bool needs_stability_margins(std::span<const FailureEvent> events);
+/// True when an event reads delay_tolerance_ms: each run then searches it (about 8 runs a run).
+bool needs_delay_tolerance(std::span<const FailureEvent> events);
+
 /// The limit-state value of a run: the smallest of the events' margins (failure when ≤ 0).
 double limit_state_value(std::span<const FailureEvent> events, const RunRecord& run);
 
