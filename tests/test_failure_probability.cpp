@@ -324,7 +324,7 @@ TEST_CASE("replicates: their mean and its CoV, their spread, and a warning when 
   combine_replicates(agree);
   CHECK(agree.probability == Approx(1.0e-3));
   // Var of the mean: sum of (0.3 p_i)^2 over 9.
-  CHECK(agree.cov == Approx(std::sqrt(0.09 * (1e-6 + 1.21e-6 + 0.81e-6)) / 3.0 / 1.0e-3));
+  CHECK(agree.cov == Approx(std::sqrt(0.09 * (1e-6 + 1.21e-6 + 0.81e-6)) / 3.0 / 1.0e-3));  // above 0.1/sqrt(3)
   CHECK(agree.replicate_spread == Approx(0.1));
   CHECK(agree.warning.empty());
   CHECK(agree.beta == Approx(-normal_quantile(1.0e-3)));
@@ -338,6 +338,11 @@ TEST_CASE("replicates: their mean and its CoV, their spread, and a warning when 
   combine_replicates(missed);
   CHECK_THAT(missed.warning, Catch::Contains("1 of 3 replicates found no failure"));
   CHECK(missed.probability == Approx(2.2e-3 / 3.0));
+  // By hand: mean 7.333e-4; deviations 2.667e-4, -7.333e-4, 4.667e-4, sample variance 4.133e-7,
+  // spread 6.429e-4 / 7.333e-4 = 0.8767; the mean's CoV 0.8767 / sqrt(3) = 0.5062, above the 0.213
+  // of the two replicates that reported a variance (the one without failures adds none).
+  CHECK(missed.replicate_spread == Approx(0.8767).epsilon(1e-3));
+  CHECK(missed.cov == Approx(0.5062).epsilon(1e-3));
   ReliabilityEstimate one;
   one.replicate_probability = {2e-4};
   one.replicate_cov = {0.25};

@@ -303,6 +303,10 @@ void combine_replicates(ReliabilityEstimate& e) {
   double ss = 0.0;
   for (double p : e.replicate_probability) ss += (p - mean) * (p - mean);
   e.replicate_spread = mean > 0.0 ? std::sqrt(ss / (k - 1.0)) / mean : std::nan("");
+  // A replicate that found no failure reports no variance, so the CoV from the reported ones
+  // understates the mean's; the replicates' own spread counts every one of them: the mean's CoV is
+  // the larger of the two.
+  if (std::isfinite(e.replicate_spread)) e.cov = std::max(e.cov, e.replicate_spread / std::sqrt(k));
   const double reported = zeros < e.replicate_probability.size()
                               ? cov_sum / static_cast<double>(e.replicate_probability.size() - zeros)
                               : std::nan("");

@@ -38,7 +38,9 @@ struct ReliabilityOptions {
 };
 
 /// From e.replicate_probability and e.replicate_cov: e.probability (their mean), e.cov (the
-/// mean's, from their variances), e.beta, e.replicate_spread (their sample CoV) and e.warning
+/// mean's: the larger of the one from their reported variances and replicate_spread/√k, which
+/// counts the replicates that found no failure), e.beta, e.replicate_spread (their sample CoV,
+/// every replicate) and e.warning
 /// when one replicate found no failure where another did, or their spread is more than twice the
 /// mean of the CoVs they report.
 void combine_replicates(ReliabilityEstimate& e);
