@@ -28,6 +28,7 @@ import traceback
 
 import figure_style as style
 import plot_convergence
+import plot_delay_tolerance
 import plot_distributions
 import plot_history
 import plot_parameters
@@ -68,6 +69,8 @@ def tasks(results, criteria, histories, convergence):
         for stem, m in plot_parameters.figure_stems(results, c).items():
             out.append((3.0, "parameters", (c, m, stem)))
         out.append((2.5, "distributions", c))
+    if plot_delay_tolerance.has_tolerance(results):
+        out.append((1.5, "delay_tolerance", None))
     if histories:
         out += [(2.0, "history", group) for group in results.histories]
     if convergence:
@@ -86,6 +89,9 @@ def draw(task):
             style.save(plot_parameters.scatter_figure(_RESULTS, criterion, motion), out, stem, formats, crop=False)
         elif kind == "distributions":
             for stem, fig in plot_distributions.figures(_RESULTS, arg).items():
+                style.save(fig, out, stem, formats, crop=False)
+        elif kind == "delay_tolerance":
+            for stem, fig in plot_delay_tolerance.figures(_RESULTS).items():
                 style.save(fig, out, stem, formats, crop=False)
         elif kind == "history":
             plot_history.save_history(_RESULTS.path, arg, out, formats)

@@ -58,7 +58,12 @@ class Results:
                 for k in self.cases:
                     for m in self.motions:
                         g = f["runs/%s/%s/%s" % (c, case_group(k), m)]
-                        self.runs[(c, k, m)] = {"J": g["J"][()], "status": g["status"][()]}
+                        run = {"J": g["J"][()], "status": g["status"][()]}
+                        # Format 5 and later: the delay each run tolerates (NaN unless computed).
+                        for name in ("delay_margin_ms", "delay_tolerance_ms", "delay_tolerance_capped"):
+                            if name in g:
+                                run[name] = g[name][()]
+                        self.runs[(c, k, m)] = run
             self.histories = []
             if "histories" in f:
                 f["histories"].visititems(lambda name, obj: self._collect(name, obj))

@@ -13,11 +13,13 @@
 #include "campaign_fixture.hpp"
 #include "rths/campaign/campaign.hpp"
 #include "rths/control/controller_factory.hpp"
+#include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/model/ground_motion.hpp"
 #include "rths/simulation/batch.hpp"
 #include "rths/stability/delay_tolerance.hpp"
+#include "rths/stability/stability_margins.hpp"
 #include "rths/study/failure_event.hpp"
 #include "rths/study/study.hpp"
 #include "test_util.hpp"
@@ -236,4 +238,22 @@ TEST_CASE("a [reliability] study whose failure event needs margins the analysis 
   // "not-ok" reads the margins only where they are: the same study runs.
   std::ofstream(study) << text << "[reliability]\nfailure = [\"not-ok\"]\nmethod = \"monte-carlo\"\nsamples = 4\n";
   CHECK(test::run_cli("reliability " + study.string() + " --progress none --output " + out.string()) == 0);
+}
+
+TEST_CASE("each built-in controller's runs record the margin basis that rths controllers declares for its type") {
+  for (const char* type : {"pi-p", "smc", "amb", "nsmc", "asmc"}) {
+    ControllerSpec spec;
+    spec.type = type;
+    const auto controller = make_controller(spec, ControllerContext{});
+    const ControllerType* declared = find_controller_type(type);
+    REQUIRE(declared);
+    for (int k = 1; k <= 4; ++k) {
+      INFO(type << " case " << k);
+      RunRecord r;
+      record_stability_margins(StructureCase::benchmark(k), kDt_s, plant_number(k), *controller, Fidelity::kExact, r);
+      CHECK(margin_basis_text(r.margin_basis) == margin_basis_text(declared->margin_basis));
+    }
+  }
+  CHECK(margin_basis_text(margin_basis::kNonSmooth | margin_basis::kLinearised | margin_basis::kFrozen) == "non-smooth+frozen");
+  CHECK(margin_basis_text(margin_basis::kUnknown) == "unknown");
 }

@@ -200,7 +200,8 @@ TEST_CASE("the parameter tables in docs/study-format.md are the registry's") {
   std::string expected;
   for (const auto* t : controller_types()) {
     if (t->name.rfind("test-", 0) == 0) continue;  // registered by these tests
-    expected += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\n" + t->parameters.markdown() + "\n";
+    expected += "### `type = \"" + t->name + "\"`\n\n" + t->summary + ".\n\nStability margins: " +
+                margin_basis_text(t->margin_basis) + " (docs/model.md §13).\n\n" + t->parameters.markdown() + "\n";
   }
   // blocks is an ordinary entry, with its parameters (output, block) in the same table.
   CHECK_THAT(expected, Catch::Contains("### `type = \"blocks\"`") && Catch::Contains("| `block` | block tables |"));

@@ -250,6 +250,8 @@ int run_report(const ReportArgs& a) {
     }
     index += "- `figures/box_J*.{png,pdf}`, `figures/ecdf_J*`: distributions of each criterion, nominal plant marked\n"
              "- `figures/parameters_J*`: each criterion against each varying plant parameter\n"
+             "- `figures/delay_tolerance_<c>.{png,pdf}` (a study with [stability] delay_tolerance): per case, the "
+             "distributions of delay_tolerance_ms (simulated) and delay_margin_ms (linearised)\n"
              "- `figures/<controller>_<case>_<motion>_sample_<i>_*`: kept time histories (floors, tracking, SMC)\n";
   }
   HtmlReport html;

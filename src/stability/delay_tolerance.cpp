@@ -31,19 +31,22 @@ PlantParameters with_added_command_delay(const PlantParameters& plant, int added
 
 std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameters> plants, const std::vector<bool>& base_ok,
                                                   double dt_s, const DelayToleranceOptions& options,
-                                                  const DelayProbe& probe, std::size_t batch) {
+                                                  const DelayProbe& probe, std::size_t batch,
+                                                  std::span<const int> hints) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("delay tolerance: " + why);
-  if (base_ok.size() != plants.size()) {
-    throw std::invalid_argument(fmt::format("find_delay_tolerances: {} plants but {} base outcomes", plants.size(),
-                                            base_ok.size()));
+  if (base_ok.size() != plants.size() || (!hints.empty() && hints.size() != plants.size())) {
+    throw std::invalid_argument(fmt::format("find_delay_tolerances: {} plants but {} base outcomes and {} hints",
+                                            plants.size(), base_ok.size(), hints.size()));
   }
   if (batch == 0) throw std::invalid_argument("find_delay_tolerances: batch must be >= 1");
   const int cap = options.cap_ticks(dt_s);
-  // Per run: ok with `lo` ticks (known), not ok with `hi` (known once the cap failed; cap + 1
-  // stands for "not tried yet"); the next probe is the cap, then (lo + hi) / 2.
+  // Per run: ok with `lo` ticks (known), not ok with `hi` (cap + 1: beyond the search, taken as
+  // not ok); the next probe is the hint's, then its neighbour, then (lo + hi) / 2. Done when
+  // hi − lo = 1: the tolerance is lo (capped when lo = cap).
   struct Search {
     int lo = 0, hi = 0;
+    std::vector<int> queued;  // hints still to probe, last first
     bool done = false;
   };
   std::vector<DelayTolerance> out(plants.size());
@@ -51,8 +54,16 @@ std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameter
   for (std::size_t i = 0; i < plants.size(); ++i) {
     s[i].hi = cap + 1;
     if (!base_ok[i]) s[i].done = true;  // ticks = −1: not ok without added delay
+    if (!hints.empty() && hints[i] >= 0) s[i].queued = {std::clamp(hints[i], 1, cap)};
   }
-  const auto next_probe = [&](const Search& x) { return x.hi == cap + 1 ? cap : (x.lo + x.hi) / 2; };
+  const auto next_probe = [&](Search& x) {
+    while (!x.queued.empty()) {
+      const int h = x.queued.back();
+      if (h > x.lo && h < x.hi) return h;
+      x.queued.pop_back();  // already decided by what is known
+    }
+    return (x.lo + x.hi) / 2;
+  };
   while (true) {
     std::vector<std::size_t> searching;
     for (std::size_t i = 0; i < plants.size(); ++i) {
@@ -76,18 +87,20 @@ std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameter
         Search& x = s[runs[k]];
         DelayTolerance& t = out[runs[k]];
         ++t.runs;
+        const bool hinted = !x.queued.empty() && x.queued.back() == ticks[k];
+        if (hinted) x.queued.pop_back();
         if (ok[k]) {
           x.lo = ticks[k];
+          if (hinted) x.queued.push_back(ticks[k] + 1);  // the first failure is likely the next tick
         } else {
           x.hi = ticks[k];
+          if (hinted) x.queued.push_back(ticks[k] - 1);
         }
-        if (ok[k] && ticks[k] == cap) {
-          t.capped = true;
+        if (x.hi - x.lo <= 1) {
           x.done = true;
-        } else if (x.hi - x.lo <= 1) {
-          x.done = true;
+          t.ticks = x.lo;
+          t.capped = x.lo == cap;
         }
-        if (x.done) t.ticks = x.lo;
       }
     }
   }
@@ -128,8 +141,17 @@ void record_delay_tolerances(std::span<SimulationResult> runs, std::span<const P
     }
     return ok;
   };
+  // An exact margin (a linear law) is the tolerance to the tick where the outcome follows the
+  // linear loop: its whole ticks and the next are probed first (two runs instead of seven).
+  std::vector<int> hints(runs.size(), -1);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const double m = runs[i].delay_margin_ms;
+    if (runs[i].margin_basis == margin_basis::kExact && std::isfinite(m) && m >= 0.0) {
+      hints[i] = static_cast<int>(std::min(std::floor(m * 1e-3 / scene.dt_s), 1e6));
+    }
+  }
   const auto found =
-      find_delay_tolerances(plants, base_ok, scene.dt_s, tolerance, probe, batched ? kBatchLanes : 1);
+      find_delay_tolerances(plants, base_ok, scene.dt_s, tolerance, probe, batched ? kBatchLanes : 1, hints);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     runs[i].delay_tolerance_ms = found[i].ms(scene.dt_s);
     runs[i].delay_tolerance_capped = found[i].capped;

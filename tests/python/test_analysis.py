@@ -19,6 +19,7 @@ ANALYSIS = os.path.join(HERE, "..", "..", "analysis")
 sys.path.insert(0, ANALYSIS)
 
 import plot_convergence  # noqa: E402
+import plot_delay_tolerance  # noqa: E402
 import plot_distributions  # noqa: E402
 import plot_history  # noqa: E402
 import plot_parameters  # noqa: E402
@@ -486,6 +487,36 @@ class Tuning(unittest.TestCase):
                      "figures/tune_parameters.pdf"):
             self.assertTrue(os.path.isfile(os.path.join(out, name)), name)
         self.assertIn("Validation on 4 fresh plants", open(os.path.join(out, "tune.md")).read())
+
+
+class DelayTolerance(unittest.TestCase):
+    """plot_delay_tolerance.py: per controller, per case, the ECDFs of the runs' simulated
+    delay_tolerance_ms and linearised delay_margin_ms hold exactly the file's values."""
+
+    def test_ecdfs_hold_the_tolerances_and_margins(self):
+        with tempfile.TemporaryDirectory() as d:
+            study, results = os.path.join(d, "tol.toml"), os.path.join(d, "tol.h5")
+            with open(study, "w") as f:
+                f.write('name = "tol"\nseed = 5\nsamples = 3\ncases = [1, 3]\nmotions = ["el-centro"]\noutput = "%s"\n'
+                        '[controllers.PI-P]\ntype = "pi-p"\n[controllers.SMC]\ntype = "smc"\n'
+                        '[stability]\ndelay_tolerance = true\n' % results)
+            subprocess.run([RTHS, "run", study, "--progress", "none"], check=True, stderr=subprocess.DEVNULL)
+            r = Results(results)
+            self.assertTrue(plot_delay_tolerance.has_tolerance(r))
+            figs = plot_delay_tolerance.figures(r)
+            self.assertEqual(sorted(figs), ["delay_tolerance_0", "delay_tolerance_1"])
+            for ci, c in enumerate(r.controllers):
+                axes = [ax for ax in figs["delay_tolerance_%d" % ci].axes if ax.get_visible()]
+                self.assertEqual(len(axes), 2)
+                for ax, k in zip(axes, r.cases):
+                    with h5py.File(results, "r") as f:
+                        g = f["runs/%s/case%s/el-centro" % (c, k)]
+                        tol, margin = np.sort(g["delay_tolerance_ms"][()]), np.sort(g["delay_margin_ms"][()])
+                    lines = ax.get_lines()
+                    np.testing.assert_array_equal(np.asarray(lines[0].get_xdata()), tol)
+                    np.testing.assert_array_equal(np.asarray(lines[1].get_xdata()), margin)
+            self.assertEqual(plot_delay_tolerance.main([results, "--out", os.path.join(d, "fig"), "--formats", "png"]), 0)
+            self.assertTrue(os.path.exists(os.path.join(d, "fig", "delay_tolerance_1.png")))
 
 
 if __name__ == "__main__":

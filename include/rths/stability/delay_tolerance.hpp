@@ -56,13 +56,17 @@ using DelayProbe = std::function<std::vector<bool>(std::span<const std::size_t> 
                                                    std::span<const PlantParameters> plants)>;
 
 /// The tolerance of each run i, whose run without added delay finished ok when base_ok[i], by
-/// bisection over [0, cap ticks]: first the cap, then the midpoints, all runs in lockstep (each
-/// step probes every run still searching, `batch` at a time, so that a batched kernel can take
-/// them together). Each run's answer depends on its own outcomes only: it is the same whatever
-/// the other runs or the batch size. Throws what `probe` throws, and InputError for bad options.
+/// bisection over [0, cap ticks] (cap + 1 taken as not ok: at most ⌈log₂(cap + 1)⌉ probes, 7 for
+/// the default cap), all runs in lockstep (each step probes every run still searching, `batch` at
+/// a time, so that a batched kernel can take them together). hints[i] ≥ 0 (optional: empty for
+/// none) is probed first, then the tick after it when it is ok or before it when it is not; the
+/// bisection goes on within what they leave. Each run's answer depends on its own outcomes only:
+/// it is the same whatever the other runs or the batch size, and, where the outcome is monotone in
+/// the delay, whatever the hint. Throws what `probe` throws, and InputError for bad options.
 std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameters> plants, const std::vector<bool>& base_ok,
                                                   double dt_s, const DelayToleranceOptions& options,
-                                                  const DelayProbe& probe, std::size_t batch);
+                                                  const DelayProbe& probe, std::size_t batch,
+                                                  std::span<const int> hints = {});
 
 /// Each run's delay_tolerance_ms and delay_tolerance_capped into `runs` (already simulated with
 /// plants[i] and options[i]: their status says whether they are ok without added delay), as
@@ -70,7 +74,8 @@ std::vector<DelayTolerance> find_delay_tolerances(std::span<const PlantParameter
 /// record it. The probes are the same runs (plant, noise key, options, no history) with more
 /// delay: kBatchLanes at a time in the batched kernel when the controller has a batched form
 /// (each lane's outcome is its run's alone, so a tolerance does not depend on which runs share a
-/// batch), else one by one; a probe that throws counts as not ok.
+/// batch), else one by one; a probe that throws counts as not ok. A run whose margins are exact
+/// (margin_basis kExact) probes its delay margin's whole ticks first.
 void record_delay_tolerances(std::span<SimulationResult> runs, std::span<const PlantParameters> plants,
                              std::span<const SimulationOptions> options, const Scenario& scene,
                              const Controller& controller, const DelayToleranceOptions& tolerance);
