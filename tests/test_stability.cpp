@@ -206,7 +206,7 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
   coarse.sweep_points = 16;
   fine.sweep_points = 1024;
   int checked = 0;
-  const int plants = test::kSanitized ? 4 : 8;
+  const int plants = test::kSanitized ? 2 : 8;  // the sanitizer build: cases 1 and 2, the same code
   for (int i = 0; i < plants; ++i) {
     PlantParameters plant;
     plant.a3_per_s = 3.3 + 1.3 * std::sin(1.7 * i);
@@ -233,7 +233,7 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
       ++checked;
     }
   }
-  CHECK(checked >= (test::kSanitized ? 16 : 32));
+  CHECK(checked >= (test::kSanitized ? 8 : 32));
 }
 
 TEST_CASE("stability: a plant's own command delay is in its loop, and its delay margin is what is left", "[stability]") {
