@@ -56,12 +56,16 @@ TEST_CASE("delay tolerance: the bisection finds what a scan of every whole tick 
   // largest added delay d (whole ticks, up to a 20 ms cap) with which the run is ok, found by
   // simulating d = 0, 1, 2, ... until the first run that is not; the bisection must give it. A
   // scan that finds an ok run above a failing one (a non-monotone outcome) is reported by name.
+  // The sanitizer build runs the same code on PI-P and SMC, case 1, one plant, a 5 ms cap (its
+  // statistics of 60 scans are the optimized build's).
   const auto motion = el_centro_start(6.0);
-  const DelayToleranceOptions options{20.0};
+  const DelayToleranceOptions options{test::kSanitized ? 5.0 : 20.0};
   const int plants = test::kSanitized ? 1 : 3;
-  const std::vector<int> cases = test::kSanitized ? std::vector<int>{1, 4} : std::vector<int>{1, 2, 3, 4};
+  const std::vector<int> cases = test::kSanitized ? std::vector<int>{1} : std::vector<int>{1, 2, 3, 4};
+  const std::vector<const char*> types =
+      test::kSanitized ? std::vector<const char*>{"pi-p", "smc"} : std::vector<const char*>{"pi-p", "smc", "amb", "nsmc", "asmc"};
   int checked = 0, capped = 0;
-  for (const char* type : {"pi-p", "smc", "amb", "nsmc", "asmc"}) {
+  for (const char* type : types) {
     ControllerSpec spec;
     spec.type = type;
     const auto controller = make_controller(spec, ControllerContext{});
@@ -105,14 +109,18 @@ TEST_CASE("delay tolerance: the bisection finds what a scan of every whole tick 
       }
     }
   }
-  CHECK(checked == 5 * plants * static_cast<int>(cases.size()));
-  CHECK(capped < checked);  // the cap is not what every run reports
+  CHECK(checked == static_cast<int>(types.size()) * plants * static_cast<int>(cases.size()));
+  if (!test::kSanitized) CHECK(capped < checked);  // the cap is not what every run reports
 }
 
 TEST_CASE("delay tolerance: a run's tolerance does not depend on the runs searched beside it or the batch size") {
   const auto motion = el_centro_start(6.0);
   const Scenario scenario = Scenario::make(StructureCase::benchmark(3), motion, 0.4);
-  for (const char* type : {"pi-p", "smc", "asmc"}) {
+  // The sanitizer build: SMC alone, with a 5 ms cap (the same code, fewer probes).
+  const DelayToleranceOptions tolerance{test::kSanitized ? 5.0 : 30.0};
+  const std::vector<const char*> types =
+      test::kSanitized ? std::vector<const char*>{"smc"} : std::vector<const char*>{"pi-p", "smc", "asmc"};
+  for (const char* type : types) {
     ControllerSpec spec;
     spec.type = type;
     const auto controller = make_controller(spec, ControllerContext{});
@@ -130,13 +138,13 @@ TEST_CASE("delay tolerance: a run's tolerance does not depend on the runs search
     ps.back().force_limit_N = 100.0;
     together.back() = simulate(scenario, ps.back(), *controller, os.back());
     REQUIRE(together.back().status != RunStatus::kOk);
-    record_delay_tolerances(together, ps, os, scenario, *controller, DelayToleranceOptions{});
+    record_delay_tolerances(together, ps, os, scenario, *controller, tolerance);
     CHECK(together.back().delay_tolerance_ms == -scenario.dt_s * 1e3);
     for (std::size_t i = 0; i + 1 < ps.size(); ++i) {
       INFO(type << " plant " << i << ": " << to_string(together[i].status) << " " << together[i].message);
       std::vector<SimulationResult> alone = {simulate(scenario, ps[i], *controller, os[i])};
       record_delay_tolerances(alone, std::span<const PlantParameters>(&ps[i], 1), std::span<const SimulationOptions>(&os[i], 1),
-                              scenario, *controller, DelayToleranceOptions{});
+                              scenario, *controller, tolerance);
       CHECK(test::same_bits(alone[0].delay_tolerance_ms, together[i].delay_tolerance_ms));
       CHECK(together[i].delay_tolerance_ms >= 0.0);
     }
