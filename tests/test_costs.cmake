@@ -5,7 +5,7 @@ foreach(name_cost
     "subset simulation on the engine agrees with a Monte Carlo of 20,000 runs, for any thread count|58"
     "rths tune: the best study reproduces the best objective bitwise, and a kill -9 resumes to the same path|51"
     "subset simulation sees a loss of stability: 'unstable' and 'not-ok' against Monte Carlo|46"
-    "rths tune respects bounds, avoids the force-limit region, and is deterministic for any thread count|40"
+    "rths tune respects bounds, avoids the force-limit region, and is deterministic for any thread count|12"
     "the bitwise tests hold with every instruction set this machine can dispatch|37"
     "stability: the delay margin is the first whole-tick delay the augmented map finds unstable|36"
     "rths tune with a margin constraint keeps the margin, ranks misses by violation, and validates with P_f|32"

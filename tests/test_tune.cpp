@@ -302,6 +302,9 @@ TEST_CASE("rths tune respects bounds, avoids the force-limit region, and is dete
   const rths::TuneFile read = rths::TuneFile::read(dir.path() / "a.tune.h5");
   require_same_path(a, read);
   CHECK(read.parameter_names == std::vector<std::string>{"kp", "ki"});
+  // The sanitizer build stops here: the thread count's independence and the grid below are
+  // statistics of the same code, checked in the optimized build (they were half this test's time).
+  if (rths::test::kSanitized) return;
   const rths::TuneFile b = tune_in_process(study, dir.path() / "b.tune.h5", 1);
   require_same_path(a, b);
 
