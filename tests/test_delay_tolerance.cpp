@@ -182,6 +182,11 @@ TEST_CASE("delay tolerance in a study: [stability] keys, the same results for an
   const auto& smc3 = a.combinations[a.combination_index(1, 1, 0)];
   CHECK(json.at("delay_tolerance_ms").get<double>() == smc3.delay_tolerance_ms[2]);
   CHECK(json.at("margin_basis") == "non-smooth");
+  // With its time histories too (a history replay of a campaign searches no tolerance; the command does).
+  REQUIRE(test::run_cli("simulate --study " + study + " --controller SMC --case 3 --motion quake --sample 2 --format json "
+                        "--history " + (dir.path() / "h.h5").string(),
+                        replay.string()) == 0);
+  CHECK(nlohmann::json::parse(test::slurp(replay)).at("delay_tolerance_ms").get<double>() == smc3.delay_tolerance_ms[2]);
 
   // Summary: a threshold and a ranking by it; a file without tolerances is refused, naming the key.
   const auto out = dir.path() / "t.json";

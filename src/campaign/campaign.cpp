@@ -267,7 +267,8 @@ SimulationResult Campaign::run(const RunKey& k, const Controller& controller, bo
     const PlantParameters plant = run_plant(k);
     const SimulationOptions o = options(k, record_history);
     SimulationResult r = with_margins(simulate(*scene, plant, controller, o), *scene, plant, controller, o.fidelity);
-    if (study_.stability.delay_tolerance) {
+    // A replay for its time histories (history_replay.cpp) needs none of the tolerance's probes.
+    if (study_.stability.delay_tolerance && !record_history) {
       record_delay_tolerances(std::span<SimulationResult>(&r, 1), std::span<const PlantParameters>(&plant, 1),
                               std::span<const SimulationOptions>(&o, 1), *scene, controller, study_.stability.tolerance);
     }

@@ -190,7 +190,13 @@ int replay_study_run(const SimulateArgs& a) {
   key.sample = a.sample;
   refuse_other_numerics(st);
   const auto options = campaign.options(key, !a.history.empty());
-  const auto result = campaign.run(key, !a.history.empty());
+  auto result = campaign.run(key, !a.history.empty());
+  if (!a.history.empty() && st.stability.delay_tolerance) {  // Campaign::run leaves it out of history replays
+    const PlantParameters plant = campaign.run_plant(key);
+    record_delay_tolerances(std::span<SimulationResult>(&result, 1), std::span<const PlantParameters>(&plant, 1),
+                            std::span<const SimulationOptions>(&options, 1), *campaign.scenario(key.case_index, key.motion),
+                            campaign.controller(key.controller), st.stability.tolerance);
+  }
   const auto scenario_ptr = campaign.scenario(key.case_index, key.motion);
   const Scenario& scenario = *scenario_ptr;
   RunMetadata meta{st.controllers[key.controller].label, scenario.structure.name, scenario.motion_name,

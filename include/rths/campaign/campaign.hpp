@@ -69,7 +69,9 @@ class Campaign {
   std::size_t num_scenarios() const { return cases_.size() * motions_.size(); }
   std::size_t scenario_index(const RunKey& k) const { return static_cast<std::size_t>(k.case_index) * motions_.size() + k.motion; }
 
-  /// Runs one (never throws for numerical trouble; see simulate()).
+  /// Runs one (never throws for numerical trouble; see simulate()). With [stability]
+  /// delay_tolerance it records delay_tolerance_ms, except with record_history (a replay for the
+  /// time histories, whose record is the campaign's already).
   SimulationResult run(const RunKey& k, bool record_history = false) const;
   /// Runs several of one (controller, case, motion) together in the batched kernel when the
   /// controller has a batched form (kBatchLanes at a time), else one by one; each result equals
