@@ -77,7 +77,57 @@ foreach(ref HEAD HEAD_REF)
 endforeach()
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/rths/version.hpp @ONLY)
 
-add_library(rths_core SHARED
+# The engine's sources in two lists: what every run computes and the statistics over runs
+# (RTHS_RUN_SOURCES: the plant, the structure, the controllers, the loop, the linear analysis,
+# sampling, estimators), and what reads, writes and orchestrates around them (RTHS_SETUP_SOURCES:
+# study files, results and journal files, campaigns, the tuning and reliability drivers, the
+# registries). Both compile alike in the optimized build; the sanitizer build compiles the setup
+# at -O0 (below).
+set(RTHS_RUN_SOURCES
+  src/io/motion_files.cpp
+  src/model/structure_case.cpp
+  src/model/numerical_substructure.cpp
+  src/model/ground_motion.cpp
+  src/model/reference_response.cpp
+  src/plant/plant_parameters.cpp
+  src/control/tustin_filter.cpp
+  src/control/kalman_gain.cpp
+  src/control/pi_p_controller.cpp
+  src/control/smc_controller.cpp
+  src/control/amb_controller.cpp
+  src/control/asmc_controller.cpp
+  src/control/digital_filter.cpp
+  src/control/nsmc_controller.cpp
+  src/control/blocks_controller.cpp
+  src/simulation/scenario.cpp
+  src/simulation/simulation.cpp
+  src/simulation/batch_kernel.cpp
+  src/simulation/single_run.cpp
+  src/simulation/criteria.cpp
+  src/simulation/run_quantity.cpp
+  src/simulation/noise_cache.cpp
+  src/stability/linearised_loop.cpp
+  src/stability/delay_tolerance.cpp
+  src/stability/stability_margins.cpp
+  src/stats/ranking.cpp
+  src/study/distribution.cpp
+  src/study/sampler.cpp
+  src/stats/counter_random.cpp
+  src/stats/statistic.cpp
+  src/stats/statistics.cpp
+  src/stats/summary.cpp
+  src/stats/sensitivity.cpp
+  src/study/objective.cpp
+  src/study/tune_constraint.cpp
+  src/study/failure_event.cpp
+  src/reliability/standard_normal.cpp
+  src/reliability/monte_carlo.cpp
+  src/reliability/subset_simulation.cpp
+  src/reliability/design_point.cpp
+  src/reliability/worst_case.cpp
+  src/reliability/engine_limit_state.cpp
+)
+set(RTHS_SETUP_SOURCES
   src/util/test_hooks.cpp
   src/util/interruption.cpp
   src/util/huge_page_allocator.cpp
@@ -87,45 +137,19 @@ add_library(rths_core SHARED
   src/io/data_paths.cpp
   src/io/mat_file_check.cpp
   src/io/mat_matrices.cpp
-  src/io/motion_files.cpp
   src/io/formats_module.cpp
   src/io/hdf5_file.cpp
   src/io/history_datasets.cpp
   src/io/history_writer.cpp
-  src/model/structure_case.cpp
-  src/model/numerical_substructure.cpp
-  src/model/ground_motion.cpp
-  src/model/reference_response.cpp
-  src/plant/plant_parameters.cpp
   src/plant/plant_parameter_schema.cpp
-  src/control/tustin_filter.cpp
-  src/control/kalman_gain.cpp
-  src/control/pi_p_controller.cpp
-  src/control/smc_controller.cpp
-  src/control/amb_controller.cpp
-  src/control/asmc_controller.cpp
-  src/control/digital_filter.cpp
-  src/control/nsmc_controller.cpp
   src/control/parameter_schema.cpp
   src/control/controller_registry.cpp
   src/control/block_diagram.cpp
-  src/control/blocks_controller.cpp
   src/control/controller_factory.cpp
   src/control/controller_parameters.cpp
   src/control/plugin_loader.cpp
-  src/simulation/scenario.cpp
-  src/simulation/simulation.cpp
-  src/simulation/batch_kernel.cpp
-  src/simulation/single_run.cpp
-  src/simulation/criteria.cpp
-  src/simulation/run_quantity.cpp
   src/simulation/numerics_version.cpp
-  src/simulation/noise_cache.cpp
-  src/stability/linearised_loop.cpp
-  src/stability/delay_tolerance.cpp
-  src/stability/stability_margins.cpp
   src/stats/stability_table.cpp
-  src/stats/ranking.cpp
   src/stability/stability_study.cpp
   src/io/run_journal.cpp
   src/io/text_file.cpp
@@ -133,23 +157,14 @@ add_library(rths_core SHARED
   src/io/run_export.cpp
   src/io/results_file.cpp
   src/io/table.cpp
-  src/study/distribution.cpp
   src/campaign/results_so_far.cpp
-  src/study/sampler.cpp
   src/study/study.cpp
   src/tune/tune_spec.cpp
   src/reliability/reliability_spec.cpp
   src/campaign/campaign.cpp
   src/campaign/campaign_runner.cpp
   src/campaign/history_replay.cpp
-  src/stats/counter_random.cpp
-  src/stats/statistic.cpp
-  src/stats/statistics.cpp
-  src/stats/summary.cpp
   src/campaign/shard_merge.cpp
-  src/stats/sensitivity.cpp
-  src/study/objective.cpp
-  src/study/tune_constraint.cpp
   src/tune/tuner.cpp
   src/tune/best_study.cpp
   src/tune/tune_summary.cpp
@@ -157,19 +172,33 @@ add_library(rths_core SHARED
   src/io/journal_file.cpp
   src/tune/tune_journal.cpp
   src/tune/tune_file.cpp
-  src/study/failure_event.cpp
   src/study/design_file.cpp
-  src/reliability/standard_normal.cpp
-  src/reliability/monte_carlo.cpp
-  src/reliability/subset_simulation.cpp
-  src/reliability/design_point.cpp
-  src/reliability/worst_case.cpp
   src/api/engine.cpp
-  src/reliability/engine_limit_state.cpp
   src/reliability/reliability_file.cpp
   src/reliability/reliability_study.cpp
   src/reliability/reliability_tables.cpp
 )
+# The sanitizer build runs the run sources' code at -O1 (its tests simulate much) and the setup,
+# glue its tests spend little time in, at -O0: with ASan and UBSan -O0 about halves a source's
+# compile time (study.cpp 20 → 10 s), as for the test sources (tests/CMakeLists.txt). The setup's
+# objects come from a static library linked whole after the run sources' objects, so that where
+# both instantiate one template (Eigen's, the standard library's) the linker keeps the -O1 copy:
+# it keeps the first it meets (with the -O0 copies first, the delay-margin test took 4x as long).
+if(RTHS_SANITIZE)
+  add_library(rths_core_setup STATIC ${RTHS_SETUP_SOURCES})
+  target_compile_options(rths_core_setup PRIVATE -O0)
+  add_library(rths_core SHARED ${RTHS_RUN_SOURCES})
+  target_link_libraries(rths_core PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,rths_core_setup>")
+  # The sanitizers link executables with --export-dynamic: without this, librths's calls to the
+  # templates it shares with them (Eigen's small accessors, the standard library's) bound to the
+  # executable's copies, which the command and the tests compile at -O0 (in the delay-margin
+  # search, Eigen's Householder steps through rths_tests' unoptimised accessors).
+  target_link_options(rths_core PRIVATE -Wl,-Bsymbolic-functions)
+  set(RTHS_CORE_TARGETS rths_core rths_core_setup)
+else()
+  add_library(rths_core SHARED ${RTHS_RUN_SOURCES} ${RTHS_SETUP_SOURCES})
+  set(RTHS_CORE_TARGETS rths_core)
+endif()
 add_library(rths::rths ALIAS rths_core)
 # librths.so: the engine, shared by the rths executable and by controller plug-ins.
 set_target_properties(rths_core PROPERTIES OUTPUT_NAME rths EXPORT_NAME rths
@@ -179,16 +208,24 @@ target_include_directories(rths_core
          $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
          $<INSTALL_INTERFACE:include>)
 target_include_directories(rths_core SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
-target_include_directories(rths_core PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(rths_core
-  PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb toml11::toml11 hwy::hwy fmt::fmt ZLIB::ZLIB NLopt::nlopt_cxx)
-target_compile_definitions(rths_core PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
-                                             RTHS_SOURCE_ANALYSIS_DIR="${CMAKE_SOURCE_DIR}/analysis")
-# No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the same
-# bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not twice).
-# -fno-math-errno: std::sqrt needs no errno check and vectorises (the same correctly rounded value).
-target_compile_options(rths_core PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno-math-errno)
+target_link_libraries(rths_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS})
+foreach(t IN LISTS RTHS_CORE_TARGETS)  # what the engine's sources compile with, in either target
+  if(NOT t STREQUAL "rths_core")
+    target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
+    target_include_directories(${t} SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
+    target_link_libraries(${t} PRIVATE Eigen3::Eigen)
+  endif()
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${t} PRIVATE nlohmann_json::nlohmann_json TBB::tbb toml11::toml11 hwy::hwy fmt::fmt ZLIB::ZLIB
+                                     NLopt::nlopt_cxx)
+  target_compile_definitions(${t} PRIVATE RTHS_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                                          RTHS_SOURCE_ANALYSIS_DIR="${CMAKE_SOURCE_DIR}/analysis")
+  # No fused multiply-add anywhere in the engine: a lane of the batched kernel must compute the
+  # same bits as the run alone, whichever instruction set is dispatched (FMA rounds once, not
+  # twice). -fno-math-errno: std::sqrt needs no errno check and vectorises (the same correctly
+  # rounded value).
+  target_compile_options(${t} PRIVATE ${RTHS_WARNINGS} -ffp-contract=off -fno-math-errno)
+endforeach()
 # The batched kernel's rounding (std::trunc lane by lane, lanes.hpp) becomes one vector
 # instruction only without -ftrapping-math (GCC keeps a scalar one per lane otherwise); only the
 # floating-point exception flags, which rths never reads, can differ, never a value.
@@ -245,6 +282,9 @@ target_include_directories(rths PRIVATE ${CMAKE_SOURCE_DIR}/src)
 # command loads MPI's libraries (src/cli/mpi_ranks.hpp).
 include(GNUInstallDirs)
 target_compile_definitions(rths PRIVATE RTHS_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+if(RTHS_SANITIZE)
+  target_compile_options(rths PRIVATE -O0)  # the command's code is glue, as RTHS_SETUP_SOURCES
+endif()
 if(RTHS_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -387,7 +427,7 @@ add_subdirectory(fuzz)
 # same either way (no fused multiply-add, no fast math); names at namespace scope must then be
 # unique across a target's sources (an anonymous namespace is one per group).
 if(RTHS_UNITY_BUILD)
-  set_target_properties(rths_core rths PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_target_properties(${RTHS_CORE_TARGETS} rths PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 
 # What the sanitizer build's tests (ctest -LE no-sanitizer) and scripts/fuzz.sh run, and nothing

@@ -109,6 +109,15 @@ std::vector<RunStatus> compare(const Scenario& s, const Controller& c, const std
   return statuses;
 }
 
+/// The excitations and cases the batch-equals-alone tests run. The sanitizer build checks memory,
+/// not bits (the optimized build checks those on every instruction set): two cases and two
+/// excitations there, the record and the chirp.
+std::vector<std::string> checked_motions() {
+  if (test::kSanitized) return {"el-centro", "chirp"};
+  return {"el-centro", "kobe", "morgan-hill", "chirp"};
+}
+constexpr int kCheckedCases = test::kSanitized ? 2 : 4;
+
 }  // namespace
 
 TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on every case and excitation") {
@@ -116,8 +125,8 @@ TEST_CASE("a batch of PI-P or SMC runs equals the runs alone, bit for bit, on ev
   const auto smc = controller("smc");
   const auto smc_estimator = controller("smc", {{"kalman_q", 1e3}});
   const auto ps = plants();
-  for (const std::string motion : {"el-centro", "kobe", "morgan-hill", "chirp"}) {
-    for (int c = 1; c <= 4; ++c) {
+  for (const std::string& motion : checked_motions()) {
+    for (int c = 1; c <= kCheckedCases; ++c) {
       INFO(motion << ", case " << c);
       const Scenario s = short_scenario(c, motion, 2.5);
       SimulationOptions o;
@@ -138,14 +147,8 @@ TEST_CASE("a batch of AMB, NSMC or ASMC runs equals the runs alone, bit for bit,
   const auto nsmc_estimator = controller("nsmc", {{"kalman_q", 1e3}});
   const auto asmc = controller("asmc");
   const auto ps = plants();
-  // The sanitizer build checks memory, not bits (the optimized build checks those on every
-  // instruction set): two cases and two excitations there.
-  const std::vector<std::string> motions =
-      test::kSanitized ? std::vector<std::string>{"el-centro", "chirp"}
-                       : std::vector<std::string>{"el-centro", "kobe", "morgan-hill", "chirp"};
-  const int cases = test::kSanitized ? 2 : 4;
-  for (const std::string& motion : motions) {
-    for (int c = 1; c <= cases; ++c) {
+  for (const std::string& motion : checked_motions()) {
+    for (int c = 1; c <= kCheckedCases; ++c) {
       INFO(motion << ", case " << c);
       const Scenario s = short_scenario(c, motion, 2.5);
       SimulationOptions o;

@@ -94,6 +94,20 @@ TEST_CASE("the Kalman gain satisfies the Riccati equation and is zero at Q = 0")
   }
   CHECK_THROWS(steady_state_kalman_gain(smc_a(), b, c, -1.0, r));
   CHECK_THROWS(steady_state_kalman_gain(smc_a(), b, c, 1.0, 0.0));
+  // Q = 0 holds P = 0 only for a Hurwitz A: eigenvalues on or right of the imaginary axis are
+  // refused (a zero, a positive real pair, a complex pair on the axis, one of each sign).
+  Eigen::Matrix2d rigid, growing, undamped, saddle;
+  rigid << 0.0, 1.0, 0.0, -3.0;
+  growing << 0.0, 1.0, -2.0, 3.0;
+  undamped << 0.0, 1.0, -4.0, 0.0;
+  saddle << 0.0, 1.0, 2.0, -1.0;
+  for (const Eigen::Matrix2d& a : {rigid, growing, undamped, saddle}) {
+    INFO("A = " << a << ", eigenvalues " << a.eigenvalues().transpose());
+    CHECK_THROWS_WITH(steady_state_kalman_gain(a, b, c, 0.0, r), Catch::Contains("Hurwitz"));
+  }
+  Eigen::Matrix2d damped;
+  damped << 0.0, 1.0, -4.0, -0.1;
+  CHECK(steady_state_kalman_gain(damped, b, c, 0.0, r).gain.norm() == 0.0);
 }
 
 TEST_CASE("SMC options are validated with the option named") {

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstdint>
 #include <filesystem>
+#include <numeric>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -44,6 +45,13 @@ PiPController pi_p(double kp = 2.0, double ki = 95.0) {
   o.kp = kp;
   o.ki_per_s = ki;
   return PiPController(ControllerContext{kDt_s, {}}, o);
+}
+
+/// 0, 1, ..., n − 1.
+std::vector<int> ticks_below(int n) {
+  std::vector<int> out(static_cast<std::size_t>(std::max(n, 0)));
+  std::iota(out.begin(), out.end(), 0);
+  return out;
 }
 
 }  // namespace
@@ -224,7 +232,10 @@ TEST_CASE("stability: the delay margin is the first whole-tick delay the augment
       }
       REQUIRE(std::isfinite(m.delay_margin_ms));
       const int first_unstable = static_cast<int>(std::floor(m.delay_margin_ms * 1e-3 / kDt_s)) + 1;
-      for (int d = 0; d < first_unstable; d += (test::kSanitized ? 8 : 1)) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
+      // The sanitizer build: no added delay, half the margin and the last stable tick (the same code).
+      const std::vector<int> stable_delays =
+          test::kSanitized ? std::vector<int>{0, first_unstable / 2, first_unstable - 1} : ticks_below(first_unstable);
+      for (int d : stable_delays) CHECK(spectral_radius_with_delay(loop, d) < 1.0);
       CHECK(spectral_radius_with_delay(loop, first_unstable) >= 1.0);
       if (!test::kSanitized) {
         CHECK(stability_margins(loop, coarse).delay_margin_ms == Approx(m.delay_margin_ms).epsilon(1e-7));

@@ -37,6 +37,9 @@ using rths::test::same_bits;
 /// The validation's subset simulation: plants per level. The sanitizer build (several times
 /// slower) runs 40, the same code paths; the optimized build the study's 100.
 constexpr int kValidationPerLevel = rths::test::kSanitized ? 40 : 100;
+/// A tuning whose validation P_f a test does not read: the sanitizer build skips that subset
+/// simulation (the margin-constraint test checks it there; the optimized build runs it everywhere).
+const std::string kUncheckedReliability = rths::test::kSanitized ? "validation_reliability = false\n" : "";
 
 std::string tune_study(const rths::test::TempDir& dir, const std::string& tune_extra = "", int budget = 40) {
   std::string text = rths::test::small_study(dir, 6, 6.0);
@@ -269,7 +272,7 @@ TEST_CASE("feasible sets rank by objective, infeasible ones below them by violat
 
 TEST_CASE("rths tune respects bounds, avoids the force-limit region, and is deterministic for any thread count") {
   rths::test::TempDir dir;
-  std::ofstream(dir.path() / "tune.toml") << tune_study(dir);
+  std::ofstream(dir.path() / "tune.toml") << tune_study(dir, kUncheckedReliability);
   const rths::Study study = rths::Study::from_file(dir.path() / "tune.toml");
   const rths::TuneFile a = tune_in_process(study, dir.path() / "a.tune.h5", 2);
   REQUIRE(a.evaluations.size() == 40);
@@ -327,7 +330,8 @@ TEST_CASE("rths tune with a margin constraint keeps the margin, ranks misses by 
   rths::test::TempDir dir;
   // First without a binding constraint ("min(force_margin) >= -10" holds for every run: a stopped
   // run's margin is in [-2, -1]), to learn the best set's margin; then asking for more than that.
-  std::ofstream(dir.path() / "free.toml") << tune_study(dir, "constraints = [\"min(force_margin) >= -10\"]\n", 30);
+  std::ofstream(dir.path() / "free.toml")
+      << tune_study(dir, "constraints = [\"min(force_margin) >= -10\"]\n" + kUncheckedReliability, 30);
   const rths::TuneFile free = tune_in_process(rths::Study::from_file(dir.path() / "free.toml"), dir.path() / "free.tune.h5", 2);
   REQUIRE(free.best_evaluation().feasible);
   const double free_margin = free.best_evaluation().constraint_values.at(0);
@@ -399,7 +403,8 @@ TEST_CASE("rths tune with a margin constraint keeps the margin, ranks misses by 
 
 TEST_CASE("rths tune: the best study reproduces the best objective bitwise, and a kill -9 resumes to the same path") {
   rths::test::TempDir dir;
-  std::ofstream(dir.path() / "tune.toml") << tune_study(dir, "constraints = [\"min(force_margin) >= 0.3\"]\n", 24);
+  std::ofstream(dir.path() / "tune.toml")
+      << tune_study(dir, "constraints = [\"min(force_margin) >= 0.3\"]\n" + kUncheckedReliability, 24);
   const std::string study = (dir.path() / "tune.toml").string();
   const auto ref = dir.path() / "ref.tune.h5";
   const auto best_study = dir.path() / "best.toml";

@@ -38,8 +38,9 @@ KalmanGainResult steady_state_kalman_gain(const Eigen::Matrix2d& a, const Eigen:
   if (!(r > 0.0) || !std::isfinite(r)) throw std::invalid_argument("Kalman gain: R must be > 0 and finite");
   KalmanGainResult out;
   if (q == 0.0) {
-    const auto eig = a.eigenvalues();
-    if ((eig.real().array() >= 0.0).any()) {
+    // A real 2×2 matrix is Hurwitz exactly when its trace is negative and its determinant
+    // positive (Routh–Hurwitz on λ² − tr λ + det).
+    if (!(a.trace() < 0.0 && a.determinant() > 0.0)) {
       throw std::invalid_argument("Kalman gain: Q = 0 needs a Hurwitz A for P = 0 to stabilise");
     }
     out.gain.setZero();

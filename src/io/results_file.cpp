@@ -15,7 +15,7 @@
 namespace rths {
 namespace {
 
-constexpr const char* kFormat = "rths-results";
+constexpr const char* kResultsFormat = "rths-results";
 // Version 2 (rths 0.2): runs numbered combination-major (run_index.hpp), which changes which runs
 // a shard file holds; the layout is that of version 1, which is still read. Version 3 (rths
 // 0.3): every combination adds force_margin, peak_command and command_margin; files of versions
@@ -23,7 +23,7 @@ constexpr const char* kFormat = "rths-results";
 // delay_margin_ms (docs/model.md §13); older files are read with NaN stability margins. Version 5:
 // every combination adds margin_basis, delay_tolerance_ms and delay_tolerance_capped; older files
 // are read with an unknown basis and NaN tolerances.
-constexpr std::int64_t kFormatVersion = 5;
+constexpr std::int64_t kResultsFormatVersion = 5;
 constexpr std::int64_t kFirstVersionWithMargins = 3;
 constexpr std::int64_t kFirstVersionWithStability = 4;
 constexpr std::int64_t kFirstVersionWithTolerance = 5;
@@ -55,8 +55,8 @@ void write_history(h5::Id root, const ResultsFile& f, const ResultsFile::KeptHis
 
 /// The root attributes (identity, provenance, progress) and the study's text.
 void write_root(h5::Id root, const ResultsFile& f) {
-  h5::write_attribute(root, "format", std::string(kFormat));
-  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "format", std::string(kResultsFormat));
+  h5::write_attribute(root, "format_version", kResultsFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "method", f.method);
@@ -182,12 +182,12 @@ h5::Handle open_results(const std::filesystem::path& path) {
     throw InputError("'" + path.string() + "' is a tuning file (rths tune), not a results file; its tables: rths report " +
                      path.string() + " --out DIR");
   }
-  if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths results file");
+  if (format != kResultsFormat) throw InputError("'" + path.string() + "' is not an rths results file");
   const auto version = h5::read_int_attribute(file.id(), "format_version");
-  if (version < kOldestReadableVersion || version > kFormatVersion) {
+  if (version < kOldestReadableVersion || version > kResultsFormatVersion) {
     throw InputError("'" + path.string() + "' has results format version " + std::to_string(version) +
                      "; this rths reads versions " + std::to_string(kOldestReadableVersion) + " to " +
-                     std::to_string(kFormatVersion));
+                     std::to_string(kResultsFormatVersion));
   }
   return file;
 }

@@ -14,7 +14,7 @@ using journal::get;
 using journal::put;
 
 constexpr std::string_view kKind = "JNL";  // magic "RTHSJNL" + the layout version
-constexpr int kLayoutVersion = 7;
+constexpr int kRunJournalLayout = 7;
 constexpr std::size_t kPrefixBytes = 8 + 16 + 8;  // magic, study hash (hex), runs
 constexpr std::size_t kFixedRecordBytesV3 = 8 + 1 + 1 + 2 + 8 + 8 + 8 * kNumCriteria;
 constexpr std::size_t kMarginBytes = 3 * 8;  // version 4: force margin, peak command, command margin
@@ -38,7 +38,7 @@ std::string prefix(int version, const std::string& hash, std::uint64_t runs) {
 }
 
 std::string header(const std::string& hash, std::uint64_t runs, const std::string& study_path, const std::string& text) {
-  std::string h = prefix(kLayoutVersion, hash, runs);
+  std::string h = prefix(kRunJournalLayout, hash, runs);
   put(h, static_cast<std::uint32_t>(kNumericsVersion));
   put(h, static_cast<std::uint32_t>(study_path.size()));
   h += study_path;
@@ -67,7 +67,7 @@ Header parse_header(const std::string& data, const std::filesystem::path& path) 
     throw InputError("journal '" + path.string() + "' was written by an older rths that numbered runs otherwise; "
                      "finish it with that version, or use --overwrite to start again");
   }
-  if (!version || *version < 2 || *version > kLayoutVersion) throw InputError("'" + path.string() + "' is not an rths journal");
+  if (!version || *version < 2 || *version > kRunJournalLayout) throw InputError("'" + path.string() + "' is not an rths journal");
   h.version = *version;
   const bool v2 = h.version == 2;
   const char* p = data.data() + 24;
@@ -145,7 +145,7 @@ std::vector<JournalRecord> read_records(const std::string& data, const std::file
   }
   if (version) *version = h.version;
   if (numerics_version) *numerics_version = h.numerics_version;
-  if (data.compare(8, 24, prefix(kLayoutVersion, study_hash, num_runs), 8, 24) != 0) {
+  if (data.compare(8, 24, prefix(kRunJournalLayout, study_hash, num_runs), 8, 24) != 0) {
     throw InputError("journal '" + path.string() + "' belongs to another study (or another version of "
                      "this study file); use --overwrite to discard it");
   }
@@ -207,7 +207,7 @@ RunJournal::RunJournal(const std::filesystem::path& path, const std::string& stu
   if (!overwrite) existing = read_records(file_->contents(), path, study_hash, num_runs, &good, &version_, &numerics);
   if (good == 0) {
     existing.clear();
-    version_ = kLayoutVersion;  // a new journal: the current layout
+    version_ = kRunJournalLayout;  // a new journal: the current layout
   } else {
     require_numerics_version(numerics, "", "journal '" + path.string() + "'",
                              "its runs cannot be resumed with new ones; finish the study with the rths that "

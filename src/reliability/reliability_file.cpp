@@ -14,10 +14,10 @@
 namespace rths {
 namespace {
 
-constexpr const char* kFormat = "rths-reliability";
+constexpr const char* kReliabilityFormat = "rths-reliability";
 // Version 2: the replicates of subset simulation (replicate_probability, replicate_cov,
 // replicate_spread, warning); a version 1 file reads as one replicate without a warning.
-constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kReliabilityFormatVersion = 2;
 
 template <class F>
 std::vector<double> column(const ReliabilityFile& f, F field) {
@@ -109,8 +109,8 @@ void write_levels(h5::Id root, const ReliabilityFile& f) {
 }
 
 void write_contents(h5::Id root, const ReliabilityFile& f) {
-  h5::write_attribute(root, "format", std::string(kFormat));
-  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "format", std::string(kReliabilityFormat));
+  h5::write_attribute(root, "format_version", kReliabilityFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "method", f.method);
@@ -132,13 +132,13 @@ void ReliabilityFile::write(const std::filesystem::path& path) const {
 }
 
 bool ReliabilityFile::is_reliability_file(const std::filesystem::path& path) {
-  return h5::file_format(path) == kFormat;
+  return h5::file_format(path) == kReliabilityFormat;
 }
 
 namespace {
 
 void read_identity(h5::Id root, ReliabilityFile& f) {
-  if (h5::read_string_attribute(root, "format") != kFormat) throw InputError("not a reliability file");
+  if (h5::read_string_attribute(root, "format") != kReliabilityFormat) throw InputError("not a reliability file");
   f.study_name = h5::read_string_attribute(root, "study_name");
   f.study_hash = h5::read_string_attribute(root, "study_hash");
   f.method = h5::read_string_attribute(root, "method");

@@ -35,14 +35,14 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr std::string_view kKind = "REL";  // magic "RTHSREL" + the layout version
+constexpr std::string_view kReliabilityJournalKind = "REL";  // magic "RTHSREL" + the layout version
 /// Version 3: the limit states grade the approach to instability (failure_event.hpp) and every
 /// estimator's purpose draws from its own stream: the values of a version 1 or 2 journal belong
 /// to other points and other limit states, and are refused. Version 1 had no numerics version
 /// in the header.
-constexpr int kLayoutVersion = 3;
-constexpr std::size_t kIdentityBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
-constexpr std::size_t kNumericsBytes = 4;            // version 2: the numerics version u32
+constexpr int kReliabilityJournalLayout = 3;
+constexpr std::size_t kReliabilityIdentityBytes = 8 + 16 + 16;  // magic, study hash, the method and seed's hash
+constexpr std::size_t kReliabilityNumericsBytes = 4;            // version 2: the numerics version u32
 
 /// The journal of limit-state values: header (identity, numerics version), then records (estimate u32, count u32, g f64 ×
 /// count, CRC-32 u32), each flushed to disk before the estimator uses its values.
@@ -50,25 +50,25 @@ class ValueJournal {
  public:
   ValueJournal(const std::filesystem::path& path, const std::string& identity, bool overwrite)
       : file_(std::make_unique<journal::JournalFile>(path, journal::LockedOutput{"reliability file", "--output"})) {
-    std::string head = journal::magic(kKind, kLayoutVersion) + identity;
-    head.resize(kIdentityBytes, '0');
+    std::string head = journal::magic(kReliabilityJournalKind, kReliabilityJournalLayout) + identity;
+    head.resize(kReliabilityIdentityBytes, '0');
     const std::string identity_part = head;
     put(head, static_cast<std::uint32_t>(kNumericsVersion));
     std::uint64_t good = 0;
     const std::string& data = file_->contents();
-    const std::optional<int> version = journal::layout_version(data, kKind);
+    const std::optional<int> version = journal::layout_version(data, kReliabilityJournalKind);
     if (!overwrite && (version == 1 || version == 2)) {
       throw InputError("reliability journal '" + path.string() + "' was written by an older rths whose limit states "
                        "and random streams differ (journal version " + std::to_string(*version) + "); its values cannot "
                        "be resumed: use --overwrite to estimate again");
     }
-    const std::size_t header_bytes = kIdentityBytes + kNumericsBytes;
+    const std::size_t header_bytes = kReliabilityIdentityBytes + kReliabilityNumericsBytes;
     if (!overwrite && data.size() >= header_bytes) {
-      if (data.compare(0, kIdentityBytes, identity_part) != 0) {
+      if (data.compare(0, kReliabilityIdentityBytes, identity_part) != 0) {
         throw InputError("reliability journal '" + path.string() + "' belongs to another study, method or seed; "
                          "use --overwrite to discard it");
       }
-      const char* numerics_at = data.data() + kIdentityBytes;
+      const char* numerics_at = data.data() + kReliabilityIdentityBytes;
       require_numerics_version(get<std::uint32_t>(numerics_at), "", "reliability journal '" + path.string() + "'",
                                "its values cannot be resumed with new ones; use --overwrite to estimate again");
       std::size_t pos = header_bytes;

@@ -34,10 +34,10 @@
 namespace rths {
 namespace {
 
-constexpr const char* kFormat = "rths-stability";
+constexpr const char* kStabilityFormat = "rths-stability";
 // Version 2: each group adds margin_basis, one value per plant (version 1 is read with unknown), and
 // non_smooth_states is over every plant, not the first.
-constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kStabilityFormatVersion = 2;
 constexpr std::size_t kMaxLeastStable = 1000;
 
 /// The plants: Monte Carlo points of the study's distributions, keyed as the study's own
@@ -141,8 +141,8 @@ void analyse_group(const StructureCase& structure, const ControllerEntry& entry,
 }
 
 void write_contents(h5::Id root, const StabilityFile& f) {
-  h5::write_attribute(root, "format", std::string(kFormat));
-  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "format", std::string(kStabilityFormat));
+  h5::write_attribute(root, "format_version", kStabilityFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
@@ -252,17 +252,17 @@ void StabilityFile::write(const std::filesystem::path& path) const {
   h5::write_file_atomically(path, "stability file", "stability-tmp", [&](h5::Id root) { write_contents(root, *this); });
 }
 
-bool StabilityFile::is_stability_file(const std::filesystem::path& path) { return h5::file_format(path) == kFormat; }
+bool StabilityFile::is_stability_file(const std::filesystem::path& path) { return h5::file_format(path) == kStabilityFormat; }
 
 StabilityFile StabilityFile::read(const std::filesystem::path& path) {
   StabilityFile f;
   try {
     h5::Handle file = h5::open_file_read(path);
     const h5::Id root = file.id();
-    if (h5::read_string_attribute(root, "format") != kFormat) throw InputError("not a stability file");
+    if (h5::read_string_attribute(root, "format") != kStabilityFormat) throw InputError("not a stability file");
     const auto version = h5::read_int_attribute(root, "format_version");
-    if (version < 1 || version > kFormatVersion) {
-      throw InputError(fmt::format("format_version {} is newer than this rths reads ({})", version, kFormatVersion));
+    if (version < 1 || version > kStabilityFormatVersion) {
+      throw InputError(fmt::format("format_version {} is newer than this rths reads ({})", version, kStabilityFormatVersion));
     }
     f.study_name = h5::read_string_attribute(root, "study_name");
     f.study_hash = h5::read_string_attribute(root, "study_hash");

@@ -10,9 +10,9 @@
 namespace rths {
 namespace {
 
-constexpr const char* kFormat = "rths-tune";
+constexpr const char* kTuneFormat = "rths-tune";
 /// 2: constraints, violations, validation margins and subset simulation; 1 still reads.
-constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kTuneFormatVersion = 2;
 constexpr const char* kStatusMeaning = "0 ok, 1 force_limit, 2 diverged, 3 error";
 
 /// statistics/<name>: rows × 9 matrices, one per recorded statistic, one row per entry of `rows`.
@@ -65,8 +65,8 @@ ValidationReliability read_validation_reliability(h5::Id g) {
 
 /// The root attributes and the study-level datasets: what was tuned, how, by which rths.
 void write_identity(h5::Id root, const TuneFile& f) {
-  h5::write_attribute(root, "format", std::string(kFormat));
-  h5::write_attribute(root, "format_version", kFormatVersion);
+  h5::write_attribute(root, "format", std::string(kTuneFormat));
+  h5::write_attribute(root, "format_version", kTuneFormatVersion);
   h5::write_attribute(root, "study_name", f.study_name);
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "controller", f.controller);
@@ -221,7 +221,7 @@ void TuneFile::write(const std::filesystem::path& path) const {
 }
 
 bool TuneFile::is_tune_file(const std::filesystem::path& path) {
-  return h5::file_format(path) == kFormat;
+  return h5::file_format(path) == kTuneFormat;
 }
 
 namespace {
@@ -375,9 +375,9 @@ TuneFile TuneFile::read(const std::filesystem::path& path) {
     format = h5::read_string_attribute(root, "format");
   } catch (const InputError&) {
   }
-  if (format != kFormat) throw InputError("'" + path.string() + "' is not an rths tuning file");
+  if (format != kTuneFormat) throw InputError("'" + path.string() + "' is not an rths tuning file");
   const std::int64_t version = h5::read_int_attribute(root, "format_version");
-  if (version < 1 || version > kFormatVersion) {
+  if (version < 1 || version > kTuneFormatVersion) {
     throw InputError("'" + path.string() + "' has tuning format version " + std::to_string(version) +
                      "; this rths reads versions 1 and 2");
   }

@@ -10,20 +10,20 @@ namespace {
 using journal::get;
 using journal::put;
 
-constexpr std::string_view kKind = "TUN";  // magic "RTHSTUN" + the layout version
+constexpr std::string_view kTuneJournalKind = "TUN";  // magic "RTHSTUN" + the layout version
 /// Version 2: the same records, no numerics version in the header (numerics version 1).
-constexpr int kLayoutVersion = 3;
+constexpr int kTuneJournalLayout = 3;
 /// magic, study hash (hex), parameters u16, constraints u16, budget u64; version 3 adds the
 /// numerics version u32.
-constexpr std::size_t kIdentityBytes = 8 + 16 + 2 + 2 + 8;
-constexpr std::size_t kNumericsBytes = 4;
+constexpr std::size_t kTuneIdentityBytes = 8 + 16 + 2 + 2 + 8;
+constexpr std::size_t kTuneNumericsBytes = 4;
 /// The recorded statistics (stats/statistic.hpp) of J1..J9, in their declared order.
 constexpr std::size_t kStatistics = kRecordedStatistics * kNumCriteria;
 
 /// The header's identity part, after `magic`.
 std::string identity(int version, const std::string& hash, std::size_t parameters, std::size_t constraints,
                      std::uint64_t budget) {
-  std::string h = journal::magic(kKind, version);
+  std::string h = journal::magic(kTuneJournalKind, version);
   std::string hex = hash;
   hex.resize(16, '0');
   h += hex;
@@ -61,28 +61,28 @@ TuneJournal::TuneJournal(const std::filesystem::path& path, const std::string& s
                          std::size_t constraints, std::uint64_t budget, std::vector<TuneEvaluation>& existing,
                          bool overwrite)
     : file_(std::make_unique<journal::JournalFile>(path, journal::LockedOutput{"tuning file", "--output"})) {
-  std::string head = identity(kLayoutVersion, study_hash, parameters, constraints, budget);
+  std::string head = identity(kTuneJournalLayout, study_hash, parameters, constraints, budget);
   put(head, static_cast<std::uint32_t>(kNumericsVersion));
   std::uint64_t good = 0;
   const std::string& data = file_->contents();
-  const std::optional<int> version = journal::layout_version(data, kKind);
+  const std::optional<int> version = journal::layout_version(data, kTuneJournalKind);
   if (!overwrite && !version && data.size() >= 8) {
     throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of this "
                      "study file); use --overwrite to discard it");
   }
   if (!overwrite && version) {
-    if (*version != 2 && *version != kLayoutVersion) {
+    if (*version != 2 && *version != kTuneJournalLayout) {
       throw InputError("tuning journal '" + path.string() + "' was written by another rths version (its records "
                        "have another layout); use --overwrite to discard it");
     }
     const bool v2 = *version == 2;
-    const std::size_t header_bytes = kIdentityBytes + (v2 ? 0 : kNumericsBytes);
+    const std::size_t header_bytes = kTuneIdentityBytes + (v2 ? 0 : kTuneNumericsBytes);
     if (data.size() >= header_bytes) {
-      if (data.compare(0, kIdentityBytes, identity(*version, study_hash, parameters, constraints, budget)) != 0) {
+      if (data.compare(0, kTuneIdentityBytes, identity(*version, study_hash, parameters, constraints, budget)) != 0) {
         throw InputError("tuning journal '" + path.string() + "' belongs to another study (or another version of "
                          "this study file); use --overwrite to discard it");
       }
-      const char* numerics_at = data.data() + kIdentityBytes;
+      const char* numerics_at = data.data() + kTuneIdentityBytes;
       require_numerics_version(v2 ? kUnrecordedNumericsVersion : get<std::uint32_t>(numerics_at), "",
                                "tuning journal '" + path.string() + "'",
                                "its evaluations cannot be resumed with new ones; use --overwrite to tune again");
