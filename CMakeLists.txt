@@ -20,6 +20,9 @@ option(RTHS_UNITY_BUILD "Compile the library's, the command's and the tests' sou
 
 if(RTHS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # UBSan on rths's code, not on the system's headers
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/tests/ubsan-ignorelist.txt)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(RTHS_BUILD_FUZZERS)

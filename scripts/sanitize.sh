@@ -5,6 +5,8 @@
 # plug-ins), MPI and the Python analysis tests run in the normal build only (label no-sanitizer),
 # so the build makes only what the remaining tests and the fuzzers run (target
 # rths_sanitizer_suite: no benchmarks, Python, MEX or tools of the normal build's suites).
+# UBSan checks rths's own code and ASan all code (tests/ubsan-ignorelist.txt); the engine's setup
+# sources, the command and the tests compile at -O0, the run sources at -O1 (CMakeLists.txt).
 # Usage: scripts/sanitize.sh [--build-only | --test-only]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -139,7 +139,9 @@ for tex in tex/*.tex; do
   mkdir "$dir"
   cp "$tex" "$dir/table.tex"
   printf '\\documentclass{article}\n\\usepackage{%s}\n\\begin{document}\n\\input{table}\n\\end{document}\n' "$packages" > "$dir/doc.tex"
-  if ! (cd "$dir" && pdflatex -interaction=nonstopmode -halt-on-error doc.tex > /dev/null 2>&1 && pdflatex -interaction=nonstopmode -halt-on-error doc.tex > /dev/null 2>&1); then
+  # A second pass only where the first asks for one (labels or references), as latexmk does.
+  if ! (cd "$dir" && pdflatex -interaction=nonstopmode -halt-on-error doc.tex > /dev/null 2>&1 &&
+        { ! grep -q 'Rerun to get' doc.log || pdflatex -interaction=nonstopmode -halt-on-error doc.tex > /dev/null 2>&1; }); then
     echo "FAIL $name: pdflatex error:"; grep -A3 '^!' "$dir/doc.log" | head -n 8; failed=$((failed + 1)); continue
   fi
   problems=$(grep -E 'Overfull \\hbox|Float too large|LaTeX Warning: (Reference|Label)' "$dir/doc.log" || true)

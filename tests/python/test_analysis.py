@@ -436,7 +436,8 @@ def style_close(fig):
 
 
 class Tuning(unittest.TestCase):
-    """rths tune on a tiny study, then its figures and `rths report TUNE.h5`."""
+    """rths tune on a tiny study (without the validation's P_f, which no figure draws), then its figures
+    and `rths report TUNE.h5`."""
 
     @classmethod
     def setUpClass(cls):
@@ -445,7 +446,7 @@ class Tuning(unittest.TestCase):
         with open(study, "w") as f:
             f.write('name = "tune-test"\nseed = 5\nsamples = 3\ncases = [1]\nmotions = ["%s"]\n'
                     'output = "%s"\n[controllers.PI-P]\ntype = "pi-p"\n[controllers.SMC]\ntype = "smc"\n'
-                    '[tune]\ncontroller = "PI-P"\nobjective = "p95(J4)"\nbudget = 16\nvalidation_samples = 4\n'
+                    '[tune]\ncontroller = "PI-P"\nobjective = "p95(J4)"\nbudget = 16\nvalidation_samples = 4\nvalidation_reliability = false\n'
                     '[tune.parameters.kp]\nlower = 1.0\nupper = 6.0\n[tune.parameters.ki]\nlower = 20.0\n'
                     'upper = 500.0\nlog = true\n' % (os.path.join(TMP.name, "quake.csv"), os.path.join(cls.dir.name, "r.h5")))
         cls.tuning = os.path.join(cls.dir.name, "t.tune.h5")
