@@ -151,6 +151,7 @@ set(RTHS_SETUP_SOURCES
   src/control/controller_factory.cpp
   src/control/controller_parameters.cpp
   src/control/plugin_loader.cpp
+  src/control/python_support.cpp
   src/simulation/numerics_version.cpp
   src/stats/stability_table.cpp
   src/stability/stability_study.cpp
@@ -167,6 +168,7 @@ set(RTHS_SETUP_SOURCES
   src/campaign/campaign.cpp
   src/campaign/campaign_runner.cpp
   src/campaign/history_replay.cpp
+  src/campaign/run_replay.cpp
   src/campaign/shard_merge.cpp
   src/tune/tuner.cpp
   src/tune/best_study.cpp
@@ -371,6 +373,17 @@ if(pybind11_FOUND)
     get_filename_component(name ${f} NAME)
     configure_file(${f} ${CMAKE_BINARY_DIR}/python/rths/${name} COPYONLY)
   endforeach()
+  # librths_python.so: the same controllers for the rths command and the MEX gateway, which load
+  # it beside librths when a study names type = "python" (src/control/python_support.hpp).
+  add_library(rths_python_support MODULE src/python/embedded_python.cpp src/python/python_controller.cpp)
+  target_link_libraries(rths_python_support PRIVATE rths_core pybind11::embed)
+  target_include_directories(rths_python_support PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(rths_python_support PRIVATE ${RTHS_WARNINGS})
+  set_target_properties(rths_python_support PROPERTIES OUTPUT_NAME rths_python PREFIX lib
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON INSTALL_RPATH "$ORIGIN")
+  add_dependencies(rths rths_python_support)
+  install(TARGETS rths_python_support LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(TARGETS rths_python LIBRARY DESTINATION ${RTHS_PYTHON_INSTALL_DIR}/rths)
   install(FILES ${RTHS_PYTHON_SOURCES} DESTINATION ${RTHS_PYTHON_INSTALL_DIR}/rths)
 else()

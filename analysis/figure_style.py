@@ -101,3 +101,31 @@ def add_not_ok_entries(handles, labels, force_limit, stopped):
             handles.append(plt.Line2D([], [], color="0.3", **marker))
             labels.append("%s: %d runs" % (text, count))
     return handles, labels
+
+
+def figure_legend(fig, handles, labels, top=0.97, **options):
+    """A legend under the panels that fits the figure's width whatever the number of entries: as
+    many columns as fit (at most 4); the figure grows by the legend's height, so that the panels
+    keep theirs, and they are laid out above it."""
+    legend = None
+    for ncol in range(min(4, len(labels)), 0, -1):
+        if legend is not None:
+            legend.remove()
+        legend = fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False, **options)
+        fig.canvas.draw()
+        if legend.get_window_extent().width <= 0.98 * fig.bbox.width:
+            break
+    width_in, height_in = fig.get_size_inches()
+    legend_in = legend.get_window_extent().height / fig.dpi
+    fig.set_size_inches(width_in, height_in + legend_in)
+    bottom = (legend_in + 0.05) / (height_in + legend_in)
+    for _ in range(4):  # tight_layout's rect bounds the axes; their tick labels may reach below it
+        fig.tight_layout(rect=(0, bottom, 1, top))
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        lowest = min(ax.get_tightbbox(renderer).y0 for ax in fig.axes if ax.get_visible())
+        overlap = (legend.get_window_extent().y1 - lowest) / fig.bbox.height
+        if overlap <= 0.0:
+            break
+        bottom += overlap + 0.005
+    return legend

@@ -57,8 +57,7 @@ def convergence_figure(table, criterion):
             ax.plot(xs, y0 * np.sqrt(x0 / xs), color="0.5", linewidth=0.8, label="$n^{-1/2}$" if ax is axes[0] else None)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.suptitle("Convergence of the mean of %s" % criterion)
-    fig.legend(handles, labels, loc="lower center", ncol=3, frameon=False)
-    fig.tight_layout(rect=(0, 0.05 + 0.035 * ((len(labels) - 1) // 3), 1, 0.97))
+    style.figure_legend(fig, handles, labels)
     return fig
 
 

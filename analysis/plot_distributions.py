@@ -64,8 +64,7 @@ def box_figure(results, criterion):
     handles, labels = axes[0].get_legend_handles_labels()
     style.add_not_ok_entries(handles, labels, totals["force_limit"], totals["stopped"])
     fig.suptitle("%s over %d samples; boxes: runs that finished ok" % (criterion, len(results.nominal)))
-    fig.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), frameon=False)
-    fig.tight_layout(rect=(0, 0.06 + 0.03 * ((len(labels) - 1) // 3), 1, 0.97))
+    style.figure_legend(fig, handles, labels)
     return fig
 
 

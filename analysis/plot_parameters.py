@@ -63,8 +63,9 @@ def scatter_figure(results, criterion, motion=None):
     style.add_not_ok_entries(handles, labels, counts["force_limit"], counts["stopped"])
     fig.suptitle("%s against the plant parameters, %s (x: nominal)" % (criterion, motion))
     if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), frameon=False, markerscale=2)
-    fig.tight_layout(rect=(0, 0.05 + 0.03 * ((len(labels) - 1) // 4), 1, 0.97))
+        style.figure_legend(fig, handles, labels, markerscale=2)
+    else:
+        fig.tight_layout(rect=(0, 0, 1, 0.97))
     return fig
 
 

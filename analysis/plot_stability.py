@@ -142,11 +142,11 @@ def main(argv=None):
     args = parser.parse_args(argv)
     s = Stability(args.stability)
     formats = args.formats.split(",")
-    for c, controller in enumerate(s.controllers):
+    for controller in s.controllers:  # named by the entry's label (letters, digits, -, _, ., +)
         for case in s.cases:
             style.save(boundary_figure(s, controller, case, args.max_points), args.out,
-                       "stability_boundary_%d_case%s" % (c, case), formats)
-        style.save(distributions_figure(s, controller), args.out, "stability_margins_%d" % c, formats)
+                       "stability_boundary_%s_case%s" % (controller, case), formats)
+        style.save(distributions_figure(s, controller), args.out, "stability_margins_%s" % controller, formats)
 
 
 if __name__ == "__main__":

@@ -316,7 +316,9 @@ TEST_CASE("a blocks study's errors name the file, line and key") {
           "input = \"x_m\"\n",
           "ts = 0.001 s is not a multiple of the loop step");
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\ngain = nan\ninput = \"x_m\"\n", "key 'controllers.B.block[1].gain': expected a finite number");
-  refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\ninput = \"x_m\"\n", "key 'output': unknown signal 'q'", "q");
+  // The output key by its full path and its own line (8), not the table's (6), which reads like the study's `output`.
+  refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\ninput = \"x_m\"\n",
+          "s.toml:8: key 'controllers.B.output': unknown signal 'q'", "q");
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"integrator\"\ninput = \"x_m\"\n",
           "s.toml:11: key 'controllers.B.block[1].type': unknown block type 'integrator'");
   refused("[[controllers.B.block]]\nname = \"y\"\ntype = \"gain\"\nnum = [1.0]\ninput = \"x_m\"\n", "controllers.B.block[1]");

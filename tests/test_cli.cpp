@@ -191,6 +191,9 @@ TEST_CASE("every --format takes the same names: md and markdown alike, and expor
   CHECK(lines[0] == "sample,controller,case,motion,a3,beta1,beta2,ke,J1,J2,J3,J4,J5,J6,J7,J8,J9,status,force_margin,"
                     "peak_command,command_margin,stability_margin,delay_margin_ms,margin_basis,delay_tolerance_ms,"
                     "delay_tolerance_capped");
+  // `rths export --help` names the columns after J9 as the file has them (from the one list).
+  const auto help = run("export --help");
+  CHECK_THAT(help.text, Catch::Contains("J1-J9," + lines[0].substr(lines[0].find("status,")) + ", sorted by"));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     std::string line = fmt::format("{},{},{},{}", r["sample"].get<int>(), r["controller"].get<std::string>(),
@@ -261,8 +264,8 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
   const auto report = run("report " + one + " --out " + rep.string());
   INFO(report.text);
   REQUIRE(report.exit_code == 0);
-  for (const char* file : {"stability.md", "stability.tex", "stability.csv", "index.html", "figures/stability_boundary_0_case1.png",
-                           "figures/stability_boundary_1_case4.pdf", "figures/stability_margins_1.png"}) {
+  for (const char* file : {"stability.md", "stability.tex", "stability.csv", "index.html", "figures/stability_boundary_PI-P_case1.png",
+                           "figures/stability_boundary_tuned_case4.pdf", "figures/stability_margins_tuned.png"}) {
     CHECK(std::filesystem::exists(rep / file));
   }
 }

@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "rths/error.hpp"
 #include "rths/io/data_paths.hpp"
@@ -68,6 +71,72 @@ TEST_CASE("text motion files: header, separators, comments") {
   CHECK(g.record_accel_mps2()[1] == 1.5);
   CHECK(g.record_accel_mps2()[2] == -0.1);
   CHECK(g.duration_s() == Approx(0.03));
+}
+
+TEST_CASE("a text motion file never loses a line: a header only with a letter and said once, decimal commas an error") {
+  test::TempDir dir;
+  // One header line with a letter: skipped, and said once (CRLF line ends are no part of it).
+  const auto header = GroundMotion::from_file(dir.file("h.csv", "time,accel\r\n0,0\r\n0.01,1.5\r\n"));
+  REQUIRE(header.record_time_s().size() == 2);
+  REQUIRE(header.notes().size() == 1);
+  CHECK_THAT(header.notes()[0], Catch::Contains("h.csv") && Catch::EndsWith("skipped header line 1: 'time,accel'"));
+  // Comments and blank lines before it change nothing but its number; no header, no note.
+  const auto later = GroundMotion::from_file(dir.file("c.csv", "# from the lab\n\ntime s;accel m/s2\n0;0\n0.01;1\n"));
+  REQUIRE(later.notes().size() == 1);
+  CHECK_THAT(later.notes()[0], Catch::EndsWith("skipped header line 3: 'time s;accel m/s2'"));
+  CHECK(GroundMotion::from_file(dir.file("plain.csv", "0,0\n0.01,1\n")).notes().empty());
+  // Numbers a locale reads are no header: exponents are data, nan is an error at line 1.
+  const auto exponent = GroundMotion::from_file(dir.file("e.csv", "0e0,1e-3\n1e-2,2E-3\n"));
+  CHECK(exponent.record_time_s().size() == 2);
+  CHECK(exponent.notes().empty());
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("nan.csv", "nan,nan\n0,0\n0.01,1\n")),
+                    Catch::Contains("line 1") && Catch::Contains("'nan,nan'"));
+  // Decimal commas are an error naming the line and the cause: after a header (it was skipped,
+  // J4 moved), alone on the first line, with tabs, and in a file of commas only.
+  const std::vector<std::pair<std::string, std::string>> commas = {
+      {"t;a\n0,00;0,00\n0,01;1,5\n", "line 2"},
+      {"0,00;0,00\n0,01;1,5\n", "line 1"},
+      {"0,00\t0,00\n0,01\t1,5\n", "line 1"},
+      {"0,00 0,00\n", "line 1"},
+      {"0,00,0,00\n0,01,1,50\n", "line 1"},
+      {"0.00,0.00\n0,01;-1,5\n", "line 2"}};
+  for (const auto& [text, line] : commas) {
+    INFO(text);
+    CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("comma.csv", text)),
+                      Catch::Contains(line) && Catch::Contains("decimal commas"));
+  }
+  // A second header line, text among the data, a line of three numbers: each its own cause.
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("two.csv", "time,accel\nseconds,m/s2\n0,0\n0.01,1\n")),
+                    Catch::Contains("line 2") && Catch::Contains("a second header line") &&
+                        Catch::Contains("line 1 was skipped as the header"));
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("mid.csv", "0,0\nend of data,here\n")),
+                    Catch::Contains("line 2") && Catch::Contains("text among the data"));
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("three.csv", "0,0,0\n0.01,1,1\n")),
+                    Catch::Contains("line 1") && Catch::Contains("(3 fields)"));
+  // A first line without a letter is no header: "---" is an error, not a skipped line.
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("dash.csv", "---\n0,0\n0.01,1\n")), Catch::Contains("line 1"));
+}
+
+TEST_CASE("an AT2 file with decimal commas is an error naming the line, in the header and in the data") {
+  test::TempDir dir;
+  const std::string head = "PEER NGA STRONG MOTION DATABASE RECORD\nTEST, STATION, 000\nACCELERATION IN G\n";
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("d.AT2", head + "NPTS=    3, DT=   .0100 SEC\n 0,1 0,2 -0,1\n")),
+                    Catch::Contains("line 5") && Catch::Contains("decimal commas"));
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("h.AT2", head + "NPTS=    3, DT=   0,0100 SEC\n 0.1 0.2 -0.1\n")),
+                    Catch::Contains("line 4") && Catch::Contains("decimal commas"));
+  CHECK_THROWS_WITH(GroundMotion::from_file(dir.file("s.AT2", head + "NPTS=    3, DT=   .0100 SEC\n 0.1,x 0.2\n")),
+                    Catch::Contains("line 5") && Catch::Contains("separated by blanks"));
+  // NGA's own line 4 has a comma before DT: no decimal comma there.
+  const auto ok = GroundMotion::from_file(dir.file("ok.AT2", head + "NPTS=    3, DT=   .0100 SEC\n 0.1 0.2 -0.1\n"));
+  CHECK(ok.record_time_s().size() == 3);
+  CHECK(ok.notes().empty());
+}
+
+TEST_CASE("a missing motion file names the path looked for") {
+  test::TempDir dir;
+  const std::string missing = (dir.path() / "data" / "elcentro.csv").string();
+  CHECK_THROWS_WITH(GroundMotion::from_name_or_file(missing),
+                    Catch::Contains("unknown motion '" + missing + "': no benchmark motion, and no file at " + missing));
 }
 
 TEST_CASE("a malformed motion row is an error naming the file and the line") {

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 #include "rths/error.hpp"
 #include "rths/control/pi_p_controller.hpp"
 #include "rths/control/smc_controller.hpp"
@@ -113,7 +115,11 @@ TEST_CASE("study errors name the key and the line") {
   expect_error(std::string(kMinimal) + "colour = 1\n", {"s.toml:5", "controller 'A'", "unknown parameter 'colour'"});
   expect_error("name = \"t\"\nsamples = -2\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "samples", "non-negative"});
   expect_error("name = \"t\"\nmethod = \"grid\"\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "method", "grid"});
-  expect_error("name = \"t\"\n[controllers.A]\ntype = \"lqr\"\n", {"s.toml:3", "controllers.A.type", "lqr"});
+  expect_error("name = \"t\"\n[controllers.A]\ntype = \"lqr\"\n",
+               {"s.toml:3", "controllers.A.type", "lqr", "a plug-in goes under its own key: plugin = \"path/to/plugin.so\""});
+  expect_error("name = \"t\"\n[controllers.A]\nplugin = \"libnone.so\"\n",
+               {"s.toml:3", "key 'controllers.A.plugin'", "plug-in 'libnone.so' not found: looked for ", "/libnone.so, ",
+                "/plugins/libnone.so"});
   expect_error("name = \"t\"\n[controllers.A]\ntype = \"pi-p\"\nlambda = 3\n", {"s.toml:4", "controller 'A'", "unknown parameter 'lambda'"});
   expect_error("name = \"t\"\ncases = [1, 7]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "cases", "7"});
   expect_error("name = \"t\"\nmotions = [\"loma\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"s.toml:2", "motions", "loma"});
@@ -135,6 +141,28 @@ TEST_CASE("study errors name the key and the line") {
   expect_error("name = \"t\"\nmotions = [\"kobe\", \"kobe\"]\n[controllers.A]\ntype = \"pi-p\"\n", {"twice"});
   expect_error("name = \"t\"\nsamples = = 3\n", {"s.toml", "not valid TOML"});
   expect_error("name = \"t/x\"\n[controllers.A]\ntype = \"pi-p\"\n", {"name"});
+}
+
+TEST_CASE("a study's motion file is read with the study: its errors at the study's line, its header a warning") {
+  test::TempDir dir;
+  const auto study = [](const std::string& motion) {
+    return "name = \"t\"\nsamples = 1\nmotions = [\"" + motion + "\"]\n[controllers.A]\ntype = \"pi-p\"\n";
+  };
+  // A header line: accepted, and said once as the study's note at the line that named the file
+  // (a note, not a warning: results files do not keep it).
+  std::ofstream(dir.path() / "quake.csv") << "time,accel\n0,0\n0.01,1\n";
+  const Study ok = Study::from_text(study("quake.csv"), "s.toml", dir.path());
+  CHECK(ok.warnings.empty());
+  REQUIRE(ok.notes.size() == 1);
+  CHECK_THAT(ok.notes[0], Catch::StartsWith("s.toml:3: motion file '") &&
+                              Catch::EndsWith("skipped header line 1: 'time,accel'"));
+  // Decimal commas: the study's line, the file's line and the cause.
+  std::ofstream(dir.path() / "comma.csv") << "time;accel\n0,00;0,00\n0,01;1,5\n";
+  expect_error_in(dir.path(), study("comma.csv"), {"s.toml:3", "key 'motions'", "comma.csv', line 2", "decimal commas"});
+  // A missing file: the path looked for, resolved against the study's folder.
+  const std::string looked_for = (dir.path() / "data" / "elcentro.csv").string();
+  expect_error_in(dir.path(), study("data/elcentro.csv"),
+                  {"s.toml:3", "motion file 'data/elcentro.csv' not found", looked_for.c_str(), "relative to the study's folder"});
 }
 
 TEST_CASE("the study hash changes with any edit") {

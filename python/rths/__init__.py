@@ -21,13 +21,19 @@ __version__ = _rths.__version__
 #: The numerics version of this build (docs/model.md §12): files record theirs as the root
 #: attribute `numerics_version` (absent: 1).
 numerics_version = _rths.numerics_version
-__all__ = ["simulate", "evaluate", "Study", "read_results", "summary", "controllers", "parameters", "interrupt",
+__all__ = ["simulate", "evaluate", "Study", "stability", "reliability", "read_results", "summary", "controllers",
+           "parameters", "interrupt",
            "InputError", "Result", "__version__", "numerics_version"]
 
 
 def simulate(controller, case=1, motion="el-centro", plant=None, params=None, seed=1, history=False,
-             fidelity="exact", intensity=0.4, tracking_signal="measured", plant_gain=None):
+             fidelity="exact", intensity=0.4, tracking_signal="measured", plant_gain=None, study=None, sample=0):
     """One virtual RTHS run, as `rths simulate` runs it.
+
+    With study= (an rths.Study or a study file's path): one run of that study replayed exactly as
+    `rths run` ran it, as `rths simulate --study` does: controller, case and motion are then the
+    study's labels ("PI-P", 1 or a case file's name, "el-centro"), sample its sample index (0 is
+    the nominal plant when the study has one); plant, noise and settings come from the study.
 
     controller: a type name ("pi-p", "smc", "blocks" needs a study), or a dict: {"type": "smc",
         "lambda": 150}, {"plugin": "path/libname.so", ...its parameters}, or a study file's entry
@@ -43,8 +49,71 @@ def simulate(controller, case=1, motion="el-centro", plant=None, params=None, se
     raises rths.InputError (a ValueError) with the engine's message; a diverging plant is a
     status, never an exception.
     """
+    if study is not None:
+        defaults = (plant, params, seed, fidelity, intensity, tracking_signal, plant_gain)
+        if defaults != (None, None, 1, "exact", 0.4, "measured", None):
+            raise InputError("simulate(study=...) replays the study's run exactly: plant, params, seed, fidelity, "
+                             "intensity, tracking_signal and plant_gain come from the study (edit the study instead)")
+        if not isinstance(controller, str):
+            raise InputError("simulate(study=...): controller is a label of the study's [controllers] (a str), got %r"
+                             % (controller,))
+        return _rths.replay(_study_of(study, "simulate"), int(sample), controller, str(case), str(motion), history)
+    if sample != 0:
+        raise InputError("simulate(sample=%r): a sample index needs study= (the study whose plant it is)" % (sample,))
+    _check_controller_argument(controller)
     return _rths.simulate(controller, case, motion, dict(plant or {}), dict(params or {}), seed, history,
                           fidelity, intensity, tracking_signal, plant_gain)
+
+
+def _study_of(study, caller):
+    """The _rths.Study of an rths.Study or a study file's path."""
+    if isinstance(study, Study):
+        return study._study
+    if isinstance(study, (str, os.PathLike)):
+        return _rths.Study.from_file(os.fspath(study))
+    raise InputError("%s(study=...): expected an rths.Study or a study file's path, got %r" % (caller, study))
+
+
+def _check_controller_argument(controller):
+    """Mistakes the engine would report as internals: a class for an instance, an object without
+    update()."""
+    if isinstance(controller, (str, dict)):
+        return
+    if isinstance(controller, type):
+        raise InputError("controller: got the class %s; pass an instance, controller=%s()"
+                         % (controller.__name__, controller.__name__))
+    if not callable(getattr(controller, "update", None)):
+        raise InputError("controller: %r has no update() method; a controller written in Python defines "
+                         "update(t_s, x_d_m, v_d_mps, a_d_mps2, x_m_m, f_m_N, state) (docs/python.md), or pass a "
+                         "type name (\"smc\") or a dict ({\"type\": \"smc\", ...})" % (controller,))
+
+
+def _frames(tables_json):
+    """`rths ... --format json` tables as {title: DataFrame}, in their order."""
+    import pandas as pd
+    return {t["title"]: pd.DataFrame(t.get("rows", []), columns=t.get("columns", [])) for t in json.loads(tables_json)}
+
+
+def stability(study, samples=1000, threads=0, seed=None, delay_margin=True, output=None):
+    """The linear stability analysis of `samples` plants per controller entry and case, as
+    `rths stability` runs it (docs/model.md section 13): no simulation. study: an rths.Study or a
+    study file's path (controllers written in Python included). Writes the stability file
+    (output, default the study's output with .stability.h5) and returns its tables as
+    {title: DataFrame}, the tables `rths stability --format json` prints."""
+    tables, _ = _rths.stability_json(_study_of(study, "stability"), int(samples), int(threads), seed, bool(delay_margin),
+                                     None if output is None else os.fspath(output))
+    return _frames(tables)
+
+
+def reliability(study, threads=0, output=None, overwrite=False):
+    """The probability of failure of each controller, case and motion by the study's
+    [reliability] table, as `rths reliability` runs it: resumable from its journal (Ctrl-C stops
+    it; running it again resumes). Writes the reliability file (output, default the study's
+    output with .reliability.h5) and returns its tables as {title: DataFrame}, those `rths
+    summary FILE.reliability.h5 --format json` prints."""
+    tables, _ = _rths.reliability_json(_study_of(study, "reliability"), int(threads),
+                                       None if output is None else os.fspath(output), bool(overwrite))
+    return _frames(tables)
 
 
 def evaluate(X, parameters, controller, case=1, motion="el-centro", outputs=("J2", "J4"), threads=0,
@@ -61,6 +130,7 @@ def evaluate(X, parameters, controller, case=1, motion="el-centro", outputs=("J2
     plant i (NaN where a run has no such value, e.g. J of a diverged run). The GIL is released
     while the engine runs; Ctrl-C stops it within about a second (KeyboardInterrupt).
     """
+    _check_controller_argument(controller)
     return _rths.evaluate(X, list(parameters), controller, case, motion, list(outputs), threads, dict(params or {}),
                           seed, fidelity, intensity, tracking_signal, plant_gain)
 
@@ -92,6 +162,8 @@ class Study:
     output = property(lambda self: self._study.output, doc="the results file `run` writes")
     num_runs = property(lambda self: self._study.num_runs)
     warnings = property(lambda self: self._study.warnings)
+    notes = property(lambda self: self._study.notes,
+                     doc="what the reader passed over, said once (a motion file's skipped header line)")
 
     def run(self, threads=0, progress=True, output=None, overwrite=False):
         """Runs the study as `rths run` does: the same results file, resumable from its journal
@@ -122,16 +194,19 @@ def _float_columns(csv_text):
     return [c for c in header if c not in ("sample", "controller", "case", "motion", "status")]
 
 
-def summary(path, include_not_ok=False):
+def summary(path, include_not_ok=False, every_table=False):
     """The statistics table `rths summary` prints, as a pandas DataFrame: one row per controller,
     case, motion and J (n, not ok, mean, std, min, p5, p50, p95, max, CI95 low, CI95 high), over
-    the runs that finished ok (include_not_ok=True pools the force-limit runs)."""
-    import pandas as pd
-    tables = json.loads(_rths.summary_json(os.fspath(path), include_not_ok))
-    for t in tables:
-        columns = t.get("columns", [])
-        if "mean" in columns and "J" in columns:
-            return pd.DataFrame(t.get("rows", []), columns=columns)
+    the runs that finished ok (include_not_ok=True pools the force-limit runs).
+
+    every_table=True: every table `rths summary --format json` prints (the share of runs not ok,
+    the stability margins and delay tolerances, warnings, ...) as {title: DataFrame}, in order."""
+    frames = _frames(_rths.summary_json(os.fspath(path), include_not_ok))
+    if every_table:
+        return frames
+    for frame in frames.values():
+        if "mean" in frame.columns and "J" in frame.columns:
+            return frame
     raise InputError("%s: no statistics table (no run has finished yet?)" % os.fspath(path))
 
 

@@ -10,7 +10,9 @@
 #include <list>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "rths/campaign/campaign.hpp"
 #include "rths/error.hpp"
@@ -79,6 +81,36 @@ std::string choice_label(const ControllerChoice& c) {
   return c.plugin.empty() ? c.type : c.plugin.stem().string();
 }
 
+/// A study reader's message about the settings' study, in the caller's terms: its keys become
+/// the arguments that set them ("key 'controllers.smcc.type': ..." → "controller: ...").
+std::string as_argument_message(std::string message) {
+  static const std::vector<std::pair<std::string, std::string>> keys = {
+      {"cases", "case"}, {"motions", "motion"}, {"intensity", "intensity"}, {"fidelity", "fidelity"},
+      {"tracking_signal", "tracking_signal"}};
+  const std::string prefix = "key '";
+  if (message.rfind(prefix, 0) == 0) {
+    const auto end = message.find("': ", prefix.size());
+    if (end != std::string::npos) {
+      const std::string key = message.substr(prefix.size(), end - prefix.size());
+      std::string argument;
+      for (const auto& [k, a] : keys) {
+        if (key == k) argument = a;
+      }
+      if (key.rfind("controllers.", 0) == 0) {
+        const auto dot = key.rfind('.');
+        const std::string leaf = key.substr(dot + 1);
+        argument = leaf == "type" || leaf == "plugin" ? "controller" : "controller parameter '" + leaf + "'";
+      }
+      if (!argument.empty()) message = argument + ": " + message.substr(end + 3);
+    }
+  }
+  const std::string toml_hint = "plugin = \"path/to/plugin.so\"";
+  if (const auto at = message.find(toml_hint); at != std::string::npos) {
+    message.replace(at, toml_hint.size(), "{\"plugin\": \"path/to/plugin.so\"}");
+  }
+  return message;
+}
+
 /// The settings' study, read by the study reader; its messages lose the position in a text the
 /// user never wrote ("rths settings:12: key 'controllers.smc.lamda': ..." → "key ...").
 Study read_settings(const std::string& text) {
@@ -93,7 +125,7 @@ Study read_settings(const std::string& text) {
       const auto colon = message.find(": ", std::string(kSource).size());
       if (colon != std::string::npos) message = message.substr(colon + 2);
     }
-    throw InputError(message);
+    throw InputError(as_argument_message(message));
   }
 }
 

@@ -5,6 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+namespace rths {
+struct Study;
+}
+
 namespace rths::cli {
 
 using Command = std::function<int()>;
@@ -22,6 +26,10 @@ Command add_parameters_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
 Command add_reliability_command(CLI::App& app);
 Command add_stability_command(CLI::App& app);
+
+/// Prints what the study reader noticed on stderr: its warnings ("rths: warning: ...") and notes
+/// ("rths: note: ...", a motion file's skipped header).
+void print_study_messages(const Study& study);
 
 /// Validator: the option's value must parse as a finite number.
 const CLI::Validator& finite_number();

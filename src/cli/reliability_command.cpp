@@ -62,7 +62,7 @@ class ProgressLine {
 
 int run_reliability_command(const ReliabilityArgs& a) {
   const Study study = Study::from_file(a.study);
-  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
+  print_study_messages(study);
   if (!study.reliability) {
     throw InputError("study file '" + a.study + "' has no [reliability] table (see docs/study-format.md, \"Reliability\")");
   }

@@ -184,9 +184,9 @@ int run_stability_report(const ReportArgs& a) {
       f.study_name, a.results, f.samples, f.seed, f.rths_version, f.git_commit);
   if (!a.no_figures) {
     run_script(analysis_directory(), "plot_stability.py", quote(a.results) + " --out " + quote((out / "figures").string()));
-    index += "- `figures/stability_boundary_<c>_case<k>.{png,pdf}`: controller c's plants in case k over the two "
+    index += "- `figures/stability_boundary_<label>_case<k>.{png,pdf}`: the entry's plants in case k over the two "
              "parameters that move their distance to instability most, the unstable ones marked, the boundary drawn\n"
-             "- `figures/stability_margins_<c>.{png,pdf}`: the distributions of stability_margin and delay_margin_ms\n";
+             "- `figures/stability_margins_<label>.{png,pdf}`: the distributions of stability_margin and delay_margin_ms\n";
   }
   HtmlReport html;
   html.title = fmt::format("Stability of study {}", f.study_name);

@@ -18,6 +18,13 @@
 namespace rths::cli {
 namespace {
 
+/// "status,force_margin,...": the export's columns after J1..J9, from the list export_columns uses.
+std::string trailing_export_columns() {
+  std::string out;
+  for (const auto& [name, kind] : export_trailing_columns()) out += (out.empty() ? "" : ",") + name;
+  return out;
+}
+
 struct SummaryArgs {
   std::string results;
   std::string format = "text";
@@ -162,8 +169,8 @@ Command add_export_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "export",
       "One row per run: sample,controller,case,motion, the study's plant parameters (a3,beta1,beta2,ke, then any "
-      "optional one it samples; `rths parameters`), " + criteria_span_text() + ",status, sorted by sample, "
-      "controller, case, motion; numbers round-trip exactly.");
+      "optional one it samples; `rths parameters`), " + criteria_span_text() + "," + trailing_export_columns() +
+      ", sorted by sample, controller, case, motion; numbers round-trip exactly.");
   sub->add_option("results", args->results, "Results file (.h5)")->required();
   add_format_option(sub, args->format, {OutputFormat::kCsv, OutputFormat::kJson}, "Rows");
   sub->add_option("--output,-o", args->output, "Write to this file instead of standard output");

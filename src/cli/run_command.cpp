@@ -59,7 +59,7 @@ void print_summary(const CampaignRunSummary& s, const std::string& who) {
 
 int run_run(const RunArgs& a) {
   Study study = Study::from_file(a.study);
-  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
+  print_study_messages(study);
   CampaignRunOptions o;
   o.threads = a.threads;
   o.output = a.output;

@@ -22,8 +22,14 @@
 #include "rths/stability/delay_tolerance.hpp"
 #include "rths/stability/stability_margins.hpp"
 #include "rths/campaign/campaign.hpp"
+#include "rths/campaign/run_replay.hpp"
 
 namespace rths::cli {
+
+void print_study_messages(const Study& study) {
+  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
+  for (const auto& n : study.notes) fmt::print(stderr, "rths: note: {}\n", n);
+}
 
 const CLI::Validator& finite_number() {
   static const CLI::Validator v(
@@ -143,16 +149,6 @@ int report_run(const SimulateArgs& a, const Scenario& scenario, const Simulation
   return result.finished() ? 0 : 3;
 }
 
-/// When the study's results file is there, its runs must be of this build's numerics version:
-/// else the replay would not be the run the file holds.
-void refuse_other_numerics(const Study& st) {
-  if (h5::file_format(st.output) != "rths-results" || ResultsFile::read_identity(st.output).first != st.hash()) return;
-  const auto [numerics, written_by] = ResultsFile::read_numerics(st.output);
-  require_numerics_version(numerics, written_by, "the study's results file '" + st.output.string() + "'",
-                           "this replay would not be the run it holds; run the study again (rths run --overwrite), "
-                           "or replay with the rths that ran it");
-}
-
 /// Replays one run of a study exactly as the campaign ran it.
 int replay_study_run(const SimulateArgs& a) {
   // Everything but the labels comes from the study: refuse options that would be ignored.
@@ -170,38 +166,25 @@ int replay_study_run(const SimulateArgs& a) {
   }
   Campaign campaign(Study::from_file(a.study));
   const Study& st = campaign.study();
-  for (const auto& w : st.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
-  auto find = [&](const auto& list, const std::string& label, const char* what) {
-    std::string known;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (list[i].label == label) return static_cast<std::uint32_t>(i);
-      known += (known.empty() ? "" : ", ") + list[i].label;
-    }
-    throw InputError(std::string("--") + what + " '" + label + "' is not in study '" + st.name + "' (it has " + known + ")");
-  };
-  RunKey key;
-  key.controller = find(st.controllers, a.controller, "controller");
-  key.case_index = find(st.cases, a.case_name, "case");
-  key.motion = find(st.motions, a.motion, "motion");
-  if (a.sample >= campaign.num_samples()) {
-    throw InputError("--sample " + std::to_string(a.sample) + ": study '" + st.name + "' has samples 0.." +
-                     std::to_string(campaign.num_samples() - 1));
+  print_study_messages(st);
+  const RunReplayRequest request{.sample = a.sample, .controller = a.controller, .case_label = a.case_name,
+                                 .motion = a.motion, .record_history = !a.history.empty()};
+  RunReplay replay;
+  try {
+    replay = replay_run(campaign, request);
+  } catch (const InputError& e) {  // the labels are options here: --controller 'X' is not in study ...
+    const std::string m = e.what();
+    const bool label = m.rfind("controller '", 0) == 0 || m.rfind("case '", 0) == 0 || m.rfind("motion '", 0) == 0 ||
+                       m.rfind("sample ", 0) == 0;
+    if (label) throw InputError("--" + m);
+    throw;
   }
-  key.sample = a.sample;
-  refuse_other_numerics(st);
-  const auto options = campaign.options(key, !a.history.empty());
-  auto result = campaign.run(key, !a.history.empty());
-  if (!a.history.empty() && st.stability.delay_tolerance) {  // Campaign::run leaves it out of history replays
-    const PlantParameters plant = campaign.run_plant(key);
-    record_delay_tolerances(std::span<SimulationResult>(&result, 1), std::span<const PlantParameters>(&plant, 1),
-                            std::span<const SimulationOptions>(&options, 1), *campaign.scenario(key.case_index, key.motion),
-                            campaign.controller(key.controller), st.stability.tolerance);
-  }
-  const auto scenario_ptr = campaign.scenario(key.case_index, key.motion);
+  const auto scenario_ptr = campaign.scenario(replay.key.case_index, replay.key.motion);
   const Scenario& scenario = *scenario_ptr;
-  RunMetadata meta{st.controllers[key.controller].label, scenario.structure.name, scenario.motion_name,
-                   scenario.intensity, options.fidelity, options.tracking_signal, options.noise_key,
-                   campaign.run_plant(key)};
+  RunMetadata meta{st.controllers[replay.key.controller].label, scenario.structure.name, scenario.motion_name,
+                   scenario.intensity, replay.options.fidelity, replay.options.tracking_signal, replay.options.noise_key,
+                   replay.plant};
+  const SimulationResult& result = replay.result;
   return report_run(a, scenario, result, meta);
 }
 
@@ -300,8 +283,9 @@ int run_simulate(const SimulateArgs& a) {
   const ControllerContext context{};
   const auto controller = make_controller(spec, context);
 
-  const Scenario scenario = Scenario::make(StructureCase::from_name_or_file(a.case_name),
-                                           GroundMotion::from_name_or_file(a.motion), a.intensity);
+  const GroundMotion motion = GroundMotion::from_name_or_file(a.motion);
+  for (const auto& note : motion.notes()) fmt::print(stderr, "rths: note: {}\n", note);
+  const Scenario scenario = Scenario::make(StructureCase::from_name_or_file(a.case_name), motion, a.intensity);
   SimulationOptions options;
   options.fidelity = *fidelity;
   options.tracking_signal = *tracking;

@@ -27,7 +27,7 @@ struct StabilityArgs {
 
 int run_stability_command(const StabilityArgs& a) {
   const Study study = Study::from_file(a.study);
-  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
+  print_study_messages(study);
   StabilityStudyOptions o;
   o.samples = a.samples;
   o.seed = a.seed;

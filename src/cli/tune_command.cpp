@@ -51,7 +51,7 @@ void write_best_study(const Study& study, const TuneFile& tuning, const std::fil
 
 int run_tune_command(const TuneArgs& a) {
   const Study study = Study::from_file(a.study);
-  for (const auto& w : study.warnings) fmt::print(stderr, "rths: warning: {}\n", w);
+  print_study_messages(study);
   if (!study.tune) throw InputError("study file '" + a.study + "' has no [tune] table (see docs/study-format.md, \"Robust tuning\")");
   TuneOptions o;
   o.threads = a.threads;

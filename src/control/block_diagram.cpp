@@ -91,9 +91,15 @@ BlockDiagram::BlockDiagram(const BlockDiagramSpec& spec, double dt_s) {
   for (const BlockSpec& s : spec.blocks) compiled.push_back(compile_block(s, signal, known, dt_s));
   const std::vector<std::size_t> order = evaluation_order(compiled, spec.where);
   const std::vector<int> renumbered = lay_out(compiled, order);
-  if (spec.output.empty()) throw InputError(spec.where + ": missing key 'output' (the signal that is the command y_gc)");
+  const std::string& output_where = spec.output_where.empty() ? spec.where : spec.output_where;
+  if (spec.output.empty()) {
+    throw InputError(output_where + ": missing key '" + spec.output_key + "' (the signal that is the command y_gc)");
+  }
   const auto out = signal.find(spec.output);
-  if (out == signal.end()) throw InputError(spec.where + ": key 'output': unknown signal '" + spec.output + "'; the signals are " + known);
+  if (out == signal.end()) {
+    throw InputError(output_where + ": key '" + spec.output_key + "': unknown signal '" + spec.output + "'; the signals are " +
+                     known);
+  }
   output_ = renumbered[static_cast<std::size_t>(out->second)];
 }
 

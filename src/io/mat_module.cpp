@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "io/formats_module.hpp"
 #include "rths/error.hpp"
@@ -87,8 +89,9 @@ MotionColumns read_motion_mat_unchecked(const std::filesystem::path& path) {
   // Pass 1, headers only: the variable to read is the first real double 2×N or N×2 matrix whose
   // name ends in "Accel", else the first such matrix.
   std::size_t chosen_index = 0, index = 0;
-  bool found = false;
-  std::string names;
+  bool found = false, chosen_preferred = false;
+  std::string names, chosen_name;
+  std::vector<std::string> candidates;  // every real double 2×N or N×2 matrix, in file order
   for (;; ++index) {
     VarPtr info(Mat_VarReadNextInfo(mat.get()), &Mat_VarFree);
     if (!info) break;
@@ -103,10 +106,12 @@ MotionColumns read_motion_mat_unchecked(const std::filesystem::path& path) {
     }
     if (info->class_type != MAT_C_DOUBLE || info->isComplex || info->isLogical || !two_d) continue;
     const bool preferred = name.size() >= 5 && name.compare(name.size() - 5, 5, "Accel") == 0;
-    if (!found || preferred) {
+    candidates.push_back(name);
+    if (!found || (preferred && !chosen_preferred)) {
       chosen_index = index;
+      chosen_name = name;
+      chosen_preferred = preferred;
       found = true;
-      if (preferred) break;
     }
   }
   if (!found) {
@@ -128,6 +133,15 @@ MotionColumns read_motion_mat_unchecked(const std::filesystem::path& path) {
   }
   const double* data = values.data();
   MotionColumns out;
+  if (candidates.size() > 1) {
+    std::string others;
+    for (const auto& c : candidates) {
+      if (c != chosen_name) others += (others.empty() ? "'" : ", '") + c + "'";
+    }
+    out.notes.push_back("motion file '" + file + "': read variable '" + chosen_name + "'" +
+                        (chosen_preferred ? " (its name ends in Accel)" : " (the first)") +
+                        "; passed over the other 2-column matrices " + others);
+  }
   const bool by_rows = rows == 2;  // 2×N: row 1 time, row 2 acceleration
   const std::size_t n = by_rows ? cols : rows;
   out.time_s.resize(n);

@@ -1,5 +1,7 @@
 #include "rths/io/motion_files.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -47,6 +49,42 @@ bool parse_double(std::string_view field, double& out) {
   return ec == std::errc{} && ptr == end && std::isfinite(out);
 }
 
+/// A field no locale reads as a number: it holds a letter and is not "nan", "inf" or an
+/// exponent form (from_chars reads those).
+bool is_text_field(std::string_view field) {
+  double ignored = 0.0;
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  const auto* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, ignored);
+  if (ec == std::errc{} && ptr == end) return false;
+  return std::any_of(field.begin(), field.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; });
+}
+
+bool has_text_field(const std::vector<std::string_view>& fields) {
+  return std::any_of(fields.begin(), fields.end(), is_text_field);
+}
+
+bool is_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// "0,02;0,0123", "0,02 0,0123" (a comma inside each number, another separator between them)
+/// or "0,02,0,0123" (commas only: four integer parts, the 2nd and 4th unsigned digits).
+bool looks_like_decimal_commas(std::string_view line, const std::vector<std::string_view>& fields) {
+  if (line.find(',') == std::string_view::npos) return false;
+  std::string dotted(line);
+  std::replace(dotted.begin(), dotted.end(), ',', '.');
+  const auto dotted_fields = split_fields(dotted);
+  double a = 0.0, b = 0.0;
+  if (dotted_fields.size() == 2 && parse_double(dotted_fields[0], a) && parse_double(dotted_fields[1], b)) return true;
+  if (fields.size() != 4) return false;
+  auto integer = [](std::string_view f) {
+    if (!f.empty() && (f.front() == '-' || f.front() == '+')) f.remove_prefix(1);
+    return is_digits(f);
+  };
+  return integer(fields[0]) && is_digits(fields[1]) && integer(fields[2]) && is_digits(fields[3]);
+}
+
 std::ifstream open(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open motion file '" + path.string() + "'");
@@ -60,27 +98,44 @@ MotionColumns read_motion_text(const std::filesystem::path& path) {
   MotionColumns out;
   std::string line;
   std::size_t number = 0;
-  bool seen_data_or_header = false;
+  std::size_t header_line = 0;  // the line skipped as the header, 0: none
+  bool seen_content = false;    // a header or data line
   while (std::getline(in, line)) {
     ++number;
     std::string_view view(line);
-    const auto first = view.find_first_not_of(" \t\r");
+    if (!view.empty() && view.back() == '\r') view.remove_suffix(1);
+    const auto first = view.find_first_not_of(" \t");
     if (first == std::string_view::npos || view[first] == '#') continue;
     const auto fields = split_fields(view);
     double t = 0.0;
     double a = 0.0;
-    const bool numeric = fields.size() == 2 && parse_double(fields[0], t) && parse_double(fields[1], a);
-    if (!numeric) {
-      if (!seen_data_or_header) {  // one header line is allowed before the data
-        seen_data_or_header = true;
-        continue;
-      }
-      throw InputError(where(path, number) + ": expected two finite numbers (time s, "
-                       "acceleration m/s²), got '" + line + "'");
+    if (fields.size() == 2 && parse_double(fields[0], t) && parse_double(fields[1], a)) {
+      seen_content = true;
+      out.time_s.push_back(t);
+      out.accel_mps2.push_back(a);
+      continue;
     }
-    seen_data_or_header = true;
-    out.time_s.push_back(t);
-    out.accel_mps2.push_back(a);
+    const bool text = has_text_field(fields);
+    if (!seen_content && text) {  // the one header line a file may have
+      seen_content = true;
+      header_line = number;
+      out.notes.push_back("motion file '" + path.string() + "': skipped header line " + std::to_string(number) + ": '" +
+                          std::string(view) + "'");
+      continue;
+    }
+    std::string cause;
+    if (looks_like_decimal_commas(view, fields)) {
+      cause = " (decimal commas? rths reads '.' as the decimal point and ',' as a separator: write 0.02, not 0,02)";
+    } else if (text && out.time_s.empty() && header_line != 0) {
+      cause = " (a second header line: only the first line may be one, line " + std::to_string(header_line) +
+              " was skipped as the header)";
+    } else if (text && !out.time_s.empty()) {
+      cause = " (text among the data)";
+    } else if (fields.size() != 2) {
+      cause = " (" + std::to_string(fields.size()) + " fields)";
+    }
+    throw InputError(where(path, number) + ": expected two finite numbers (time s, acceleration m/s²) separated by "
+                     "a comma, semicolon, tab or blanks, got '" + std::string(view) + "'" + cause);
   }
   if (in.bad()) throw InputError("error reading motion file '" + path.string() + "'");
   return out;
@@ -127,14 +182,30 @@ MotionColumns read_motion_at2(const std::filesystem::path& path) {
     // At most 10^8 samples (over 11 days at 100 Hz): larger counts are corrupt headers.
     if (found && n >= 2.0 && n <= 1e8 && n == std::floor(n)) npts = static_cast<long>(n);
     if (npts <= 1 || !(dt > 0.0) || !std::isfinite(dt)) {
+      bool comma_in_number = false;  // "DT= 0,0100" or "DT= ,0100" ("NPTS=  3930, DT=" has no digit after it)
+      for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        if (line[i] == ',' && std::isdigit(static_cast<unsigned char>(line[i + 1]))) comma_in_number = true;
+      }
       throw InputError(where(path, number) + ": expected 'NPTS= <count>, DT= <step> SEC' with "
-                       "count >= 2 and step > 0, got '" + line + "'");
+                       "count >= 2 and step > 0, got '" + line + "'" +
+                       (comma_in_number ? " (decimal commas? write .0100, not ,0100 or 0,0100)" : ""));
     }
   }
   MotionColumns out;
   out.accel_mps2.reserve(static_cast<std::size_t>(std::min(npts, 10'000'000L)));
   while (std::getline(in, line)) {
     ++number;
+    if (line.find(',') != std::string::npos) {  // AT2 separates by blanks: a comma is a decimal one or foreign
+      std::string dotted = line;
+      std::replace(dotted.begin(), dotted.end(), ',', '.');
+      const auto fields = split_fields(dotted);
+      double ignored = 0.0;
+      const bool decimal = !fields.empty() && std::all_of(fields.begin(), fields.end(), [&](std::string_view f) {
+        return parse_double(f, ignored);
+      });
+      throw InputError(where(path, number) + ": AT2 values are separated by blanks with '.' the decimal point, got '" +
+                       line + "'" + (decimal ? " (decimal commas? write 0.0012, not 0,0012)" : ""));
+    }
     for (const auto field : split_fields(line)) {
       double a_g = 0.0;
       if (!parse_double(field, a_g)) {

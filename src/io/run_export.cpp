@@ -79,6 +79,15 @@ std::string json_rows(const std::vector<ExportColumn>& columns) {
 
 }  // namespace
 
+const std::vector<std::pair<std::string, ExportColumn::Kind>>& export_trailing_columns() {
+  using Kind = ExportColumn::Kind;
+  static const std::vector<std::pair<std::string, Kind>> columns = {
+      {"status", Kind::kLabel},           {"force_margin", Kind::kNumber},     {"peak_command", Kind::kNumber},
+      {"command_margin", Kind::kNumber},  {"stability_margin", Kind::kMargin}, {"delay_margin_ms", Kind::kMargin},
+      {"margin_basis", Kind::kLabel},     {"delay_tolerance_ms", Kind::kNumber}, {"delay_tolerance_capped", Kind::kCount}};
+  return columns;
+}
+
 std::vector<ExportColumn> export_columns(const ResultsFile& r) {
   using Kind = ExportColumn::Kind;
   std::vector<ExportColumn> columns;
@@ -89,15 +98,7 @@ std::vector<ExportColumn> export_columns(const ResultsFile& r) {
   add("motion", Kind::kLabel);
   for (const auto& p : r.parameter_names) add(p, Kind::kNumber);
   for (int j = 1; j <= kNumCriteria; ++j) add(fmt::format("J{}", j), Kind::kNumber);
-  add("status", Kind::kLabel);
-  add("force_margin", Kind::kNumber);
-  add("peak_command", Kind::kNumber);
-  add("command_margin", Kind::kNumber);
-  add("stability_margin", Kind::kMargin);
-  add("delay_margin_ms", Kind::kMargin);
-  add("margin_basis", Kind::kLabel);
-  add("delay_tolerance_ms", Kind::kNumber);
-  add("delay_tolerance_capped", Kind::kCount);
+  for (const auto& [name, kind] : export_trailing_columns()) add(name, kind);
   const std::size_t np = r.parameter_names.size();
   for_each_run(r, [&](std::uint64_t i, std::size_t ci, std::size_t k, std::size_t m) {
     const auto& comb = r.combinations[r.combination_index(ci, k, m)];

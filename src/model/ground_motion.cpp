@@ -102,16 +102,19 @@ GroundMotion GroundMotion::from_file(const std::filesystem::path& path) {
   MotionColumns cols = ext == ".at2"   ? read_motion_at2(path)
                        : ext == ".mat" ? read_motion_mat(path)
                                        : read_motion_text(path);
-  return from_record(path.stem().string(), std::move(cols.time_s), std::move(cols.accel_mps2),
-                     "motion file '" + path.string() + "'");
+  GroundMotion g = from_record(path.stem().string(), std::move(cols.time_s), std::move(cols.accel_mps2),
+                               "motion file '" + path.string() + "'");
+  g.notes_ = std::move(cols.notes);
+  return g;
 }
 
 GroundMotion GroundMotion::from_name_or_file(const std::string& name_or_path) {
   if (is_benchmark_name(name_or_path)) return benchmark(name_or_path);
   std::error_code ec;
   if (std::filesystem::exists(name_or_path, ec)) return from_file(name_or_path);
-  throw InputError("unknown motion '" + name_or_path +
-                   "': expected el-centro, kobe, morgan-hill, chirp or an existing file");
+  const auto absolute = std::filesystem::absolute(name_or_path, ec);
+  throw InputError("unknown motion '" + name_or_path + "': no benchmark motion, and no file at " +
+                   (ec ? name_or_path : absolute.string()) + "; expected el-centro, kobe, morgan-hill, chirp or an existing file");
 }
 
 double GroundMotion::duration_s() const {

@@ -20,14 +20,18 @@
 #include "rths/campaign/campaign.hpp"
 #include "rths/campaign/campaign_runner.hpp"
 #include "rths/campaign/results_so_far.hpp"
+#include "rths/campaign/run_replay.hpp"
 #include "rths/control/controller_registry.hpp"
 #include "rths/error.hpp"
 #include "rths/io/results_file.hpp"
 #include "rths/io/run_export.hpp"
 #include "rths/io/table.hpp"
 #include "rths/plant/plant_parameter_schema.hpp"
+#include "rths/reliability/reliability_study.hpp"
+#include "rths/reliability/reliability_tables.hpp"
 #include "rths/stats/summary.hpp"
 #include "rths/simulation/numerics_version.hpp"
+#include "rths/stability/stability_study.hpp"
 #include "rths/study/study.hpp"
 #include "rths/version.hpp"
 #include "python/python_controller.hpp"
@@ -238,6 +242,15 @@ toml::value toml_of(const py::handle& v, const std::string& key) {
                    " is not a TOML value (bool, int, float, str, list or dict)");
 }
 
+/// A message of the study reader about a text rths wrote (a dict's TOML): without "SOURCE:LINE: ".
+std::string without_generated_position(std::string message, const std::string& source) {
+  if (message.rfind(source + ":", 0) == 0) {
+    const auto colon = message.find(": ", source.size());
+    if (colon != std::string::npos) return message.substr(colon + 2);
+  }
+  return message;
+}
+
 struct PyStudy {
   std::shared_ptr<Study> study;
 };
@@ -381,7 +394,12 @@ void bind_study(py::module_& m) {
       .def_static("from_dict",
                   [](const py::dict& d, const std::filesystem::path& base_dir) {
                     const std::string text = toml::format(toml_of(d, ""));
-                    return PyStudy{std::make_shared<Study>(Study::from_text(text, "study dict", base_dir))};
+                    try {
+                      return PyStudy{std::make_shared<Study>(Study::from_text(text, "study dict", base_dir))};
+                    } catch (const InputError& e) {
+                      // "study dict:3: key 'samples': ..." names a line of a text the user never saw.
+                      throw InputError("rths.Study(dict): " + without_generated_position(e.what(), "study dict"));
+                    }
                   })
       .def_property_readonly("name", [](const PyStudy& s) { return s.study->name; })
       .def_property_readonly("text", [](const PyStudy& s) { return s.study->text; })
@@ -391,6 +409,7 @@ void bind_study(py::module_& m) {
         return s.study->num_samples() * s.study->controllers.size() * s.study->cases.size() * s.study->motions.size();
       })
       .def_property_readonly("warnings", [](const PyStudy& s) { return s.study->warnings; })
+      .def_property_readonly("notes", [](const PyStudy& s) { return s.study->notes; })
       .def(
           "run",
           [](const PyStudy& s, int threads, bool progress, const std::optional<std::filesystem::path>& output,
@@ -412,6 +431,72 @@ void bind_study(py::module_& m) {
             return run_summary(summary);
           },
           py::arg("threads") = 0, py::arg("progress") = true, py::arg("output") = py::none(), py::arg("overwrite") = false);
+}
+
+/// A study's analyses as the commands run them: one run replayed (rths simulate --study), the
+/// linear stability of many plants (rths stability), the probability of failure (rths
+/// reliability). The tables come back as `rths ... --format json` prints them.
+void bind_study_analyses(py::module_& m) {
+  m.def(
+      "replay",
+      [](const PyStudy& s, std::uint64_t sample, const std::string& controller, const std::string& case_label,
+         const std::string& motion, bool history) {
+        const RunReplayRequest request{.sample = sample, .controller = controller, .case_label = case_label,
+                                       .motion = motion, .record_history = history};
+        PyResult r;
+        r.controller = controller;
+        r.case_name = case_label;
+        r.motion = motion;
+        auto study = s.study;
+        py::gil_scoped_release release;  // a controller written in Python takes the GIL per call
+        const Campaign campaign(*study);
+        const auto start = std::chrono::steady_clock::now();
+        RunReplay replay = replay_run(campaign, request);
+        r.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        r.plant = replay.plant;
+        r.run = std::make_shared<const SimulationResult>(std::move(replay.result));
+        return r;
+      },
+      py::arg("study"), py::arg("sample"), py::arg("controller"), py::arg("case"), py::arg("motion"), py::arg("history"));
+  m.def(
+      "stability_json",
+      [](const PyStudy& s, std::uint64_t samples, int threads, std::optional<std::uint64_t> seed, bool delay_margin,
+         const std::optional<std::filesystem::path>& output) {
+        StabilityStudyOptions o;
+        o.samples = samples;
+        o.threads = threads;
+        o.seed = seed;
+        o.delay_margin = delay_margin;
+        std::string why;
+        if (!o.IsValid(&why)) throw InputError("stability: " + why);
+        auto study = s.study;
+        const std::filesystem::path path = output ? *output : default_stability_output(*study);
+        const StabilityFile f = run_interruptible<StabilityFile>([study, o] { return run_stability_study(*study, o); }, [] {});
+        if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
+        f.write(path);
+        return py::make_tuple(render(stability_file_tables(f), TableFormat::kJson), path.string());
+      },
+      py::arg("study"), py::arg("samples"), py::arg("threads"), py::arg("seed"), py::arg("delay_margin"),
+      py::arg("output"));
+  m.def(
+      "reliability_json",
+      [](const PyStudy& s, int threads, const std::optional<std::filesystem::path>& output, bool overwrite) {
+        auto study = s.study;
+        if (!study->reliability) {
+          throw InputError("reliability: study '" + study->name + "' has no [reliability] table (docs/study-format.md, "
+                           "\"Reliability\")");
+        }
+        ReliabilityOptions o;
+        o.threads = threads;
+        if (output) o.output = *output;
+        o.overwrite = overwrite;
+        std::string why;
+        if (!o.IsValid(&why)) throw InputError("reliability: " + why);
+        const std::filesystem::path path = o.output.empty() ? default_reliability_output(*study) : o.output;
+        const ReliabilityFile f = run_interruptible<ReliabilityFile>([study, o] { return run_reliability(*study, o); }, [] {});
+        return py::make_tuple(render(reliability_tables(f), TableFormat::kJson), path.string());
+      },
+      py::arg("study"), py::arg("threads"), py::arg("output"), py::arg("overwrite"));
 }
 
 /// Results files (export, summary), interruption, and the registries' lists.
@@ -455,5 +540,6 @@ PYBIND11_MODULE(_rths, m) {
   bind_result(m);
   bind_runs(m);
   bind_study(m);
+  bind_study_analyses(m);
   bind_files_and_lists(m);
 }

@@ -123,7 +123,8 @@ ControllerType python_controller_type() {
     }
   };
   return {kPythonControllerType,
-          "a controller written in Python (docs/python.md); studies that use it run from the Python module",
+          "a controller written in Python (docs/python.md); the Python module runs it, and the rths command and the "
+          "MEX gateway embed the interpreter for it",
           schema, build, {}};
 }
 

@@ -1,6 +1,7 @@
 #include "rths/study/study.hpp"
 
 #include "rths/plant/plant_parameter_schema.hpp"
+#include "control/python_support.hpp"
 #include "reliability/reliability_spec_reader.hpp"
 #include "study/toml_reader.hpp"
 #include "tune/tune_spec_reader.hpp"
@@ -93,18 +94,30 @@ std::string resolve(const std::filesystem::path& base, const std::string& p) {
   return (path.is_absolute() || base.empty() ? path : base / path).string();
 }
 
-/// A plug-in's path: as resolve(); a bare file name that is not beside the study is looked up
-/// among the plug-ins rths ships (build/plugins in the build tree, <prefix>/lib/rths/plugins
-/// installed; the example feedforward plug-in is one).
-std::string resolve_plugin(const std::filesystem::path& base, const std::string& p) {
-  const std::filesystem::path beside = resolve(base, p);
-  std::error_code ec;
-  if (p.find('/') != std::string::npos || std::filesystem::exists(beside, ec)) return beside.string();
+/// Where a plug-in's path is looked for: as resolve(); a bare file name that is not beside the
+/// study is also looked up among the plug-ins rths ships (build/plugins in the build tree,
+/// <prefix>/lib/rths/plugins installed; the example feedforward plug-in is one).
+std::vector<std::filesystem::path> plugin_candidates(const std::filesystem::path& base, const std::string& p) {
+  std::vector<std::filesystem::path> out{resolve(base, p)};
+  if (p.find('/') != std::string::npos) return out;
   const auto lib = library_directory();
-  for (const auto& dir : {lib / "rths" / "plugins", lib / "plugins"}) {
-    if (std::filesystem::is_regular_file(dir / p, ec)) return (dir / p).string();
+  for (const auto& dir : {lib / "rths" / "plugins", lib / "plugins"}) out.push_back(dir / p);
+  return out;
+}
+
+/// The first candidate that is a file; the study's line and every path looked for otherwise.
+std::string resolve_plugin(const TomlReader& r, const toml::value& v, const std::string& key,
+                           const std::filesystem::path& base, const std::string& p) {
+  const auto candidates = plugin_candidates(base, p);
+  std::error_code ec;
+  for (const auto& c : candidates) {
+    if (std::filesystem::is_regular_file(c, ec)) return c.string();
   }
-  return beside.string();
+  std::string looked;
+  for (const auto& c : candidates) {
+    looked += (looked.empty() ? "" : ", ") + std::filesystem::absolute(c, ec).string();
+  }
+  r.fail(v, key, "plug-in '" + p + "' not found: looked for " + looked);
 }
 
 /// A TOML array of numbers (`num = [1.0, 2.0]`), or one number as a 1-vector.
@@ -276,7 +289,7 @@ ControllerEntry read_controller(const TomlReader& r, const std::string& label, c
   const toml::value* plugin_v = r.find(t, "plugin");
   const ParameterSchema* schema = nullptr;
   if (plugin_v) {
-    e.spec.plugin = resolve_plugin(base_dir, r.string(*plugin_v, where + ".plugin"));
+    e.spec.plugin = resolve_plugin(r, *plugin_v, where + ".plugin", base_dir, r.string(*plugin_v, where + ".plugin"));
     e.spec.type = type_v ? r.string(*type_v, where + ".type") : "plugin";
   } else {
     if (!type_v) {
@@ -284,14 +297,15 @@ ControllerEntry read_controller(const TomlReader& r, const std::string& label, c
     }
     e.spec.type = r.string(*type_v, where + ".type");
     const ControllerType* type = find_controller_type(e.spec.type);
-    if (!type && e.spec.type == kPythonControllerType) {
-      r.fail(*type_v, where + ".type",
-             "a controller written in Python runs from the Python module only: rths.Study.from_file(\"" +
-                 r.source() + "\").run() (docs/python.md)");
+    if (!type && e.spec.type == kPythonControllerType) {  // the rths command, the MEX: embed Python
+      std::string why;
+      if (!load_python_support(&why)) r.fail(*type_v, where + ".type", "a controller written in Python needs " + why);
+      type = find_controller_type(e.spec.type);
     }
     if (!type) {
       r.fail(*type_v, where + ".type",
-             "unknown controller type '" + e.spec.type + "'; expected " + controller_type_list() + " or a plugin");
+             "unknown controller type '" + e.spec.type + "'; expected " + controller_type_list() +
+                 "; a plug-in goes under its own key: plugin = \"path/to/plugin.so\"");
     }
     schema = &type->parameters;
   }
@@ -316,13 +330,28 @@ ControllerEntry read_controller(const TomlReader& r, const std::string& label, c
       read_controller_parameter(r, e, schema, k, v, key, base_dir, e.spec.parameters);
     }
   }
+  // A block diagram's messages about its output name the key by its full path and its own line.
+  if (const auto* block = e.spec.parameters.value("block")) {
+    if (const auto* d = std::get_if<std::shared_ptr<const BlockDiagramSpec>>(block); d && *d) {
+      auto named = std::make_shared<BlockDiagramSpec>(**d);
+      named->output_key = where + ".output";
+      named->output_where = e.spec.parameters.where("output");
+      e.spec.parameters.set("block", std::shared_ptr<const BlockDiagramSpec>(std::move(named)), e.spec.parameters.where("block"));
+    }
+  }
   return e;
 }
 
 /// Builds the entry's controller once (plug-ins are loaded here), with the file and line in any
 /// message; the campaign uses this object for every run.
 void build_controller(Study& s, const std::string& study_tracking_where, ControllerEntry& c) {
-  c.controller = make_controller(c.spec, ControllerContext{});
+  try {
+    c.controller = make_controller(c.spec, ControllerContext{});
+  } catch (const InputError& e) {  // a plug-in that does not load, a parameter its schema refuses
+    const std::string what = e.what();
+    if (what.rfind(c.where.substr(0, c.where.find(':') + 1), 0) == 0) throw;  // it names the study's line already
+    throw InputError(fmt::format("{}: controller '{}': {}", c.where, c.label, what));
+  }
   const ControllerType* type = c.spec.plugin.empty() ? find_controller_type(c.spec.type) : nullptr;
   if (type && type->design_warnings) {
     for (const auto& w : type->design_warnings(*c.controller)) {
@@ -621,7 +650,8 @@ void read_cases(const TomlReader& r, const toml::value& root, const std::filesys
   }
 }
 
-MotionEntry read_motion(const TomlReader& r, const toml::value& m, double intensity, const std::filesystem::path& base_dir) {
+MotionEntry read_motion(const TomlReader& r, const toml::value& m, double intensity, const std::filesystem::path& base_dir,
+                        std::vector<std::string>& notes) {
   MotionEntry e;
   e.intensity = intensity;
   std::string name;
@@ -645,9 +675,22 @@ MotionEntry read_motion(const TomlReader& r, const toml::value& m, double intens
   e.label = std::filesystem::path(name).stem().string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(e.source, ec)) {
-    r.fail(m, "motions", "unknown motion '" + name + "': expected el-centro, kobe, morgan-hill, chirp or an existing file");
+    const auto absolute = std::filesystem::absolute(e.source, ec);
+    const bool relative = !std::filesystem::path(name).is_absolute() && !base_dir.empty();
+    r.fail(m, "motions", "motion file '" + name + "' not found: looked for " + (ec ? e.source : absolute.string()) +
+                             (relative ? " (relative to the study's folder)" : "") +
+                             (std::filesystem::exists(e.source, ec) ? ", which is not a regular file" : "") +
+                             "; a motion is el-centro, kobe, morgan-hill, chirp or an existing file");
   }
   if (!valid_label(e.label)) r.fail(m, "motions", "motion file names may hold letters, digits, '-', '_', '.', '+'");
+  // Read now, so that a bad file is reported at the study's line and what its reader passed over
+  // (a header line) is said once, as the study's notes.
+  try {
+    const GroundMotion motion = GroundMotion::from_file(e.source);
+    for (const auto& note : motion.notes()) notes.push_back(fmt::format("{}:{}: {}", r.source(), m.location().line(), note));
+  } catch (const InputError& error) {
+    r.fail(m, "motions", error.what());
+  }
   return e;
 }
 
@@ -661,7 +704,7 @@ void read_motions(const TomlReader& r, const toml::value& root, double intensity
   if (!v->is_array() || v->as_array().empty()) r.fail(*v, "motions", "expected a non-empty array");
   std::set<std::string> seen;
   for (const auto& m : v->as_array()) {
-    s.motions.push_back(read_motion(r, m, intensity, base_dir));
+    s.motions.push_back(read_motion(r, m, intensity, base_dir, s.notes));
     if (!seen.insert(s.motions.back().label).second) {
       r.fail(m, "motions", "'" + s.motions.back().label + "' appears twice");
     }

@@ -322,6 +322,45 @@ def overlapping_labels(fig):
     return pairs
 
 
+class SevenControllers(unittest.TestCase):
+    """Seven controller entries with long labels: every figure's legend fits inside the figure,
+    below its panels (four controllers already cut the box plot's legend at both edges)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        study = os.path.join(cls.dir.name, "seven.toml")
+        cls.results = os.path.join(cls.dir.name, "seven.h5")
+        entries = "".join('[controllers.PI-P-with-kp-%d]\ntype = "pi-p"\nkp = %g\n' % (k, k / 10.0)
+                          for k in (15, 20, 25, 30, 35, 40, 45))
+        with open(study, "w") as f:
+            f.write('name = "seven"\nseed = 3\nsamples = 3\ncases = [1, 3]\nmotions = ["%s"]\noutput = "%s"\n%s'
+                    % (os.path.join(TMP.name, "quake.csv"), cls.results, entries))
+        subprocess.run([RTHS, "run", study, "--progress", "none"], check=True, stderr=subprocess.DEVNULL)
+        cls.r = Results(cls.results)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def assert_legend_fits(self, fig, names_controllers=True):
+        self.assertEqual(len(fig.legends), 1)
+        fig.canvas.draw()
+        box = fig.legends[0].get_window_extent()
+        self.assertGreaterEqual(box.x0, 0.0)
+        self.assertLessEqual(box.x1, fig.bbox.width)
+        lowest = min(ax.get_tightbbox(fig.canvas.get_renderer()).y0 for ax in fig.axes if ax.get_visible())
+        self.assertLessEqual(box.y1, lowest + 1.0)  # below the panels, their tick labels included
+        if names_controllers:
+            texts = [t.get_text() for t in fig.legends[0].get_texts()]
+            self.assertEqual(sum(any(c + " " in t for t in texts) for c in self.r.controllers), 7)
+
+    def test_every_legend_fits_the_figure(self):
+        self.assertEqual(len(self.r.controllers), 7)
+        self.assert_legend_fits(plot_distributions.box_figure(self.r, "J4"))
+        self.assert_legend_fits(plot_parameters.scatter_figure(self.r, "J4"), names_controllers=False)
+
+
 class AtScale(unittest.TestCase):
     """A 4 cases x 4 motions study with runs that reach the force limit or diverge: the report's
     figures stay readable (no overlapping tick labels) and mark the runs that were not ok."""

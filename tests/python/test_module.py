@@ -222,7 +222,7 @@ def test_a_script_running_a_python_study_entry_exits_cleanly(tmp_path, quake):
     (lambda: rths.simulate(controller="pi-p", plant={"a4": 1.0}), "plant: unknown parameter 'a4'"),
     (lambda: rths.simulate(controller="pi-p", plant={"ke": -1.0}), "plant: ke"),
     (lambda: rths.simulate(controller="pi-p", case=7), "unknown benchmark case 7"),
-    (lambda: rths.simulate(controller=3), "controller: expected a type name"),
+    (lambda: rths.simulate(controller=3), r"controller: 3 has no update\(\) method"),
     (lambda: rths.evaluate(np.zeros(3), ["a3"], controller="pi-p"), "X: expected a 2-D array"),
     (lambda: rths.evaluate(np.zeros((2, 3)), ["a3", "ke"], controller="pi-p"), "X: 3 columns for 2 parameters"),
     (lambda: rths.evaluate(np.zeros((2, 1), dtype=complex), ["a3"], controller="pi-p"), "X: expected real numbers"),
@@ -278,6 +278,40 @@ def test_a_study_runs_to_the_results_file_rths_run_writes(tmp_path, quake):
     stats = [t for t in cli if "mean" in t["columns"]][0]
     assert len(s) == len(stats["rows"]) and list(s.columns) == stats["columns"]
     assert s["mean"].tolist() == [r["mean"] for r in stats["rows"]]
+    # every_table: each table rths summary prints, in its order, as DataFrames.
+    every = rths.summary(tmp_path / "py.h5", every_table=True)
+    assert list(every) == [t["title"] for t in cli] and len(every) >= 3
+    for t in cli:
+        frame = every[t["title"]]
+        assert list(frame.columns) == t["columns"] and len(frame) == len(t["rows"]), t["title"]
+
+
+def test_the_documented_pandas_call_reads_an_export_to_the_bit(tmp_path, quake):
+    """docs/results-format.md's pandas call, taken from the doc itself, reads `rths export`'s CSV
+    with every double equal to the HDF5 file's, and the labels as text."""
+    import re
+    doc = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "docs", "results-format.md")).read()
+    snippet = re.search(r"```python\n(import pandas as pd\nruns = pd.read_csv\(.*?)```", doc, re.S)
+    assert snippet, "docs/results-format.md lost its pandas call"
+    rths.Study(study_keys(quake, str(tmp_path / "r.h5"))).run(threads=2, progress=False)
+    subprocess.run([RTHS, "export", str(tmp_path / "r.h5"), "-o", str(tmp_path / "runs.csv")], check=True)
+    scope = {}
+    cwd = os.getcwd()
+    try:
+        os.chdir(tmp_path)
+        exec(snippet.group(1), scope)
+    finally:
+        os.chdir(cwd)
+    runs = scope["runs"]
+    assert runs["case"].tolist()[:1] == ["1"] and runs["case"].dtype == object
+    with h5py.File(tmp_path / "r.h5") as f:
+        for case in ("1", "3"):
+            rows = runs[(runs.controller == "SMC") & (runs.case == case)].sort_values("sample")
+            stored = f["runs/SMC/case%s/quake8/J" % case][:]
+            for j in range(9):
+                assert rows["J%d" % (j + 1)].to_numpy().tobytes() == stored[:, j].tobytes(), (case, j)
+            assert rows["force_margin"].to_numpy().tobytes() == f["runs/SMC/case%s/quake8/force_margin" % case][:].tobytes()
+        assert runs.drop_duplicates("sample").sort_values("sample")["ke"].to_numpy().tobytes() == f["samples/ke"][:].tobytes()
 
 
 def test_study_dicts_are_checked_as_study_files_are(tmp_path, quake):
@@ -500,13 +534,88 @@ def test_a_python_entrys_script_is_part_of_the_study_identity(tmp_path, quake):
     assert set(runs[runs.controller == "mine"].status) == {"ok"}
 
 
-def test_a_python_entry_is_refused_by_the_command_line_and_bad_entries_are_named(tmp_path, quake):
+def pi_p_python_study(tmp_path, quake, output="py.h5"):
+    """Built-in PI-P and examples/python/pi_p_controller.py (the same bits) in one study file."""
+    text = ('name = "pi-p-python"\nseed = 4\nsamples = 3\ncases = [1, 2]\nmotions = ["%s"]\noutput = "%s"\n'
+            '[controllers.PI-P]\ntype = "pi-p"\n[controllers.PI-P-python]\ntype = "python"\nscript = "%s"\n'
+            'class = "PiP"\n[reliability]\nfailure = ["not-ok", "J4 > 30"]\nmethod = "monte-carlo"\nsamples = 4\n'
+            '[tune]\ncontroller = "PI-P"\nobjective = "p95(J4)"\nbudget = 3\nvalidation_samples = 2\n'
+            'validation_reliability = false\n[tune.parameters.kp]\nlower = 1.0\nupper = 3.0\n'
+            % (quake, tmp_path / output, PI_P_SCRIPT))
+    path = tmp_path / "s.toml"
+    path.write_text(text)
+    return path
+
+
+def test_the_command_line_runs_a_study_holding_a_python_controller(tmp_path, quake):
+    """rths run, simulate --study, stability, reliability and tune embed the interpreter for a
+    type = "python" entry: its runs are the Python module's, bit for bit."""
+    study = pi_p_python_study(tmp_path, quake)
+    p = subprocess.run([RTHS, "run", str(study), "--progress", "none"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    runs = rths.read_results(tmp_path / "py.h5")
+    rths.Study.from_file(study).run(threads=1, progress=False, output=tmp_path / "module.h5")
+    pd.testing.assert_frame_equal(runs, rths.read_results(tmp_path / "module.h5"))
+    built_in = runs[runs.controller == "PI-P"].set_index(["case", "sample"]).sort_index()
+    python = runs[runs.controller == "PI-P-python"].set_index(["case", "sample"]).sort_index()
+    assert [bits(v) for v in python["J4"]] == [bits(v) for v in built_in["J4"]]
+    # One run replayed, on the command line and in Python: the results file's bits.
+    row = python.loc[("2", 3)]
+    cli = cli_simulate("--study", str(study), "--controller", "PI-P-python", "--case", "2", "--motion", "quake8",
+                       "--sample", "3")
+    assert cli["status"] == "ok" and bits(cli["J4"]) == bits(row["J4"])
+    replayed = rths.simulate("PI-P-python", case=2, motion="quake8", study=study, sample=3)
+    assert bits(replayed.criteria["J4"]) == bits(row["J4"]) and replayed.status == "ok"
+    # stability: every entry is analysed; the Python one says why it has no margins.
+    p = subprocess.run([RTHS, "stability", str(study), "--samples", "4", "--progress", "none", "--format", "json",
+                        "--output", str(tmp_path / "s.stability.h5")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    # reliability and tune: the same study, the same command line.
+    for command in (["reliability", str(study), "--output", str(tmp_path / "r.reliability.h5")],
+                    ["tune", str(study), "--output", str(tmp_path / "t.tune.h5")]):
+        p = subprocess.run([RTHS, *command, "--progress", "none"], capture_output=True, text=True)
+        assert p.returncode == 0, (command, p.stderr)
+    reliability = rths.reliability(study, output=tmp_path / "py.reliability.h5")
+    estimates = [f for f in reliability.values() if "P_f" in f.columns or "probability" in " ".join(f.columns)]
+    assert estimates and {"PI-P", "PI-P-python"} <= set(estimates[0].iloc[:, 0]), reliability
+    stability = rths.stability(study, samples=4, output=tmp_path / "py.stability.h5")
+    assert any("PI-P" in set(f.iloc[:, 0]) for f in stability.values() if len(f)), stability
+
+
+def test_a_study_replays_one_run_in_python_with_the_bits_of_its_results_file(tmp_path, quake):
+    keys = study_keys(quake, str(tmp_path / "r.h5"))
+    study = rths.Study(keys)
+    study.run(threads=2, progress=False)
+    runs = rths.read_results(tmp_path / "r.h5").set_index(["controller", "case", "sample"])
+    r = rths.simulate("SMC", case=3, motion="quake8", study=study, sample=4, history=True)
+    assert bits(r.criteria["J4"]) == bits(runs.loc[("SMC", "3", 4), "J4"])
+    assert bits(r.plant["a3"]) == bits(runs.loc[("SMC", "3", 4), "a3"]) and len(r.history["x_m_m"]) > 0
+    with pytest.raises(rths.InputError, match="controller 'SMCC' is not in study 'py' \\(it has PI-P, SMC\\)"):
+        rths.simulate("SMCC", case=3, motion="quake8", study=study)
+    with pytest.raises(rths.InputError, match="sample 7: study 'py' has samples 0..6"):
+        rths.simulate("SMC", case=3, motion="quake8", study=study, sample=7)
+    with pytest.raises(rths.InputError, match="replays the study's run exactly"):
+        rths.simulate("SMC", case=3, motion="quake8", study=study, seed=2)
+    with pytest.raises(rths.InputError, match="a sample index needs study="):
+        rths.simulate("smc", sample=3)
+
+
+def test_python_mistakes_are_named_in_python_terms(tmp_path):
+    with pytest.raises(rths.InputError, match=r"got the class FollowTarget; pass an instance, controller=FollowTarget\(\)"):
+        rths.simulate(controller=FollowTarget)
+    with pytest.raises(rths.InputError, match="has no update\\(\\) method"):
+        rths.simulate(controller=object())
+    with pytest.raises(rths.InputError, match=r"^controller: unknown controller type 'smcc'.*\{\"plugin\": "):
+        rths.simulate(controller="smcc")
+    with pytest.raises(rths.InputError, match=r"^motion: ") as e:
+        rths.simulate(controller="smc", motion=str(tmp_path / "none.csv"))
+    assert "controllers." not in str(e.value)
+    with pytest.raises(rths.InputError, match=r"^rths.Study\(dict\): key 'samples'"):
+        rths.Study({"name": "x", "samples": -1, "controllers": {"A": {"type": "pi-p"}}})
+
+
+def test_bad_python_entries_are_named(tmp_path, quake):
     keys = python_study(tmp_path, quake)
-    (tmp_path / "s.toml").write_text(rths.Study(keys).text)
-    p = subprocess.run([RTHS, "run", str(tmp_path / "s.toml")], capture_output=True, text=True)
-    assert p.returncode != 0 and not (tmp_path / "py.h5").exists()
-    assert "s.toml" in p.stderr and "controllers.mine.type" in p.stderr, p.stderr
-    assert "rths.Study.from_file" in p.stderr, p.stderr
     keys["controllers"]["mine"]["class"] = "Missing"
     with pytest.raises(rths.InputError, match=r"class 'Missing' is not defined in .*follow.py \(its classes: Follow\)"):
         rths.Study(keys)

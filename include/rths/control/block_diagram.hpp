@@ -51,6 +51,10 @@ struct BlockDiagramSpec {
   std::vector<BlockSpec> blocks;
   std::string output;  ///< the signal that is the command y_gc (m)
   std::string where;   ///< "FILE:LINE" of the controller entry
+  /// How messages name the output's key and where it was given: the study reader sets
+  /// "controllers.LABEL.output" and its FILE:LINE (empty: `where`).
+  std::string output_key = "output";
+  std::string output_where;
 };
 
 /// The compiled diagram: blocks in evaluation order, state layout, matrices.

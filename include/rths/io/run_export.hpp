@@ -1,8 +1,9 @@
 // `rths export`: every run of a results file as one row — sample, controller, case, motion, the
-// study's plant parameters, J1..J9, status, force_margin, peak_command, command_margin — in CSV or JSON, every double to the bit.
+// study's plant parameters, J1..J9, then export_trailing_columns() — in CSV or JSON, every double to the bit.
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rths/io/output_format.hpp"
@@ -23,6 +24,11 @@ struct ExportColumn {
   std::vector<std::string> labels;  ///< kLabel
   std::vector<double> numbers;      ///< the others
 };
+
+/// The columns after J1..J9, in order, with their kinds: status, force_margin, peak_command,
+/// command_margin, stability_margin, delay_margin_ms, margin_basis, delay_tolerance_ms,
+/// delay_tolerance_capped. export_columns adds them from this list; `rths export --help` names them.
+const std::vector<std::pair<std::string, ExportColumn::Kind>>& export_trailing_columns();
 
 /// The export's columns — sample, controller, case, motion, the study's plant parameters,
 /// J1..J9, status, force_margin, peak_command, command_margin, stability_margin,

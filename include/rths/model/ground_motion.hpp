@@ -33,7 +33,8 @@ class GroundMotion {
 
   /// A user's file, by extension: .AT2 (PEER NGA, in g), .mat (MATLAB: a 2×N or N×2 double
   /// matrix, time and acceleration in m/s²), anything else two-column text/CSV (time s,
-  /// acceleration m/s²; an optional header line; '#' comments). Errors name file and line.
+  /// acceleration m/s²; an optional header line with a note; '#' comments). Errors name the
+  /// file and the line.
   static GroundMotion from_file(const std::filesystem::path& path);
 
   /// A benchmark name or, failing that, a file path.
@@ -50,6 +51,10 @@ class GroundMotion {
   /// stage needs.
   TickSeries sample_half_steps(double intensity, double dt_s) const;
 
+  /// What the file's reader passed over, once each (a skipped header line, the .mat matrices not
+  /// read): MotionColumns::notes. The commands print them as warnings.
+  const std::vector<std::string>& notes() const { return notes_; }
+
   bool is_chirp() const { return is_chirp_; }
   const std::vector<double>& record_time_s() const { return time_s_; }
   const std::vector<double>& record_accel_mps2() const { return accel_mps2_; }
@@ -60,6 +65,7 @@ class GroundMotion {
   ChirpParameters chirp_;
   std::vector<double> time_s_;
   std::vector<double> accel_mps2_;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace rths

@@ -111,6 +111,9 @@ struct Study {
   /// What the reader noticed but accepted, "FILE:LINE: ..." each (e.g. a blocks controller with
   /// unstable poles); the commands print them on stderr.
   std::vector<std::string> warnings;
+  /// What the reader passed over and says once, "FILE:LINE: ..." each (a motion file's header
+  /// line): the commands print them on stderr; unlike warnings, results files do not keep them.
+  std::vector<std::string> notes;
 
   std::uint64_t num_samples() const { return perturbed_samples + (nominal_sample ? 1 : 0); }
   /// Names of the parameters that vary (the design's dimensions, in order).
