@@ -253,6 +253,19 @@ TEST_CASE("rths stability: a stability file, its JSON rows with exactly the docu
   CHECK(rows[0].at("margin basis") == "exact");
   CHECK(rows[0].at("plants") == n);
   CHECK(rows[0].at("unstable") == 0);  // the benchmark's gains: none of them
+  // The least stable plants carry the study's sample numbers: each row's ke is that sample's (the
+  // same study with as many samples as plants analysed holds every number).
+  CHECK(a.first_study_sample == 1);
+  std::string larger = rths::test::slurp(study);
+  larger.replace(larger.find("samples = 2"), 11, "samples = " + std::to_string(n));
+  const rths::Campaign all_samples(rths::Study::from_text(larger, "larger.toml", dir.path()));
+  const auto& least = tables.at(1).at("rows");
+  REQUIRE_FALSE(least.empty());
+  for (const auto& r : least) {
+    const auto sample = r.at("sample").get<std::uint64_t>();
+    INFO("sample " << sample);
+    CHECK(r.at("ke").get<double>() == Approx(all_samples.plant(sample).specimen_stiffness_N_per_m).epsilon(1e-6));
+  }
   for (const char* format : {"text", "markdown", "latex"}) CHECK(run("summary " + one + " --format " + format).exit_code == 0);
   // Bad input: the option and the range named, nothing written.
   const auto bad = run("stability " + study + " --samples 0 --output " + (dir.path() / "bad.h5").string());

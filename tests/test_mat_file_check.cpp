@@ -195,6 +195,32 @@ TEST_CASE("the reader reads the record it inspected, not the first variable of t
   }
 }
 
+TEST_CASE("a .mat motion file names the 2-column matrices it passed over, and a text header is no data") {
+  test::TempDir dir;
+  // Another 2×3 record before motionAccel: the one named ...Accel is read, the other noted.
+  double other[6] = {0.0, 1.0, 0.1, 2.0, 0.2, 3.0};
+  std::size_t dims[2] = {2, 3};
+  const auto two = dir.path() / "two.mat";
+  write_with_matio(two, Mat_VarCreate("calibration", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, other, 0), MAT_COMPRESSION_NONE);
+  const auto cols = read_motion_mat(two);
+  REQUIRE(cols.time_s.size() == 5);
+  REQUIRE(cols.notes.size() == 1);
+  CHECK_THAT(cols.notes[0], Catch::Contains("read variable 'motionAccel' (its name ends in Accel)") &&
+                                Catch::Contains("passed over the other 2-column matrices 'calibration'"));
+  // A char "header" beside the record is not a matrix of numbers: nothing to note, nothing lost.
+  const char text[] = "time,accel";
+  std::size_t text_dims[2] = {1, sizeof(text) - 1};
+  const auto header = dir.path() / "header.mat";
+  write_with_matio(header, Mat_VarCreate("header", MAT_C_CHAR, MAT_T_UINT8, 2, text_dims, const_cast<char*>(text), 0),
+                   MAT_COMPRESSION_NONE);
+  const auto with_header = read_motion_mat(header);
+  CHECK(with_header.time_s.size() == 5);
+  CHECK(with_header.notes.empty());
+  // One record alone: no note.
+  write_with_matio(dir.path() / "one.mat", nullptr, MAT_COMPRESSION_NONE);
+  CHECK(read_motion_mat(dir.path() / "one.mat").notes.empty());
+}
+
 TEST_CASE("cells nested deeper than the limit and arrays of more than 64 dimensions are refused") {
   test::TempDir dir;
   const auto p = dir.path() / "deep.mat";

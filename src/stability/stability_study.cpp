@@ -147,6 +147,7 @@ void write_contents(h5::Id root, const StabilityFile& f) {
   h5::write_attribute(root, "study_hash", f.study_hash);
   h5::write_attribute(root, "seed", static_cast<std::int64_t>(f.seed));
   h5::write_attribute(root, "samples", static_cast<std::int64_t>(f.samples));
+  h5::write_attribute(root, "first_study_sample", f.first_study_sample);
   h5::write_attribute(root, "delay_margin", static_cast<std::int64_t>(f.delay_margin ? 1 : 0));
   h5::write_provenance(root, f);
   h5::Handle plants = h5::create_group(root, "plants");
@@ -215,6 +216,7 @@ StabilityFile run_stability_study(const Study& study, const StabilityStudyOption
   f.numerics_version = kNumericsVersion;
   f.seed = o.seed.value_or(study.seed);
   f.samples = o.samples;
+  if (study.method == SamplingMethod::kMonteCarlo && f.seed == study.seed) f.first_study_sample = study.nominal_sample ? 1 : 0;
   f.delay_margin = o.delay_margin;
   const auto plants = draw_plants(study, f.seed, o.samples, f.parameter_values, f.parameter_names);
   for (const auto& name : f.parameter_names) f.parameter_units.push_back(find_plant_parameter(name)->unit);
@@ -268,6 +270,7 @@ StabilityFile StabilityFile::read(const std::filesystem::path& path) {
     f.study_hash = h5::read_string_attribute(root, "study_hash");
     f.seed = static_cast<std::uint64_t>(h5::read_int_attribute(root, "seed"));
     f.samples = static_cast<std::uint64_t>(h5::read_int_attribute(root, "samples"));
+    if (h5::has_attribute(root, "first_study_sample")) f.first_study_sample = h5::read_int_attribute(root, "first_study_sample");
     f.delay_margin = h5::read_int_attribute(root, "delay_margin") != 0;
     h5::read_provenance(root, f);
     f.parameter_names = h5::read_string_vector(root, "plants/parameter_names");
@@ -334,17 +337,25 @@ std::vector<Table> stability_file_tables(const StabilityFile& f) {
                                             f.study_name, f.samples, f.seed),
                                 "tab:" + f.study_name + "-stability", false));
   Table t;
+  const bool numbered = f.first_study_sample >= 0;  // the plants are the study's own samples
   t.title = fmt::format("The least stable plants of each controller and case, study {}: the smallest stability_margin "
-                        "first",
-                        f.study_name);
+                        "first; {}",
+                        f.study_name,
+                        numbered ? "sample: the study's sample number for this seed (one within its samples is a run of it: rths "
+                                   "simulate --study ... --sample N)"
+                                 : fmt::format("plant i: the i-th Monte Carlo plant for seed {} (the study samples "
+                                               "otherwise or with another seed: not its sample numbers)",
+                                               f.seed));
   t.label = "tab:" + f.study_name + "-least-stable";
-  t.headers = {"controller", "case", "plant", "stability_margin", "delay_margin_ms", "least-damped Hz", "zeta"};
+  t.headers = {"controller", "case", numbered ? "sample" : "plant", "stability_margin", "delay_margin_ms",
+               "least-damped Hz", "zeta"};
   for (const auto& n : f.parameter_names) t.headers.push_back(n);
   t.latex_group_columns = 2;
   for (const auto& g : f.groups) {
     t.group_starts.push_back(t.rows.size());
     for (auto i : g.least_stable) {
-      std::vector<Cell> row = {g.controller, g.case_name, Cell::integer(static_cast<std::int64_t>(i)),
+      const std::int64_t number = static_cast<std::int64_t>(i) + (numbered ? f.first_study_sample : 0);
+      std::vector<Cell> row = {g.controller, g.case_name, Cell::integer(number),
                                Cell::number(g.stability_margin_per_s[i], 3), Cell::number(g.delay_margin_ms[i], 3),
                                Cell::number(g.least_damped_frequency_Hz[i], 2),
                                Cell::number(g.least_damped_damping_ratio[i], 4)};

@@ -41,6 +41,10 @@ struct StabilityFile {
   std::int64_t numerics_version = 0;
   std::uint64_t seed = 0;
   std::uint64_t samples = 0;
+  /// The study's sample number of plant 0 when the plants are the study's own samples (its
+  /// method is Monte Carlo and the seed is its own): 1 with a nominal sample, else 0; plant i is
+  /// then the study's sample i + first_study_sample. −1 otherwise (and in files before it).
+  std::int64_t first_study_sample = -1;
   bool delay_margin = true;
   double seconds = 0.0;
   std::vector<std::string> parameter_names;  ///< the varying parameters, in order
