@@ -75,6 +75,17 @@ TEST_CASE("help documents every option with units and defaults") {
     CHECK_THAT(sim.text, Catch::Contains(opt));
   }
   CHECK_THAT(sim.text, Catch::Contains("N/m") && Catch::Contains("1/s^2") && Catch::Contains("1/s"));
+  // Plant parameters with underscores: the help shows the hyphens every other option uses, and
+  // both spellings give the same run; the two at once are refused.
+  CHECK_THAT(sim.text, Catch::Contains("--zeta-e") && Catch::Contains("--command-delay-ms"));
+  CHECK_THAT(sim.text, !Catch::Contains("--zeta_e") && !Catch::Contains("--command_delay_ms"));
+  const std::string base = "simulate --controller pi-p --motion chirp --format json";
+  const auto hyphen = run(base + " --zeta-e 0.1 --command-delay-ms 1");
+  const auto underscore = run(base + " --zeta_e 0.1 --command_delay_ms 1");
+  REQUIRE(hyphen.exit_code == 0);
+  CHECK(hyphen.text == underscore.text);
+  CHECK(hyphen.text != run(base).text);  // the values took effect
+  CHECK(run(base + " --zeta-e 0.1 --zeta_e 0.2").exit_code != 0);
 }
 
 TEST_CASE("bad input gives a message naming the problem and exit status 2") {

@@ -58,6 +58,7 @@ struct SimulateArgs {
   double intensity = 0.4;
   /// --a3, --beta1, --beta2, --ke, --me, ...: one flag per declared plant parameter.
   std::map<std::string, std::optional<double>> plant_values;
+  std::map<std::string, std::optional<double>> plant_aliases;  ///< given with the parameter's own name (--zeta_e)
   std::optional<double> plant_gain, kalman_q;
   std::vector<std::string> params;
   std::string fidelity = "exact";
@@ -328,10 +329,19 @@ Command add_simulate_command(CLI::App& app) {
                   "two columns time s, accel m/s^2; .AT2 PEER NGA in g; .mat 2xN)")->capture_default_str();
   sub->add_option("--intensity", args->intensity, "Scale factor on the record (dimensionless)")
       ->capture_default_str()->check(finite_number());
-  for (const auto& p : plant_parameter_schema()) {  // `rths parameters` lists them
-    sub->add_option("--" + p.name, args->plant_values[p.name],
+  // Plant parameters, `rths parameters` lists them: spelled with hyphens as every other option
+  // (--zeta-e, --command-delay-ms); the parameter's own name (--zeta_e) is accepted too, unlisted.
+  for (const auto& p : plant_parameter_schema()) {
+    std::string hyphens = p.name;
+    std::replace(hyphens.begin(), hyphens.end(), '_', '-');
+    sub->add_option("--" + hyphens, args->plant_values[p.name],
                     fmt::format("Plant: {} {}, {} (nominal {})", p.description, p.symbol, p.unit, p.nominal))
         ->check(finite_number());
+    if (hyphens != p.name) {
+      sub->add_option("--" + p.name, args->plant_aliases[p.name], "the same as --" + hyphens)
+          ->check(finite_number())
+          ->group("");  // hidden from --help
+    }
   }
   sub->add_option("--plant-gain", args->plant_gain, "Command gain of the plant (nominal 1.0261)")
       ->check(finite_number());
@@ -372,7 +382,16 @@ Command add_simulate_command(CLI::App& app) {
   sub->add_option("--sample", args->sample, "With --study: the sample index (0 = nominal when the study has one)")
       ->capture_default_str();
   add_format_option(sub, args->format, {OutputFormat::kText, OutputFormat::kJson});
-  return [args] { return run_simulate(*args); };
+  return [args] {
+    for (const auto& [name, value] : args->plant_aliases) {  // --zeta_e for --zeta-e
+      if (!value) continue;
+      std::string hyphens = name;
+      std::replace(hyphens.begin(), hyphens.end(), '_', '-');
+      if (args->plant_values[name]) throw InputError("--" + hyphens + " and --" + name + " are one option: give it once");
+      args->plant_values[name] = value;
+    }
+    return run_simulate(*args);
+  };
 }
 
 }  // namespace rths::cli
