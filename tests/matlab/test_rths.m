@@ -143,6 +143,23 @@ function test_rths(rths_exe, work_dir)
     checked = checked + 1;
   end
   assert(checked == 8, sprintf('%d example combinations checked, expected 8', checked));
+
+  % A controller written in Python (type = "python"): the MEX loads librths_python.so as the
+  % command does; examples/python/pi_p_controller.py gives the built-in PI-P's bits.
+  script = fullfile(fileparts(mfilename('fullpath')), '..', '..', 'examples', 'python', 'pi_p_controller.py');
+  py_study = fullfile(work_dir, 'py.toml');
+  py_out = fullfile(work_dir, 'py.h5');
+  f = fopen(py_study, 'w');
+  fprintf(f, 'name = "py"\nseed = 2\nsamples = 3\ncases = [1]\nmotions = ["%s"]\noutput = "%s"\n', quake, py_out);
+  fprintf(f, '[controllers.PI-P]\ntype = "pi-p"\n[controllers.PI-P-python]\ntype = "python"\nscript = "%s"\nclass = "PiP"\n', script);
+  fclose(f);
+  s = rths.run(py_study, 'threads', 2);
+  assert(s.complete && s.runs == 8 && s.runs_not_ok == 0);
+  T = rths.read_results(py_out);
+  built_in = T.J4(strcmp(T.controller, 'PI-P'));
+  python = T.J4(strcmp(T.controller, 'PI-P-python'));
+  assert(numel(python) == 4 && isequal(typecast(python, 'uint64'), typecast(built_in, 'uint64')), ...
+         'the Python PI-P differs from the built-in PI-P');
   disp('test_rths: all checks passed');
 end
 
