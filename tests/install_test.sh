@@ -80,6 +80,14 @@ check "import rths from another folder and rths.simulate() ($(tail -n1 py-pip.tx
 (cd elsewhere && ../venv/bin/rths run "$src/studies/quickstart.toml" --progress none 2>/dev/null &&
  ../venv/bin/rths export results/quickstart.h5 -o ../pip.csv) || true
 check "the venv's rths runs the quickstart to the build tree's bits" "cmp -s ref.csv pip.csv"
+# The venv's rths runs a study holding a controller written in Python (librths_python.so is in
+# the package): examples/python/pi_p_controller.py gives the built-in PI-P's J4 (column 12).
+printf 'name = "py"\nseed = 2\nsamples = 2\ncases = [1]\nmotions = ["el-centro"]\noutput = "py.h5"\n[controllers.PI-P]\ntype = "pi-p"\n[controllers.PI-P-python]\ntype = "python"\nscript = "%s"\nclass = "PiP"\n' \
+  "$src/examples/python/pi_p_controller.py" > elsewhere/py.toml
+(cd elsewhere && ../venv/bin/rths run py.toml --progress none 2>/dev/null && ../venv/bin/rths export py.h5 -o ../py.csv) || true
+j4_of() { awk -F, -v c="$1" 'NR > 1 && $2 == c {print $1, $12}' py.csv; }
+check "the venv's rths runs a controller written in Python with the built-in's bits" \
+  "[ -s py.csv ] && [ -n \"\$(j4_of PI-P)\" ] && [ \"\$(j4_of PI-P)\" = \"\$(j4_of PI-P-python)\" ]"
 venv/bin/pip uninstall -y rths > uninstall.log 2>&1 || true
 check "pip uninstall removes the package and the command" \
   "[ ! -e venv/bin/rths ] && ! (cd elsewhere && ../venv/bin/python -c 'import rths' 2>/dev/null) && [ -z \"\$(find venv -path '*site-packages/rths*' -print -quit)\" ]"
