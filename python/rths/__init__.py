@@ -100,7 +100,7 @@ def stability(study, samples=1000, threads=0, seed=None, delay_margin=True, outp
     study file's path (controllers written in Python included). Writes the stability file
     (output, default the study's output with .stability.h5) and returns its tables as
     {title: DataFrame}, the tables `rths stability --format json` prints."""
-    tables, _ = _rths.stability_json(_study_of(study, "stability"), int(samples), int(threads), seed, bool(delay_margin),
+    tables = _rths.stability_json(_study_of(study, "stability"), int(samples), int(threads), seed, bool(delay_margin),
                                      None if output is None else os.fspath(output))
     return _frames(tables)
 
@@ -111,7 +111,7 @@ def reliability(study, threads=0, output=None, overwrite=False):
     it; running it again resumes). Writes the reliability file (output, default the study's
     output with .reliability.h5) and returns its tables as {title: DataFrame}, those `rths
     summary FILE.reliability.h5 --format json` prints."""
-    tables, _ = _rths.reliability_json(_study_of(study, "reliability"), int(threads),
+    tables = _rths.reliability_json(_study_of(study, "reliability"), int(threads),
                                        None if output is None else os.fspath(output), bool(overwrite))
     return _frames(tables)
 

@@ -78,7 +78,7 @@ Campaign::Campaign(Study study)
     cases_.push_back(StructureCase::from_name_or_file(c.source));
     cases_.back().name = c.label;
   }
-  for (const auto& m : study_.motions) motions_.push_back(GroundMotion::from_name_or_file(m.source));
+  for (const auto& m : study_.motions) motions_.push_back(m.record ? *m.record : GroundMotion::from_name_or_file(m.source));
   scenarios_ = std::make_unique<ScenarioHolder[]>(num_scenarios());
 }
 

@@ -22,13 +22,13 @@ void refuse_other_numerics(const Study& st) {
 }
 
 template <class List>
-std::uint32_t index_of(const List& list, const std::string& label, const char* what, const Study& st) {
+std::uint32_t index_of(const List& list, const std::string& label, const std::string& what, const Study& st) {
   std::string known;
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (list[i].label == label) return static_cast<std::uint32_t>(i);
     known += (known.empty() ? "" : ", ") + list[i].label;
   }
-  throw InputError(std::string(what) + " '" + label + "' is not in study '" + st.name + "' (it has " + known + ")");
+  throw InputError(what + " '" + label + "' is not in study '" + st.name + "' (it has " + known + ")");
 }
 
 }  // namespace
@@ -36,11 +36,12 @@ std::uint32_t index_of(const List& list, const std::string& label, const char* w
 RunReplay replay_run(const Campaign& campaign, const RunReplayRequest& request) {
   const Study& st = campaign.study();
   RunReplay out;
-  out.key.controller = index_of(st.controllers, request.controller, "controller", st);
-  out.key.case_index = index_of(st.cases, request.case_label, "case", st);
-  out.key.motion = index_of(st.motions, request.motion, "motion", st);
+  const std::string& p = request.name_prefix;
+  out.key.controller = index_of(st.controllers, request.controller, p + "controller", st);
+  out.key.case_index = index_of(st.cases, request.case_label, p + "case", st);
+  out.key.motion = index_of(st.motions, request.motion, p + "motion", st);
   if (request.sample >= campaign.num_samples()) {
-    throw InputError("sample " + std::to_string(request.sample) + ": study '" + st.name + "' has samples 0.." +
+    throw InputError(p + "sample " + std::to_string(request.sample) + ": study '" + st.name + "' has samples 0.." +
                      std::to_string(campaign.num_samples() - 1));
   }
   out.key.sample = request.sample;

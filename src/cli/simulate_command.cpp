@@ -169,17 +169,8 @@ int replay_study_run(const SimulateArgs& a) {
   const Study& st = campaign.study();
   print_study_messages(st);
   const RunReplayRequest request{.sample = a.sample, .controller = a.controller, .case_label = a.case_name,
-                                 .motion = a.motion, .record_history = !a.history.empty()};
-  RunReplay replay;
-  try {
-    replay = replay_run(campaign, request);
-  } catch (const InputError& e) {  // the labels are options here: --controller 'X' is not in study ...
-    const std::string m = e.what();
-    const bool label = m.rfind("controller '", 0) == 0 || m.rfind("case '", 0) == 0 || m.rfind("motion '", 0) == 0 ||
-                       m.rfind("sample ", 0) == 0;
-    if (label) throw InputError("--" + m);
-    throw;
-  }
+                                 .motion = a.motion, .record_history = !a.history.empty(), .name_prefix = "--"};
+  const RunReplay replay = replay_run(campaign, request);
   const auto scenario_ptr = campaign.scenario(replay.key.case_index, replay.key.motion);
   const Scenario& scenario = *scenario_ptr;
   RunMetadata meta{st.controllers[replay.key.controller].label, scenario.structure.name, scenario.motion_name,

@@ -442,7 +442,7 @@ void bind_study_analyses(py::module_& m) {
       [](const PyStudy& s, std::uint64_t sample, const std::string& controller, const std::string& case_label,
          const std::string& motion, bool history) {
         const RunReplayRequest request{.sample = sample, .controller = controller, .case_label = case_label,
-                                       .motion = motion, .record_history = history};
+                                       .motion = motion, .record_history = history, .name_prefix = ""};
         PyResult r;
         r.controller = controller;
         r.case_name = case_label;
@@ -474,7 +474,7 @@ void bind_study_analyses(py::module_& m) {
         const StabilityFile f = run_interruptible<StabilityFile>([study, o] { return run_stability_study(*study, o); }, [] {});
         if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
         f.write(path);
-        return py::make_tuple(render(stability_file_tables(f), TableFormat::kJson), path.string());
+        return render(stability_file_tables(f), TableFormat::kJson);
       },
       py::arg("study"), py::arg("samples"), py::arg("threads"), py::arg("seed"), py::arg("delay_margin"),
       py::arg("output"));
@@ -492,9 +492,8 @@ void bind_study_analyses(py::module_& m) {
         o.overwrite = overwrite;
         std::string why;
         if (!o.IsValid(&why)) throw InputError("reliability: " + why);
-        const std::filesystem::path path = o.output.empty() ? default_reliability_output(*study) : o.output;
         const ReliabilityFile f = run_interruptible<ReliabilityFile>([study, o] { return run_reliability(*study, o); }, [] {});
-        return py::make_tuple(render(reliability_tables(f), TableFormat::kJson), path.string());
+        return render(reliability_tables(f), TableFormat::kJson);
       },
       py::arg("study"), py::arg("threads"), py::arg("output"), py::arg("overwrite"));
 }

@@ -684,10 +684,10 @@ MotionEntry read_motion(const TomlReader& r, const toml::value& m, double intens
   }
   if (!valid_label(e.label)) r.fail(m, "motions", "motion file names may hold letters, digits, '-', '_', '.', '+'");
   // Read now, so that a bad file is reported at the study's line and what its reader passed over
-  // (a header line) is said once, as the study's notes.
+  // (a header line) is said once, as the study's notes; the campaign runs this record.
   try {
-    const GroundMotion motion = GroundMotion::from_file(e.source);
-    for (const auto& note : motion.notes()) notes.push_back(fmt::format("{}:{}: {}", r.source(), m.location().line(), note));
+    e.record = std::make_shared<const GroundMotion>(GroundMotion::from_file(e.source));
+    for (const auto& note : e.record->notes()) notes.push_back(fmt::format("{}:{}: {}", r.source(), m.location().line(), note));
   } catch (const InputError& error) {
     r.fail(m, "motions", error.what());
   }
@@ -698,7 +698,7 @@ void read_motions(const TomlReader& r, const toml::value& root, double intensity
                   Study& s) {
   const toml::value* v = r.find(root, "motions");
   if (!v) {
-    s.motions.push_back({"el-centro", "el-centro", intensity});
+    s.motions.push_back({"el-centro", "el-centro", intensity, nullptr});
     return;
   }
   if (!v->is_array() || v->as_array().empty()) r.fail(*v, "motions", "expected a non-empty array");

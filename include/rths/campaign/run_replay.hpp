@@ -18,6 +18,9 @@ struct RunReplayRequest {
   std::string case_label;    ///< a case's label ("1" for benchmark case 1, a case file's name)
   std::string motion;        ///< a motion's label
   bool record_history = false;
+  /// Put before the names in messages: "--" on the command line ("--controller 'X' is not in
+  /// study ..."), empty where they are arguments of the same name (Python).
+  std::string name_prefix;
 };
 
 struct RunReplay {

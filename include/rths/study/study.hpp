@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rths/control/controller_factory.hpp"
+#include "rths/model/ground_motion.hpp"
 #include "rths/plant/plant_parameters.hpp"
 #include "rths/simulation/simulation.hpp"
 #include "rths/stability/delay_tolerance.hpp"
@@ -62,6 +63,9 @@ struct MotionEntry {
   std::string label;   ///< benchmark name or the file's stem
   std::string source;  ///< benchmark name or the file path (resolved against the study's folder)
   double intensity = 0.4;
+  /// A motion file as the reader read it (with the bytes the study's identity hashes); the
+  /// campaign runs this record instead of reading the file again. Null for benchmark names.
+  std::shared_ptr<const GroundMotion> record;
 };
 
 struct HistoryPolicy {
